@@ -1,0 +1,133 @@
+//! Platform motion: orientation R = a_P0, angular velocity and acceleration (SPEC section 3).
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+use crate::error::{ModelError, ROTATION_TOLERANCE};
+
+/// Passive rotation about x by `t` [rad] (SPEC section 2): `v_k = rx(t) v_j`.
+pub fn rx(t: f64) -> Matrix3<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
+}
+
+/// Passive rotation about y by `t` [rad] (SPEC section 2).
+pub fn ry(t: f64) -> Matrix3<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
+}
+
+/// Passive rotation about z by `t` [rad] (SPEC section 2).
+pub fn rz(t: f64) -> Matrix3<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// The state of the platform, the only input of the inverse problems.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlatformMotion {
+    /// Orientation R = a_P0: maps T0 components to T_P components (row n = axis n of T_P in T0).
+    pub r: Matrix3<f64>,
+    /// Angular velocity w of the platform, T0 components [rad/s].
+    pub w: Vector3<f64>,
+    /// Angular acceleration e of the platform, T0 components [rad/s^2].
+    pub e: Vector3<f64>,
+}
+
+impl PlatformMotion {
+    /// A platform at rest in orientation `r`.
+    pub fn at_rest(r: Matrix3<f64>) -> Self {
+        Self {
+            r,
+            w: Vector3::zeros(),
+            e: Vector3::zeros(),
+        }
+    }
+
+    /// From a nalgebra rotation taken as the passive matrix a_P0.
+    pub fn from_rotation(r: &Rotation3<f64>, w: Vector3<f64>, e: Vector3<f64>) -> Self {
+        Self {
+            r: *r.matrix(),
+            w,
+            e,
+        }
+    }
+
+    /// From Euler angles (alpha1 about x, alpha2 about the new y, alpha3 about the new z)
+    /// and their first and second time derivatives (SPEC section 3).
+    pub fn from_euler(alpha: [f64; 3], alpha_dot: [f64; 3], alpha_ddot: [f64; 3]) -> Self {
+        let r = euler_to_rotation(alpha);
+        let w_p = euler_angular_velocity_platform(alpha, alpha_dot);
+        let e_p = euler_angular_acceleration_platform(alpha, alpha_dot, alpha_ddot);
+        Self {
+            r,
+            w: r.transpose() * w_p,
+            e: r.transpose() * e_p,
+        }
+    }
+
+    /// Checks that every number is finite and that `r` is a rotation
+    /// (`max |R^T R - I| <= ROTATION_TOLERANCE`, `det R > 0`).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        if !self.r.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::NonFinite { input: "R" });
+        }
+        if !self.w.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::NonFinite { input: "w" });
+        }
+        if !self.e.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::NonFinite { input: "e" });
+        }
+        let orthonormality_error = (self.r.transpose() * self.r - Matrix3::identity()).amax();
+        let determinant = self.r.determinant();
+        if orthonormality_error > ROTATION_TOLERANCE || determinant <= 0.0 {
+            return Err(ModelError::NotARotation {
+                orthonormality_error,
+                determinant,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// R = a_P0 = rz(alpha3) ry(alpha2) rx(alpha1).
+pub fn euler_to_rotation(alpha: [f64; 3]) -> Matrix3<f64> {
+    rz(alpha[2]) * ry(alpha[1]) * rx(alpha[0])
+}
+
+/// w_P = alpha3' u3 + rz(alpha3) (alpha2' u2) + rz(alpha3) ry(alpha2) (alpha1' u1),
+/// platform components [rad/s].
+pub fn euler_angular_velocity_platform(alpha: [f64; 3], alpha_dot: [f64; 3]) -> Vector3<f64> {
+    let r3 = rz(alpha[2]);
+    let r32 = r3 * ry(alpha[1]);
+    Vector3::z() * alpha_dot[2] + r3 * (Vector3::y() * alpha_dot[1]) + r32 * (Vector3::x() * alpha_dot[0])
+}
+
+/// e_P = d(w_P)/dt in platform components [rad/s^2], differentiated analytically.
+pub fn euler_angular_acceleration_platform(
+    alpha: [f64; 3],
+    alpha_dot: [f64; 3],
+    alpha_ddot: [f64; 3],
+) -> Vector3<f64> {
+    // d/dt rz(t) = t' * drz(t), with drz the derivative of the matrix with respect to t.
+    let d_rz = |t: f64| {
+        let (s, c) = t.sin_cos();
+        Matrix3::new(-s, c, 0.0, -c, -s, 0.0, 0.0, 0.0, 0.0)
+    };
+    let d_ry = |t: f64| {
+        let (s, c) = t.sin_cos();
+        Matrix3::new(-s, 0.0, -c, 0.0, 0.0, 0.0, c, 0.0, -s)
+    };
+    let (a1d, a2d, a3d) = (alpha_dot[0], alpha_dot[1], alpha_dot[2]);
+    let r3 = rz(alpha[2]);
+    let r2 = ry(alpha[1]);
+    let r3_dot = d_rz(alpha[2]) * a3d;
+    let r2_dot = d_ry(alpha[1]) * a2d;
+    let u1 = Vector3::x();
+    let u2 = Vector3::y();
+    let u3 = Vector3::z();
+    u3 * alpha_ddot[2]
+        + r3_dot * (u2 * a2d)
+        + r3 * (u2 * alpha_ddot[1])
+        + (r3_dot * r2 + r3 * r2_dot) * (u1 * a1d)
+        + r3 * r2 * (u1 * alpha_ddot[0])
+}
