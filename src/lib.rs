@@ -11,6 +11,7 @@
 pub mod error;
 pub mod platform;
 pub mod reference;
+pub mod trajectory;
 
 pub use agile_wrist_codegen as codegen;
 pub use agile_wrist_codegen::{Body, Leg, RobotParams};
