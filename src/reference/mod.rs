@@ -9,6 +9,6 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod positions;
 
-pub use dynamics::{bodies, inverse_dynamics, BodyState, DynamicModel, Dynamics};
+pub use dynamics::{bodies, inverse_dynamics, BodyKind, BodyState, DynamicModel, Dynamics};
 pub use kinematics::{kinematics, Kinematics, LegMotion};
 pub use positions::{inverse_kinematics, LegPosition, Positions};

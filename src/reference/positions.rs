@@ -1,9 +1,12 @@
 //! Inverse kinematics: the nine joint angles from the platform orientation (SPEC section 4).
 
+use std::f64::consts::PI;
+
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::ModelError;
-use crate::RobotParams;
+use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE};
+use crate::platform::{ry, rz, PlatformMotion};
+use crate::{Leg, RobotParams};
 
 /// Position of one leg: joint angles [rad], wrapped to (-pi, pi], and its rotation matrices.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,7 +52,83 @@ pub struct Positions {
 }
 
 /// Solves the inverse position problem for platform orientation `r` = a_P0.
+///
+/// Errors: `NonFinite` / `NotARotation` for a bad `r`, `LegSingular` when a leg's platform
+/// axis lies on its actuator axis (rho below tolerance), `Unreachable` when `|D| > rho`
+/// (tested as `rho^2 - D^2 < 0`, the reach margin the generated code reports).
 pub fn inverse_kinematics(params: &RobotParams, r: &Matrix3<f64>) -> Result<Positions, ModelError> {
-    let _ = (params, r);
-    todo!()
+    PlatformMotion::at_rest(*r).validate()?;
+    let a = leg_position(params, r, Leg::A)?;
+    let b = leg_position(params, r, Leg::B)?;
+    let c = leg_position(params, r, Leg::C)?;
+    Ok(Positions { legs: [a, b, c] })
+}
+
+/// Wraps an angle [rad] into (-pi, pi].
+pub fn wrap_angle(x: f64) -> f64 {
+    let y = x.rem_euclid(2.0 * PI);
+    if y > PI {
+        y - 2.0 * PI
+    } else {
+        y
+    }
+}
+
+/// a_3P = ry(theta_p) rz(alpha_i + delta_p): T_P -> T3 of leg `leg`.
+pub fn a_3p(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
+    ry(params.theta_p) * rz(params.leg_azimuths[leg.index()] + params.delta_p)
+}
+
+/// The constant part ry(theta_b) rz(alpha_i) of a_10 = rz(phi10) ry(theta_b) rz(alpha_i).
+pub fn actuator_base(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
+    ry(params.theta_b) * rz(params.leg_azimuths[leg.index()])
+}
+
+/// Inverse kinematics of one leg (SPEC section 4).
+fn leg_position(
+    params: &RobotParams,
+    r: &Matrix3<f64>,
+    leg: Leg,
+) -> Result<LegPosition, ModelError> {
+    let (beta, gamma) = (params.beta, params.gamma);
+    let a_3p = a_3p(params, leg);
+    // The target: a_32 a_21 a_10 = a_3P R; z3 in T0 is its third row.
+    let target = a_3p * r;
+    let z3: Vector3<f64> = target.row(2).transpose();
+    let base = actuator_base(params, leg);
+    let p = base * z3;
+    let a = beta.sin() * p.x;
+    let b = beta.sin() * p.y;
+    let d = gamma.cos() - beta.cos() * p.z;
+    let rho = a.hypot(b);
+    let reach = a * a + b * b - d * d;
+    if reach < 0.0 {
+        return Err(ModelError::Unreachable { leg });
+    }
+    if rho < LEG_SINGULARITY_TOLERANCE {
+        return Err(ModelError::LegSingular { leg });
+    }
+    let mode = f64::from(params.modes[leg.index()]);
+    let phi10 = wrap_angle(b.atan2(a) + mode * (d / rho).clamp(-1.0, 1.0).acos());
+    let a_10 = rz(phi10) * base;
+    let q = ry(beta) * a_10 * z3;
+    let phi21 = q.y.atan2(q.x);
+    let a_21 = rz(phi21) * ry(beta);
+    let a_20 = a_21 * a_10;
+    let m = target * a_20.transpose() * ry(gamma).transpose();
+    let phi32 = m[(0, 1)].atan2(m[(0, 0)]);
+    let a_32 = rz(phi32) * ry(gamma);
+    let a_30 = a_32 * a_20;
+    Ok(LegPosition {
+        phi10,
+        phi21,
+        phi32,
+        a_10,
+        a_21,
+        a_32,
+        a_20,
+        a_30,
+        a_3p,
+        reach,
+    })
 }

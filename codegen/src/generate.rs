@@ -1,0 +1,301 @@
+//! The generator's entry point: robot parameters in, formatted Rust source out (no IO).
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use crate::expr::emit::{emit_function, format_file, math_shims, Arg, Function, MathBackend, OpCounts, Output};
+use crate::expr::graph::Graph;
+use crate::expr::sym::{Builder, Expr};
+use crate::model::{inverse_dynamics, leg_angles, DynamicModel, Inputs, Mechanism};
+use crate::{Leg, RobotParams};
+
+/// How to generate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// Where `sqrt` and `atan2` come from.
+    pub math: MathBackend,
+}
+
+impl Default for Options {
+    /// Code for a crate with `std`: `f64::sqrt`, `f64::atan2`.
+    fn default() -> Self {
+        Self {
+            math: MathBackend::Std,
+        }
+    }
+}
+
+impl Options {
+    /// Code for a `#![no_std]` crate with a `std` feature and a `libm` dependency, as
+    /// `agile-wrist-generated`.
+    pub fn no_std_crate() -> Self {
+        Self {
+            math: MathBackend::StdFeature,
+        }
+    }
+}
+
+/// One generated entry point: its name and operation counts.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EntryPoint {
+    /// Function name in the generated code.
+    pub name: String,
+    /// Operation counts of its body after simplification and dead-code elimination.
+    pub ops: OpCounts,
+}
+
+/// The model's graph and the entry points over it.
+struct Model {
+    graph: Graph,
+    functions: Vec<Function>,
+}
+
+fn arg_r() -> Arg {
+    Arg {
+        name: "r".into(),
+        len: 9,
+        doc: "platform orientation R = a_P0, row-major: r[3 i + j] = R[i][j]".into(),
+    }
+}
+
+fn arg_w() -> Arg {
+    Arg {
+        name: "w".into(),
+        len: 3,
+        doc: "platform angular velocity, T0 components [rad/s]".into(),
+    }
+}
+
+fn arg_e() -> Arg {
+    Arg {
+        name: "e".into(),
+        len: 3,
+        doc: "platform angular acceleration, T0 components [rad/s^2]".into(),
+    }
+}
+
+fn ids(v: [Expr<'_>; 3]) -> Output {
+    Output::Array(v.iter().map(|x| x.id()).collect())
+}
+
+fn field(name: &str, out: Output) -> (String, Output) {
+    (name.to_string(), out)
+}
+
+/// Validity figures: reach margins, rho^2, det Z per leg and det K.
+fn validity(mech: &Mechanism<'_>, det_k: Expr<'_>) -> Output {
+    Output::Struct {
+        type_name: "Validity".into(),
+        fields: vec![
+            field("reach", ids(mech.pos.map(|p| p.reach))),
+            field("rho_sq", ids(mech.pos.map(|p| p.rho_sq))),
+            field("det_z", ids(mech.pos.map(|p| p.det_z))),
+            field("det_k", Output::Scalar(det_k.id())),
+        ],
+    }
+}
+
+fn build_model(params: &RobotParams) -> Model {
+    let b = Builder::new();
+    let inputs = Inputs::new(&b);
+    let mut functions = Vec::new();
+
+    // Inverse kinematics and kinematics share the mechanism.
+    let mech = Mechanism::new(&b, params, &inputs);
+    let angles = Leg::ALL.map(|leg| leg_angles(&b, params, &inputs, leg, &mech.pos[leg.index()]));
+    let angle = |k: usize| ids(angles.map(|a| a[k]));
+    functions.push(Function {
+        name: "inverse_kinematics".into(),
+        doc: "Inverse kinematics (SPEC section 4): the nine joint angles [rad] in (-pi, pi], \
+              with the reach margins rho^2 - D^2 and rho^2 of every leg."
+            .into(),
+        args: vec![arg_r()],
+        return_type: "InverseKinematics".into(),
+        output: Output::Struct {
+            type_name: "InverseKinematics".into(),
+            fields: vec![
+                field("phi10", angle(0)),
+                field("phi21", angle(1)),
+                field("phi32", angle(2)),
+                field("reach", ids(mech.pos.map(|p| p.reach))),
+                field("rho_sq", ids(mech.pos.map(|p| p.rho_sq))),
+            ],
+        },
+    });
+
+    let (_, _, det_k) = mech.k_solve();
+    let rate = |k: usize| ids(mech.rates.map(|r| r.omega[k]));
+    let acc = |k: usize| ids(mech.rates.map(|r| r.epsilon[k]));
+    functions.push(Function {
+        name: "kinematics".into(),
+        doc: "Inverse kinematics of positions, velocities and accelerations (SPEC sections 4-5): \
+              angles [rad], rates [rad/s] and accelerations [rad/s^2] of all nine joints."
+            .into(),
+        args: vec![arg_r(), arg_w(), arg_e()],
+        return_type: "Kinematics".into(),
+        output: Output::Struct {
+            type_name: "Kinematics".into(),
+            fields: vec![
+                field("phi10", angle(0)),
+                field("phi21", angle(1)),
+                field("phi32", angle(2)),
+                field("omega10", rate(0)),
+                field("omega21", rate(1)),
+                field("omega32", rate(2)),
+                field("epsilon10", acc(0)),
+                field("epsilon21", acc(1)),
+                field("epsilon32", acc(2)),
+                field("validity", validity(&mech, det_k)),
+            ],
+        },
+    });
+
+    for (name, model, what) in [
+        ("inverse_dynamics_complete", DynamicModel::Complete, "complete model (all seven bodies)"),
+        (
+            "inverse_dynamics_simplified",
+            DynamicModel::Simplified,
+            "simplified model (distal links as point masses)",
+        ),
+    ] {
+        let dynamics = inverse_dynamics(&b, params, &inputs, model);
+        functions.push(Function {
+            name: name.into(),
+            doc: format!(
+                "Inverse dynamics by virtual work (SPEC section 6), {what}: actuator torques \
+                 [N m], powers [W] and rates [rad/s]."
+            ),
+            args: vec![arg_r(), arg_w(), arg_e()],
+            return_type: "Dynamics".into(),
+            output: Output::Struct {
+                type_name: "Dynamics".into(),
+                fields: vec![
+                    field("tau", ids(dynamics.tau)),
+                    field("power", ids(dynamics.power)),
+                    field("omega10", ids(dynamics.omega10)),
+                    field("validity", validity(&mech, dynamics.det_k)),
+                ],
+            },
+        });
+    }
+    Model {
+        graph: b.into_graph(),
+        functions,
+    }
+}
+
+/// The output types of the generated functions.
+fn output_types() -> TokenStream {
+    quote! {
+        /// Figures from which a caller decides whether a result is valid (SPEC sections 4-5).
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct Validity {
+            /// Reach margin rho^2 - D^2 per leg: negative when the leg cannot reach.
+            pub reach: [f64; 3],
+            /// rho^2 per leg: zero when the platform axis lies on the actuator axis.
+            pub rho_sq: [f64; 3],
+            /// det Z per leg: zero in a serial (leg) singularity.
+            pub det_z: [f64; 3],
+            /// det K: zero in a parallel singularity.
+            pub det_k: f64,
+        }
+
+        /// Joint angles [rad], legs A, B, C, and the reach figures of every leg.
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct InverseKinematics {
+            /// Actuated angles phi10 [rad].
+            pub phi10: [f64; 3],
+            /// Elbow angles phi21 [rad].
+            pub phi21: [f64; 3],
+            /// Platform joint angles phi32 [rad].
+            pub phi32: [f64; 3],
+            /// Reach margins rho^2 - D^2.
+            pub reach: [f64; 3],
+            /// rho^2.
+            pub rho_sq: [f64; 3],
+        }
+
+        /// Angles [rad], rates [rad/s] and accelerations [rad/s^2] of all nine joints, legs A, B, C.
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct Kinematics {
+            /// phi10 [rad].
+            pub phi10: [f64; 3],
+            /// phi21 [rad].
+            pub phi21: [f64; 3],
+            /// phi32 [rad].
+            pub phi32: [f64; 3],
+            /// omega10 [rad/s].
+            pub omega10: [f64; 3],
+            /// omega21 [rad/s].
+            pub omega21: [f64; 3],
+            /// omega32 [rad/s].
+            pub omega32: [f64; 3],
+            /// epsilon10 [rad/s^2].
+            pub epsilon10: [f64; 3],
+            /// epsilon21 [rad/s^2].
+            pub epsilon21: [f64; 3],
+            /// epsilon32 [rad/s^2].
+            pub epsilon32: [f64; 3],
+            /// Validity figures.
+            pub validity: Validity,
+        }
+
+        /// Actuator torques [N m], powers [W] and rates [rad/s], legs A, B, C.
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct Dynamics {
+            /// tau_i: torque of motor i on its proximal link about +z1 [N m].
+            pub tau: [f64; 3],
+            /// p_i = tau_i omega10_i [W].
+            pub power: [f64; 3],
+            /// omega10_i [rad/s].
+            pub omega10: [f64; 3],
+            /// Validity figures.
+            pub validity: Validity,
+        }
+    }
+}
+
+/// Operation counts of every entry point for `params`, in the order of the generated file.
+pub fn entry_points(params: &RobotParams) -> Vec<EntryPoint> {
+    let model = build_model(params);
+    model
+        .functions
+        .iter()
+        .map(|f| EntryPoint {
+            name: f.name.clone(),
+            ops: emit_function(&model.graph, f).1,
+        })
+        .collect()
+}
+
+/// Rust source of the straight-line functions for `params`: pure, deterministic, no IO.
+///
+/// The text starts with a `// @generated` line naming the generator version and the robot;
+/// it is a module body (no inner attributes), so it can be `include!`d into a module.
+pub fn generate(params: &RobotParams, options: &Options) -> String {
+    let model = build_model(params);
+    let types = output_types();
+    let shims = math_shims(options.math);
+    let bodies: Vec<TokenStream> = model
+        .functions
+        .iter()
+        .map(|f| emit_function(&model.graph, f).0)
+        .collect();
+    let file = quote! {
+        #types
+        #(#bodies)*
+        #shims
+    };
+    let header = format!(
+        "// @generated by agile-wrist-codegen {} from {}; do not edit.\n\
+         // Regenerate with `UPDATE_GENERATED=1 cargo test --workspace` (example robot) or\n\
+         // `agile-wrist codegen --robot FILE.toml --out FILE.rs`.\n\n",
+        env!("CARGO_PKG_VERSION"),
+        params.name
+    );
+    header + &format_file(file)
+}

@@ -1,0 +1,404 @@
+//! The model of SPEC.md as symbolic expressions: the three legs expanded into one graph.
+//!
+//! The formulas are those of SPEC sections 4-6, rearranged so that the generated code needs
+//! no trigonometry and few operations. Every rearrangement is an identity of the unit vectors
+//! of a leg, written next to the code; the reference implementation in the runtime crate does
+//! not share them, so the tests that compare the two check them.
+//!
+//! Identities used throughout, for the axes z1, z2, z3 of a leg (T0 components), its frame-1
+//! axes x1, y1, z1 and `p = ry(theta_b) rz(alpha_i) z3`:
+//! - `z1 . z2 = cos(beta)`, `z2 . z3 = cos(gamma)`, `z1 . z3 = p_z`;
+//! - `z2 = sin(beta) x1 + cos(beta) z1`, so `z1 x z2 = sin(beta) y1`;
+//! - `x1 . z3 = cos(phi10) p_x + sin(phi10) p_y`, `y1 . z3 = cos(phi10) p_y - sin(phi10) p_x`;
+//! - `det Z = z1 . (z2 x z3) = sin(beta) (y1 . z3)`.
+
+use crate::expr::exact::{cos_exact, matmul, ry, rz, sin_exact};
+use crate::expr::sym::{Builder, Expr, Mat3, Vec3};
+use crate::{Body, Leg, RobotParams};
+
+/// Argument numbers of the generated functions.
+pub const ARG_R: u16 = 0;
+/// Angular velocity w of the platform, T0 components.
+pub const ARG_W: u16 = 1;
+/// Angular acceleration e of the platform, T0 components.
+pub const ARG_E: u16 = 2;
+
+/// The platform motion as symbolic inputs: R (row-major), w and e (T0 components).
+#[derive(Clone, Copy)]
+pub struct Inputs<'g> {
+    /// R = a_P0, `R[i][j] = r[3 i + j]`.
+    pub r: Mat3<'g>,
+    /// Angular velocity w [rad/s], T0 components.
+    pub w: Vec3<'g>,
+    /// Angular acceleration e [rad/s^2], T0 components.
+    pub e: Vec3<'g>,
+}
+
+impl<'g> Inputs<'g> {
+    /// The inputs `r: &[f64; 9]`, `w: &[f64; 3]`, `e: &[f64; 3]`.
+    pub fn new(b: &'g Builder) -> Self {
+        let r = |i: u16, j: u16| b.input(ARG_R, 3 * i + j);
+        let v = |arg: u16| Vec3::new(b.input(arg, 0), b.input(arg, 1), b.input(arg, 2));
+        Self {
+            r: Mat3::from_rows([
+                [r(0, 0), r(0, 1), r(0, 2)],
+                [r(1, 0), r(1, 1), r(1, 2)],
+                [r(2, 0), r(2, 1), r(2, 2)],
+            ]),
+            w: v(ARG_W),
+            e: v(ARG_E),
+        }
+    }
+}
+
+/// Constant trigonometric values of the link angles, exact where the angle allows.
+#[derive(Clone, Copy, Debug)]
+struct LinkTrig {
+    sb: f64,
+    cb: f64,
+    sg: f64,
+    cg: f64,
+}
+
+impl LinkTrig {
+    fn new(params: &RobotParams) -> Self {
+        Self {
+            sb: sin_exact(params.beta),
+            cb: cos_exact(params.beta),
+            sg: sin_exact(params.gamma),
+            cg: cos_exact(params.gamma),
+        }
+    }
+}
+
+/// Positions of one leg: the IK quantities and the axes, with no trigonometric call.
+#[derive(Clone, Copy)]
+pub struct LegPosition<'g> {
+    /// p = ry(theta_b) rz(alpha_i) z3: the platform axis in the actuator frame.
+    pub p: Vec3<'g>,
+    /// Reach margin rho^2 - D^2 (negative when unreachable).
+    pub reach: Expr<'g>,
+    /// rho^2 = A^2 + B^2.
+    pub rho_sq: Expr<'g>,
+    /// cos(phi10), sin(phi10).
+    pub cs10: (Expr<'g>, Expr<'g>),
+    /// cos(phi21), sin(phi21).
+    pub cs21: (Expr<'g>, Expr<'g>),
+    /// Frame-1 axes x1, y1 in T0 (z1 is constant).
+    pub x1: Vec3<'g>,
+    /// y1 in T0.
+    pub y1: Vec3<'g>,
+    /// Actuator axis z1 in T0 (constant).
+    pub z1: Vec3<'g>,
+    /// Elbow axis z2 in T0.
+    pub z2: Vec3<'g>,
+    /// Platform joint axis z3 in T0.
+    pub z3: Vec3<'g>,
+    /// x1 . z3.
+    pub x1_z3: Expr<'g>,
+    /// det Z = z1 . (z2 x z3).
+    pub det_z: Expr<'g>,
+    /// 1 / det Z.
+    pub inv_det_z: Expr<'g>,
+}
+
+/// Inverse kinematics of leg `leg` (SPEC section 4), trigonometry-free.
+///
+/// With `d = D / sin(beta)`, `P = p_x^2 + p_y^2` and `S = sqrt(P - d^2)`, the solution
+/// `phi10 = atan2(B, A) + m acos(D / rho)` has
+/// `cos(phi10) = (p_x d - m p_y S) / P` and `sin(phi10) = (p_y d + m p_x S) / P`;
+/// `q = ry(beta) a_10 z3 = (cos(beta) x1.z3 - sin(beta) p_z, y1.z3, .)` gives
+/// `cos(phi21) = q_x / sin(gamma)`, `sin(phi21) = q_y / sin(gamma)`.
+pub fn leg_position<'g>(
+    b: &'g Builder,
+    params: &RobotParams,
+    inputs: &Inputs<'g>,
+    leg: Leg,
+) -> LegPosition<'g> {
+    let t = LinkTrig::new(params);
+    let alpha = params.leg_azimuths[leg.index()];
+    let base = matmul(&ry(params.theta_b), &rz(alpha));
+    let a_3p = matmul(&ry(params.theta_p), &rz(alpha + params.delta_p));
+    // z3 = row 3 of a_3P R = R^T (row 3 of a_3P).
+    let z3 = inputs.r.transpose() * Vec3::from_const(b, a_3p[2]);
+    let p = Mat3::from_const(b, base) * z3;
+    let (px, py, pz) = (p.x(), p.y(), p.z());
+    let d = (t.cg / t.sb) - (t.cb / t.sb) * pz;
+    let big_p = px.square() + py.square();
+    let reach_scaled = big_p - d.square();
+    let s = reach_scaled.sqrt();
+    let inv_p = 1.0 / big_p;
+    let mode = f64::from(params.modes[leg.index()]);
+    let c10 = (px * d - mode * (py * s)) * inv_p;
+    let s10 = (py * d + mode * (px * s)) * inv_p;
+    let row = |k: usize| Vec3::from_const(b, base[k]);
+    let x1 = row(0) * c10 + row(1) * s10;
+    let y1 = row(1) * c10 - row(0) * s10;
+    let z1 = row(2);
+    let x1_z3 = c10 * px + s10 * py;
+    let y1_z3 = c10 * py - s10 * px;
+    let inv_sg = 1.0 / t.sg;
+    let c21 = (t.cb * x1_z3 - t.sb * pz) * inv_sg;
+    let s21 = y1_z3 * inv_sg;
+    let det_z = t.sb * y1_z3;
+    LegPosition {
+        p,
+        reach: (t.sb * t.sb) * reach_scaled,
+        rho_sq: (t.sb * t.sb) * big_p,
+        cs10: (c10, s10),
+        cs21: (c21, s21),
+        x1,
+        y1,
+        z1,
+        z2: x1 * t.sb + z1 * t.cb,
+        z3,
+        x1_z3,
+        det_z,
+        inv_det_z: 1.0 / det_z,
+    }
+}
+
+impl<'g> LegPosition<'g> {
+    /// x-axis of the frame ry(beta) a_10: `cos(beta) x1 - sin(beta) z1` (rotating it by
+    /// phi21 about z2 gives x2, y2).
+    fn x_elbow(&self, t: &LinkTrig) -> Vec3<'g> {
+        self.x1 * t.cb - self.z1 * t.sb
+    }
+
+    /// x2 in T0: row 1 of a_20 = rz(phi21) ry(beta) a_10.
+    fn x2(&self, t: &LinkTrig) -> Vec3<'g> {
+        let (c, s) = self.cs21;
+        self.x_elbow(t) * c + self.y1 * s
+    }
+
+    /// y2 in T0: row 2 of a_20.
+    fn y2(&self, t: &LinkTrig) -> Vec3<'g> {
+        let (c, s) = self.cs21;
+        self.y1 * c - self.x_elbow(t) * s
+    }
+
+    /// cos(phi32), sin(phi32) from `rz(phi32) = a_30 a_20^T ry(gamma)^T`: with x3 = row 1 of
+    /// a_3P R, `cos = x3 . (cos(gamma) x2 - sin(gamma) z2)` and `sin = x3 . y2`.
+    fn cs32(&self, b: &'g Builder, params: &RobotParams, inputs: &Inputs<'g>, leg: Leg) -> (Expr<'g>, Expr<'g>) {
+        let t = LinkTrig::new(params);
+        let alpha = params.leg_azimuths[leg.index()];
+        let a_3p = matmul(&ry(params.theta_p), &rz(alpha + params.delta_p));
+        let x3 = inputs.r.transpose() * Vec3::from_const(b, a_3p[0]);
+        let c = x3.dot(&(self.x2(&t) * t.cg - self.z2 * t.sg));
+        let s = x3.dot(&self.y2(&t));
+        (c, s)
+    }
+}
+
+/// Joint angles [rad] of one leg, by atan2 of the algebraic sines and cosines.
+pub fn leg_angles<'g>(
+    b: &'g Builder,
+    params: &RobotParams,
+    inputs: &Inputs<'g>,
+    leg: Leg,
+    pos: &LegPosition<'g>,
+) -> [Expr<'g>; 3] {
+    let (c10, s10) = pos.cs10;
+    let (c21, s21) = pos.cs21;
+    let (c32, s32) = pos.cs32(b, params, inputs, leg);
+    [s10.atan2(c10), s21.atan2(c21), s32.atan2(c32)]
+}
+
+/// Rates and accelerations of one leg (SPEC section 5), by Cramer's rule on
+/// `Z omega = w` and `Z epsilon = e - omega21 (w_10 x z2) - omega32 (w_20 x z3)` with the
+/// cofactor rows `n1 = z2 x z3`, `n2 = z3 x z1`, `n3 = z1 x z2 = sin(beta) y1`.
+#[derive(Clone, Copy)]
+pub struct LegRates<'g> {
+    /// n1 = z2 x z3 = det Z K_i.
+    pub n1: Vec3<'g>,
+    /// n2 = z3 x z1.
+    pub n2: Vec3<'g>,
+    /// (omega10, omega21, omega32).
+    pub omega: [Expr<'g>; 3],
+    /// (epsilon10, epsilon21, epsilon32).
+    pub epsilon: [Expr<'g>; 3],
+}
+
+/// Rates and accelerations of leg `pos` for platform motion `inputs`.
+///
+/// The right-hand side of the acceleration system is projected on the cofactor rows with
+/// `(a x b) . (c x d) = (a.c)(b.d) - (a.d)(b.c)`:
+/// - `n1 . (z1 x z2) = cos(beta) cos(gamma) - p_z`, `n1 . (z1 x z3) = cos(beta) - cos(gamma) p_z`,
+///   `n1 . (z2 x z3) = sin(gamma)^2`;
+/// - `n2 . (z1 x z2) = cos(beta) p_z - cos(gamma)`, `n2 . (z1 x z3) = -(1 - p_z^2)`,
+///   `n2 . (z2 x z3) = cos(gamma) p_z - cos(beta)`;
+/// - `n3 . (z1 x z2) = sin(beta)^2`, `n3 . (z1 x z3) = sin(beta) x1.z3`,
+///   `n3 . (z2 x z3) = cos(beta) cos(gamma) - p_z`.
+pub fn leg_rates<'g>(params: &RobotParams, inputs: &Inputs<'g>, pos: &LegPosition<'g>) -> LegRates<'g> {
+    let t = LinkTrig::new(params);
+    let pz = pos.p.z();
+    let inv = pos.inv_det_z;
+    let n1 = pos.z2.cross(&pos.z3);
+    let n2 = pos.z3.cross(&pos.z1);
+    let w10 = n1.dot(&inputs.w) * inv;
+    let w21 = n2.dot(&inputs.w) * inv;
+    let w32 = (t.sb * pos.y1.dot(&inputs.w)) * inv;
+    // Products of rates that multiply the projections.
+    let w10_w21 = w10 * w21;
+    let w10_w32 = w10 * w32;
+    let w21_w32 = w21 * w32;
+    let cbcg_pz = (t.cb * t.cg) - pz;
+    let e10 = (n1.dot(&inputs.e)
+        - w10_w21 * cbcg_pz
+        - w10_w32 * (t.cb - t.cg * pz)
+        - w21_w32 * (t.sg * t.sg))
+        * inv;
+    let e21 = (n2.dot(&inputs.e) - w10_w21 * (t.cb * pz - t.cg) + w10_w32 * (1.0 - pz.square())
+        - w21_w32 * (t.cg * pz - t.cb))
+        * inv;
+    let e32 = (t.sb * pos.y1.dot(&inputs.e)
+        - w10_w21 * (t.sb * t.sb)
+        - w10_w32 * (t.sb * pos.x1_z3)
+        - w21_w32 * cbcg_pz)
+        * inv;
+    LegRates {
+        n1,
+        n2,
+        omega: [w10, w21, w32],
+        epsilon: [e10, e21, e32],
+    }
+}
+
+/// `M_b = J_b e + w x (J_b w) - m_b c_b x g` in the body frame, for a body whose angular
+/// velocity, acceleration and gravity are given in its own frame.
+fn body_moment<'g>(b: &'g Builder, body: &Body, w: Vec3<'g>, e: Vec3<'g>, g: Vec3<'g>) -> Vec3<'g> {
+    let j = Mat3::from_const(b, body.inertia);
+    let c = Vec3::from_const(b, body.com.map(|x| x * body.mass));
+    j * e + w.cross(&(j * w)) - c.cross(&g)
+}
+
+/// z1 . M_1 for a proximal link: in frame 1, w_1 = omega10 u3 and e_1 = epsilon10 u3, so the
+/// gyroscopic term has no z component and `M_1z = J_zz epsilon10 - m (c_x g_y - c_y g_x)`.
+fn proximal_axial_moment<'g>(body: &Body, epsilon10: Expr<'g>, g1: Vec3<'g>) -> Expr<'g> {
+    let (mcx, mcy) = (body.mass * body.com[0], body.mass * body.com[1]);
+    body.inertia[2][2] * epsilon10 - (mcx * g1.y() - mcy * g1.x())
+}
+
+/// Gravity in the frame whose axes (T0 components) are the rows given.
+fn gravity_in<'g>(b: &'g Builder, params: &RobotParams, axes: [Vec3<'g>; 3]) -> Vec3<'g> {
+    let g = Vec3::from_const(b, params.gravity);
+    Vec3::new(axes[0].dot(&g), axes[1].dot(&g), axes[2].dot(&g))
+}
+
+/// Which dynamic model to build.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DynamicModel {
+    /// All seven bodies.
+    Complete,
+    /// Distal links as point masses (SPEC section 6).
+    Simplified,
+}
+
+/// Torques, powers and actuator rates, and the validity figures.
+pub struct DynamicsExprs<'g> {
+    /// tau_i [N m].
+    pub tau: [Expr<'g>; 3],
+    /// p_i = tau_i omega10_i [W].
+    pub power: [Expr<'g>; 3],
+    /// omega10_i [rad/s].
+    pub omega10: [Expr<'g>; 3],
+    /// det K.
+    pub det_k: Expr<'g>,
+}
+
+/// The whole mechanism: positions and rates of the three legs.
+pub struct Mechanism<'g> {
+    /// Positions, legs A, B, C.
+    pub pos: [LegPosition<'g>; 3],
+    /// Rates, legs A, B, C.
+    pub rates: [LegRates<'g>; 3],
+}
+
+impl<'g> Mechanism<'g> {
+    /// Builds the positions and rates of the three legs.
+    pub fn new(b: &'g Builder, params: &RobotParams, inputs: &Inputs<'g>) -> Self {
+        let pos = Leg::ALL.map(|leg| leg_position(b, params, inputs, leg));
+        let rates = pos.map(|p| leg_rates(params, inputs, &p));
+        Self { pos, rates }
+    }
+
+    /// det N with rows n1_i, the cofactor rows c_i of N (`c_A = n1_B x n1_C`, cyclic), and
+    /// det K = det N / (det Z_A det Z_B det Z_C).
+    pub fn k_solve(&self) -> (Expr<'g>, [Vec3<'g>; 3], Expr<'g>) {
+        let n = self.rates.map(|r| r.n1);
+        let c = [n[1].cross(&n[2]), n[2].cross(&n[0]), n[0].cross(&n[1])];
+        let det_n = n[0].dot(&c[0]);
+        let det_k = det_n * self.pos[0].inv_det_z * self.pos[1].inv_det_z * self.pos[2].inv_det_z;
+        (det_n, c, det_k)
+    }
+}
+
+/// Inverse dynamics by virtual work (SPEC section 6), rearranged.
+///
+/// With `s_i = z1 . (M_1 + M_2)` and `t_i = z2 . M_2`, the virtual-work equation
+/// `K^T tau = M_P + sum_i (K_i^T s_i + (z3 x z1) t_i / det Z_i)` and `K_i = n1_i / det Z_i`
+/// give `tau_i = s_i + det Z_i (u . c_i) / det N`, where `u = M_P + sum_i n2_i t_i / det Z_i`,
+/// N has rows n1_i and c_i are its cofactor rows. The link moments are computed in their own
+/// frames, where the inertia tensors are constant; the platform's in T_P.
+pub fn inverse_dynamics<'g>(
+    b: &'g Builder,
+    params: &RobotParams,
+    inputs: &Inputs<'g>,
+    model: DynamicModel,
+) -> DynamicsExprs<'g> {
+    let t = LinkTrig::new(params);
+    let mech = Mechanism::new(b, params, inputs);
+    let (proximal, platform) = match model {
+        DynamicModel::Complete => (params.proximal.clone(), params.platform.clone()),
+        DynamicModel::Simplified => (params.simplified_proximal(), params.simplified_platform()),
+    };
+
+    let mut s = [b.constant(0.0); 3];
+    let mut t_over_det = [b.constant(0.0); 3];
+    for leg in Leg::ALL {
+        let (pos, rates) = (&mech.pos[leg.index()], &mech.rates[leg.index()]);
+        let [w10, w21, _] = rates.omega;
+        let [e10, e21, _] = rates.epsilon;
+        let g1 = gravity_in(b, params, [pos.x1, pos.y1, pos.z1]);
+        s[leg.index()] = proximal_axial_moment(&proximal, e10, g1);
+        if model == DynamicModel::Complete {
+            // Distal link in frame 2: zeta = a_21 u3 is z1 in frame 2.
+            let (c21, s21) = pos.cs21;
+            let zeta = Vec3::new((-t.sb) * c21, t.sb * s21, b.constant(t.cb));
+            let w2 = zeta * w10 + Vec3::new(b.constant(0.0), b.constant(0.0), w21);
+            let w10_w21 = w10 * w21;
+            let e2 = zeta * e10
+                + Vec3::new(zeta.y() * w10_w21, -(zeta.x() * w10_w21), e21);
+            let g2 = gravity_in(b, params, [pos.x2(&t), pos.y2(&t), pos.z2]);
+            let m2 = body_moment(b, &params.distal, w2, e2, g2);
+            s[leg.index()] = s[leg.index()] + zeta.dot(&m2);
+            t_over_det[leg.index()] = m2.z() * pos.inv_det_z;
+        }
+    }
+
+    // Platform moment in T_P, then in T0.
+    let w_p = inputs.r * inputs.w;
+    let e_p = inputs.r * inputs.e;
+    let g_p = inputs.r * Vec3::from_const(b, params.gravity);
+    let m_p = inputs.r.transpose() * body_moment(b, &platform, w_p, e_p, g_p);
+
+    let mut u = m_p;
+    if model == DynamicModel::Complete {
+        for leg in Leg::ALL {
+            u = u + mech.rates[leg.index()].n2 * t_over_det[leg.index()];
+        }
+    }
+    let (det_n, c, det_k) = mech.k_solve();
+    let inv_det_n = 1.0 / det_n;
+    let tau = Leg::ALL.map(|leg| {
+        let i = leg.index();
+        s[i] + mech.pos[i].det_z * u.dot(&c[i]) * inv_det_n
+    });
+    let omega10 = mech.rates.map(|r| r.omega[0]);
+    DynamicsExprs {
+        tau,
+        power: [tau[0] * omega10[0], tau[1] * omega10[1], tau[2] * omega10[2]],
+        omega10,
+        det_k,
+    }
+}
