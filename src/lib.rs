@@ -8,10 +8,15 @@
 //!
 //! Robot parameters come from [`agile_wrist_codegen`] and are re-exported here.
 
+pub mod cli;
 pub mod error;
+pub mod example;
+pub mod joints;
 pub mod platform;
+pub mod plot;
 pub mod reference;
 pub mod trajectory;
+pub mod validity;
 
 pub use agile_wrist_codegen as codegen;
 pub use agile_wrist_codegen::{Body, Leg, RobotParams};

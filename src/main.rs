@@ -1,1 +1,20 @@
-fn main() {}
+//! `agile-wrist`: the command-line program (see [`agile_wrist::cli`]).
+
+use std::io;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use agile_wrist::cli::{self, Cli};
+
+fn main() -> ExitCode {
+    // Usage errors, --help and --version are handled by clap (exit codes 2, 0, 0).
+    let cli = Cli::parse();
+    match cli::run(&cli, &mut io::stdout().lock()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("agile-wrist: error: {error}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -123,3 +123,14 @@ fn leg_motion(
         e_world: [0, 1, 2].map(|k| frames[k].transpose() * e_body[k]),
     })
 }
+
+impl Kinematics {
+    /// Angles, rates and accelerations of the nine joints, in the engine-independent form.
+    pub fn joints(&self) -> crate::joints::JointKinematics {
+        crate::joints::JointKinematics {
+            angles: self.positions.angles(),
+            omega: [0, 1, 2].map(|k| self.legs.map(|l| l.omega[k])),
+            epsilon: [0, 1, 2].map(|k| self.legs.map(|l| l.epsilon[k])),
+        }
+    }
+}

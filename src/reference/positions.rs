@@ -132,3 +132,14 @@ fn leg_position(
         reach,
     })
 }
+
+impl Positions {
+    /// The nine joint angles, in the engine-independent form.
+    pub fn angles(&self) -> crate::joints::JointAngles {
+        crate::joints::JointAngles {
+            phi10: self.legs.map(|l| l.phi10),
+            phi21: self.legs.map(|l| l.phi21),
+            phi32: self.legs.map(|l| l.phi32),
+        }
+    }
+}
