@@ -48,6 +48,10 @@ pub enum ModelError {
         /// The singular leg.
         leg: Leg,
     },
+    /// Finite inputs so large that a result overflowed (for instance powers, which grow like
+    /// `|w|^3`, overflow for `|w|` beyond about 1e100).
+    #[error("a result overflowed: the rates or accelerations are too large")]
+    Overflow,
     /// The mechanism is in a parallel (type-2) singularity: `det K` vanishes.
     #[error("the mechanism is in a parallel singularity (det K below tolerance)")]
     ParallelSingular,

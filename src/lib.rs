@@ -11,6 +11,7 @@
 pub mod cli;
 pub mod error;
 pub mod example;
+pub mod generated;
 pub mod joints;
 pub mod platform;
 pub mod plot;

@@ -99,7 +99,9 @@ pub fn euler_to_rotation(alpha: [f64; 3]) -> Matrix3<f64> {
 pub fn euler_angular_velocity_platform(alpha: [f64; 3], alpha_dot: [f64; 3]) -> Vector3<f64> {
     let r3 = rz(alpha[2]);
     let r32 = r3 * ry(alpha[1]);
-    Vector3::z() * alpha_dot[2] + r3 * (Vector3::y() * alpha_dot[1]) + r32 * (Vector3::x() * alpha_dot[0])
+    Vector3::z() * alpha_dot[2]
+        + r3 * (Vector3::y() * alpha_dot[1])
+        + r32 * (Vector3::x() * alpha_dot[0])
 }
 
 /// e_P = d(w_P)/dt in platform components [rad/s^2], differentiated analytically.

@@ -62,6 +62,9 @@ impl EulerMotion {
 
     /// The motion sampled at [`EulerMotion::times`]: `(t, state)` pairs.
     pub fn sample(&self, steps: usize) -> Vec<(f64, PlatformMotion)> {
-        self.times(steps).into_iter().map(|t| (t, self.at(t))).collect()
+        self.times(steps)
+            .into_iter()
+            .map(|t| (t, self.at(t)))
+            .collect()
     }
 }

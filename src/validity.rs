@@ -20,47 +20,53 @@ pub struct Figures {
     pub det_k: Option<f64>,
 }
 
-/// Checks the figures: per leg `Unreachable` when `rho^2 - D^2 < 0`, then `LegSingular`
-/// when `rho < LEG_SINGULARITY_TOLERANCE`; then per leg `LegSingular` when
+/// Checks the figures: per leg `LegSingular` when rho and |D| are both below
+/// `LEG_SINGULARITY_TOLERANCE`, then `Unreachable` when `rho^2 - D^2 < 0`; then per leg `LegSingular` when
 /// `|det Z| < LEG_SINGULARITY_TOLERANCE`; then `ParallelSingular` when
 /// `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`.
 ///
-/// NaN figures count as singular: every comparison is written so that NaN fails it.
+/// NaN figures count as singular (see [`below`]).
 pub fn check(f: &Figures) -> Result<(), ModelError> {
     for leg in Leg::ALL {
         let i = leg.index();
+        let tol_sq = LEG_SINGULARITY_TOLERANCE * LEG_SINGULARITY_TOLERANCE;
+        // D^2 = rho^2 - (rho^2 - D^2).
+        let d_sq = f.rho_sq[i] - f.reach[i];
+        if below(f.rho_sq[i], tol_sq) && below(d_sq, tol_sq) {
+            return Err(ModelError::LegSingular { leg });
+        }
         if f.reach[i] < 0.0 {
             return Err(ModelError::Unreachable { leg });
-        }
-        if !(f.rho_sq[i] >= LEG_SINGULARITY_TOLERANCE * LEG_SINGULARITY_TOLERANCE) {
-            return Err(ModelError::LegSingular { leg });
         }
     }
     let Some(det_z) = f.det_z else {
         return Ok(());
     };
     for leg in Leg::ALL {
-        if !(det_z[leg.index()].abs() >= LEG_SINGULARITY_TOLERANCE) {
+        if below(det_z[leg.index()].abs(), LEG_SINGULARITY_TOLERANCE) {
             return Err(ModelError::LegSingular { leg });
         }
     }
     if let Some(det_k) = f.det_k {
         let scaled = det_k * det_z[0] * det_z[1] * det_z[2];
-        if !(scaled.abs() >= PARALLEL_SINGULARITY_TOLERANCE) {
+        if below(scaled.abs(), PARALLEL_SINGULARITY_TOLERANCE) {
             return Err(ModelError::ParallelSingular);
         }
     }
     Ok(())
 }
 
-/// `Ok(values)` when every value is finite; a last guard so that no NaN ever leaves a wrapper.
-pub fn finite<const N: usize>(
-    values: [f64; N],
-    what: &'static str,
-) -> Result<[f64; N], ModelError> {
+/// `x < threshold`, with NaN counting as below: a NaN figure means a degenerate state.
+fn below(x: f64, threshold: f64) -> bool {
+    x.is_nan() || x < threshold
+}
+
+/// `Ok(values)` when every value is finite, else `Overflow`: the last guard, so that no NaN or
+/// infinity ever leaves an engine.
+pub fn finite<const N: usize>(values: [f64; N]) -> Result<[f64; N], ModelError> {
     if values.iter().all(|x| x.is_finite()) {
         Ok(values)
     } else {
-        Err(ModelError::NonFinite { input: what })
+        Err(ModelError::Overflow)
     }
 }

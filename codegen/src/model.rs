@@ -40,7 +40,7 @@ impl<'g> Inputs<'g> {
         let r = |i: u16, j: u16| b.input(ARG_R, 3 * i + j);
         let v = |arg: u16| Vec3::new(b.input(arg, 0), b.input(arg, 1), b.input(arg, 2));
         Self {
-            r: Mat3::from_rows([
+            r: Mat3::from_array([
                 [r(0, 0), r(0, 1), r(0, 2)],
                 [r(1, 0), r(1, 1), r(1, 2)],
                 [r(2, 0), r(2, 1), r(2, 2)],
@@ -179,13 +179,19 @@ impl<'g> LegPosition<'g> {
 
     /// cos(phi32), sin(phi32) from `rz(phi32) = a_30 a_20^T ry(gamma)^T`: with x3 = row 1 of
     /// a_3P R, `cos = x3 . (cos(gamma) x2 - sin(gamma) z2)` and `sin = x3 . y2`.
-    fn cs32(&self, b: &'g Builder, params: &RobotParams, inputs: &Inputs<'g>, leg: Leg) -> (Expr<'g>, Expr<'g>) {
+    fn cs32(
+        &self,
+        b: &'g Builder,
+        params: &RobotParams,
+        inputs: &Inputs<'g>,
+        leg: Leg,
+    ) -> (Expr<'g>, Expr<'g>) {
         let t = LinkTrig::new(params);
         let alpha = params.leg_azimuths[leg.index()];
         let a_3p = matmul(&ry(params.theta_p), &rz(alpha + params.delta_p));
         let x3 = inputs.r.transpose() * Vec3::from_const(b, a_3p[0]);
-        let c = x3.dot(&(self.x2(&t) * t.cg - self.z2 * t.sg));
-        let s = x3.dot(&self.y2(&t));
+        let c = x3.dot(self.x2(&t) * t.cg - self.z2 * t.sg);
+        let s = x3.dot(self.y2(&t));
         (c, s)
     }
 }
@@ -205,8 +211,8 @@ pub fn leg_angles<'g>(
 }
 
 /// Rates and accelerations of one leg (SPEC section 5), by Cramer's rule on
-/// `Z omega = w` and `Z epsilon = e - omega21 (w_10 x z2) - omega32 (w_20 x z3)` with the
-/// cofactor rows `n1 = z2 x z3`, `n2 = z3 x z1`, `n3 = z1 x z2 = sin(beta) y1`.
+/// `Z omega = w` with the cofactor rows `n1 = z2 x z3`, `n2 = z3 x z1`,
+/// `n3 = z1 x z2 = sin(beta) y1`: `omega_k = n_k . w / det Z`.
 #[derive(Clone, Copy)]
 pub struct LegRates<'g> {
     /// n1 = z2 x z3 = det Z K_i.
@@ -221,41 +227,44 @@ pub struct LegRates<'g> {
 
 /// Rates and accelerations of leg `pos` for platform motion `inputs`.
 ///
-/// The right-hand side of the acceleration system is projected on the cofactor rows with
-/// `(a x b) . (c x d) = (a.c)(b.d) - (a.d)(b.c)`:
-/// - `n1 . (z1 x z2) = cos(beta) cos(gamma) - p_z`, `n1 . (z1 x z3) = cos(beta) - cos(gamma) p_z`,
-///   `n1 . (z2 x z3) = sin(gamma)^2`;
-/// - `n2 . (z1 x z2) = cos(beta) p_z - cos(gamma)`, `n2 . (z1 x z3) = -(1 - p_z^2)`,
-///   `n2 . (z2 x z3) = cos(gamma) p_z - cos(beta)`;
-/// - `n3 . (z1 x z2) = sin(beta)^2`, `n3 . (z1 x z3) = sin(beta) x1.z3`,
-///   `n3 . (z2 x z3) = cos(beta) cos(gamma) - p_z`.
-pub fn leg_rates<'g>(params: &RobotParams, inputs: &Inputs<'g>, pos: &LegPosition<'g>) -> LegRates<'g> {
+/// The accelerations are the time derivatives of `omega_k = n_k . w / det Z`:
+/// `epsilon_k = (n_k . e + dn_k/dt . w - omega_k d(det Z)/dt) / det Z`, where z1 is fixed,
+/// z2 is fixed in the proximal link (`dz2/dt = omega10 z1 x z2`) and z3 is fixed in the
+/// platform (`dz3/dt = w x z3`). With the double cross product `(a x b) x c = b (a.c) - a (b.c)`:
+/// - `dn1/dt = omega10 (p_z z2 - cos(gamma) z1) + cos(gamma) w - (z2 . w) z3`,
+/// - `dn2/dt = (z1 . w) z3 - p_z w`,
+/// - `dn3/dt = omega10 (cos(beta) z1 - z2)`,
+/// - `d(det Z)/dt = z1 . dn1/dt = omega10 (cos(beta) p_z - cos(gamma)) + cos(gamma) z1.w - p_z z2.w`.
+///
+/// This is an independent route to SPEC's `Z epsilon = e - omega21 (w_10 x z2) - omega32
+/// (w_20 x z3)`; epsilon10 needs no elbow rate, which keeps the simplified model small.
+pub fn leg_rates<'g>(
+    params: &RobotParams,
+    inputs: &Inputs<'g>,
+    pos: &LegPosition<'g>,
+) -> LegRates<'g> {
     let t = LinkTrig::new(params);
+    let (w, e) = (inputs.w, inputs.e);
     let pz = pos.p.z();
     let inv = pos.inv_det_z;
-    let n1 = pos.z2.cross(&pos.z3);
-    let n2 = pos.z3.cross(&pos.z1);
-    let w10 = n1.dot(&inputs.w) * inv;
-    let w21 = n2.dot(&inputs.w) * inv;
-    let w32 = (t.sb * pos.y1.dot(&inputs.w)) * inv;
-    // Products of rates that multiply the projections.
-    let w10_w21 = w10 * w21;
-    let w10_w32 = w10 * w32;
-    let w21_w32 = w21 * w32;
-    let cbcg_pz = (t.cb * t.cg) - pz;
-    let e10 = (n1.dot(&inputs.e)
-        - w10_w21 * cbcg_pz
-        - w10_w32 * (t.cb - t.cg * pz)
-        - w21_w32 * (t.sg * t.sg))
-        * inv;
-    let e21 = (n2.dot(&inputs.e) - w10_w21 * (t.cb * pz - t.cg) + w10_w32 * (1.0 - pz.square())
-        - w21_w32 * (t.cg * pz - t.cb))
-        * inv;
-    let e32 = (t.sb * pos.y1.dot(&inputs.e)
-        - w10_w21 * (t.sb * t.sb)
-        - w10_w32 * (t.sb * pos.x1_z3)
-        - w21_w32 * cbcg_pz)
-        * inv;
+    let n1 = pos.z2.cross(pos.z3);
+    let n2 = pos.z3.cross(pos.z1);
+    let n3 = pos.y1 * t.sb;
+    let z1_w = pos.z1.dot(w);
+    let z2_w = pos.z2.dot(w);
+    let z3_w = pos.z3.dot(w);
+    let w_w = w.dot(w);
+    let w10 = n1.dot(w) * inv;
+    let w21 = n2.dot(w) * inv;
+    let w32 = n3.dot(w) * inv;
+    let pz_z2_w = pz * z2_w;
+    let det_z_dot = w10 * (t.cb * pz - t.cg) + t.cg * z1_w - pz_z2_w;
+    let n1_dot_w = w10 * (pz_z2_w - t.cg * z1_w) + t.cg * w_w - z2_w * z3_w;
+    let n2_dot_w = z1_w * z3_w - pz * w_w;
+    let n3_dot_w = w10 * (t.cb * z1_w - z2_w);
+    let e10 = (n1.dot(e) + n1_dot_w - w10 * det_z_dot) * inv;
+    let e21 = (n2.dot(e) + n2_dot_w - w21 * det_z_dot) * inv;
+    let e32 = (n3.dot(e) + n3_dot_w - w32 * det_z_dot) * inv;
     LegRates {
         n1,
         n2,
@@ -269,7 +278,7 @@ pub fn leg_rates<'g>(params: &RobotParams, inputs: &Inputs<'g>, pos: &LegPositio
 fn body_moment<'g>(b: &'g Builder, body: &Body, w: Vec3<'g>, e: Vec3<'g>, g: Vec3<'g>) -> Vec3<'g> {
     let j = Mat3::from_const(b, body.inertia);
     let c = Vec3::from_const(b, body.com.map(|x| x * body.mass));
-    j * e + w.cross(&(j * w)) - c.cross(&g)
+    j * e + w.cross(j * w) - c.cross(g)
 }
 
 /// z1 . M_1 for a proximal link: in frame 1, w_1 = omega10 u3 and e_1 = epsilon10 u3, so the
@@ -282,7 +291,7 @@ fn proximal_axial_moment<'g>(body: &Body, epsilon10: Expr<'g>, g1: Vec3<'g>) -> 
 /// Gravity in the frame whose axes (T0 components) are the rows given.
 fn gravity_in<'g>(b: &'g Builder, params: &RobotParams, axes: [Vec3<'g>; 3]) -> Vec3<'g> {
     let g = Vec3::from_const(b, params.gravity);
-    Vec3::new(axes[0].dot(&g), axes[1].dot(&g), axes[2].dot(&g))
+    Vec3::new(axes[0].dot(g), axes[1].dot(g), axes[2].dot(g))
 }
 
 /// Which dynamic model to build.
@@ -326,8 +335,8 @@ impl<'g> Mechanism<'g> {
     /// det K = det N / (det Z_A det Z_B det Z_C).
     pub fn k_solve(&self) -> (Expr<'g>, [Vec3<'g>; 3], Expr<'g>) {
         let n = self.rates.map(|r| r.n1);
-        let c = [n[1].cross(&n[2]), n[2].cross(&n[0]), n[0].cross(&n[1])];
-        let det_n = n[0].dot(&c[0]);
+        let c = [n[1].cross(n[2]), n[2].cross(n[0]), n[0].cross(n[1])];
+        let det_n = n[0].dot(c[0]);
         let det_k = det_n * self.pos[0].inv_det_z * self.pos[1].inv_det_z * self.pos[2].inv_det_z;
         (det_n, c, det_k)
     }
@@ -367,11 +376,10 @@ pub fn inverse_dynamics<'g>(
             let zeta = Vec3::new((-t.sb) * c21, t.sb * s21, b.constant(t.cb));
             let w2 = zeta * w10 + Vec3::new(b.constant(0.0), b.constant(0.0), w21);
             let w10_w21 = w10 * w21;
-            let e2 = zeta * e10
-                + Vec3::new(zeta.y() * w10_w21, -(zeta.x() * w10_w21), e21);
+            let e2 = zeta * e10 + Vec3::new(zeta.y() * w10_w21, -(zeta.x() * w10_w21), e21);
             let g2 = gravity_in(b, params, [pos.x2(&t), pos.y2(&t), pos.z2]);
             let m2 = body_moment(b, &params.distal, w2, e2, g2);
-            s[leg.index()] = s[leg.index()] + zeta.dot(&m2);
+            s[leg.index()] = s[leg.index()] + zeta.dot(m2);
             t_over_det[leg.index()] = m2.z() * pos.inv_det_z;
         }
     }
@@ -382,22 +390,24 @@ pub fn inverse_dynamics<'g>(
     let g_p = inputs.r * Vec3::from_const(b, params.gravity);
     let m_p = inputs.r.transpose() * body_moment(b, &platform, w_p, e_p, g_p);
 
-    let mut u = m_p;
-    if model == DynamicModel::Complete {
-        for leg in Leg::ALL {
-            u = u + mech.rates[leg.index()].n2 * t_over_det[leg.index()];
-        }
-    }
+    let u = match model {
+        DynamicModel::Complete => (0..3).fold(m_p, |u, i| u + mech.rates[i].n2 * t_over_det[i]),
+        DynamicModel::Simplified => m_p,
+    };
     let (det_n, c, det_k) = mech.k_solve();
     let inv_det_n = 1.0 / det_n;
     let tau = Leg::ALL.map(|leg| {
         let i = leg.index();
-        s[i] + mech.pos[i].det_z * u.dot(&c[i]) * inv_det_n
+        s[i] + mech.pos[i].det_z * u.dot(c[i]) * inv_det_n
     });
     let omega10 = mech.rates.map(|r| r.omega[0]);
     DynamicsExprs {
         tau,
-        power: [tau[0] * omega10[0], tau[1] * omega10[1], tau[2] * omega10[2]],
+        power: [
+            tau[0] * omega10[0],
+            tau[1] * omega10[1],
+            tau[2] * omega10[2],
+        ],
         omega10,
         det_k,
     }

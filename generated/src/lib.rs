@@ -1,1 +1,25 @@
+//! Generated kinematics and inverse dynamics of the Agile Wrist example robot
+//! (`robots/agile-wrist.toml`): straight-line functions of fixed cost, no heap, no loops, no
+//! panics, no `unsafe`.
+//!
+//! The code in `agile_wrist.rs` is written by `agile-wrist-codegen`; never edit it by hand.
+//! Regenerate it with `UPDATE_GENERATED=1 cargo test --workspace`.
+//!
+//! Inputs: the platform orientation `r` = a_P0 as 9 numbers in row-major order
+//! (`r[3 i + j] = R[i][j]`, row n of R is axis n of the platform frame in T0 components), and
+//! the angular velocity `w` and acceleration `e` of the platform in T0 components. Every
+//! result carries the validity figures (reach margins, det Z, det K) from which a caller
+//! decides whether it is meaningful: the functions themselves never branch.
+//!
+//! `sqrt` and `atan2` come from `std` with the `std` feature and from `libm` without it.
 #![no_std]
+#![forbid(unsafe_code)]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+// The generated file is formatted by prettyplease and compared byte for byte: rustfmt keeps off.
+#[rustfmt::skip]
+mod agile_wrist;
+
+pub use agile_wrist::*;

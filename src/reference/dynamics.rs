@@ -4,6 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::kinematics::{kinematics, Kinematics};
 use crate::error::ModelError;
+use crate::validity::finite;
 use crate::{Body, Leg, PlatformMotion, RobotParams};
 
 /// Which dynamic model to evaluate.
@@ -137,9 +138,12 @@ pub fn inverse_dynamics(
         .ok_or(ModelError::ParallelSingular)?;
     let tau = k_t_inv * rhs;
     let omega10 = Vector3::from_fn(|i, _| kin.legs[i].omega.x);
+    let power = tau.component_mul(&omega10);
+    finite(tau.into())?;
+    finite(power.into())?;
     Ok(Dynamics {
         tau,
-        power: tau.component_mul(&omega10),
+        power,
         omega10,
     })
 }

@@ -4,6 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::positions::{inverse_kinematics, LegPosition, Positions};
 use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE, PARALLEL_SINGULARITY_TOLERANCE};
+use crate::validity::finite;
 use crate::{Leg, PlatformMotion, RobotParams};
 
 /// Rates and accelerations of one leg, and the angular motion of its bodies.
@@ -45,7 +46,8 @@ pub struct Kinematics {
 ///
 /// Errors: those of [`inverse_kinematics`] and of [`PlatformMotion::validate`], then
 /// `LegSingular` when `|det Z| < LEG_SINGULARITY_TOLERANCE`, `ParallelSingular` when
-/// `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`.
+/// `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`, and `Overflow` when
+/// finite but huge rates make a result non-finite.
 pub fn kinematics(params: &RobotParams, motion: &PlatformMotion) -> Result<Kinematics, ModelError> {
     motion.validate()?;
     let positions = inverse_kinematics(params, &motion.r)?;
@@ -63,6 +65,19 @@ pub fn kinematics(params: &RobotParams, motion: &PlatformMotion) -> Result<Kinem
     let scaled = det_k * legs.iter().map(|m| m.det_z).product::<f64>();
     if scaled.abs() < PARALLEL_SINGULARITY_TOLERANCE {
         return Err(ModelError::ParallelSingular);
+    }
+    for m in &legs {
+        finite(m.omega.into())?;
+        finite(m.epsilon.into())?;
+        for v in m
+            .w_body
+            .iter()
+            .chain(&m.e_body)
+            .chain(&m.w_world)
+            .chain(&m.e_world)
+        {
+            finite((*v).into())?;
+        }
     }
     Ok(Kinematics {
         positions,

@@ -53,9 +53,10 @@ pub struct Positions {
 
 /// Solves the inverse position problem for platform orientation `r` = a_P0.
 ///
-/// Errors: `NonFinite` / `NotARotation` for a bad `r`, `LegSingular` when a leg's platform
-/// axis lies on its actuator axis (rho below tolerance), `Unreachable` when `|D| > rho`
-/// (tested as `rho^2 - D^2 < 0`, the reach margin the generated code reports).
+/// Errors: `NonFinite` / `NotARotation` for a bad `r`; per leg, `LegSingular` when its platform
+/// axis lies on its actuator axis (rho and |D| below `LEG_SINGULARITY_TOLERANCE`), then
+/// `Unreachable` when `|D| > rho` (tested as `rho^2 - D^2 < 0`, the reach margin the generated
+/// code reports). A reachable leg with rho below tolerance has |D| <= rho, so it is singular.
 pub fn inverse_kinematics(params: &RobotParams, r: &Matrix3<f64>) -> Result<Positions, ModelError> {
     PlatformMotion::at_rest(*r).validate()?;
     let a = leg_position(params, r, Leg::A)?;
@@ -102,11 +103,13 @@ fn leg_position(
     let d = gamma.cos() - beta.cos() * p.z;
     let rho = a.hypot(b);
     let reach = a * a + b * b - d * d;
+    // rho = 0 with D = 0: the platform axis lies on the actuator axis, phi10 is undetermined
+    // (singular, not unreachable, whatever the rounding of rho^2 - D^2 says).
+    if rho < LEG_SINGULARITY_TOLERANCE && d.abs() < LEG_SINGULARITY_TOLERANCE {
+        return Err(ModelError::LegSingular { leg });
+    }
     if reach < 0.0 {
         return Err(ModelError::Unreachable { leg });
-    }
-    if rho < LEG_SINGULARITY_TOLERANCE {
-        return Err(ModelError::LegSingular { leg });
     }
     let mode = f64::from(params.modes[leg.index()]);
     let phi10 = wrap_angle(b.atan2(a) + mode * (d / rho).clamp(-1.0, 1.0).acos());

@@ -1,0 +1,22 @@
+//! The symbolic expression engine: a hash-consed expression DAG with local simplification
+//! rules, symbolic vectors and matrices, exact trigonometry for constants, and emission of
+//! flat, allocation-free Rust functions.
+//!
+//! - [`graph`]: the arena ([`Graph`], [`Node`], [`NodeId`]) and its interpreter.
+//! - [`rules`]: the named table of rewrite rules the smart constructors apply.
+//! - [`exact`]: `cos`/`sin` exact at multiples of `pi/12`, constant 3x3 matrix helpers.
+//! - [`sym`]: [`Builder`], [`Expr`], [`Vec3`], [`Mat3`] with operators, for model code.
+//! - [`emit`]: dead-code elimination, operation counts and emission of functions.
+
+pub mod emit;
+pub mod exact;
+pub mod graph;
+pub mod rules;
+pub mod sym;
+
+pub use emit::{
+    count_ops, emit_function, format_file, math_shims, math_shims_for, try_emit_function, Arg,
+    EmitError, Function, MathBackend, OpCounts, Output,
+};
+pub use graph::{ConstBits, Graph, Node, NodeId};
+pub use sym::{Builder, Expr, Mat3, Vec3};

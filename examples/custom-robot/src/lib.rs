@@ -1,0 +1,10 @@
+//! An integrator's crate: the model of its own (non-orthogonal) wrist, generated at build time
+//! from `robot.toml` by `build.rs`.
+
+/// The generated functions and types for `robot.toml`.
+pub mod robot {
+    include!(concat!(env!("OUT_DIR"), "/robot.rs"));
+}
+
+/// The parameter file this crate's code was generated from.
+pub const ROBOT_TOML: &str = include_str!("../robot.toml");
