@@ -4,11 +4,12 @@
 //! [`CliError`] into a message on stderr and exit code 1.
 
 use std::io;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
 
 use crate::codegen::params::ParamsError;
+use crate::codegen::{entry_points, generate, MathBackend, Options};
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
 use crate::RobotParams;
 
@@ -27,6 +28,53 @@ pub enum Command {
     /// Run the example motion of the paper: write example.csv, torques.svg and powers.svg into
     /// the output folder and print a summary (peaks and work of every actuator).
     Example(ExampleArgs),
+    /// Generate straight-line Rust for a robot (what `agile-wrist-codegen` does from build.rs).
+    Codegen(CodegenArgs),
+    /// Print the operation counts of every generated entry point for a robot.
+    Ops(OpsArgs),
+}
+
+/// Where the generated code takes `sqrt` and `atan2` from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Math {
+    /// `f64::sqrt`, `f64::atan2` (the crate uses std).
+    Std,
+    /// `libm::sqrt`, `libm::atan2` (a no_std crate depending on libm).
+    Libm,
+    /// std with the crate's `std` feature, libm without (as `agile-wrist-generated`).
+    StdFeature,
+}
+
+impl From<Math> for MathBackend {
+    fn from(m: Math) -> Self {
+        match m {
+            Math::Std => MathBackend::Std,
+            Math::Libm => MathBackend::Libm,
+            Math::StdFeature => MathBackend::StdFeature,
+        }
+    }
+}
+
+/// Arguments of `agile-wrist codegen`.
+#[derive(Clone, Debug, Args)]
+pub struct CodegenArgs {
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// The Rust file to write (rewritten only when its content changes).
+    #[arg(long, value_name = "FILE.rs")]
+    pub out: PathBuf,
+    /// Where `sqrt` and `atan2` come from.
+    #[arg(long, value_enum, default_value_t = Math::Std)]
+    pub math: Math,
+}
+
+/// Arguments of `agile-wrist ops`.
+#[derive(Clone, Debug, Args)]
+pub struct OpsArgs {
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
 }
 
 /// Arguments of `agile-wrist example`.
@@ -89,6 +137,14 @@ pub enum CliError {
     /// The example failed (model error at some instant, or writing the results).
     #[error(transparent)]
     Example(#[from] ExampleError),
+    /// The generated code could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The file given with `--out`.
+        path: PathBuf,
+        /// What went wrong.
+        source: io::Error,
+    },
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
@@ -106,31 +162,104 @@ fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
 pub fn run(cli: &Cli, stdout: &mut impl io::Write) -> Result<(), CliError> {
     match &cli.command {
         Command::Example(args) => run_example(args, stdout),
+        Command::Codegen(args) => run_codegen(args, stdout),
+        Command::Ops(args) => run_ops(args, stdout),
     }
+}
+
+/// The robot of `--robot`, or the built-in Agile Wrist, with a description for reports.
+fn load_robot(path: Option<&Path>) -> Result<(RobotParams, String), CliError> {
+    match path {
+        Some(path) => {
+            let params = RobotParams::load(path).map_err(|source| CliError::Robot {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            Ok((params, path.display().to_string()))
+        }
+        None => Ok((RobotParams::agile_wrist(), "built-in".to_string())),
+    }
+}
+
+fn write_stdout(stdout: &mut impl io::Write, text: &str) -> Result<(), CliError> {
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(CliError::Stdout)
+}
+
+/// `agile-wrist codegen`: generates code for the robot and writes it when it changed.
+pub fn run_codegen(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    let code = generate(
+        &params,
+        &Options {
+            math: args.math.into(),
+        },
+    );
+    let unchanged = std::fs::read_to_string(&args.out).is_ok_and(|old| old == code);
+    if !unchanged {
+        std::fs::write(&args.out, &code).map_err(|source| CliError::Write {
+            path: args.out.clone(),
+            source,
+        })?;
+    }
+    let verb = if unchanged { "unchanged" } else { "wrote" };
+    write_stdout(
+        stdout,
+        &format!(
+            "{verb} {} ({} lines, robot \"{}\")\n",
+            args.out.display(),
+            code.lines().count(),
+            params.name
+        ),
+    )
+}
+
+/// The operation counts of every entry point as an aligned table.
+pub fn ops_table(params: &RobotParams) -> String {
+    let mut text = format!(
+        "Operation counts of the generated code for \"{}\"\n\n",
+        params.name
+    );
+    text.push_str(&format!(
+        "{:<28} {:>8} {:>6} {:>5} {:>5} {:>11} {:>5} {:>6}\n",
+        "entry point", "add/sub", "mul", "div", "neg", "arithmetic", "sqrt", "atan2"
+    ));
+    text.push_str(&format!("{}\n", "-".repeat(81)));
+    for e in entry_points(params) {
+        let o = e.ops;
+        text.push_str(&format!(
+            "{:<28} {:>8} {:>6} {:>5} {:>5} {:>11} {:>5} {:>6}\n",
+            e.name,
+            o.add_sub,
+            o.mul,
+            o.div,
+            o.neg,
+            o.arithmetic(),
+            o.sqrt,
+            o.atan2
+        ));
+    }
+    text
+}
+
+/// `agile-wrist ops`: prints [`ops_table`].
+pub fn run_ops(args: &OpsArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    write_stdout(stdout, &ops_table(&params))
 }
 
 /// `agile-wrist example`: loads the robot, runs [`example::run`] and prints the report.
 pub fn run_example(args: &ExampleArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
-    let (params, robot) = match &args.robot {
-        Some(path) => {
-            let params = RobotParams::load(path).map_err(|source| CliError::Robot {
-                path: path.clone(),
-                source,
-            })?;
-            (params, path.display().to_string())
-        }
-        None => (RobotParams::agile_wrist(), "built-in".to_string()),
-    };
+    let (params, robot) = load_robot(args.robot.as_deref())?;
     let config = ExampleConfig {
         out_dir: args.out.clone(),
         steps: args.steps,
         engine: args.engine,
     };
     let output = example::run(&params, &config)?;
-    stdout
-        .write_all(report(&params, &robot, &config, &output).as_bytes())
-        .and_then(|()| stdout.flush())
-        .map_err(CliError::Stdout)
+    write_stdout(stdout, &report(&params, &robot, &config, &output))
 }
 
 /// The text printed after a successful example run: what was run, the summary table and the

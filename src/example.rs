@@ -10,19 +10,22 @@ use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
 
+use crate::generated;
 use crate::plot::{self, ComparisonPlot, PlotError};
-use crate::reference::{self, DynamicModel};
+use crate::reference::{self, DynamicModel, Dynamics};
 use crate::trajectory::EulerMotion;
 use crate::{Leg, ModelError, PlatformMotion, RobotParams};
 
 /// The implementation of the model that evaluates the example.
 ///
-/// Adding an engine is one variant here and one match arm in [`evaluate`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, clap::ValueEnum)]
 pub enum Engine {
     /// The nalgebra reference implementation of SPEC.md, written to be read next to the paper.
     #[default]
     Reference,
+    /// The generated straight-line code of `agile-wrist-generated` (see `agile_wrist::generated`);
+    /// built for the example robot only.
+    Generated,
 }
 
 impl Engine {
@@ -30,6 +33,7 @@ impl Engine {
     pub fn name(self) -> &'static str {
         match self {
             Engine::Reference => "reference",
+            Engine::Generated => "generated",
         }
     }
 }
@@ -111,6 +115,17 @@ pub enum ExampleError {
     /// The motion must be sampled with at least one step.
     #[error("the number of steps must be at least 1")]
     NoSteps,
+    /// The generated engine holds code for one robot only.
+    #[error(
+        "the generated engine holds code for the example robot \"{expected}\", not for \"{given}\"; \
+         use --engine reference, or generate code for this robot with `agile-wrist codegen`"
+    )]
+    EngineRobotMismatch {
+        /// Name of the robot the generated code was built for.
+        expected: String,
+        /// Name of the robot asked for.
+        given: String,
+    },
     /// The model failed at one instant of the motion.
     #[error("the {engine} model failed at t = {t} s: {source}")]
     Model {
@@ -154,35 +169,31 @@ pub fn evaluate(
     t: f64,
     motion: &PlatformMotion,
 ) -> Result<Row, ModelError> {
-    match engine {
-        Engine::Reference => evaluate_reference(params, t, motion),
-    }
-}
-
-/// [`evaluate`] with the reference implementation.
-pub fn evaluate_reference(
-    params: &RobotParams,
-    t: f64,
-    motion: &PlatformMotion,
-) -> Result<Row, ModelError> {
-    let kin = reference::kinematics(params, motion)?;
-    let loads = |model| -> Result<ActuatorLoads, ModelError> {
-        let d = reference::inverse_dynamics(params, motion, model)?;
-        Ok(ActuatorLoads {
-            tau: d.tau.into(),
-            power: d.power.into(),
-        })
+    let (joints, complete, simplified) = match engine {
+        Engine::Reference => (
+            reference::kinematics(params, motion)?.joints(),
+            reference::inverse_dynamics(params, motion, DynamicModel::Complete)?,
+            reference::inverse_dynamics(params, motion, DynamicModel::Simplified)?,
+        ),
+        Engine::Generated => (
+            generated::kinematics(motion)?,
+            generated::inverse_dynamics(motion, DynamicModel::Complete)?,
+            generated::inverse_dynamics(motion, DynamicModel::Simplified)?,
+        ),
     };
-    let legs = &kin.positions.legs;
+    let loads = |d: Dynamics| ActuatorLoads {
+        tau: d.tau.into(),
+        power: d.power.into(),
+    };
     Ok(Row {
         t,
-        phi10: legs.each_ref().map(|leg| leg.phi10),
-        phi21: legs.each_ref().map(|leg| leg.phi21),
-        phi32: legs.each_ref().map(|leg| leg.phi32),
-        omega10: kin.legs.each_ref().map(|leg| leg.omega[0]),
-        epsilon10: kin.legs.each_ref().map(|leg| leg.epsilon[0]),
-        complete: loads(DynamicModel::Complete)?,
-        simplified: loads(DynamicModel::Simplified)?,
+        phi10: joints.angles.phi10,
+        phi21: joints.angles.phi21,
+        phi32: joints.angles.phi32,
+        omega10: joints.omega[0],
+        epsilon10: joints.epsilon[0],
+        complete: loads(complete),
+        simplified: loads(simplified),
     })
 }
 
@@ -455,6 +466,13 @@ pub const POWER_FILE: &str = "powers.svg";
 pub fn run(params: &RobotParams, config: &ExampleConfig) -> Result<ExampleOutput, ExampleError> {
     if config.steps == 0 {
         return Err(ExampleError::NoSteps);
+    }
+    let example_robot = RobotParams::agile_wrist();
+    if config.engine == Engine::Generated && *params != example_robot {
+        return Err(ExampleError::EngineRobotMismatch {
+            expected: example_robot.name,
+            given: params.name.clone(),
+        });
     }
     let samples = EulerMotion::example().sample(config.steps);
     let rows = compute_rows(config.engine, params, &samples)?;

@@ -351,3 +351,141 @@ fn zero_or_invalid_steps_are_rejected_as_usage_errors() {
     assert!(stderr.contains("--out"), "{stderr}");
     assert!(!Path::new(out).exists());
 }
+
+#[test]
+fn generated_engine_gives_the_reference_csv_within_1e_12() {
+    let reference = TempDir::new("engine-reference");
+    let generated = TempDir::new("engine-generated");
+    run_example(reference.path(), &["--steps", "50"]);
+    let stdout = run_example(
+        generated.path(),
+        &["--steps", "50", "--engine", "generated"],
+    );
+    assert!(stdout.contains("generated engine"), "{stdout}");
+    let a = read_csv(&reference.path().join("example.csv"));
+    let b = read_csv(&generated.path().join("example.csv"));
+    assert_eq!(a.len(), b.len());
+    // Relative to each column's largest magnitude, so values crossing zero compare fairly.
+    for col in 0..a[0].len() {
+        let scale = a.iter().fold(0.0_f64, |m, row| m.max(row[col].abs()));
+        for (row_a, row_b) in a.iter().zip(&b) {
+            let err = (row_a[col] - row_b[col]).abs();
+            assert!(
+                err <= 1e-12 * row_a[col].abs().max(scale),
+                "column {col} at t = {}: reference {:e}, generated {:e}",
+                row_a[0],
+                row_a[col],
+                row_b[col]
+            );
+        }
+    }
+    assert!(generated.path().join("torques.svg").exists());
+}
+
+#[test]
+fn generated_engine_refuses_a_robot_it_was_not_generated_for() {
+    let out = TempDir::new("engine-mismatch");
+    let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/non-orthogonal.toml");
+    let stderr = run_failing(
+        &[
+            "example",
+            "--out",
+            out.path().to_str().expect("utf-8 path"),
+            "--engine",
+            "generated",
+            "--robot",
+            robot.to_str().expect("utf-8 path"),
+        ],
+        1,
+    );
+    assert!(stderr.contains("agile-wrist codegen"), "{stderr}");
+    assert!(!out.path().join("example.csv").exists());
+}
+
+#[test]
+fn codegen_writes_the_checked_in_code_for_the_example_robot() {
+    let dir = TempDir::new("codegen");
+    let out = dir.path().join("robot.rs");
+    let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/agile-wrist.toml");
+    let args = [
+        "codegen",
+        "--robot",
+        robot.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--math",
+        "std-feature",
+    ];
+    let first = agile_wrist(&args);
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    assert!(
+        text(&first.stdout).starts_with("wrote "),
+        "{}",
+        text(&first.stdout)
+    );
+    let checked_in = fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/src/agile_wrist.rs"),
+    )
+    .expect("checked-in generated code");
+    assert_eq!(fs::read_to_string(&out).expect("written file"), checked_in);
+    // A second run finds nothing to change and leaves the file alone.
+    let second = agile_wrist(&args);
+    assert!(
+        text(&second.stdout).starts_with("unchanged "),
+        "{}",
+        text(&second.stdout)
+    );
+}
+
+#[test]
+fn codegen_reports_an_invalid_robot_and_writes_nothing() {
+    let dir = TempDir::new("codegen-invalid");
+    let robot = dir.path().join("bad.toml");
+    let params = RobotParams::agile_wrist();
+    let bad = params
+        .to_toml_string()
+        .replace("modes = [1, 1, 1]", "modes = [1, 0, 1]");
+    fs::write(&robot, bad).expect("write robot file");
+    let out = dir.path().join("robot.rs");
+    let stderr = run_failing(
+        &[
+            "codegen",
+            "--robot",
+            robot.to_str().expect("utf-8 path"),
+            "--out",
+            out.to_str().expect("utf-8 path"),
+        ],
+        1,
+    );
+    assert!(stderr.contains("modes[1]"), "{stderr}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn ops_prints_the_counts_of_every_entry_point() {
+    let output = agile_wrist(&["ops"]);
+    assert!(output.status.success());
+    let stdout = text(&output.stdout);
+    for name in [
+        "inverse_kinematics",
+        "kinematics",
+        "inverse_dynamics_complete",
+        "inverse_dynamics_simplified",
+    ] {
+        let line = stdout
+            .lines()
+            .find(|l| l.starts_with(&format!("{name} ")))
+            .unwrap_or_else(|| panic!("no line for {name} in\n{stdout}"));
+        let numbers: Vec<usize> = line
+            .split_whitespace()
+            .skip(1)
+            .map(|n| n.parse().expect("counts are numbers"))
+            .collect();
+        assert_eq!(numbers.len(), 7, "{line}");
+        assert_eq!(
+            numbers[4],
+            numbers[0] + numbers[1] + numbers[2] + numbers[3],
+            "{line}"
+        );
+    }
+}
