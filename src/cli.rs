@@ -300,7 +300,9 @@ mod tests {
     #[test]
     fn example_arguments_have_documented_defaults() {
         let cli = parse(&["example", "--out", "results"]).expect("valid arguments");
-        let Command::Example(args) = cli.command;
+        let Command::Example(args) = cli.command else {
+            panic!("parsed as another subcommand");
+        };
         assert_eq!(args.out, PathBuf::from("results"));
         assert_eq!(args.steps, 200);
         assert_eq!(args.robot, None);
@@ -321,7 +323,9 @@ mod tests {
             "reference",
         ])
         .expect("valid arguments");
-        let Command::Example(args) = cli.command;
+        let Command::Example(args) = cli.command else {
+            panic!("parsed as another subcommand");
+        };
         assert_eq!(args.steps, 20);
         assert_eq!(args.robot, Some(PathBuf::from("r.toml")));
     }
