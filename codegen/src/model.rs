@@ -106,9 +106,11 @@ pub struct LegPosition<'g> {
 ///
 /// With `d = D / sin(beta)`, `P = p_x^2 + p_y^2` and `S = sqrt(P - d^2)`, the solution
 /// `phi10 = atan2(B, A) + m acos(D / rho)` has
-/// `cos(phi10) = (p_x d - m p_y S) / P` and `sin(phi10) = (p_y d + m p_x S) / P`;
+/// `cos(phi10) = (p_x d - m p_y S) / P` and `sin(phi10) = (p_y d + m p_x S) / P`, hence
+/// `x1 . z3 = d` and `y1 . z3 = -m S`;
 /// `q = ry(beta) a_10 z3 = (cos(beta) x1.z3 - sin(beta) p_z, y1.z3, .)` gives
-/// `cos(phi21) = q_x / sin(gamma)`, `sin(phi21) = q_y / sin(gamma)`.
+/// `cos(phi21) = q_x / sin(gamma)`, `sin(phi21) = q_y / sin(gamma)`, and
+/// `det Z = sin(beta) y1.z3 = -m sin(beta) S`: one square root per leg serves them all.
 pub fn leg_position<'g>(
     b: &'g Builder,
     params: &RobotParams,
@@ -127,20 +129,31 @@ pub fn leg_position<'g>(
     let big_p = px.square() + py.square();
     let reach_scaled = big_p - d.square();
     let s = reach_scaled.sqrt();
-    let inv_p = 1.0 / big_p;
+    let inv_s = 1.0 / s;
     let mode = f64::from(params.modes[leg.index()]);
-    let c10 = (px * d - mode * (py * s)) * inv_p;
-    let s10 = (py * d + mode * (px * s)) * inv_p;
+    let (c10, s10) = if d.const_value() == Some(0.0) {
+        // D = 0 (cos(beta) = cos(gamma) = 0, as for the Agile Wrist): P = S^2.
+        ((-mode) * (py * inv_s), mode * (px * inv_s))
+    } else {
+        let inv_p = 1.0 / big_p;
+        (
+            (px * d - mode * (py * s)) * inv_p,
+            (py * d + mode * (px * s)) * inv_p,
+        )
+    };
     let row = |k: usize| Vec3::from_const(b, base[k]);
     let x1 = row(0) * c10 + row(1) * s10;
     let y1 = row(1) * c10 - row(0) * s10;
     let z1 = row(2);
-    let x1_z3 = c10 * px + s10 * py;
-    let y1_z3 = c10 * py - s10 * px;
+    // Substituting cos(phi10), sin(phi10): x1 . z3 = c p_x + s p_y = d and
+    // y1 . z3 = c p_y - s p_x = -m S.
+    let x1_z3 = d;
+    let y1_z3 = (-mode) * s;
     let inv_sg = 1.0 / t.sg;
     let c21 = (t.cb * x1_z3 - t.sb * pz) * inv_sg;
     let s21 = y1_z3 * inv_sg;
     let det_z = t.sb * y1_z3;
+    let inv_det_z = (-mode / t.sb) * inv_s;
     LegPosition {
         p,
         reach: (t.sb * t.sb) * reach_scaled,
@@ -154,7 +167,7 @@ pub fn leg_position<'g>(
         z3,
         x1_z3,
         det_z,
-        inv_det_z: 1.0 / det_z,
+        inv_det_z,
     }
 }
 

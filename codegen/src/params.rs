@@ -13,6 +13,8 @@ use core::f64::consts::{FRAC_PI_2, PI};
 
 use serde::{Deserialize, Serialize};
 
+use crate::expr::exact::{cos_exact, sin_exact};
+
 mod body;
 mod error;
 mod io;
@@ -153,7 +155,11 @@ impl RobotParams {
     ///
     /// A2 = r (sin beta, 0, cos beta) in T1 \[m\]; m2 is `self.distal.mass`.
     pub fn simplified_proximal(&self) -> Body {
-        let elbow = [self.r * self.beta.sin(), 0.0, self.r * self.beta.cos()];
+        let elbow = [
+            self.r * sin_exact(self.beta),
+            0.0,
+            self.r * cos_exact(self.beta),
+        ];
         self.proximal.with_point_mass(0.5 * self.distal.mass, elbow)
     }
 
@@ -164,10 +170,12 @@ impl RobotParams {
     /// cos theta_p) in T_P \[m\], psi_i = alpha_i + delta_p: row 3 of
     /// a_3P = ry(theta_p) rz(psi_i). The masses are added in the order A, B, C.
     pub fn simplified_platform(&self) -> Body {
-        let (sin_p, cos_p) = self.theta_p.sin_cos();
+        // Exact trigonometry where the angles allow, so that the contributions of symmetric
+        // legs cancel exactly instead of leaving 1e-18 products of inertia.
+        let (sin_p, cos_p) = (sin_exact(self.theta_p), cos_exact(self.theta_p));
         Leg::ALL.iter().fold(self.platform.clone(), |body, &leg| {
             let psi = self.leg_azimuths[leg.index()] + self.delta_p;
-            let (sin_psi, cos_psi) = psi.sin_cos();
+            let (sin_psi, cos_psi) = (sin_exact(psi), cos_exact(psi));
             let joint = [
                 self.r * sin_p * cos_psi,
                 self.r * sin_p * sin_psi,

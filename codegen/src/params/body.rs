@@ -4,6 +4,7 @@
 //! row-major, \[kg m^2\].
 
 use super::Body;
+use crate::expr::exact::{cos_exact, sin_exact};
 
 /// Inertia tensor about O of a point mass `mass` \[kg\] at `p` \[m\]: `m (|p|^2 I - p p^T)`.
 fn point_mass_inertia(mass: f64, p: [f64; 3]) -> [[f64; 3]; 3] {
@@ -43,8 +44,9 @@ impl Body {
     pub fn thin_arc(mass: f64, radius: f64, angle: f64) -> Body {
         let (m, r, t) = (mass, radius, angle);
         let m_r2 = m * r * r;
-        let (sin_t, cos_t) = t.sin_cos();
-        let half_difference = (2.0 * t).sin() / (4.0 * t);
+        // Exact trigonometry where the angle allows (cos(pi/2) = 0, not 6e-17).
+        let (sin_t, cos_t) = (sin_exact(t), cos_exact(t));
+        let half_difference = sin_exact(2.0 * t) / (4.0 * t);
         let j_xz = -m_r2 * sin_t * sin_t / (2.0 * t);
         Body {
             mass: m,

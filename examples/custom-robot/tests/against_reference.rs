@@ -3,7 +3,7 @@
 
 use agile_wrist::generated::row_major;
 use agile_wrist::reference::{self, DynamicModel};
-use agile_wrist::{PlatformMotion, RobotParams};
+use agile_wrist::{ModelError, PlatformMotion, RobotParams};
 use custom_robot::{robot, ROBOT_TOML};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
@@ -104,6 +104,149 @@ fn custom_robot_home_angles_match_spec_check_values() {
             (ik.phi32[leg] - 2.03611627).abs() < 5e-9,
             "phi32[{leg}] = {}",
             ik.phi32[leg]
+        );
+    }
+}
+
+/// The validity figures of the generated code give the reference's error, through the same
+/// checks the `agile-wrist` wrappers use, on a sweep of large rotations that crosses
+/// unreachable, leg-singular and parallel-singular regions of this non-orthogonal wrist.
+#[test]
+fn custom_robot_validity_figures_give_the_reference_errors() {
+    use agile_wrist::validity::{check, Figures};
+    let params = params();
+    let (mut errors, mut accepted, mut unreachable) = (0, 0, 0);
+    let n = 16;
+    for (i, j, k) in (0..n * n * n).map(|x| (x / (n * n), (x / n) % n, x % n)) {
+        let step = |q: usize, span: f64| -span + 2.0 * span * (q as f64 + 0.5) / n as f64;
+        let a = [step(i, 3.1), step(j, 1.5), step(k, 3.1)];
+        let m = PlatformMotion::from_euler(a, [0.4, -0.3, 0.2], [1.0, 2.0, -3.0]);
+        let (r, w, e) = arrays(&m);
+        let v = robot::inverse_dynamics_complete(&r, &w, &e).validity;
+        let verdict = check(&Figures {
+            reach: v.reach,
+            rho_sq: v.rho_sq,
+            det_z: Some(v.det_z),
+            det_k: Some(v.det_k),
+        })
+        .err();
+        let reference = reference::inverse_dynamics(&params, &m, DynamicModel::Complete).err();
+        assert_eq!(verdict, reference, "Euler angles {a:?}");
+        errors += usize::from(reference.is_some());
+        accepted += usize::from(reference.is_none());
+        unreachable += usize::from(matches!(reference, Some(ModelError::Unreachable { .. })));
+    }
+    assert!(
+        unreachable > 100 && accepted > 100,
+        "{errors} errors ({unreachable} unreachable), {accepted} accepted"
+    );
+}
+
+/// The validity figures of the generated complete model at a motion.
+fn validity_at(m: &PlatformMotion) -> robot::Validity {
+    let (r, w, e) = arrays(m);
+    robot::inverse_dynamics_complete(&r, &w, &e).validity
+}
+
+/// True when a figure sits within rounding of its threshold, where two correct
+/// implementations may round to different verdicts.
+fn near_tie(v: &robot::Validity) -> bool {
+    use agile_wrist::error::{
+        LEG_SINGULARITY_TOLERANCE as TL, PARALLEL_SINGULARITY_TOLERANCE as TP,
+    };
+    let rel = 1e-6;
+    let scaled = (v.det_k * v.det_z[0] * v.det_z[1] * v.det_z[2]).abs();
+    (0..3).any(|i| {
+        let d_sq = v.rho_sq[i] - v.reach[i];
+        (v.rho_sq[i] - TL * TL).abs() < rel * TL * TL
+            || (d_sq - TL * TL).abs() < rel * TL * TL
+            || v.reach[i].abs() < 1e-12 * v.rho_sq[i].max(1e-300)
+            || (v.det_z[i].abs() - TL).abs() < rel * TL
+    }) || (scaled - TP).abs() < rel * TP
+}
+
+/// Along rays of Euler angles from the home pose, bisect to where the reference first reports
+/// an error, then compare both verdicts at distances from 1e-16 to 1e-2 on either side: this
+/// visits unreachable poses, the thin leg-singular band at the reach boundary and parallel
+/// singularities.
+#[test]
+fn custom_robot_agrees_with_reference_on_errors_at_the_boundaries() {
+    use agile_wrist::validity::{check, Figures};
+    let params = params();
+    let reference_verdict = |a: [f64; 3]| {
+        let m = PlatformMotion::from_euler(a, [0.4, -0.3, 0.2], [1.0, 2.0, -3.0]);
+        reference::inverse_dynamics(&params, &m, DynamicModel::Complete).err()
+    };
+    let mut seen = std::collections::BTreeSet::new();
+    let mut compared = 0;
+    let mut seed = 0x853c_49e6_748f_ea9b_u64;
+    for ray in 0..60 {
+        // The first ray passes through a known parallel singularity of this wrist, at Euler
+        // angles near (1.152, -0.508, -1.257); the others are random.
+        let mut d = [1.152, -0.508, -1.257];
+        for x in d.iter_mut().filter(|_| ray > 0) {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            *x = (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+        }
+        let at = |s: f64| d.map(|x| s * x);
+        // Where the reference first reports an error, or det [z2_i x z3_i] first changes sign
+        // (a parallel singularity is a band too thin for the steps to land in).
+        let sign = |s: f64| {
+            let m = PlatformMotion::from_euler(at(s), [0.0; 3], [0.0; 3]);
+            let v = validity_at(&m);
+            (v.det_k * v.det_z[0] * v.det_z[1] * v.det_z[2]).signum()
+        };
+        let home_sign = sign(0.0);
+        let changed = |s: f64| reference_verdict(at(s)).is_some() || sign(s) != home_sign;
+        let Some(k) = (1..=200).find(|&k| changed(0.02 * k as f64)) else {
+            continue;
+        };
+        let (mut lo, mut hi) = (0.02 * (k - 1) as f64, 0.02 * k as f64);
+        while hi - lo > 1e-15 * hi {
+            let mid = 0.5 * (lo + hi);
+            if changed(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        for exp in 2..=16 {
+            let delta = 10f64.powi(-exp);
+            for s in [hi + delta, lo - delta, hi + 0.5 * delta] {
+                let a = at(s);
+                let m = PlatformMotion::from_euler(a, [0.4, -0.3, 0.2], [1.0, 2.0, -3.0]);
+                let v = validity_at(&m);
+                let generated = check(&Figures {
+                    reach: v.reach,
+                    rho_sq: v.rho_sq,
+                    det_z: Some(v.det_z),
+                    det_k: Some(v.det_k),
+                })
+                .err();
+                let reference = reference_verdict(a);
+                if generated != reference && near_tie(&v) {
+                    continue;
+                }
+                assert_eq!(generated, reference, "Euler angles {a:?}, figures {v:?}");
+                compared += 1;
+                if let Some(err) = reference {
+                    seen.insert(match err {
+                        ModelError::Unreachable { .. } => "unreachable".to_string(),
+                        ModelError::LegSingular { .. } => "leg singular".to_string(),
+                        ModelError::ParallelSingular => "parallel singular".to_string(),
+                        other => format!("{other:?}"),
+                    });
+                }
+            }
+        }
+    }
+    assert!(compared > 500, "only {compared} poses compared");
+    for kind in ["unreachable", "leg singular", "parallel singular"] {
+        assert!(
+            seen.contains(kind),
+            "no {kind} pose was compared (seen {seen:?}, {compared} compared)"
         );
     }
 }
