@@ -67,7 +67,9 @@ proptest! {
             assert_close(&format!("epsilon{name}"), ge, k.epsilon[i], &m)?;
         }
         let ik = robot::inverse_kinematics(&r);
-        assert_close("ik phi10", ik.phi10, k.angles.phi10, &m)?;
+        assert_close("inverse_kinematics phi10", ik.phi10, k.angles.phi10, &m)?;
+        assert_close("inverse_kinematics phi21", ik.phi21, k.angles.phi21, &m)?;
+        assert_close("inverse_kinematics phi32", ik.phi32, k.angles.phi32, &m)?;
     }
 
     #[test]
