@@ -71,6 +71,16 @@ impl LinkTrig {
     }
 }
 
+/// The constant matrices of leg `leg`, with exact trigonometry: the actuator base
+/// `ry(theta_b) rz(alpha_i)` (a_10 = rz(phi10) times it) and a_3P = ry(theta_p) rz(alpha_i + delta_p).
+fn leg_constants(params: &RobotParams, leg: Leg) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+    let alpha = params.leg_azimuths[leg.index()];
+    (
+        matmul(&ry(params.theta_b), &rz(alpha)),
+        matmul(&ry(params.theta_p), &rz(alpha + params.delta_p)),
+    )
+}
+
 /// Positions of one leg: the IK quantities and the axes, with no trigonometric call.
 #[derive(Clone, Copy)]
 pub struct LegPosition<'g> {
@@ -118,9 +128,7 @@ pub fn leg_position<'g>(
     leg: Leg,
 ) -> LegPosition<'g> {
     let t = LinkTrig::new(params);
-    let alpha = params.leg_azimuths[leg.index()];
-    let base = matmul(&ry(params.theta_b), &rz(alpha));
-    let a_3p = matmul(&ry(params.theta_p), &rz(alpha + params.delta_p));
+    let (base, a_3p) = leg_constants(params, leg);
     // z3 = row 3 of a_3P R = R^T (row 3 of a_3P).
     let z3 = inputs.r.transpose() * Vec3::from_const(b, a_3p[2]);
     let p = Mat3::from_const(b, base) * z3;
@@ -200,8 +208,7 @@ impl<'g> LegPosition<'g> {
         leg: Leg,
     ) -> (Expr<'g>, Expr<'g>) {
         let t = LinkTrig::new(params);
-        let alpha = params.leg_azimuths[leg.index()];
-        let a_3p = matmul(&ry(params.theta_p), &rz(alpha + params.delta_p));
+        let (_, a_3p) = leg_constants(params, leg);
         let x3 = inputs.r.transpose() * Vec3::from_const(b, a_3p[0]);
         let c = x3.dot(self.x2(&t) * t.cg - self.z2 * t.sg);
         let s = x3.dot(self.y2(&t));
