@@ -7,7 +7,7 @@
 //!
 //! The generated code is specific to the robot it was generated for:
 //! [`RobotParams::agile_wrist`](crate::RobotParams::agile_wrist). For another robot, generate
-//! code with [`agile_wrist_codegen::generate`] (see `examples/custom-robot`).
+//! code with [`agile_wrist_codegen::generate()`] (see `examples/custom-robot`).
 
 use agile_wrist_generated as gen;
 use nalgebra::{Matrix3, Vector3};

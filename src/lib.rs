@@ -1,6 +1,6 @@
 //! Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
 //!
-//! - [`reference`]: the plain nalgebra implementation of `SPEC.md`, written to be read next to
+//! - [`reference`](mod@reference): the plain nalgebra implementation of `SPEC.md`, written to be read next to
 //!   the paper, and the yardstick for everything else;
 //! - [`platform`]: the platform motion (orientation, angular velocity and acceleration) and
 //!   its construction from Euler angles;

@@ -4,19 +4,19 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::error::{ModelError, ROTATION_TOLERANCE};
 
-/// Passive rotation about x by `t` [rad] (SPEC section 2): `v_k = rx(t) v_j`.
+/// Passive rotation about x by `t` \[rad\] (SPEC section 2): `v_k = rx(t) v_j`.
 pub fn rx(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
 }
 
-/// Passive rotation about y by `t` [rad] (SPEC section 2).
+/// Passive rotation about y by `t` \[rad\] (SPEC section 2).
 pub fn ry(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
 }
 
-/// Passive rotation about z by `t` [rad] (SPEC section 2).
+/// Passive rotation about z by `t` \[rad\] (SPEC section 2).
 pub fn rz(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
@@ -27,9 +27,9 @@ pub fn rz(t: f64) -> Matrix3<f64> {
 pub struct PlatformMotion {
     /// Orientation R = a_P0: maps T0 components to T_P components (row n = axis n of T_P in T0).
     pub r: Matrix3<f64>,
-    /// Angular velocity w of the platform, T0 components [rad/s].
+    /// Angular velocity w of the platform, T0 components \[rad/s\].
     pub w: Vector3<f64>,
-    /// Angular acceleration e of the platform, T0 components [rad/s^2].
+    /// Angular acceleration e of the platform, T0 components \[rad/s^2\].
     pub e: Vector3<f64>,
 }
 
@@ -95,7 +95,7 @@ pub fn euler_to_rotation(alpha: [f64; 3]) -> Matrix3<f64> {
 }
 
 /// w_P = alpha3' u3 + rz(alpha3) (alpha2' u2) + rz(alpha3) ry(alpha2) (alpha1' u1),
-/// platform components [rad/s].
+/// platform components \[rad/s\].
 pub fn euler_angular_velocity_platform(alpha: [f64; 3], alpha_dot: [f64; 3]) -> Vector3<f64> {
     let r3 = rz(alpha[2]);
     let r32 = r3 * ry(alpha[1]);
@@ -104,7 +104,7 @@ pub fn euler_angular_velocity_platform(alpha: [f64; 3], alpha_dot: [f64; 3]) -> 
         + r32 * (Vector3::x() * alpha_dot[0])
 }
 
-/// e_P = d(w_P)/dt in platform components [rad/s^2], differentiated analytically.
+/// e_P = d(w_P)/dt in platform components \[rad/s^2\], differentiated analytically.
 pub fn euler_angular_acceleration_platform(
     alpha: [f64; 3],
     alpha_dot: [f64; 3],

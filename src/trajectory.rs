@@ -8,13 +8,13 @@ use crate::PlatformMotion;
 /// derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EulerMotion {
-    /// Amplitudes alpha_k* [rad] (the angles reach 2 alpha_k* at t = T).
+    /// Amplitudes alpha_k* \[rad\] (the angles reach 2 alpha_k* at t = T).
     pub amplitude: [f64; 3],
-    /// Duration T [s].
+    /// Duration T \[s\].
     pub duration: f64,
 }
 
-/// Euler angles [rad] and their first [rad/s] and second [rad/s^2] derivatives at one instant.
+/// Euler angles \[rad\] and their first \[rad/s\] and second \[rad/s^2\] derivatives at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EulerState {
     /// (alpha1, alpha2, alpha3).
@@ -34,7 +34,7 @@ impl EulerMotion {
         }
     }
 
-    /// Euler angles and their exact derivatives at time `t` [s].
+    /// Euler angles and their exact derivatives at time `t` \[s\].
     pub fn euler(&self, t: f64) -> EulerState {
         let k = PI / self.duration;
         let (s, c) = (k * t).sin_cos();
@@ -46,7 +46,7 @@ impl EulerMotion {
         }
     }
 
-    /// Platform orientation, angular velocity and acceleration at time `t` [s].
+    /// Platform orientation, angular velocity and acceleration at time `t` \[s\].
     pub fn at(&self, t: f64) -> PlatformMotion {
         let s = self.euler(t);
         PlatformMotion::from_euler(s.alpha, s.alpha_dot, s.alpha_ddot)

@@ -25,7 +25,7 @@ pub struct Figures {
 /// `|det Z| < LEG_SINGULARITY_TOLERANCE`; then `ParallelSingular` when
 /// `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`.
 ///
-/// NaN figures count as singular (see [`below`]).
+/// NaN figures count as singular: a NaN figure means a degenerate state.
 pub fn check(f: &Figures) -> Result<(), ModelError> {
     for leg in Leg::ALL {
         let i = leg.index();

@@ -56,7 +56,7 @@ fn arg_r() -> Arg {
     Arg {
         name: "r".into(),
         len: 9,
-        doc: "platform orientation R = a_P0, row-major: r[3 i + j] = R[i][j]".into(),
+        doc: "platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`".into(),
     }
 }
 
@@ -64,7 +64,7 @@ fn arg_w() -> Arg {
     Arg {
         name: "w".into(),
         len: 3,
-        doc: "platform angular velocity, T0 components [rad/s]".into(),
+        doc: "platform angular velocity, T0 components \\[rad/s\\]".into(),
     }
 }
 
@@ -72,7 +72,7 @@ fn arg_e() -> Arg {
     Arg {
         name: "e".into(),
         len: 3,
-        doc: "platform angular acceleration, T0 components [rad/s^2]".into(),
+        doc: "platform angular acceleration, T0 components \\[rad/s^2\\]".into(),
     }
 }
 
@@ -108,7 +108,7 @@ fn build_model(params: &RobotParams) -> Model {
     let angle = |k: usize| ids(angles.map(|a| a[k]));
     functions.push(Function {
         name: "inverse_kinematics".into(),
-        doc: "Inverse kinematics (SPEC section 4): the nine joint angles [rad] in (-pi, pi], \
+        doc: "Inverse kinematics (SPEC section 4): the nine joint angles \\[rad\\] in (-pi, pi], \
               with the reach margins rho^2 - D^2 and rho^2 of every leg."
             .into(),
         args: vec![arg_r()],
@@ -131,7 +131,7 @@ fn build_model(params: &RobotParams) -> Model {
     functions.push(Function {
         name: "kinematics".into(),
         doc: "Inverse kinematics of positions, velocities and accelerations (SPEC sections 4-5): \
-              angles [rad], rates [rad/s] and accelerations [rad/s^2] of all nine joints."
+              angles \\[rad\\], rates \\[rad/s\\] and accelerations \\[rad/s^2\\] of all nine joints."
             .into(),
         args: vec![arg_r(), arg_w(), arg_e()],
         return_type: "Kinematics".into(),
@@ -169,7 +169,7 @@ fn build_model(params: &RobotParams) -> Model {
             name: name.into(),
             doc: format!(
                 "Inverse dynamics by virtual work (SPEC section 6), {what}: actuator torques \
-                 [N m], powers [W] and rates [rad/s]."
+                 \\[N m\\], powers \\[W\\] and rates \\[rad/s\\]."
             ),
             args: vec![arg_r(), arg_w(), arg_e()],
             return_type: "Dynamics".into(),
@@ -207,15 +207,15 @@ fn output_types() -> TokenStream {
             pub det_k: f64,
         }
 
-        /// Joint angles [rad], legs A, B, C, and the reach figures of every leg.
+        /// Joint angles \[rad\], legs A, B, C, and the reach figures of every leg.
         #[repr(C)]
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         pub struct InverseKinematics {
-            /// Actuated angles phi10 [rad].
+            /// Actuated angles phi10 \[rad\].
             pub phi10: [f64; 3],
-            /// Elbow angles phi21 [rad].
+            /// Elbow angles phi21 \[rad\].
             pub phi21: [f64; 3],
-            /// Platform joint angles phi32 [rad].
+            /// Platform joint angles phi32 \[rad\].
             pub phi32: [f64; 3],
             /// Reach margins rho^2 - D^2.
             pub reach: [f64; 3],
@@ -223,41 +223,41 @@ fn output_types() -> TokenStream {
             pub rho_sq: [f64; 3],
         }
 
-        /// Angles [rad], rates [rad/s] and accelerations [rad/s^2] of all nine joints, legs A, B, C.
+        /// Angles \[rad\], rates \[rad/s\] and accelerations \[rad/s^2\] of all nine joints, legs A, B, C.
         #[repr(C)]
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         pub struct Kinematics {
-            /// phi10 [rad].
+            /// phi10 \[rad\].
             pub phi10: [f64; 3],
-            /// phi21 [rad].
+            /// phi21 \[rad\].
             pub phi21: [f64; 3],
-            /// phi32 [rad].
+            /// phi32 \[rad\].
             pub phi32: [f64; 3],
-            /// omega10 [rad/s].
+            /// omega10 \[rad/s\].
             pub omega10: [f64; 3],
-            /// omega21 [rad/s].
+            /// omega21 \[rad/s\].
             pub omega21: [f64; 3],
-            /// omega32 [rad/s].
+            /// omega32 \[rad/s\].
             pub omega32: [f64; 3],
-            /// epsilon10 [rad/s^2].
+            /// epsilon10 \[rad/s^2\].
             pub epsilon10: [f64; 3],
-            /// epsilon21 [rad/s^2].
+            /// epsilon21 \[rad/s^2\].
             pub epsilon21: [f64; 3],
-            /// epsilon32 [rad/s^2].
+            /// epsilon32 \[rad/s^2\].
             pub epsilon32: [f64; 3],
             /// Validity figures.
             pub validity: Validity,
         }
 
-        /// Actuator torques [N m], powers [W] and rates [rad/s], legs A, B, C.
+        /// Actuator torques \[N m\], powers \[W\] and rates \[rad/s\], legs A, B, C.
         #[repr(C)]
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         pub struct Dynamics {
-            /// tau_i: torque of motor i on its proximal link about +z1 [N m].
+            /// tau_i: torque of motor i on its proximal link about +z1 \[N m\].
             pub tau: [f64; 3],
-            /// p_i = tau_i omega10_i [W].
+            /// p_i = tau_i omega10_i \[W\].
             pub power: [f64; 3],
-            /// omega10_i [rad/s].
+            /// omega10_i \[rad/s\].
             pub omega10: [f64; 3],
             /// Validity figures.
             pub validity: Validity,

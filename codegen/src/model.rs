@@ -28,9 +28,9 @@ pub const ARG_E: u16 = 2;
 pub struct Inputs<'g> {
     /// R = a_P0, `R[i][j] = r[3 i + j]`.
     pub r: Mat3<'g>,
-    /// Angular velocity w [rad/s], T0 components.
+    /// Angular velocity w \[rad/s\], T0 components.
     pub w: Vec3<'g>,
-    /// Angular acceleration e [rad/s^2], T0 components.
+    /// Angular acceleration e \[rad/s^2\], T0 components.
     pub e: Vec3<'g>,
 }
 
@@ -216,7 +216,7 @@ impl<'g> LegPosition<'g> {
     }
 }
 
-/// Joint angles [rad] of one leg, by atan2 of the algebraic sines and cosines.
+/// Joint angles \[rad\] of one leg, by atan2 of the algebraic sines and cosines.
 pub fn leg_angles<'g>(
     b: &'g Builder,
     params: &RobotParams,
@@ -325,11 +325,11 @@ pub enum DynamicModel {
 
 /// Torques, powers and actuator rates, and the validity figures.
 pub struct DynamicsExprs<'g> {
-    /// tau_i [N m].
+    /// tau_i \[N m\].
     pub tau: [Expr<'g>; 3],
-    /// p_i = tau_i omega10_i [W].
+    /// p_i = tau_i omega10_i \[W\].
     pub power: [Expr<'g>; 3],
-    /// omega10_i [rad/s].
+    /// omega10_i \[rad/s\].
     pub omega10: [Expr<'g>; 3],
     /// det K.
     pub det_k: Expr<'g>,

@@ -16,15 +16,15 @@ pub struct Validity {
     pub det_k: f64,
 }
 
-/// Joint angles [rad], legs A, B, C, and the reach figures of every leg.
+/// Joint angles \[rad\], legs A, B, C, and the reach figures of every leg.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct InverseKinematics {
-    /// Actuated angles phi10 [rad].
+    /// Actuated angles phi10 \[rad\].
     pub phi10: [f64; 3],
-    /// Elbow angles phi21 [rad].
+    /// Elbow angles phi21 \[rad\].
     pub phi21: [f64; 3],
-    /// Platform joint angles phi32 [rad].
+    /// Platform joint angles phi32 \[rad\].
     pub phi32: [f64; 3],
     /// Reach margins rho^2 - D^2.
     pub reach: [f64; 3],
@@ -32,51 +32,51 @@ pub struct InverseKinematics {
     pub rho_sq: [f64; 3],
 }
 
-/// Angles [rad], rates [rad/s] and accelerations [rad/s^2] of all nine joints, legs A, B, C.
+/// Angles \[rad\], rates \[rad/s\] and accelerations \[rad/s^2\] of all nine joints, legs A, B, C.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Kinematics {
-    /// phi10 [rad].
+    /// phi10 \[rad\].
     pub phi10: [f64; 3],
-    /// phi21 [rad].
+    /// phi21 \[rad\].
     pub phi21: [f64; 3],
-    /// phi32 [rad].
+    /// phi32 \[rad\].
     pub phi32: [f64; 3],
-    /// omega10 [rad/s].
+    /// omega10 \[rad/s\].
     pub omega10: [f64; 3],
-    /// omega21 [rad/s].
+    /// omega21 \[rad/s\].
     pub omega21: [f64; 3],
-    /// omega32 [rad/s].
+    /// omega32 \[rad/s\].
     pub omega32: [f64; 3],
-    /// epsilon10 [rad/s^2].
+    /// epsilon10 \[rad/s^2\].
     pub epsilon10: [f64; 3],
-    /// epsilon21 [rad/s^2].
+    /// epsilon21 \[rad/s^2\].
     pub epsilon21: [f64; 3],
-    /// epsilon32 [rad/s^2].
+    /// epsilon32 \[rad/s^2\].
     pub epsilon32: [f64; 3],
     /// Validity figures.
     pub validity: Validity,
 }
 
-/// Actuator torques [N m], powers [W] and rates [rad/s], legs A, B, C.
+/// Actuator torques \[N m\], powers \[W\] and rates \[rad/s\], legs A, B, C.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Dynamics {
-    /// tau_i: torque of motor i on its proximal link about +z1 [N m].
+    /// tau_i: torque of motor i on its proximal link about +z1 \[N m\].
     pub tau: [f64; 3],
-    /// p_i = tau_i omega10_i [W].
+    /// p_i = tau_i omega10_i \[W\].
     pub power: [f64; 3],
-    /// omega10_i [rad/s].
+    /// omega10_i \[rad/s\].
     pub omega10: [f64; 3],
     /// Validity figures.
     pub validity: Validity,
 }
 
-/// Inverse kinematics (SPEC section 4): the nine joint angles [rad] in (-pi, pi], with the reach margins rho^2 - D^2 and rho^2 of every leg.
+/// Inverse kinematics (SPEC section 4): the nine joint angles \[rad\] in (-pi, pi], with the reach margins rho^2 - D^2 and rho^2 of every leg.
 ///
 /// # Arguments
 ///
-/// - `r`: platform orientation R = a_P0, row-major: r[3 i + j] = R[i][j]
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
 ///
 /// Operation count: 73 add/sub, 115 mul, 3 div, 9 neg, 3 sqrt, 9 atan2 (200 arithmetic).
 #[inline]
@@ -302,13 +302,13 @@ pub fn inverse_kinematics(r: &[f64; 9]) -> InverseKinematics {
     }
 }
 
-/// Inverse kinematics of positions, velocities and accelerations (SPEC sections 4-5): angles [rad], rates [rad/s] and accelerations [rad/s^2] of all nine joints.
+/// Inverse kinematics of positions, velocities and accelerations (SPEC sections 4-5): angles \[rad\], rates \[rad/s\] and accelerations \[rad/s^2\] of all nine joints.
 ///
 /// # Arguments
 ///
-/// - `r`: platform orientation R = a_P0, row-major: r[3 i + j] = R[i][j]
-/// - `w`: platform angular velocity, T0 components [rad/s]
-/// - `e`: platform angular acceleration, T0 components [rad/s^2]
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+/// - `w`: platform angular velocity, T0 components \[rad/s\]
+/// - `e`: platform angular acceleration, T0 components \[rad/s^2\]
 ///
 /// Operation count: 176 add/sub, 286 mul, 6 div, 9 neg, 3 sqrt, 9 atan2 (477 arithmetic).
 #[inline]
@@ -821,13 +821,13 @@ pub fn kinematics(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Kinematics {
     }
 }
 
-/// Inverse dynamics by virtual work (SPEC section 6), complete model (all seven bodies): actuator torques [N m], powers [W] and rates [rad/s].
+/// Inverse dynamics by virtual work (SPEC section 6), complete model (all seven bodies): actuator torques \[N m\], powers \[W\] and rates \[rad/s\].
 ///
 /// # Arguments
 ///
-/// - `r`: platform orientation R = a_P0, row-major: r[3 i + j] = R[i][j]
-/// - `w`: platform angular velocity, T0 components [rad/s]
-/// - `e`: platform angular acceleration, T0 components [rad/s^2]
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+/// - `w`: platform angular velocity, T0 components \[rad/s\]
+/// - `e`: platform angular acceleration, T0 components \[rad/s^2\]
 ///
 /// Operation count: 229 add/sub, 381 mul, 7 div, 3 neg, 3 sqrt, 0 atan2 (620 arithmetic).
 #[inline]
@@ -1468,13 +1468,13 @@ pub fn inverse_dynamics_complete(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Dy
     }
 }
 
-/// Inverse dynamics by virtual work (SPEC section 6), simplified model (distal links as point masses): actuator torques [N m], powers [W] and rates [rad/s].
+/// Inverse dynamics by virtual work (SPEC section 6), simplified model (distal links as point masses): actuator torques \[N m\], powers \[W\] and rates \[rad/s\].
 ///
 /// # Arguments
 ///
-/// - `r`: platform orientation R = a_P0, row-major: r[3 i + j] = R[i][j]
-/// - `w`: platform angular velocity, T0 components [rad/s]
-/// - `e`: platform angular acceleration, T0 components [rad/s^2]
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+/// - `w`: platform angular velocity, T0 components \[rad/s\]
+/// - `e`: platform angular acceleration, T0 components \[rad/s^2\]
 ///
 /// Operation count: 127 add/sub, 217 mul, 7 div, 3 neg, 3 sqrt, 0 atan2 (354 arithmetic).
 #[inline]

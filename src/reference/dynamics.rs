@@ -19,11 +19,11 @@ pub enum DynamicModel {
 /// Actuator torques and powers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dynamics {
-    /// tau_i: torque of motor i on its proximal link about +z1 [N m], legs A, B, C.
+    /// tau_i: torque of motor i on its proximal link about +z1 \[N m\], legs A, B, C.
     pub tau: Vector3<f64>,
-    /// p_i = tau_i omega10_i [W].
+    /// p_i = tau_i omega10_i \[W\].
     pub power: Vector3<f64>,
-    /// omega10_i, actuator rates [rad/s].
+    /// omega10_i, actuator rates \[rad/s\].
     pub omega10: Vector3<f64>,
 }
 
@@ -47,25 +47,25 @@ pub struct BodyState {
     pub body: Body,
     /// a_b0: T0 -> body frame.
     pub rotation: Matrix3<f64>,
-    /// Angular velocity w_b, T0 components [rad/s].
+    /// Angular velocity w_b, T0 components \[rad/s\].
     pub w: Vector3<f64>,
-    /// Angular acceleration e_b, T0 components [rad/s^2].
+    /// Angular acceleration e_b, T0 components \[rad/s^2\].
     pub e: Vector3<f64>,
 }
 
 impl BodyState {
-    /// Inertia tensor about O in T0 components: J = a_b0^T J_b a_b0 [kg m^2].
+    /// Inertia tensor about O in T0 components: J = a_b0^T J_b a_b0 \[kg m^2\].
     pub fn inertia_world(&self) -> Matrix3<f64> {
         let j_b = Matrix3::from_fn(|i, k| self.body.inertia[i][k]);
         self.rotation.transpose() * j_b * self.rotation
     }
 
-    /// Centre of mass in T0 components: c = a_b0^T c_b [m].
+    /// Centre of mass in T0 components: c = a_b0^T c_b \[m\].
     pub fn com_world(&self) -> Vector3<f64> {
         self.rotation.transpose() * Vector3::from(self.body.com)
     }
 
-    /// M_b = J e_b + w_b x (J w_b) - c x (m_b g), T0 components [N m]: the moment about O
+    /// M_b = J e_b + w_b x (J w_b) - c x (m_b g), T0 components \[N m\]: the moment about O
     /// the body needs (inertia minus gravity).
     pub fn required_moment(&self, gravity: &Vector3<f64>) -> Vector3<f64> {
         let j = self.inertia_world();

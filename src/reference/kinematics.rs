@@ -10,20 +10,20 @@ use crate::{Leg, PlatformMotion, RobotParams};
 /// Rates and accelerations of one leg, and the angular motion of its bodies.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LegMotion {
-    /// (omega10, omega21, omega32) [rad/s].
+    /// (omega10, omega21, omega32) \[rad/s\].
     pub omega: Vector3<f64>,
-    /// (epsilon10, epsilon21, epsilon32) [rad/s^2].
+    /// (epsilon10, epsilon21, epsilon32) \[rad/s^2\].
     pub epsilon: Vector3<f64>,
     /// det Z = z1 . (z2 x z3).
     pub det_z: f64,
     /// Angular velocities w_10, w_20, w_30 of bodies T1, T2, T3, each in its own body frame
-    /// (Staicu's recursion) [rad/s].
+    /// (Staicu's recursion) \[rad/s\].
     pub w_body: [Vector3<f64>; 3],
-    /// Angular accelerations e_10, e_20, e_30 in body frames [rad/s^2].
+    /// Angular accelerations e_10, e_20, e_30 in body frames \[rad/s^2\].
     pub e_body: [Vector3<f64>; 3],
-    /// The same angular velocities in T0 components [rad/s].
+    /// The same angular velocities in T0 components \[rad/s\].
     pub w_world: [Vector3<f64>; 3],
-    /// The same angular accelerations in T0 components [rad/s^2].
+    /// The same angular accelerations in T0 components \[rad/s^2\].
     pub e_world: [Vector3<f64>; 3],
 }
 

@@ -2,7 +2,7 @@
 //! fast: nalgebra matrices, real trigonometry, the recursive relations as written.
 //!
 //! - [`positions`]: inverse kinematics (SPEC section 4);
-//! - [`kinematics`]: joint rates and accelerations, body angular velocities (SPEC section 5);
+//! - [`kinematics`](mod@kinematics): joint rates and accelerations, body angular velocities (SPEC section 5);
 //! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (SPEC section 6).
 
 pub mod dynamics;

@@ -8,14 +8,14 @@ use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE};
 use crate::platform::{ry, rz, PlatformMotion};
 use crate::{Leg, RobotParams};
 
-/// Position of one leg: joint angles [rad], wrapped to (-pi, pi], and its rotation matrices.
+/// Position of one leg: joint angles \[rad\], wrapped to (-pi, pi], and its rotation matrices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LegPosition {
-    /// Actuated angle phi10 [rad].
+    /// Actuated angle phi10 \[rad\].
     pub phi10: f64,
-    /// Elbow angle phi21 [rad].
+    /// Elbow angle phi21 \[rad\].
     pub phi21: f64,
-    /// Platform joint angle phi32 [rad].
+    /// Platform joint angle phi32 \[rad\].
     pub phi32: f64,
     /// a_10: T0 -> T1.
     pub a_10: Matrix3<f64>,
@@ -65,7 +65,7 @@ pub fn inverse_kinematics(params: &RobotParams, r: &Matrix3<f64>) -> Result<Posi
     Ok(Positions { legs: [a, b, c] })
 }
 
-/// Wraps an angle [rad] into (-pi, pi].
+/// Wraps an angle \[rad\] into (-pi, pi].
 pub fn wrap_angle(x: f64) -> f64 {
     let y = x.rem_euclid(2.0 * PI);
     if y > PI {
