@@ -106,10 +106,14 @@ pub struct LegPosition<'g> {
     pub z3: Vec3<'g>,
     /// x1 . z3.
     pub x1_z3: Expr<'g>,
-    /// det Z = z1 . (z2 x z3).
+    /// det Z = z1 . (z2 x z3) = -m sin(beta) S.
     pub det_z: Expr<'g>,
-    /// 1 / det Z.
-    pub inv_det_z: Expr<'g>,
+    /// sigma = sign of det Z = -m, a constant: the working mode fixes it.
+    pub sigma: f64,
+    /// |det Z| = sin(beta) S.
+    pub abs_det_z: Expr<'g>,
+    /// 1 / |det Z|.
+    pub inv_abs_det_z: Expr<'g>,
 }
 
 /// Inverse kinematics of leg `leg` (SPEC section 4), trigonometry-free.
@@ -137,14 +141,17 @@ pub fn leg_position<'g>(
     let big_p = px.square() + py.square();
     let reach_scaled = big_p - d.square();
     let s = reach_scaled.sqrt();
-    let inv_s = 1.0 / s;
     let mode = f64::from(params.modes[leg.index()]);
-    let (c10, s10) = if d.const_value() == Some(0.0) {
+    let (inv_s, c10, s10) = if d.const_value() == Some(0.0) {
         // D = 0 (cos(beta) = cos(gamma) = 0, as for the Agile Wrist): P = S^2.
-        ((-mode) * (py * inv_s), mode * (px * inv_s))
+        let inv_s = 1.0 / s;
+        (inv_s, (-mode) * (py * inv_s), mode * (px * inv_s))
     } else {
-        let inv_p = 1.0 / big_p;
+        // One division for both 1/P and 1/S.
+        let q = 1.0 / (big_p * s);
+        let inv_p = s * q;
         (
+            big_p * q,
             (px * d - mode * (py * s)) * inv_p,
             (py * d + mode * (px * s)) * inv_p,
         )
@@ -161,7 +168,6 @@ pub fn leg_position<'g>(
     let c21 = (t.cb * x1_z3 - t.sb * pz) * inv_sg;
     let s21 = y1_z3 * inv_sg;
     let det_z = t.sb * y1_z3;
-    let inv_det_z = (-mode / t.sb) * inv_s;
     LegPosition {
         p,
         reach: (t.sb * t.sb) * reach_scaled,
@@ -175,7 +181,9 @@ pub fn leg_position<'g>(
         z3,
         x1_z3,
         det_z,
-        inv_det_z,
+        sigma: -mode,
+        abs_det_z: t.sb * s,
+        inv_abs_det_z: (1.0 / t.sb) * inv_s,
     }
 }
 
@@ -233,16 +241,28 @@ pub fn leg_angles<'g>(
 /// Rates and accelerations of one leg (SPEC section 5), by Cramer's rule on
 /// `Z omega = w` with the cofactor rows `n1 = z2 x z3`, `n2 = z3 x z1`,
 /// `n3 = z1 x z2 = sin(beta) y1`: `omega_k = n_k . w / det Z`.
+///
+/// The sign sigma of det Z is known when generating (it is -m), so the rows are kept as
+/// `sigma n_k` and divided by |det Z|: the same numbers with no negation left in the code.
 #[derive(Clone, Copy)]
 pub struct LegRates<'g> {
-    /// n1 = z2 x z3 = det Z K_i.
+    /// sigma n1 = sigma z2 x z3 = |det Z| K_i.
     pub n1: Vec3<'g>,
-    /// n2 = z3 x z1.
+    /// sigma n2 = sigma z3 x z1.
     pub n2: Vec3<'g>,
     /// (omega10, omega21, omega32).
     pub omega: [Expr<'g>; 3],
     /// (epsilon10, epsilon21, epsilon32).
     pub epsilon: [Expr<'g>; 3],
+}
+
+/// `sigma (a x b)` for a constant sign sigma, as a cross product in the order that gives it.
+fn signed_cross<'g>(sigma: f64, a: Vec3<'g>, b: Vec3<'g>) -> Vec3<'g> {
+    if sigma > 0.0 {
+        a.cross(b)
+    } else {
+        b.cross(a)
+    }
 }
 
 /// Rates and accelerations of leg `pos` for platform motion `inputs`.
@@ -266,10 +286,10 @@ pub fn leg_rates<'g>(
     let t = LinkTrig::new(params);
     let (w, e) = (inputs.w, inputs.e);
     let pz = pos.p.z();
-    let inv = pos.inv_det_z;
-    let n1 = pos.z2.cross(pos.z3);
-    let n2 = pos.z3.cross(pos.z1);
-    let n3 = pos.y1 * t.sb;
+    let (sigma, inv) = (pos.sigma, pos.inv_abs_det_z);
+    let n1 = signed_cross(sigma, pos.z2, pos.z3);
+    let n2 = signed_cross(sigma, pos.z3, pos.z1);
+    let n3 = pos.y1 * (sigma * t.sb);
     let z1_w = pos.z1.dot(w);
     let z2_w = pos.z2.dot(w);
     let z3_w = pos.z3.dot(w);
@@ -277,11 +297,12 @@ pub fn leg_rates<'g>(
     let w10 = n1.dot(w) * inv;
     let w21 = n2.dot(w) * inv;
     let w32 = n3.dot(w) * inv;
+    // The derivatives, times sigma (a constant sign).
     let pz_z2_w = pz * z2_w;
-    let det_z_dot = w10 * (t.cb * pz - t.cg) + t.cg * z1_w - pz_z2_w;
-    let n1_dot_w = w10 * (pz_z2_w - t.cg * z1_w) + t.cg * w_w - z2_w * z3_w;
-    let n2_dot_w = z1_w * z3_w - pz * w_w;
-    let n3_dot_w = w10 * (t.cb * z1_w - z2_w);
+    let det_z_dot = sigma * (w10 * (t.cb * pz - t.cg) + t.cg * z1_w - pz_z2_w);
+    let n1_dot_w = sigma * (w10 * (pz_z2_w - t.cg * z1_w) + t.cg * w_w - z2_w * z3_w);
+    let n2_dot_w = sigma * (z1_w * z3_w - pz * w_w);
+    let n3_dot_w = sigma * (w10 * (t.cb * z1_w - z2_w));
     let e10 = (n1.dot(e) + n1_dot_w - w10 * det_z_dot) * inv;
     let e21 = (n2.dot(e) + n2_dot_w - w21 * det_z_dot) * inv;
     let e32 = (n3.dot(e) + n3_dot_w - w32 * det_z_dot) * inv;
@@ -351,13 +372,14 @@ impl<'g> Mechanism<'g> {
         Self { pos, rates }
     }
 
-    /// det N with rows n1_i, the cofactor rows c_i of N (`c_A = n1_B x n1_C`, cyclic), and
-    /// det K = det N / (det Z_A det Z_B det Z_C).
+    /// det N with rows sigma_i n1_i, the cofactor rows c_i of N (`c_A = n1_B x n1_C`,
+    /// cyclic), and det K = det N / (|det Z_A| |det Z_B| |det Z_C|).
     pub fn k_solve(&self) -> (Expr<'g>, [Vec3<'g>; 3], Expr<'g>) {
         let n = self.rates.map(|r| r.n1);
         let c = [n[1].cross(n[2]), n[2].cross(n[0]), n[0].cross(n[1])];
         let det_n = n[0].dot(c[0]);
-        let det_k = det_n * self.pos[0].inv_det_z * self.pos[1].inv_det_z * self.pos[2].inv_det_z;
+        let inv = self.pos.map(|p| p.inv_abs_det_z);
+        let det_k = det_n * inv[0] * inv[1] * inv[2];
         (det_n, c, det_k)
     }
 }
@@ -367,8 +389,10 @@ impl<'g> Mechanism<'g> {
 /// With `s_i = z1 . (M_1 + M_2)` and `t_i = z2 . M_2`, the virtual-work equation
 /// `K^T tau = M_P + sum_i (K_i^T s_i + (z3 x z1) t_i / det Z_i)` and `K_i = n1_i / det Z_i`
 /// give `tau_i = s_i + det Z_i (u . c_i) / det N`, where `u = M_P + sum_i n2_i t_i / det Z_i`,
-/// N has rows n1_i and c_i are its cofactor rows. The link moments are computed in their own
-/// frames, where the inertia tensors are constant; the platform's in T_P.
+/// N has rows n1_i and c_i are its cofactor rows. With the signs folded in (rows sigma_i n1_i,
+/// [`LegRates`]) the same reads `tau_i = s_i + |det Z_i| (u . c_i) / det N`. The link moments
+/// are computed in their own frames, where the inertia tensors are constant; the platform's
+/// in T_P.
 pub fn inverse_dynamics<'g>(
     b: &'g Builder,
     params: &RobotParams,
@@ -400,7 +424,7 @@ pub fn inverse_dynamics<'g>(
             let g2 = gravity_in(b, params, [pos.x2(&t), pos.y2(&t), pos.z2]);
             let m2 = body_moment(b, &params.distal, w2, e2, g2);
             s[leg.index()] = s[leg.index()] + zeta.dot(m2);
-            t_over_det[leg.index()] = m2.z() * pos.inv_det_z;
+            t_over_det[leg.index()] = m2.z() * pos.inv_abs_det_z;
         }
     }
 
@@ -418,7 +442,7 @@ pub fn inverse_dynamics<'g>(
     let inv_det_n = 1.0 / det_n;
     let tau = Leg::ALL.map(|leg| {
         let i = leg.index();
-        s[i] + mech.pos[i].det_z * u.dot(c[i]) * inv_det_n
+        s[i] + mech.pos[i].abs_det_z * u.dot(c[i]) * inv_det_n
     });
     let omega10 = mech.rates.map(|r| r.omega[0]);
     DynamicsExprs {

@@ -258,7 +258,8 @@ pub static RULES: &[Rule] = &[
     },
     Rule {
         name: "neg_const_div",
-        doc: "-(c / x) -> (-c) / x, -(x / c) -> x / (-c)",
+        doc: "-(x / c) -> x / (-c); -(c / x) stays, so that c / x is shared (a division costs \
+              ten negations)",
         apply: neg_const_div,
     },
 ];
@@ -571,13 +572,9 @@ fn neg_const_mul(g: &Graph, n: &Node) -> Option<Rewrite> {
 fn neg_const_div(g: &Graph, n: &Node) -> Option<Rewrite> {
     match *n {
         Node::Neg(a) => match g.node(a) {
-            Node::Div(x, y) => {
-                if let Some(c) = g.const_value(x) {
-                    Some(div(Rewrite::Const(-c), y))
-                } else {
-                    g.const_value(y).map(|c| div(x, Rewrite::Const(-c)))
-                }
-            }
+            // Not -(c / x) -> (-c) / x: when c / x is used elsewhere too, as 1 / sqrt(..)
+            // is, that would add a second division to save a negation.
+            Node::Div(x, y) => g.const_value(y).map(|c| div(x, Rewrite::Const(-c))),
             _ => None,
         },
         _ => None,
@@ -958,11 +955,11 @@ mod tests {
         let q = g.div(nx, y);
         let xy = g.div(x, y);
         assert_eq!(g.node(q), Node::Neg(xy));
-        // A constant numerator takes the sign: 3 / (-y) = (-3) / y.
+        // A constant numerator keeps its sign, so that 3 / y stays shared: 3 / (-y) = -(3 / y).
         let three = g.constant(3.0);
         let q = g.div(three, ny);
-        let m3 = g.constant(-3.0);
-        assert_eq!(g.node(q), Node::Div(m3, y));
+        let three_y = g.div(three, y);
+        assert_eq!(g.node(q), Node::Neg(three_y));
     }
 
     #[test]
@@ -1019,10 +1016,7 @@ mod tests {
         let three = g.constant(3.0);
         let q1 = g.div(three, x);
         let q2 = g.div(x, three);
-        assert_eq!(
-            apply(&g, "neg_const_div", Node::Neg(q1)),
-            Some(div(c(-3.0), x))
-        );
+        assert_eq!(apply(&g, "neg_const_div", Node::Neg(q1)), None);
         assert_eq!(
             apply(&g, "neg_const_div", Node::Neg(q2)),
             Some(div(x, c(-3.0)))
