@@ -32,6 +32,9 @@ pub enum Command {
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
     Ops(OpsArgs),
+    /// Write the benchmark report (BENCHMARKS.md) from criterion's saved estimates
+    /// (run `cargo bench` first).
+    Report(crate::report::ReportArgs),
 }
 
 /// Where the generated code takes `sqrt` and `atan2` from.
@@ -148,6 +151,9 @@ pub enum CliError {
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
+    /// The benchmark report could not be made (estimates missing or invalid) or written.
+    #[error(transparent)]
+    Report(#[from] crate::report::ReportError),
 }
 
 fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
@@ -164,6 +170,7 @@ pub fn run(cli: &Cli, stdout: &mut impl io::Write) -> Result<(), CliError> {
         Command::Example(args) => run_example(args, stdout),
         Command::Codegen(args) => run_codegen(args, stdout),
         Command::Ops(args) => run_ops(args, stdout),
+        Command::Report(args) => crate::report::run(args, stdout).map_err(CliError::from),
     }
 }
 

@@ -16,6 +16,7 @@ pub mod joints;
 pub mod platform;
 pub mod plot;
 pub mod reference;
+pub mod report;
 pub mod trajectory;
 pub mod validity;
 

@@ -1,0 +1,195 @@
+//! What the benchmarks share: the batch of input states, the criterion settings and the
+//! per-call timing loop.
+//!
+//! # Per-call times
+//!
+//! Every benchmark times whole passes over a batch of inputs (1,024 random states, or the
+//! 1,000 instants of the example motion) and hands criterion the time of a pass divided by the
+//! number of calls in it ([`per_call`]). So what criterion prints and saves
+//! (`target/criterion/<group>/<id>/new/estimates.json`) is the time of ONE call [ns], and the
+//! throughput it prints (`Throughput::Elements(1)`) is in calls per second.
+
+// Each bench target uses a part of this module.
+#![allow(dead_code)]
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use agile_wrist::generated::row_major;
+use agile_wrist::reference::{self, DynamicModel};
+use agile_wrist::{PlatformMotion, RobotParams};
+use criterion::{BenchmarkGroup, Criterion, Throughput};
+
+/// Number of states in the random batch.
+pub const BATCH_LEN: usize = 1024;
+
+/// Seed of the batch generator (any fixed value: the batch is the same in every run).
+pub const SEED: u64 = 0x5EED_A611_E0F1_2009;
+
+/// Largest |Euler angle| [rad], |rate| [rad/s] and |acceleration| [rad/s^2] of the batch.
+pub const MAX_ANGLE: f64 = 0.5;
+/// See [`MAX_ANGLE`].
+pub const MAX_RATE: f64 = 2.0;
+/// See [`MAX_ANGLE`].
+pub const MAX_ACCELERATION: f64 = 20.0;
+
+/// One input state in both forms: the nalgebra motion (reference, safe wrappers) and the
+/// row-major arrays of the raw generated functions, converted before timing.
+#[derive(Clone, Copy, Debug)]
+pub struct State {
+    /// The motion as the reference and the safe wrappers take it.
+    pub motion: PlatformMotion,
+    /// R = a_P0, row-major (`r[3 i + j] = R[i][j]`).
+    pub r: [f64; 9],
+    /// Angular velocity, T0 components [rad/s].
+    pub w: [f64; 3],
+    /// Angular acceleration, T0 components [rad/s^2].
+    pub e: [f64; 3],
+}
+
+impl State {
+    /// Both forms of `motion`.
+    pub fn new(motion: PlatformMotion) -> Self {
+        Self {
+            motion,
+            r: row_major(&motion.r),
+            w: motion.w.into(),
+            e: motion.e.into(),
+        }
+    }
+}
+
+/// SplitMix64: a tiny deterministic generator, enough to spread states (not cryptographic).
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [-a, a).
+    fn symmetric(&mut self, a: f64) -> f64 {
+        // 53 random bits -> [0, 1).
+        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        a * (2.0 * unit - 1.0)
+    }
+
+    fn vector(&mut self, a: f64) -> [f64; 3] {
+        [self.symmetric(a), self.symmetric(a), self.symmetric(a)]
+    }
+}
+
+/// The batch: [`BATCH_LEN`] distinct states from [`SEED`], Euler angles within
+/// +-[`MAX_ANGLE`], rates within +-[`MAX_RATE`], accelerations within +-[`MAX_ACCELERATION`].
+///
+/// A candidate is kept only when both engines evaluate every entry point at it without error
+/// (reachable, away from singularities), so no benchmark times an error path.
+pub fn batch() -> Vec<State> {
+    let params = RobotParams::agile_wrist();
+    let mut rng = SplitMix64(SEED);
+    let mut states = Vec::with_capacity(BATCH_LEN);
+    let mut rejected = 0usize;
+    while states.len() < BATCH_LEN {
+        let alpha = rng.vector(MAX_ANGLE);
+        let alpha_dot = rng.vector(MAX_RATE);
+        let alpha_ddot = rng.vector(MAX_ACCELERATION);
+        let motion = PlatformMotion::from_euler(alpha, alpha_dot, alpha_ddot);
+        if valid(&params, &motion) {
+            states.push(State::new(motion));
+        } else {
+            rejected += 1;
+            assert!(
+                rejected < 100 * BATCH_LEN,
+                "almost no random state is valid"
+            );
+        }
+    }
+    assert_distinct(&states);
+    states
+}
+
+/// The example motion of SPEC section 8 at its 1,000 instants (999 steps).
+pub fn example_motion() -> Vec<State> {
+    let states: Vec<State> = agile_wrist::trajectory::EulerMotion::example()
+        .sample(999)
+        .into_iter()
+        .map(|(_, motion)| State::new(motion))
+        .collect();
+    assert_eq!(states.len(), 1000);
+    states
+}
+
+fn valid(params: &RobotParams, m: &PlatformMotion) -> bool {
+    use agile_wrist::generated as wrappers;
+    reference::inverse_kinematics(params, &m.r).is_ok()
+        && reference::kinematics(params, m).is_ok()
+        && reference::inverse_dynamics(params, m, DynamicModel::Complete).is_ok()
+        && reference::inverse_dynamics(params, m, DynamicModel::Simplified).is_ok()
+        && wrappers::inverse_kinematics(&m.r).is_ok()
+        && wrappers::kinematics(m).is_ok()
+        && wrappers::inverse_dynamics(m, DynamicModel::Complete).is_ok()
+        && wrappers::inverse_dynamics(m, DynamicModel::Simplified).is_ok()
+}
+
+fn assert_distinct(states: &[State]) {
+    let mut keys: Vec<[u64; 12]> = states
+        .iter()
+        .map(|s| {
+            let mut k = [0u64; 12];
+            for (slot, x) in k.iter_mut().zip(s.r.iter().chain(&s.w)) {
+                *slot = x.to_bits();
+            }
+            k
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.dedup();
+    assert_eq!(keys.len(), states.len(), "the batch has repeated states");
+}
+
+/// Criterion settings of every bench target: 50 samples, 1 s warm-up, 4 s of measurement
+/// per benchmark (about 1 min 10 s for the 12 benchmarks of `cargo bench`, build excluded).
+pub fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(50)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+}
+
+/// A group whose throughput is in calls per second (see [`per_call`]).
+pub fn group<'c>(
+    c: &'c mut Criterion,
+    name: &str,
+) -> BenchmarkGroup<'c, criterion::measurement::WallTime> {
+    let mut group = c.benchmark_group(name);
+    group.throughput(Throughput::Elements(1));
+    group
+}
+
+/// Benchmarks `f` over the whole of `batch` per iteration and reports the time of one call:
+/// each sample is the time of `iters` passes over the batch divided by `batch.len()`.
+///
+/// Inputs and outputs go through [`black_box`], so nothing is constant-folded or dropped.
+pub fn per_call<O>(
+    group: &mut BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: &str,
+    batch: &[State],
+    mut f: impl FnMut(&State) -> O,
+) {
+    let calls = batch.len() as f64;
+    group.bench_function(id, |b| {
+        b.iter_custom(|iters| {
+            let start = Instant::now();
+            for _ in 0..iters {
+                for state in batch {
+                    black_box(f(black_box(state)));
+                }
+            }
+            Duration::from_secs_f64(start.elapsed().as_secs_f64() / calls)
+        })
+    });
+}
