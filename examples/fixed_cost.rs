@@ -22,7 +22,7 @@ use agile_wrist::generated::row_major;
 use agile_wrist::PlatformMotion;
 use agile_wrist_generated as gen;
 
-/// A named input state, given by Euler angles [rad] and their derivatives [rad/s, rad/s^2].
+/// A named input state, given by Euler angles \[rad\] and their derivatives \[rad/s, rad/s^2\].
 struct NamedState {
     name: &'static str,
     description: &'static str,

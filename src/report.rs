@@ -46,7 +46,7 @@ pub const COMPLETE_SQRT: usize = 3;
 /// Target (c): most arithmetic operations of the simplified model, as a fraction of the
 /// complete model's.
 pub const MAX_SIMPLIFIED_FRACTION: f64 = 0.60;
-/// Target (d): complete inverse dynamics, generated code, less than this per call [ns].
+/// Target (d): complete inverse dynamics, generated code, less than this per call \[ns\].
 pub const MAX_COMPLETE_NS: f64 = 150.0;
 
 /// Figures quoted for other code generators on the same model (not measured by us).
@@ -206,7 +206,7 @@ impl Timings {
         self.estimates.get(&(group.to_string(), id.to_string()))
     }
 
-    /// Mean time per call of `group/id` [ns].
+    /// Mean time per call of `group/id` \[ns\].
     pub fn mean(&self, group: &str, id: &str) -> Option<f64> {
         self.get(group, id).map(|e| e.mean)
     }
@@ -730,7 +730,7 @@ fn render_example_motion(md: &mut String, data: &ReportData) {
     md.push('\n');
 }
 
-/// Wrapper minus raw time per call [ns] and as a fraction of the raw time.
+/// Wrapper minus raw time per call \[ns\] and as a fraction of the raw time.
 fn wrapper_overhead(t: &Timings) -> Option<(f64, f64)> {
     let raw = t.mean(WRAPPER_OVERHEAD, "raw")?;
     let wrapper = t.mean(WRAPPER_OVERHEAD, "wrapper")?;

@@ -6,7 +6,7 @@
 //! Every benchmark times whole passes over a batch of inputs (1,024 random states, or the
 //! 1,000 instants of the example motion) and hands criterion the time of a pass divided by the
 //! number of calls in it ([`per_call`]). So what criterion prints and saves
-//! (`target/criterion/<group>/<id>/new/estimates.json`) is the time of ONE call [ns], and the
+//! (`target/criterion/<group>/<id>/new/estimates.json`) is the time of ONE call \[ns\], and the
 //! throughput it prints (`Throughput::Elements(1)`) is in calls per second.
 
 // Each bench target uses a part of this module.
@@ -26,7 +26,7 @@ pub const BATCH_LEN: usize = 1024;
 /// Seed of the batch generator (any fixed value: the batch is the same in every run).
 pub const SEED: u64 = 0x5EED_A611_E0F1_2009;
 
-/// Largest |Euler angle| [rad], |rate| [rad/s] and |acceleration| [rad/s^2] of the batch.
+/// Largest |Euler angle| \[rad\], |rate| \[rad/s\] and |acceleration| \[rad/s^2\] of the batch.
 pub const MAX_ANGLE: f64 = 0.5;
 /// See [`MAX_ANGLE`].
 pub const MAX_RATE: f64 = 2.0;
@@ -41,9 +41,9 @@ pub struct State {
     pub motion: PlatformMotion,
     /// R = a_P0, row-major (`r[3 i + j] = R[i][j]`).
     pub r: [f64; 9],
-    /// Angular velocity, T0 components [rad/s].
+    /// Angular velocity, T0 components \[rad/s\].
     pub w: [f64; 3],
-    /// Angular acceleration, T0 components [rad/s^2].
+    /// Angular acceleration, T0 components \[rad/s^2\].
     pub e: [f64; 3],
 }
 
