@@ -3,47 +3,19 @@
 
 use std::f64::consts::PI;
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use agile_wrist::example::CSV_HEADER;
 use agile_wrist::plot::{COMPLETE_LABEL, SIMPLIFIED_LABEL};
 use agile_wrist::RobotParams;
 
-/// A fresh folder under the system temporary folder, removed when dropped.
-struct TempDir(PathBuf);
+mod support;
 
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let path = std::env::temp_dir().join(format!(
-            "agile-wrist-cli-test-{}-{name}",
-            std::process::id()
-        ));
-        let _ = fs::remove_dir_all(&path);
-        fs::create_dir_all(&path).expect("create temporary folder");
-        TempDir(path)
-    }
+use support::{agile_wrist, text};
 
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
-
-fn agile_wrist(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_agile-wrist"))
-        .args(args)
-        .output()
-        .expect("run agile-wrist")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+/// A fresh folder for this suite.
+fn temp_dir(name: &str) -> support::TempDir {
+    support::TempDir::new("cli-test", name)
 }
 
 /// Runs `example` and expects success; returns stdout.
@@ -105,7 +77,7 @@ fn csv_header_is_exactly_the_documented_one() {
 
 #[test]
 fn example_writes_csv_plots_and_summary() {
-    let tmp = TempDir::new("example");
+    let tmp = temp_dir("example");
     // A folder that does not exist yet: the program creates it.
     let out = tmp.path().join("results").join("nested");
     let stdout = run_example(&out, &["--steps", "20"]);
@@ -177,7 +149,7 @@ fn example_writes_csv_plots_and_summary() {
 
 #[test]
 fn time_runs_from_zero_to_one_and_starts_at_the_home_pose() {
-    let tmp = TempDir::new("home");
+    let tmp = temp_dir("home");
     run_example(tmp.path(), &["--steps", "20", "--engine", "reference"]);
     let rows = read_csv(&tmp.path().join("example.csv"));
     for (j, row) in rows.iter().enumerate() {
@@ -204,7 +176,7 @@ fn time_runs_from_zero_to_one_and_starts_at_the_home_pose() {
 
 #[test]
 fn a_single_step_gives_both_ends_of_the_motion() {
-    let tmp = TempDir::new("one-step");
+    let tmp = temp_dir("one-step");
     run_example(tmp.path(), &["--steps", "1"]);
     let rows = read_csv(&tmp.path().join("example.csv"));
     let t: Vec<f64> = rows.iter().map(|row| row[0]).collect();
@@ -213,7 +185,7 @@ fn a_single_step_gives_both_ends_of_the_motion() {
 
 #[test]
 fn a_robot_file_gives_the_same_results_as_the_built_in_robot() {
-    let tmp = TempDir::new("robot-file");
+    let tmp = temp_dir("robot-file");
     let robot = tmp.path().join("agile_wrist.toml");
     fs::write(&robot, RobotParams::agile_wrist().to_toml_string()).expect("write robot");
     let built_in = tmp.path().join("built-in");
@@ -231,7 +203,7 @@ fn a_robot_file_gives_the_same_results_as_the_built_in_robot() {
 
 #[test]
 fn a_missing_robot_file_is_reported() {
-    let tmp = TempDir::new("missing-robot");
+    let tmp = temp_dir("missing-robot");
     let robot = tmp.path().join("no_such_robot.toml");
     let out = tmp.path().join("out");
     let stderr = run_failing(
@@ -250,7 +222,7 @@ fn a_missing_robot_file_is_reported() {
 
 #[test]
 fn a_malformed_robot_file_is_reported_with_its_line() {
-    let tmp = TempDir::new("malformed-robot");
+    let tmp = temp_dir("malformed-robot");
     let robot = tmp.path().join("broken.toml");
     fs::write(&robot, "name = \"broken\"\ntheta_b = [oops\n").expect("write robot");
     let stderr = run_failing(
@@ -269,7 +241,7 @@ fn a_malformed_robot_file_is_reported_with_its_line() {
 
 #[test]
 fn invalid_robot_parameters_are_reported_by_name() {
-    let tmp = TempDir::new("invalid-robot");
+    let tmp = temp_dir("invalid-robot");
     let mut params = RobotParams::agile_wrist();
     params.proximal.mass = -1.0;
     let robot = tmp.path().join("negative_mass.toml");
@@ -290,7 +262,7 @@ fn invalid_robot_parameters_are_reported_by_name() {
 #[test]
 fn an_unreachable_motion_is_reported_with_its_instant() {
     // Links of 0.3 rad each cannot bridge the 90 degrees between actuator and platform axes.
-    let tmp = TempDir::new("unreachable");
+    let tmp = temp_dir("unreachable");
     let mut params = RobotParams::agile_wrist();
     params.beta = 0.3;
     params.gamma = 0.3;
@@ -314,7 +286,7 @@ fn an_unreachable_motion_is_reported_with_its_instant() {
 
 #[test]
 fn an_output_path_that_is_a_file_is_reported() {
-    let tmp = TempDir::new("out-is-file");
+    let tmp = temp_dir("out-is-file");
     let file = tmp.path().join("not_a_folder");
     fs::write(&file, "x").expect("write file");
     let stderr = run_failing(
@@ -332,7 +304,7 @@ fn an_output_path_that_is_a_file_is_reported() {
 
 #[test]
 fn zero_or_invalid_steps_are_rejected_as_usage_errors() {
-    let tmp = TempDir::new("zero-steps");
+    let tmp = temp_dir("zero-steps");
     let out = tmp.path().join("out");
     let out = out.to_str().expect("utf-8");
     // clap reports usage errors with exit code 2.
@@ -354,8 +326,8 @@ fn zero_or_invalid_steps_are_rejected_as_usage_errors() {
 
 #[test]
 fn generated_engine_gives_the_reference_csv_within_1e_12() {
-    let reference = TempDir::new("engine-reference");
-    let generated = TempDir::new("engine-generated");
+    let reference = temp_dir("engine-reference");
+    let generated = temp_dir("engine-generated");
     run_example(reference.path(), &["--steps", "50"]);
     let stdout = run_example(
         generated.path(),
@@ -384,7 +356,7 @@ fn generated_engine_gives_the_reference_csv_within_1e_12() {
 
 #[test]
 fn generated_engine_refuses_a_robot_it_was_not_generated_for() {
-    let out = TempDir::new("engine-mismatch");
+    let out = temp_dir("engine-mismatch");
     let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/non-orthogonal.toml");
     let stderr = run_failing(
         &[
@@ -404,7 +376,7 @@ fn generated_engine_refuses_a_robot_it_was_not_generated_for() {
 
 #[test]
 fn codegen_writes_the_checked_in_code_for_the_example_robot() {
-    let dir = TempDir::new("codegen");
+    let dir = temp_dir("codegen");
     let out = dir.path().join("robot.rs");
     let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/agile-wrist.toml");
     let args = [
@@ -439,7 +411,7 @@ fn codegen_writes_the_checked_in_code_for_the_example_robot() {
 
 #[test]
 fn codegen_reports_an_invalid_robot_and_writes_nothing() {
-    let dir = TempDir::new("codegen-invalid");
+    let dir = temp_dir("codegen-invalid");
     let robot = dir.path().join("bad.toml");
     let params = RobotParams::agile_wrist();
     let bad = params

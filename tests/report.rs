@@ -2,43 +2,15 @@
 //! run and exits with code 1 (no panic); with a criterion folder it writes the markdown report.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-/// A fresh folder under the system temporary folder, removed when dropped.
-struct TempDir(PathBuf);
+mod support;
 
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let path = std::env::temp_dir().join(format!(
-            "agile-wrist-report-test-{}-{name}",
-            std::process::id()
-        ));
-        let _ = fs::remove_dir_all(&path);
-        fs::create_dir_all(&path).expect("create temporary folder");
-        TempDir(path)
-    }
+use support::{agile_wrist, text};
 
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
-
-fn agile_wrist(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_agile-wrist"))
-        .args(args)
-        .output()
-        .expect("run agile-wrist")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+/// A fresh folder for this suite.
+fn temp_dir(name: &str) -> support::TempDir {
+    support::TempDir::new("report-test", name)
 }
 
 /// Writes `<dir>/<group>/<id>/new/estimates.json` as criterion 0.8 does, mean `mean` ns.
@@ -71,7 +43,7 @@ fn write_fixture(dir: &Path) {
 
 #[test]
 fn report_without_estimates_names_the_bench_command_and_fails() {
-    let dir = TempDir::new("empty");
+    let dir = temp_dir("empty");
     let out = dir.path().join("BENCHMARKS.md");
     let criterion = dir.path().join("criterion");
     fs::create_dir_all(&criterion).expect("create empty criterion folder");
@@ -102,7 +74,7 @@ fn report_without_estimates_names_the_bench_command_and_fails() {
 
 #[test]
 fn report_with_some_estimates_missing_names_only_their_bench() {
-    let dir = TempDir::new("partial");
+    let dir = temp_dir("partial");
     write_fixture(dir.path());
     fs::remove_dir_all(dir.path().join("wrapper_overhead")).expect("remove one group");
     let output = agile_wrist(&[
@@ -121,7 +93,7 @@ fn report_with_some_estimates_missing_names_only_their_bench() {
 
 #[test]
 fn report_from_fixture_estimates_writes_the_table_and_targets() {
-    let dir = TempDir::new("fixture");
+    let dir = temp_dir("fixture");
     let criterion = dir.path().join("criterion");
     write_fixture(&criterion);
     let fixed_cost = dir.path().join("fixed-cost.tsv");
@@ -176,7 +148,7 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
 
 #[test]
 fn report_without_fixed_cost_table_says_how_to_make_it() {
-    let dir = TempDir::new("no-fixed-cost");
+    let dir = temp_dir("no-fixed-cost");
     write_fixture(dir.path());
     let missing = dir.path().join("no-such.tsv");
     let output = agile_wrist(&[
