@@ -107,7 +107,8 @@ impl RobotParams {
     /// disc platform of 1.5 kg with its centre of mass 0.03 m above O on z_P.
     pub fn agile_wrist() -> Self {
         let r = 0.15;
-        let theta = (1.0 / 3.0_f64.sqrt()).acos();
+        // libm's acos: the same bits on every machine, so generated code is too.
+        let theta = libm::acos(1.0 / 3.0_f64.sqrt());
         let (beta, gamma) = (FRAC_PI_2, FRAC_PI_2);
         RobotParams {
             name: "Agile Wrist".to_owned(),

@@ -64,21 +64,25 @@ fn cos_grid(k: usize) -> f64 {
 }
 
 /// Cosine of `angle` `[rad]`, exact (correctly rounded) within 1e-12 of a multiple of
-/// `pi/12`, `f64::cos` otherwise. `cos_exact(FRAC_PI_2) == 0.0`, `cos_exact(2pi/3) == -0.5`.
+/// `pi/12`, `libm::cos` otherwise. `cos_exact(FRAC_PI_2) == 0.0`, `cos_exact(2pi/3) == -0.5`.
+///
+/// `libm` rather than the platform's `f64::cos`, so that generated code is byte-identical on
+/// every machine.
 pub fn cos_exact(angle: f64) -> f64 {
     match twelfth_of_pi(angle) {
         Some(k) => cos_grid(k),
-        None => angle.cos(),
+        None => libm::cos(angle),
     }
 }
 
 /// Sine of `angle` `[rad]`, exact (correctly rounded) within 1e-12 of a multiple of
-/// `pi/12`, `f64::sin` otherwise. `sin_exact(PI) == 0.0`, `sin_exact(pi/6) == 0.5`.
+/// `pi/12`, `libm::sin` otherwise (see [`cos_exact`]). `sin_exact(PI) == 0.0`,
+/// `sin_exact(pi/6) == 0.5`.
 pub fn sin_exact(angle: f64) -> f64 {
     match twelfth_of_pi(angle) {
         // sin(k pi/12) = cos((k - 6) pi/12).
         Some(k) => cos_grid(k + 18),
-        None => angle.sin(),
+        None => libm::sin(angle),
     }
 }
 

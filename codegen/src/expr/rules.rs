@@ -291,7 +291,8 @@ fn constant_fold(g: &Graph, n: &Node) -> Option<Rewrite> {
         Node::Div(a, b) => finite(c(a)? / c(b)?),
         Node::Neg(a) => finite(-c(a)?),
         Node::Sqrt(a) => finite(c(a)?.sqrt()),
-        Node::Atan2(y, x) => finite(c(y)?.atan2(c(x)?)),
+        // libm, not the platform's atan2, so that folding gives the same bits everywhere.
+        Node::Atan2(y, x) => finite(libm::atan2(c(y)?, c(x)?)),
         Node::Const(_) | Node::Input { .. } => None,
     }
 }
@@ -638,7 +639,7 @@ mod tests {
         );
         assert_eq!(
             apply(&g, "constant_fold", Node::Atan2(a, b)),
-            Some(c(3.0f64.atan2(-4.0)))
+            Some(c(libm::atan2(3.0, -4.0)))
         );
         // Non-finite results are not folded.
         assert_eq!(apply(&g, "constant_fold", Node::Div(a, zero)), None);
