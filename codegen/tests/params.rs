@@ -711,3 +711,36 @@ fn integers_are_accepted_where_floats_are_expected() {
     let params = RobotParams::from_toml_str(&text).expect("integers rejected");
     assert_eq!(params.gravity, [0.0, 0.0, -10.0]);
 }
+
+#[test]
+fn inertia_too_small_for_the_centre_of_mass_is_rejected() {
+    let mut params = RobotParams::agile_wrist();
+    // 1.5 kg at 0.5 m from O needs at least 1.5 * 0.25 = 0.375 kg m^2 about axes across the
+    // offset; the disc's 0.0087 kg m^2 is a valid tensor on its own but impossible there.
+    params.platform.com = [0.0, 0.0, 0.5];
+    let error = rejection(&params);
+    assert_eq!(
+        error,
+        ParamsError::InertiaInconsistentWithCentreOfMass {
+            field: "platform".to_owned()
+        }
+    );
+    assert!(error.to_string().contains("centre of mass"), "{error}");
+}
+
+#[test]
+fn inertia_consistent_with_an_off_centre_mass_is_accepted() {
+    let mut params = RobotParams::agile_wrist();
+    // The same disc moved to 0.5 m by the parallel-axis theorem is a real body.
+    params.platform = agile_wrist_codegen::Body::disc_platform(1.5, 0.15, [0.0, 0.0, 0.5]);
+    assert_eq!(params.validate(), Ok(()));
+    for robot in [
+        RobotParams::agile_wrist(),
+        RobotParams::non_orthogonal_wrist(),
+    ] {
+        let mut augmented = robot.clone();
+        augmented.proximal = robot.simplified_proximal();
+        augmented.platform = robot.simplified_platform();
+        assert_eq!(augmented.validate(), Ok(()), "{}", robot.name);
+    }
+}

@@ -71,6 +71,13 @@ pub enum ParamsError {
         /// The offending tensor.
         field: String,
     },
+    /// The inertia about O is less than a body of this mass and centre of mass must have: the
+    /// inertia about the centre of mass, `J - m (|c|^2 I - c c^T)`, is not a valid tensor.
+    #[error("{field}: the inertia about O is impossible for this mass and centre of mass (the inertia about the centre of mass, J - m (|c|^2 I - c c^T), breaks the triangle inequality or is negative)")]
+    InertiaInconsistentWithCentreOfMass {
+        /// The offending body, e.g. `"platform"`.
+        field: String,
+    },
     /// A link angle (beta or gamma) is not strictly between 0 and pi \[rad\].
     #[error("{field} must lie strictly between 0 and pi rad, got {value}")]
     AngleOutOfRange {

@@ -112,6 +112,11 @@ fn validate_body(name: &str, body: &Body) -> Result<(), ParamsError> {
     if !satisfies_triangle_inequality(j) {
         return Err(ParamsError::InertiaTriangleInequality { field });
     }
+    if !is_consistent_with_centre_of_mass(body) {
+        return Err(ParamsError::InertiaInconsistentWithCentreOfMass {
+            field: name.to_string(),
+        });
+    }
     Ok(())
 }
 
@@ -161,11 +166,35 @@ fn satisfies_triangle_inequality(j: &[[f64; 3]; 3]) -> bool {
             *entry = half_trace - *entry;
         }
     }
+    is_positive_semidefinite(&s, scale)
+}
+
+/// The second moment about O, `S_O = (trace J / 2) I - J = S_c + m c c^T`, minus `m c c^T`
+/// is the second moment about the centre of mass, which must be positive semidefinite: a mass
+/// m with its centre at c cannot have less inertia about O than the parallel-axis theorem
+/// allows. Minors of order k are compared with `-1e-12 (trace J)^k`, so thin arcs and discs,
+/// whose S_c is singular, pass.
+fn is_consistent_with_centre_of_mass(body: &Body) -> bool {
+    let j = &body.inertia;
+    let scale = trace(j);
+    let c = body.com;
+    let mut q = [[0.0; 3]; 3];
+    for (row, q_row) in q.iter_mut().enumerate() {
+        for (column, entry) in q_row.iter_mut().enumerate() {
+            let half_trace = if row == column { 0.5 * scale } else { 0.0 };
+            *entry = half_trace - j[row][column] - body.mass * c[row] * c[column];
+        }
+    }
+    is_positive_semidefinite(&q, scale)
+}
+
+/// Every principal minor of order k of `s` is at least `-1e-12 scale^k`.
+fn is_positive_semidefinite(s: &[[f64; 3]; 3], scale: f64) -> bool {
     (0..3).all(|k| s[k][k] >= -MINOR_TOLERANCE * scale)
         && [(0, 1), (0, 2), (1, 2)]
             .iter()
-            .all(|&(a, b)| minor_2(&s, a, b) >= -MINOR_TOLERANCE * scale * scale)
-        && determinant(&s) >= -MINOR_TOLERANCE * scale * scale * scale
+            .all(|&(a, b)| minor_2(s, a, b) >= -MINOR_TOLERANCE * scale * scale)
+        && determinant(s) >= -MINOR_TOLERANCE * scale * scale * scale
 }
 
 #[cfg(test)]
