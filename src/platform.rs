@@ -68,17 +68,19 @@ impl PlatformMotion {
     /// Checks that every number is finite and that `r` is a rotation
     /// (`max |R^T R - I| <= ROTATION_TOLERANCE`, `det R > 0`).
     pub fn validate(&self) -> Result<(), ModelError> {
-        if !self.r.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::NonFinite { input: "R" });
+        let r = self.r.as_slice();
+        let (w, e) = (self.w.as_slice(), self.e.as_slice());
+        // x - x is 0 for every finite x and NaN for NaN and infinities: one test of the sum
+        // covers all 15 numbers; the slow path names the input.
+        let probe: f64 = r.iter().chain(w).chain(e).fold(0.0, |acc, x| acc + (x - x));
+        if probe != 0.0 {
+            for (input, values) in [("R", r), ("w", w), ("e", e)] {
+                if !values.iter().all(|x| x.is_finite()) {
+                    return Err(ModelError::NonFinite { input });
+                }
+            }
         }
-        if !self.w.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::NonFinite { input: "w" });
-        }
-        if !self.e.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::NonFinite { input: "e" });
-        }
-        let orthonormality_error = (self.r.transpose() * self.r - Matrix3::identity()).amax();
-        let determinant = self.r.determinant();
+        let (orthonormality_error, determinant) = rotation_defects(&self.r);
         if orthonormality_error > ROTATION_TOLERANCE || determinant <= 0.0 {
             return Err(ModelError::NotARotation {
                 orthonormality_error,
@@ -87,6 +89,22 @@ impl PlatformMotion {
         }
         Ok(())
     }
+}
+
+/// `max |R^T R - I|` over the entries and `det R`, from the columns c_j of R: the Gram matrix
+/// `c_i . c_j` is symmetric (six dot products) and `det R = c_0 . (c_1 x c_2)`.
+fn rotation_defects(r: &Matrix3<f64>) -> (f64, f64) {
+    let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+    let defects = [
+        c0.norm_squared() - 1.0,
+        c1.norm_squared() - 1.0,
+        c2.norm_squared() - 1.0,
+        c0.dot(&c1),
+        c0.dot(&c2),
+        c1.dot(&c2),
+    ];
+    let error = defects.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    (error, c0.dot(&c1.cross(&c2)))
 }
 
 /// R = a_P0 = rz(alpha3) ry(alpha2) rx(alpha1).
