@@ -70,8 +70,8 @@ impl PlatformMotion {
     pub fn validate(&self) -> Result<(), ModelError> {
         let r = self.r.as_slice();
         let (w, e) = (self.w.as_slice(), self.e.as_slice());
-        // x * 0 is (+ or -) 0 for every finite x and NaN for NaN and infinities: one test of the sum
-        // covers all 15 numbers; the slow path names the input.
+        // x * 0 is (+ or -) 0 for every finite x and NaN for NaN and infinities: one test
+        // of the sum covers all 15 numbers; the slow path names the input.
         let probe: f64 = r.iter().chain(w).chain(e).fold(0.0, |acc, x| acc + x * 0.0);
         if probe != 0.0 {
             for (input, values) in [("R", r), ("w", w), ("e", e)] {
