@@ -10,17 +10,20 @@
 //! - `z1 . z2 = cos(beta)`, `z2 . z3 = cos(gamma)`, `z1 . z3 = p_z`;
 //! - `z2 = sin(beta) x1 + cos(beta) z1`, so `z1 x z2 = sin(beta) y1`;
 //! - `x1 . z3 = cos(phi10) p_x + sin(phi10) p_y`, `y1 . z3 = cos(phi10) p_y - sin(phi10) p_x`;
-//! - `det Z = z1 . (z2 x z3) = sin(beta) (y1 . z3)`.
+//! - `det Z = z1 . (z2 x z3) = sin(beta) (y1 . z3)`;
+//! - with the IK solution substituted (see [`leg_position`]): `x1 . z3 = D / sin(beta)` and
+//!   `y1 . z3 = -m S`, so `det Z = -m sin(beta) S`, whose sign the working mode m fixes.
 
 use crate::expr::exact::{cos_exact, matmul, ry, rz, sin_exact};
 use crate::expr::sym::{Builder, Expr, Mat3, Vec3};
 use crate::{Body, Leg, RobotParams};
 
-/// Argument numbers of the generated functions.
+/// Argument number of the platform orientation R (9 numbers, row-major) in the generated
+/// functions.
 pub const ARG_R: u16 = 0;
-/// Angular velocity w of the platform, T0 components.
+/// Argument number of the angular velocity w of the platform, T0 components.
 pub const ARG_W: u16 = 1;
-/// Angular acceleration e of the platform, T0 components.
+/// Argument number of the angular acceleration e of the platform, T0 components.
 pub const ARG_E: u16 = 2;
 
 /// The platform motion as symbolic inputs: R (row-major), w and e (T0 components).
