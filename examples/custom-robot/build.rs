@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use agile_wrist_codegen::{generate, Options, RobotParams};
+use agile_wrist_codegen::{generate, MathBackend, Options, RobotParams};
 
 fn main() {
     println!("cargo:rerun-if-changed=robot.toml");
@@ -14,11 +14,22 @@ fn main() {
             std::process::exit(1);
         }
     };
-    let code = generate(&params, &Options::default());
-    let out =
-        PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR")).join("robot.rs");
-    // Write only when the content changed, so nothing downstream rebuilds needlessly.
-    if std::fs::read_to_string(&out).ok().as_deref() != Some(code.as_str()) {
-        std::fs::write(&out, code).expect("OUT_DIR is writable");
+    let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    // The code an application with std uses, and the same for a no_std target (libm), which
+    // the tests compare.
+    write_if_changed(
+        &out_dir.join("robot.rs"),
+        &generate(&params, &Options::default()),
+    );
+    let no_std = Options {
+        math: MathBackend::Libm,
+    };
+    write_if_changed(&out_dir.join("robot_libm.rs"), &generate(&params, &no_std));
+}
+
+/// Writes only when the content changed, so nothing downstream rebuilds needlessly.
+fn write_if_changed(path: &std::path::Path, code: &str) {
+    if std::fs::read_to_string(path).ok().as_deref() != Some(code) {
+        std::fs::write(path, code).expect("OUT_DIR is writable");
     }
 }

@@ -6,5 +6,10 @@ pub mod robot {
     include!(concat!(env!("OUT_DIR"), "/robot.rs"));
 }
 
+/// The same functions with `sqrt` and `atan2` from `libm`, as a `no_std` target builds them.
+pub mod robot_libm {
+    include!(concat!(env!("OUT_DIR"), "/robot_libm.rs"));
+}
+
 /// The parameter file this crate's code was generated from.
 pub const ROBOT_TOML: &str = include_str!("../robot.toml");
