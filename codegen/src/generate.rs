@@ -104,7 +104,7 @@ fn build_model(params: &RobotParams) -> Model {
 
     // Inverse kinematics and kinematics share the mechanism.
     let mech = Mechanism::new(&b, params, &inputs);
-    let angles = Leg::ALL.map(|leg| leg_angles(&b, params, &inputs, leg, &mech.pos[leg.index()]));
+    let angles = Leg::ALL.map(|leg| leg_angles(params, &inputs, leg, &mech.pos[leg.index()]));
     let angle = |k: usize| ids(angles.map(|a| a[k]));
     functions.push(Function {
         name: "inverse_kinematics".into(),

@@ -209,27 +209,20 @@ impl<'g> LegPosition<'g> {
         self.y1 * c - self.x_elbow(t) * s
     }
 
-    /// cos(phi32), sin(phi32) from `rz(phi32) = a_30 a_20^T ry(gamma)^T`: with x3 = row 1 of
-    /// a_3P R, `cos = x3 . (cos(gamma) x2 - sin(gamma) z2)` and `sin = x3 . y2`.
-    fn cs32(
-        &self,
-        b: &'g Builder,
-        params: &RobotParams,
-        inputs: &Inputs<'g>,
-        leg: Leg,
-    ) -> (Expr<'g>, Expr<'g>) {
+    /// cos(phi32), sin(phi32) from `rz(phi32) = a_30 a_20^T ry(gamma)^T`. The rows of
+    /// `ry(gamma) a_20` are `(y2 x z3, y2, z3)`, so with x3, y3 the rows 1 and 2 of a_30:
+    /// `cos = x3 . (y2 x z3) = y3 . y2` and `sin = x3 . y2`. x3 and y3 are constant in the
+    /// platform frame (rows of a_3P), so y2 is taken there: `y2_P = R y2`.
+    fn cs32(&self, params: &RobotParams, inputs: &Inputs<'g>, leg: Leg) -> (Expr<'g>, Expr<'g>) {
         let t = LinkTrig::new(params);
         let (_, a_3p) = leg_constants(params, leg);
-        let x3 = inputs.r.transpose() * Vec3::from_const(b, a_3p[0]);
-        let c = x3.dot(self.x2(&t) * t.cg - self.z2 * t.sg);
-        let s = x3.dot(self.y2(&t));
-        (c, s)
+        let y2_p = inputs.r * self.y2(&t);
+        (y2_p.dot_const(a_3p[1]), y2_p.dot_const(a_3p[0]))
     }
 }
 
 /// Joint angles \[rad\] of one leg, by atan2 of the algebraic sines and cosines.
 pub fn leg_angles<'g>(
-    b: &'g Builder,
     params: &RobotParams,
     inputs: &Inputs<'g>,
     leg: Leg,
@@ -237,7 +230,7 @@ pub fn leg_angles<'g>(
 ) -> [Expr<'g>; 3] {
     let (c10, s10) = pos.cs10;
     let (c21, s21) = pos.cs21;
-    let (c32, s32) = pos.cs32(b, params, inputs, leg);
+    let (c32, s32) = pos.cs32(params, inputs, leg);
     [s10.atan2(c10), s21.atan2(c21), s32.atan2(c32)]
 }
 
