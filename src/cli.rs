@@ -140,7 +140,7 @@ pub enum CliError {
     /// The example failed (model error at some instant, or writing the results).
     #[error(transparent)]
     Example(#[from] ExampleError),
-    /// The generated code could not be written.
+    /// A file given with `--out` (generated code, report) could not be written.
     #[error("cannot write {}: {source}", path.display())]
     Write {
         /// The file given with `--out`.
@@ -170,7 +170,7 @@ pub fn run(cli: &Cli, stdout: &mut impl io::Write) -> Result<(), CliError> {
         Command::Example(args) => run_example(args, stdout),
         Command::Codegen(args) => run_codegen(args, stdout),
         Command::Ops(args) => run_ops(args, stdout),
-        Command::Report(args) => crate::report::run(args, stdout).map_err(CliError::from),
+        Command::Report(args) => run_report(args, stdout),
     }
 }
 
@@ -249,6 +249,26 @@ pub fn ops_table(params: &RobotParams) -> String {
         ));
     }
     text
+}
+
+/// `agile-wrist report`: renders the benchmark report ([`crate::report::make`]) into `--out`,
+/// with a one-line verdict on stdout, or onto stdout.
+pub fn run_report(
+    args: &crate::report::ReportArgs,
+    stdout: &mut impl io::Write,
+) -> Result<(), CliError> {
+    let report = crate::report::make(args)?;
+    let Some(out) = &args.out else {
+        return write_stdout(stdout, &report.text);
+    };
+    std::fs::write(out, &report.text).map_err(|source| CliError::Write {
+        path: out.clone(),
+        source,
+    })?;
+    write_stdout(
+        stdout,
+        &format!("wrote {} ({})\n", out.display(), report.summary),
+    )
 }
 
 /// `agile-wrist ops`: prints [`ops_table`].

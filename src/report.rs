@@ -955,17 +955,6 @@ pub enum ReportError {
         /// What was wrong.
         source: FixedCostError,
     },
-    /// The report could not be written.
-    #[error("cannot write {}: {source}", path.display())]
-    Write {
-        /// The file given with `--out`.
-        path: PathBuf,
-        /// What went wrong.
-        source: io::Error,
-    },
-    /// Output could not be written to stdout.
-    #[error("cannot write to stdout: {0}")]
-    Stdout(#[source] io::Error),
 }
 
 /// Reads the estimates of every benchmark under `dir`, with the modification time of the
@@ -1115,9 +1104,18 @@ pub fn generated_fingerprint() -> String {
 /// Key of the fixed-cost metadata line that holds [`generated_fingerprint`].
 pub const FINGERPRINT_KEY: &str = "generated code";
 
-/// `agile-wrist report`: reads the estimates and the fixed-cost table, writes the report to
-/// `--out` (and a one-line summary to `stdout`) or to `stdout`.
-pub fn run(args: &ReportArgs, stdout: &mut impl io::Write) -> Result<(), ReportError> {
+/// A rendered report and the verdict on the targets.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rendered {
+    /// The markdown report.
+    pub text: String,
+    /// One line on the targets: `targets met: M of N`, then those not met.
+    pub summary: String,
+}
+
+/// `agile-wrist report`: reads the estimates and the fixed-cost table and renders the report;
+/// the caller writes it (to `--out` or stdout).
+pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
     let params = RobotParams::agile_wrist();
     let entries = entry_points(&params);
     let (timings, newest) = load_timings(&args.criterion_dir, &benchmarks(&entries))?;
@@ -1134,17 +1132,6 @@ pub fn run(args: &ReportArgs, stdout: &mut impl io::Write) -> Result<(), ReportE
         generated_up_to_date: generated_up_to_date(&params),
         generated_fingerprint: generated_fingerprint(),
     };
-    let text = render(&data);
-    let Some(out) = &args.out else {
-        return stdout
-            .write_all(text.as_bytes())
-            .and_then(|()| stdout.flush())
-            .map_err(ReportError::Stdout);
-    };
-    std::fs::write(out, &text).map_err(|source| ReportError::Write {
-        path: out.clone(),
-        source,
-    })?;
     let list = targets(&data);
     let met = list.iter().filter(|t| t.met == Some(true)).count();
     let missed: Vec<&str> = list
@@ -1152,19 +1139,14 @@ pub fn run(args: &ReportArgs, stdout: &mut impl io::Write) -> Result<(), ReportE
         .filter(|t| t.met == Some(false))
         .map(|t| t.label)
         .collect();
-    let mut line = format!(
-        "wrote {} (targets met: {met} of {})",
-        out.display(),
-        list.len()
-    );
+    let mut summary = format!("targets met: {met} of {}", list.len());
     if !missed.is_empty() {
-        let _ = write!(line, "; not met: {}", missed.join("; "));
+        let _ = write!(summary, "; not met: {}", missed.join("; "));
     }
-    line.push('\n');
-    stdout
-        .write_all(line.as_bytes())
-        .and_then(|()| stdout.flush())
-        .map_err(ReportError::Stdout)
+    Ok(Rendered {
+        text: render(&data),
+        summary,
+    })
 }
 
 #[cfg(test)]
