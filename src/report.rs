@@ -3,7 +3,8 @@
 //! counts.
 //!
 //! Pure functions turn data into text ([`parse_estimates`], [`parse_fixed_cost`],
-//! [`targets`], [`render`]); only [`run`] and the `load_*`/`read_*` helpers touch files.
+//! [`targets`], [`render`]); only [`make`] and the `load_*`/`read_*` helpers read files, and the
+//! command line writes the result.
 //!
 //! Times: the benches in `benches/` hand criterion the time of ONE call (the time of a pass
 //! over a batch of inputs divided by the number of calls in it), so the `mean` and `median`
