@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand};
 
 use crate::codegen::params::ParamsError;
-use crate::codegen::{entry_points, generate, MathBackend, Options};
+use crate::codegen::{entry_points, generate, MathBackend, OpCounts, Options};
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
 use crate::RobotParams;
 
@@ -229,24 +229,25 @@ pub fn ops_table(params: &RobotParams) -> String {
         "Operation counts of the generated code for \"{}\"\n\n",
         params.name
     );
-    text.push_str(&format!(
-        "{:<28} {:>8} {:>6} {:>5} {:>5} {:>11} {:>5} {:>6}\n",
-        "entry point", "add/sub", "mul", "div", "neg", "arithmetic", "sqrt", "atan2"
+    // Width of each count column: its name, at least 5.
+    let widths = OpCounts::COLUMN_NAMES.map(|n| n.len().max(5));
+    let row = |first: &str, cells: [String; 7]| {
+        let mut line = format!("{first:<28}");
+        for (cell, width) in cells.iter().zip(widths) {
+            line.push_str(&format!(" {cell:>width$}"));
+        }
+        line + "\n"
+    };
+    text.push_str(&row(
+        "entry point",
+        OpCounts::COLUMN_NAMES.map(String::from),
     ));
-    text.push_str(&format!("{}\n", "-".repeat(81)));
+    text.push_str(&format!(
+        "{}\n",
+        "-".repeat(28 + widths.iter().map(|w| w + 1).sum::<usize>())
+    ));
     for e in entry_points(params) {
-        let o = e.ops;
-        text.push_str(&format!(
-            "{:<28} {:>8} {:>6} {:>5} {:>5} {:>11} {:>5} {:>6}\n",
-            e.name,
-            o.add_sub,
-            o.mul,
-            o.div,
-            o.neg,
-            o.arithmetic(),
-            o.sqrt,
-            o.atan2
-        ));
+        text.push_str(&row(&e.name, e.ops.columns().map(|n| n.to_string())));
     }
     text
 }

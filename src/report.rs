@@ -600,11 +600,17 @@ fn render_targets(md: &mut String, data: &ReportData) {
 
 fn render_main_table(md: &mut String, data: &ReportData) {
     md.push_str("## Time per call and operation counts\n\n");
-    md.push_str(
-        "| entry point | add/sub | mul | div | neg | arithmetic | sqrt | atan2 | generated [ns/call] \
-         | reference [ns/call] | speed-up | arithmetic ops/ns | wrapper overhead [ns/call] |\n",
+    let _ = writeln!(
+        md,
+        "| entry point | {} | generated [ns/call] | reference [ns/call] | speed-up \
+         | arithmetic ops/ns | wrapper overhead [ns/call] |",
+        OpCounts::COLUMN_NAMES.join(" | ")
     );
-    md.push_str("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
+    let _ = writeln!(
+        md,
+        "|---|{}--:|--:|--:|--:|--:|",
+        "--:|".repeat(OpCounts::COLUMN_NAMES.len())
+    );
     let overhead = wrapper_overhead(&data.timings);
     for e in &data.entry_points {
         let o = e.ops;
@@ -617,17 +623,11 @@ fn render_main_table(md: &mut String, data: &ReportData) {
         } else {
             "-".into()
         };
+        let counts = o.columns().map(|n| n.to_string()).join(" | ");
         let _ = writeln!(
             md,
-            "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| `{}` | {counts} | {} | {} | {} | {} | {} |",
             e.name,
-            o.add_sub,
-            o.mul,
-            o.div,
-            o.neg,
-            o.arithmetic(),
-            o.sqrt,
-            o.atan2,
             ns(generated),
             ns(reference),
             speed_up.map_or_else(|| "-".into(), |s| format!("{s:.1}x")),

@@ -113,6 +113,30 @@ pub struct OpCounts {
 }
 
 impl OpCounts {
+    /// Column names of [`OpCounts::columns`], for tables of counts.
+    pub const COLUMN_NAMES: [&'static str; 7] = [
+        "add/sub",
+        "mul",
+        "div",
+        "neg",
+        "arithmetic",
+        "sqrt",
+        "atan2",
+    ];
+
+    /// The counts in the order of [`OpCounts::COLUMN_NAMES`].
+    pub fn columns(&self) -> [usize; 7] {
+        [
+            self.add_sub,
+            self.mul,
+            self.div,
+            self.neg,
+            self.arithmetic(),
+            self.sqrt,
+            self.atan2,
+        ]
+    }
+
     /// Arithmetic operations: `add_sub + mul + div + neg` (square roots and arc tangents are
     /// counted separately).
     pub fn arithmetic(&self) -> usize {
