@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Fixed cost of the generated code: counts with valgrind's callgrind the instructions of one
-# call of every generated entry point at every state of examples/fixed_cost.rs, each
-# (state, entry point) in its own process, and writes the table read by `agile-wrist report`.
+# call of every generated entry point at every state of xtask/src/bin/fixed_cost.rs, each
+# (state, entry point) in its own process, and writes the table read by `cargo xtask report`.
 #
 #   scripts/fixed-cost.sh [OUT.tsv]       (default target/fixed-cost.tsv)
 #
 # Run by hand, not in CI: it needs valgrind (callgrind_annotate comes with it) and builds
-# `cargo build --release --example fixed_cost`. It prints the table and whether the generated
+# `cargo build --release -p xtask --bin fixed-cost`. It prints the table and whether the generated
 # code ran the same number of instructions in every state.
 #
 # How: collection is on only inside `measured_<entry point>` (an #[inline(never)] wrapper
@@ -27,10 +27,10 @@ done
 
 out=${1:-target/fixed-cost.tsv}
 target_dir=${CARGO_TARGET_DIR:-target}
-bin=$target_dir/release/examples/fixed_cost
+bin=$target_dir/release/fixed-cost
 entries=(inverse_kinematics kinematics inverse_dynamics_complete inverse_dynamics_simplified)
 
-cargo build --release --example fixed_cost >&2
+cargo build --release -p xtask --bin fixed-cost >&2
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -89,4 +89,4 @@ awk -F'\t' '!/^#/ && $1 != "entry" {
         }
     }' "$out" | sort
 echo
-echo "wrote $out (read by \`cargo run --release -- report --out BENCHMARKS.md\`)"
+echo "wrote $out (read by \`cargo xtask report --out BENCHMARKS.md\`)"

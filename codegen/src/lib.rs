@@ -1,24 +1,27 @@
 //! Symbolic generator of flat, allocation-free Rust for the 3-RRR Agile Wrist model.
 //!
-//! - [`params`]: the robot description (SPEC sections 3 and 7), TOML and validation;
 //! - [`expr`]: the symbolic engine (hash-consed DAG, rewrite rules, emission);
-//! - [`model`]: the model of SPEC sections 4-6 as symbolic expressions;
-//! - [`generate()`]: parameters in, formatted Rust source out.
+//! - [`model`]: the model of docs/model.md sections 4-6 as symbolic expressions;
+//! - [`generate()`]: parameters in, formatted Rust source out (pure, no IO);
+//! - [`files`]: [`ensure_file_contents`], the one place that writes generated files.
 //!
-//! An integrator generates code for their own robot from `build.rs`:
+//! The robot description comes from `agile-wrist-params` (re-exported here). An integrator
+//! generates code for their own robot from `build.rs`:
 //!
 //! ```no_run
-//! let params = agile_wrist_codegen::RobotParams::load("robot.toml").expect("valid robot file");
-//! let code = agile_wrist_codegen::generate(&params, &agile_wrist_codegen::Options::default());
+//! use agile_wrist_codegen::{ensure_file_contents, generate, Options, RobotParams, Update};
+//! let params = RobotParams::load("robot.toml").expect("valid robot file");
+//! let code = generate(&params, &Options::default());
 //! let out = std::path::Path::new(&std::env::var("OUT_DIR").unwrap()).join("robot.rs");
-//! std::fs::write(out, code).unwrap();
+//! ensure_file_contents(&out, &code, Update::Write).expect("OUT_DIR is writable");
 //! ```
 
 pub mod expr;
+pub mod files;
 pub mod generate;
 pub mod model;
-pub mod params;
 
+pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
 pub use expr::{MathBackend, OpCounts};
+pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
 pub use generate::{entry_points, generate, EntryPoint, Options};
-pub use params::{Body, Leg, ParamsError, RobotParams};

@@ -16,7 +16,7 @@
 
 use crate::expr::exact::{cos_exact, matmul, ry, rz, sin_exact};
 use crate::expr::sym::{Builder, Expr, Mat3, Vec3};
-use crate::{Body, Leg, RobotParams};
+use crate::{Body, DynamicModel, Leg, RobotParams};
 
 /// Argument number of the platform orientation R (9 numbers, row-major) in the generated
 /// functions.
@@ -329,15 +329,6 @@ fn proximal_axial_moment<'g>(body: &Body, epsilon10: Expr<'g>, g1: Vec3<'g>) -> 
 fn gravity_in<'g>(b: &'g Builder, params: &RobotParams, axes: [Vec3<'g>; 3]) -> Vec3<'g> {
     let g = Vec3::from_const(b, params.gravity);
     Vec3::new(axes[0].dot(g), axes[1].dot(g), axes[2].dot(g))
-}
-
-/// Which dynamic model to build.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DynamicModel {
-    /// All seven bodies.
-    Complete,
-    /// Distal links as point masses (SPEC section 6).
-    Simplified,
 }
 
 /// Torques, powers and actuator rates, and the validity figures.

@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use agile_wrist_codegen::{generate, MathBackend, Options, RobotParams};
+use agile_wrist_codegen::{
+    ensure_file_contents, generate, MathBackend, Options, RobotParams, Update,
+};
 
 fn main() {
     println!("cargo:rerun-if-changed=robot.toml");
@@ -16,20 +18,15 @@ fn main() {
     };
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     // The code an application with std uses, and the same for a no_std target (libm), which
-    // the tests compare.
-    write_if_changed(
-        &out_dir.join("robot.rs"),
-        &generate(&params, &Options::default()),
-    );
+    // the tests compare. Written only when changed, so nothing downstream rebuilds needlessly.
     let no_std = Options {
         math: MathBackend::Libm,
     };
-    write_if_changed(&out_dir.join("robot_libm.rs"), &generate(&params, &no_std));
-}
-
-/// Writes only when the content changed, so nothing downstream rebuilds needlessly.
-fn write_if_changed(path: &std::path::Path, code: &str) {
-    if std::fs::read_to_string(path).ok().as_deref() != Some(code) {
-        std::fs::write(path, code).expect("OUT_DIR is writable");
+    for (name, options) in [("robot.rs", Options::default()), ("robot_libm.rs", no_std)] {
+        let code = generate(&params, &options);
+        if let Err(err) = ensure_file_contents(&out_dir.join(name), &code, Update::Write) {
+            eprintln!("{err}");
+            std::process::exit(1);
+        }
     }
 }

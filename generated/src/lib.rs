@@ -3,7 +3,7 @@
 //! panics, no `unsafe`.
 //!
 //! The code in `agile_wrist.rs` is written by `agile-wrist-codegen`; never edit it by hand.
-//! Regenerate it with `UPDATE_GENERATED=1 cargo test --workspace`.
+//! Regenerate it with `UPDATE_EXPECT=1 cargo test -p xtask --test freshness`.
 //!
 //! Inputs: the platform orientation `r` = a_P0 as 9 numbers in row-major order
 //! (`r[3 i + j] = R[i][j]`, row n of R is axis n of the platform frame in T0 components), and

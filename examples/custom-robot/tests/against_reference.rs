@@ -115,7 +115,7 @@ fn custom_robot_home_angles_match_spec_check_values() {
 /// unreachable, leg-singular and parallel-singular regions of this non-orthogonal wrist.
 #[test]
 fn custom_robot_validity_figures_give_the_reference_errors() {
-    use agile_wrist::validity::{check, Figures};
+    use agile_wrist::validity::{check, Validity};
     let params = params();
     let (mut errors, mut accepted, mut unreachable) = (0, 0, 0);
     let n = 16;
@@ -125,11 +125,11 @@ fn custom_robot_validity_figures_give_the_reference_errors() {
         let m = PlatformMotion::from_euler(a, [0.4, -0.3, 0.2], [1.0, 2.0, -3.0]);
         let (r, w, e) = arrays(&m);
         let v = robot::inverse_dynamics_complete(&r, &w, &e).validity;
-        let verdict = check(&Figures {
+        let verdict = check(&Validity {
             reach: v.reach,
             rho_sq: v.rho_sq,
-            det_z: Some(v.det_z),
-            det_k: Some(v.det_k),
+            det_z: v.det_z,
+            det_k: v.det_k,
         })
         .err();
         let reference = reference::inverse_dynamics(&params, &m, DynamicModel::Complete).err();
@@ -173,7 +173,7 @@ fn near_tie(v: &robot::Validity) -> bool {
 /// singularities.
 #[test]
 fn custom_robot_agrees_with_reference_on_errors_at_the_boundaries() {
-    use agile_wrist::validity::{check, Figures};
+    use agile_wrist::validity::{check, Validity};
     let params = params();
     let reference_verdict = |a: [f64; 3]| {
         let m = PlatformMotion::from_euler(a, [0.4, -0.3, 0.2], [1.0, 2.0, -3.0]);
@@ -220,11 +220,11 @@ fn custom_robot_agrees_with_reference_on_errors_at_the_boundaries() {
                 let a = at(s);
                 let m = PlatformMotion::from_euler(a, [0.4, -0.3, 0.2], [1.0, 2.0, -3.0]);
                 let v = validity_at(&m);
-                let generated = check(&Figures {
+                let generated = check(&Validity {
                     reach: v.reach,
                     rho_sq: v.rho_sq,
-                    det_z: Some(v.det_z),
-                    det_k: Some(v.det_k),
+                    det_z: v.det_z,
+                    det_k: v.det_k,
                 })
                 .err();
                 let reference = reference_verdict(a);

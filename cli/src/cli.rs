@@ -1,0 +1,352 @@
+//! The command-line program `agile-wrist`: argument parsing and the report on stdout.
+//!
+//! `main` only parses the arguments, calls [`run`] and turns a [`CliError`] into a message on
+//! stderr and exit code 1.
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand};
+
+use agile_wrist::RobotParams;
+use agile_wrist_codegen::{
+    ensure_file_contents, entry_points, generate, FileError, FileStatus, MathBackend, OpCounts,
+    Options, Update,
+};
+use agile_wrist_params::ParamsError;
+
+use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
+
+/// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
+#[derive(Clone, Debug, Parser)]
+#[command(name = "agile-wrist", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Clone, Debug, Subcommand)]
+pub enum Command {
+    /// Run the example motion of the paper: write example.csv, torques.svg and powers.svg into
+    /// the output folder and print a summary (peaks and work of every actuator).
+    Example(ExampleArgs),
+    /// Generate straight-line Rust for a robot (what `agile-wrist-codegen` does from build.rs).
+    Codegen(CodegenArgs),
+    /// Print the operation counts of every generated entry point for a robot.
+    Ops(OpsArgs),
+}
+
+/// Where the generated code takes `sqrt` and `atan2` from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Math {
+    /// `f64::sqrt`, `f64::atan2` (the crate uses std).
+    Std,
+    /// `libm::sqrt`, `libm::atan2` (a no_std crate depending on libm).
+    Libm,
+    /// std with the crate's `std` feature, libm without (as `agile-wrist-generated`).
+    StdFeature,
+}
+
+impl From<Math> for MathBackend {
+    fn from(m: Math) -> Self {
+        match m {
+            Math::Std => MathBackend::Std,
+            Math::Libm => MathBackend::Libm,
+            Math::StdFeature => MathBackend::StdFeature,
+        }
+    }
+}
+
+/// Arguments of `agile-wrist codegen`.
+#[derive(Clone, Debug, Args)]
+pub struct CodegenArgs {
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// The Rust file to write (rewritten only when its content changes).
+    #[arg(long, value_name = "FILE.rs")]
+    pub out: PathBuf,
+    /// Where `sqrt` and `atan2` come from.
+    #[arg(long, value_enum, default_value_t = Math::Std)]
+    pub math: Math,
+}
+
+/// Arguments of `agile-wrist ops`.
+#[derive(Clone, Debug, Args)]
+pub struct OpsArgs {
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+}
+
+/// Arguments of `agile-wrist example`.
+#[derive(Clone, Debug, Args)]
+pub struct ExampleArgs {
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Number of time steps; the motion is sampled at STEPS + 1 instants from t = 0 to T.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 200,
+        value_parser = parse_steps,
+        allow_negative_numbers = true
+    )]
+    pub steps: usize,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Implementation of the model.
+    #[arg(long, value_enum, default_value_t = Engine::Reference)]
+    pub engine: Engine,
+}
+
+/// Largest accepted `--steps`: the rows are kept in memory (about 250 bytes each).
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// Parses `--steps`: a whole number from 1 to [`MAX_STEPS`].
+fn parse_steps(text: &str) -> Result<usize, String> {
+    let steps: i128 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number of steps"))?;
+    if steps < 1 {
+        return Err(format!(
+            "the number of steps must be at least 1, got {steps} (the motion is sampled at \
+             steps + 1 instants)"
+        ));
+    }
+    match usize::try_from(steps) {
+        Ok(steps) if steps <= MAX_STEPS => Ok(steps),
+        _ => Err(format!(
+            "at most {MAX_STEPS} steps are supported, got {steps}"
+        )),
+    }
+}
+
+/// Why a command failed; the message names the problem and, where there is one, the file.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The robot file could not be read, parsed or validated.
+    #[error("{}", robot_message(path, source))]
+    Robot {
+        /// The robot file given with `--robot`.
+        path: PathBuf,
+        /// What was wrong with it.
+        source: ParamsError,
+    },
+    /// The example failed (model error at some instant, or writing the results).
+    #[error(transparent)]
+    Example(#[from] ExampleError),
+    /// The file given with `--out` (generated code) could not be written.
+    #[error(transparent)]
+    Write(#[from] FileError),
+    /// The report could not be written to stdout.
+    #[error("cannot write to stdout: {0}")]
+    Stdout(#[source] io::Error),
+}
+
+fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
+    match source {
+        // The IO message already names the file.
+        ParamsError::Io { .. } => format!("cannot read the robot file {source}"),
+        _ => format!("invalid robot file {}: {source}", path.display()),
+    }
+}
+
+/// Runs the command `cli`, writing the report to `stdout`.
+pub fn run(cli: &Cli, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    match &cli.command {
+        Command::Example(args) => run_example(args, stdout),
+        Command::Codegen(args) => run_codegen(args, stdout),
+        Command::Ops(args) => run_ops(args, stdout),
+    }
+}
+
+/// The robot of `--robot`, or the built-in Agile Wrist, with a description for reports.
+fn load_robot(path: Option<&Path>) -> Result<(RobotParams, String), CliError> {
+    match path {
+        Some(path) => {
+            let params = RobotParams::load(path).map_err(|source| CliError::Robot {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            Ok((params, path.display().to_string()))
+        }
+        None => Ok((RobotParams::agile_wrist(), "built-in".to_string())),
+    }
+}
+
+fn write_stdout(stdout: &mut impl io::Write, text: &str) -> Result<(), CliError> {
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(CliError::Stdout)
+}
+
+/// `agile-wrist codegen`: generates code for the robot and writes it when it changed.
+pub fn run_codegen(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    let code = generate(
+        &params,
+        &Options {
+            math: args.math.into(),
+        },
+    );
+    let verb = match ensure_file_contents(&args.out, &code, Update::Write)? {
+        FileStatus::Unchanged => "unchanged",
+        FileStatus::Written => "wrote",
+    };
+    write_stdout(
+        stdout,
+        &format!(
+            "{verb} {} ({} lines, robot \"{}\")\n",
+            args.out.display(),
+            code.lines().count(),
+            params.name
+        ),
+    )
+}
+
+/// The operation counts of every entry point as an aligned table.
+pub fn ops_table(params: &RobotParams) -> String {
+    let mut text = format!(
+        "Operation counts of the generated code for \"{}\"\n\n",
+        params.name
+    );
+    // Width of each count column: its name, at least 5.
+    let widths = OpCounts::COLUMN_NAMES.map(|n| n.len().max(5));
+    let row = |first: &str, cells: [String; 7]| {
+        let mut line = format!("{first:<28}");
+        for (cell, width) in cells.iter().zip(widths) {
+            line.push_str(&format!(" {cell:>width$}"));
+        }
+        line + "\n"
+    };
+    text.push_str(&row(
+        "entry point",
+        OpCounts::COLUMN_NAMES.map(String::from),
+    ));
+    text.push_str(&format!(
+        "{}\n",
+        "-".repeat(28 + widths.iter().map(|w| w + 1).sum::<usize>())
+    ));
+    for e in entry_points(params) {
+        text.push_str(&row(&e.name, e.ops.columns().map(|n| n.to_string())));
+    }
+    text
+}
+
+/// `agile-wrist ops`: prints [`ops_table`].
+pub fn run_ops(args: &OpsArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    write_stdout(stdout, &ops_table(&params))
+}
+
+/// `agile-wrist example`: loads the robot, runs [`example::run`] and prints the report.
+pub fn run_example(args: &ExampleArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = ExampleConfig {
+        out_dir: args.out.clone(),
+        steps: args.steps,
+        engine: args.engine,
+    };
+    let output = example::run(&params, &config)?;
+    write_stdout(stdout, &report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful example run: what was run, the summary table and the
+/// files written.
+pub fn report(
+    params: &RobotParams,
+    robot: &str,
+    config: &ExampleConfig,
+    output: &ExampleOutput,
+) -> String {
+    let (t0, t1) = match (output.rows.first(), output.rows.last()) {
+        (Some(first), Some(last)) => (first.t, last.t),
+        _ => (0.0, 0.0),
+    };
+    let mut text = format!(
+        "Example motion (SPEC section 8): robot \"{}\" ({robot}), {} engine, \
+         {} instants from t = {t0} s to t = {t1} s\n\n",
+        params.name,
+        config.engine.name(),
+        output.rows.len(),
+    );
+    text.push_str(&example::format_summary(&output.summary));
+    text.push('\n');
+    for file in &output.files {
+        text.push_str(&format!("wrote {}\n", file.display()));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &[&str]) -> Result<Cli, clap::Error> {
+        Cli::try_parse_from(std::iter::once("agile-wrist").chain(args.iter().copied()))
+    }
+
+    #[test]
+    fn example_arguments_have_documented_defaults() {
+        let cli = parse(&["example", "--out", "results"]).expect("valid arguments");
+        let Command::Example(args) = cli.command else {
+            panic!("parsed as another subcommand");
+        };
+        assert_eq!(args.out, PathBuf::from("results"));
+        assert_eq!(args.steps, 200);
+        assert_eq!(args.robot, None);
+        assert_eq!(args.engine, Engine::Reference);
+    }
+
+    #[test]
+    fn example_arguments_are_parsed() {
+        let cli = parse(&[
+            "example",
+            "--out",
+            "o",
+            "--steps",
+            "20",
+            "--robot",
+            "r.toml",
+            "--engine",
+            "reference",
+        ])
+        .expect("valid arguments");
+        let Command::Example(args) = cli.command else {
+            panic!("parsed as another subcommand");
+        };
+        assert_eq!(args.steps, 20);
+        assert_eq!(args.robot, Some(PathBuf::from("r.toml")));
+    }
+
+    #[test]
+    fn zero_negative_and_unknown_values_are_rejected() {
+        for bad in [
+            &["example", "--out", "o", "--steps", "0"][..],
+            &["example", "--out", "o", "--steps", "-3"],
+            &["example", "--out", "o", "--steps", "many"],
+            &["example", "--out", "o", "--engine", "magic"],
+            &["example"],
+        ] {
+            assert!(parse(bad).is_err(), "{bad:?} accepted");
+        }
+        let message = parse(&["example", "--out", "o", "--steps", "0"])
+            .expect_err("0 steps")
+            .to_string();
+        assert!(message.contains("at least 1"), "{message}");
+    }
+
+    #[test]
+    fn steps_parser_bounds() {
+        assert_eq!(parse_steps("1"), Ok(1));
+        assert_eq!(parse_steps(" 200 "), Ok(200));
+        assert!(parse_steps(&(MAX_STEPS + 1).to_string()).is_err());
+    }
+}

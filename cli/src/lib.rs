@@ -1,0 +1,11 @@
+//! The `agile-wrist` command line: the example motion of the paper, your own motions, code
+//! generation and operation counts. A library target only so that its tests can share the
+//! file formats; nothing else depends on it.
+//!
+//! - [`cli`]: argument parsing and the subcommands;
+//! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
+//! - [`plot`]: the SVG plots.
+
+pub mod cli;
+pub mod example;
+pub mod plot;

@@ -1,0 +1,20 @@
+//! `agile-wrist`: the command line of the agile-wrist project (see `agile_wrist_cli::cli`).
+
+use std::io;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use agile_wrist_cli::cli::{self, Cli};
+
+fn main() -> ExitCode {
+    // Usage errors, --help and --version are handled by clap (exit codes 2, 0, 0).
+    let cli = Cli::parse();
+    match cli::run(&cli, &mut io::stdout().lock()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("agile-wrist: error: {error}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,42 @@
+//! Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
+//!
+//! The model is described in the repository's `docs/model.md` (cited below as "model
+//! section N"): conventions, equations, the example robot and motion, and the checks.
+//!
+//! - [`reference`](mod@reference): the plain nalgebra implementation of the model, written to
+//!   be read next to the paper, and the yardstick for everything else;
+//! - [`generated`](mod@generated): safe wrappers over the generated straight-line code of the
+//!   example robot (`agile-wrist-generated`), with the same results and errors as the
+//!   reference;
+//! - [`platform`]: the platform motion (orientation, angular velocity and acceleration) and
+//!   its construction from Euler angles, a nalgebra `UnitQuaternion` or `Rotation3`;
+//! - [`trajectory`]: the example motion (model section 8) and motions sampled over time;
+//! - [`validity`]: the decision, shared by both engines, that turns validity figures into
+//!   [`ModelError`]s.
+//!
+//! This crate depends on nalgebra, the robot parameters and the generated code only: the
+//! command line, plots, reports and the generator live in crates of their own.
+//!
+//! ```
+//! use agile_wrist::{generated, reference, DynamicModel, PlatformMotion, RobotParams};
+//! let motion = PlatformMotion::from_euler([0.1, 0.05, 0.02], [0.3, 0.1, 0.0], [0.0, 0.0, 1.0]);
+//! let fast = generated::inverse_dynamics(&motion, DynamicModel::Complete)?;
+//! let slow = reference::inverse_dynamics(&RobotParams::agile_wrist(), &motion, DynamicModel::Complete)?;
+//! for i in 0..3 {
+//!     approx::assert_relative_eq!(fast.tau[i], slow.tau[i], max_relative = 1e-12);
+//! }
+//! # Ok::<(), agile_wrist::ModelError>(())
+//! ```
+
+pub mod error;
+pub mod generated;
+pub mod joints;
+pub mod platform;
+pub mod reference;
+pub mod trajectory;
+pub mod validity;
+
+pub use agile_wrist_params as params;
+pub use agile_wrist_params::{Body, DynamicModel, Leg, RobotParams};
+pub use error::ModelError;
+pub use platform::PlatformMotion;

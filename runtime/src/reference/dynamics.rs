@@ -1,0 +1,153 @@
+//! Inverse dynamics by the principle of virtual work (SPEC section 6).
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::kinematics::{kinematics, Kinematics};
+use crate::error::ModelError;
+use crate::validity::finite;
+use crate::{Body, DynamicModel, Leg, PlatformMotion, RobotParams};
+
+/// Actuator torques and powers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamics {
+    /// tau_i: torque of motor i on its proximal link about +z1 \[N m\], legs A, B, C.
+    pub tau: Vector3<f64>,
+    /// p_i = tau_i omega10_i \[W\].
+    pub power: Vector3<f64>,
+    /// omega10_i, actuator rates \[rad/s\].
+    pub omega10: Vector3<f64>,
+}
+
+/// What a body is, for the virtual-work projection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyKind {
+    /// Proximal link T1 of a leg.
+    Proximal(Leg),
+    /// Distal link T2 of a leg.
+    Distal(Leg),
+    /// The moving platform.
+    Platform,
+}
+
+/// One rigid body of a dynamic model in its current state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyState {
+    /// Which body this is.
+    pub kind: BodyKind,
+    /// Mass, centre of mass and inertia in the body frame.
+    pub body: Body,
+    /// a_b0: T0 -> body frame.
+    pub rotation: Matrix3<f64>,
+    /// Angular velocity w_b, T0 components \[rad/s\].
+    pub w: Vector3<f64>,
+    /// Angular acceleration e_b, T0 components \[rad/s^2\].
+    pub e: Vector3<f64>,
+}
+
+impl BodyState {
+    /// Inertia tensor about O in T0 components: J = a_b0^T J_b a_b0 \[kg m^2\].
+    pub fn inertia_world(&self) -> Matrix3<f64> {
+        let j_b = Matrix3::from_fn(|i, k| self.body.inertia[i][k]);
+        self.rotation.transpose() * j_b * self.rotation
+    }
+
+    /// Centre of mass in T0 components: c = a_b0^T c_b \[m\].
+    pub fn com_world(&self) -> Vector3<f64> {
+        self.rotation.transpose() * Vector3::from(self.body.com)
+    }
+
+    /// M_b = J e_b + w_b x (J w_b) - c x (m_b g), T0 components \[N m\]: the moment about O
+    /// the body needs (inertia minus gravity).
+    pub fn required_moment(&self, gravity: &Vector3<f64>) -> Vector3<f64> {
+        let j = self.inertia_world();
+        let c = self.com_world();
+        j * self.e + self.w.cross(&(j * self.w)) - c.cross(&(gravity * self.body.mass))
+    }
+}
+
+/// The bodies of `model` in the state `kin`: 3 proximal, 3 distal and the platform for the
+/// complete model; 3 augmented proximal links and the augmented platform for the simplified.
+pub fn bodies(params: &RobotParams, kin: &Kinematics, model: DynamicModel) -> Vec<BodyState> {
+    let (proximal, platform) = match model {
+        DynamicModel::Complete => (params.proximal.clone(), params.platform.clone()),
+        DynamicModel::Simplified => (params.simplified_proximal(), params.simplified_platform()),
+    };
+    let mut out = Vec::with_capacity(7);
+    for leg in Leg::ALL {
+        let (pos, mot) = (&kin.positions.legs[leg.index()], &kin.legs[leg.index()]);
+        out.push(BodyState {
+            kind: BodyKind::Proximal(leg),
+            body: proximal.clone(),
+            rotation: pos.a_10,
+            w: mot.w_world[0],
+            e: mot.e_world[0],
+        });
+        if model == DynamicModel::Complete {
+            out.push(BodyState {
+                kind: BodyKind::Distal(leg),
+                body: params.distal.clone(),
+                rotation: pos.a_20,
+                w: mot.w_world[1],
+                e: mot.e_world[1],
+            });
+        }
+    }
+    out.push(BodyState {
+        kind: BodyKind::Platform,
+        body: platform,
+        rotation: kin.platform.r,
+        w: kin.platform.w,
+        e: kin.platform.e,
+    });
+    out
+}
+
+/// Actuator torques and powers for the platform motion `motion`.
+///
+/// Virtual work: `K^T tau = M_P + sum_i (G1_i^T M_1i + G2_i^T M_2i)`, with
+/// `G1 = z1 K_i` and `G2 = G1 + z2 (z3 x z1)^T / det Z`.
+pub fn inverse_dynamics(
+    params: &RobotParams,
+    motion: &PlatformMotion,
+    model: DynamicModel,
+) -> Result<Dynamics, ModelError> {
+    let kin = kinematics(params, motion)?;
+    let gravity = Vector3::from(params.gravity);
+    let mut rhs = Vector3::zeros();
+    for b in bodies(params, &kin, model) {
+        let projection = match b.kind {
+            BodyKind::Platform => Matrix3::identity(),
+            BodyKind::Proximal(leg) => g1(&kin, leg),
+            BodyKind::Distal(leg) => g2(&kin, leg),
+        };
+        rhs += projection.transpose() * b.required_moment(&gravity);
+    }
+    let k_t_inv = kin
+        .k_matrix
+        .transpose()
+        .try_inverse()
+        .ok_or(ModelError::ParallelSingular)?;
+    let tau = k_t_inv * rhs;
+    let omega10 = Vector3::from_fn(|i, _| kin.legs[i].omega.x);
+    let power = tau.component_mul(&omega10);
+    finite(tau.into())?;
+    finite(power.into())?;
+    Ok(Dynamics {
+        tau,
+        power,
+        omega10,
+    })
+}
+
+/// G1 = z1 K_i: maps a virtual platform rotation to the virtual rotation of the proximal link.
+fn g1(kin: &Kinematics, leg: Leg) -> Matrix3<f64> {
+    let [z1, _, _] = kin.positions.legs[leg.index()].axes();
+    z1 * kin.k_matrix.row(leg.index())
+}
+
+/// G2 = G1 + z2 (z3 x z1)^T / det Z: the same for the distal link.
+fn g2(kin: &Kinematics, leg: Leg) -> Matrix3<f64> {
+    let [z1, z2, z3] = kin.positions.legs[leg.index()].axes();
+    let det_z = kin.legs[leg.index()].det_z;
+    g1(kin, leg) + z2 * z3.cross(&z1).transpose() / det_z
+}

@@ -1,0 +1,15 @@
+//! The reference implementation of SPEC.md, written to be read next to the paper, not to be
+//! fast: nalgebra matrices, real trigonometry, the recursive relations as written.
+//!
+//! - [`positions`]: inverse kinematics (SPEC section 4);
+//! - [`kinematics`](mod@kinematics): joint rates and accelerations, body angular velocities (SPEC section 5);
+//! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (SPEC section 6).
+
+pub mod dynamics;
+pub mod kinematics;
+pub mod positions;
+
+pub use crate::DynamicModel;
+pub use dynamics::{bodies, inverse_dynamics, BodyKind, BodyState, Dynamics};
+pub use kinematics::{kinematics, Kinematics, LegMotion};
+pub use positions::{inverse_kinematics, LegPosition, Positions};

@@ -1,0 +1,90 @@
+//! Turns the validity figures of the branch-free generated code into typed errors.
+//!
+//! The generated functions never branch: they always return numbers, together with the
+//! figures below. This module applies the same tests, in the same order and with the same
+//! thresholds, as the reference implementation, so both report the same error for an input.
+
+use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE, PARALLEL_SINGULARITY_TOLERANCE};
+use crate::Leg;
+
+/// The validity figures every generated entry point with rates reports, per leg A, B, C:
+/// reach margins rho^2 - D^2, rho^2, det Z and det K (model sections 4 and 5). The generated
+/// crate's own type, so that the figures have one name everywhere.
+pub use agile_wrist_generated::Validity;
+
+/// Checks the reach figures of inverse kinematics, leg by leg: `LegSingular` when rho and |D|
+/// are both below `LEG_SINGULARITY_TOLERANCE` (the platform axis on the actuator axis), then
+/// `Unreachable` when `rho^2 - D^2 < 0`.
+///
+/// NaN figures count as singular: a NaN figure means a degenerate state.
+///
+/// ```
+/// use agile_wrist::{validity::check_reach, Leg, ModelError};
+/// assert_eq!(check_reach(&[0.5, 0.5, 0.5], &[1.0, 1.0, 1.0]), Ok(()));
+/// assert_eq!(
+///     check_reach(&[0.5, -0.1, 0.5], &[1.0, 1.0, 1.0]),
+///     Err(ModelError::Unreachable { leg: Leg::B })
+/// );
+/// ```
+pub fn check_reach(reach: &[f64; 3], rho_sq: &[f64; 3]) -> Result<(), ModelError> {
+    for leg in Leg::ALL {
+        let i = leg.index();
+        let tol_sq = LEG_SINGULARITY_TOLERANCE * LEG_SINGULARITY_TOLERANCE;
+        // D^2 = rho^2 - (rho^2 - D^2).
+        let d_sq = rho_sq[i] - reach[i];
+        if below(rho_sq[i], tol_sq) && below(d_sq, tol_sq) {
+            return Err(ModelError::LegSingular { leg });
+        }
+        if reach[i] < 0.0 {
+            return Err(ModelError::Unreachable { leg });
+        }
+    }
+    Ok(())
+}
+
+/// Checks all figures: [`check_reach`], then per leg `LegSingular` when
+/// `|det Z| < LEG_SINGULARITY_TOLERANCE`, then `ParallelSingular` when
+/// `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`.
+///
+/// ```
+/// use agile_wrist::validity::{check, Validity};
+/// use agile_wrist::{Leg, ModelError};
+/// let ok = Validity { reach: [0.5; 3], rho_sq: [1.0; 3], det_z: [0.9; 3], det_k: 1.2 };
+/// assert_eq!(check(&ok), Ok(()));
+/// let singular = Validity { det_z: [0.9, 0.9, 1e-9], ..ok };
+/// assert_eq!(check(&singular), Err(ModelError::LegSingular { leg: Leg::C }));
+/// ```
+pub fn check(v: &Validity) -> Result<(), ModelError> {
+    check_reach(&v.reach, &v.rho_sq)?;
+    for leg in Leg::ALL {
+        if below(v.det_z[leg.index()].abs(), LEG_SINGULARITY_TOLERANCE) {
+            return Err(ModelError::LegSingular { leg });
+        }
+    }
+    let scaled = v.det_k * v.det_z[0] * v.det_z[1] * v.det_z[2];
+    if below(scaled.abs(), PARALLEL_SINGULARITY_TOLERANCE) {
+        return Err(ModelError::ParallelSingular);
+    }
+    Ok(())
+}
+
+/// `x < threshold`, with NaN counting as below: a NaN figure means a degenerate state.
+fn below(x: f64, threshold: f64) -> bool {
+    x.is_nan() || x < threshold
+}
+
+/// `Ok(values)` when every value is finite, else `Overflow`: the last guard, so that no NaN or
+/// infinity ever leaves an engine.
+///
+/// ```
+/// use agile_wrist::{validity::finite, ModelError};
+/// assert_eq!(finite([1.0, 2.0]), Ok([1.0, 2.0]));
+/// assert_eq!(finite([1.0, f64::INFINITY]), Err(ModelError::Overflow));
+/// ```
+pub fn finite<const N: usize>(values: [f64; N]) -> Result<[f64; N], ModelError> {
+    if values.iter().all(|x| x.is_finite()) {
+        Ok(values)
+    } else {
+        Err(ModelError::Overflow)
+    }
+}

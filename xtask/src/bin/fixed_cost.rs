@@ -1,0 +1,185 @@
+//! Fixed cost of the generated code: evaluates the generated entry points at one of several
+//! very different states, chosen on the command line, so that each state runs in its own
+//! process and an instruction counter (callgrind) can compare them.
+//!
+//! ```text
+//! cargo build --release -p xtask --bin fixed-cost
+//! target/release/fixed-cost --list            # the states, one a line
+//! target/release/fixed-cost --fingerprint     # of the generated code built in
+//! target/release/fixed-cost STATE [ENTRY]     # ENTRY: one entry point, or all
+//! ```
+//!
+//! Every entry point is called through an `#[inline(never)]` function named
+//! `measured_<entry point>`, with inputs and outputs through `black_box`, so that callgrind can
+//! count the instructions of that call alone (`--toggle-collect=*measured_<entry point>*`).
+//! `scripts/fixed-cost.sh` runs the whole measurement.
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::process::ExitCode;
+
+use agile_wrist::generated::row_major;
+use agile_wrist::PlatformMotion;
+use agile_wrist_generated as gen;
+
+/// A named input state, given by Euler angles \[rad\] and their derivatives \[rad/s, rad/s^2\].
+struct NamedState {
+    name: &'static str,
+    description: &'static str,
+    alpha: [f64; 3],
+    alpha_dot: [f64; 3],
+    alpha_ddot: [f64; 3],
+}
+
+const STATES: [NamedState; 6] = [
+    NamedState {
+        name: "home",
+        description: "home pose (R = I), at rest",
+        alpha: [0.0; 3],
+        alpha_dot: [0.0; 3],
+        alpha_ddot: [0.0; 3],
+    },
+    NamedState {
+        name: "tilted",
+        description: "tilted pose (0.3, -0.2, 0.1) rad, moderate rates and accelerations",
+        alpha: [0.3, -0.2, 0.1],
+        alpha_dot: [0.5, -0.4, 0.3],
+        alpha_ddot: [2.0, -3.0, 1.0],
+    },
+    NamedState {
+        name: "tilted-far",
+        description: "far tilted pose (1.2, -0.9, 2.0) rad, rates and accelerations",
+        alpha: [1.2, -0.9, 2.0],
+        alpha_dot: [-1.0, 1.5, 0.8],
+        alpha_ddot: [-10.0, 5.0, 15.0],
+    },
+    NamedState {
+        name: "high-rates",
+        description:
+            "small tilt, rates (30, -25, 40) rad/s, accelerations (500, -400, 300) rad/s^2",
+        alpha: [0.2, 0.1, -0.3],
+        alpha_dot: [30.0, -25.0, 40.0],
+        alpha_ddot: [500.0, -400.0, 300.0],
+    },
+    NamedState {
+        name: "near-singular",
+        description: "pitch pi - 1e-3 rad: leg C nearly stretched, det Z_C about -7e-4",
+        alpha: [0.0, PI - 1e-3, 0.0],
+        alpha_dot: [0.3, -0.2, 0.1],
+        alpha_ddot: [1.0, -1.0, 2.0],
+    },
+    NamedState {
+        name: "zero-motion",
+        description: "tilted pose (0.4, -0.3, 0.2) rad with w = e = 0 exactly",
+        alpha: [0.4, -0.3, 0.2],
+        alpha_dot: [0.0; 3],
+        alpha_ddot: [0.0; 3],
+    },
+];
+
+/// The entry points, in the order of the generated file.
+const ENTRY_POINTS: [&str; 4] = [
+    "inverse_kinematics",
+    "kinematics",
+    "inverse_dynamics_complete",
+    "inverse_dynamics_simplified",
+];
+
+#[inline(never)]
+fn measured_inverse_kinematics(r: &[f64; 9]) -> gen::InverseKinematics {
+    gen::inverse_kinematics(r)
+}
+
+#[inline(never)]
+fn measured_kinematics(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> gen::Kinematics {
+    gen::kinematics(r, w, e)
+}
+
+#[inline(never)]
+fn measured_inverse_dynamics_complete(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> gen::Dynamics {
+    gen::inverse_dynamics_complete(r, w, e)
+}
+
+#[inline(never)]
+fn measured_inverse_dynamics_simplified(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> gen::Dynamics {
+    gen::inverse_dynamics_simplified(r, w, e)
+}
+
+/// Evaluates `entry` at `(r, w, e)` once and returns a line describing the result.
+fn evaluate(entry: &str, r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Option<String> {
+    let (r, w, e) = (black_box(r), black_box(w), black_box(e));
+    let line = match entry {
+        "inverse_kinematics" => {
+            let out = black_box(measured_inverse_kinematics(r));
+            format!("phi10 {:?}, reach {:?}", out.phi10, out.reach)
+        }
+        "kinematics" => {
+            let out = black_box(measured_kinematics(r, w, e));
+            format!("omega10 {:?}, det Z {:?}", out.omega10, out.validity.det_z)
+        }
+        "inverse_dynamics_complete" => {
+            let out = black_box(measured_inverse_dynamics_complete(r, w, e));
+            format!("tau {:?}, det K {:e}", out.tau, out.validity.det_k)
+        }
+        "inverse_dynamics_simplified" => {
+            let out = black_box(measured_inverse_dynamics_simplified(r, w, e));
+            format!("tau {:?}, det K {:e}", out.tau, out.validity.det_k)
+        }
+        _ => return None,
+    };
+    Some(line)
+}
+
+fn usage() -> String {
+    let states: Vec<&str> = STATES.iter().map(|s| s.name).collect();
+    format!(
+        "usage: fixed_cost --list | --fingerprint | STATE [ENTRY]\n  STATE: {}\n  ENTRY: {} or all (default)",
+        states.join(", "),
+        ENTRY_POINTS.join(", ")
+    )
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (state, entry) = match args.as_slice() {
+        ["--list"] => {
+            for s in &STATES {
+                println!("{}\t{}", s.name, s.description);
+            }
+            return ExitCode::SUCCESS;
+        }
+        ["--fingerprint"] => {
+            println!("{}", xtask::report::generated_fingerprint());
+            return ExitCode::SUCCESS;
+        }
+        [state] => (*state, "all"),
+        [state, entry] => (*state, *entry),
+        _ => {
+            eprintln!("{}", usage());
+            return ExitCode::from(2);
+        }
+    };
+    let Some(state) = STATES.iter().find(|s| s.name == state) else {
+        eprintln!("unknown state `{state}`\n{}", usage());
+        return ExitCode::from(2);
+    };
+    let entries: Vec<&str> = if entry == "all" {
+        ENTRY_POINTS.to_vec()
+    } else {
+        vec![entry]
+    };
+    let motion = PlatformMotion::from_euler(state.alpha, state.alpha_dot, state.alpha_ddot);
+    let (r, w, e) = (row_major(&motion.r), motion.w.into(), motion.e.into());
+    println!("state {}: {}", state.name, state.description);
+    for entry in entries {
+        match evaluate(entry, &r, &w, &e) {
+            Some(line) => println!("  {entry}: {line}"),
+            None => {
+                eprintln!("unknown entry point `{entry}`\n{}", usage());
+                return ExitCode::from(2);
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,11 @@
+//! Development tools of the agile-wrist workspace, run as `cargo xtask <command>` (an alias
+//! in `.cargo/config.toml`). Never a dependency of a library.
+//!
+//! - [`checked_in`]: the derived files kept in the repository (generated code, robot files);
+//! - [`report`]: the benchmark report `BENCHMARKS.md`.
+//!
+//! The fixed-cost probe (`src/bin/fixed_cost.rs`) is run under callgrind by
+//! `scripts/fixed-cost.sh`.
+
+pub mod checked_in;
+pub mod report;

@@ -1,0 +1,72 @@
+//! `cargo xtask`: the development tools of the workspace (see the `xtask` library).
+
+use std::io::{self, Write as _};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use agile_wrist_codegen::{ensure_file_contents, FileStatus, Update};
+use clap::{Parser, Subcommand};
+
+use xtask::checked_in;
+use xtask::report::{self, ReportArgs};
+
+/// Development tools of the agile-wrist workspace.
+#[derive(Debug, Parser)]
+#[command(name = "cargo xtask", about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Write the benchmark report (BENCHMARKS.md) from criterion's saved estimates
+    /// (run `cargo bench -p agile-wrist` first).
+    Report(ReportArgs),
+    /// Rewrite the checked-in derived files (generated code, robot files) that are stale.
+    Regenerate,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Report(args) => run_report(args),
+        Command::Regenerate => regenerate(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("xtask: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_report(args: &ReportArgs) -> Result<(), String> {
+    let rendered = report::make(args).map_err(|e| e.to_string())?;
+    match &args.out {
+        None => io::stdout()
+            .write_all(rendered.text.as_bytes())
+            .map_err(|e| format!("cannot write to stdout: {e}")),
+        Some(out) => {
+            ensure_file_contents(out, &rendered.text, Update::Write).map_err(|e| e.to_string())?;
+            println!("wrote {} ({})", out.display(), rendered.summary);
+            Ok(())
+        }
+    }
+}
+
+fn regenerate() -> Result<(), String> {
+    let root = checked_in::workspace_root();
+    for file in checked_in::files() {
+        let path: PathBuf = root.join(&file.path);
+        let status = ensure_file_contents(&path, &file.contents, Update::Write)
+            .map_err(|e| e.to_string())?;
+        let verb = match status {
+            FileStatus::Unchanged => "unchanged",
+            FileStatus::Written => "wrote",
+        };
+        println!("{verb} {}", file.path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,175 @@
+//! `cargo xtask report`, run as a developer would: without saved estimates it names the command to
+//! run and exits with code 1 (no panic); with a criterion folder it writes the markdown report.
+
+use std::fs;
+use std::path::Path;
+
+use std::process::{Command, Output};
+
+/// Runs the built `xtask` binary with `args`.
+fn xtask(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(args)
+        .output()
+        .expect("run xtask")
+}
+
+/// Bytes of stdout or stderr as text.
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A fresh temporary folder, removed when dropped.
+fn temp_dir(_name: &str) -> tempfile::TempDir {
+    tempfile::tempdir().expect("create a temporary folder")
+}
+
+/// Writes `<dir>/<group>/<id>/new/estimates.json` as criterion 0.8 does, mean `mean` ns.
+fn write_estimates(dir: &Path, group: &str, id: &str, mean: f64) {
+    let folder = dir.join(group).join(id).join("new");
+    fs::create_dir_all(&folder).expect("create estimates folder");
+    let json = format!(
+        r#"{{"mean":{{"confidence_interval":{{"confidence_level":0.95,"lower_bound":{lo},"upper_bound":{hi}}},"point_estimate":{mean},"standard_error":0.5}},"median":{{"confidence_interval":{{"confidence_level":0.95,"lower_bound":{lo},"upper_bound":{hi}}},"point_estimate":{mean},"standard_error":0.2}},"median_abs_dev":{{"confidence_interval":{{"confidence_level":0.95,"lower_bound":0.1,"upper_bound":0.5}},"point_estimate":0.3,"standard_error":0.1}},"slope":{{"confidence_interval":{{"confidence_level":0.95,"lower_bound":{lo},"upper_bound":{hi}}},"point_estimate":{mean},"standard_error":0.4}},"std_dev":{{"confidence_interval":{{"confidence_level":0.95,"lower_bound":1.0,"upper_bound":3.0}},"point_estimate":2.0,"standard_error":0.5}}}}"#,
+        lo = mean - 1.0,
+        hi = mean + 1.0,
+    );
+    fs::write(folder.join("estimates.json"), json).expect("write estimates");
+}
+
+/// A criterion folder with every benchmark the report reads.
+fn write_fixture(dir: &Path) {
+    for (group, generated, reference) in [
+        ("inverse_kinematics", 50.0, 950.0),
+        ("kinematics", 180.0, 1430.0),
+        ("inverse_dynamics_complete", 90.0, 1890.0),
+        ("inverse_dynamics_simplified", 57.0, 1870.0),
+        ("example_motion", 88.0, 1800.0),
+    ] {
+        write_estimates(dir, group, "generated", generated);
+        write_estimates(dir, group, "reference", reference);
+    }
+    write_estimates(dir, "wrapper_overhead", "raw", 90.0);
+    write_estimates(dir, "wrapper_overhead", "wrapper", 120.0);
+}
+
+#[test]
+fn report_without_estimates_names_the_bench_command_and_fails() {
+    let dir = temp_dir("empty");
+    let out = dir.path().join("BENCHMARKS.md");
+    let criterion = dir.path().join("criterion");
+    fs::create_dir_all(&criterion).expect("create empty criterion folder");
+    let output = xtask(&[
+        "report",
+        "--criterion-dir",
+        criterion.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for expected in [
+        "no saved criterion estimates",
+        "inverse_dynamics_complete/generated",
+        "`cargo bench -p agile-wrist --bench entry_points`",
+        "`cargo bench -p agile-wrist --bench example_motion`",
+        "`cargo bench -p agile-wrist --bench wrapper_overhead`",
+    ] {
+        assert!(
+            stderr.contains(expected),
+            "missing {expected:?} in {stderr}"
+        );
+    }
+    assert!(!out.exists(), "a report was written without estimates");
+}
+
+#[test]
+fn report_with_some_estimates_missing_names_only_their_bench() {
+    let dir = temp_dir("partial");
+    write_fixture(dir.path());
+    fs::remove_dir_all(dir.path().join("wrapper_overhead")).expect("remove one group");
+    let output = xtask(&[
+        "report",
+        "--criterion-dir",
+        dir.path().to_str().expect("utf-8 path"),
+    ]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
+    assert!(
+        stderr.contains("`cargo bench -p agile-wrist --bench wrapper_overhead`"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("--bench entry_points"), "{stderr}");
+}
+
+#[test]
+fn report_from_fixture_estimates_writes_the_table_and_targets() {
+    let dir = temp_dir("fixture");
+    let criterion = dir.path().join("criterion");
+    write_fixture(&criterion);
+    let fixed_cost = dir.path().join("fixed-cost.tsv");
+    fs::write(
+        &fixed_cost,
+        "# valgrind: valgrind-3.19.0\n\
+         entry\tstate\tcode_ir\tlibm_ir\ttotal_ir\tdescription\n\
+         inverse_dynamics_complete\thome\t1115\t0\t1115\thome pose, at rest\n\
+         inverse_dynamics_complete\ttilted\t1115\t0\t1115\ttilted pose\n",
+    )
+    .expect("write fixed-cost table");
+    let out = dir.path().join("BENCHMARKS.md");
+    let output = xtask(&[
+        "report",
+        "--criterion-dir",
+        criterion.to_str().expect("utf-8 path"),
+        "--fixed-cost",
+        fixed_cost.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    let stdout = text(&output.stdout);
+    assert!(output.status.success(), "stderr: {}", text(&output.stderr));
+    assert!(stdout.contains("wrote "), "{stdout}");
+    assert!(stdout.contains("targets met:"), "{stdout}");
+    let md = fs::read_to_string(&out).expect("report written");
+    for expected in [
+        "# Benchmarks",
+        "cargo bench",
+        "scripts/fixed-cost.sh",
+        "cargo xtask report --out BENCHMARKS.md",
+        "| entry point | add/sub | mul | div | neg | arithmetic | sqrt | atan2 | generated [ns/call]",
+        "| (a) speed-up, complete inverse dynamics | generated at least 20x faster than the reference | 21.0x | yes |",
+        "| (d) time per call, complete | under 150 ns | 90.0 ns | yes |",
+        "quoted, not measured by us",
+        "| `inverse_dynamics_complete` | 2 | 1115 | yes | 0 |",
+        "logical CPUs",
+        "rustc",
+    ] {
+        assert!(md.contains(expected), "missing {expected:?} in\n{md}");
+    }
+    // The complete entry point's row carries the generated and reference times, the speed-up
+    // and the wrapper overhead (120 - 90 ns).
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| `inverse_dynamics_complete` |") && l.contains("x |"))
+        .unwrap_or_else(|| panic!("no row for the complete model in\n{md}"));
+    for cell in ["| 90.0 |", "| 1890.0 |", "| 21.0x |", "| +30.0 |"] {
+        assert!(row.contains(cell), "missing {cell:?} in {row}");
+    }
+}
+
+#[test]
+fn report_without_fixed_cost_table_says_how_to_make_it() {
+    let dir = temp_dir("no-fixed-cost");
+    write_fixture(dir.path());
+    let missing = dir.path().join("no-such.tsv");
+    let output = xtask(&[
+        "report",
+        "--criterion-dir",
+        dir.path().to_str().expect("utf-8 path"),
+        "--fixed-cost",
+        missing.to_str().expect("utf-8 path"),
+    ]);
+    assert!(output.status.success(), "stderr: {}", text(&output.stderr));
+    let md = text(&output.stdout);
+    assert!(md.contains("Run `scripts/fixed-cost.sh`"), "{md}");
+}
