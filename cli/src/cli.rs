@@ -271,7 +271,7 @@ pub fn report(
         _ => (0.0, 0.0),
     };
     let mut text = format!(
-        "Example motion (SPEC section 8): robot \"{}\" ({robot}), {} engine, \
+        "Example motion (docs/model.md section 8): robot \"{}\" ({robot}), {} engine, \
          {} instants from t = {t0} s to t = {t1} s\n\n",
         params.name,
         config.engine.name(),

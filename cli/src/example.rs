@@ -1,4 +1,4 @@
-//! The example of the paper (SPEC section 8): the Agile Wrist follows the example Euler-angle
+//! The example of the paper (docs/model.md section 8): the Agile Wrist follows the example Euler-angle
 //! motion; every instant gives the actuated joint angles, rates and accelerations and the
 //! torques and powers of the complete and the simplified dynamic model.
 //!
@@ -20,7 +20,7 @@ use crate::plot::{self, ComparisonPlot, PlotError};
 ///
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, clap::ValueEnum)]
 pub enum Engine {
-    /// The nalgebra reference implementation of SPEC.md, written to be read next to the paper.
+    /// The nalgebra reference implementation of docs/model.md, written to be read next to the paper.
     #[default]
     Reference,
     /// The generated straight-line code of `agile-wrist-generated` (see `agile_wrist::generated`);
@@ -447,7 +447,7 @@ pub const TORQUE_FILE: &str = "torques.svg";
 /// File name of the power plot.
 pub const POWER_FILE: &str = "powers.svg";
 
-/// Runs the example motion of SPEC section 8 for `params` and writes [`CSV_FILE`],
+/// Runs the example motion of docs/model.md section 8 for `params` and writes [`CSV_FILE`],
 /// [`TORQUE_FILE`] and [`POWER_FILE`] into `config.out_dir`.
 ///
 /// Everything is computed (and every plot drawn) before the first file is written, so a model

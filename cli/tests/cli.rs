@@ -162,7 +162,7 @@ fn time_runs_from_zero_to_one_and_starts_at_the_home_pose() {
     }
     assert_eq!(rows[0][0], 0.0);
     assert_eq!(rows[20][0], 1.0);
-    // SPEC section 4: at R = identity phi10 = -pi/4 for every leg; the motion starts at rest.
+    // docs/model.md section 4: at R = identity phi10 = -pi/4 for every leg; the motion starts at rest.
     for (leg, phi10) in ["A", "B", "C"].iter().zip(&rows[0][1..4]) {
         assert!(
             (phi10 + PI / 4.0).abs() < 1e-12,

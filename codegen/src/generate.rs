@@ -108,7 +108,7 @@ fn build_model(params: &RobotParams) -> Model {
     let angle = |k: usize| ids(angles.map(|a| a[k]));
     functions.push(Function {
         name: "inverse_kinematics".into(),
-        doc: "Inverse kinematics (SPEC section 4): the nine joint angles \\[rad\\] in (-pi, pi], \
+        doc: "Inverse kinematics (docs/model.md section 4): the nine joint angles \\[rad\\] in (-pi, pi], \
               with the reach margins rho^2 - D^2 and rho^2 of every leg."
             .into(),
         args: vec![arg_r()],
@@ -130,7 +130,7 @@ fn build_model(params: &RobotParams) -> Model {
     let acc = |k: usize| ids(mech.rates.map(|r| r.epsilon[k]));
     functions.push(Function {
         name: "kinematics".into(),
-        doc: "Inverse kinematics of positions, velocities and accelerations (SPEC sections 4-5): \
+        doc: "Inverse kinematics of positions, velocities and accelerations (docs/model.md sections 4-5): \
               angles \\[rad\\], rates \\[rad/s\\] and accelerations \\[rad/s^2\\] of all nine joints."
             .into(),
         args: vec![arg_r(), arg_w(), arg_e()],
@@ -168,7 +168,7 @@ fn build_model(params: &RobotParams) -> Model {
         functions.push(Function {
             name: name.into(),
             doc: format!(
-                "Inverse dynamics by virtual work (SPEC section 6), {what}: actuator torques \
+                "Inverse dynamics by virtual work (docs/model.md section 6), {what}: actuator torques \
                  \\[N m\\], powers \\[W\\] and rates \\[rad/s\\]."
             ),
             args: vec![arg_r(), arg_w(), arg_e()],
@@ -193,7 +193,7 @@ fn build_model(params: &RobotParams) -> Model {
 /// The output types of the generated functions.
 fn output_types() -> TokenStream {
     quote! {
-        /// Figures from which a caller decides whether a result is valid (SPEC sections 4-5).
+        /// Figures from which a caller decides whether a result is valid (docs/model.md sections 4-5).
         #[repr(C)]
         #[derive(Clone, Copy, Debug, Default, PartialEq)]
         pub struct Validity {

@@ -1,6 +1,6 @@
-//! The model of SPEC.md as symbolic expressions: the three legs expanded into one graph.
+//! The model of docs/model.md as symbolic expressions: the three legs expanded into one graph.
 //!
-//! The formulas are those of SPEC sections 4-6, rearranged so that the generated code needs
+//! The formulas are those of docs/model.md sections 4-6, rearranged so that the generated code needs
 //! no trigonometry and few operations. Every rearrangement is an identity of the unit vectors
 //! of a leg, written next to the code; the reference implementation in the runtime crate does
 //! not share them, so the tests that compare the two check them.
@@ -119,7 +119,7 @@ pub struct LegPosition<'g> {
     pub inv_abs_det_z: Expr<'g>,
 }
 
-/// Inverse kinematics of leg `leg` (SPEC section 4), trigonometry-free.
+/// Inverse kinematics of leg `leg` (docs/model.md section 4), trigonometry-free.
 ///
 /// With `d = D / sin(beta)`, `P = p_x^2 + p_y^2` and `S = sqrt(P - d^2)`, the solution
 /// `phi10 = atan2(B, A) + m acos(D / rho)` has
@@ -234,7 +234,7 @@ pub fn leg_angles<'g>(
     [s10.atan2(c10), s21.atan2(c21), s32.atan2(c32)]
 }
 
-/// Rates and accelerations of one leg (SPEC section 5), by Cramer's rule on
+/// Rates and accelerations of one leg (docs/model.md section 5), by Cramer's rule on
 /// `Z omega = w` with the cofactor rows `n1 = z2 x z3`, `n2 = z3 x z1`,
 /// `n3 = z1 x z2 = sin(beta) y1`: `omega_k = n_k . w / det Z`.
 ///
@@ -272,7 +272,7 @@ fn signed_cross<'g>(sigma: f64, a: Vec3<'g>, b: Vec3<'g>) -> Vec3<'g> {
 /// - `dn3/dt = omega10 (cos(beta) z1 - z2)`,
 /// - `d(det Z)/dt = z1 . dn1/dt = omega10 (cos(beta) p_z - cos(gamma)) + cos(gamma) z1.w - p_z z2.w`.
 ///
-/// This is an independent route to SPEC's `Z epsilon = e - omega21 (w_10 x z2) - omega32
+/// This is an independent route to the model document's `Z epsilon = e - omega21 (w_10 x z2) - omega32
 /// (w_20 x z3)`; epsilon10 needs no elbow rate, which keeps the simplified model small.
 pub fn leg_rates<'g>(
     params: &RobotParams,
@@ -371,7 +371,7 @@ impl<'g> Mechanism<'g> {
     }
 }
 
-/// Inverse dynamics by virtual work (SPEC section 6), rearranged.
+/// Inverse dynamics by virtual work (docs/model.md section 6), rearranged.
 ///
 /// With `s_i = z1 . (M_1 + M_2)` and `t_i = z2 . M_2`, the virtual-work equation
 /// `K^T tau = M_P + sum_i (K_i^T s_i + (z3 x z1) t_i / det Z_i)` and `K_i = n1_i / det Z_i`

@@ -1,4 +1,4 @@
-//! Rigid bodies of SPEC sections 6 and 7: thin arcs, disc platforms, added point masses.
+//! Rigid bodies of docs/model.md sections 6 and 7: thin arcs, disc platforms, added point masses.
 //!
 //! Every inertia tensor here is about the centre of rotation O, in the body's own frame,
 //! row-major, \[kg m^2\].
@@ -31,7 +31,7 @@ fn add(a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
 }
 
 impl Body {
-    /// A homogeneous thin circular arc (SPEC section 7): mass `mass` \[kg\], radius `radius` \[m\],
+    /// A homogeneous thin circular arc (docs/model.md section 7): mass `mass` \[kg\], radius `radius` \[m\],
     /// angle `angle` \[rad\], in the x-z plane of its frame from z towards x.
     ///
     /// The arc is the set of points r (sin s, 0, cos s), s in [0, t], so
@@ -59,7 +59,7 @@ impl Body {
         }
     }
 
-    /// A thin disc platform (SPEC section 7): mass `mass` \[kg\], radius `radius` \[m\], normal
+    /// A thin disc platform (docs/model.md section 7): mass `mass` \[kg\], radius `radius` \[m\], normal
     /// along z of its frame (z_P), centre of mass at `com` \[m\] in that frame.
     ///
     /// Its inertia about the centre of mass, `m r^2 diag(1/4, 1/4, 1/2)`, is moved to O by the

@@ -25,7 +25,7 @@ impl RobotParams {
     pub fn to_toml_string(&self) -> String {
         let mut out = String::new();
         out.push_str(
-            "# Parameters of a 3-RRR spherical wrist (agile-wrist SPEC sections 3 and 7).\n\
+            "# Parameters of a 3-RRR spherical wrist (agile-wrist docs/model.md sections 3 and 7).\n\
              # Units: angles [rad], lengths [m], masses [kg], inertia [kg m^2] about O.\n\n",
         );
         let scalars = [

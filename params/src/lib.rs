@@ -108,7 +108,7 @@ pub struct Body {
     pub inertia: [[f64; 3]; 3],
 }
 
-/// Every parameter of the model (SPEC sections 3 and 7).
+/// Every parameter of the model (docs/model.md sections 3 and 7).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotParams {
@@ -141,7 +141,7 @@ pub struct RobotParams {
 }
 
 impl RobotParams {
-    /// The Agile Wrist example robot of SPEC sections 3 and 7: mutually orthogonal actuator
+    /// The Agile Wrist example robot of docs/model.md sections 3 and 7: mutually orthogonal actuator
     /// axes, right-angle links of radius r = 0.15 m, arc links m1 = 1.2 kg and m2 = 0.9 kg, a
     /// disc platform of 1.5 kg with its centre of mass 0.03 m above O on z_P.
     pub fn agile_wrist() -> Self {
@@ -166,7 +166,7 @@ impl RobotParams {
         }
     }
 
-    /// The non-orthogonal wrist of SPEC section 10, whose constants do not simplify:
+    /// The non-orthogonal wrist of docs/model.md section 10, whose constants do not simplify:
     /// theta_b = theta_p = 40 deg, beta = gamma = 75 deg, r = 0.12 m, arc links m1 = 0.8 kg and
     /// m2 = 0.6 kg, a disc platform of 2.0 kg with its centre of mass at (0.01, -0.005, 0.04) m.
     pub fn non_orthogonal_wrist() -> Self {
@@ -191,7 +191,7 @@ impl RobotParams {
     }
 
     /// Proximal link augmented with the point mass m2/2 at the elbow A2 (simplified model,
-    /// SPEC section 6), in frame T1.
+    /// docs/model.md section 6), in frame T1.
     ///
     /// A2 = r (sin beta, 0, cos beta) in T1 \[m\]; m2 is `self.distal.mass`.
     pub fn simplified_proximal(&self) -> Body {
@@ -204,7 +204,7 @@ impl RobotParams {
     }
 
     /// Platform augmented with the three point masses m2/2 at the platform joints A3 of the
-    /// legs (simplified model, SPEC section 6), in frame T_P.
+    /// legs (simplified model, docs/model.md section 6), in frame T_P.
     ///
     /// A3 of leg i is r z3_i with z3_i = (sin theta_p cos psi_i, sin theta_p sin psi_i,
     /// cos theta_p) in T_P \[m\], psi_i = alpha_i + delta_p: row 3 of
@@ -226,7 +226,7 @@ impl RobotParams {
     }
 }
 
-/// Leg azimuths alpha_A, alpha_B, alpha_C of both example robots \[rad\] (SPEC section 3).
+/// Leg azimuths alpha_A, alpha_B, alpha_C of both example robots \[rad\] (docs/model.md section 3).
 const LEG_AZIMUTHS: [f64; 3] = [0.0, 2.0 * PI / 3.0, -2.0 * PI / 3.0];
 
 /// Gravitational acceleration of both example robots in T0 components \[m/s^2\].

@@ -17,7 +17,7 @@ impl RobotParams {
     /// the platform: mass > 0, inertia tensor symmetric (within 1e-12 of its largest entry),
     /// positive definite (Sylvester's criterion) and satisfying the triangle inequality of the
     /// principal moments. The last two use a relative tolerance of 1e-12, so that the thin arcs
-    /// and the thin disc of SPEC section 7, limiting cases where the triangle inequality holds
+    /// and the thin disc of docs/model.md section 7, limiting cases where the triangle inequality holds
     /// with equality, are accepted, and numerically singular tensors are rejected.
     pub fn validate(&self) -> Result<(), ParamsError> {
         for (field, value) in self.numbers() {

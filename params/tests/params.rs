@@ -142,7 +142,7 @@ fn simplified_proximal_carries_half_the_distal_mass_at_the_elbow() {
 
 #[test]
 fn simplified_platform_carries_half_the_distal_mass_at_each_platform_joint() {
-    /// Row 3 of a_3P = ry(theta_p) rz(psi), multiplied out from SPEC's passive matrices.
+    /// Row 3 of a_3P = ry(theta_p) rz(psi), multiplied out from the model document's passive matrices.
     fn z3(theta_p: f64, psi: f64) -> [f64; 3] {
         let (c, s) = (theta_p.cos(), theta_p.sin());
         let ry_row3 = [s, 0.0, c];

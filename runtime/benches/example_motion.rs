@@ -1,4 +1,4 @@
-//! Throughput over the whole example motion of SPEC section 8 (1,000 instants): complete
+//! Throughput over the whole example motion of docs/model.md section 8 (1,000 instants): complete
 //! inverse dynamics, raw generated function against the reference, group `example_motion`.
 //!
 //! Run with `cargo bench --bench example_motion`; times are per call, i.e. per instant (see

@@ -36,7 +36,7 @@ pub enum ModelError {
         /// `det R` (must be +1).
         determinant: f64,
     },
-    /// The orientation cannot be reached by this leg: `|D| > rho` (SPEC section 4).
+    /// The orientation cannot be reached by this leg: `|D| > rho` (docs/model.md section 4).
     #[error("orientation unreachable by leg {leg}")]
     Unreachable {
         /// The leg that cannot reach.

@@ -1,22 +1,30 @@
-//! Platform motion: orientation R = a_P0, angular velocity and acceleration (SPEC section 3).
+//! Platform motion: orientation R = a_P0, angular velocity and acceleration
+//! (docs/model.md section 3), built from Euler angles or from the attitude types nalgebra users
+//! already hold.
+//!
+//! Two senses of "rotation" meet here. The model works with Staicu's *passive* matrix
+//! R = a_P0, which maps T0 components to platform components (`v_P = R v_0`). nalgebra's
+//! `UnitQuaternion` and `Rotation3` are usually *attitudes*, in the active sense: they map
+//! platform components to T0 components (`v_0 = q * v_P`). The two are transposes of each
+//! other: `R = rot(q)^T` (docs/model.md section 11).
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::{ModelError, ROTATION_TOLERANCE};
 
-/// Passive rotation about x by `t` \[rad\] (SPEC section 2): `v_k = rx(t) v_j`.
+/// Passive rotation about x by `t` \[rad\] (docs/model.md section 2): `v_k = rx(t) v_j`.
 pub fn rx(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
 }
 
-/// Passive rotation about y by `t` \[rad\] (SPEC section 2).
+/// Passive rotation about y by `t` \[rad\] (docs/model.md section 2).
 pub fn ry(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
 }
 
-/// Passive rotation about z by `t` \[rad\] (SPEC section 2).
+/// Passive rotation about z by `t` \[rad\] (docs/model.md section 2).
 pub fn rz(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
@@ -34,7 +42,13 @@ pub struct PlatformMotion {
 }
 
 impl PlatformMotion {
-    /// A platform at rest in orientation `r`.
+    /// A platform at rest in orientation `r` = a_P0.
+    ///
+    /// ```
+    /// use agile_wrist::PlatformMotion;
+    /// let m = PlatformMotion::at_rest(nalgebra::Matrix3::identity());
+    /// assert_eq!(m.w, nalgebra::Vector3::zeros());
+    /// ```
     pub fn at_rest(r: Matrix3<f64>) -> Self {
         Self {
             r,
@@ -43,17 +57,79 @@ impl PlatformMotion {
         }
     }
 
-    /// From a nalgebra rotation taken as the passive matrix a_P0.
-    pub fn from_rotation(r: &Rotation3<f64>, w: Vector3<f64>, e: Vector3<f64>) -> Self {
+    /// From the platform's attitude `q` (active sense: platform components to T0 components,
+    /// `v_0 = q * v_P`), its angular velocity `w` \[rad/s\] and acceleration `e` \[rad/s^2\]
+    /// in T0 components. R = a_P0 is the transpose of q's rotation matrix.
+    ///
+    /// ```
+    /// use agile_wrist::PlatformMotion;
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// // The platform turned by 0.3 rad about the world z axis.
+    /// let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.3);
+    /// let m = PlatformMotion::from_attitude(&q, Vector3::zeros(), Vector3::zeros());
+    /// // The world x axis, seen in platform components, lies at -0.3 rad.
+    /// let x_in_platform = m.r * Vector3::x();
+    /// assert_relative_eq!(x_in_platform.y.atan2(x_in_platform.x), -0.3, epsilon = 1e-15);
+    /// assert_relative_eq!(m.attitude().angle_to(&q), 0.0, epsilon = 1e-15);
+    /// ```
+    pub fn from_attitude(q: &UnitQuaternion<f64>, w: Vector3<f64>, e: Vector3<f64>) -> Self {
         Self {
-            r: *r.matrix(),
+            r: q.to_rotation_matrix().matrix().transpose(),
             w,
             e,
         }
     }
 
+    /// From the platform's attitude as a rotation matrix in the same active sense as
+    /// [`PlatformMotion::from_attitude`] (`v_0 = attitude * v_P`): R = a_P0 = attitude^T.
+    ///
+    /// ```
+    /// use agile_wrist::PlatformMotion;
+    /// use nalgebra::{Rotation3, Vector3};
+    /// let attitude = Rotation3::from_euler_angles(0.1, -0.2, 0.3);
+    /// let m = PlatformMotion::from_attitude_matrix(&attitude, Vector3::zeros(), Vector3::zeros());
+    /// assert_eq!(m.r, attitude.matrix().transpose());
+    /// ```
+    pub fn from_attitude_matrix(
+        attitude: &Rotation3<f64>,
+        w: Vector3<f64>,
+        e: Vector3<f64>,
+    ) -> Self {
+        Self {
+            r: attitude.matrix().transpose(),
+            w,
+            e,
+        }
+    }
+
+    /// The platform's attitude (active sense, platform to T0 components) as a unit
+    /// quaternion: the inverse of [`PlatformMotion::from_attitude`]. `r` is projected onto the
+    /// nearest rotation first, so a slightly non-orthogonal `r` still gives a unit quaternion.
+    ///
+    /// ```
+    /// use agile_wrist::PlatformMotion;
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// let q = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.4);
+    /// let back = PlatformMotion::from_attitude(&q, Vector3::zeros(), Vector3::zeros()).attitude();
+    /// assert!(back.angle_to(&q) < 1e-15);
+    /// ```
+    pub fn attitude(&self) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_matrix(&self.r.transpose())
+    }
+
     /// From Euler angles (alpha1 about x, alpha2 about the new y, alpha3 about the new z)
-    /// and their first and second time derivatives (SPEC section 3).
+    /// \[rad\] and their first \[rad/s\] and second \[rad/s^2\] time derivatives
+    /// (docs/model.md section 3).
+    ///
+    /// ```
+    /// use agile_wrist::PlatformMotion;
+    /// use approx::assert_relative_eq;
+    /// // A pure rate about the first Euler axis at the home pose: w = (0.5, 0, 0).
+    /// let m = PlatformMotion::from_euler([0.0; 3], [0.5, 0.0, 0.0], [0.0; 3]);
+    /// assert_relative_eq!(m.w.x, 0.5);
+    /// assert_eq!(m.r, nalgebra::Matrix3::identity());
+    /// ```
     pub fn from_euler(alpha: [f64; 3], alpha_dot: [f64; 3], alpha_ddot: [f64; 3]) -> Self {
         let r = euler_to_rotation(alpha);
         let w_p = euler_angular_velocity_platform(alpha, alpha_dot);
@@ -67,6 +143,14 @@ impl PlatformMotion {
 
     /// Checks that every number is finite and that `r` is a rotation
     /// (`max |R^T R - I| <= ROTATION_TOLERANCE`, `det R > 0`).
+    ///
+    /// ```
+    /// use agile_wrist::{ModelError, PlatformMotion};
+    /// use nalgebra::Matrix3;
+    /// assert_eq!(PlatformMotion::at_rest(Matrix3::identity()).validate(), Ok(()));
+    /// let mirrored = PlatformMotion::at_rest(Matrix3::from_diagonal_element(-1.0));
+    /// assert!(matches!(mirrored.validate(), Err(ModelError::NotARotation { .. })));
+    /// ```
     pub fn validate(&self) -> Result<(), ModelError> {
         let r = self.r.as_slice();
         let (w, e) = (self.w.as_slice(), self.e.as_slice());

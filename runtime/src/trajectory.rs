@@ -1,4 +1,4 @@
-//! Trajectories of the platform: the Euler-angle motion of SPEC section 8.
+//! Trajectories of the platform: the Euler-angle motion of docs/model.md section 8.
 
 use std::f64::consts::PI;
 

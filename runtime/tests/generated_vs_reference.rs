@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
-/// Relative tolerance of SPEC's "generated vs reference" check.
+/// Relative tolerance of the model document's "generated vs reference" check.
 const TOL: f64 = 1e-12;
 
 /// Random states per entry point.
@@ -190,7 +190,7 @@ fn verdicts(m: &PlatformMotion) -> Vec<(&'static str, Option<ModelError>, Option
 }
 
 /// The orientation R that puts the platform axis z3 of `leg` on its actuator axis z1
-/// (rho = 0, SPEC section 4), the Agile Wrist's leg singularity.
+/// (rho = 0, docs/model.md section 4), the Agile Wrist's leg singularity.
 fn axis_on_axis(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
     let i = leg.index();
     // z1 = row 3 of ry(theta_b) rz(alpha_i); z3 in platform components n = row 3 of a_3P.

@@ -1,4 +1,4 @@
-//! Check values of SPEC sections 4 and 10 at the home pose R = identity.
+//! Check values of docs/model.md sections 4 and 10 at the home pose R = identity.
 
 mod common;
 
@@ -42,7 +42,7 @@ fn agile_wrist_home_angles_match_spec_check_values() {
 
 #[test]
 fn non_orthogonal_wrist_home_angles_match_spec_check_values() {
-    // SPEC section 10 gives 9 significant digits (rounding error up to 5e-9).
+    // docs/model.md section 10 gives 9 significant digits (rounding error up to 5e-9).
     assert_home_angles(
         "non_orthogonal_wrist",
         &RobotParams::non_orthogonal_wrist(),

@@ -1,4 +1,4 @@
-//! Closure (SPEC section 9): the chain of SPEC section 3 rebuilt from the computed joint
+//! Closure (docs/model.md section 9): the chain of docs/model.md section 3 rebuilt from the computed joint
 //! angles alone equals a_3P R, at 1,000 random reachable poses of each robot.
 //!
 //! Tolerance 1e-12 on matrix entries: every entry is a sum of products of a few dozen

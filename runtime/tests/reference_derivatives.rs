@@ -1,4 +1,4 @@
-//! Finite differences (SPEC section 9): along smooth motions the rates are the time
+//! Finite differences (docs/model.md section 9): along smooth motions the rates are the time
 //! derivatives of the angles, the accelerations those of the rates, and the angular
 //! velocities (accelerations) of the bodies those of their rotation matrices (velocities).
 //!
@@ -168,7 +168,7 @@ fn body_angular_velocities_are_rotation_derivatives() {
     for_cases(|name, params, case, kin| {
         for leg in Leg::ALL {
             let i = leg.index();
-            // Rotations rebuilt from the angles alone (SPEC section 3).
+            // Rotations rebuilt from the angles alone (docs/model.md section 3).
             let chains: [[Matrix3<f64>; 3]; 5] = kin.each_ref().map(|k| {
                 let l = &k.positions.legs[i];
                 leg_chain(params, i, [l.phi10, l.phi21, l.phi32])

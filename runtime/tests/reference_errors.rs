@@ -1,8 +1,8 @@
-//! Every `ModelError` is produced by some input, at the place SPEC sections 4 and 5 say, and
+//! Every `ModelError` is produced by some input, at the place docs/model.md sections 4 and 5 say, and
 //! no input, however bad, makes the reference implementation panic or return non-finite
 //! numbers.
 //!
-//! The singular poses are found deterministically with quantities computed here from SPEC
+//! The singular poses are found deterministically with quantities computed here from the model document
 //! section 4 (A, B, D, rho; axes rebuilt from the angles), then bisected to rounding.
 
 mod common;
@@ -229,7 +229,7 @@ fn unreachable_orientation_reports_the_leg_that_cannot_reach() {
 
 #[test]
 fn reachability_agrees_with_spec_condition_at_random_orientations() {
-    // |D| <= rho decides reachability (SPEC section 4); poses within 1e-9 of the boundary
+    // |D| <= rho decides reachability (docs/model.md section 4); poses within 1e-9 of the boundary
     // are skipped.
     for (name, params) in robots() {
         let mut rng = Rng::new(0x2eac4);

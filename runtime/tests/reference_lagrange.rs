@@ -1,11 +1,11 @@
-//! Lagrange check (SPEC section 9): with the Euler angles xi as generalized coordinates and
+//! Lagrange check (docs/model.md section 9): with the Euler angles xi as generalized coordinates and
 //! q = (phi10_A, phi10_B, phi10_C) the actuated angles,
 //! `(dq/dxi)^T tau = d/dt (dL/dxi') - dL/dxi`, `L = T - V`.
 //!
 //! Everything on the right-hand side comes from rotation matrices rebuilt from the joint
-//! angles of `reference::inverse_kinematics` (SPEC section 3) and finite differences; neither
+//! angles of `reference::inverse_kinematics` (docs/model.md section 3) and finite differences; neither
 //! the kinematics nor the dynamics of the implementation is used, so this checks the whole
-//! virtual-work projection of SPEC section 6 independently.
+//! virtual-work projection of docs/model.md section 6 independently.
 //!
 //! Construction and step sizes (all derivatives by the 4th-order central stencil of
 //! `common::d1`, truncation `h^4 |f^(5)| / 30`, rounding `1.5 eps |f| / h`):

@@ -1,10 +1,10 @@
-//! Power balance (SPEC section 9): the actuator powers add up to the rate of change of the
+//! Power balance (docs/model.md section 9): the actuator powers add up to the rate of change of the
 //! kinetic plus potential energy of all bodies of the model,
 //! `sum_i tau_i omega10_i = d/dt (T + V)`.
 //!
 //! The energy is computed independently of the kinematics and dynamics of the
 //! implementation: body rotations are rebuilt from the joint angles of the inverse kinematics
-//! (SPEC section 3), body angular velocities come from finite differences of those rotation
+//! (docs/model.md section 3), body angular velocities come from finite differences of those rotation
 //! matrices, body data from `RobotParams` (complete model: proximal, distal, platform;
 //! simplified model: `simplified_proximal` in T1 of every leg and `simplified_platform` in
 //! T_P). The virtual-work projection is exact for either set of bodies, so both models must

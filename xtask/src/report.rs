@@ -709,7 +709,7 @@ fn render_peers(md: &mut String, data: &ReportData) {
 fn render_example_motion(md: &mut String, data: &ReportData) {
     md.push_str("## Example motion\n\n");
     md.push_str(
-        "Complete inverse dynamics over the example motion of SPEC section 8 (1,000 instants, \
+        "Complete inverse dynamics over the example motion of docs/model.md section 8 (1,000 instants, \
          `EulerMotion::example().sample(999)`):\n\n",
     );
     md.push_str("| engine | per instant [ns] | whole motion [µs] |\n|---|--:|--:|\n");

@@ -28,17 +28,17 @@ pub fn rz_cs(c: f64, s: f64) -> Matrix3 {
     [[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]
 }
 
-/// Passive rotation `rx(t)` of SPEC section 2, angle `t` `[rad]`, with exact trigonometry.
+/// Passive rotation `rx(t)` of docs/model.md section 2, angle `t` `[rad]`, with exact trigonometry.
 pub fn rx(t: f64) -> Matrix3 {
     rx_cs(cos_exact(t), sin_exact(t))
 }
 
-/// Passive rotation `ry(t)` of SPEC section 2, angle `t` `[rad]`, with exact trigonometry.
+/// Passive rotation `ry(t)` of docs/model.md section 2, angle `t` `[rad]`, with exact trigonometry.
 pub fn ry(t: f64) -> Matrix3 {
     ry_cs(cos_exact(t), sin_exact(t))
 }
 
-/// Passive rotation `rz(t)` of SPEC section 2, angle `t` `[rad]`, with exact trigonometry.
+/// Passive rotation `rz(t)` of docs/model.md section 2, angle `t` `[rad]`, with exact trigonometry.
 pub fn rz(t: f64) -> Matrix3 {
     rz_cs(cos_exact(t), sin_exact(t))
 }

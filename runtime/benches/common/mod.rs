@@ -112,7 +112,7 @@ pub fn batch() -> Vec<State> {
     states
 }
 
-/// The example motion of SPEC section 8 at its 1,000 instants (999 steps).
+/// The example motion of docs/model.md section 8 at its 1,000 instants (999 steps).
 pub fn example_motion() -> Vec<State> {
     let states: Vec<State> = agile_wrist::trajectory::EulerMotion::example()
         .sample(999)

@@ -1,4 +1,4 @@
-//! Inverse dynamics by the principle of virtual work (SPEC section 6).
+//! Inverse dynamics by the principle of virtual work (docs/model.md section 6).
 
 use nalgebra::{Matrix3, Vector3};
 

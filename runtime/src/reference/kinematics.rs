@@ -1,4 +1,4 @@
-//! Velocities and accelerations by the recursive relations (SPEC section 5).
+//! Velocities and accelerations by the recursive relations (docs/model.md section 5).
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -88,7 +88,7 @@ pub fn kinematics(params: &RobotParams, motion: &PlatformMotion) -> Result<Kinem
     })
 }
 
-/// Rates and accelerations of one leg from the platform's w and e (SPEC section 5).
+/// Rates and accelerations of one leg from the platform's w and e (docs/model.md section 5).
 fn leg_motion(
     pos: &LegPosition,
     motion: &PlatformMotion,

@@ -1,9 +1,9 @@
-//! The reference implementation of SPEC.md, written to be read next to the paper, not to be
+//! The reference implementation of docs/model.md, written to be read next to the paper, not to be
 //! fast: nalgebra matrices, real trigonometry, the recursive relations as written.
 //!
-//! - [`positions`]: inverse kinematics (SPEC section 4);
-//! - [`kinematics`](mod@kinematics): joint rates and accelerations, body angular velocities (SPEC section 5);
-//! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (SPEC section 6).
+//! - [`positions`]: inverse kinematics (docs/model.md section 4);
+//! - [`kinematics`](mod@kinematics): joint rates and accelerations, body angular velocities (docs/model.md section 5);
+//! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (docs/model.md section 6).
 
 pub mod dynamics;
 pub mod kinematics;

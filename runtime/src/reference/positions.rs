@@ -1,4 +1,4 @@
-//! Inverse kinematics: the nine joint angles from the platform orientation (SPEC section 4).
+//! Inverse kinematics: the nine joint angles from the platform orientation (docs/model.md section 4).
 
 use std::f64::consts::PI;
 
@@ -85,7 +85,7 @@ pub fn actuator_base(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
     ry(params.theta_b) * rz(params.leg_azimuths[leg.index()])
 }
 
-/// Inverse kinematics of one leg (SPEC section 4).
+/// Inverse kinematics of one leg (docs/model.md section 4).
 fn leg_position(
     params: &RobotParams,
     r: &Matrix3<f64>,

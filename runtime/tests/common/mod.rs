@@ -1,5 +1,5 @@
 //! Shared helpers of the independent verification tests of the reference implementation
-//! (SPEC section 9): a deterministic random generator, the two robots, the chain of SPEC
+//! (docs/model.md section 9): a deterministic random generator, the two robots, the chain of model
 //! section 3 rebuilt from joint angles, angular velocities from finite differences of rotation
 //! matrices, body energies, finite-difference stencils and error bookkeeping.
 //!
@@ -80,7 +80,7 @@ impl Rng {
     }
 }
 
-/// `a_10 = rz(phi10) ry(theta_b) rz(alpha_i)` (SPEC section 3).
+/// `a_10 = rz(phi10) ry(theta_b) rz(alpha_i)` (docs/model.md section 3).
 pub fn a_10(params: &RobotParams, leg: usize, phi10: f64) -> Matrix3<f64> {
     rz(phi10) * ry(params.theta_b) * rz(params.leg_azimuths[leg])
 }
@@ -113,7 +113,7 @@ pub fn angles(positions: &Positions) -> [[f64; 3]; 3] {
     positions.legs.map(|l| [l.phi10, l.phi21, l.phi32])
 }
 
-/// The quantities A, B, D, rho of SPEC section 4 for one leg, computed here from scratch.
+/// The quantities A, B, D, rho of docs/model.md section 4 for one leg, computed here from scratch.
 #[derive(Clone, Copy, Debug)]
 pub struct Reach {
     pub a: f64,
@@ -129,7 +129,7 @@ impl Reach {
     }
 }
 
-/// A, B, D, rho of leg `leg` for the platform orientation `r` = a_P0 (SPEC section 4).
+/// A, B, D, rho of leg `leg` for the platform orientation `r` = a_P0 (docs/model.md section 4).
 pub fn reach(params: &RobotParams, leg: usize, r: &Matrix3<f64>) -> Reach {
     let z3 = (a_3p(params, leg) * r).row(2).transpose();
     let p = ry(params.theta_b) * rz(params.leg_azimuths[leg]) * z3;
