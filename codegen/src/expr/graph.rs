@@ -116,11 +116,6 @@ impl Node {
         pair.into_iter().flatten()
     }
 
-    /// True for nodes that are computed (everything except constants and inputs).
-    pub fn is_operation(&self) -> bool {
-        !matches!(self, Node::Const(_) | Node::Input { .. })
-    }
-
     /// The constant value, if the node is a constant.
     pub fn const_value(&self) -> Option<f64> {
         match self {

@@ -46,13 +46,6 @@ impl Builder {
         Self::default()
     }
 
-    /// A builder continuing an existing graph.
-    pub fn from_graph(graph: Graph) -> Self {
-        Builder {
-            graph: RefCell::new(graph),
-        }
-    }
-
     /// The constant `value`.
     ///
     /// # Panics
@@ -87,15 +80,6 @@ impl Builder {
             let index = u16::try_from(i).expect("Builder::inputs: more than 65536 elements");
             self.input(arg, index)
         })
-    }
-
-    /// Elements `start..start + 3` of argument `arg` as a vector.
-    pub fn input_vec3(&self, arg: u16, start: u16) -> Vec3<'_> {
-        Vec3::new(
-            self.input(arg, start),
-            self.input(arg, start + 1),
-            self.input(arg, start + 2),
-        )
     }
 
     /// Wraps an existing node of this builder's graph.
@@ -347,11 +331,6 @@ impl<'g> Vec3<'g> {
         self.dot(self)
     }
 
-    /// Outer product `self o^T` (row `i` is `self_i o`).
-    pub fn outer(self, o: Vec3<'g>) -> Mat3<'g> {
-        Mat3(self.0.map(|a| o.0.map(|b| a * b)))
-    }
-
     /// Applies `f` to every component.
     pub fn map(self, f: impl FnMut(Expr<'g>) -> Expr<'g>) -> Self {
         Vec3(self.0.map(f))
@@ -432,11 +411,6 @@ impl<'g> Mat3<'g> {
     /// The matrix with rows `r0`, `r1`, `r2`.
     pub fn from_rows(rows: [Vec3<'g>; 3]) -> Self {
         Mat3(rows.map(Vec3::to_array))
-    }
-
-    /// The matrix with columns `c0`, `c1`, `c2`.
-    pub fn from_cols(cols: [Vec3<'g>; 3]) -> Self {
-        Mat3::from_rows(cols).transpose()
     }
 
     /// The matrix of expressions `m[row][col]`.

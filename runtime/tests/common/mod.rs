@@ -306,22 +306,6 @@ pub fn check(what: &str, state: impl Display, got: f64, want: f64, tol: f64) -> 
     err
 }
 
-/// [`check`] for every component of two vectors; returns the largest error.
-pub fn check_vec(
-    what: &str,
-    state: impl Display,
-    got: &Vector3<f64>,
-    want: &Vector3<f64>,
-    tol: f64,
-) -> f64 {
-    let err = (got - want).amax();
-    assert!(
-        err <= tol,
-        "{what} at {state}: got {got:?}, want {want:?}, error {err:.3e} > tolerance {tol:.3e}"
-    );
-    err
-}
-
 /// The Euler-angle motion `xi(t) = xi0 + v t + a t^2 / 2` with its exact derivatives, used for
 /// random states (the state at t = 0 is (xi0, v, a)).
 pub fn quadratic_motion(
