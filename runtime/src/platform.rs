@@ -13,18 +13,39 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use crate::error::{ModelError, ROTATION_TOLERANCE};
 
 /// Passive rotation about x by `t` \[rad\] (docs/model.md section 2): `v_k = rx(t) v_j`.
+///
+/// ```
+/// use agile_wrist::platform::rx;
+/// // Passive: the frame turns by +t, so a fixed vector appears turned by -t.
+/// let v = rx(std::f64::consts::FRAC_PI_2) * nalgebra::Vector3::y();
+/// approx::assert_relative_eq!(v.z, -1.0, epsilon = 1e-15);
+/// ```
 pub fn rx(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
 }
 
-/// Passive rotation about y by `t` \[rad\] (docs/model.md section 2).
+/// Passive rotation about y by `t` \[rad\] (docs/model.md section 2):
+/// `[[c, 0, -s], [0, 1, 0], [s, 0, c]]`.
+///
+/// ```
+/// use agile_wrist::platform::ry;
+/// let v = ry(std::f64::consts::FRAC_PI_2) * nalgebra::Vector3::z();
+/// approx::assert_relative_eq!(v.x, -1.0, epsilon = 1e-15);
+/// ```
 pub fn ry(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
 }
 
-/// Passive rotation about z by `t` \[rad\] (docs/model.md section 2).
+/// Passive rotation about z by `t` \[rad\] (docs/model.md section 2):
+/// `[[c, s, 0], [-s, c, 0], [0, 0, 1]]`.
+///
+/// ```
+/// use agile_wrist::platform::rz;
+/// let v = rz(std::f64::consts::FRAC_PI_2) * nalgebra::Vector3::x();
+/// approx::assert_relative_eq!(v.y, -1.0, epsilon = 1e-15);
+/// ```
 pub fn rz(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
@@ -191,13 +212,26 @@ fn rotation_defects(r: &Matrix3<f64>) -> (f64, f64) {
     (error, c0.dot(&c1.cross(&c2)))
 }
 
-/// R = a_P0 = rz(alpha3) ry(alpha2) rx(alpha1).
+/// R = a_P0 = rz(alpha3) ry(alpha2) rx(alpha1), Euler angles alpha \[rad\].
+///
+/// ```
+/// use agile_wrist::platform::{euler_to_rotation, rx, rz};
+/// assert_eq!(euler_to_rotation([0.3, 0.0, 0.0]), rx(0.3));
+/// assert_eq!(euler_to_rotation([0.0, 0.0, -0.2]), rz(-0.2));
+/// ```
 pub fn euler_to_rotation(alpha: [f64; 3]) -> Matrix3<f64> {
     rz(alpha[2]) * ry(alpha[1]) * rx(alpha[0])
 }
 
 /// w_P = alpha3' u3 + rz(alpha3) (alpha2' u2) + rz(alpha3) ry(alpha2) (alpha1' u1),
 /// platform components \[rad/s\].
+///
+/// ```
+/// use agile_wrist::platform::euler_angular_velocity_platform;
+/// // At zero angles the three Euler rates are the platform's rates about its own axes.
+/// let w_p = euler_angular_velocity_platform([0.0; 3], [0.1, 0.2, 0.3]);
+/// assert_eq!(w_p, nalgebra::Vector3::new(0.1, 0.2, 0.3));
+/// ```
 pub fn euler_angular_velocity_platform(alpha: [f64; 3], alpha_dot: [f64; 3]) -> Vector3<f64> {
     let r3 = rz(alpha[2]);
     let r32 = r3 * ry(alpha[1]);
@@ -207,6 +241,17 @@ pub fn euler_angular_velocity_platform(alpha: [f64; 3], alpha_dot: [f64; 3]) -> 
 }
 
 /// e_P = d(w_P)/dt in platform components \[rad/s^2\], differentiated analytically.
+///
+/// ```
+/// use agile_wrist::platform::{euler_angular_acceleration_platform, euler_angular_velocity_platform};
+/// // Against a central difference of w_P along alpha(t) = alpha0 + alpha_dot t.
+/// let (a0, ad) = ([0.2, -0.1, 0.4], [0.5, 0.3, -0.2]);
+/// let at = |t: f64| [0, 1, 2].map(|k| a0[k] + ad[k] * t);
+/// let h = 1e-5;
+/// let fd = (euler_angular_velocity_platform(at(h), ad) - euler_angular_velocity_platform(at(-h), ad)) / (2.0 * h);
+/// let e_p = euler_angular_acceleration_platform(a0, ad, [0.0; 3]);
+/// approx::assert_relative_eq!((e_p - fd).norm(), 0.0, epsilon = 1e-9);
+/// ```
 pub fn euler_angular_acceleration_platform(
     alpha: [f64; 3],
     alpha_dot: [f64; 3],
