@@ -1,7 +1,8 @@
 //! The command-line program `agile-wrist`: argument parsing and the report on stdout.
 //!
 //! `main` only parses the arguments, calls [`run`] and turns a [`CliError`] into a message on
-//! stderr and exit code 1.
+//! stderr and exit code 1. Reports go to stdout, except where stdout carries data (`codegen
+//! --out -`): the status line then goes to stderr.
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -65,7 +66,8 @@ pub struct CodegenArgs {
     /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
-    /// The Rust file to write (rewritten only when its content changes).
+    /// The Rust file to write (rewritten only when its content changes), or `-` for stdout
+    /// (then only the code goes to stdout, the status line to stderr).
     #[arg(long, value_name = "FILE.rs")]
     pub out: PathBuf,
     /// Where `sqrt` and `atan2` come from.
@@ -147,6 +149,9 @@ pub enum CliError {
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
+    /// The status line could not be written to stderr.
+    #[error("cannot write to stderr: {0}")]
+    Stderr(#[source] io::Error),
 }
 
 fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
@@ -157,11 +162,16 @@ fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
     }
 }
 
-/// Runs the command `cli`, writing the report to `stdout`.
-pub fn run(cli: &Cli, stdout: &mut impl io::Write) -> Result<(), CliError> {
+/// Runs the command `cli`, writing the report to `stdout` (or `stderr` when stdout carries
+/// the data).
+pub fn run(
+    cli: &Cli,
+    stdout: &mut impl io::Write,
+    stderr: &mut impl io::Write,
+) -> Result<(), CliError> {
     match &cli.command {
         Command::Example(args) => run_example(args, stdout),
-        Command::Codegen(args) => run_codegen(args, stdout),
+        Command::Codegen(args) => run_codegen(args, stdout, stderr),
         Command::Ops(args) => run_ops(args, stdout),
     }
 }
@@ -187,8 +197,13 @@ fn write_stdout(stdout: &mut impl io::Write, text: &str) -> Result<(), CliError>
         .map_err(CliError::Stdout)
 }
 
-/// `agile-wrist codegen`: generates code for the robot and writes it when it changed.
-pub fn run_codegen(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+/// `agile-wrist codegen`: generates code for the robot and writes it when it changed; with
+/// `--out -`, writes it to `stdout` and the status line to `stderr`.
+pub fn run_codegen(
+    args: &CodegenArgs,
+    stdout: &mut impl io::Write,
+    stderr: &mut impl io::Write,
+) -> Result<(), CliError> {
     let (params, _) = load_robot(args.robot.as_deref())?;
     let code = generate(
         &params,
@@ -196,6 +211,18 @@ pub fn run_codegen(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<()
             math: args.math.into(),
         },
     );
+    if args.out.as_os_str() == "-" {
+        write_stdout(stdout, &code)?;
+        let status = format!(
+            "wrote the code to stdout ({} lines, robot \"{}\")\n",
+            code.lines().count(),
+            params.name
+        );
+        return stderr
+            .write_all(status.as_bytes())
+            .and_then(|()| stderr.flush())
+            .map_err(CliError::Stderr);
+    }
     let verb = match ensure_file_contents(&args.out, &code, Update::Write)? {
         FileStatus::Unchanged => "unchanged",
         FileStatus::Written => "wrote",
@@ -266,16 +293,13 @@ pub fn report(
     config: &ExampleConfig,
     output: &ExampleOutput,
 ) -> String {
-    let (t0, t1) = match (output.rows.first(), output.rows.last()) {
-        (Some(first), Some(last)) => (first.t, last.t),
-        _ => (0.0, 0.0),
-    };
+    let (t0, t1) = output.t_range;
     let mut text = format!(
         "Example motion (docs/model.md section 8): robot \"{}\" ({robot}), {} engine, \
          {} instants from t = {t0} s to t = {t1} s\n\n",
         params.name,
         config.engine.name(),
-        output.rows.len(),
+        output.instants,
     );
     text.push_str(&example::format_summary(&output.summary));
     text.push('\n');

@@ -3,17 +3,21 @@
 //! torques and powers of the complete and the simplified dynamic model.
 //!
 //! The computations are small pure functions ([`evaluate`], [`compute_rows`], [`summarise`],
-//! [`write_csv`], [`format_summary`], [`torque_plot`], [`power_plot`]); [`run`] puts them
-//! together and is the only function here that touches the file system.
+//! [`write_csv`], [`format_summary`], [`torque_plot`], [`power_plot`]). [`Recorder`] streams
+//! rows into the output folder (the table row by row, the summary accumulated, the plotted
+//! rows decimated), so memory stays bounded however many instants there are; `example` and
+//! `torques` both write their results through it. [`run`] is the example itself.
 
 use std::fmt::Write as _;
-use std::io;
-use std::path::{Path, PathBuf};
+use std::fs::File;
+use std::io::{self, BufWriter, Write as _};
+use std::path::PathBuf;
 
 use agile_wrist::reference::{self, Dynamics};
 use agile_wrist::trajectory::EulerMotion;
 use agile_wrist::{generated, DynamicModel, Leg, ModelError, PlatformMotion, RobotParams};
 
+use crate::output::{OutputError, Staging};
 use crate::plot::{self, ComparisonPlot, PlotError};
 
 /// The implementation of the model that evaluates the example.
@@ -117,14 +121,15 @@ pub enum ExampleError {
     NoSteps,
     /// The generated engine holds code for one robot only.
     #[error(
-        "the generated engine holds code for the example robot \"{expected}\", not for \"{given}\"; \
-         use --engine reference, or generate code for this robot with `agile-wrist codegen`"
+        "the generated engine holds code for the example robot \"{expected}\" only, and this \
+         robot is another one: {difference}; use --engine reference, or generate code for this \
+         robot with `agile-wrist codegen`"
     )]
     EngineRobotMismatch {
         /// Name of the robot the generated code was built for.
         expected: String,
-        /// Name of the robot asked for.
-        given: String,
+        /// The first parameter that differs, with both values (see [`first_difference`]).
+        difference: String,
     },
     /// The model failed at one instant of the motion.
     #[error("the {engine} model failed at t = {t} s: {source}")]
@@ -136,22 +141,17 @@ pub enum ExampleError {
         /// What went wrong.
         source: ModelError,
     },
-    /// The output folder could not be created.
-    #[error("cannot create the output folder {}: {source}", path.display())]
-    CreateDir {
-        /// The folder.
-        path: PathBuf,
-        /// What went wrong.
-        source: io::Error,
-    },
-    /// A file could not be written.
-    #[error("cannot write {}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// What went wrong.
-        source: io::Error,
-    },
+    /// The results could not be written.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+}
+
+/// Why [`Recorder`] could not write the results.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// The output folder cannot take them, or writing failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
     /// A plot could not be drawn.
     #[error("cannot draw {name}: {source}")]
     Plot {
@@ -160,6 +160,73 @@ pub enum ExampleError {
         /// What went wrong.
         source: PlotError,
     },
+}
+
+impl From<OutputError> for ExampleError {
+    fn from(error: OutputError) -> Self {
+        ExampleError::Record(RecordError::Output(error))
+    }
+}
+
+/// The first parameter in which `given` differs from `expected`, in the order of the robot
+/// file, as `"gravity differs: [0, 0, -9.81] expected, [0, 0, -9.8] given"`; `None` when
+/// every number is the same. Numbers are compared as numbers (0 and -0 agree) and shown in
+/// their shortest exact form. The name is not compared: it is a label, and the generated code
+/// of one robot is right for every robot with the same numbers.
+pub fn first_difference(expected: &RobotParams, given: &RobotParams) -> Option<String> {
+    numeric_fields(expected)
+        .into_iter()
+        .zip(numeric_fields(given))
+        .find(|((_, a, _), (_, b, _))| a != b)
+        .map(|((field, _, a), (_, _, b))| format!("{field} differs: {a} expected, {b} given"))
+}
+
+/// Every numeric field of `p`: its name, its numbers and how it is shown.
+fn numeric_fields(p: &RobotParams) -> Vec<(String, Vec<f64>, String)> {
+    let field = |name: &str, values: &[f64]| (name.to_string(), values.to_vec(), list(values));
+    let modes = p.modes.map(f64::from);
+    let mut fields = vec![
+        field("leg_azimuths", &p.leg_azimuths),
+        field("theta_b", &[p.theta_b]),
+        field("beta", &[p.beta]),
+        field("gamma", &[p.gamma]),
+        field("theta_p", &[p.theta_p]),
+        field("delta_p", &[p.delta_p]),
+        field("r", &[p.r]),
+        field("modes", &modes),
+        field("gravity", &p.gravity),
+    ];
+    for (name, body) in [
+        ("proximal", &p.proximal),
+        ("distal", &p.distal),
+        ("platform", &p.platform),
+    ] {
+        fields.push((
+            format!("{name}.mass"),
+            vec![body.mass],
+            body.mass.to_string(),
+        ));
+        fields.push((format!("{name}.com"), body.com.to_vec(), list(&body.com)));
+        let rows: Vec<String> = body.inertia.iter().map(|row| list(row)).collect();
+        fields.push((
+            format!("{name}.inertia"),
+            body.inertia.concat(),
+            format!("[{}]", rows.join(", ")),
+        ));
+    }
+    // Scalars without brackets.
+    for (_, values, shown) in &mut fields {
+        if let [x] = values.as_slice() {
+            *shown = x.to_string();
+        }
+    }
+    fields
+}
+
+/// `[a, b, c]` with every number in its shortest exact form.
+fn list(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(f64::to_string).collect();
+    format!("[{}]", items.join(", "))
 }
 
 /// Evaluates `engine` for the platform motion `motion` at time `t` `[s]`.
@@ -215,22 +282,44 @@ pub fn compute_rows(
         .collect()
 }
 
-/// Writes [`CSV_HEADER`] and one line per row; every number as `{:.16e}` (17 significant
-/// digits, so it reads back to the same `f64`).
+/// Writes [`CSV_HEADER`] and one line per row (see [`write_csv_row`]).
 pub fn write_csv<W: io::Write>(mut out: W, rows: &[Row]) -> io::Result<()> {
     writeln!(out, "{CSV_HEADER}")?;
     for row in rows {
-        let mut line = String::with_capacity(COLUMNS * 25);
-        for (j, value) in row.values().iter().enumerate() {
-            if j > 0 {
-                line.push(',');
-            }
-            // Writing into a String cannot fail.
-            let _ = write!(line, "{value:.16e}");
-        }
-        writeln!(out, "{line}")?;
+        write_csv_row(&mut out, row)?;
     }
     out.flush()
+}
+
+/// Writes one line of the table: every number as `{:.16e}` (17 significant digits, so it
+/// reads back to the same `f64`).
+pub fn write_csv_row<W: io::Write>(mut out: W, row: &Row) -> io::Result<()> {
+    let mut line = String::with_capacity(COLUMNS * 25);
+    for (j, value) in row.values().iter().enumerate() {
+        if j > 0 {
+            line.push(',');
+        }
+        // Writing into a String cannot fail.
+        let _ = write!(line, "{value:.16e}");
+    }
+    line.push('\n');
+    out.write_all(line.as_bytes())
+}
+
+/// The trapezoid rule on one interval of length `h` with end values `a` and `b`.
+fn trapezoid_step(h: f64, a: f64, b: f64) -> f64 {
+    0.5 * h * (a + b)
+}
+
+/// The integral of `|y|` on one interval of length `h` of the linear interpolant from `a` to
+/// `b`, split at the zero crossing when the sign changes (see [`trapezoid_abs`]).
+fn trapezoid_abs_step(h: f64, a: f64, b: f64) -> f64 {
+    if a * b < 0.0 {
+        // Two triangles meeting at the zero crossing.
+        0.5 * h * (a * a + b * b) / (a.abs() + b.abs())
+    } else {
+        0.5 * h * (a.abs() + b.abs())
+    }
 }
 
 /// Integral of the piecewise-linear interpolant of the samples `(t[j], y[j])` (trapezoid
@@ -238,7 +327,7 @@ pub fn write_csv<W: io::Write>(mut out: W, rows: &[Row]) -> io::Result<()> {
 pub fn trapezoid(t: &[f64], y: &[f64]) -> f64 {
     t.windows(2)
         .zip(y.windows(2))
-        .map(|(t, y)| 0.5 * (t[1] - t[0]) * (y[0] + y[1]))
+        .map(|(t, y)| trapezoid_step(t[1] - t[0], y[0], y[1]))
         .sum()
 }
 
@@ -249,16 +338,7 @@ pub fn trapezoid(t: &[f64], y: &[f64]) -> f64 {
 pub fn trapezoid_abs(t: &[f64], y: &[f64]) -> f64 {
     t.windows(2)
         .zip(y.windows(2))
-        .map(|(t, y)| {
-            let h = t[1] - t[0];
-            let (a, b) = (y[0], y[1]);
-            if a * b < 0.0 {
-                // Two triangles meeting at the zero crossing.
-                0.5 * h * (a * a + b * b) / (a.abs() + b.abs())
-            } else {
-                0.5 * h * (a.abs() + b.abs())
-            }
-        })
+        .map(|(t, y)| trapezoid_abs_step(t[1] - t[0], y[0], y[1]))
         .sum()
 }
 
@@ -285,7 +365,8 @@ pub struct ActuatorSummary {
 }
 
 /// Peaks and work for every actuator and model, ordered by leg (A, B, C), then model
-/// (complete, simplified).
+/// (complete, simplified), from all rows at once: the definition that [`SummaryAccumulator`]
+/// computes row by row.
 pub fn summarise(rows: &[Row]) -> Vec<ActuatorSummary> {
     let t: Vec<f64> = rows.iter().map(|row| row.t).collect();
     let mut summary = Vec::with_capacity(6);
@@ -305,6 +386,173 @@ pub fn summarise(rows: &[Row]) -> Vec<ActuatorSummary> {
         }
     }
     summary
+}
+
+/// The (leg, model) pairs of a summary, in its order.
+fn actuators() -> impl Iterator<Item = (Leg, DynamicModel)> {
+    Leg::ALL
+        .into_iter()
+        .flat_map(|leg| DynamicModel::ALL.map(|model| (leg, model)))
+}
+
+/// The summary of [`summarise`], accumulated one row at a time in constant memory: running
+/// peaks and trapezoid sums over the intervals between consecutive rows, term by term as
+/// [`trapezoid`] and [`trapezoid_abs`] add them, so both give the same numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SummaryAccumulator {
+    /// The previous row's time `[s]` and powers, per (leg, model) in summary order `[W]`.
+    previous: Option<(f64, [f64; 6])>,
+    /// Running figures, in summary order.
+    summary: Vec<ActuatorSummary>,
+}
+
+impl Default for SummaryAccumulator {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SummaryAccumulator {
+    /// No rows yet: zero peaks and work.
+    pub fn new() -> Self {
+        Self {
+            previous: None,
+            summary: actuators()
+                .map(|(leg, model)| ActuatorSummary {
+                    leg,
+                    model,
+                    peak_torque: 0.0,
+                    peak_power: 0.0,
+                    net_work: 0.0,
+                    absolute_work: 0.0,
+                })
+                .collect(),
+        }
+    }
+
+    /// Adds the next row (rows in time order).
+    pub fn push(&mut self, row: &Row) {
+        let mut powers = [0.0; 6];
+        for (k, s) in self.summary.iter_mut().enumerate() {
+            let loads = row.loads(s.model);
+            let (tau, p) = (loads.tau[s.leg.index()], loads.power[s.leg.index()]);
+            s.peak_torque = s.peak_torque.max(tau.abs());
+            s.peak_power = s.peak_power.max(p.abs());
+            if let Some((t, previous)) = self.previous {
+                s.net_work += trapezoid_step(row.t - t, previous[k], p);
+                s.absolute_work += trapezoid_abs_step(row.t - t, previous[k], p);
+            }
+            powers[k] = p;
+        }
+        self.previous = Some((row.t, powers));
+    }
+
+    /// The summary of the rows pushed so far, as [`summarise`] orders it.
+    pub fn summary(&self) -> Vec<ActuatorSummary> {
+        self.summary.clone()
+    }
+}
+
+/// At most this many rows are plotted unreduced; longer motions are decimated
+/// ([`PlotDecimator`]).
+pub const PLOT_ALL_UP_TO: usize = 2000;
+/// Number of time buckets of a decimated plot: a few pixels of the 960 px wide figure each.
+pub const PLOT_BUCKETS: usize = 250;
+/// The series a plotted row carries: torque and power of every leg and model.
+const PLOT_SERIES: usize = 12;
+
+/// The values of the plotted series of `row`: complete tau, complete p, simplified tau,
+/// simplified p, each for legs A, B, C.
+fn plot_series(row: &Row) -> [f64; PLOT_SERIES] {
+    let mut values = [0.0; PLOT_SERIES];
+    let groups = [
+        row.complete.tau,
+        row.complete.power,
+        row.simplified.tau,
+        row.simplified.power,
+    ];
+    for (chunk, group) in values.chunks_exact_mut(3).zip(groups) {
+        chunk.copy_from_slice(&group);
+    }
+    values
+}
+
+/// The rows worth plotting, chosen as they stream by (min/max decimation): up to
+/// [`PLOT_ALL_UP_TO`] rows are all kept; beyond, the rows are split into [`PLOT_BUCKETS`]
+/// buckets of consecutive rows, and each bucket keeps its first and last row and, for every
+/// series, the rows where it is smallest and largest. Every peak therefore stays in the plot,
+/// the curve between buckets stays continuous, and at most `PLOT_BUCKETS * 26` rows are kept
+/// (typically 2 or 3 per bucket for a smooth motion), whatever the number of rows.
+#[derive(Clone, Debug)]
+pub struct PlotDecimator {
+    /// Rows per bucket (1: keep every row).
+    bucket_size: usize,
+    /// Rows pushed so far.
+    pushed: usize,
+    /// The rows kept from finished buckets, in time order.
+    kept: Vec<Row>,
+    /// Candidates of the current bucket, with their index: first, last, then the smallest and
+    /// largest row of every series.
+    bucket: Vec<(usize, Row)>,
+}
+
+impl PlotDecimator {
+    /// A decimator for about `rows` rows (more are accepted; the buckets are then more
+    /// numerous).
+    pub fn new(rows: usize) -> Self {
+        let bucket_size = if rows <= PLOT_ALL_UP_TO {
+            1
+        } else {
+            rows.div_ceil(PLOT_BUCKETS)
+        };
+        Self {
+            bucket_size,
+            pushed: 0,
+            kept: Vec::new(),
+            bucket: Vec::with_capacity(2 + 2 * PLOT_SERIES),
+        }
+    }
+
+    /// Adds the next row (rows in time order).
+    pub fn push(&mut self, row: &Row) {
+        let index = self.pushed;
+        self.pushed += 1;
+        if self.bucket_size == 1 {
+            self.kept.push(*row);
+            return;
+        }
+        if self.bucket.is_empty() {
+            // first, last, then (min, max) of every series.
+            self.bucket.resize(2 + 2 * PLOT_SERIES, (index, *row));
+        } else {
+            self.bucket[1] = (index, *row);
+            let values = plot_series(row);
+            for (k, value) in values.iter().enumerate() {
+                if *value < plot_series(&self.bucket[2 + 2 * k].1)[k] {
+                    self.bucket[2 + 2 * k] = (index, *row);
+                }
+                if *value > plot_series(&self.bucket[3 + 2 * k].1)[k] {
+                    self.bucket[3 + 2 * k] = (index, *row);
+                }
+            }
+        }
+        if self.pushed % self.bucket_size == 0 {
+            self.close_bucket();
+        }
+    }
+
+    /// Moves the current bucket's distinct candidates, in time order, to the kept rows.
+    fn close_bucket(&mut self) {
+        self.bucket.sort_by_key(|(index, _)| *index);
+        self.bucket.dedup_by_key(|(index, _)| *index);
+        self.kept.extend(self.bucket.drain(..).map(|(_, row)| row));
+    }
+
+    /// The rows to plot, in time order.
+    pub fn finish(mut self) -> Vec<Row> {
+        self.close_bucket();
+        self.kept
+    }
 }
 
 /// The summary as an aligned text table, one line per actuator and model, ending in a line
@@ -394,11 +642,12 @@ fn comparison(
     }
 }
 
-/// Plot data of the actuator torques `[N m]`, complete against simplified model.
-pub fn torque_plot(rows: &[Row]) -> ComparisonPlot {
+/// Plot data of the actuator torques `[N m]`, complete against simplified model, titled
+/// "Actuator torques along {motion}".
+pub fn torque_plot(rows: &[Row], motion: &str) -> ComparisonPlot {
     comparison(
         rows,
-        "Actuator torques along the example motion",
+        &format!("Actuator torques along {motion}"),
         "torque",
         "tau",
         "N m",
@@ -406,11 +655,12 @@ pub fn torque_plot(rows: &[Row]) -> ComparisonPlot {
     )
 }
 
-/// Plot data of the actuator powers `[W]`, complete against simplified model.
-pub fn power_plot(rows: &[Row]) -> ComparisonPlot {
+/// Plot data of the actuator powers `[W]`, complete against simplified model, titled
+/// "Actuator powers along {motion}".
+pub fn power_plot(rows: &[Row], motion: &str) -> ComparisonPlot {
     comparison(
         rows,
-        "Actuator powers along the example motion",
+        &format!("Actuator powers along {motion}"),
         "power",
         "p",
         "W",
@@ -429,14 +679,16 @@ pub struct ExampleConfig {
     pub engine: Engine,
 }
 
-/// What [`run`] computed and wrote.
+/// What [`run`] (or [`Recorder::finish`]) computed and wrote.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExampleOutput {
-    /// One row per instant.
-    pub rows: Vec<Row>,
+    /// Number of instants (rows of the table).
+    pub instants: usize,
+    /// Time of the first and the last instant `[s]`.
+    pub t_range: (f64, f64),
     /// See [`summarise`].
     pub summary: Vec<ActuatorSummary>,
-    /// The files written: `example.csv`, `torques.svg`, `powers.svg`.
+    /// The files written: the table, `torques.svg`, `powers.svg`.
     pub files: Vec<PathBuf>,
 }
 
@@ -447,67 +699,145 @@ pub const TORQUE_FILE: &str = "torques.svg";
 /// File name of the power plot.
 pub const POWER_FILE: &str = "powers.svg";
 
+/// Writes the results of a motion into an output folder as they are computed: the table
+/// (streamed into a temporary file), the summary (accumulated) and the two plots (from the
+/// decimated rows). Memory stays bounded (about 1.5 MB of plotted rows at most) whatever the
+/// number of rows. Nothing replaces the previous results before [`Recorder::finish`]; dropping
+/// a recorder (an error on the way) leaves them intact and removes the temporary files.
+#[derive(Debug)]
+pub struct Recorder {
+    staging: Staging,
+    csv: BufWriter<File>,
+    csv_path: PathBuf,
+    summary: SummaryAccumulator,
+    plot: PlotDecimator,
+    instants: usize,
+    t_range: (f64, f64),
+}
+
+impl Recorder {
+    /// Checks and prepares the folder `dir` (see [`Staging::prepare`]) for the table
+    /// `csv_name`, [`TORQUE_FILE`] and [`POWER_FILE`], and writes the table's header.
+    /// `rows` is the expected number of rows (it sizes the plot decimation).
+    pub fn new(dir: &std::path::Path, csv_name: &str, rows: usize) -> Result<Self, RecordError> {
+        let mut staging = Staging::prepare(dir, &[csv_name, TORQUE_FILE, POWER_FILE])?;
+        let (file, path) = staging.file(0);
+        let csv_path = path.to_path_buf();
+        let write_error = |source| OutputError::Write {
+            path: csv_path.clone(),
+            source,
+        };
+        let mut csv = BufWriter::new(file.try_clone().map_err(write_error)?);
+        writeln!(csv, "{CSV_HEADER}").map_err(write_error)?;
+        Ok(Self {
+            staging,
+            csv,
+            csv_path,
+            summary: SummaryAccumulator::new(),
+            plot: PlotDecimator::new(rows),
+            instants: 0,
+            t_range: (0.0, 0.0),
+        })
+    }
+
+    /// Records the next row (rows in time order).
+    pub fn push(&mut self, row: &Row) -> Result<(), RecordError> {
+        write_csv_row(&mut self.csv, row).map_err(|source| OutputError::Write {
+            path: self.csv_path.clone(),
+            source,
+        })?;
+        self.summary.push(row);
+        self.plot.push(row);
+        if self.instants == 0 {
+            self.t_range.0 = row.t;
+        }
+        self.t_range.1 = row.t;
+        self.instants += 1;
+        Ok(())
+    }
+
+    /// Draws the plots (titled "... along {motion}"), writes them and moves all results into
+    /// place.
+    pub fn finish(self, motion: &str) -> Result<ExampleOutput, RecordError> {
+        let Self {
+            mut staging,
+            csv,
+            csv_path,
+            summary,
+            plot,
+            instants,
+            t_range,
+        } = self;
+        csv.into_inner()
+            .map_err(|e| e.into_error())
+            .map_err(|source| OutputError::Write {
+                path: csv_path,
+                source,
+            })?;
+        let rows = plot.finish();
+        for (index, name, data) in [
+            (1, TORQUE_FILE, torque_plot(&rows, motion)),
+            (2, POWER_FILE, power_plot(&rows, motion)),
+        ] {
+            let svg =
+                plot::comparison_svg(&data).map_err(|source| RecordError::Plot { name, source })?;
+            staging.write_all(index, svg.as_bytes())?;
+        }
+        let files = staging.commit()?;
+        Ok(ExampleOutput {
+            instants,
+            t_range,
+            summary: summary.summary(),
+            files,
+        })
+    }
+}
+
+/// Refuses the generated engine for a robot other than the example robot, naming the first
+/// parameter that differs.
+pub fn check_engine(engine: Engine, params: &RobotParams) -> Result<(), ExampleError> {
+    let example_robot = RobotParams::agile_wrist();
+    let renamed = RobotParams {
+        name: example_robot.name.clone(),
+        ..params.clone()
+    };
+    if engine == Engine::Generated && renamed != example_robot {
+        return Err(ExampleError::EngineRobotMismatch {
+            difference: first_difference(&example_robot, params)
+                .unwrap_or_else(|| "the parameters differ".to_string()),
+            expected: example_robot.name,
+        });
+    }
+    Ok(())
+}
+
 /// Runs the example motion of docs/model.md section 8 for `params` and writes [`CSV_FILE`],
 /// [`TORQUE_FILE`] and [`POWER_FILE`] into `config.out_dir`.
 ///
-/// Everything is computed (and every plot drawn) before the first file is written, so a model
-/// error leaves no partial results behind.
+/// The robot and the output folder are checked before anything is computed; rows are written
+/// as they are computed, and the files replace the previous results only once everything has
+/// been computed and written (see [`Recorder`]), so an error leaves the previous results
+/// intact.
 pub fn run(params: &RobotParams, config: &ExampleConfig) -> Result<ExampleOutput, ExampleError> {
     if config.steps == 0 {
         return Err(ExampleError::NoSteps);
     }
-    let example_robot = RobotParams::agile_wrist();
-    if config.engine == Engine::Generated && *params != example_robot {
-        return Err(ExampleError::EngineRobotMismatch {
-            expected: example_robot.name,
-            given: params.name.clone(),
-        });
-    }
-    let samples = EulerMotion::example().sample(config.steps);
-    let rows = compute_rows(config.engine, params, &samples)?;
-    let summary = summarise(&rows);
-
-    let mut csv = Vec::new();
-    write_csv(&mut csv, &rows).map_err(|source| ExampleError::Io {
-        path: config.out_dir.join(CSV_FILE),
-        source,
-    })?;
-    let torques =
-        plot::comparison_svg(&torque_plot(&rows)).map_err(|source| ExampleError::Plot {
-            name: TORQUE_FILE,
-            source,
+    check_engine(config.engine, params)?;
+    let mut recorder = Recorder::new(&config.out_dir, CSV_FILE, config.steps + 1)?;
+    let motion = EulerMotion::example();
+    // The instants of EulerMotion::times, one at a time instead of all in memory.
+    for j in 0..=config.steps {
+        let t = motion.duration * j as f64 / config.steps as f64;
+        let row = evaluate(config.engine, params, t, &motion.at(t)).map_err(|source| {
+            ExampleError::Model {
+                engine: config.engine.name(),
+                t,
+                source,
+            }
         })?;
-    let powers = plot::comparison_svg(&power_plot(&rows)).map_err(|source| ExampleError::Plot {
-        name: POWER_FILE,
-        source,
-    })?;
-
-    std::fs::create_dir_all(&config.out_dir).map_err(|source| ExampleError::CreateDir {
-        path: config.out_dir.clone(),
-        source,
-    })?;
-    let mut files = Vec::with_capacity(3);
-    for (name, content) in [
-        (CSV_FILE, csv.as_slice()),
-        (TORQUE_FILE, torques.as_bytes()),
-        (POWER_FILE, powers.as_bytes()),
-    ] {
-        files.push(write_file(&config.out_dir, name, content)?);
+        recorder.push(&row)?;
     }
-    Ok(ExampleOutput {
-        rows,
-        summary,
-        files,
-    })
-}
-
-fn write_file(dir: &Path, name: &str, content: &[u8]) -> Result<PathBuf, ExampleError> {
-    let path = dir.join(name);
-    std::fs::write(&path, content).map_err(|source| ExampleError::Io {
-        path: path.clone(),
-        source,
-    })?;
-    Ok(path)
+    Ok(recorder.finish("the example motion")?)
 }
 
 #[cfg(test)]
@@ -668,6 +998,165 @@ mod tests {
     }
 
     #[test]
+    fn incremental_summary_equals_the_batch_summary_along_the_example_motion() {
+        let params = RobotParams::agile_wrist();
+        let samples = EulerMotion::example().sample(40);
+        let rows = compute_rows(Engine::Reference, &params, &samples).expect("example motion");
+        let mut accumulator = SummaryAccumulator::new();
+        for row in &rows {
+            accumulator.push(row);
+        }
+        let batch = summarise(&rows);
+        assert_eq!(accumulator.summary(), batch);
+        assert!(batch.iter().all(|s| s.net_work != 0.0), "{batch:?}");
+
+        // Powers that change sign, so the split at zero crossings is exercised too.
+        let rows = wiggly_rows(1000);
+        let mut accumulator = SummaryAccumulator::new();
+        for row in &rows {
+            accumulator.push(row);
+        }
+        let batch = summarise(&rows);
+        assert_eq!(accumulator.summary(), batch);
+        assert!(
+            batch[0].absolute_work > 1.5 * batch[0].net_work.abs(),
+            "{batch:?}"
+        );
+    }
+
+    #[test]
+    fn incremental_summary_of_no_rows_and_one_row() {
+        let empty = SummaryAccumulator::new().summary();
+        assert_eq!(empty, summarise(&[]));
+        let mut one = SummaryAccumulator::new();
+        one.push(&row(0.5, -3.0));
+        assert_eq!(one.summary(), summarise(&[row(0.5, -3.0)]));
+        assert_eq!(one.summary()[0].peak_power, 3.0);
+    }
+
+    /// Rows with wiggling loads and one spike per series at a different instant each.
+    fn wiggly_rows(n: usize) -> Vec<Row> {
+        (0..n)
+            .map(|j| {
+                let t = j as f64 / n as f64;
+                let mut r = row(t, (40.0 * t).sin() + 0.1 * (900.0 * t).cos());
+                let spike = |k: usize| {
+                    if j == 37 + 1009 * k {
+                        50.0 + k as f64
+                    } else {
+                        0.0
+                    }
+                };
+                r.complete.tau[0] += spike(0);
+                r.complete.tau[2] -= spike(1);
+                r.complete.power[1] += spike(2);
+                r.simplified.tau[1] -= spike(3);
+                r.simplified.power[2] += spike(4);
+                r
+            })
+            .collect()
+    }
+
+    #[test]
+    fn decimation_keeps_the_extreme_values_of_every_series_and_bounds_the_rows() {
+        let rows = wiggly_rows(100_000);
+        let mut decimator = PlotDecimator::new(rows.len());
+        for r in &rows {
+            decimator.push(r);
+        }
+        let kept = decimator.finish();
+        assert!(
+            kept.len() <= PLOT_BUCKETS * (2 + 2 * PLOT_SERIES),
+            "{}",
+            kept.len()
+        );
+        assert!(kept.len() < rows.len() / 10, "{} rows kept", kept.len());
+        assert_eq!(kept.first(), rows.first());
+        assert_eq!(kept.last(), rows.last());
+        assert!(kept.windows(2).all(|w| w[0].t < w[1].t), "time order");
+        let extremes = |rows: &[Row]| {
+            let mut lo = [f64::INFINITY; PLOT_SERIES];
+            let mut hi = [f64::NEG_INFINITY; PLOT_SERIES];
+            for r in rows {
+                for (k, v) in plot_series(r).iter().enumerate() {
+                    lo[k] = lo[k].min(*v);
+                    hi[k] = hi[k].max(*v);
+                }
+            }
+            (lo, hi)
+        };
+        assert_eq!(extremes(&kept), extremes(&rows));
+        // Every bucket keeps its own extremes too (peaks stay visible locally).
+        let size = rows.len().div_ceil(PLOT_BUCKETS);
+        for bucket in rows.chunks(size) {
+            let inside: Vec<Row> = kept
+                .iter()
+                .filter(|r| r.t >= bucket[0].t && r.t <= bucket[bucket.len() - 1].t)
+                .copied()
+                .collect();
+            assert_eq!(
+                extremes(&inside),
+                extremes(bucket),
+                "bucket at t = {}",
+                bucket[0].t
+            );
+        }
+    }
+
+    #[test]
+    fn short_motions_are_plotted_whole() {
+        let rows = wiggly_rows(PLOT_ALL_UP_TO);
+        let mut decimator = PlotDecimator::new(rows.len());
+        for r in &rows {
+            decimator.push(r);
+        }
+        assert_eq!(decimator.finish(), rows);
+    }
+
+    #[test]
+    fn first_difference_names_the_field_and_both_values() {
+        let expected = RobotParams::agile_wrist();
+        assert_eq!(first_difference(&expected, &expected), None);
+        let mut given = expected.clone();
+        given.name = "another name".into();
+        assert_eq!(
+            first_difference(&expected, &given),
+            None,
+            "names are labels"
+        );
+        given.gravity = [0.0, 0.0, -9.8];
+        given.distal.inertia[1][2] = 1e-3;
+        assert_eq!(
+            first_difference(&expected, &given).as_deref(),
+            Some("gravity differs: [0, 0, -9.81] expected, [0, 0, -9.8] given")
+        );
+        let mut given = expected.clone();
+        given.modes[2] = -1;
+        assert_eq!(
+            first_difference(&expected, &given).as_deref(),
+            Some("modes differs: [1, 1, 1] expected, [1, 1, -1] given")
+        );
+        let mut given = expected.clone();
+        given.r = 0.2;
+        assert_eq!(
+            first_difference(&expected, &given).as_deref(),
+            Some("r differs: 0.15 expected, 0.2 given")
+        );
+        let mut given = expected.clone();
+        given.distal.inertia[1][2] = 1e-3;
+        let message = first_difference(&expected, &given).expect("differs");
+        assert!(
+            message.starts_with("distal.inertia differs: [["),
+            "{message}"
+        );
+        assert!(
+            message.contains("[0, 0.02025, 0.001], [-0.0064"),
+            "{message}"
+        );
+        assert!(message.ends_with("0.010125]] given"), "{message}");
+    }
+
+    #[test]
     fn summary_table_is_aligned() {
         let rows: Vec<Row> = (0..=4).map(|j| row(j as f64 / 4.0, j as f64)).collect();
         let table = format_summary(&summarise(&rows));
@@ -694,10 +1183,11 @@ mod tests {
     #[test]
     fn plot_data_has_one_series_per_leg_and_model() {
         let rows: Vec<Row> = (0..=4).map(|j| row(j as f64 / 4.0, j as f64)).collect();
-        let plot = torque_plot(&rows);
+        let plot = torque_plot(&rows, "a test motion");
+        assert_eq!(plot.title, "Actuator torques along a test motion");
         assert_eq!(plot.t.len(), 5);
         assert_eq!(plot.complete[1][4], -8.0);
         assert_eq!(plot.simplified[2][0], 5.0);
-        assert_eq!(power_plot(&rows).unit, "W");
+        assert_eq!(power_plot(&rows, "it").unit, "W");
     }
 }

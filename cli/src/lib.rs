@@ -4,8 +4,10 @@
 //!
 //! - [`cli`]: argument parsing and the subcommands;
 //! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
+//! - [`output`]: the output folder, checked first and replaced all at once;
 //! - [`plot`]: the SVG plots.
 
 pub mod cli;
 pub mod example;
+pub mod output;
 pub mod plot;

@@ -10,7 +10,8 @@ use agile_wrist_cli::cli::{self, Cli};
 fn main() -> ExitCode {
     // Usage errors, --help and --version are handled by clap (exit codes 2, 0, 0).
     let cli = Cli::parse();
-    match cli::run(&cli, &mut io::stdout().lock()) {
+    let result = cli::run(&cli, &mut io::stdout().lock(), &mut io::stderr().lock());
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("agile-wrist: error: {error}");

@@ -1,0 +1,359 @@
+//! The output folder of `example` and `torques`: checked before anything is computed, written
+//! through temporary files, replaced all at once at the end.
+//!
+//! [`Staging::prepare`] creates the folder, refuses a path that is not a folder and an output
+//! name that is taken by something other than a regular file, and creates one temporary file
+//! per output in the folder itself (which proves the folder is writable, and lets the final
+//! rename stay on one file system). The results are written into the temporary files, the
+//! table row by row as it is computed. [`Staging::commit`] renames them over the final names;
+//! when one rename fails, the files already replaced are put back from their backups, so the
+//! folder holds either all the new results or all the old ones. Dropping a [`Staging`] without
+//! committing (any error on the way) removes the temporary files, and the folders that
+//! [`Staging::prepare`] created: a failed run leaves the file system as it found it.
+
+use std::fs::File;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use tempfile::{NamedTempFile, TempPath};
+
+/// Why the output folder cannot take the results.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The folder does not exist and cannot be created.
+    #[error("cannot create the output folder {}: {source}", path.display())]
+    CreateDir {
+        /// The folder.
+        path: PathBuf,
+        /// What went wrong.
+        source: io::Error,
+    },
+    /// The path exists but is not a folder.
+    #[error("the output path {} is not a folder", path.display())]
+    NotAFolder {
+        /// The path given with `--out`.
+        path: PathBuf,
+    },
+    /// An output name is taken by a folder, device or other non-regular file.
+    #[error("cannot replace {}: it is not a regular file", path.display())]
+    NotAFile {
+        /// The final path of the output.
+        path: PathBuf,
+    },
+    /// No file can be created in the folder (permissions, read-only file system, ...).
+    #[error("cannot write into the output folder {}: {source}", path.display())]
+    NotWritable {
+        /// The folder.
+        path: PathBuf,
+        /// What went wrong.
+        source: io::Error,
+    },
+    /// Writing an output (to its temporary file) failed.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The final path of the output.
+        path: PathBuf,
+        /// What went wrong.
+        source: io::Error,
+    },
+    /// Moving a finished output into place failed; the previous results were restored.
+    #[error("cannot replace {}: {source} (the previous results are unchanged)", path.display())]
+    Replace {
+        /// The final path of the output.
+        path: PathBuf,
+        /// What went wrong.
+        source: io::Error,
+    },
+}
+
+/// One output on its way: its final path and the temporary file holding its contents.
+#[derive(Debug)]
+struct Pending {
+    path: PathBuf,
+    temp: NamedTempFile,
+}
+
+/// The outputs of one run, written to temporary files in the output folder until
+/// [`Staging::commit`].
+#[derive(Debug)]
+pub struct Staging {
+    dir: PathBuf,
+    files: Vec<Pending>,
+    /// The folders `prepare` created, deepest first; removed again unless committed.
+    created: Vec<PathBuf>,
+}
+
+impl Staging {
+    /// Creates `dir` if needed, checks that it is a folder in which every output of `names`
+    /// can be created or replaced, and creates their temporary files.
+    pub fn prepare(dir: &Path, names: &[&str]) -> Result<Self, OutputError> {
+        if dir.exists() && !dir.is_dir() {
+            return Err(OutputError::NotAFolder {
+                path: dir.to_path_buf(),
+            });
+        }
+        let created: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+            .map(Path::to_path_buf)
+            .collect();
+        let mut staging = Self {
+            dir: dir.to_path_buf(),
+            files: Vec::with_capacity(names.len()),
+            created,
+        };
+        std::fs::create_dir_all(dir).map_err(|source| OutputError::CreateDir {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        for name in names {
+            let path = dir.join(name);
+            check_replaceable(&path)?;
+            let temp = temp_file(dir, name).map_err(|source| OutputError::NotWritable {
+                path: dir.to_path_buf(),
+                source,
+            })?;
+            staging.files.push(Pending { path, temp });
+        }
+        Ok(staging)
+    }
+
+    /// The temporary file of output `index` (in the order of the names given to
+    /// [`Staging::prepare`]) and the final path, for error messages.
+    ///
+    /// # Panics
+    /// If `index` is not the index of a name given to [`Staging::prepare`] (a programming
+    /// error, not an input error).
+    pub fn file(&mut self, index: usize) -> (&mut File, &Path) {
+        let pending = &mut self.files[index];
+        (pending.temp.as_file_mut(), &pending.path)
+    }
+
+    /// Writes all of `contents` into output `index` (see [`Staging::file`]).
+    pub fn write_all(&mut self, index: usize, contents: &[u8]) -> Result<(), OutputError> {
+        let (file, path) = self.file(index);
+        io::Write::write_all(file, contents).map_err(|source| OutputError::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Flushes every output to disk and moves it to its final name; returns the final paths.
+    /// On error the previous results are restored and no temporary file is left.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        // Everything is on disk before the first old result is replaced.
+        for pending in &self.files {
+            pending
+                .temp
+                .as_file()
+                .sync_all()
+                .map_err(|source| OutputError::Write {
+                    path: pending.path.clone(),
+                    source,
+                })?;
+            check_replaceable(&pending.path)?;
+        }
+        let files = std::mem::take(&mut self.files);
+        let mut replaced: Vec<(PathBuf, Option<TempPath>)> = Vec::with_capacity(files.len());
+        for pending in files {
+            match replace(&self.dir, pending) {
+                Ok(done) => replaced.push(done),
+                Err(error) => {
+                    restore(replaced);
+                    return Err(error);
+                }
+            }
+        }
+        // The folders now hold the results; dropping the backups removes them.
+        self.created.clear();
+        Ok(replaced.into_iter().map(|(path, _)| path).collect())
+    }
+}
+
+impl Drop for Staging {
+    /// Removes the temporary files, then the folders `prepare` created (if still empty).
+    fn drop(&mut self) {
+        self.files.clear();
+        for dir in &self.created {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+}
+
+/// A new, uniquely named empty file in `dir` whose name shows what it is for; removed when
+/// dropped.
+fn temp_file(dir: &Path, name: &str) -> io::Result<NamedTempFile> {
+    tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(".tmp")
+        .tempfile_in(dir)
+}
+
+/// `path` may be created (missing) or replaced (a regular file, or a link to one).
+fn check_replaceable(path: &Path) -> Result<(), OutputError> {
+    match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() => Err(OutputError::NotAFile {
+            path: path.to_path_buf(),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Moves the old file at the final path (if any) to a backup, then the new one into place;
+/// returns the final path and the backup. On error nothing is changed.
+fn replace(dir: &Path, pending: Pending) -> Result<(PathBuf, Option<TempPath>), OutputError> {
+    let Pending { path, temp } = pending;
+    let fail = |source| OutputError::Replace {
+        path: path.clone(),
+        source,
+    };
+    let backup = if path.exists() {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let backup = temp_file(dir, &format!("{name}.old"))
+            .map_err(fail)?
+            .into_temp_path();
+        std::fs::rename(&path, &backup).map_err(fail)?;
+        Some(backup)
+    } else {
+        None
+    };
+    match temp.into_temp_path().persist(&path) {
+        Ok(()) => Ok((path, backup)),
+        Err(error) => {
+            if let Some(backup) = backup {
+                let _ = backup.persist(&path);
+            }
+            Err(fail(error.error))
+        }
+    }
+}
+
+/// Puts back the old files of outputs already replaced (best effort: this runs after an error).
+fn restore(replaced: Vec<(PathBuf, Option<TempPath>)>) {
+    for (path, backup) in replaced.into_iter().rev() {
+        let _ = match backup {
+            Some(backup) => backup.persist(&path).map_err(|e| e.error),
+            None => std::fs::remove_file(&path),
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .expect("list")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn commit_replaces_every_output_and_leaves_no_temporary_file() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        std::fs::write(dir.path().join("a.txt"), "old a").expect("write");
+        let mut staging = Staging::prepare(dir.path(), &["a.txt", "b.txt"]).expect("prepare");
+        staging.write_all(0, b"new a").expect("write a");
+        staging.write_all(1, b"new b").expect("write b");
+        // Nothing is visible before the commit.
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("a.txt")).expect("a"),
+            "old a"
+        );
+        let files = staging.commit().expect("commit");
+        assert_eq!(files, [dir.path().join("a.txt"), dir.path().join("b.txt")]);
+        assert_eq!(names(dir.path()), ["a.txt", "b.txt"]);
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("a.txt")).expect("a"),
+            "new a"
+        );
+    }
+
+    #[test]
+    fn dropping_without_commit_removes_the_temporary_files() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let mut staging = Staging::prepare(dir.path(), &["a.txt"]).expect("prepare");
+        staging.write_all(0, b"partial").expect("write");
+        assert_eq!(names(dir.path()).len(), 1, "the temporary file exists");
+        drop(staging);
+        assert!(names(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn folders_created_for_a_run_that_fails_are_removed_again() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let nested = dir.path().join("new").join("nested");
+        let mut staging = Staging::prepare(&nested, &["a.txt"]).expect("prepare");
+        staging.write_all(0, b"partial").expect("write");
+        assert!(nested.is_dir());
+        drop(staging);
+        assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
+        // After a commit they stay.
+        let mut staging = Staging::prepare(&nested, &["a.txt"]).expect("prepare");
+        staging.write_all(0, b"done").expect("write");
+        staging.commit().expect("commit");
+        assert_eq!(names(&nested), ["a.txt"]);
+    }
+
+    #[test]
+    fn a_file_as_folder_and_a_folder_as_output_are_refused_before_anything_is_written() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let file = dir.path().join("plain");
+        std::fs::write(&file, "x").expect("write");
+        let err = Staging::prepare(&file, &["a.txt"]).expect_err("not a folder");
+        assert!(matches!(err, OutputError::NotAFolder { .. }), "{err}");
+
+        std::fs::create_dir(dir.path().join("b.txt")).expect("folder");
+        let err = Staging::prepare(dir.path(), &["a.txt", "b.txt"]).expect_err("b is a folder");
+        assert!(err.to_string().contains("b.txt"), "{err}");
+        assert_eq!(names(dir.path()), ["b.txt", "plain"]);
+    }
+
+    #[test]
+    fn commit_checks_every_output_before_replacing_any() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        std::fs::write(dir.path().join("a.txt"), "old a").expect("write");
+        let mut staging = Staging::prepare(dir.path(), &["a.txt", "b.txt"]).expect("prepare");
+        staging.write_all(0, b"new a").expect("write a");
+        staging.write_all(1, b"new b").expect("write b");
+        // b.txt becomes a folder after prepare: commit refuses before touching a.txt.
+        std::fs::create_dir(dir.path().join("b.txt")).expect("folder");
+        std::fs::write(dir.path().join("b.txt").join("inside"), "x").expect("write");
+        let err = staging.commit().expect_err("b.txt cannot be replaced");
+        assert!(err.to_string().contains("b.txt"), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("a.txt")).expect("a"),
+            "old a"
+        );
+        assert_eq!(names(dir.path()), ["a.txt", "b.txt"]);
+    }
+
+    #[test]
+    fn replace_failure_after_the_checks_is_rolled_back() {
+        // The same as above, but the folder appears between the checks of commit and the
+        // rename: replace() itself must undo the replacements made so far.
+        let dir = tempfile::tempdir().expect("temporary folder");
+        std::fs::write(dir.path().join("a.txt"), "old a").expect("write");
+        let mut staging = Staging::prepare(dir.path(), &["a.txt", "b.txt"]).expect("prepare");
+        let folder = staging.dir.clone();
+        let mut files = std::mem::take(&mut staging.files).into_iter();
+        let a = files.next().expect("a");
+        let b = files.next().expect("b");
+        let done = replace(&folder, a).expect("replace a");
+        std::fs::create_dir(dir.path().join("b.txt")).expect("folder");
+        std::fs::write(dir.path().join("b.txt").join("inside"), "x").expect("write");
+        assert!(replace(&folder, b).is_err());
+        restore(vec![done]);
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("a.txt")).expect("a"),
+            "old a"
+        );
+        assert_eq!(names(dir.path()), ["a.txt", "b.txt"]);
+    }
+}
