@@ -5,9 +5,11 @@
 //! - [`cli`]: argument parsing and the subcommands;
 //! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
 //! - [`output`]: the output folder, checked first and replaced all at once;
-//! - [`plot`]: the SVG plots.
+//! - [`plot`]: the SVG plots;
+//! - [`sampled`]: angular velocity and acceleration derived from sampled attitudes.
 
 pub mod cli;
 pub mod example;
 pub mod output;
 pub mod plot;
+pub mod sampled;
