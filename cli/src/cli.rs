@@ -17,6 +17,7 @@ use agile_wrist_codegen::{
 use agile_wrist_params::ParamsError;
 
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
+use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
 #[derive(Clone, Debug, Parser)]
@@ -33,6 +34,30 @@ pub enum Command {
     /// Run the example motion of the paper: write example.csv, torques.svg and powers.svg into
     /// the output folder and print a summary (peaks and work of every actuator).
     Example(ExampleArgs),
+    /// Torques and powers of the actuators along your own motion: reads a CSV file of sampled
+    /// attitudes, writes torques.csv (the columns of example.csv), torques.svg and powers.svg
+    /// into the output folder and prints the summary.
+    ///
+    /// The motion file's first line names the columns, in any order: t [s] (strictly
+    /// increasing); qw,qx,qy,qz, the platform attitude as a unit quaternion in nalgebra's
+    /// sense (platform to T0 components; R = a_P0 is the transpose of its rotation matrix;
+    /// norms within 1e-6 of 1 are renormalised, others refused); optionally wx,wy,wz, the
+    /// angular velocity [rad/s], and ex,ey,ez, the angular acceleration [rad/s^2], both in T0
+    /// components, each group complete or absent. Other columns are an error. Every further
+    /// non-blank line is one sample.
+    ///
+    /// Without wx,wy,wz and ex,ey,ez, they are derived from the samples: at each sample the
+    /// neighbouring attitudes are taken relative to it and log-mapped to rotation vectors,
+    /// w is their three-point derivative and e their four-point second derivative on the
+    /// actual (possibly irregular) sample times, one-sided at the ends. Both errors are
+    /// O(h^2) in the time step h, and both are exact for a uniform rotation about a fixed
+    /// axis. This needs at least 3 samples (4 for e), and at most pi/2 rad of rotation within
+    /// one stencil. With wx,wy,wz but no ex,ey,ez, e is the three-point derivative of the given
+    /// w (O(h^2), at least 3 samples).
+    ///
+    /// Errors name the line and column (1-based, as a text editor shows them) or the instant
+    /// and the leg, and leave the previous results in the folder intact.
+    Torques(TorquesArgs),
     /// Generate straight-line Rust for a robot (what `agile-wrist-codegen` does from build.rs).
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
@@ -106,6 +131,24 @@ pub struct ExampleArgs {
     pub engine: Engine,
 }
 
+/// Arguments of `agile-wrist torques`.
+#[derive(Clone, Debug, Args)]
+pub struct TorquesArgs {
+    /// The motion: a CSV file with the columns t, qw, qx, qy, qz and optionally wx, wy, wz
+    /// and ex, ey, ez (see above).
+    #[arg(long, value_name = "FILE.csv")]
+    pub motion: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Implementation of the model.
+    #[arg(long, value_enum, default_value_t = Engine::Reference)]
+    pub engine: Engine,
+}
+
 /// Largest accepted `--steps`: the rows are kept in memory (about 250 bytes each).
 pub const MAX_STEPS: usize = 10_000_000;
 
@@ -143,6 +186,9 @@ pub enum CliError {
     /// The example failed (model error at some instant, or writing the results).
     #[error(transparent)]
     Example(#[from] ExampleError),
+    /// `torques` failed (the motion file, a model error at some instant, or the results).
+    #[error(transparent)]
+    Torques(#[from] TorquesError),
     /// The file given with `--out` (generated code) could not be written.
     #[error(transparent)]
     Write(#[from] FileError),
@@ -171,6 +217,7 @@ pub fn run(
 ) -> Result<(), CliError> {
     match &cli.command {
         Command::Example(args) => run_example(args, stdout),
+        Command::Torques(args) => run_torques(args, stdout),
         Command::Codegen(args) => run_codegen(args, stdout, stderr),
         Command::Ops(args) => run_ops(args, stdout),
     }
@@ -283,6 +330,56 @@ pub fn run_example(args: &ExampleArgs, stdout: &mut impl io::Write) -> Result<()
     };
     let output = example::run(&params, &config)?;
     write_stdout(stdout, &report(&params, &robot, &config, &output))
+}
+
+/// `agile-wrist torques`: loads the robot, runs [`torques::run`] and prints the report.
+pub fn run_torques(args: &TorquesArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = TorquesConfig {
+        motion: args.motion.clone(),
+        out_dir: args.out.clone(),
+        engine: args.engine,
+    };
+    let output = torques::run(&params, &config)?;
+    write_stdout(stdout, &torques_report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `torques` run: what was run, whether the rates were
+/// derived, the summary table and the files written.
+pub fn torques_report(
+    params: &RobotParams,
+    robot: &str,
+    config: &TorquesConfig,
+    output: &TorquesOutput,
+) -> String {
+    let results = &output.output;
+    let (t0, t1) = results.t_range;
+    let mut text = format!(
+        "Motion {}: robot \"{}\" ({robot}), {} engine, {} instants from t = {t0} s to t = {t1} s\n",
+        config.motion.display(),
+        params.name,
+        config.engine.name(),
+        results.instants,
+    );
+    let how = "from the sampled attitudes (log-mapped relative rotations, three- and \
+               four-point formulas on the sample times, error O(h^2))";
+    text.push_str(&match (output.derived.w, output.derived.e) {
+        (true, true) => format!("angular velocity w and acceleration e derived {how}\n"),
+        (false, true) => "angular velocity w read from the file; acceleration e derived from \
+                          it (three-point formula, error O(h^2))\n"
+            .to_string(),
+        (true, false) => {
+            format!("angular velocity w derived {how}; acceleration e read from the file\n")
+        }
+        (false, false) => "angular velocity w and acceleration e read from the file\n".to_string(),
+    });
+    text.push('\n');
+    text.push_str(&example::format_summary(&results.summary));
+    text.push('\n');
+    for file in &results.files {
+        text.push_str(&format!("wrote {}\n", file.display()));
+    }
+    text
 }
 
 /// The text printed after a successful example run: what was run, the summary table and the

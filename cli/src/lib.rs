@@ -4,12 +4,15 @@
 //!
 //! - [`cli`]: argument parsing and the subcommands;
 //! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
+//! - [`torques`]: torques and powers along your own motion, read by [`motion_file`];
 //! - [`output`]: the output folder, checked first and replaced all at once;
 //! - [`plot`]: the SVG plots;
 //! - [`sampled`]: angular velocity and acceleration derived from sampled attitudes.
 
 pub mod cli;
 pub mod example;
+pub mod motion_file;
 pub mod output;
 pub mod plot;
 pub mod sampled;
+pub mod torques;

@@ -1,0 +1,368 @@
+//! The motion file of `agile-wrist torques`: a CSV table of the platform's attitude over time.
+//!
+//! Line 1 is the header; it names the columns, in any order:
+//!
+//! | column | meaning |
+//! |---|---|
+//! | `t` | time `[s]`, strictly increasing |
+//! | `qw, qx, qy, qz` | attitude as a unit quaternion in nalgebra's (active) sense: platform to T0 components, so R = a_P0 = rot(q)^T (docs/model.md section 11) |
+//! | `wx, wy, wz` | optional: angular velocity, T0 components `[rad/s]` |
+//! | `ex, ey, ez` | optional: angular acceleration, T0 components `[rad/s^2]` |
+//!
+//! A group of three comes complete or not at all. Any other column is an error, so that a
+//! misspelt `wx` cannot silently turn into derived rates. Every other non-blank line is one
+//! sample with one number per column (surrounding spaces and a final `\r` are ignored; blank
+//! lines are skipped). Quaternions within 1e-6 of unit norm are renormalised; others are
+//! refused. Errors name the line and the column as a text editor shows them (both 1-based,
+//! the column counted in characters).
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+/// How far `|q|` may be from 1 for the quaternion to be renormalised rather than refused.
+pub const NORM_TOLERANCE: f64 = 1e-6;
+
+/// The columns that must be present.
+pub const REQUIRED: [&str; 5] = ["t", "qw", "qx", "qy", "qz"];
+/// The optional angular velocity columns (all or none).
+pub const RATE_COLUMNS: [&str; 3] = ["wx", "wy", "wz"];
+/// The optional angular acceleration columns (all or none).
+pub const ACCELERATION_COLUMNS: [&str; 3] = ["ex", "ey", "ez"];
+
+/// One sample of the motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Line of the file it comes from (1-based).
+    pub line: usize,
+    /// Time `[s]`.
+    pub t: f64,
+    /// Attitude (platform to T0 components), renormalised.
+    pub q: UnitQuaternion<f64>,
+    /// Angular velocity, T0 components `[rad/s]`, when the file gives it.
+    pub w: Option<Vector3<f64>>,
+    /// Angular acceleration, T0 components `[rad/s^2]`, when the file gives it.
+    pub e: Option<Vector3<f64>>,
+}
+
+/// Where and why the motion file is wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("line {line}{}: {problem}", column.map(|c| format!(", column {c}")).unwrap_or_default())]
+pub struct ParseError {
+    /// Line (1-based).
+    pub line: usize,
+    /// Column in characters (1-based), when the problem is at one place of the line.
+    pub column: Option<usize>,
+    /// What is wrong.
+    pub problem: String,
+}
+
+fn error(line: usize, column: Option<usize>, problem: String) -> ParseError {
+    ParseError {
+        line,
+        column,
+        problem,
+    }
+}
+
+/// The fields of a line with the column (1-based, in characters) where each one's text
+/// starts; the text is trimmed.
+fn fields(line: &str) -> Vec<(usize, &str)> {
+    let mut out = Vec::new();
+    let mut column = 1;
+    for field in line.split(',') {
+        let leading = field.chars().take_while(|c| c.is_whitespace()).count();
+        out.push((column + leading, field.trim()));
+        column += field.chars().count() + 1;
+    }
+    out
+}
+
+/// Index of every column in a data line.
+struct Layout {
+    index: [usize; 5],
+    rates: Option<[usize; 3]>,
+    accelerations: Option<[usize; 3]>,
+    names: Vec<String>,
+}
+
+fn layout(header: &str) -> Result<Layout, ParseError> {
+    let known: Vec<&str> = REQUIRED
+        .iter()
+        .chain(&RATE_COLUMNS)
+        .chain(&ACCELERATION_COLUMNS)
+        .copied()
+        .collect();
+    let header_fields = fields(header);
+    let mut names: Vec<String> = Vec::with_capacity(header_fields.len());
+    for (column, name) in &header_fields {
+        if !known.contains(name) {
+            let shown = if name.is_empty() { "(empty)" } else { name };
+            return Err(error(
+                1,
+                Some(*column),
+                format!(
+                    "unknown column `{shown}` in the header; the columns are {} (optional: {} \
+                     and {})",
+                    REQUIRED.join(", "),
+                    RATE_COLUMNS.join(", "),
+                    ACCELERATION_COLUMNS.join(", ")
+                ),
+            ));
+        }
+        if let Some(first) = names.iter().position(|n| n == name) {
+            return Err(error(
+                1,
+                Some(*column),
+                format!(
+                    "column `{name}` appears twice (first at column {})",
+                    header_fields[first].0
+                ),
+            ));
+        }
+        names.push(name.to_string());
+    }
+    let find = |name: &str| names.iter().position(|n| n == name);
+    let mut index = [0; 5];
+    for (slot, name) in index.iter_mut().zip(REQUIRED) {
+        *slot = find(name).ok_or_else(|| {
+            error(
+                1,
+                None,
+                format!(
+                    "the header lacks the column `{name}` (required: {})",
+                    REQUIRED.join(", ")
+                ),
+            )
+        })?;
+    }
+    let group = |group: [&str; 3]| -> Result<Option<[usize; 3]>, ParseError> {
+        let found = group.map(find);
+        match found {
+            [Some(x), Some(y), Some(z)] => Ok(Some([x, y, z])),
+            [None, None, None] => Ok(None),
+            _ => {
+                let missing: Vec<&str> = group
+                    .iter()
+                    .zip(found)
+                    .filter(|(_, f)| f.is_none())
+                    .map(|(n, _)| *n)
+                    .collect();
+                Err(error(
+                    1,
+                    None,
+                    format!(
+                        "the columns {} come together or not at all: {} missing",
+                        group.join(", "),
+                        missing.join(", ")
+                    ),
+                ))
+            }
+        }
+    };
+    Ok(Layout {
+        index,
+        rates: group(RATE_COLUMNS)?,
+        accelerations: group(ACCELERATION_COLUMNS)?,
+        names,
+    })
+}
+
+/// Parses the text of a motion file (see the module documentation).
+pub fn parse(text: &str) -> Result<Vec<Sample>, ParseError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
+    let header = lines
+        .next()
+        .filter(|h| !h.trim().is_empty())
+        .ok_or_else(|| {
+            error(
+                1,
+                None,
+                format!(
+                    "the file must start with a header naming the columns, e.g. `{}`",
+                    REQUIRED.join(",")
+                ),
+            )
+        })?;
+    let layout = layout(header)?;
+    let width = layout.names.len();
+    let mut samples: Vec<Sample> = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let line_number = n + 2;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let row = fields(line);
+        if row.len() != width {
+            // Point at the first extra field, or just past the end of a short line.
+            let column = match row.get(width) {
+                Some((column, _)) => *column,
+                None => line.chars().count() + 1,
+            };
+            return Err(error(
+                line_number,
+                Some(column),
+                format!("{} fields, but the header names {width}", row.len()),
+            ));
+        }
+        let mut values = Vec::with_capacity(width);
+        for ((column, field), name) in row.iter().zip(&layout.names) {
+            let value: f64 = field.parse().map_err(|_| {
+                error(
+                    line_number,
+                    Some(*column),
+                    format!("`{field}` in column {name} is not a number"),
+                )
+            })?;
+            if !value.is_finite() {
+                return Err(error(
+                    line_number,
+                    Some(*column),
+                    format!("`{field}` in column {name} is not a finite number"),
+                ));
+            }
+            values.push(value);
+        }
+        let [it, iw, ix, iy, iz] = layout.index;
+        let t = values[it];
+        if let Some(previous) = samples.last() {
+            if t <= previous.t {
+                return Err(error(
+                    line_number,
+                    Some(row[it].0),
+                    format!(
+                        "t = {t} s does not increase (line {} has t = {} s)",
+                        previous.line, previous.t
+                    ),
+                ));
+            }
+        }
+        let raw = Quaternion::new(values[iw], values[ix], values[iy], values[iz]);
+        let norm = raw.norm();
+        if (norm - 1.0).abs() > NORM_TOLERANCE {
+            return Err(error(
+                line_number,
+                Some(row[iw].0),
+                format!(
+                    "the quaternion (qw, qx, qy, qz) has norm {norm}; a unit quaternion is \
+                     needed (norms within {NORM_TOLERANCE:e} of 1 are renormalised)"
+                ),
+            ));
+        }
+        let vector = |group: Option<[usize; 3]>| {
+            group.map(|[x, y, z]| Vector3::new(values[x], values[y], values[z]))
+        };
+        samples.push(Sample {
+            line: line_number,
+            t,
+            q: UnitQuaternion::new_normalize(raw),
+            w: vector(layout.rates),
+            e: vector(layout.accelerations),
+        });
+    }
+    if samples.is_empty() {
+        return Err(error(
+            text.lines().count().max(1),
+            None,
+            "the file has a header but no samples".to_string(),
+        ));
+    }
+    Ok(samples)
+}
+
+/// The text of a motion file's bytes, or the line where it stops being UTF-8.
+pub fn text(bytes: &[u8]) -> Result<&str, ParseError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let valid = &bytes[..e.valid_up_to()];
+        let line = 1 + valid.iter().filter(|b| **b == b'\n').count();
+        let start = valid.iter().rposition(|b| *b == b'\n').map_or(0, |p| p + 1);
+        let column = 1 + String::from_utf8_lossy(&valid[start..]).chars().count();
+        error(line, Some(column), "the file is not UTF-8 text".to_string())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn problem(text: &str) -> ParseError {
+        parse(text).expect_err("must be refused")
+    }
+
+    #[test]
+    fn columns_in_any_order_with_optional_groups() {
+        let samples = parse("qz, t ,qy,qx,qw\n0,0.5,0,0,1\n\n0.6,1.5,0,0,0.8\r\n").expect("valid");
+        assert_eq!(samples.len(), 2);
+        assert_eq!((samples[0].line, samples[0].t), (2, 0.5));
+        assert_eq!(samples[1].line, 4);
+        assert_eq!(samples[1].w, None);
+        // (qw, qz) = (0.8, 0.6): a rotation about z by 2 atan2(0.6, 0.8).
+        assert!((samples[1].q.angle() - 2.0 * 0.6f64.atan2(0.8)).abs() < 1e-15);
+
+        let samples =
+            parse("t,qw,qx,qy,qz,ex,ey,ez,wx,wy,wz\n0,1,0,0,0,1,2,3,4,5,6\n").expect("valid");
+        assert_eq!(samples[0].w, Some(Vector3::new(4.0, 5.0, 6.0)));
+        assert_eq!(samples[0].e, Some(Vector3::new(1.0, 2.0, 3.0)));
+    }
+
+    #[test]
+    fn nearly_unit_quaternions_are_renormalised_and_others_refused() {
+        let q = parse("t,qw,qx,qy,qz\n0,1.0000005,0,0,0\n").expect("within 1e-6")[0].q;
+        assert_eq!(q.into_inner(), Quaternion::new(1.0, 0.0, 0.0, 0.0));
+        let e = problem("t,qw,qx,qy,qz\n0,1,0,0,0\n1,  1.00001,0,0,0\n");
+        assert_eq!((e.line, e.column), (3, Some(5)));
+        assert!(e.problem.contains("norm 1.00001"), "{e}");
+    }
+
+    #[test]
+    fn bad_fields_are_located_by_line_and_column() {
+        let e = problem("t,qw,qx,qy,qz\n0,1,0,0,0\n1,1,zero,0,0\n");
+        assert_eq!(
+            e.to_string(),
+            "line 3, column 5: `zero` in column qx is not a number"
+        );
+        let e = problem("t,qw,qx,qy,qz\n0,1,0,NaN,0\n");
+        assert_eq!((e.line, e.column), (2, Some(7)));
+        assert!(e.problem.contains("not a finite number"), "{e}");
+        let e = problem("t,qw,qx,qy,qz\n0,1,0,0\n");
+        assert_eq!((e.line, e.column), (2, Some(8)));
+        assert!(
+            e.problem.contains("4 fields, but the header names 5"),
+            "{e}"
+        );
+        let e = problem("t,qw,qx,qy,qz\n0,1,0,0,0,7\n");
+        assert_eq!((e.line, e.column), (2, Some(11)));
+        let e = problem("t,qw,qx,qy,qz\n0,1,0,0,0\n\n0,1,0,0,0\n");
+        assert_eq!((e.line, e.column), (4, Some(1)));
+        assert!(
+            e.problem.contains("does not increase (line 2 has t = 0 s)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn header_problems_are_named() {
+        let e = problem("t,qw,qx,qy,qz,wX\n");
+        assert_eq!((e.line, e.column), (1, Some(15)));
+        assert!(e.problem.contains("unknown column `wX`"), "{e}");
+        let e = problem("t,qw,qx,t,qz\n");
+        assert_eq!((e.line, e.column), (1, Some(9)));
+        assert!(
+            e.problem.contains("appears twice (first at column 1)"),
+            "{e}"
+        );
+        let e = problem("t,qw,qx,qz\n");
+        assert!(e.problem.contains("lacks the column `qy`"), "{e}");
+        let e = problem("t,qw,qx,qy,qz,wx,wz\n");
+        assert!(e.problem.contains("wy missing"), "{e}");
+        assert_eq!(problem("").line, 1);
+        let e = problem("t,qw,qx,qy,qz\n\n");
+        assert!(e.problem.contains("no samples"), "{e}");
+    }
+
+    #[test]
+    fn non_utf8_bytes_are_located() {
+        let e = text(b"t,qw\n0,\xff1\n").expect_err("not UTF-8");
+        assert_eq!((e.line, e.column), (2, Some(3)));
+        assert_eq!(text(b"t\n").expect("text"), "t\n");
+    }
+}

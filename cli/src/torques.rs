@@ -1,0 +1,274 @@
+//! `agile-wrist torques`: the torques and powers of the actuators along a motion of your own,
+//! given as sampled attitudes in a CSV file ([`crate::motion_file`]).
+//!
+//! The results are those of `example`, in the same formats: `torques.csv` has exactly the
+//! columns of `example.csv`, the plots and the summary are the same. Missing angular
+//! velocities and accelerations are derived from the samples ([`crate::sampled`]).
+//!
+//! Order of the work: the engine is checked against the robot, the whole motion file is read,
+//! checked and the missing rates derived (nothing is written for a bad file), then the output
+//! folder is checked and the instants are evaluated and streamed into it ([`Recorder`]); a
+//! model error at some instant leaves the previous results intact.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use agile_wrist::{ModelError, PlatformMotion, RobotParams};
+
+use crate::example::{self, Engine, ExampleError, ExampleOutput, RecordError, Recorder};
+use crate::motion_file::{self, ParseError, Sample};
+use crate::sampled::{self, SampledError};
+
+/// File name of the table of results (the columns of `example.csv`).
+pub const CSV_FILE: &str = "torques.csv";
+
+/// What [`run`] does.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorquesConfig {
+    /// The motion file (see [`crate::motion_file`]).
+    pub motion: PathBuf,
+    /// Folder of the results; created if missing.
+    pub out_dir: PathBuf,
+    /// The implementation of the model.
+    pub engine: Engine,
+}
+
+/// Which parts of the platform motion were derived from the sampled attitudes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Derived {
+    /// The angular velocity w.
+    pub w: bool,
+    /// The angular acceleration e (from the attitudes, or from the given w).
+    pub e: bool,
+}
+
+/// What [`run`] computed and wrote.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorquesOutput {
+    /// The results, as for the example.
+    pub output: ExampleOutput,
+    /// What was derived rather than read.
+    pub derived: Derived,
+}
+
+/// Why `torques` failed; every message names the file, and the line where there is one.
+#[derive(Debug, thiserror::Error)]
+pub enum TorquesError {
+    /// The motion file cannot be read.
+    #[error("cannot read the motion file {}: {source}", path.display())]
+    Read {
+        /// The motion file.
+        path: PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
+    /// The motion file is malformed.
+    #[error("{}: {source}", path.display())]
+    Parse {
+        /// The motion file.
+        path: PathBuf,
+        /// Where and what.
+        source: ParseError,
+    },
+    /// The rates or accelerations cannot be derived from the samples.
+    #[error("{}: {message}", path.display())]
+    Derive {
+        /// The motion file.
+        path: PathBuf,
+        /// What is wrong, with the lines of the samples concerned.
+        message: String,
+    },
+    /// The engine cannot evaluate this robot.
+    #[error(transparent)]
+    Engine(ExampleError),
+    /// The model failed at one instant of the motion.
+    #[error("the {engine} model failed at t = {t} s ({}, line {line}): {source}", path.display())]
+    Model {
+        /// The engine that failed.
+        engine: &'static str,
+        /// Time of the failing instant `[s]`.
+        t: f64,
+        /// The motion file.
+        path: PathBuf,
+        /// Its line with this instant.
+        line: usize,
+        /// What went wrong (names the leg where there is one).
+        source: ModelError,
+    },
+    /// The results could not be written.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+}
+
+/// The message of a derivation error, with sample indices turned into file lines.
+fn derive_message(error: SampledError, samples: &[Sample]) -> String {
+    let line = |index: usize| samples.get(index).map_or(0, |s| s.line);
+    match error {
+        SampledError::TooFewSamples {
+            given,
+            needed,
+            what,
+        } => {
+            let columns = if what == "angular velocity" {
+                "wx,wy,wz"
+            } else {
+                "ex,ey,ez"
+            };
+            format!(
+                "{given} sample{} are too few to derive the {what}: at least {needed} are \
+                 needed (or give the columns {columns})",
+                if given == 1 { "" } else { "s" }
+            )
+        }
+        SampledError::NotIncreasing { index } => {
+            format!("line {}: the time does not increase", line(index))
+        }
+        SampledError::Undersampled {
+            first,
+            second,
+            angle,
+        } => format!(
+            "the attitude turns by {angle:.3} rad between line {} and line {}, more than the \
+             {:.3} rad allowed between samples used together to derive rates: sample the \
+             motion more densely or give the columns wx,wy,wz and ex,ey,ez",
+            line(first),
+            line(second),
+            sampled::MAX_STENCIL_ANGLE
+        ),
+    }
+}
+
+/// The platform motion at every sample, deriving w and e where the file does not give them.
+pub fn platform_motions(
+    samples: &[Sample],
+) -> Result<(Vec<PlatformMotion>, Derived), SampledError> {
+    let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
+    let q: Vec<UnitQuaternion<f64>> = samples.iter().map(|s| s.q).collect();
+    let given = |pick: fn(&Sample) -> Option<Vector3<f64>>| -> Option<Vec<Vector3<f64>>> {
+        samples.iter().map(pick).collect()
+    };
+    let (w, derived_w) = match given(|s| s.w) {
+        Some(w) => (w, false),
+        None => (sampled::angular_velocities(&t, &q)?, true),
+    };
+    let (e, derived_e) = match given(|s| s.e) {
+        Some(e) => (e, false),
+        None if derived_w => (sampled::angular_accelerations(&t, &q)?, true),
+        None => (sampled::derivative(&t, &w)?, true),
+    };
+    let motions = q
+        .iter()
+        .zip(w)
+        .zip(e)
+        .map(|((q, w), e)| PlatformMotion::from_attitude(q, w, e))
+        .collect();
+    Ok((
+        motions,
+        Derived {
+            w: derived_w,
+            e: derived_e,
+        },
+    ))
+}
+
+/// Reads and checks the motion file and derives what it lacks.
+pub fn load_motion(
+    path: &Path,
+) -> Result<(Vec<Sample>, Vec<PlatformMotion>, Derived), TorquesError> {
+    let bytes = std::fs::read(path).map_err(|source| TorquesError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let parse_error = |source| TorquesError::Parse {
+        path: path.to_path_buf(),
+        source,
+    };
+    let samples =
+        motion_file::parse(motion_file::text(&bytes).map_err(parse_error)?).map_err(parse_error)?;
+    if samples.len() < 2 {
+        return Err(TorquesError::Derive {
+            path: path.to_path_buf(),
+            message: "1 sample is too few: the plots and the work integrals need at least 2"
+                .to_string(),
+        });
+    }
+    let (motions, derived) = platform_motions(&samples).map_err(|error| TorquesError::Derive {
+        path: path.to_path_buf(),
+        message: derive_message(error, &samples),
+    })?;
+    Ok((samples, motions, derived))
+}
+
+/// Evaluates the motion of `config.motion` for `params` and writes [`CSV_FILE`] and the two
+/// plots into `config.out_dir`.
+pub fn run(params: &RobotParams, config: &TorquesConfig) -> Result<TorquesOutput, TorquesError> {
+    example::check_engine(config.engine, params).map_err(TorquesError::Engine)?;
+    let (samples, motions, derived) = load_motion(&config.motion)?;
+    let mut recorder = Recorder::new(&config.out_dir, CSV_FILE, samples.len())?;
+    for (sample, motion) in samples.iter().zip(&motions) {
+        let row = example::evaluate(config.engine, params, sample.t, motion).map_err(|source| {
+            TorquesError::Model {
+                engine: config.engine.name(),
+                t: sample.t,
+                path: config.motion.clone(),
+                line: sample.line,
+                source,
+            }
+        })?;
+        recorder.push(&row)?;
+    }
+    let name = config
+        .motion
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| config.motion.display().to_string());
+    let output = recorder.finish(&name)?;
+    Ok(TorquesOutput { output, derived })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn samples(text: &str) -> Vec<Sample> {
+        motion_file::parse(text).expect("valid motion file")
+    }
+
+    #[test]
+    fn given_rates_are_used_as_they_are() {
+        let s = samples(
+            "t,qw,qx,qy,qz,wx,wy,wz,ex,ey,ez\n0,1,0,0,0,1,2,3,4,5,6\n1,1,0,0,0,1,2,3,4,5,6\n",
+        );
+        let (motions, derived) = platform_motions(&s).expect("two samples suffice");
+        assert_eq!(derived, Derived { w: false, e: false });
+        assert_eq!(motions[1].w, Vector3::new(1.0, 2.0, 3.0));
+        assert_eq!(motions[1].e, Vector3::new(4.0, 5.0, 6.0));
+    }
+
+    #[test]
+    fn missing_accelerations_come_from_the_given_rates() {
+        // w = (0, 0, t^2): e = (0, 0, 2t), exact for the three-point formula (quadratic w).
+        let s = samples(
+            "t,qw,qx,qy,qz,wx,wy,wz\n0,1,0,0,0,0,0,0\n0.5,1,0,0,0,0,0,0.25\n1.5,1,0,0,0,0,0,2.25\n",
+        );
+        let (motions, derived) = platform_motions(&s).expect("three samples");
+        assert_eq!(derived, Derived { w: false, e: true });
+        for (m, t) in motions.iter().zip([0.0, 0.5, 1.5]) {
+            assert!(
+                (m.e - Vector3::new(0.0, 0.0, 2.0 * t)).norm() < 1e-14,
+                "{:?}",
+                m.e
+            );
+        }
+    }
+
+    #[test]
+    fn too_few_samples_to_derive_say_how_many_are_needed() {
+        let s = samples("t,qw,qx,qy,qz\n0,1,0,0,0\n1,1,0,0,0\n2,1,0,0,0\n");
+        let error = platform_motions(&s).expect_err("three samples cannot give e");
+        let message = derive_message(error, &s);
+        assert!(message.contains("at least 4"), "{message}");
+        assert!(message.contains("ex,ey,ez"), "{message}");
+    }
+}
