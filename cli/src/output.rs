@@ -183,10 +183,17 @@ impl Drop for Staging {
 /// A new, uniquely named empty file in `dir` whose name shows what it is for; removed when
 /// dropped.
 fn temp_file(dir: &Path, name: &str) -> io::Result<NamedTempFile> {
-    tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".tmp")
-        .tempfile_in(dir)
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    // tempfile creates private (0600) files; results are ordinary files, so ask for the
+    // permissions `File::create` uses (0666 less the umask).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    builder.tempfile_in(dir)
 }
 
 /// `path` may be created (missing) or replaced (a regular file, or a link to one).
@@ -272,6 +279,25 @@ mod tests {
         assert_eq!(
             std::fs::read_to_string(dir.path().join("a.txt")).expect("a"),
             "new a"
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn outputs_get_the_permissions_of_an_ordinary_new_file() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let ordinary = dir.path().join("ordinary");
+        std::fs::write(&ordinary, "x").expect("write");
+        let mut staging = Staging::prepare(dir.path(), &["a.txt"]).expect("prepare");
+        staging.write_all(0, b"x").expect("write");
+        staging.commit().expect("commit");
+        let mode = |p: &Path| std::fs::metadata(p).expect("metadata").permissions().mode();
+        assert_eq!(
+            mode(&dir.path().join("a.txt")),
+            mode(&ordinary),
+            "{:o}",
+            mode(&dir.path().join("a.txt"))
         );
     }
 
