@@ -148,7 +148,9 @@ fn check(t: &[f64], needed: usize, what: &'static str) -> Result<(), SampledErro
             what,
         });
     }
-    match t.windows(2).position(|w| !(w[1] > w[0])) {
+    // NaN times count as not increasing.
+    let increases = |w: &[f64]| w[1].partial_cmp(&w[0]) == Some(std::cmp::Ordering::Greater);
+    match t.windows(2).position(|w| !increases(w)) {
         Some(i) => Err(SampledError::NotIncreasing { index: i + 1 }),
         None => Ok(()),
     }
