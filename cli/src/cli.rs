@@ -114,7 +114,9 @@ pub struct ExampleArgs {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Number of time steps; the motion is sampled at STEPS + 1 instants from t = 0 to T.
+    /// Number of time steps; the motion is sampled at STEPS + 1 instants from t = 0 to T
+    /// (at most 10000000; memory stays at a few MB, the table takes about 625 bytes per
+    /// instant on disk).
     #[arg(
         long,
         value_name = "N",
@@ -149,7 +151,12 @@ pub struct TorquesArgs {
     pub engine: Engine,
 }
 
-/// Largest accepted `--steps`: the rows are kept in memory (about 250 bytes each).
+/// Largest accepted `--steps`. Rows are streamed to disk and the plots decimated, so memory
+/// does not grow with the steps: peak RSS (`/usr/bin/time -v`, release build) 4.2 MB for
+/// 1e5 steps and 4.1 MB for 1e6. The table does grow, about 625 bytes per instant (62 MB for
+/// 1e5 steps, 625 MB for 1e6, so about 6.2 GB at this maximum); the plots stay near 55 kB.
+/// Measured 1.8 s for 1e5 steps and 13 s for 1e6 (reference engine), so the maximum takes
+/// about 2 minutes (estimated from that rate, not run).
 pub const MAX_STEPS: usize = 10_000_000;
 
 /// Parses `--steps`: a whole number from 1 to [`MAX_STEPS`].
