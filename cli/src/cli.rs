@@ -36,33 +36,38 @@ pub enum Command {
     Example(ExampleArgs),
     /// Torques and powers of the actuators along your own motion: reads a CSV file of sampled
     /// attitudes, writes torques.csv (the columns of example.csv), torques.svg and powers.svg
-    /// into the output folder and prints the summary.
-    ///
-    /// The motion file's first line names the columns, in any order: t [s] (strictly
-    /// increasing); qw,qx,qy,qz, the platform attitude as a unit quaternion in nalgebra's
-    /// sense (platform to T0 components; R = a_P0 is the transpose of its rotation matrix;
-    /// norms within 1e-6 of 1 are renormalised, others refused); optionally wx,wy,wz, the
-    /// angular velocity [rad/s], and ex,ey,ez, the angular acceleration [rad/s^2], both in T0
-    /// components, each group complete or absent. Other columns are an error. Every further
-    /// non-blank line is one sample.
-    ///
-    /// Without wx,wy,wz and ex,ey,ez, they are derived from the samples: at each sample the
-    /// neighbouring attitudes are taken relative to it and log-mapped to rotation vectors,
-    /// w is their three-point derivative and e their four-point second derivative on the
-    /// actual (possibly irregular) sample times, one-sided at the ends. Both errors are
-    /// O(h^2) in the time step h, and both are exact for a uniform rotation about a fixed
-    /// axis. This needs at least 3 samples (4 for e), and at most pi/2 rad of rotation within
-    /// one stencil. With wx,wy,wz but no ex,ey,ez, e is the three-point derivative of the given
-    /// w (O(h^2), at least 3 samples).
-    ///
-    /// Errors name the line and column (1-based, as a text editor shows them) or the instant
-    /// and the leg, and leave the previous results in the folder intact.
+    /// into the output folder and prints the summary (the full story in [`TORQUES_HELP`]).
+    #[command(long_about = TORQUES_HELP)]
     Torques(TorquesArgs),
     /// Generate straight-line Rust for a robot (what `agile-wrist-codegen` does from build.rs).
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
     Ops(OpsArgs),
 }
+
+/// The long help of `agile-wrist torques`: the motion file and how missing rates are
+/// derived (see [`crate::motion_file`] and [`crate::sampled`]).
+pub const TORQUES_HELP: &str = "\
+    Torques and powers of the actuators along your own motion: reads a CSV file of sampled \
+    attitudes, writes torques.csv (the columns of example.csv), torques.svg and powers.svg \
+    into the output folder and prints the summary.\n\n\
+    The motion file's first line names the columns, in any order: t [s] (strictly \
+    increasing); qw,qx,qy,qz, the platform attitude as a unit quaternion in nalgebra's sense \
+    (platform to T0 components; R = a_P0 is the transpose of its rotation matrix; norms \
+    within 1e-6 of 1 are renormalised, others refused); optionally wx,wy,wz, the angular \
+    velocity [rad/s], and ex,ey,ez, the angular acceleration [rad/s^2], both in T0 \
+    components, each group complete or absent. Other columns are an error. Every further \
+    non-blank line is one sample.\n\n\
+    Without wx,wy,wz and ex,ey,ez, they are derived from the samples: at each sample the \
+    neighbouring attitudes are taken relative to it and log-mapped to rotation vectors, w is \
+    their three-point derivative and e their four-point second derivative on the actual \
+    (possibly irregular) sample times, one-sided at the ends. Both errors are O(h^2) in the \
+    time step h, and both are exact for a uniform rotation about a fixed axis. This needs at \
+    least 3 samples (4 for e), and at most pi/2 rad of rotation within one stencil. With \
+    wx,wy,wz but no ex,ey,ez, e is the three-point derivative of the given w (O(h^2), at \
+    least 3 samples).\n\n\
+    Errors name the line and column (1-based, as a text editor shows them) or the instant \
+    and the leg, and leave the previous results in the folder intact.";
 
 /// Where the generated code takes `sqrt` and `atan2` from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]

@@ -395,3 +395,23 @@ fn a_missing_motion_file_is_named() {
     assert!(stderr.contains("no_such_motion.csv"), "{stderr}");
     assert!(!out.exists());
 }
+
+#[test]
+fn help_explains_the_file_and_how_rates_are_derived() {
+    let output = agile_wrist(&["torques", "--help"]);
+    assert!(output.status.success());
+    let help = text(&output.stdout);
+    for expected in [
+        "qw,qx,qy,qz",
+        "wx,wy,wz",
+        "log-mapped",
+        "O(h^2)",
+        "exact for a uniform rotation about a fixed axis",
+        "at least 3 samples (4 for e)",
+    ] {
+        assert!(
+            help.contains(expected),
+            "--help lacks {expected:?}:\n{help}"
+        );
+    }
+}
