@@ -1,7 +1,8 @@
 //! The command-line program `agile-wrist`: argument parsing and the report on stdout.
 //!
 //! `main` only parses the arguments, calls [`run`] and turns a [`CliError`] into a message on
-//! stderr and exit code 1.
+//! stderr and exit code 1. Reports go to stdout, except where stdout carries data (`codegen
+//! --out -`): the status line then goes to stderr.
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -16,6 +17,7 @@ use agile_wrist_codegen::{
 use agile_wrist_params::ParamsError;
 
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
+use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
 #[derive(Clone, Debug, Parser)]
@@ -32,11 +34,40 @@ pub enum Command {
     /// Run the example motion of the paper: write example.csv, torques.svg and powers.svg into
     /// the output folder and print a summary (peaks and work of every actuator).
     Example(ExampleArgs),
+    /// Torques and powers of the actuators along your own motion: reads a CSV file of sampled
+    /// attitudes, writes torques.csv (the columns of example.csv), torques.svg and powers.svg
+    /// into the output folder and prints the summary (the full story in [`TORQUES_HELP`]).
+    #[command(long_about = TORQUES_HELP)]
+    Torques(TorquesArgs),
     /// Generate straight-line Rust for a robot (what `agile-wrist-codegen` does from build.rs).
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
     Ops(OpsArgs),
 }
+
+/// The long help of `agile-wrist torques`: the motion file and how missing rates are
+/// derived (see [`crate::motion_file`] and [`crate::sampled`]).
+pub const TORQUES_HELP: &str = "\
+    Torques and powers of the actuators along your own motion: reads a CSV file of sampled \
+    attitudes, writes torques.csv (the columns of example.csv), torques.svg and powers.svg \
+    into the output folder and prints the summary.\n\n\
+    The motion file's first line names the columns, in any order: t [s] (strictly \
+    increasing); qw,qx,qy,qz, the platform attitude as a unit quaternion in nalgebra's sense \
+    (platform to T0 components; R = a_P0 is the transpose of its rotation matrix; norms \
+    within 1e-6 of 1 are renormalised, others refused); optionally wx,wy,wz, the angular \
+    velocity [rad/s], and ex,ey,ez, the angular acceleration [rad/s^2], both in T0 \
+    components, each group complete or absent. Other columns are an error. Every further \
+    non-blank line is one sample.\n\n\
+    Without wx,wy,wz and ex,ey,ez, they are derived from the samples: at each sample the \
+    neighbouring attitudes are taken relative to it and log-mapped to rotation vectors, w is \
+    their three-point derivative and e their four-point second derivative on the actual \
+    (possibly irregular) sample times, one-sided at the ends. Both errors are O(h^2) in the \
+    time step h, and both are exact for a uniform rotation about a fixed axis. This needs at \
+    least 3 samples (4 for e), and at most pi/2 rad of rotation within one stencil. With \
+    wx,wy,wz but no ex,ey,ez, e is the three-point derivative of the given w (O(h^2), at \
+    least 3 samples).\n\n\
+    Errors name the line and column (1-based, as a text editor shows them) or the instant \
+    and the leg, and leave the previous results in the folder intact.";
 
 /// Where the generated code takes `sqrt` and `atan2` from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -65,7 +96,8 @@ pub struct CodegenArgs {
     /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
-    /// The Rust file to write (rewritten only when its content changes).
+    /// The Rust file to write (rewritten only when its content changes), or `-` for stdout
+    /// (then only the code goes to stdout, the status line to stderr).
     #[arg(long, value_name = "FILE.rs")]
     pub out: PathBuf,
     /// Where `sqrt` and `atan2` come from.
@@ -87,7 +119,9 @@ pub struct ExampleArgs {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Number of time steps; the motion is sampled at STEPS + 1 instants from t = 0 to T.
+    /// Number of time steps; the motion is sampled at STEPS + 1 instants from t = 0 to T
+    /// (at most 10000000; memory stays at a few MB, the table takes about 625 bytes per
+    /// instant on disk).
     #[arg(
         long,
         value_name = "N",
@@ -104,7 +138,30 @@ pub struct ExampleArgs {
     pub engine: Engine,
 }
 
-/// Largest accepted `--steps`: the rows are kept in memory (about 250 bytes each).
+/// Arguments of `agile-wrist torques`.
+#[derive(Clone, Debug, Args)]
+pub struct TorquesArgs {
+    /// The motion: a CSV file with the columns t, qw, qx, qy, qz and optionally wx, wy, wz
+    /// and ex, ey, ez (see above).
+    #[arg(long, value_name = "FILE.csv")]
+    pub motion: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Implementation of the model.
+    #[arg(long, value_enum, default_value_t = Engine::Reference)]
+    pub engine: Engine,
+}
+
+/// Largest accepted `--steps`. Rows are streamed to disk and the plots decimated, so memory
+/// does not grow with the steps: peak RSS (`/usr/bin/time -v`, release build) 4.2 MB for
+/// 1e5 steps and 4.1 MB for 1e6. The table does grow, about 625 bytes per instant (62 MB for
+/// 1e5 steps, 625 MB for 1e6, so about 6.2 GB at this maximum); the plots stay near 55 kB.
+/// Measured 1.8 s for 1e5 steps and 13 s for 1e6 (reference engine), so the maximum takes
+/// about 2 minutes (estimated from that rate, not run).
 pub const MAX_STEPS: usize = 10_000_000;
 
 /// Parses `--steps`: a whole number from 1 to [`MAX_STEPS`].
@@ -141,12 +198,18 @@ pub enum CliError {
     /// The example failed (model error at some instant, or writing the results).
     #[error(transparent)]
     Example(#[from] ExampleError),
+    /// `torques` failed (the motion file, a model error at some instant, or the results).
+    #[error(transparent)]
+    Torques(#[from] TorquesError),
     /// The file given with `--out` (generated code) could not be written.
     #[error(transparent)]
     Write(#[from] FileError),
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
+    /// The status line could not be written to stderr.
+    #[error("cannot write to stderr: {0}")]
+    Stderr(#[source] io::Error),
 }
 
 fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
@@ -157,11 +220,17 @@ fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
     }
 }
 
-/// Runs the command `cli`, writing the report to `stdout`.
-pub fn run(cli: &Cli, stdout: &mut impl io::Write) -> Result<(), CliError> {
+/// Runs the command `cli`, writing the report to `stdout` (or `stderr` when stdout carries
+/// the data).
+pub fn run(
+    cli: &Cli,
+    stdout: &mut impl io::Write,
+    stderr: &mut impl io::Write,
+) -> Result<(), CliError> {
     match &cli.command {
         Command::Example(args) => run_example(args, stdout),
-        Command::Codegen(args) => run_codegen(args, stdout),
+        Command::Torques(args) => run_torques(args, stdout),
+        Command::Codegen(args) => run_codegen(args, stdout, stderr),
         Command::Ops(args) => run_ops(args, stdout),
     }
 }
@@ -187,8 +256,13 @@ fn write_stdout(stdout: &mut impl io::Write, text: &str) -> Result<(), CliError>
         .map_err(CliError::Stdout)
 }
 
-/// `agile-wrist codegen`: generates code for the robot and writes it when it changed.
-pub fn run_codegen(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+/// `agile-wrist codegen`: generates code for the robot and writes it when it changed; with
+/// `--out -`, writes it to `stdout` and the status line to `stderr`.
+pub fn run_codegen(
+    args: &CodegenArgs,
+    stdout: &mut impl io::Write,
+    stderr: &mut impl io::Write,
+) -> Result<(), CliError> {
     let (params, _) = load_robot(args.robot.as_deref())?;
     let code = generate(
         &params,
@@ -196,6 +270,18 @@ pub fn run_codegen(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<()
             math: args.math.into(),
         },
     );
+    if args.out.as_os_str() == "-" {
+        write_stdout(stdout, &code)?;
+        let status = format!(
+            "wrote the code to stdout ({} lines, robot \"{}\")\n",
+            code.lines().count(),
+            params.name
+        );
+        return stderr
+            .write_all(status.as_bytes())
+            .and_then(|()| stderr.flush())
+            .map_err(CliError::Stderr);
+    }
     let verb = match ensure_file_contents(&args.out, &code, Update::Write)? {
         FileStatus::Unchanged => "unchanged",
         FileStatus::Written => "wrote",
@@ -258,6 +344,56 @@ pub fn run_example(args: &ExampleArgs, stdout: &mut impl io::Write) -> Result<()
     write_stdout(stdout, &report(&params, &robot, &config, &output))
 }
 
+/// `agile-wrist torques`: loads the robot, runs [`torques::run`] and prints the report.
+pub fn run_torques(args: &TorquesArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = TorquesConfig {
+        motion: args.motion.clone(),
+        out_dir: args.out.clone(),
+        engine: args.engine,
+    };
+    let output = torques::run(&params, &config)?;
+    write_stdout(stdout, &torques_report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `torques` run: what was run, whether the rates were
+/// derived, the summary table and the files written.
+pub fn torques_report(
+    params: &RobotParams,
+    robot: &str,
+    config: &TorquesConfig,
+    output: &TorquesOutput,
+) -> String {
+    let results = &output.output;
+    let (t0, t1) = results.t_range;
+    let mut text = format!(
+        "Motion {}: robot \"{}\" ({robot}), {} engine, {} instants from t = {t0} s to t = {t1} s\n",
+        config.motion.display(),
+        params.name,
+        config.engine.name(),
+        results.instants,
+    );
+    let how = "from the sampled attitudes (log-mapped relative rotations, three- and \
+               four-point formulas on the sample times, error O(h^2))";
+    text.push_str(&match (output.derived.w, output.derived.e) {
+        (true, true) => format!("angular velocity w and acceleration e derived {how}\n"),
+        (false, true) => "angular velocity w read from the file; acceleration e derived from \
+                          it (three-point formula, error O(h^2))\n"
+            .to_string(),
+        (true, false) => {
+            format!("angular velocity w derived {how}; acceleration e read from the file\n")
+        }
+        (false, false) => "angular velocity w and acceleration e read from the file\n".to_string(),
+    });
+    text.push('\n');
+    text.push_str(&example::format_summary(&results.summary));
+    text.push('\n');
+    for file in &results.files {
+        text.push_str(&format!("wrote {}\n", file.display()));
+    }
+    text
+}
+
 /// The text printed after a successful example run: what was run, the summary table and the
 /// files written.
 pub fn report(
@@ -266,16 +402,13 @@ pub fn report(
     config: &ExampleConfig,
     output: &ExampleOutput,
 ) -> String {
-    let (t0, t1) = match (output.rows.first(), output.rows.last()) {
-        (Some(first), Some(last)) => (first.t, last.t),
-        _ => (0.0, 0.0),
-    };
+    let (t0, t1) = output.t_range;
     let mut text = format!(
         "Example motion (docs/model.md section 8): robot \"{}\" ({robot}), {} engine, \
          {} instants from t = {t0} s to t = {t1} s\n\n",
         params.name,
         config.engine.name(),
-        output.rows.len(),
+        output.instants,
     );
     text.push_str(&example::format_summary(&output.summary));
     text.push('\n');
