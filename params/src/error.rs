@@ -19,8 +19,8 @@ pub enum ParamsError {
         /// What failed and the operating system's reason.
         message: String,
     },
-    /// The text is not valid TOML, or does not describe `RobotParams` (wrong type, missing or
-    /// unknown field).
+    /// The text is not valid TOML, or does not describe `RobotParams` (wrong type, array of
+    /// the wrong length, unknown field, or a missing field of an inline table).
     #[error("invalid robot parameters at line {line}, column {column}: {message}")]
     Toml {
         /// 1-based line of the error in the text.
@@ -29,6 +29,20 @@ pub enum ParamsError {
         column: usize,
         /// The TOML parser's description of the error.
         message: String,
+    },
+    /// A TOML text longer than the limit for a robot file.
+    #[error("robot parameters of {bytes} bytes exceed the limit of {limit} bytes (1 MiB); a robot file is a few KB")]
+    TooLarge {
+        /// Length of the text \[bytes\].
+        bytes: usize,
+        /// The limit, [`MAX_ROBOT_FILE_BYTES`](crate::MAX_ROBOT_FILE_BYTES) \[bytes\].
+        limit: usize,
+    },
+    /// A required field is absent from the TOML text.
+    #[error("invalid robot parameters: missing field `{field}`")]
+    MissingField {
+        /// Its dotted path: `"theta_b"`, or `"distal.mass"` for a field of a body table.
+        field: String,
     },
     /// A number is NaN or infinite.
     #[error("{field} must be a finite number")]
@@ -78,13 +92,16 @@ pub enum ParamsError {
         /// The offending body, e.g. `"platform"`.
         field: String,
     },
-    /// A link angle (beta or gamma) is not strictly between 0 and pi \[rad\].
-    #[error("{field} must lie strictly between 0 and pi rad, got {value}")]
-    AngleOutOfRange {
-        /// The offending angle, `"beta"` or `"gamma"`.
+    /// A number lies outside the range the model supports (see
+    /// [`RobotParams::validate`](super::RobotParams::validate) for the ranges and why).
+    #[error("{field} must lie in {allowed}, got {value}")]
+    OutOfRange {
+        /// The offending parameter, e.g. `"beta"`, `"leg_azimuths[1]"`, `"gravity[2]"`.
         field: String,
-        /// Its value \[rad\].
+        /// Its value, in the unit of the field.
         value: f64,
+        /// The allowed range with its unit, e.g. `"[0.001, pi - 0.001] rad"`.
+        allowed: &'static str,
     },
     /// A working mode is neither +1 nor -1.
     #[error("modes[{}] (leg {leg}) must be 1 or -1, got {value}", leg.index())]

@@ -2,17 +2,34 @@
 //! radians, SI units, inertia tensors as arrays of rows.
 
 use core::fmt::Write as _;
+use core::marker::PhantomData;
+use std::io::Read as _;
 use std::path::Path;
 
+use serde::de::{self, Deserialize, Deserializer, IgnoredAny, SeqAccess, Visitor};
+
 use crate::{Body, ParamsError, RobotParams};
+
+/// Largest robot file (or text) accepted \[bytes\]: 1 MiB. A robot file is about 2 KB; the
+/// limit keeps a wrong path (`/dev/zero`, a data file) from exhausting memory or time.
+pub const MAX_ROBOT_FILE_BYTES: usize = 1 << 20;
 
 impl RobotParams {
     /// Parses robot parameters from TOML text, then [validates](RobotParams::validate) them.
     ///
-    /// Unknown fields are rejected, so that a misspelt name is reported rather than ignored.
-    /// Syntax errors, wrong types and missing or unknown fields give [`ParamsError::Toml`] with
-    /// the 1-based line and column of the problem in `text`.
+    /// Unknown fields are rejected, so that a misspelt name is reported rather than ignored, and
+    /// so are arrays with more or fewer entries than the field has. Syntax errors, wrong types,
+    /// wrong array lengths and unknown fields give [`ParamsError::Toml`] with the 1-based line
+    /// and column of the problem in `text`; a missing field gives [`ParamsError::MissingField`]
+    /// with its dotted path. A text longer than [`MAX_ROBOT_FILE_BYTES`] is refused with
+    /// [`ParamsError::TooLarge`] before it is parsed.
     pub fn from_toml_str(text: &str) -> Result<RobotParams, ParamsError> {
+        if text.len() > MAX_ROBOT_FILE_BYTES {
+            return Err(ParamsError::TooLarge {
+                bytes: text.len(),
+                limit: MAX_ROBOT_FILE_BYTES,
+            });
+        }
         let params: RobotParams = toml::from_str(text).map_err(|error| toml_error(text, &error))?;
         params.validate()?;
         Ok(params)
@@ -35,12 +52,12 @@ impl RobotParams {
                 self.theta_b,
             ),
             (
-                "Angle beta of the proximal link [rad], in (0, pi).",
+                "Angle beta of the proximal link [rad], in [0.001, pi - 0.001].",
                 "beta",
                 self.beta,
             ),
             (
-                "Angle gamma of the distal link [rad], in (0, pi).",
+                "Angle gamma of the distal link [rad], in [0.001, pi - 0.001].",
                 "gamma",
                 self.gamma,
             ),
@@ -110,12 +127,30 @@ impl RobotParams {
     }
 
     /// Reads robot parameters from a TOML file (see [`RobotParams::from_toml_str`]).
+    ///
+    /// At most [`MAX_ROBOT_FILE_BYTES`] + 1 bytes are read: a larger file (or an endless one,
+    /// such as `/dev/zero`) gives [`ParamsError::Io`] naming the file and the limit.
     pub fn load(path: impl AsRef<Path>) -> Result<RobotParams, ParamsError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|error| ParamsError::Io {
+        let io_error = |message: String| ParamsError::Io {
             path: path.to_owned(),
-            message: format!("cannot read robot parameters: {error}"),
-        })?;
+            message: format!("cannot read robot parameters: {message}"),
+        };
+        let file = std::fs::File::open(path).map_err(|error| io_error(error.to_string()))?;
+        let mut bytes = Vec::new();
+        // Widening usize -> u64 is lossless on every supported target.
+        let cap = MAX_ROBOT_FILE_BYTES as u64 + 1;
+        file.take(cap)
+            .read_to_end(&mut bytes)
+            .map_err(|error| io_error(error.to_string()))?;
+        if bytes.len() > MAX_ROBOT_FILE_BYTES {
+            return Err(io_error(format!(
+                "the file is larger than {MAX_ROBOT_FILE_BYTES} bytes (1 MiB), the limit for a \
+                 robot file (which is a few KB)"
+            )));
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|error| io_error(format!("the file is not UTF-8 text: {error}")))?;
         RobotParams::from_toml_str(&text)
     }
 
@@ -134,9 +169,36 @@ impl RobotParams {
 }
 
 /// Converts a TOML error to [`ParamsError::Toml`], with the 1-based line and column (in
-/// characters) of the start of its span in `text` (line 1, column 1 when it has none).
+/// characters) of the start of its span in `text` (line 1, column 1 when it has none), or to
+/// [`ParamsError::MissingField`] for a field missing from the document or from a `[table]`,
+/// whose only position would be the start of the document or the table's header.
 fn toml_error(text: &str, error: &toml::de::Error) -> ParamsError {
-    let offset = error.span().map_or(0, |span| span.start).min(text.len());
+    let span = error.span().map_or(0..0, |span| {
+        span.start.min(text.len())..span.end.min(text.len())
+    });
+    if let Some(field) = missing_field(error.message()) {
+        // The document's span is empty; a table's is its header `[name]`.
+        let spanned = text.get(span.clone()).unwrap_or_default().trim();
+        let table = spanned
+            .strip_prefix('[')
+            .and_then(|rest| rest.strip_suffix(']'))
+            .map(str::trim);
+        match table {
+            _ if spanned.is_empty() => {
+                return ParamsError::MissingField {
+                    field: field.to_owned(),
+                }
+            }
+            Some(table) => {
+                return ParamsError::MissingField {
+                    field: format!("{table}.{field}"),
+                }
+            }
+            // An inline table: its position is the useful part.
+            None => {}
+        }
+    }
+    let offset = span.start;
     // A span never splits a character; step back to a boundary all the same.
     let offset = (0..=offset)
         .rev()
@@ -148,6 +210,68 @@ fn toml_error(text: &str, error: &toml::de::Error) -> ParamsError {
         line: before.matches('\n').count() + 1,
         column: before[line_start..].chars().count() + 1,
         message: error.message().trim_end().to_owned(),
+    }
+}
+
+/// The field name of serde's "missing field `name`" message.
+fn missing_field(message: &str) -> Option<&str> {
+    message
+        .trim_end()
+        .strip_prefix("missing field `")?
+        .strip_suffix('`')
+}
+
+/// Deserializes an array of exactly three `T`: serde's own `[T; 3]` ignores entries past the
+/// third, which would silently truncate `leg_azimuths = [0, 1, 2, 3]`.
+pub(crate) fn three<'de, D, T>(deserializer: D) -> Result<[T; 3], D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    deserializer.deserialize_seq(ThreeVisitor(PhantomData))
+}
+
+/// A 3x3 matrix as an array of exactly three rows of exactly three numbers.
+pub(crate) fn three_by_three<'de, D>(deserializer: D) -> Result<[[f64; 3]; 3], D::Error>
+where
+    D: Deserializer<'de>,
+{
+    three::<D, Three<f64>>(deserializer).map(|rows| rows.map(|row| row.0))
+}
+
+/// `[T; 3]` read by [`three`].
+struct Three<T>([T; 3]);
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Three<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        three(deserializer).map(Three)
+    }
+}
+
+/// Reads three elements, then counts (without interpreting) any further ones.
+struct ThreeVisitor<T>(PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> Visitor<'de> for ThreeVisitor<T> {
+    type Value = [T; 3];
+
+    fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("an array of length 3")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[T; 3], A::Error> {
+        let mut element = |index: usize| -> Result<T, A::Error> {
+            seq.next_element()?
+                .ok_or_else(|| de::Error::invalid_length(index, &self))
+        };
+        let values = [element(0)?, element(1)?, element(2)?];
+        let mut len = 3;
+        while seq.next_element::<IgnoredAny>()?.is_some() {
+            len += 1;
+        }
+        if len > 3 {
+            return Err(de::Error::invalid_length(len, &self));
+        }
+        Ok(values)
     }
 }
 

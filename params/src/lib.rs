@@ -24,6 +24,8 @@ pub mod trig;
 mod validate;
 
 pub use error::ParamsError;
+pub use io::MAX_ROBOT_FILE_BYTES;
+pub use validate::limits;
 
 /// One of the three legs of the wrist, in the order A, B, C used by every array in the project.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -103,8 +105,10 @@ pub struct Body {
     /// Mass m_b \[kg\].
     pub mass: f64,
     /// Centre of mass c_b in the body frame \[m\].
+    #[serde(deserialize_with = "io::three")]
     pub com: [f64; 3],
     /// Inertia tensor J_b about O in the body frame \[kg m^2\], row-major.
+    #[serde(deserialize_with = "io::three_by_three")]
     pub inertia: [[f64; 3]; 3],
 }
 
@@ -115,12 +119,14 @@ pub struct RobotParams {
     /// Human-readable name, written into the header of generated code.
     pub name: String,
     /// Azimuths alpha_A, alpha_B, alpha_C of the legs about z0 \[rad\].
+    #[serde(deserialize_with = "io::three")]
     pub leg_azimuths: [f64; 3],
     /// Angle theta_b between z0 and every actuator axis \[rad\].
     pub theta_b: f64,
-    /// Angle beta of the proximal link \[rad\], in (0, pi).
+    /// Angle beta of the proximal link \[rad\], at least 0.001 from 0 and pi
+    /// ([`limits::LINK_ANGLE_MARGIN`]).
     pub beta: f64,
-    /// Angle gamma of the distal link \[rad\], in (0, pi).
+    /// Angle gamma of the distal link \[rad\], at least 0.001 from 0 and pi.
     pub gamma: f64,
     /// Angle theta_p between z_P and every platform joint axis \[rad\].
     pub theta_p: f64,
@@ -129,8 +135,10 @@ pub struct RobotParams {
     /// Radius r of the links \[m\].
     pub r: f64,
     /// Working mode (elbow branch) of each leg, +1 or -1.
+    #[serde(deserialize_with = "io::three")]
     pub modes: [i8; 3],
     /// Gravitational acceleration in T0 components \[m/s^2\]; (0, 0, -9.81) for the examples.
+    #[serde(deserialize_with = "io::three")]
     pub gravity: [f64; 3],
     /// The proximal link T1 of every leg, in frame T1.
     pub proximal: Body,

@@ -1,6 +1,64 @@
-//! Checks that robot parameters describe a physically possible wrist.
+//! Checks that robot parameters describe a physically possible wrist that the model (the
+//! generator and the reference) can evaluate in `f64`.
+
+use core::f64::consts::PI;
 
 use crate::{Body, Leg, ParamsError, RobotParams};
+
+/// The ranges [`RobotParams::validate`] enforces beyond finiteness, and why.
+///
+/// The bounds are generous for any real wrist (the example robot: r = 0.15 m, bodies of 1-2 kg
+/// and 0.02 kg m^2, |g| = 9.81 m/s^2) and keep every constant the model forms from the
+/// parameters within about 1e16, so that the generator never meets a non-finite constant and
+/// an overflow in the model can only come from the motion (rates, accelerations) or from the
+/// neighbourhood of a singularity.
+pub mod limits {
+    /// Smallest distance \[rad\] of beta and gamma from 0 and from pi (about 0.06 degrees).
+    ///
+    /// The model divides by sin(beta) and sin(gamma) (`D / sin(beta)`, `1 / sin(gamma)` in the
+    /// generator, the joint-centre geometry in the reference). Within 1e-12 of 0 or pi the
+    /// exact trigonometry of [`crate::trig`] makes the sine exactly 0, and `1 / 0` is the
+    /// infinite constant the generator cannot emit. With this margin every such quotient is at
+    /// most `1 / sin(0.001) < 1001`, and the rounding of the parameters is amplified by at
+    /// most as much (2e-13 relative), far inside the engines' 1e-12 agreement.
+    pub const LINK_ANGLE_MARGIN: f64 = 1e-3;
+
+    /// Largest |angle| \[rad\] of `leg_azimuths`, `theta_b`, `theta_p` and `delta_p`: 2 pi (plus
+    /// 1e-9, so that 2 pi written with 10 or more digits passes).
+    ///
+    /// Every angle has an equivalent in [-2 pi, 2 pi], so nothing is lost, and a larger value
+    /// is almost always a unit mistake (degrees written where radians are expected: 120 for
+    /// 2 pi/3). It also keeps `leg_azimuths[i] + delta_p` finite and within the range where
+    /// the exact trigonometry recognises multiples of pi/12.
+    pub const MAX_ANGLE: f64 = 2.0 * super::PI + 1e-9;
+
+    /// Largest link radius r and largest |component| of a centre of mass \[m\].
+    pub const MAX_LENGTH: f64 = 1e3;
+
+    /// Largest body mass \[kg\].
+    pub const MAX_MASS: f64 = 1e6;
+
+    /// Largest |entry| of an inertia tensor \[kg m^2\]: above 3 `MAX_MASS MAX_LENGTH^2`, the
+    /// inertia of the heaviest body at the farthest centre of mass.
+    pub const MAX_INERTIA: f64 = 1e13;
+
+    /// Largest |component| of the gravity vector \[m/s^2\]: about 100 g, ten times Jupiter's
+    /// surface gravity, enough for any test rig or centrifuge a wrist would see.
+    pub const MAX_GRAVITY: f64 = 1e3;
+}
+
+use limits::{
+    LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH, MAX_MASS,
+};
+
+/// The ranges as they appear in error messages.
+const LINK_ANGLE_RANGE: &str = "[0.001, pi - 0.001] rad (at least 0.001 rad from 0 and pi)";
+const ANGLE_RANGE: &str = "[-2 pi, 2 pi] rad (angles are in radians, not degrees)";
+const RADIUS_RANGE: &str = "(0, 1000] m";
+const COM_RANGE: &str = "[-1000, 1000] m";
+const MASS_RANGE: &str = "(0, 1e6] kg";
+const INERTIA_RANGE: &str = "[-1e13, 1e13] kg m^2";
+const GRAVITY_RANGE: &str = "[-1000, 1000] m/s^2";
 
 /// Relative tolerance of the symmetry check, times the largest entry of the tensor.
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
@@ -9,16 +67,43 @@ const SYMMETRY_TOLERANCE: f64 = 1e-12;
 /// S = (trace J / 2) I - J) is compared with `MINOR_TOLERANCE * (trace J)^k`.
 const MINOR_TOLERANCE: f64 = 1e-12;
 
+/// `Err(OutOfRange)` unless `min <= value <= max`.
+fn check_range(
+    field: impl Into<String>,
+    value: f64,
+    min: f64,
+    max: f64,
+    allowed: &'static str,
+) -> Result<(), ParamsError> {
+    if (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(ParamsError::OutOfRange {
+            field: field.into(),
+            value,
+            allowed,
+        })
+    }
+}
+
 impl RobotParams {
     /// Checks every parameter; returns the first problem found.
     ///
-    /// In this order: every number finite (zero gravity is allowed); `r > 0`;
-    /// `0 < beta, gamma < pi`; every mode +1 or -1; for the proximal link, the distal link and
-    /// the platform: mass > 0, inertia tensor symmetric (within 1e-12 of its largest entry),
-    /// positive definite (Sylvester's criterion) and satisfying the triangle inequality of the
-    /// principal moments. The last two use a relative tolerance of 1e-12, so that the thin arcs
-    /// and the thin disc of docs/model.md section 7, limiting cases where the triangle inequality holds
-    /// with equality, are accepted, and numerically singular tensors are rejected.
+    /// In this order: every number finite (zero gravity is allowed); `0 < r <= 1000 m`;
+    /// beta and gamma in `[0.001, pi - 0.001]`; `leg_azimuths`, `theta_b`, `theta_p`,
+    /// `delta_p` in `[-2 pi, 2 pi]`; every gravity component within 1000 m/s^2; every mode +1
+    /// or -1; for the proximal link, the distal link and the platform: `0 < mass <= 1e6 kg`,
+    /// centre of mass components within 1000 m, inertia entries within 1e13 kg m^2, inertia
+    /// tensor symmetric (within 1e-12 of its largest entry), positive definite (Sylvester's
+    /// criterion) and satisfying the triangle inequality of the principal moments, and
+    /// consistent with the mass and centre of mass. The ranges, and why the model needs them,
+    /// are in [`limits`]: within them the generator cannot meet a non-finite constant.
+    ///
+    /// The tensor tests divide the tensor by its largest entry first, so that they do not
+    /// depend on its scale (a determinant of 1e-330 underflows). They use a relative tolerance
+    /// of 1e-12, so that the thin arcs and the thin disc of docs/model.md section 7, limiting
+    /// cases where the triangle inequality holds with equality, are accepted, and numerically
+    /// singular tensors are rejected.
     pub fn validate(&self) -> Result<(), ParamsError> {
         for (field, value) in self.numbers() {
             if !value.is_finite() {
@@ -31,13 +116,25 @@ impl RobotParams {
                 value: self.r,
             });
         }
+        check_range("r", self.r, 0.0, MAX_LENGTH, RADIUS_RANGE)?;
         for (field, value) in [("beta", self.beta), ("gamma", self.gamma)] {
-            if !(value > 0.0 && value < core::f64::consts::PI) {
-                return Err(ParamsError::AngleOutOfRange {
-                    field: field.to_owned(),
-                    value,
-                });
-            }
+            let (min, max) = (LINK_ANGLE_MARGIN, PI - LINK_ANGLE_MARGIN);
+            check_range(field, value, min, max, LINK_ANGLE_RANGE)?;
+        }
+        for (index, &value) in self.leg_azimuths.iter().enumerate() {
+            let field = format!("leg_azimuths[{index}]");
+            check_range(field, value, -MAX_ANGLE, MAX_ANGLE, ANGLE_RANGE)?;
+        }
+        for (field, value) in [
+            ("theta_b", self.theta_b),
+            ("theta_p", self.theta_p),
+            ("delta_p", self.delta_p),
+        ] {
+            check_range(field, value, -MAX_ANGLE, MAX_ANGLE, ANGLE_RANGE)?;
+        }
+        for (index, &value) in self.gravity.iter().enumerate() {
+            let field = format!("gravity[{index}]");
+            check_range(field, value, -MAX_GRAVITY, MAX_GRAVITY, GRAVITY_RANGE)?;
         }
         for leg in Leg::ALL {
             let value = self.modes[leg.index()];
@@ -93,7 +190,7 @@ fn push_array(numbers: &mut Vec<(String, f64)>, name: &str, values: &[f64]) {
     }
 }
 
-/// Checks the mass and the inertia tensor of a body whose numbers are all finite.
+/// Checks the mass, centre of mass and inertia tensor of a body whose numbers are all finite.
 fn validate_body(name: &str, body: &Body) -> Result<(), ParamsError> {
     if body.mass <= 0.0 {
         return Err(ParamsError::NonPositiveMass {
@@ -101,18 +198,35 @@ fn validate_body(name: &str, body: &Body) -> Result<(), ParamsError> {
             value: body.mass,
         });
     }
+    check_range(format!("{name}.mass"), body.mass, 0.0, MAX_MASS, MASS_RANGE)?;
+    for (index, &value) in body.com.iter().enumerate() {
+        let field = format!("{name}.com[{index}]");
+        check_range(field, value, -MAX_LENGTH, MAX_LENGTH, COM_RANGE)?;
+    }
+    for (row, values) in body.inertia.iter().enumerate() {
+        for (column, &value) in values.iter().enumerate() {
+            let field = format!("{name}.inertia[{row}][{column}]");
+            check_range(field, value, -MAX_INERTIA, MAX_INERTIA, INERTIA_RANGE)?;
+        }
+    }
     let field = format!("{name}.inertia");
-    let j = &body.inertia;
-    if !is_symmetric(j) {
+    if !is_symmetric(&body.inertia) {
         return Err(ParamsError::InertiaNotSymmetric { field });
     }
-    if !is_positive_definite(j) {
+    // The tests below are homogeneous in J (minors of order k against trace^k), so dividing
+    // by the largest entry changes nothing but the range of the intermediate products.
+    let scale = largest_entry(&body.inertia);
+    if scale == 0.0 {
         return Err(ParamsError::InertiaNotPositiveDefinite { field });
     }
-    if !satisfies_triangle_inequality(j) {
+    let j = body.inertia.map(|row| row.map(|x| x / scale));
+    if !is_positive_definite(&j) {
+        return Err(ParamsError::InertiaNotPositiveDefinite { field });
+    }
+    if !satisfies_triangle_inequality(&j) {
         return Err(ParamsError::InertiaTriangleInequality { field });
     }
-    if !is_consistent_with_centre_of_mass(body) {
+    if !is_consistent_with_centre_of_mass(&j, body.mass, body.com, scale) {
         return Err(ParamsError::InertiaInconsistentWithCentreOfMass {
             field: name.to_string(),
         });
@@ -120,10 +234,14 @@ fn validate_body(name: &str, body: &Body) -> Result<(), ParamsError> {
     Ok(())
 }
 
+/// The largest |entry| of a matrix.
+fn largest_entry(j: &[[f64; 3]; 3]) -> f64 {
+    j.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()))
+}
+
 /// `|J_ij - J_ji| <= 1e-12 max |J|` for every pair.
 fn is_symmetric(j: &[[f64; 3]; 3]) -> bool {
-    let largest = j.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let tolerance = SYMMETRY_TOLERANCE * largest;
+    let tolerance = SYMMETRY_TOLERANCE * largest_entry(j);
     (0..3).all(|row| (0..row).all(|column| (j[row][column] - j[column][row]).abs() <= tolerance))
 }
 
@@ -174,18 +292,23 @@ fn satisfies_triangle_inequality(j: &[[f64; 3]; 3]) -> bool {
 /// m with its centre at c cannot have less inertia about O than the parallel-axis theorem
 /// allows. Minors of order k are compared with `-1e-12 (trace J)^k`, so thin arcs and discs,
 /// whose S_c is singular, pass.
-fn is_consistent_with_centre_of_mass(body: &Body) -> bool {
-    let j = &body.inertia;
-    let scale = trace(j);
-    let c = body.com;
+///
+/// `j` is the inertia tensor divided by `scale`; `m c c^T` is divided by the same.
+fn is_consistent_with_centre_of_mass(
+    j: &[[f64; 3]; 3],
+    mass: f64,
+    c: [f64; 3],
+    scale: f64,
+) -> bool {
+    let trace_j = trace(j);
     let mut q = [[0.0; 3]; 3];
     for (row, q_row) in q.iter_mut().enumerate() {
         for (column, entry) in q_row.iter_mut().enumerate() {
-            let half_trace = if row == column { 0.5 * scale } else { 0.0 };
-            *entry = half_trace - j[row][column] - body.mass * c[row] * c[column];
+            let half_trace = if row == column { 0.5 * trace_j } else { 0.0 };
+            *entry = half_trace - j[row][column] - mass * c[row] * c[column] / scale;
         }
     }
-    is_positive_semidefinite(&q, scale)
+    is_positive_semidefinite(&q, trace_j)
 }
 
 /// Every principal minor of order k of `s` is at least `-1e-12 scale^k`.

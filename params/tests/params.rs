@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use agile_wrist_params::{Body, Leg, ParamsError, RobotParams};
+use agile_wrist_params::{limits, Body, Leg, ParamsError, RobotParams, MAX_ROBOT_FILE_BYTES};
 
 /// Path of a robot file of the workspace.
 fn robot_file(name: &str) -> PathBuf {
@@ -392,37 +392,142 @@ fn rotated_inertia_breaking_triangle_inequality_is_rejected() {
 }
 
 #[test]
-fn link_angle_outside_open_interval_is_rejected() {
+fn link_angle_outside_its_range_is_rejected_with_the_range() {
     let pi = std::f64::consts::PI;
-    for value in [0.0, pi, -0.1, 3.5] {
+    // The values a hostile tester found to panic the generator (sin_exact is exactly 0 within
+    // 1e-12 of 0 and pi), values just inside the margin, and plain nonsense.
+    for value in [
+        0.0,
+        1e-13,
+        5e-4,
+        9.99e-4,
+        pi,
+        3.14159265358979,
+        pi - 1e-13,
+        pi - 5e-4,
+        -0.1,
+        3.5,
+    ] {
+        for field in ["beta", "gamma"] {
+            let mut params = RobotParams::agile_wrist();
+            match field {
+                "beta" => params.beta = value,
+                _ => params.gamma = value,
+            }
+            let error = rejection(&params);
+            assert!(
+                matches!(&error, ParamsError::OutOfRange { field: f, value: v, .. }
+                    if f == field && v.to_bits() == value.to_bits()),
+                "{field} = {value}: {error:?}"
+            );
+            assert_eq!(
+                error.to_string(),
+                format!(
+                    "{field} must lie in [0.001, pi - 0.001] rad (at least 0.001 rad from 0 and \
+                     pi), got {value}"
+                )
+            );
+        }
+    }
+}
+
+#[test]
+fn link_angles_at_the_margin_are_accepted() {
+    let pi = std::f64::consts::PI;
+    let margin = limits::LINK_ANGLE_MARGIN;
+    for value in [margin, pi - margin, 0.01, pi - 0.01] {
         let params = RobotParams {
             beta: value,
-            ..RobotParams::agile_wrist()
-        };
-        assert_eq!(
-            rejection(&params),
-            ParamsError::AngleOutOfRange {
-                field: "beta".to_owned(),
-                value
-            }
-        );
-        let params = RobotParams {
             gamma: value,
             ..RobotParams::agile_wrist()
         };
-        let error = rejection(&params);
-        assert_eq!(
-            error,
-            ParamsError::AngleOutOfRange {
-                field: "gamma".to_owned(),
-                value
-            }
-        );
-        assert_eq!(
-            error.to_string(),
-            format!("gamma must lie strictly between 0 and pi rad, got {value}")
-        );
+        assert_eq!(params.validate(), Ok(()), "{value}");
     }
+}
+
+/// `field` of `params`, or panics with the error.
+fn assert_out_of_range(params: &RobotParams, field: &str, allowed: &str) {
+    let error = rejection(params);
+    match &error {
+        ParamsError::OutOfRange { field: f, .. } if f == field => {
+            assert!(error.to_string().contains(allowed), "{error}");
+            assert!(error.to_string().starts_with(field), "{error}");
+        }
+        other => panic!("expected {field} out of range, got {other:?}"),
+    }
+}
+
+#[test]
+fn radius_too_large_for_the_model_is_rejected() {
+    for r in [1e154, 1e200, f64::MAX, 1000.5] {
+        let params = RobotParams {
+            r,
+            ..RobotParams::agile_wrist()
+        };
+        assert_out_of_range(&params, "r", "(0, 1000] m");
+    }
+    let params = RobotParams {
+        r: limits::MAX_LENGTH,
+        ..RobotParams::agile_wrist()
+    };
+    assert_eq!(params.validate(), Ok(()));
+}
+
+#[test]
+fn angles_beyond_two_pi_are_rejected_as_probable_degrees() {
+    type Edit = fn(&mut RobotParams, f64);
+    let cases: [(&str, Edit); 4] = [
+        ("leg_azimuths[2]", |p, x| p.leg_azimuths[2] = x),
+        ("theta_b", |p, x| p.theta_b = x),
+        ("theta_p", |p, x| p.theta_p = x),
+        ("delta_p", |p, x| p.delta_p = x),
+    ];
+    let two_pi = 2.0 * std::f64::consts::PI;
+    for (field, edit) in cases {
+        // f64::MAX: leg_azimuths[i] + delta_p overflowed in the generator.
+        for value in [f64::MAX, -f64::MAX, 120.0, -7.0, two_pi + 1e-6] {
+            let mut params = RobotParams::agile_wrist();
+            edit(&mut params, value);
+            assert_out_of_range(&params, field, "[-2 pi, 2 pi] rad (angles are in radians");
+        }
+        // 2 pi itself, and 2 pi written with 11 digits (rounded up), pass.
+        for value in [two_pi, -two_pi, 6.2831853072, -6.2831853072] {
+            let mut params = RobotParams::agile_wrist();
+            edit(&mut params, value);
+            assert_eq!(params.validate(), Ok(()), "{field} = {value}");
+        }
+    }
+}
+
+#[test]
+fn gravity_beyond_a_thousand_metres_per_second_squared_is_rejected() {
+    for value in [1e200, -1e4, 1000.001] {
+        let mut params = RobotParams::agile_wrist();
+        params.gravity[1] = value;
+        assert_out_of_range(&params, "gravity[1]", "[-1000, 1000] m/s^2");
+    }
+    let params = RobotParams {
+        gravity: [-1000.0, 1000.0, -1000.0],
+        ..RobotParams::agile_wrist()
+    };
+    assert_eq!(params.validate(), Ok(()));
+}
+
+#[test]
+fn bodies_too_heavy_or_too_large_for_the_model_are_rejected() {
+    let mut params = RobotParams::agile_wrist();
+    params.distal.mass = 1e7;
+    assert_out_of_range(&params, "distal.mass", "(0, 1e6] kg");
+    let mut params = RobotParams::agile_wrist();
+    params.platform.com[2] = -1e4;
+    assert_out_of_range(&params, "platform.com[2]", "[-1000, 1000] m");
+    let mut params = RobotParams::agile_wrist();
+    params.proximal.inertia[1][1] = 1e300;
+    assert_out_of_range(&params, "proximal.inertia[1][1]", "[-1e13, 1e13] kg m^2");
+    // The heaviest body at the farthest centre of mass is within the limits.
+    let mut params = RobotParams::agile_wrist();
+    params.platform = Body::disc_platform(limits::MAX_MASS, limits::MAX_LENGTH, [1e3; 3]);
+    assert_eq!(params.validate(), Ok(()));
 }
 
 #[test]
@@ -583,12 +688,34 @@ fn unknown_field_is_rejected_with_its_position() {
 }
 
 #[test]
-fn missing_field_is_reported_as_toml_error() {
+fn missing_field_is_reported_by_name_not_at_line_1() {
     let text = agile_wrist_toml_with("delta_p", "");
-    match toml_rejection(&text) {
-        ParamsError::Toml { message, .. } => assert!(message.contains("delta_p"), "{message}"),
-        other => panic!("{other:?}"),
-    }
+    let error = toml_rejection(&text);
+    assert_eq!(
+        error,
+        ParamsError::MissingField {
+            field: "delta_p".to_owned()
+        }
+    );
+    assert_eq!(
+        error.to_string(),
+        "invalid robot parameters: missing field `delta_p`"
+    );
+    let text = agile_wrist_toml_with("theta_b", "");
+    assert_eq!(
+        toml_rejection(&text).to_string(),
+        "invalid robot parameters: missing field `theta_b`"
+    );
+    // In a body table, the path names the table.
+    let text = RobotParams::agile_wrist()
+        .to_toml_string()
+        .replace("[distal]\n# Mass [kg].\nmass = 0.9\n", "[distal]\n");
+    assert_eq!(
+        toml_rejection(&text),
+        ParamsError::MissingField {
+            field: "distal.mass".to_owned()
+        }
+    );
 }
 
 #[test]
@@ -699,5 +826,345 @@ fn inertia_consistent_with_an_off_centre_mass_is_accepted() {
         augmented.proximal = robot.simplified_proximal();
         augmented.platform = robot.simplified_platform();
         assert_eq!(augmented.validate(), Ok(()), "{}", robot.name);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Arrays of the wrong length.
+
+/// The line and column of a [`ParamsError::Toml`], or panics.
+fn position(error: &ParamsError) -> (usize, usize) {
+    match error {
+        ParamsError::Toml { line, column, .. } => (*line, *column),
+        other => panic!("expected a TOML error with a position, got {other:?}"),
+    }
+}
+
+#[test]
+fn arrays_longer_than_three_are_rejected_at_their_position() {
+    let cases = [
+        // Even entries of other types past the third are counted, not read.
+        (
+            "leg_azimuths",
+            "leg_azimuths = [0.0, 2.0, -2.0, \"x\", { a = 1 }]",
+            5,
+        ),
+        ("modes", "modes = [1, 1, 1, 7, 999999]", 5),
+        ("gravity", "gravity = [0.0, 0.0, -9.81, 0.0]", 4),
+    ];
+    for (key, line, len) in cases {
+        let text = agile_wrist_toml_with(key, line);
+        let error = toml_rejection(&text);
+        let column = line.find('[').map(|i| i + 1);
+        assert_eq!(
+            position(&error),
+            (line_of(&text, key), column.unwrap_or(0)),
+            "{line}: {error}"
+        );
+        assert!(
+            error
+                .to_string()
+                .ends_with(&format!("invalid length {len}, expected an array of length 3")),
+            "{error}"
+        );
+    }
+}
+
+#[test]
+fn body_arrays_longer_than_three_are_rejected_at_their_position() {
+    let text = RobotParams::agile_wrist().to_toml_string();
+    // A 4-entry centre of mass.
+    let bad = text.replacen(
+        "com = [0.0, 0.0, 0.03]",
+        "com = [0.0, 0.0, 0.03, 1.0]",
+        1,
+    );
+    let error = toml_rejection(&bad);
+    assert_eq!(position(&error), (line_of(&bad, "com = [0.0, 0.0, 0.03"), 7));
+    // A 4th inertia row: the error is at the matrix.
+    let bad = text.replacen(
+        "    [0.0, 0.0, 0.016874999999999998],\n]",
+        "    [0.0, 0.0, 0.016874999999999998],\n    [1.0, 2.0, 3.0],\n]",
+        1,
+    );
+    let error = toml_rejection(&bad);
+    let inertia_line = bad
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with("inertia = ["))
+        .map(|(i, _)| i + 1)
+        .last();
+    assert_eq!(Some(position(&error)), inertia_line.map(|l| (l, 11)));
+    assert!(error.to_string().contains("invalid length 4"), "{error}");
+    // A 4-entry inertia row: the error is at the row.
+    let bad = text.replacen("    [0.0, 0.027, 0.0],", "    [0.0, 0.027, 0.0, 0.0],", 1);
+    let error = toml_rejection(&bad);
+    assert_eq!(
+        position(&error),
+        (line_of(&bad, "    [0.0, 0.027, 0.0, 0.0]"), 5)
+    );
+    // Too short is reported as before.
+    let bad = text.replacen("    [0.0, 0.027, 0.0],", "    [0.0, 0.027],", 1);
+    assert!(toml_rejection(&bad)
+        .to_string()
+        .contains("invalid length 2, expected an array of length 3"));
+}
+
+/// Seeded fuzz: every array field of the Agile Wrist's file, with a random number of entries
+/// (some of them strings or tables), is accepted exactly when it has three numbers.
+#[test]
+fn arrays_are_accepted_only_with_exactly_three_entries_seeded() {
+    use rand::{rngs::StdRng, RngExt, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(0x0a11_e77e);
+    let keys = ["leg_azimuths", "modes", "gravity", "com", "inertia"];
+    for case in 0..400 {
+        let key = keys[rng.random_range(0..keys.len())];
+        let len = rng.random_range(0..8usize);
+        let junk_from = rng.random_range(3..9usize);
+        let entry = |i: usize, rng: &mut StdRng| -> String {
+            if i >= junk_from {
+                ["\"x\"", "{ a = 1 }", "[1, 2]", "true"][rng.random_range(0..4)].to_owned()
+            } else if key == "modes" {
+                "1".to_owned()
+            } else if key == "inertia" {
+                // Rows of the identity, extended or cut like the matrix.
+                let row: Vec<String> = (0..3)
+                    .map(|j| if i == j { "1.0".into() } else { "0.0".into() })
+                    .collect();
+                format!("[{}]", row.join(", "))
+            } else {
+                format!("{:?}", 0.1 * i as f64)
+            }
+        };
+        let entries: Vec<String> = (0..len).map(|i| entry(i, &mut rng)).collect();
+        let line = format!("{key} = [{}]", entries.join(", "));
+        let text = if key == "inertia" {
+            // The proximal link's tensor spans four lines, up to the `]` that closes it.
+            let text = RobotParams::agile_wrist().to_toml_string();
+            let start = text.find("inertia = [").expect("no inertia");
+            let end = start + text[start..].find("\n]\n").expect("no end of inertia") + 2;
+            format!("{}{line}{}", &text[..start], &text[end..])
+        } else {
+            agile_wrist_toml_with(key, &line)
+        };
+        let result = toml::from_str::<RobotParams>(&text);
+        let parsed = RobotParams::from_toml_str(&text);
+        if len == 3 {
+            assert!(result.is_ok(), "case {case}: {line}: {result:?}");
+        } else {
+            let error = match parsed {
+                Err(error) => error,
+                Ok(_) => panic!("case {case}: accepted {line}"),
+            };
+            assert_eq!(position(&error).0, line_of(&text, &format!("{key} =")), "{line}");
+            if len < 3 || junk_from >= 3 {
+                assert!(
+                    error.to_string().contains("invalid length")
+                        || error.to_string().contains("invalid type"),
+                    "case {case}: {line}: {error}"
+                );
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Huge inputs.
+
+#[test]
+#[cfg(target_os = "linux")]
+fn loading_an_endless_file_stops_at_the_limit() {
+    let error = RobotParams::load("/dev/zero").expect_err("read /dev/zero as a robot");
+    match &error {
+        ParamsError::Io { path, message } => {
+            assert_eq!(path, &PathBuf::from("/dev/zero"));
+            assert!(message.contains("larger than 1048576 bytes (1 MiB)"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(error.to_string().starts_with("/dev/zero: "), "{error}");
+}
+
+/// The Agile Wrist's file padded with a comment to exactly `bytes` bytes.
+fn padded_robot_file(bytes: usize) -> String {
+    let mut text = RobotParams::agile_wrist().to_toml_string();
+    text.push('#');
+    let padding = bytes.saturating_sub(text.len() + 1);
+    text.extend(std::iter::repeat_n('x', padding));
+    text.push('\n');
+    text
+}
+
+#[test]
+fn files_are_read_up_to_one_mebibyte() {
+    let dir = scratch_dir();
+    let path = dir.path().join("padded.toml");
+    std::fs::write(&path, padded_robot_file(MAX_ROBOT_FILE_BYTES)).expect("cannot write");
+    assert_eq!(RobotParams::load(&path), Ok(RobotParams::agile_wrist()));
+    std::fs::write(&path, padded_robot_file(MAX_ROBOT_FILE_BYTES + 1)).expect("cannot write");
+    match RobotParams::load(&path) {
+        Err(ParamsError::Io { path: p, message }) => {
+            assert_eq!(p, path);
+            assert!(message.contains("1048576"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // A 90 MB file is refused after reading 1 MiB.
+    let big = dir.path().join("big.toml");
+    let file = std::fs::File::create(&big).expect("cannot create");
+    file.set_len(90_000_000).expect("cannot extend");
+    let start = std::time::Instant::now();
+    assert!(matches!(RobotParams::load(&big), Err(ParamsError::Io { .. })));
+    assert!(start.elapsed().as_secs() < 5, "{:?}", start.elapsed());
+}
+
+#[test]
+fn texts_longer_than_the_limit_are_refused_before_parsing() {
+    let text = padded_robot_file(MAX_ROBOT_FILE_BYTES + 1);
+    assert_eq!(
+        RobotParams::from_toml_str(&text),
+        Err(ParamsError::TooLarge {
+            bytes: MAX_ROBOT_FILE_BYTES + 1,
+            limit: MAX_ROBOT_FILE_BYTES
+        })
+    );
+    let text = padded_robot_file(MAX_ROBOT_FILE_BYTES);
+    assert_eq!(
+        RobotParams::from_toml_str(&text),
+        Ok(RobotParams::agile_wrist())
+    );
+}
+
+/// Seeded fuzz: files of random sizes around the limit are read exactly when they fit.
+#[test]
+fn file_size_limit_holds_for_random_sizes_seeded() {
+    use rand::{rngs::StdRng, RngExt, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(0x00f1_1e5e);
+    let dir = scratch_dir();
+    let path = dir.path().join("random.toml");
+    for _ in 0..12 {
+        let bytes = MAX_ROBOT_FILE_BYTES - 64 + rng.random_range(0..128usize);
+        std::fs::write(&path, padded_robot_file(bytes)).expect("cannot write");
+        let result = RobotParams::load(&path);
+        if bytes <= MAX_ROBOT_FILE_BYTES {
+            assert_eq!(result, Ok(RobotParams::agile_wrist()), "{bytes} bytes");
+        } else {
+            assert!(matches!(result, Err(ParamsError::Io { .. })), "{bytes} bytes");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inertia tensors at any scale.
+
+#[test]
+fn tiny_valid_inertia_is_accepted() {
+    // diag(1e-110): the determinant 1e-330 underflows to 0, which made it "not positive definite".
+    let mut params = RobotParams::agile_wrist();
+    params.platform = Body {
+        mass: 1.0,
+        com: [0.0; 3],
+        inertia: [[1e-110, 0.0, 0.0], [0.0, 1e-110, 0.0], [0.0, 0.0, 1e-110]],
+    };
+    assert_eq!(params.validate(), Ok(()));
+    // A tiny disc off centre, and a tiny arc.
+    params.platform = Body::disc_platform(1e-100, 1e-5, [0.0, 1e-6, 2e-6]);
+    params.proximal = Body::thin_arc(1e-90, 1e-6, 1.1);
+    assert_eq!(params.validate(), Ok(()));
+}
+
+#[test]
+fn tiny_invalid_inertia_is_rejected_for_the_right_reason() {
+    let mut params = RobotParams::agile_wrist();
+    params.platform.inertia = [[1e-110, 0.0, 0.0], [0.0, 1e-110, 0.0], [0.0, 0.0, 3e-110]];
+    assert_eq!(
+        rejection(&params),
+        ParamsError::InertiaTriangleInequality {
+            field: "platform.inertia".to_owned()
+        }
+    );
+    params.platform.inertia = [[1e-110, 2e-110, 0.0], [2e-110, 1e-110, 0.0], [0.0, 0.0, 1e-110]];
+    assert_eq!(
+        rejection(&params),
+        ParamsError::InertiaNotPositiveDefinite {
+            field: "platform.inertia".to_owned()
+        }
+    );
+    params.platform = Body {
+        mass: 1e-100,
+        com: [0.0, 0.0, 1e-3],
+        inertia: [[1e-110, 0.0, 0.0], [0.0, 1e-110, 0.0], [0.0, 0.0, 1e-110]],
+    };
+    assert_eq!(
+        rejection(&params),
+        ParamsError::InertiaInconsistentWithCentreOfMass {
+            field: "platform".to_owned()
+        }
+    );
+}
+
+/// `q j q^T` for the rotation matrix `q`.
+fn rotate(q: &[[f64; 3]; 3], j: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut out = [[0.0; 3]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
+        for (k, entry) in row.iter_mut().enumerate() {
+            *entry = (0..3)
+                .map(|a| (0..3).map(|b| q[i][a] * j[a][b] * q[k][b]).sum::<f64>())
+                .sum();
+        }
+    }
+    // Exactly symmetric, as a file would hold it.
+    for i in 0..3 {
+        for k in 0..i {
+            out[i][k] = out[k][i];
+        }
+    }
+    out
+}
+
+/// Seeded fuzz: a body's verdict does not depend on its scale. Random principal moments in a
+/// random orientation, valid or breaking the triangle inequality, scaled by 10^k for k from
+/// -150 to 6 (mass and centre of mass scaled consistently), get the same verdict as at k = 0.
+#[test]
+fn inertia_verdict_is_independent_of_scale_seeded() {
+    use rand::{rngs::StdRng, RngExt, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(0x1e27_1a00);
+    for case in 0..500 {
+        // A rotation from a random unit quaternion.
+        let v: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+        let n = v.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-3);
+        let [w, x, y, z] = v.map(|c| c / n);
+        let q = [
+            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
+            [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
+            [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+        ];
+        let (a, b): (f64, f64) = (rng.random_range(0.1..1.0), rng.random_range(0.1..1.0));
+        // Valid when c <= a + b; a clear violation (10%) otherwise.
+        let valid = rng.random_bool(0.5);
+        let c = if valid {
+            rng.random_range(0.05..0.95) * (a + b - (a - b).abs()) + (a - b).abs()
+        } else {
+            (a + b) * rng.random_range(1.1..2.0)
+        };
+        let j = rotate(&q, &[[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]]);
+        let k = rng.random_range(-150..=6);
+        let scale = 10f64.powi(k);
+        let body = |s: f64| Body {
+            // Zero centre of mass: only the tensor itself is judged.
+            mass: 1.0,
+            com: [0.0; 3],
+            inertia: j.map(|row| row.map(|x| x * s)),
+        };
+        let verdict = |s: f64| {
+            RobotParams {
+                platform: body(s),
+                ..RobotParams::agile_wrist()
+            }
+            .validate()
+        };
+        let at_one = verdict(1.0);
+        assert_eq!(at_one.is_ok(), valid, "case {case}: {j:?}: {at_one:?}");
+        assert_eq!(verdict(scale), at_one, "case {case}: scale 1e{k}: {j:?}");
     }
 }
