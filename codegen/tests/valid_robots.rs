@@ -20,7 +20,10 @@ fn generate_and_parse(params: &RobotParams, what: &str) {
 }
 
 /// The robot the hostile tester edited: the Agile Wrist from its TOML, with one line changed.
-fn agile_wrist_with(key: &str, value: &str) -> Result<RobotParams, agile_wrist_params::ParamsError> {
+fn agile_wrist_with(
+    key: &str,
+    value: &str,
+) -> Result<RobotParams, agile_wrist_params::ParamsError> {
     let text = RobotParams::agile_wrist().to_toml_string();
     let prefix = format!("{key} = ");
     let text: Vec<String> = text
@@ -169,6 +172,8 @@ fn wild(rng: &mut StdRng, value: f64, outside: &[f64]) -> f64 {
 /// `validate` accepts generates code that parses, and every robot it refuses is refused with
 /// the name of a field. 60 robots keep this under ten seconds in a debug build.
 #[test]
+// 3.14159265358979 is the tester's value, deliberately not PI.
+#[allow(clippy::approx_constant)]
 fn random_valid_robots_generate_code_that_parses_seeded() {
     let mut rng = StdRng::seed_from_u64(0x9e7e_7a7e);
     let near_0_or_pi = [1e-13, -0.0, 5e-324, PI, PI - 1e-13, 3.14159265358979, 1e-4];
@@ -214,14 +219,26 @@ fn random_valid_robots_generate_code_that_parses_seeded() {
                 refused += 1;
                 let message = error.to_string();
                 assert!(
-                    ["leg_azimuths", "theta", "beta", "gamma", "delta_p", "r ", "gravity", "distal"]
-                        .iter()
-                        .any(|field| message.starts_with(field)),
+                    [
+                        "leg_azimuths",
+                        "theta",
+                        "beta",
+                        "gamma",
+                        "delta_p",
+                        "r ",
+                        "gravity",
+                        "distal"
+                    ]
+                    .iter()
+                    .any(|field| message.starts_with(field)),
                     "case {case}: {message}"
                 );
             }
         }
     }
     // Both sides of the boundary are exercised.
-    assert!(accepted >= 10 && refused >= 10, "{accepted} accepted, {refused} refused");
+    assert!(
+        accepted >= 10 && refused >= 10,
+        "{accepted} accepted, {refused} refused"
+    );
 }

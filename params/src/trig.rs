@@ -3,9 +3,15 @@
 //! The robot constants are mostly angles like `pi/2` or `2pi/3`, whose cosines and sines are
 //! `0`, `±1/2`, ... exactly. `f64::cos(FRAC_PI_2)` is `6.1e-17`, not `0`, and such near-zeros
 //! would survive into the generated code as useless multiplications. These functions return
-//! the correctly rounded value instead. Both engines (the generator and the reference
-//! implementation) take the sines and cosines of the parameters from here, so they evaluate
-//! the same robot.
+//! the correctly rounded value instead.
+//!
+//! Both engines take every sine and cosine of a robot parameter (beta, gamma, theta_b,
+//! theta_p, the azimuths alpha_i and alpha_i + delta_p) from here: the generator when it folds
+//! its constants, the reference (`agile-wrist`) through `platform::ry_param`, `rz_param` and
+//! the link-angle terms of its inverse kinematics. Otherwise an angle within 1e-12 of a grid
+//! point would be two robots: with beta = pi/2 + 5e-13 the generator's cos(beta) is exactly 0,
+//! `f64::cos` gives -5e-13, and the engines would disagree beyond the 1e-12 their tests hold
+//! (docs/model.md section 12). Joint and Euler angles, which vary, use the ordinary functions.
 
 /// Angles within this distance `[rad]` of a multiple of `pi/12` get the exact value.
 pub const EXACT_ANGLE_TOLERANCE: f64 = 1e-12;

@@ -47,9 +47,7 @@ pub mod limits {
     pub const MAX_GRAVITY: f64 = 1e3;
 }
 
-use limits::{
-    LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH, MAX_MASS,
-};
+use limits::{LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH, MAX_MASS};
 
 /// The ranges as they appear in error messages.
 const LINK_ANGLE_RANGE: &str = "[0.001, pi - 0.001] rad (at least 0.001 rad from 0 and pi)";

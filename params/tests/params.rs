@@ -392,6 +392,8 @@ fn rotated_inertia_breaking_triangle_inequality_is_rejected() {
 }
 
 #[test]
+// 3.14159265358979 is the tester's value, deliberately not PI.
+#[allow(clippy::approx_constant)]
 fn link_angle_outside_its_range_is_rejected_with_the_range() {
     let pi = std::f64::consts::PI;
     // The values a hostile tester found to panic the generator (sin_exact is exactly 0 within
@@ -474,6 +476,8 @@ fn radius_too_large_for_the_model_is_rejected() {
 }
 
 #[test]
+// 6.2831853072 is 2 pi rounded up at 11 digits, deliberately not TAU.
+#[allow(clippy::approx_constant)]
 fn angles_beyond_two_pi_are_rejected_as_probable_degrees() {
     type Edit = fn(&mut RobotParams, f64);
     let cases: [(&str, Edit); 4] = [
@@ -862,9 +866,9 @@ fn arrays_longer_than_three_are_rejected_at_their_position() {
             "{line}: {error}"
         );
         assert!(
-            error
-                .to_string()
-                .ends_with(&format!("invalid length {len}, expected an array of length 3")),
+            error.to_string().ends_with(&format!(
+                "invalid length {len}, expected an array of length 3"
+            )),
             "{error}"
         );
     }
@@ -874,13 +878,12 @@ fn arrays_longer_than_three_are_rejected_at_their_position() {
 fn body_arrays_longer_than_three_are_rejected_at_their_position() {
     let text = RobotParams::agile_wrist().to_toml_string();
     // A 4-entry centre of mass.
-    let bad = text.replacen(
-        "com = [0.0, 0.0, 0.03]",
-        "com = [0.0, 0.0, 0.03, 1.0]",
-        1,
-    );
+    let bad = text.replacen("com = [0.0, 0.0, 0.03]", "com = [0.0, 0.0, 0.03, 1.0]", 1);
     let error = toml_rejection(&bad);
-    assert_eq!(position(&error), (line_of(&bad, "com = [0.0, 0.0, 0.03"), 7));
+    assert_eq!(
+        position(&error),
+        (line_of(&bad, "com = [0.0, 0.0, 0.03"), 7)
+    );
     // A 4th inertia row: the error is at the matrix.
     let bad = text.replacen(
         "    [0.0, 0.0, 0.016874999999999998],\n]",
@@ -956,7 +959,11 @@ fn arrays_are_accepted_only_with_exactly_three_entries_seeded() {
                 Err(error) => error,
                 Ok(_) => panic!("case {case}: accepted {line}"),
             };
-            assert_eq!(position(&error).0, line_of(&text, &format!("{key} =")), "{line}");
+            assert_eq!(
+                position(&error).0,
+                line_of(&text, &format!("{key} =")),
+                "{line}"
+            );
             if len < 3 || junk_from >= 3 {
                 assert!(
                     error.to_string().contains("invalid length")
@@ -978,7 +985,10 @@ fn loading_an_endless_file_stops_at_the_limit() {
     match &error {
         ParamsError::Io { path, message } => {
             assert_eq!(path, &PathBuf::from("/dev/zero"));
-            assert!(message.contains("larger than 1048576 bytes (1 MiB)"), "{message}");
+            assert!(
+                message.contains("larger than 1048576 bytes (1 MiB)"),
+                "{message}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -1014,7 +1024,10 @@ fn files_are_read_up_to_one_mebibyte() {
     let file = std::fs::File::create(&big).expect("cannot create");
     file.set_len(90_000_000).expect("cannot extend");
     let start = std::time::Instant::now();
-    assert!(matches!(RobotParams::load(&big), Err(ParamsError::Io { .. })));
+    assert!(matches!(
+        RobotParams::load(&big),
+        Err(ParamsError::Io { .. })
+    ));
     assert!(start.elapsed().as_secs() < 5, "{:?}", start.elapsed());
 }
 
@@ -1049,7 +1062,10 @@ fn file_size_limit_holds_for_random_sizes_seeded() {
         if bytes <= MAX_ROBOT_FILE_BYTES {
             assert_eq!(result, Ok(RobotParams::agile_wrist()), "{bytes} bytes");
         } else {
-            assert!(matches!(result, Err(ParamsError::Io { .. })), "{bytes} bytes");
+            assert!(
+                matches!(result, Err(ParamsError::Io { .. })),
+                "{bytes} bytes"
+            );
         }
     }
 }
@@ -1083,7 +1099,11 @@ fn tiny_invalid_inertia_is_rejected_for_the_right_reason() {
             field: "platform.inertia".to_owned()
         }
     );
-    params.platform.inertia = [[1e-110, 2e-110, 0.0], [2e-110, 1e-110, 0.0], [0.0, 0.0, 1e-110]];
+    params.platform.inertia = [
+        [1e-110, 2e-110, 0.0],
+        [2e-110, 1e-110, 0.0],
+        [0.0, 0.0, 1e-110],
+    ];
     assert_eq!(
         rejection(&params),
         ParamsError::InertiaNotPositiveDefinite {
@@ -1114,10 +1134,8 @@ fn rotate(q: &[[f64; 3]; 3], j: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
         }
     }
     // Exactly symmetric, as a file would hold it.
-    for i in 0..3 {
-        for k in 0..i {
-            out[i][k] = out[k][i];
-        }
+    for (i, k) in [(1, 0), (2, 0), (2, 1)] {
+        out[i][k] = out[k][i];
     }
     out
 }
@@ -1135,9 +1153,21 @@ fn inertia_verdict_is_independent_of_scale_seeded() {
         let n = v.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-3);
         let [w, x, y, z] = v.map(|c| c / n);
         let q = [
-            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-            [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-            [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - w * z),
+                2.0 * (x * z + w * y),
+            ],
+            [
+                2.0 * (x * y + w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - w * x),
+            ],
+            [
+                2.0 * (x * z - w * y),
+                2.0 * (y * z + w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
         ];
         let (a, b): (f64, f64) = (rng.random_range(0.1..1.0), rng.random_range(0.1..1.0));
         // Valid when c <= a + b; a clear violation (10%) otherwise.

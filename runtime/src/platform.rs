@@ -8,6 +8,7 @@
 //! platform components to T0 components (`v_0 = q * v_P`). The two are transposes of each
 //! other: `R = rot(q)^T` (docs/model.md section 11).
 
+use agile_wrist_params::trig::{cos_exact, sin_exact};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::{ModelError, ROTATION_TOLERANCE};
@@ -27,6 +28,23 @@ pub fn ry(t: f64) -> Matrix3<f64> {
 /// Passive rotation about z by `t` \[rad\] (docs/model.md section 2).
 pub fn rz(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
+    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Passive rotation about y by a robot parameter `t` \[rad\] (theta_b, theta_p, beta, gamma):
+/// [`ry`] with the exact sine and cosine of [`agile_wrist_params::trig`], which are correctly
+/// rounded within 1e-12 of a multiple of pi/12. The generator folds the same constants, so
+/// both engines evaluate the same robot (docs/model.md section 12). Joint and Euler angles,
+/// which vary, go through [`ry`].
+pub fn ry_param(t: f64) -> Matrix3<f64> {
+    let (s, c) = (sin_exact(t), cos_exact(t));
+    Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
+}
+
+/// Passive rotation about z by a robot parameter `t` \[rad\] (a leg azimuth alpha_i, or
+/// alpha_i + delta_p), with exact trigonometry as [`ry_param`].
+pub fn rz_param(t: f64) -> Matrix3<f64> {
+    let (s, c) = (sin_exact(t), cos_exact(t));
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
 }
 

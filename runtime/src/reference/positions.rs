@@ -2,10 +2,11 @@
 
 use std::f64::consts::PI;
 
+use agile_wrist_params::trig::{cos_exact, sin_exact};
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE};
-use crate::platform::{ry, rz, PlatformMotion};
+use crate::platform::{ry_param, rz, rz_param, PlatformMotion};
 use crate::{Leg, RobotParams};
 
 /// Position of one leg: joint angles \[rad\], wrapped to (-pi, pi], and its rotation matrices.
@@ -75,14 +76,16 @@ pub fn wrap_angle(x: f64) -> f64 {
     }
 }
 
-/// a_3P = ry(theta_p) rz(alpha_i + delta_p): T_P -> T3 of leg `leg`.
+/// a_3P = ry(theta_p) rz(alpha_i + delta_p): T_P -> T3 of leg `leg` (exact parameter
+/// trigonometry, docs/model.md section 12).
 pub fn a_3p(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
-    ry(params.theta_p) * rz(params.leg_azimuths[leg.index()] + params.delta_p)
+    ry_param(params.theta_p) * rz_param(params.leg_azimuths[leg.index()] + params.delta_p)
 }
 
-/// The constant part ry(theta_b) rz(alpha_i) of a_10 = rz(phi10) ry(theta_b) rz(alpha_i).
+/// The constant part ry(theta_b) rz(alpha_i) of a_10 = rz(phi10) ry(theta_b) rz(alpha_i)
+/// (exact parameter trigonometry, docs/model.md section 12).
 pub fn actuator_base(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
-    ry(params.theta_b) * rz(params.leg_azimuths[leg.index()])
+    ry_param(params.theta_b) * rz_param(params.leg_azimuths[leg.index()])
 }
 
 /// Inverse kinematics of one leg (docs/model.md section 4).
@@ -98,9 +101,10 @@ fn leg_position(
     let z3: Vector3<f64> = target.row(2).transpose();
     let base = actuator_base(params, leg);
     let p = base * z3;
-    let a = beta.sin() * p.x;
-    let b = beta.sin() * p.y;
-    let d = gamma.cos() - beta.cos() * p.z;
+    // Sines and cosines of parameters from agile_wrist_params::trig, as in the generator.
+    let a = sin_exact(beta) * p.x;
+    let b = sin_exact(beta) * p.y;
+    let d = cos_exact(gamma) - cos_exact(beta) * p.z;
     let rho = a.hypot(b);
     let reach = a * a + b * b - d * d;
     // rho = 0 with D = 0: the platform axis lies on the actuator axis, phi10 is undetermined
@@ -114,13 +118,13 @@ fn leg_position(
     let mode = f64::from(params.modes[leg.index()]);
     let phi10 = wrap_angle(b.atan2(a) + mode * (d / rho).clamp(-1.0, 1.0).acos());
     let a_10 = rz(phi10) * base;
-    let q = ry(beta) * a_10 * z3;
+    let q = ry_param(beta) * a_10 * z3;
     let phi21 = q.y.atan2(q.x);
-    let a_21 = rz(phi21) * ry(beta);
+    let a_21 = rz(phi21) * ry_param(beta);
     let a_20 = a_21 * a_10;
-    let m = target * a_20.transpose() * ry(gamma).transpose();
+    let m = target * a_20.transpose() * ry_param(gamma).transpose();
     let phi32 = m[(0, 1)].atan2(m[(0, 0)]);
-    let a_32 = rz(phi32) * ry(gamma);
+    let a_32 = rz(phi32) * ry_param(gamma);
     let a_30 = a_32 * a_20;
     Ok(LegPosition {
         phi10,
