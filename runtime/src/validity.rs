@@ -73,6 +73,21 @@ fn below(x: f64, threshold: f64) -> bool {
     x.is_nan() || x < threshold
 }
 
+/// `Ok(())` when every value is finite, else `Overflow`.
+///
+/// ```
+/// use agile_wrist::{validity::all_finite, ModelError};
+/// assert_eq!(all_finite(&[1.0, 2.0]), Ok(()));
+/// assert_eq!(all_finite(&[f64::NAN]), Err(ModelError::Overflow));
+/// ```
+pub fn all_finite<'a>(values: impl IntoIterator<Item = &'a f64>) -> Result<(), ModelError> {
+    if values.into_iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(ModelError::Overflow)
+    }
+}
+
 /// `Ok(values)` when every value is finite, else `Overflow`: the last guard, so that no NaN or
 /// infinity ever leaves an engine.
 ///

@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::kinematics::{kinematics, Kinematics};
 use crate::error::ModelError;
-use crate::validity::finite;
+use crate::validity::all_finite;
 use crate::{Body, DynamicModel, Leg, PlatformMotion, RobotParams};
 
 /// Actuator torques and powers.
@@ -104,8 +104,19 @@ pub fn bodies(params: &RobotParams, kin: &Kinematics, model: DynamicModel) -> Ve
 
 /// Actuator torques and powers for the platform motion `motion`.
 ///
-/// Virtual work: `K^T tau = M_P + sum_i (G1_i^T M_1i + G2_i^T M_2i)`, with
-/// `G1 = z1 K_i` and `G2 = G1 + z2 (z3 x z1)^T / det Z`.
+/// Virtual work (docs/model.md section 6): `K^T tau = M_P + sum_i (G1_i^T M_1i + G2_i^T M_2i)`
+/// with `G1 = z1 K_i` and `G2 = G1 + z2 (z3 x z1)^T / det Z`, solved so that no rounding is
+/// amplified by `1 / det Z` near a leg singularity:
+///
+/// - the outer products are applied as such, `G1^T M = K_i^T (z1 . M)`, and `(z3 x z1) / det Z`
+///   is split along `n1 = z2 x z3` (`K_i = n1 / det Z`): since `n1 x (z3 x z1) = det Z z3`,
+///   `(z3 x z1) / det Z = a K_i + (z3 x n1) / |n1|^2` with `a = n1 . (z3 x z1) / |n1|^2`.
+///   The virtual-work equation becomes `K^T tau = K^T sigma + v` with
+///   `sigma_i = z1 . (M_1 + M_2) + a (z2 . M_2)` and the bounded
+///   `v = M_P + sum_i (z3 x n1) (z2 . M_2) / |n1|^2`, so `tau = sigma + K^-T v`;
+/// - `K = diag(1 / det Z_i) N`, where N has the bounded rows `n1_i`, so `K^-T v` is
+///   `det Z_i (c_i . v) / det N` by Cramer's rule with the cofactor rows `c_i` of N
+///   (`c_A = n1_B x n1_C`, cyclic; `det N = n1_A . c_A`).
 pub fn inverse_dynamics(
     params: &RobotParams,
     motion: &PlatformMotion,
@@ -113,41 +124,45 @@ pub fn inverse_dynamics(
 ) -> Result<Dynamics, ModelError> {
     let kin = kinematics(params, motion)?;
     let gravity = Vector3::from(params.gravity);
-    let mut rhs = Vector3::zeros();
+    let n1 = kin.positions.legs.map(|p| {
+        let [_, z2, z3] = p.axes();
+        z2.cross(&z3)
+    });
+    let mut sigma = Vector3::<f64>::zeros();
+    let mut v = Vector3::<f64>::zeros();
     for b in bodies(params, &kin, model) {
-        let projection = match b.kind {
-            BodyKind::Platform => Matrix3::identity(),
-            BodyKind::Proximal(leg) => g1(&kin, leg),
-            BodyKind::Distal(leg) => g2(&kin, leg),
+        let m = b.required_moment(&gravity);
+        let leg = match b.kind {
+            BodyKind::Platform => {
+                v += m;
+                continue;
+            }
+            BodyKind::Proximal(leg) | BodyKind::Distal(leg) => leg.index(),
         };
-        rhs += projection.transpose() * b.required_moment(&gravity);
+        let [z1, z2, z3] = kin.positions.legs[leg].axes();
+        sigma[leg] += z1.dot(&m);
+        if let BodyKind::Distal(_) = b.kind {
+            let n = n1[leg];
+            let t = z2.dot(&m);
+            let n_sq = n.norm_squared();
+            sigma[leg] += n.dot(&z3.cross(&z1)) / n_sq * t;
+            v += z3.cross(&n) * (t / n_sq);
+        }
     }
-    let k_t_inv = kin
-        .k_matrix
-        .transpose()
-        .try_inverse()
-        .ok_or(ModelError::ParallelSingular)?;
-    let tau = k_t_inv * rhs;
+    let c = [
+        n1[1].cross(&n1[2]),
+        n1[2].cross(&n1[0]),
+        n1[0].cross(&n1[1]),
+    ];
+    let det_n = n1[0].dot(&c[0]);
+    let tau = Vector3::from_fn(|i, _| sigma[i] + kin.legs[i].det_z * c[i].dot(&v) / det_n);
     let omega10 = Vector3::from_fn(|i, _| kin.legs[i].omega.x);
     let power = tau.component_mul(&omega10);
-    finite(tau.into())?;
-    finite(power.into())?;
+    all_finite(tau.as_slice())?;
+    all_finite(power.as_slice())?;
     Ok(Dynamics {
         tau,
         power,
         omega10,
     })
-}
-
-/// G1 = z1 K_i: maps a virtual platform rotation to the virtual rotation of the proximal link.
-fn g1(kin: &Kinematics, leg: Leg) -> Matrix3<f64> {
-    let [z1, _, _] = kin.positions.legs[leg.index()].axes();
-    z1 * kin.k_matrix.row(leg.index())
-}
-
-/// G2 = G1 + z2 (z3 x z1)^T / det Z: the same for the distal link.
-fn g2(kin: &Kinematics, leg: Leg) -> Matrix3<f64> {
-    let [z1, z2, z3] = kin.positions.legs[leg.index()].axes();
-    let det_z = kin.legs[leg.index()].det_z;
-    g1(kin, leg) + z2 * z3.cross(&z1).transpose() / det_z
 }

@@ -3,9 +3,9 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::positions::{inverse_kinematics, LegPosition, Positions};
-use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE, PARALLEL_SINGULARITY_TOLERANCE};
-use crate::validity::finite;
-use crate::{Leg, PlatformMotion, RobotParams};
+use crate::error::ModelError;
+use crate::validity::{self, all_finite, Validity};
+use crate::{PlatformMotion, RobotParams};
 
 /// Rates and accelerations of one leg, and the angular motion of its bodies.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,7 +14,8 @@ pub struct LegMotion {
     pub omega: Vector3<f64>,
     /// (epsilon10, epsilon21, epsilon32) \[rad/s^2\].
     pub epsilon: Vector3<f64>,
-    /// det Z = z1 . (z2 x z3).
+    /// det Z = z1 . (z2 x z3), computed as the validity figure `-m sin(beta) S`
+    /// (docs/model.md section 12).
     pub det_z: f64,
     /// Angular velocities w_10, w_20, w_30 of bodies T1, T2, T3, each in its own body frame
     /// (Staicu's recursion) \[rad/s\].
@@ -36,7 +37,7 @@ pub struct Kinematics {
     pub legs: [LegMotion; 3],
     /// K: row i is K_i, so (omega10_A, omega10_B, omega10_C) = K w.
     pub k_matrix: Matrix3<f64>,
-    /// det K.
+    /// det K = det N / (det Z_A det Z_B det Z_C), N with rows (z2 x z3)_i.
     pub det_k: f64,
     /// The platform motion the state was computed for.
     pub platform: PlatformMotion,
@@ -44,41 +45,48 @@ pub struct Kinematics {
 
 /// Solves the inverse kinematic problem (angles, rates, accelerations of all nine joints).
 ///
-/// Errors: those of [`inverse_kinematics`] and of [`PlatformMotion::validate`], then
-/// `LegSingular` when `|det Z| < LEG_SINGULARITY_TOLERANCE`, `ParallelSingular` when
-/// `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`, and `Overflow` when
-/// finite but huge rates make a result non-finite.
+/// Errors: those of [`PlatformMotion::validate`] and [`inverse_kinematics`], then
+/// [`validity::check`] on the figures (the same numbers and the same decision as the
+/// generated code's wrapper): `LegSingular` when `|det Z| < LEG_SINGULARITY_TOLERANCE`,
+/// `ParallelSingular` when `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`;
+/// and `Overflow` when a returned number is not finite.
 pub fn kinematics(params: &RobotParams, motion: &PlatformMotion) -> Result<Kinematics, ModelError> {
     motion.validate()?;
     let positions = inverse_kinematics(params, &motion.r)?;
     let [pa, pb, pc] = &positions.legs;
     let legs = [
-        leg_motion(pa, motion, Leg::A)?,
-        leg_motion(pb, motion, Leg::B)?,
-        leg_motion(pc, motion, Leg::C)?,
+        leg_motion(pa, motion),
+        leg_motion(pb, motion),
+        leg_motion(pc, motion),
     ];
-    let k_matrix = Matrix3::from_fn(|i, j| {
-        let [_, z2, z3] = positions.legs[i].axes();
-        z2.cross(&z3)[j] / legs[i].det_z
+    // K_i = (z2 x z3)_i / det Z_i; det K = det N / (det Z_A det Z_B det Z_C), where N has
+    // the bounded rows n_i = (z2 x z3)_i (docs/model.md section 12).
+    let n = positions.legs.map(|p| {
+        let [_, z2, z3] = p.axes();
+        z2.cross(&z3)
     });
-    let det_k = k_matrix.determinant();
-    let scaled = det_k * legs.iter().map(|m| m.det_z).product::<f64>();
-    if scaled.abs() < PARALLEL_SINGULARITY_TOLERANCE {
-        return Err(ModelError::ParallelSingular);
-    }
+    let k_matrix = Matrix3::from_fn(|i, j| n[i][j] / legs[i].det_z);
+    let det_n = n[0].dot(&n[1].cross(&n[2]));
+    let det_k = det_n / (legs[0].det_z * legs[1].det_z * legs[2].det_z);
+    validity::check(&Validity {
+        reach: positions.legs.map(|p| p.figures.reach),
+        rho_sq: positions.legs.map(|p| p.figures.rho_sq),
+        det_z: positions.legs.map(|p| p.figures.det_z),
+        det_k,
+    })?;
     for m in &legs {
-        finite(m.omega.into())?;
-        finite(m.epsilon.into())?;
-        for v in m
-            .w_body
-            .iter()
+        for v in [&m.omega, &m.epsilon]
+            .into_iter()
+            .chain(&m.w_body)
             .chain(&m.e_body)
             .chain(&m.w_world)
             .chain(&m.e_world)
         {
-            finite((*v).into())?;
+            all_finite(v.as_slice())?;
         }
     }
+    all_finite(k_matrix.as_slice())?;
+    all_finite(&[det_k])?;
     Ok(Kinematics {
         positions,
         legs,
@@ -88,26 +96,25 @@ pub fn kinematics(params: &RobotParams, motion: &PlatformMotion) -> Result<Kinem
     })
 }
 
-/// Rates and accelerations of one leg from the platform's w and e (docs/model.md section 5).
-fn leg_motion(
-    pos: &LegPosition,
-    motion: &PlatformMotion,
-    leg: Leg,
-) -> Result<LegMotion, ModelError> {
+/// Rates and accelerations of one leg from the platform's w and e (docs/model.md section 5),
+/// by Cramer's rule on `Z x = b` with the cofactor rows `n1 = z2 x z3`, `n2 = z3 x z1`,
+/// `n3 = z1 x z2` of Z = [z1 z2 z3]: `x_k = n_k . b / det Z`.
+///
+/// det Z is the leg's validity figure `-m sin(beta) S` (docs/model.md section 12), the number
+/// the errors are decided on; it equals `z1 . n1`, but is more accurate near the singularity
+/// than that triple product of rounded axes.
+fn leg_motion(pos: &LegPosition, motion: &PlatformMotion) -> LegMotion {
     let [z1, z2, z3] = pos.axes();
-    let z = Matrix3::from_columns(&[z1, z2, z3]);
-    let det_z = z1.dot(&z2.cross(&z3));
-    if det_z.abs() < LEG_SINGULARITY_TOLERANCE {
-        return Err(ModelError::LegSingular { leg });
-    }
-    let z_inv = z.try_inverse().ok_or(ModelError::LegSingular { leg })?;
+    let cofactors = [z2.cross(&z3), z3.cross(&z1), z1.cross(&z2)];
+    let det_z = pos.figures.det_z;
+    let solve = |b: &Vector3<f64>| Vector3::from_fn(|k, _| cofactors[k].dot(b) / det_z);
     // Z [omega10 omega21 omega32]^T = w.
-    let omega = z_inv * motion.w;
+    let omega = solve(&motion.w);
     let w_10 = z1 * omega.x;
     let w_20 = w_10 + z2 * omega.y;
     // Z [epsilon]^T = e - omega21 (w_10 x z2) - omega32 (w_20 x z3).
     let rhs = motion.e - w_10.cross(&z2) * omega.y - w_20.cross(&z3) * omega.z;
-    let epsilon = z_inv * rhs;
+    let epsilon = solve(&rhs);
 
     // Staicu's recursion in body components, w_00 = e_00 = 0.
     let u3 = Vector3::z();
@@ -128,7 +135,7 @@ fn leg_motion(
     let w_body = [w1, w2, w3];
     let e_body = [e1, e2, e3];
     let frames = [pos.a_10, pos.a_20, pos.a_30];
-    Ok(LegMotion {
+    LegMotion {
         omega,
         epsilon,
         det_z,
@@ -136,7 +143,7 @@ fn leg_motion(
         e_body,
         w_world: [0, 1, 2].map(|k| frames[k].transpose() * w_body[k]),
         e_world: [0, 1, 2].map(|k| frames[k].transpose() * e_body[k]),
-    })
+    }
 }
 
 impl Kinematics {

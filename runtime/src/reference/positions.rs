@@ -4,8 +4,11 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE};
-use crate::platform::{ry, rz, PlatformMotion};
+use agile_wrist_params::trig::{cos_exact, sin_exact};
+
+use crate::error::ModelError;
+use crate::platform::{rz, PlatformMotion};
+use crate::validity::{self, all_finite};
 use crate::{Leg, RobotParams};
 
 /// Position of one leg: joint angles \[rad\], wrapped to (-pi, pi], and its rotation matrices.
@@ -31,6 +34,8 @@ pub struct LegPosition {
     pub a_3p: Matrix3<f64>,
     /// Reach margin rho^2 - D^2 (negative when unreachable).
     pub reach: f64,
+    /// The validity figures of the leg, as the generated code computes them.
+    pub figures: ReachFigures,
 }
 
 impl LegPosition {
@@ -53,76 +58,147 @@ pub struct Positions {
 
 /// Solves the inverse position problem for platform orientation `r` = a_P0.
 ///
-/// Errors: `NonFinite` / `NotARotation` for a bad `r`; per leg, `LegSingular` when its platform
-/// axis lies on its actuator axis (rho and |D| below `LEG_SINGULARITY_TOLERANCE`), then
-/// `Unreachable` when `|D| > rho` (tested as `rho^2 - D^2 < 0`, the reach margin the generated
-/// code reports). A reachable leg with rho below tolerance has |D| <= rho, so it is singular.
+/// Errors: `NonFinite` / `NotARotation` for a bad `r`; then the reach figures of the three
+/// legs go through [`validity::check_reach`], the decision the generated code's wrapper uses
+/// too: per leg, `LegSingular` when its platform axis lies on its actuator axis (rho and |D|
+/// below `LEG_SINGULARITY_TOLERANCE`), then `Unreachable` when `rho^2 - D^2 < 0`. `Overflow`
+/// if a number of the result is not finite (a robot whose constants overflow).
 pub fn inverse_kinematics(params: &RobotParams, r: &Matrix3<f64>) -> Result<Positions, ModelError> {
     PlatformMotion::at_rest(*r).validate()?;
-    let a = leg_position(params, r, Leg::A)?;
-    let b = leg_position(params, r, Leg::B)?;
-    let c = leg_position(params, r, Leg::C)?;
-    Ok(Positions { legs: [a, b, c] })
+    let figures = Leg::ALL.map(|leg| reach_figures(params, r, leg));
+    validity::check_reach(&figures.map(|f| f.reach), &figures.map(|f| f.rho_sq))?;
+    let legs = Leg::ALL.map(|leg| leg_position(params, r, leg, &figures[leg.index()]));
+    for l in &legs {
+        all_finite(&[l.phi10, l.phi21, l.phi32])?;
+        for m in [&l.a_10, &l.a_21, &l.a_32, &l.a_20, &l.a_30, &l.a_3p] {
+            all_finite(m.as_slice())?;
+        }
+    }
+    Ok(Positions { legs })
 }
 
 /// Wraps an angle \[rad\] into (-pi, pi].
 pub fn wrap_angle(x: f64) -> f64 {
     let y = x.rem_euclid(2.0 * PI);
-    if y > PI {
-        y - 2.0 * PI
+    let y = if y > PI { y - 2.0 * PI } else { y };
+    half_open(y)
+}
+
+/// `atan2(y, x)` in (-pi, pi]: atan2 returns -pi for `y = -0.0` or a tiny negative `y` with
+/// `x < 0`; the same angle is reported as +pi.
+pub fn angle_of(y: f64, x: f64) -> f64 {
+    half_open(y.atan2(x))
+}
+
+/// -pi as +pi; every other number unchanged.
+fn half_open(a: f64) -> f64 {
+    if a == -PI {
+        PI
     } else {
-        y
+        a
     }
+}
+
+/// Passive rotation about y by a constant angle of the robot, with the exact trigonometry of
+/// [`agile_wrist_params::trig`] (the constants the generated code uses).
+fn ry_const(t: f64) -> Matrix3<f64> {
+    let (c, s) = (cos_exact(t), sin_exact(t));
+    Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
+}
+
+/// Passive rotation about z by a constant angle of the robot, exact trigonometry.
+fn rz_const(t: f64) -> Matrix3<f64> {
+    let (c, s) = (cos_exact(t), sin_exact(t));
+    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 /// a_3P = ry(theta_p) rz(alpha_i + delta_p): T_P -> T3 of leg `leg`.
 pub fn a_3p(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
-    ry(params.theta_p) * rz(params.leg_azimuths[leg.index()] + params.delta_p)
+    ry_const(params.theta_p) * rz_const(params.leg_azimuths[leg.index()] + params.delta_p)
 }
 
 /// The constant part ry(theta_b) rz(alpha_i) of a_10 = rz(phi10) ry(theta_b) rz(alpha_i).
 pub fn actuator_base(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
-    ry(params.theta_b) * rz(params.leg_azimuths[leg.index()])
+    ry_const(params.theta_b) * rz_const(params.leg_azimuths[leg.index()])
 }
 
-/// Inverse kinematics of one leg (docs/model.md section 4).
-fn leg_position(
-    params: &RobotParams,
-    r: &Matrix3<f64>,
-    leg: Leg,
-) -> Result<LegPosition, ModelError> {
+/// `(a_0 b_0 + a_1 b_1) + a_2 b_2`, in this order.
+fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The validity figures of one leg's position (docs/model.md section 12), computed by the
+/// same formulas, in the same order and from the same constants as the generated code, so
+/// that both engines decide on the same numbers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReachFigures {
+    /// p = ry(theta_b) rz(alpha_i) z3: the platform axis in the actuator frame.
+    pub p: Vector3<f64>,
+    /// d = D / sin(beta) = cos(gamma) / sin(beta) - (cos(beta) / sin(beta)) p_z.
+    pub d: f64,
+    /// S = sqrt(p_x^2 + p_y^2 - d^2) (NaN when unreachable).
+    pub s: f64,
+    /// rho^2 - D^2 = sin(beta)^2 (p_x^2 + p_y^2 - d^2).
+    pub reach: f64,
+    /// rho^2 = sin(beta)^2 (p_x^2 + p_y^2).
+    pub rho_sq: f64,
+    /// det Z = -m sin(beta) S, the same number as z1 . (z2 x z3) once phi10 is solved.
+    pub det_z: f64,
+}
+
+/// The reach figures of leg `leg` at orientation `r`: z3 = R^T n (n = row 3 of a_3P), then
+/// p and the margins, every dot product summed left to right.
+pub fn reach_figures(params: &RobotParams, r: &Matrix3<f64>, leg: Leg) -> ReachFigures {
+    let (sb, cb, cg) = (
+        sin_exact(params.beta),
+        cos_exact(params.beta),
+        cos_exact(params.gamma),
+    );
+    let n: [f64; 3] = a_3p(params, leg).row(2).transpose().into();
+    let z3 = [0, 1, 2].map(|j| dot3([r[(0, j)], r[(1, j)], r[(2, j)]], n));
+    let base = actuator_base(params, leg);
+    let p = [0, 1, 2].map(|k| dot3(base.row(k).transpose().into(), z3));
+    let d = cg / sb - (cb / sb) * p[2];
+    let big_p = p[0] * p[0] + p[1] * p[1];
+    let scaled = big_p - d * d;
+    let s = scaled.sqrt();
+    let mode = f64::from(params.modes[leg.index()]);
+    ReachFigures {
+        p: Vector3::from(p),
+        d,
+        s,
+        reach: (sb * sb) * scaled,
+        rho_sq: (sb * sb) * big_p,
+        det_z: (-mode * sb) * s,
+    }
+}
+
+/// Inverse kinematics of one leg (docs/model.md section 4), once its figures passed the checks.
+///
+/// `phi10 = atan2(B, A) + m acos(D / rho)`, computed as `atan2(p_y, p_x) + m atan2(S, d)`:
+/// the same angle (A, B, D are p_x, p_y, d times sin(beta) > 0, and
+/// `acos(D / rho) = atan2(sqrt(rho^2 - D^2), D)`), without the loss of acos near +-1.
+fn leg_position(params: &RobotParams, r: &Matrix3<f64>, leg: Leg, f: &ReachFigures) -> LegPosition {
     let (beta, gamma) = (params.beta, params.gamma);
     let a_3p = a_3p(params, leg);
     // The target: a_32 a_21 a_10 = a_3P R; z3 in T0 is its third row.
     let target = a_3p * r;
     let z3: Vector3<f64> = target.row(2).transpose();
     let base = actuator_base(params, leg);
-    let p = base * z3;
-    let a = beta.sin() * p.x;
-    let b = beta.sin() * p.y;
-    let d = gamma.cos() - beta.cos() * p.z;
-    let rho = a.hypot(b);
-    let reach = a * a + b * b - d * d;
-    // rho = 0 with D = 0: the platform axis lies on the actuator axis, phi10 is undetermined
-    // (singular, not unreachable, whatever the rounding of rho^2 - D^2 says).
-    if rho < LEG_SINGULARITY_TOLERANCE && d.abs() < LEG_SINGULARITY_TOLERANCE {
-        return Err(ModelError::LegSingular { leg });
-    }
-    if reach < 0.0 {
-        return Err(ModelError::Unreachable { leg });
-    }
     let mode = f64::from(params.modes[leg.index()]);
-    let phi10 = wrap_angle(b.atan2(a) + mode * (d / rho).clamp(-1.0, 1.0).acos());
+    let phi10 = wrap_angle(f.p.y.atan2(f.p.x) + mode * f.s.atan2(f.d));
     let a_10 = rz(phi10) * base;
-    let q = ry(beta) * a_10 * z3;
-    let phi21 = q.y.atan2(q.x);
-    let a_21 = rz(phi21) * ry(beta);
+    let ry_beta = ry_const(beta);
+    let q = ry_beta * a_10 * z3;
+    let phi21 = angle_of(q.y, q.x);
+    let a_21 = rz(phi21) * ry_beta;
     let a_20 = a_21 * a_10;
-    let m = target * a_20.transpose() * ry(gamma).transpose();
-    let phi32 = m[(0, 1)].atan2(m[(0, 0)]);
-    let a_32 = rz(phi32) * ry(gamma);
+    let ry_gamma = ry_const(gamma);
+    let m = target * a_20.transpose() * ry_gamma.transpose();
+    let phi32 = angle_of(m[(0, 1)], m[(0, 0)]);
+    let a_32 = rz(phi32) * ry_gamma;
     let a_30 = a_32 * a_20;
-    Ok(LegPosition {
+    LegPosition {
         phi10,
         phi21,
         phi32,
@@ -132,8 +208,9 @@ fn leg_position(
         a_20,
         a_30,
         a_3p,
-        reach,
-    })
+        reach: f.reach,
+        figures: *f,
+    }
 }
 
 impl Positions {
