@@ -221,7 +221,23 @@ impl<'g> LegPosition<'g> {
     }
 }
 
-/// Joint angles \[rad\] of one leg, by atan2 of the algebraic sines and cosines.
+/// `atan2(y, x)` in (-pi, pi], branch-free: atan2 returns -pi (the f64 nearest to -pi) for
+/// `y = -0.0` or a tiny negative `y` with `x < 0`, and that angle is reported as +pi.
+///
+/// With `a = atan2(y, x)`, `a + pi` is exactly 0 for `a = -pi` and at least 4.4e-16 (one ulp
+/// of pi, exactly, by Sterbenz's lemma) otherwise, so `X = 2^1023 (a + pi)` is 0, at least
+/// 4e292, or infinite (for `a + pi >= 2`). Then `2 pi / (1 + X)` is exactly `2 pi` for
+/// `a = -pi`, giving `-pi + 2 pi = pi` exactly, and at most 1.6e-292 otherwise, which leaves
+/// any `a` with `|a| > 1` unchanged when added (and is exactly 0 when X is infinite). NaN
+/// stays NaN. Cost: three additions, one multiplication and one division.
+fn angle<'g>(y: Expr<'g>, x: Expr<'g>) -> Expr<'g> {
+    use core::f64::consts::PI;
+    let a = y.atan2(x);
+    a + (2.0 * PI) / (1.0 + 2f64.powi(1023) * (a + PI))
+}
+
+/// Joint angles \[rad\] in (-pi, pi] of one leg, by atan2 of the algebraic sines and
+/// cosines ([`angle`]).
 pub fn leg_angles<'g>(
     params: &RobotParams,
     inputs: &Inputs<'g>,
@@ -231,7 +247,7 @@ pub fn leg_angles<'g>(
     let (c10, s10) = pos.cs10;
     let (c21, s21) = pos.cs21;
     let (c32, s32) = pos.cs32(params, inputs, leg);
-    [s10.atan2(c10), s21.atan2(c21), s32.atan2(c32)]
+    [angle(s10, c10), angle(s21, c21), angle(s32, c32)]
 }
 
 /// Rates and accelerations of one leg (docs/model.md section 5), by Cramer's rule on

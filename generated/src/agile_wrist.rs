@@ -79,7 +79,7 @@ pub struct Dynamics {
 ///
 /// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
 ///
-/// Operation count: 67 add/sub, 112 mul, 3 div, 9 neg, 3 sqrt, 9 atan2 (191 arithmetic).
+/// Operation count: 94 add/sub, 121 mul, 12 div, 9 neg, 3 sqrt, 9 atan2 (236 arithmetic).
 #[inline]
 pub fn inverse_kinematics(r: &[f64; 9]) -> InverseKinematics {
     let t0 = (-0.408248290463863f64) * r[0];
@@ -219,76 +219,121 @@ pub fn inverse_kinematics(r: &[f64; 9]) -> InverseKinematics {
     let t134 = 0.816496580927726f64 * t127;
     let t135 = t133 - t134;
     let t136 = atan2(t28, t27);
-    let t137 = atan2(t31, t32);
-    let t138 = atan2(t135, t131);
-    let t139 = t50 * t63;
-    let t140 = t50 * t64;
-    let t141 = t50 * t65;
-    let t142 = 0.7071067811865475f64 * t54;
-    let t143 = 0.5773502691896258f64 * t54;
-    let t144 = 0.408248290463863f64 * t54;
-    let t145 = t144 - t139;
-    let t146 = t140 + t142;
-    let t147 = t141 + t143;
-    let t148 = r[0] * t145;
-    let t149 = r[1] * t146;
-    let t150 = t148 - t149;
-    let t151 = r[2] * t147;
-    let t152 = t150 - t151;
-    let t153 = r[3] * t145;
-    let t154 = r[4] * t146;
-    let t155 = t153 - t154;
-    let t156 = r[5] * t147;
-    let t157 = t155 - t156;
-    let t158 = r[6] * t145;
-    let t159 = r[7] * t146;
-    let t160 = t158 - t159;
-    let t161 = r[8] * t147;
-    let t162 = t160 - t161;
-    let t163 = 0.5773502691896258f64 * t152;
-    let t164 = 0.816496580927726f64 * t162;
+    let t137 = ::core::f64::consts::PI + t136;
+    let t138 = 8.98846567431158e307f64 * t137;
+    let t139 = 1.0f64 + t138;
+    let t140 = ::core::f64::consts::TAU / t139;
+    let t141 = t136 + t140;
+    let t142 = atan2(t31, t32);
+    let t143 = ::core::f64::consts::PI + t142;
+    let t144 = 8.98846567431158e307f64 * t143;
+    let t145 = 1.0f64 + t144;
+    let t146 = ::core::f64::consts::TAU / t145;
+    let t147 = t142 + t146;
+    let t148 = atan2(t135, t131);
+    let t149 = ::core::f64::consts::PI + t148;
+    let t150 = 8.98846567431158e307f64 * t149;
+    let t151 = 1.0f64 + t150;
+    let t152 = ::core::f64::consts::TAU / t151;
+    let t153 = t148 + t152;
+    let t154 = t50 * t63;
+    let t155 = t50 * t64;
+    let t156 = t50 * t65;
+    let t157 = 0.7071067811865475f64 * t54;
+    let t158 = 0.5773502691896258f64 * t54;
+    let t159 = 0.408248290463863f64 * t54;
+    let t160 = t159 - t154;
+    let t161 = t155 + t157;
+    let t162 = t156 + t158;
+    let t163 = r[0] * t160;
+    let t164 = r[1] * t161;
     let t165 = t163 - t164;
-    let t166 = atan2(t58, t57);
-    let t167 = atan2(t66, t67);
-    let t168 = atan2(t165, t157);
-    let t169 = t88 * t101;
-    let t170 = t88 * t102;
-    let t171 = t88 * t103;
-    let t172 = 0.5773502691896258f64 * t92;
-    let t173 = 0.408248290463863f64 * t92;
-    let t174 = t173 - t169;
-    let t175 = 0.7071067811865475f64 * t92;
-    let t176 = t175 - t170;
-    let t177 = t171 + t172;
-    let t178 = r[0] * t174;
-    let t179 = r[1] * t176;
-    let t180 = t178 + t179;
-    let t181 = r[2] * t177;
-    let t182 = t180 - t181;
-    let t183 = r[3] * t174;
-    let t184 = r[4] * t176;
-    let t185 = t183 + t184;
-    let t186 = r[5] * t177;
-    let t187 = t185 - t186;
-    let t188 = r[6] * t174;
-    let t189 = r[7] * t176;
-    let t190 = t188 + t189;
-    let t191 = r[8] * t177;
-    let t192 = t190 - t191;
-    let t193 = (-0.8660254037844386f64) * t182;
-    let t194 = 0.5f64 * t187;
-    let t195 = t193 - t194;
-    let t196 = 0.2886751345948129f64 * t182;
-    let t197 = t194 - t196;
-    let t198 = 0.816496580927726f64 * t192;
-    let t199 = t197 - t198;
-    let t200 = atan2(t96, t95);
-    let t201 = atan2(t104, t105);
-    let t202 = atan2(t199, t195);
+    let t166 = r[2] * t162;
+    let t167 = t165 - t166;
+    let t168 = r[3] * t160;
+    let t169 = r[4] * t161;
+    let t170 = t168 - t169;
+    let t171 = r[5] * t162;
+    let t172 = t170 - t171;
+    let t173 = r[6] * t160;
+    let t174 = r[7] * t161;
+    let t175 = t173 - t174;
+    let t176 = r[8] * t162;
+    let t177 = t175 - t176;
+    let t178 = 0.5773502691896258f64 * t167;
+    let t179 = 0.816496580927726f64 * t177;
+    let t180 = t178 - t179;
+    let t181 = atan2(t58, t57);
+    let t182 = ::core::f64::consts::PI + t181;
+    let t183 = 8.98846567431158e307f64 * t182;
+    let t184 = 1.0f64 + t183;
+    let t185 = ::core::f64::consts::TAU / t184;
+    let t186 = t181 + t185;
+    let t187 = atan2(t66, t67);
+    let t188 = ::core::f64::consts::PI + t187;
+    let t189 = 8.98846567431158e307f64 * t188;
+    let t190 = 1.0f64 + t189;
+    let t191 = ::core::f64::consts::TAU / t190;
+    let t192 = t187 + t191;
+    let t193 = atan2(t180, t172);
+    let t194 = ::core::f64::consts::PI + t193;
+    let t195 = 8.98846567431158e307f64 * t194;
+    let t196 = 1.0f64 + t195;
+    let t197 = ::core::f64::consts::TAU / t196;
+    let t198 = t193 + t197;
+    let t199 = t88 * t101;
+    let t200 = t88 * t102;
+    let t201 = t88 * t103;
+    let t202 = 0.5773502691896258f64 * t92;
+    let t203 = 0.408248290463863f64 * t92;
+    let t204 = t203 - t199;
+    let t205 = 0.7071067811865475f64 * t92;
+    let t206 = t205 - t200;
+    let t207 = t201 + t202;
+    let t208 = r[0] * t204;
+    let t209 = r[1] * t206;
+    let t210 = t208 + t209;
+    let t211 = r[2] * t207;
+    let t212 = t210 - t211;
+    let t213 = r[3] * t204;
+    let t214 = r[4] * t206;
+    let t215 = t213 + t214;
+    let t216 = r[5] * t207;
+    let t217 = t215 - t216;
+    let t218 = r[6] * t204;
+    let t219 = r[7] * t206;
+    let t220 = t218 + t219;
+    let t221 = r[8] * t207;
+    let t222 = t220 - t221;
+    let t223 = (-0.8660254037844386f64) * t212;
+    let t224 = 0.5f64 * t217;
+    let t225 = t223 - t224;
+    let t226 = 0.2886751345948129f64 * t212;
+    let t227 = t224 - t226;
+    let t228 = 0.816496580927726f64 * t222;
+    let t229 = t227 - t228;
+    let t230 = atan2(t96, t95);
+    let t231 = ::core::f64::consts::PI + t230;
+    let t232 = 8.98846567431158e307f64 * t231;
+    let t233 = 1.0f64 + t232;
+    let t234 = ::core::f64::consts::TAU / t233;
+    let t235 = t230 + t234;
+    let t236 = atan2(t104, t105);
+    let t237 = ::core::f64::consts::PI + t236;
+    let t238 = 8.98846567431158e307f64 * t237;
+    let t239 = 1.0f64 + t238;
+    let t240 = ::core::f64::consts::TAU / t239;
+    let t241 = t236 + t240;
+    let t242 = atan2(t229, t225);
+    let t243 = ::core::f64::consts::PI + t242;
+    let t244 = 8.98846567431158e307f64 * t243;
+    let t245 = 1.0f64 + t244;
+    let t246 = ::core::f64::consts::TAU / t245;
+    let t247 = t242 + t246;
     InverseKinematics {
-        phi10: [t136, t166, t200],
-        phi21: [t137, t167, t201],
-        phi32: [t138, t168, t202],
+        phi10: [t141, t186, t235],
+        phi21: [t147, t192, t241],
+        phi32: [t153, t198, t247],
         reach: [t23, t53, t91],
         rho_sq: [t23, t53, t91],
     }
@@ -302,7 +347,7 @@ pub fn inverse_kinematics(r: &[f64; 9]) -> InverseKinematics {
 /// - `w`: platform angular velocity, T0 components \[rad/s\]
 /// - `e`: platform angular acceleration, T0 components \[rad/s^2\]
 ///
-/// Operation count: 172 add/sub, 291 mul, 3 div, 9 neg, 3 sqrt, 9 atan2 (475 arithmetic).
+/// Operation count: 199 add/sub, 300 mul, 12 div, 9 neg, 3 sqrt, 9 atan2 (520 arithmetic).
 #[inline]
 pub fn kinematics(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Kinematics {
     let t0 = (-0.408248290463863f64) * r[0];
@@ -709,93 +754,138 @@ pub fn kinematics(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Kinematics {
     let t401 = 0.816496580927726f64 * t394;
     let t402 = t400 - t401;
     let t403 = atan2(t28, t27);
-    let t404 = atan2(t35, t36);
-    let t405 = atan2(t402, t398);
-    let t406 = t54 * t74;
-    let t407 = t54 * t75;
-    let t408 = t54 * t76;
-    let t409 = 0.7071067811865475f64 * t58;
-    let t410 = 0.5773502691896258f64 * t58;
-    let t411 = 0.408248290463863f64 * t58;
-    let t412 = t411 - t406;
-    let t413 = t407 + t409;
-    let t414 = t408 + t410;
-    let t415 = r[0] * t412;
-    let t416 = r[1] * t413;
-    let t417 = t415 - t416;
-    let t418 = r[2] * t414;
-    let t419 = t417 - t418;
-    let t420 = r[3] * t412;
-    let t421 = r[4] * t413;
-    let t422 = t420 - t421;
-    let t423 = r[5] * t414;
-    let t424 = t422 - t423;
-    let t425 = r[6] * t412;
-    let t426 = r[7] * t413;
-    let t427 = t425 - t426;
-    let t428 = r[8] * t414;
-    let t429 = t427 - t428;
-    let t430 = 0.5773502691896258f64 * t419;
-    let t431 = 0.816496580927726f64 * t429;
+    let t404 = ::core::f64::consts::PI + t403;
+    let t405 = 8.98846567431158e307f64 * t404;
+    let t406 = 1.0f64 + t405;
+    let t407 = ::core::f64::consts::TAU / t406;
+    let t408 = t403 + t407;
+    let t409 = atan2(t35, t36);
+    let t410 = ::core::f64::consts::PI + t409;
+    let t411 = 8.98846567431158e307f64 * t410;
+    let t412 = 1.0f64 + t411;
+    let t413 = ::core::f64::consts::TAU / t412;
+    let t414 = t409 + t413;
+    let t415 = atan2(t402, t398);
+    let t416 = ::core::f64::consts::PI + t415;
+    let t417 = 8.98846567431158e307f64 * t416;
+    let t418 = 1.0f64 + t417;
+    let t419 = ::core::f64::consts::TAU / t418;
+    let t420 = t415 + t419;
+    let t421 = t54 * t74;
+    let t422 = t54 * t75;
+    let t423 = t54 * t76;
+    let t424 = 0.7071067811865475f64 * t58;
+    let t425 = 0.5773502691896258f64 * t58;
+    let t426 = 0.408248290463863f64 * t58;
+    let t427 = t426 - t421;
+    let t428 = t422 + t424;
+    let t429 = t423 + t425;
+    let t430 = r[0] * t427;
+    let t431 = r[1] * t428;
     let t432 = t430 - t431;
-    let t433 = atan2(t62, t61);
-    let t434 = atan2(t77, t78);
-    let t435 = atan2(t432, t424);
-    let t436 = t99 * t118;
-    let t437 = t99 * t119;
-    let t438 = t99 * t120;
-    let t439 = 0.5773502691896258f64 * t103;
-    let t440 = 0.408248290463863f64 * t103;
-    let t441 = t440 - t436;
-    let t442 = 0.7071067811865475f64 * t103;
-    let t443 = t442 - t437;
-    let t444 = t438 + t439;
-    let t445 = r[0] * t441;
-    let t446 = r[1] * t443;
-    let t447 = t445 + t446;
-    let t448 = r[2] * t444;
-    let t449 = t447 - t448;
-    let t450 = r[3] * t441;
-    let t451 = r[4] * t443;
-    let t452 = t450 + t451;
-    let t453 = r[5] * t444;
-    let t454 = t452 - t453;
-    let t455 = r[6] * t441;
-    let t456 = r[7] * t443;
-    let t457 = t455 + t456;
-    let t458 = r[8] * t444;
-    let t459 = t457 - t458;
-    let t460 = (-0.8660254037844386f64) * t449;
-    let t461 = 0.5f64 * t454;
-    let t462 = t460 - t461;
-    let t463 = 0.2886751345948129f64 * t449;
-    let t464 = t461 - t463;
-    let t465 = 0.816496580927726f64 * t459;
-    let t466 = t464 - t465;
-    let t467 = atan2(t107, t106);
-    let t468 = atan2(t121, t122);
-    let t469 = atan2(t466, t462);
-    let t470 = t209 * t298;
-    let t471 = t212 * t295;
-    let t472 = t470 - t471;
-    let t473 = t212 * t292;
-    let t474 = t206 * t298;
-    let t475 = t473 - t474;
-    let t476 = t206 * t295;
-    let t477 = t209 * t292;
-    let t478 = t476 - t477;
-    let t479 = t125 * t472;
-    let t480 = t128 * t475;
-    let t481 = t479 + t480;
-    let t482 = t131 * t478;
-    let t483 = t481 + t482;
-    let t484 = t25 * t483;
-    let t485 = t59 * t484;
-    let t486 = t104 * t485;
+    let t433 = r[2] * t429;
+    let t434 = t432 - t433;
+    let t435 = r[3] * t427;
+    let t436 = r[4] * t428;
+    let t437 = t435 - t436;
+    let t438 = r[5] * t429;
+    let t439 = t437 - t438;
+    let t440 = r[6] * t427;
+    let t441 = r[7] * t428;
+    let t442 = t440 - t441;
+    let t443 = r[8] * t429;
+    let t444 = t442 - t443;
+    let t445 = 0.5773502691896258f64 * t434;
+    let t446 = 0.816496580927726f64 * t444;
+    let t447 = t445 - t446;
+    let t448 = atan2(t62, t61);
+    let t449 = ::core::f64::consts::PI + t448;
+    let t450 = 8.98846567431158e307f64 * t449;
+    let t451 = 1.0f64 + t450;
+    let t452 = ::core::f64::consts::TAU / t451;
+    let t453 = t448 + t452;
+    let t454 = atan2(t77, t78);
+    let t455 = ::core::f64::consts::PI + t454;
+    let t456 = 8.98846567431158e307f64 * t455;
+    let t457 = 1.0f64 + t456;
+    let t458 = ::core::f64::consts::TAU / t457;
+    let t459 = t454 + t458;
+    let t460 = atan2(t447, t439);
+    let t461 = ::core::f64::consts::PI + t460;
+    let t462 = 8.98846567431158e307f64 * t461;
+    let t463 = 1.0f64 + t462;
+    let t464 = ::core::f64::consts::TAU / t463;
+    let t465 = t460 + t464;
+    let t466 = t99 * t118;
+    let t467 = t99 * t119;
+    let t468 = t99 * t120;
+    let t469 = 0.5773502691896258f64 * t103;
+    let t470 = 0.408248290463863f64 * t103;
+    let t471 = t470 - t466;
+    let t472 = 0.7071067811865475f64 * t103;
+    let t473 = t472 - t467;
+    let t474 = t468 + t469;
+    let t475 = r[0] * t471;
+    let t476 = r[1] * t473;
+    let t477 = t475 + t476;
+    let t478 = r[2] * t474;
+    let t479 = t477 - t478;
+    let t480 = r[3] * t471;
+    let t481 = r[4] * t473;
+    let t482 = t480 + t481;
+    let t483 = r[5] * t474;
+    let t484 = t482 - t483;
+    let t485 = r[6] * t471;
+    let t486 = r[7] * t473;
+    let t487 = t485 + t486;
+    let t488 = r[8] * t474;
+    let t489 = t487 - t488;
+    let t490 = (-0.8660254037844386f64) * t479;
+    let t491 = 0.5f64 * t484;
+    let t492 = t490 - t491;
+    let t493 = 0.2886751345948129f64 * t479;
+    let t494 = t491 - t493;
+    let t495 = 0.816496580927726f64 * t489;
+    let t496 = t494 - t495;
+    let t497 = atan2(t107, t106);
+    let t498 = ::core::f64::consts::PI + t497;
+    let t499 = 8.98846567431158e307f64 * t498;
+    let t500 = 1.0f64 + t499;
+    let t501 = ::core::f64::consts::TAU / t500;
+    let t502 = t497 + t501;
+    let t503 = atan2(t121, t122);
+    let t504 = ::core::f64::consts::PI + t503;
+    let t505 = 8.98846567431158e307f64 * t504;
+    let t506 = 1.0f64 + t505;
+    let t507 = ::core::f64::consts::TAU / t506;
+    let t508 = t503 + t507;
+    let t509 = atan2(t496, t492);
+    let t510 = ::core::f64::consts::PI + t509;
+    let t511 = 8.98846567431158e307f64 * t510;
+    let t512 = 1.0f64 + t511;
+    let t513 = ::core::f64::consts::TAU / t512;
+    let t514 = t509 + t513;
+    let t515 = t209 * t298;
+    let t516 = t212 * t295;
+    let t517 = t515 - t516;
+    let t518 = t212 * t292;
+    let t519 = t206 * t298;
+    let t520 = t518 - t519;
+    let t521 = t206 * t295;
+    let t522 = t209 * t292;
+    let t523 = t521 - t522;
+    let t524 = t125 * t517;
+    let t525 = t128 * t520;
+    let t526 = t524 + t525;
+    let t527 = t131 * t523;
+    let t528 = t526 + t527;
+    let t529 = t25 * t528;
+    let t530 = t59 * t529;
+    let t531 = t104 * t530;
     Kinematics {
-        phi10: [t403, t433, t467],
-        phi21: [t404, t434, t468],
-        phi32: [t405, t435, t469],
+        phi10: [t408, t453, t502],
+        phi21: [t414, t459, t508],
+        phi32: [t420, t465, t514],
         omega10: [t157, t243, t326],
         omega21: [t163, t249, t332],
         omega32: [t169, t255, t338],
@@ -806,7 +896,7 @@ pub fn kinematics(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Kinematics {
             reach: [t23, t57, t102],
             rho_sq: [t23, t57, t102],
             det_z: [t35, t77, t121],
-            det_k: t486,
+            det_k: t531,
         },
     }
 }

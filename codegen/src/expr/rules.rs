@@ -12,7 +12,10 @@
 //! The goal is the fewest arithmetic operations in the emitted code, negations included:
 //! identities vanish, and negations are pushed towards the root of the expression where they are
 //! absorbed by a subtraction, an addition or a constant factor. Every rule is exact in IEEE
-//! arithmetic for finite operands, except `mul_const_mul_const`, which merges two constant
+//! arithmetic for finite operands up to the sign of a zero result (`0 + x -> x` keeps a
+//! `-0.0` that IEEE addition turns into `+0.0`; `0 * x -> 0` drops the sign of a negative `x`:
+//! nothing in the model depends on the sign of a zero, and the reported angles do not rely
+//! on it either), except `mul_const_mul_const`, which merges two constant
 //! factors (one rounding moves, the result stays within a couple of ulps). General sums and
 //! products are never reassociated. The identities `x * 0 = 0`, `0 / x = 0`, `x - x = 0` and
 //! `x / x = 1` assume finite operands (and a nonzero `x` for the division): the model never
