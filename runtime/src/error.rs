@@ -17,6 +17,17 @@ pub const LEG_SINGULARITY_TOLERANCE: f64 = 1e-7;
 /// directions, which stays bounded near leg singularities where det K itself blows up.
 pub const PARALLEL_SINGULARITY_TOLERANCE: f64 = 1e-7;
 
+/// Largest angular velocity component `|w_i|` \[rad/s\] the engines accept; beyond it they
+/// report `Overflow`, decided on the input so that both engines agree. Within it and the
+/// singularity tolerances no intermediate result of either engine overflows for robots with
+/// masses and inertias of everyday size (powers grow at most like `1e42 |w|^3` near the
+/// thresholds, 1e192 at the bound).
+pub const MAX_RATE: f64 = 1e50;
+
+/// Largest angular acceleration component `|e_i|` \[rad/s^2\] the engines accept (see
+/// [`MAX_RATE`]; torques grow at most like `1e21 |e|`, powers like `1e28 |e| |w|`).
+pub const MAX_ACCELERATION: f64 = 1e100;
+
 /// Why the model could not be evaluated for an input.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
@@ -48,9 +59,10 @@ pub enum ModelError {
         /// The singular leg.
         leg: Leg,
     },
-    /// Finite inputs so large that a result overflowed (for instance powers, which grow like
-    /// `|w|^3`, overflow for `|w|` beyond about 1e100).
-    #[error("a result overflowed: the rates or accelerations are too large")]
+    /// The rates or accelerations are too large: a component of w beyond [`MAX_RATE`] or of
+    /// e beyond [`MAX_ACCELERATION`] (decided on the inputs, identically in both engines), or
+    /// a returned number is not finite (the last guard: no NaN or infinity leaves an engine).
+    #[error("the rates or accelerations are too large, or a result overflowed")]
     Overflow,
     /// The mechanism is in a parallel (type-2) singularity: `det K` vanishes.
     #[error("the mechanism is in a parallel singularity (det K below tolerance)")]

@@ -15,7 +15,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::error::ModelError;
 use crate::joints::{JointAngles, JointKinematics};
 use crate::reference::Dynamics;
-use crate::validity::{check, check_reach, finite};
+use crate::validity::{check, check_motion, check_reach, finite};
 use crate::{DynamicModel, PlatformMotion};
 
 /// R as the row-major array the generated code takes: `r[3 i + j] = R[i][j]`.
@@ -51,7 +51,7 @@ pub fn inverse_kinematics(r: &Matrix3<f64>) -> Result<JointAngles, ModelError> {
 
 /// Angles, rates and accelerations of all nine joints of the example robot (generated code).
 pub fn kinematics(motion: &PlatformMotion) -> Result<JointKinematics, ModelError> {
-    motion.validate()?;
+    check_motion(motion)?;
     let (r, w, e) = motion_arrays(motion);
     let out = gen::kinematics(&r, &w, &e);
     check(&out.validity)?;
@@ -79,7 +79,7 @@ pub fn inverse_dynamics(
     motion: &PlatformMotion,
     model: DynamicModel,
 ) -> Result<Dynamics, ModelError> {
-    motion.validate()?;
+    check_motion(motion)?;
     let (r, w, e) = motion_arrays(motion);
     let out = match model {
         DynamicModel::Complete => gen::inverse_dynamics_complete(&r, &w, &e),

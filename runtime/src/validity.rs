@@ -1,11 +1,16 @@
-//! Turns the validity figures of the branch-free generated code into typed errors.
+//! The one decision of both engines: input bounds, validity figures into typed errors, and
+//! the finiteness of results (docs/model.md section 12).
 //!
 //! The generated functions never branch: they always return numbers, together with the
-//! figures below. This module applies the same tests, in the same order and with the same
-//! thresholds, as the reference implementation, so both report the same error for an input.
+//! figures below. The reference computes the same figures by the same formulas (bit for bit
+//! for reach, rho^2 and det Z) and both engines pass them through [`check`], so they report
+//! the same error for an input.
 
-use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE, PARALLEL_SINGULARITY_TOLERANCE};
-use crate::Leg;
+use crate::error::{
+    ModelError, LEG_SINGULARITY_TOLERANCE, MAX_ACCELERATION, MAX_RATE,
+    PARALLEL_SINGULARITY_TOLERANCE,
+};
+use crate::{Leg, PlatformMotion};
 
 /// The validity figures every generated entry point with rates reports, per leg A, B, C:
 /// reach margins rho^2 - D^2, rho^2, det Z and det K (model sections 4 and 5). The generated
@@ -64,6 +69,27 @@ pub fn check(v: &Validity) -> Result<(), ModelError> {
     let scaled = v.det_k * v.det_z[0] * v.det_z[1] * v.det_z[2];
     if below(scaled.abs(), PARALLEL_SINGULARITY_TOLERANCE) {
         return Err(ModelError::ParallelSingular);
+    }
+    Ok(())
+}
+
+/// Validates a motion for the entry points with rates: [`PlatformMotion::validate`], then
+/// `Overflow` when a component of w exceeds [`MAX_RATE`] or one of e exceeds
+/// [`MAX_ACCELERATION`] in magnitude. Both engines call it, so they agree on huge inputs
+/// whatever their different formulas would round to.
+///
+/// ```
+/// use agile_wrist::{validity::check_motion, ModelError, PlatformMotion};
+/// let mut m = PlatformMotion::at_rest(nalgebra::Matrix3::identity());
+/// assert_eq!(check_motion(&m), Ok(()));
+/// m.w.x = 1.5e154;
+/// assert_eq!(check_motion(&m), Err(ModelError::Overflow));
+/// ```
+pub fn check_motion(motion: &PlatformMotion) -> Result<(), ModelError> {
+    motion.validate()?;
+    let large = |v: &nalgebra::Vector3<f64>, max: f64| v.iter().any(|x| x.abs() > max);
+    if large(&motion.w, MAX_RATE) || large(&motion.e, MAX_ACCELERATION) {
+        return Err(ModelError::Overflow);
     }
     Ok(())
 }

@@ -45,13 +45,13 @@ pub struct Kinematics {
 
 /// Solves the inverse kinematic problem (angles, rates, accelerations of all nine joints).
 ///
-/// Errors: those of [`PlatformMotion::validate`] and [`inverse_kinematics`], then
+/// Errors: those of [`validity::check_motion`] and [`inverse_kinematics`], then
 /// [`validity::check`] on the figures (the same numbers and the same decision as the
 /// generated code's wrapper): `LegSingular` when `|det Z| < LEG_SINGULARITY_TOLERANCE`,
 /// `ParallelSingular` when `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`;
 /// and `Overflow` when a returned number is not finite.
 pub fn kinematics(params: &RobotParams, motion: &PlatformMotion) -> Result<Kinematics, ModelError> {
-    motion.validate()?;
+    validity::check_motion(motion)?;
     let positions = inverse_kinematics(params, &motion.r)?;
     let [pa, pb, pc] = &positions.legs;
     let legs = [
