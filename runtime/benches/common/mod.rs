@@ -20,6 +20,10 @@ use agile_wrist::reference::{self, DynamicModel};
 use agile_wrist::{PlatformMotion, RobotParams};
 use criterion::{BenchmarkGroup, Criterion, Throughput};
 
+/// The tests' seeded generator (`rand`'s `StdRng`), so tests and benches draw states one way.
+#[path = "../../tests/common/random.rs"]
+mod random;
+
 /// Number of states in the random batch.
 pub const BATCH_LEN: usize = 1024;
 
@@ -59,44 +63,20 @@ impl State {
     }
 }
 
-/// SplitMix64: a tiny deterministic generator, enough to spread states (not cryptographic).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [-a, a).
-    fn symmetric(&mut self, a: f64) -> f64 {
-        // 53 random bits -> [0, 1).
-        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        a * (2.0 * unit - 1.0)
-    }
-
-    fn vector(&mut self, a: f64) -> [f64; 3] {
-        [self.symmetric(a), self.symmetric(a), self.symmetric(a)]
-    }
-}
-
-/// The batch: [`BATCH_LEN`] distinct states from [`SEED`], Euler angles within
+/// The batch: [`BATCH_LEN`] distinct states drawn by `rand`'s `StdRng` seeded with [`SEED`], Euler angles within
 /// +-[`MAX_ANGLE`], rates within +-[`MAX_RATE`], accelerations within +-[`MAX_ACCELERATION`].
 ///
 /// A candidate is kept only when both engines evaluate every entry point at it without error
 /// (reachable, away from singularities), so no benchmark times an error path.
 pub fn batch() -> Vec<State> {
     let params = RobotParams::agile_wrist();
-    let mut rng = SplitMix64(SEED);
+    let mut rng = random::Rng::new(SEED);
     let mut states = Vec::with_capacity(BATCH_LEN);
     let mut rejected = 0usize;
     while states.len() < BATCH_LEN {
-        let alpha = rng.vector(MAX_ANGLE);
-        let alpha_dot = rng.vector(MAX_RATE);
-        let alpha_ddot = rng.vector(MAX_ACCELERATION);
+        let alpha = rng.triple(MAX_ANGLE);
+        let alpha_dot = rng.triple(MAX_RATE);
+        let alpha_ddot = rng.triple(MAX_ACCELERATION);
         let motion = PlatformMotion::from_euler(alpha, alpha_dot, alpha_ddot);
         if valid(&params, &motion) {
             states.push(State::new(motion));

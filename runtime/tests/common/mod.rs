@@ -1,5 +1,5 @@
 //! Shared helpers of the independent verification tests of the reference implementation
-//! (docs/model.md section 9): a deterministic random generator, the two robots, the chain of model
+//! (docs/model.md section 9): the seeded random generator ([`random`]), the two robots, the chain of model
 //! section 3 rebuilt from joint angles, angular velocities from finite differences of rotation
 //! matrices, body energies, finite-difference stencils and error bookkeeping.
 //!
@@ -15,7 +15,11 @@ use std::ops::{Add, Mul, Sub};
 use agile_wrist::platform::{ry, rz};
 use agile_wrist::reference::{inverse_kinematics, DynamicModel, Positions};
 use agile_wrist::{Body, ModelError, RobotParams};
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
+
+pub mod random;
+pub mod ties;
+pub use random::Rng;
 
 /// Both robots of the project, with a name for failure messages.
 pub fn robots() -> [(&'static str, RobotParams); 2] {
@@ -23,61 +27,6 @@ pub fn robots() -> [(&'static str, RobotParams); 2] {
         ("agile_wrist", RobotParams::agile_wrist()),
         ("non_orthogonal_wrist", RobotParams::non_orthogonal_wrist()),
     ]
-}
-
-/// SplitMix64: a tiny, seedable, deterministic generator (Steele, Lea, Flood 2014).
-pub struct Rng(u64);
-
-impl Rng {
-    /// A generator with the given seed.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    /// Uniform integer in 0..n.
-    pub fn below(&mut self, n: u64) -> u64 {
-        self.next_u64() % n
-    }
-
-    /// Three values uniform in [-half_width, half_width).
-    pub fn triple(&mut self, half_width: f64) -> [f64; 3] {
-        [(); 3].map(|()| self.uniform(-half_width, half_width))
-    }
-
-    /// A rotation matrix uniformly distributed over SO(3) (Shoemake's quaternion method).
-    pub fn rotation(&mut self) -> Matrix3<f64> {
-        let (u1, u2, u3) = (self.unit(), self.unit(), self.unit());
-        let tau = std::f64::consts::TAU;
-        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-        let q = Quaternion::new(
-            b * (tau * u3).cos(),
-            a * (tau * u2).sin(),
-            a * (tau * u2).cos(),
-            b * (tau * u3).sin(),
-        );
-        *UnitQuaternion::from_quaternion(q)
-            .to_rotation_matrix()
-            .matrix()
-    }
 }
 
 /// `a_10 = rz(phi10) ry(theta_b) rz(alpha_i)` (docs/model.md section 3).
