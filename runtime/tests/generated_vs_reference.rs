@@ -447,10 +447,13 @@ fn rounding_ties_allow_both_sides_of_the_tied_threshold_only() {
     };
     assert_eq!(tie_verdicts(&regular, false), [None]);
     // det K grows like 1 / det Z, so det K prod det Z stays far from its threshold.
+    // Leg B as at the Agile Wrist's leg singularity: rho^2 = rho^2 - D^2 small (but not
+    // tied), det Z about its square root, det K growing like 1 / det Z.
     let tied_det_z = Validity {
+        reach: [0.5, 1.1e-14, 0.5],
+        rho_sq: [0.6, 1.1e-14, 0.6],
         det_z: [0.8, -1e-7 * (1.0 + 0.1 * TIE), 0.9],
         det_k: 1.3e7,
-        ..regular
     };
     assert_eq!(
         tie_verdicts(&tied_det_z, false),

@@ -19,6 +19,7 @@ use nalgebra::{Matrix3, Vector3};
 
 pub mod random;
 pub mod ties;
+#[allow(unused_imports)]
 pub use random::Rng;
 
 /// Both robots of the project, with a name for failure messages.

@@ -29,6 +29,16 @@ use agile_wrist::ModelError;
 /// is an observation about the two engines as they are, not a rounding model.
 pub const TIE: f64 = 1e-6;
 
+/// The band of det Z of leg `i`: [`TIE`], or wider near a reach boundary. There det Z is
+/// sqrt(rho^2 - D^2) up to a constant factor (docs/model.md section 12: det Z =
+/// -m sin(beta) S), the square root of a difference of two numbers of size rho^2 each rounded
+/// to about eps rho^2, so its relative error is about eps rho^2 / det Z^2 = 2e-16 rho^2 / 1e-14
+/// at the threshold: 0.5 % for rho^2 = 0.23, seen in the custom robot's boundary test.
+fn det_z_band(v: &Validity, i: usize) -> f64 {
+    let d_sq = v.rho_sq[i] - v.reach[i];
+    TIE.max(8.0 * f64::EPSILON * v.rho_sq[i].abs().max(d_sq.abs()) / (TL * TL))
+}
+
 /// The band of det K prod det Z is [`TIE`] times max(1, |det K|): the reference builds K from
 /// rows divided by det Z_i, and where all three legs are near singular (|det K| ~ 1e6) the
 /// engines' figures were seen to differ by 1e-5 relative.
@@ -59,7 +69,7 @@ pub fn tied_figures(v: &Validity, positions_only: bool) -> Vec<String> {
         if v.reach[i].abs() <= REACH_TIE * v.rho_sq[i].abs() {
             out.push(format!("reach[{i}] = {:e}", v.reach[i]));
         }
-        if !positions_only && near(v.det_z[i].abs(), TL) {
+        if !positions_only && (v.det_z[i].abs() - TL).abs() <= det_z_band(v, i) * TL {
             out.push(format!("det Z[{i}] = {:e}", v.det_z[i]));
         }
     }
@@ -103,10 +113,11 @@ pub fn tie_verdicts(v: &Validity, positions_only: bool) -> Vec<Option<ModelError
             // Only the sign of the margin matters; D^2 = rho^2 - margin is kept.
             split(&|y, side| y.reach[i] = side * f64::MIN_POSITIVE);
         }
-        if !positions_only && near(v.det_z[i].abs(), TL) {
+        if !positions_only && (v.det_z[i].abs() - TL).abs() <= det_z_band(v, i) * TL {
             // det K prod det Z kept: it has its own threshold, split below when tied.
             split(&|y, side| {
-                let moved = v.det_z[i].signum() * TL * (1.0 + side * 1e-3);
+                let moved =
+                    v.det_z[i].signum() * TL * (1.0 + side * 2.0 * det_z_band(v, i).max(1e-3));
                 y.det_k *= y.det_z[i] / moved;
                 y.det_z[i] = moved;
             });
@@ -114,7 +125,10 @@ pub fn tie_verdicts(v: &Validity, positions_only: bool) -> Vec<Option<ModelError
     }
     let scaled = (v.det_k * v.det_z[0] * v.det_z[1] * v.det_z[2]).abs();
     if !positions_only && (scaled - TP).abs() <= parallel_band(v) * TP {
-        split(&|y, side| y.det_k = v.det_k * TP * (1.0 + side * 1e-3) / scaled);
+        split(&|y, side| {
+            let now = (y.det_k * y.det_z[0] * y.det_z[1] * y.det_z[2]).abs();
+            y.det_k *= TP * (1.0 + side * 1e-3) / now;
+        });
     }
     let mut out: Vec<Option<ModelError>> = Vec::new();
     for y in &variants {
