@@ -167,10 +167,28 @@ pub enum EstimateError {
         /// JSON pointer of the field.
         field: &'static str,
     },
+    /// The mean is zero: no time per call can be derived from it (a speed-up would be NaN
+    /// or infinite).
+    #[error("the mean `/mean/point_estimate` is {mean}, not a positive time")]
+    NotPositive {
+        /// The mean read.
+        mean: f64,
+    },
+    /// The confidence interval of the mean is inverted or does not contain the mean.
+    #[error("the confidence interval of the mean, {lower} to {upper}, does not contain the mean {mean} (or is inverted)")]
+    Interval {
+        /// Lower bound read.
+        lower: f64,
+        /// The mean read.
+        mean: f64,
+        /// Upper bound read.
+        upper: f64,
+    },
 }
 
 /// Reads the mean (with its confidence interval) and the median from the text of a criterion
-/// `estimates.json`.
+/// `estimates.json`. Refuses a mean that is not positive and an interval that is inverted or
+/// does not contain the mean.
 pub fn parse_estimates(json: &str) -> Result<Estimate, EstimateError> {
     let value: Value =
         serde_json::from_str(json).map_err(|e| EstimateError::Json(e.to_string()))?;
@@ -181,12 +199,26 @@ pub fn parse_estimates(json: &str) -> Result<Estimate, EstimateError> {
             .filter(|x| x.is_finite() && *x >= 0.0)
             .ok_or(EstimateError::Field { field })
     };
-    Ok(Estimate {
+    let estimate = Estimate {
         mean: number("/mean/point_estimate")?,
         mean_lower: number("/mean/confidence_interval/lower_bound")?,
         mean_upper: number("/mean/confidence_interval/upper_bound")?,
         median: number("/median/point_estimate")?,
-    })
+    };
+    // Finite and non-negative already; the mean divides every speed-up.
+    if estimate.mean <= 0.0 {
+        return Err(EstimateError::NotPositive {
+            mean: estimate.mean,
+        });
+    }
+    if !(estimate.mean_lower <= estimate.mean && estimate.mean <= estimate.mean_upper) {
+        return Err(EstimateError::Interval {
+            lower: estimate.mean_lower,
+            mean: estimate.mean,
+            upper: estimate.mean_upper,
+        });
+    }
+    Ok(estimate)
 }
 
 /// The estimates of the benchmarks, by (group, id).
@@ -317,12 +349,21 @@ pub fn parse_fixed_cost(text: &str) -> Result<FixedCost, FixedCostError> {
             total_ir: count("total_ir", total)?,
             description: description.to_string(),
         };
-        if row.code_ir + row.libm_ir != row.total_ir {
-            return Err(err(format!(
-                "code_ir + libm_ir = {} is not total_ir = {}",
-                row.code_ir + row.libm_ir,
-                row.total_ir
-            )));
+        // Checked: counts near u64::MAX must not wrap (release) or panic (debug).
+        match row.code_ir.checked_add(row.libm_ir) {
+            Some(sum) if sum == row.total_ir => {}
+            Some(sum) => {
+                return Err(err(format!(
+                    "code_ir + libm_ir = {sum} is not total_ir = {}",
+                    row.total_ir
+                )))
+            }
+            None => {
+                return Err(err(format!(
+                    "code_ir + libm_ir = {} + {} overflows, so it is not total_ir = {}",
+                    row.code_ir, row.libm_ir, row.total_ir
+                )))
+            }
         }
         table.rows.push(row);
     }
@@ -890,8 +931,8 @@ fn render_estimates(md: &mut String, data: &ReportData) {
 fn render_method(md: &mut String) {
     md.push_str(
         "## How the numbers are made\n\n\
-         - Inputs (`benches/common/mod.rs`): 1,024 distinct states from a seeded SplitMix64 \
-         generator: Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within \
+         - Inputs (`benches/common/mod.rs`): 1,024 distinct states from `rand`'s `StdRng` \
+         with a fixed seed (the generator of the tests, `tests/common/random.rs`): Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within \
          +-20 rad/s^2, through `PlatformMotion::from_euler`; a candidate is kept only when both \
          engines evaluate every entry point without error. Row-major arrays for the generated \
          code are made before timing.\n\
@@ -942,8 +983,10 @@ pub enum ReportError {
         source: io::Error,
     },
     /// An estimates file is not what criterion writes.
-    #[error("invalid criterion estimates {}: {source}", path.display())]
+    #[error("invalid criterion estimates of {benchmark} in {}: {source}", path.display())]
     Estimates {
+        /// The benchmark (`group/id`).
+        benchmark: String,
         /// The file.
         path: PathBuf,
         /// What was wrong.
@@ -984,6 +1027,7 @@ pub fn load_timings(
             Err(source) => return Err(ReportError::Read { path, source }),
         };
         let estimate = parse_estimates(&text).map_err(|source| ReportError::Estimates {
+            benchmark: b.name(),
             path: path.clone(),
             source,
         })?;
@@ -1411,7 +1455,111 @@ mod tests {
     fn fingerprint_is_fnv1a_64() {
         assert_eq!(fingerprint(""), "cbf29ce484222325");
         assert_eq!(fingerprint("a"), "af63dc4c8601ec8c");
-        assert_eq!(generated_fingerprint().len(), 16);
+    }
+
+    /// What makes stale fixed-cost counts detectable: FNV-1a maps any one-byte edit of the
+    /// generated code to another fingerprint (each step is a bijection of the state).
+    #[test]
+    fn fingerprint_changes_with_any_one_byte_edit_of_the_generated_code() {
+        let source = checked_in::generated_source();
+        let original = fingerprint(&source);
+        let bytes = source.as_bytes();
+        let step = (bytes.len() / 97).max(1);
+        for position in (0..bytes.len()).step_by(step).chain([bytes.len() - 1]) {
+            let mut edited = bytes.to_vec();
+            // Flipping the lowest bit keeps an ASCII byte ASCII, so the text stays UTF-8.
+            if !edited[position].is_ascii() {
+                continue;
+            }
+            edited[position] ^= 1;
+            let edited = String::from_utf8(edited).expect("still UTF-8");
+            assert_ne!(
+                fingerprint(&edited),
+                original,
+                "byte {position} of the generated code changed without changing the fingerprint"
+            );
+        }
+    }
+
+    /// An estimates.json with the given mean, interval of the mean and median.
+    fn estimates_with(mean: f64, lower: f64, upper: f64, median: f64) -> String {
+        serde_json::json!({
+            "mean": {
+                "confidence_interval": {"confidence_level": 0.95, "lower_bound": lower, "upper_bound": upper},
+                "point_estimate": mean,
+                "standard_error": 0.5
+            },
+            "median": {"point_estimate": median}
+        })
+        .to_string()
+    }
+
+    #[test]
+    fn zero_means_are_refused() {
+        // All zeros would give a "NaNx" speed-up.
+        assert_eq!(
+            parse_estimates(&estimates_with(0.0, 0.0, 0.0, 0.0)),
+            Err(EstimateError::NotPositive { mean: 0.0 })
+        );
+        assert_eq!(
+            parse_estimates(&estimates_with(0.0, 0.0, 1.0, 0.5)),
+            Err(EstimateError::NotPositive { mean: 0.0 })
+        );
+    }
+
+    #[test]
+    fn inverted_or_missed_confidence_intervals_are_refused() {
+        for (mean, lower, upper) in [(85.0, 90.0, 80.0), (95.0, 80.0, 90.0), (75.0, 80.0, 90.0)] {
+            assert_eq!(
+                parse_estimates(&estimates_with(mean, lower, upper, mean)),
+                Err(EstimateError::Interval { lower, mean, upper }),
+                "mean {mean}, interval {lower} to {upper}"
+            );
+        }
+        // The bounds may touch the mean.
+        assert!(parse_estimates(&estimates_with(80.0, 80.0, 80.0, 80.0)).is_ok());
+    }
+
+    #[test]
+    fn a_refused_estimate_names_its_benchmark_and_file() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let list = benchmarks(&fixture().entry_points);
+        for b in &list {
+            let path = b.estimates_path(dir.path());
+            std::fs::create_dir_all(path.parent().expect("a parent")).expect("create folder");
+            let json = if b.name() == "inverse_dynamics_complete/generated" {
+                estimates_with(0.0, 0.0, 0.0, 0.0)
+            } else {
+                estimates_json(90.0, 90.0)
+            };
+            std::fs::write(&path, json).expect("write estimates");
+        }
+        let err = load_timings(dir.path(), &list).expect_err("a zero mean");
+        let message = err.to_string();
+        let file = Path::new("inverse_dynamics_complete/generated/new/estimates.json");
+        assert!(
+            matches!(&err, ReportError::Estimates { benchmark, path, source: EstimateError::NotPositive { .. } }
+                if benchmark == "inverse_dynamics_complete/generated" && path.ends_with(file)),
+            "{err:?}"
+        );
+        assert!(
+            message.contains("inverse_dynamics_complete/generated")
+                && message.contains(&dir.path().join(file).display().to_string()),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn fixed_cost_counts_that_overflow_are_refused_with_their_line() {
+        // 2^64 - 1 + 1 wraps to 0 in release and panics in debug.
+        let text = "# valgrind: valgrind-3.19.0\n\
+            entry\tstate\tcode_ir\tlibm_ir\ttotal_ir\tdescription\n\
+            ik\thome\t18446744073709551615\t1\t0\td\n";
+        let err = parse_fixed_cost(text).expect_err("counts that do not add up");
+        assert_eq!(err.line, 3, "{err}");
+        assert!(err.message.contains("overflows"), "{err}");
+        let max = "ik\thome\t18446744073709551615\t0\t18446744073709551615\td\n";
+        assert!(parse_fixed_cost(max).is_ok(), "2^64 - 1 + 0 adds up");
     }
 
     #[test]
