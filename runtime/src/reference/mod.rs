@@ -3,13 +3,21 @@
 //!
 //! - [`positions`]: inverse kinematics (docs/model.md section 4);
 //! - [`kinematics`](mod@kinematics): joint rates and accelerations, body angular velocities (docs/model.md section 5);
-//! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (docs/model.md section 6).
+//! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (docs/model.md section 6);
+//! - [`direct`]: direct kinematics, every assembly mode for given actuated angles (docs/model.md section 11);
+//! - [`forward`]: the mass matrix and forward dynamics (docs/model.md section 11).
 
+pub mod direct;
 pub mod dynamics;
+pub mod forward;
 pub mod kinematics;
 pub mod positions;
 
 pub use crate::DynamicModel;
+pub use direct::{
+    closure_residuals, direct_kinematics, elbow_axes, Assembly, AssemblyJoints, DirectError,
+};
 pub use dynamics::{bodies, inverse_dynamics, BodyKind, BodyState, Dynamics};
+pub use forward::{forward_dynamics, mass_matrix, MassMatrix};
 pub use kinematics::{kinematics, Kinematics, LegMotion};
 pub use positions::{inverse_kinematics, LegPosition, Positions};

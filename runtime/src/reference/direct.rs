@@ -1,0 +1,503 @@
+//! Direct kinematics: every assembly mode of the platform for given actuated angles
+//! (docs/model.md section 11).
+//!
+//! # The equations
+//!
+//! The actuated angle phi10 of leg i fixes its elbow axis, row 3 of `ry(beta) a_10` with
+//! `a_10 = rz(phi10) ry(theta_b) rz(alpha_i)`:
+//!
+//! ```text
+//! z2_i = sin(beta) x1_i + cos(beta) z1_i                       (T0 components)
+//! ```
+//!
+//! The platform joint axis of leg i is fixed in the platform: `v_i` = row 3 of `a_3P` in
+//! platform components, `z3_i = R^T v_i = rot(q) v_i` in T0. The legs close when
+//!
+//! ```text
+//! f_i(R) = z2_i . z3_i - cos(gamma) = 0          i = A, B, C
+//! ```
+//!
+//! # The method: elimination to one polynomial of degree 8
+//!
+//! Leg A closes exactly when z3_A lies on the cone of half-angle gamma about z2_A. With the
+//! first two rows e1, e2 of `ry(beta) a_10` (orthonormal, perpendicular to z2),
+//!
+//! ```text
+//! z3_A = cos(gamma) z2_A + sin(gamma) (cos t1 e1_A + sin t1 e2_A)
+//! z3_B = cos(gamma) z2_B + sin(gamma) (cos t2 e1_B + sin t2 e2_B)
+//! ```
+//!
+//! (t1 and t2 are the elbow angles phi21 of legs A and B, model section 4). The platform fixes
+//! the angle between its joint axes: `z3_A . z3_B = v_A . v_B` (equation E1). When E1 holds,
+//! exactly one rotation maps v_A to z3_A and v_B to z3_B, so (t1, t2) determines R and, with
+//! `v_C = a v_A + b v_B + c (v_A x v_B)`, leg C's axis `z3_C = a z3_A + b z3_B + c z3_A x z3_B`.
+//! Leg C closes when `z2_C . z3_C = cos(gamma)` (equation E2). Both equations are bilinear in
+//! `x = (1, cos t1, sin t1)` and `y = (1, cos t2, sin t2)`: `E_j = x^T M_j y = 0`.
+//!
+//! For fixed t2, write `p_j = M_j y`. A real t1 solves both equations only if x is proportional
+//! to `n = p_1 x p_2` (or the two rows p_j are dependent, when n = 0), and x lies on the
+//! circle `x_1^2 + x_2^2 = x_0^2`. Hence every solution satisfies
+//!
+//! ```text
+//! F(t2) = n_y^2 + n_z^2 - n_x^2 = 0
+//! ```
+//!
+//! (when n = 0 this holds trivially, so the condition is necessary in every case). p_j is of
+//! degree 1 in (cos t2, sin t2), n of degree 2 and F of degree 4: with `u = tan((t2 - t0)/2)`,
+//! `(1 + u^2)^4 F` is a real polynomial of degree 8 in u. The shift t0 puts `u = infinity` at
+//! the largest of 16 samples of |F|, so the leading coefficient is that sample: the degree
+//! is exactly 8 and no root hides at infinity.
+//!
+//! # Why it finds every real solution
+//!
+//! 1. The map R <-> (t1, t2) is one-to-one on the solution set (above), so every real
+//!    assembly gives a real root t2 of F, i.e. a real root u of the polynomial.
+//! 2. All eight complex roots of the polynomial are computed at once, as the eigenvalues of
+//!    its companion matrix (nalgebra's real Schur decomposition), and every root with a small
+//!    imaginary part (`|Im u| <= 1e-3 (1 + |u|)`, far above the eigenvalue error even of a
+//!    double root) is kept as a candidate. No starting point is guessed.
+//! 3. For each candidate t2, every t1 that solves E1 or E2 (each is a line meeting the circle
+//!    of (cos t1, sin t1) in at most two points) is a candidate. The true t1 solves both, so
+//!    it is among them whatever the rank of the 2x3 system.
+//! 4. Each candidate is polished by Newton's method on the original equations f_i(R) = 0 and
+//!    kept when its residual is below [`RESIDUAL_TOLERANCE`]; spurious candidates (complex
+//!    roots near the real axis, the wrong intersection point) fail this test. Solutions closer
+//!    than [`DUPLICATE_ANGLE`] are merged.
+//!
+//! The only inputs for which this argument fails are those where F vanishes identically or
+//! both equations vanish for every t1: the assembly set is then a continuum (a self-motion,
+//! which is a parallel singularity: the platform moves with the motors locked) or empty, and
+//! [`DirectError::Continuum`] is returned. Near a parallel singularity two assembly modes
+//! merge into a double root; there they may be reported as one, or a pair of complex roots
+//! within about 1e-5 rad of the real axis may be reported as a real solution.
+//!
+//! The count is checked independently, by multi-start Newton from thousands of random
+//! attitudes, in `runtime/tests/direct_kinematics.rs`.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use super::positions::{a_3p, actuator_base, inverse_kinematics, wrap_angle, Positions};
+use crate::error::ModelError;
+use crate::platform::{ry, rz};
+use crate::{Leg, RobotParams};
+
+mod polynomial;
+
+/// Largest closure residual `max_i |z2_i . z3_i - cos(gamma)|` (dimensionless) of an accepted
+/// assembly, after Newton polishing. Regular solutions reach a few 1e-16.
+pub const RESIDUAL_TOLERANCE: f64 = 1e-10;
+
+/// Two solutions whose attitudes differ by less than this rotation angle \[rad\] are the same.
+pub const DUPLICATE_ANGLE: f64 = 1e-7;
+
+/// One assembly mode: a platform orientation for which the three legs close.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assembly {
+    /// Platform attitude (active sense, platform to T0 components, `v_0 = q * v_P`), with
+    /// `q.w >= 0` (docs/model.md section 11).
+    pub attitude: UnitQuaternion<f64>,
+    /// R = a_P0 = rot(q)^T: T0 components to platform components.
+    pub r: Matrix3<f64>,
+    /// Closure residual `max_i |z2_i . z3_i - cos(gamma)|` (dimensionless), z3_i = row 3 of
+    /// `a_3P R`.
+    pub residual: f64,
+    /// Rotation angle \[rad\] from the reference attitude (`near`, or the home pose R = I when
+    /// no `near` is given) to this attitude: the sort key.
+    pub distance: f64,
+    /// Working modes and joint angles of this assembly, or the error of the inverse kinematics
+    /// at R (a leg whose platform axis lies on its actuator axis: `LegSingular`).
+    pub joints: Result<AssemblyJoints, ModelError>,
+}
+
+/// The legs of an assembly: the working modes that reproduce the given phi10, and the nine
+/// joint angles from the inverse kinematics with those modes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AssemblyJoints {
+    /// Working mode of each leg A, B, C: whichever of +1 and -1 makes the inverse kinematics
+    /// give back the actuated angle (ties, at the edge of a leg's workspace, go to the mode
+    /// of the parameters).
+    pub modes: [i8; 3],
+    /// Inverse kinematics of R with these modes (all nine angles, rotation matrices).
+    pub positions: Positions,
+    /// `max_i |wrap(phi10_i(R) - phi10_i)|` \[rad\]: how well the modes reproduce phi10.
+    pub phi10_error: f64,
+}
+
+/// Why the direct kinematics could not be solved. No real solution is not an error: the
+/// result is then an empty list.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum DirectError {
+    /// An input number is NaN or infinite; `input` names it (`"phi10"`, `"near"`).
+    #[error("input {input} contains a non-finite number")]
+    NonFinite {
+        /// Name of the offending input.
+        input: &'static str,
+    },
+    /// The elimination polynomial vanishes identically: the assemblies for these actuated
+    /// angles form a continuum (a self-motion, in a parallel singularity) or there are none.
+    #[error("the actuated angles admit a continuum of assemblies (self-motion) or none")]
+    Continuum,
+    /// The eigenvalue solver did not converge for any of the shifted polynomials tried.
+    #[error("the roots of the elimination polynomial could not be computed")]
+    RootFinding,
+}
+
+/// Elbow axes z2 of legs A, B, C in T0 for the actuated angles `phi10` \[rad\]: row 3 of
+/// `ry(beta) rz(phi10) ry(theta_b) rz(alpha_i)`.
+pub fn elbow_axes(params: &RobotParams, phi10: [f64; 3]) -> [Vector3<f64>; 3] {
+    Leg::ALL.map(|leg| {
+        elbow_frame(params, leg, phi10[leg.index()])
+            .row(2)
+            .transpose()
+    })
+}
+
+/// Closure residuals `f_i = z2_i . z3_i - cos(gamma)` of legs A, B, C for actuated angles
+/// `phi10` \[rad\] and platform orientation `r` = a_P0 (z3_i = row 3 of `a_3P r`).
+pub fn closure_residuals(params: &RobotParams, phi10: [f64; 3], r: &Matrix3<f64>) -> Vector3<f64> {
+    let z2 = elbow_axes(params, phi10);
+    Vector3::from_fn(|i, _| {
+        let z3 = (a_3p(params, Leg::ALL[i]) * r).row(2).transpose();
+        z2[i].dot(&z3) - params.gamma.cos()
+    })
+}
+
+/// Every real assembly mode of the platform for the actuated angles `phi10` (legs A, B, C)
+/// \[rad\], sorted by the rotation angle to `near` (an attitude in the same active sense as
+/// [`Assembly::attitude`]), or to the home pose R = I when `near` is `None`; equal distances
+/// are ordered by residual.
+///
+/// The method, and why it is complete, are in the module documentation. An empty list means
+/// no real assembly. Errors: `NonFinite` for a NaN or infinite phi10 or `near`; `Continuum`
+/// when the assemblies are not isolated; `RootFinding` if the eigenvalue solver fails.
+///
+/// ```
+/// use agile_wrist::reference::{direct_kinematics, inverse_kinematics};
+/// use agile_wrist::RobotParams;
+/// use nalgebra::{Matrix3, UnitQuaternion};
+/// let params = RobotParams::agile_wrist();
+/// let r = agile_wrist::platform::euler_to_rotation([0.2, -0.1, 0.3]);
+/// let phi10 = inverse_kinematics(&params, &r)?.angles().phi10;
+/// let q = UnitQuaternion::from_matrix(&r.transpose());
+/// let assemblies = direct_kinematics(&params, phi10, Some(&q)).expect("regular pose");
+/// // The nearest assembly is the pose the actuated angles came from.
+/// assert!(assemblies[0].distance < 1e-9);
+/// assert!((assemblies[0].r - r).amax() < 1e-9);
+/// assert_eq!(assemblies[0].joints?.modes, [1, 1, 1]);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn direct_kinematics(
+    params: &RobotParams,
+    phi10: [f64; 3],
+    near: Option<&UnitQuaternion<f64>>,
+) -> Result<Vec<Assembly>, DirectError> {
+    if !phi10.iter().all(|x| x.is_finite()) {
+        return Err(DirectError::NonFinite { input: "phi10" });
+    }
+    if let Some(q) = near {
+        if !q.coords.iter().all(|x| x.is_finite()) {
+            return Err(DirectError::NonFinite { input: "near" });
+        }
+    }
+    let system = System::new(params, phi10);
+    let mut found: Vec<(UnitQuaternion<f64>, f64)> = Vec::new();
+    for q0 in system.candidates()? {
+        let (q, residual) = system.polish(q0);
+        if residual > RESIDUAL_TOLERANCE {
+            continue;
+        }
+        match found
+            .iter_mut()
+            .find(|(p, _)| p.angle_to(&q) < DUPLICATE_ANGLE)
+        {
+            Some(same) if residual < same.1 => *same = (q, residual),
+            Some(_) => {}
+            None => found.push((q, residual)),
+        }
+    }
+    let reference = near.copied().unwrap_or_else(UnitQuaternion::identity);
+    let mut out: Vec<Assembly> = found
+        .into_iter()
+        .map(|(q, _)| assembly(params, phi10, canonical(q), &reference))
+        .collect();
+    out.sort_by(|a, b| {
+        a.distance
+            .total_cmp(&b.distance)
+            .then(a.residual.total_cmp(&b.residual))
+    });
+    Ok(out)
+}
+
+/// `ry(beta) a_10` of leg `leg`: rows e1, e2, z2 (T0 components).
+fn elbow_frame(params: &RobotParams, leg: Leg, phi10: f64) -> Matrix3<f64> {
+    ry(params.beta) * rz(phi10) * actuator_base(params, leg)
+}
+
+/// The representative of the attitude with a non-negative scalar part.
+fn canonical(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+    if q.w < 0.0 {
+        UnitQuaternion::new_unchecked(-q.into_inner())
+    } else {
+        q
+    }
+}
+
+/// Builds the assembly record of attitude `q`: residual, distance, modes and joint angles.
+fn assembly(
+    params: &RobotParams,
+    phi10: [f64; 3],
+    q: UnitQuaternion<f64>,
+    reference: &UnitQuaternion<f64>,
+) -> Assembly {
+    let r = q.to_rotation_matrix().matrix().transpose();
+    let residual = closure_residuals(params, phi10, &r).amax();
+    Assembly {
+        attitude: q,
+        r,
+        residual,
+        distance: reference.angle_to(&q),
+        joints: joints(params, phi10, &r),
+    }
+}
+
+/// The working modes that reproduce `phi10` at orientation `r`, and the inverse kinematics
+/// with them (docs/model.md section 11).
+fn joints(
+    params: &RobotParams,
+    phi10: [f64; 3],
+    r: &Matrix3<f64>,
+) -> Result<AssemblyJoints, ModelError> {
+    let with_modes = |modes: [i8; 3]| {
+        let mut p = params.clone();
+        p.modes = modes;
+        inverse_kinematics(&p, r)
+    };
+    let plus = with_modes([1; 3])?.angles().phi10;
+    let minus = with_modes([-1; 3])?.angles().phi10;
+    let mut modes = params.modes;
+    for i in 0..3 {
+        let e_plus = wrap_angle(plus[i] - phi10[i]).abs();
+        let e_minus = wrap_angle(minus[i] - phi10[i]).abs();
+        if e_plus < e_minus {
+            modes[i] = 1;
+        } else if e_minus < e_plus {
+            modes[i] = -1;
+        }
+    }
+    let positions = with_modes(modes)?;
+    let got = positions.angles().phi10;
+    let phi10_error = (0..3).fold(0.0_f64, |m, i| m.max(wrap_angle(got[i] - phi10[i]).abs()));
+    Ok(AssemblyJoints {
+        modes,
+        positions,
+        phi10_error,
+    })
+}
+
+/// The closure equations for fixed actuated angles, and the eliminated system of legs A, B.
+struct System {
+    /// Rows e1, e2, z2 of `ry(beta) a_10` for each leg (T0 components).
+    frames: [Matrix3<f64>; 3],
+    /// Elbow axes z2 (row 3 of each frame).
+    z2: [Vector3<f64>; 3],
+    /// Platform joint axes v_i (platform components): row 3 of a_3P.
+    v: [Vector3<f64>; 3],
+    cos_gamma: f64,
+    sin_gamma: f64,
+    /// E1 = x^T m1 y and E2 = x^T m2 y, x = (1, cos t1, sin t1), y = (1, cos t2, sin t2).
+    m1: Matrix3<f64>,
+    m2: Matrix3<f64>,
+}
+
+impl System {
+    fn new(params: &RobotParams, phi10: [f64; 3]) -> Self {
+        let frames = Leg::ALL.map(|leg| elbow_frame(params, leg, phi10[leg.index()]));
+        let v = Leg::ALL.map(|leg| a_3p(params, leg).row(2).transpose());
+        let (sin_gamma, cos_gamma) = params.gamma.sin_cos();
+        // z3_A = a_0 + cos t1 a_1 + sin t1 a_2, z3_B likewise with b_k and t2.
+        let cone = |f: &Matrix3<f64>| -> [Vector3<f64>; 3] {
+            [
+                f.row(2).transpose() * cos_gamma,
+                f.row(0).transpose() * sin_gamma,
+                f.row(1).transpose() * sin_gamma,
+            ]
+        };
+        let (a, b) = (cone(&frames[0]), cone(&frames[1]));
+        // v_C = k_a v_A + k_b v_B + k_c (v_A x v_B).
+        let basis = Matrix3::from_columns(&[v[0], v[1], v[0].cross(&v[1])]);
+        let k = basis
+            .try_inverse()
+            .map(|inv| inv * v[2])
+            .unwrap_or_else(Vector3::zeros);
+        let z2c = frames[2].row(2).transpose();
+        let mut m1 = Matrix3::from_fn(|i, j| a[i].dot(&b[j]));
+        m1[(0, 0)] -= v[0].dot(&v[1]);
+        let mut m2 = Matrix3::from_fn(|i, j| k.z * z2c.dot(&a[i].cross(&b[j])));
+        for i in 0..3 {
+            m2[(i, 0)] += k.x * z2c.dot(&a[i]);
+            m2[(0, i)] += k.y * z2c.dot(&b[i]);
+        }
+        m2[(0, 0)] -= cos_gamma;
+        Self {
+            z2: frames.map(|f| f.row(2).transpose()),
+            frames,
+            v,
+            cos_gamma,
+            sin_gamma,
+            m1,
+            m2,
+        }
+    }
+
+    /// F(t2) = n_y^2 + n_z^2 - n_x^2, n = (m1 y) x (m2 y).
+    fn eliminant(&self, t2: f64) -> f64 {
+        let y = Vector3::new(1.0, t2.cos(), t2.sin());
+        let n = (self.m1 * y).cross(&(self.m2 * y));
+        n.y * n.y + n.z * n.z - n.x * n.x
+    }
+
+    /// Candidate attitudes (unpolished) for every near-real root of the eliminant.
+    fn candidates(&self) -> Result<Vec<UnitQuaternion<f64>>, DirectError> {
+        const SAMPLES: usize = 16;
+        let mut samples: Vec<(f64, f64)> = (0..SAMPLES)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / SAMPLES as f64;
+                (t, self.eliminant(t))
+            })
+            .collect();
+        let scale = (self.m1.norm() * self.m2.norm()).powi(2);
+        samples.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+        if samples[0].1.abs() <= 1e-12 * scale {
+            return Err(DirectError::Continuum);
+        }
+        // Try shifts at the largest samples until the eigenvalue solver converges.
+        let roots = samples
+            .iter()
+            .take(4)
+            .find_map(|&(t_inf, _)| {
+                let t0 = t_inf - std::f64::consts::PI;
+                polynomial::real_roots(&self.polynomial(t0)).map(|u| (t0, u))
+            })
+            .ok_or(DirectError::RootFinding)?;
+        let (t0, us) = roots;
+        let mut out = Vec::new();
+        for u in us {
+            let t2 = t0 + 2.0 * u.atan();
+            out.extend(self.back_substitute(t2)?);
+        }
+        Ok(out)
+    }
+
+    /// Coefficients (ascending powers of u) of `(1 + u^2)^4 F(t0 + 2 atan u)`.
+    fn polynomial(&self, t0: f64) -> [f64; 9] {
+        let (s0, c0) = t0.sin_cos();
+        // y = T y_s with y_s = (1, cos s, sin s), s = t2 - t0.
+        let t = Matrix3::new(1.0, 0.0, 0.0, 0.0, c0, -s0, 0.0, s0, c0);
+        // (1 + u^2) y_s = (1 + u^2, 1 - u^2, 2u) = Y0 + Y1 u + Y2 u^2.
+        let ys = [
+            Vector3::new(1.0, 1.0, 0.0),
+            Vector3::new(0.0, 0.0, 2.0),
+            Vector3::new(1.0, -1.0, 0.0),
+        ];
+        let p1 = ys.map(|y| self.m1 * t * y);
+        let p2 = ys.map(|y| self.m2 * t * y);
+        // n(u) = p1(u) x p2(u), degree 4 in u, component by component.
+        let mut n = [[0.0; 5]; 3];
+        for (i, a) in p1.iter().enumerate() {
+            for (j, b) in p2.iter().enumerate() {
+                let c = a.cross(b);
+                for (comp, nc) in n.iter_mut().enumerate() {
+                    nc[i + j] += c[comp];
+                }
+            }
+        }
+        let mut f = [0.0; 9];
+        for (comp, sign) in [(0, -1.0), (1, 1.0), (2, 1.0)] {
+            for i in 0..5 {
+                for j in 0..5 {
+                    f[i + j] += sign * n[comp][i] * n[comp][j];
+                }
+            }
+        }
+        f
+    }
+
+    /// Candidate attitudes with elbow angle t2 of leg B: every t1 on the circle that solves E1
+    /// or E2, if it nearly solves the other too.
+    fn back_substitute(&self, t2: f64) -> Result<Vec<UnitQuaternion<f64>>, DirectError> {
+        let y = Vector3::new(1.0, t2.cos(), t2.sin());
+        let (p1, p2) = (self.m1 * y, self.m2 * y);
+        let tiny = 1e-12 * (self.m1.norm() + self.m2.norm());
+        if p1.amax() < tiny && p2.amax() < tiny {
+            return Err(DirectError::Continuum);
+        }
+        let mut t1s: Vec<f64> = Vec::with_capacity(4);
+        for p in [p1, p2] {
+            // p_0 + p_1 cos t1 + p_2 sin t1 = 0: h cos(t1 - phi) = -p_0.
+            let h = p.y.hypot(p.z);
+            if h < tiny {
+                continue;
+            }
+            let phi = p.z.atan2(p.y);
+            let delta = (-p.x / h).clamp(-1.0, 1.0).acos();
+            for t1 in [phi + delta, phi - delta] {
+                let x = Vector3::new(1.0, t1.cos(), t1.sin());
+                let residual = (x.dot(&p1)).abs().max(x.dot(&p2).abs());
+                // The true t1 solves both equations, so it usually comes twice.
+                let seen = t1s.iter().any(|s| wrap_angle(s - t1).abs() < 1e-9);
+                if !seen && residual < 1e-3 * (1.0 + self.m1.norm() + self.m2.norm()) {
+                    t1s.push(t1);
+                }
+            }
+        }
+        Ok(t1s.into_iter().map(|t1| self.attitude(t1, t2)).collect())
+    }
+
+    /// The attitude that maps v_A to z3_A(t1) and (as nearly as possible) v_B to z3_B(t2).
+    fn attitude(&self, t1: f64, t2: f64) -> UnitQuaternion<f64> {
+        let axis = |f: &Matrix3<f64>, t: f64| {
+            (f.row(2) * self.cos_gamma + (f.row(0) * t.cos() + f.row(1) * t.sin()) * self.sin_gamma)
+                .transpose()
+        };
+        let (za, zb) = (axis(&self.frames[0], t1), axis(&self.frames[1], t2));
+        let triad = |a: &Vector3<f64>, b: &Vector3<f64>| {
+            let e1 = a.normalize();
+            let e2 = a.cross(b).normalize();
+            Matrix3::from_columns(&[e1, e2, e1.cross(&e2)])
+        };
+        let q = triad(&za, &zb) * triad(&self.v[0], &self.v[1]).transpose();
+        UnitQuaternion::from_matrix(&q)
+    }
+
+    /// Closure residuals f_i = z2_i . (q v_i) - cos(gamma).
+    fn residuals(&self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| self.z2[i].dot(&(q * self.v[i])) - self.cos_gamma)
+    }
+
+    /// Newton's method on f(q) = 0 with left increments q <- exp(d) q (T0 components):
+    /// `df_i = d . (z3_i x z2_i)`. Returns the best iterate and its residual `max |f_i|`.
+    fn polish(&self, q0: UnitQuaternion<f64>) -> (UnitQuaternion<f64>, f64) {
+        let mut q = q0;
+        let mut best = (q, self.residuals(&q).amax());
+        for _ in 0..30 {
+            let f = self.residuals(&q);
+            let rows = [0, 1, 2].map(|i| (q * self.v[i]).cross(&self.z2[i]).transpose());
+            let jac = Matrix3::from_rows(&rows);
+            let Some(step) = jac.lu().solve(&(-f)) else {
+                break;
+            };
+            if !step.iter().all(|x| x.is_finite()) || step.norm() > 1.0 {
+                break;
+            }
+            q = UnitQuaternion::from_scaled_axis(step) * q;
+            let res = self.residuals(&q).amax();
+            if res < best.1 {
+                best = (q, res);
+            }
+            if step.norm() < 1e-15 || res < 1e-16 {
+                break;
+            }
+        }
+        best
+    }
+}

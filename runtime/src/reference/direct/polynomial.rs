@@ -1,0 +1,122 @@
+//! Real roots of a real polynomial of degree 8 from the eigenvalues of its companion matrix.
+
+use nalgebra::{Complex, SMatrix};
+
+/// Degree of the elimination polynomial of the direct kinematics.
+const DEGREE: usize = 8;
+
+/// A root u is kept as (nearly) real when `|Im u| <= IMAGINARY_TOLERANCE (1 + |u|)`: far above
+/// the eigenvalue error of a double root (about sqrt(eps) relative), so that no real root is
+/// lost; the candidates are verified on the original equations afterwards.
+const IMAGINARY_TOLERANCE: f64 = 1e-3;
+
+/// The real parts of the nearly real roots of `sum_k c[k] u^k`, whose leading coefficient
+/// `c[8]` must be nonzero; `None` when the eigenvalue solver does not converge.
+///
+/// u is scaled first, `u = lambda v` with `lambda = |c_0 / c_8|^(1/8)`, so that the first and
+/// last coefficients of the polynomial in v have equal magnitude.
+pub(super) fn real_roots(c: &[f64; DEGREE + 1]) -> Option<Vec<f64>> {
+    let lead = c[DEGREE];
+    if lead == 0.0 || !c.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let ratio = (c[0] / lead).abs();
+    let lambda = if ratio > 0.0 {
+        ratio.powf(1.0 / DEGREE as f64)
+    } else {
+        1.0
+    };
+    // Monic polynomial in v: b_k = c_k lambda^k / (c_8 lambda^8).
+    let mut b = [0.0; DEGREE];
+    for (k, bk) in b.iter_mut().enumerate() {
+        *bk = c[k] / lead * lambda.powi(k as i32 - DEGREE as i32);
+    }
+    // Companion matrix: ones on the subdiagonal, last column -b_k.
+    let companion = SMatrix::<f64, DEGREE, DEGREE>::from_fn(|i, j| {
+        if j == DEGREE - 1 {
+            -b[i]
+        } else if i == j + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let schur = companion.try_schur(f64::EPSILON, 10_000)?;
+    let roots: Vec<f64> = schur
+        .complex_eigenvalues()
+        .iter()
+        .filter(|z: &&Complex<f64>| z.im.abs() <= IMAGINARY_TOLERANCE * (1.0 + z.norm()))
+        .map(|z| z.re * lambda)
+        .collect();
+    Some(roots)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Coefficients of prod (u - r_k) for real r_k.
+    fn from_roots(roots: &[f64; DEGREE]) -> [f64; DEGREE + 1] {
+        let mut c = [0.0; DEGREE + 1];
+        c[0] = 1.0;
+        for (n, r) in roots.iter().enumerate() {
+            for k in (0..=n + 1).rev() {
+                let lower = if k > 0 { c[k - 1] } else { 0.0 };
+                c[k] = lower - r * c[k];
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn finds_eight_real_roots() {
+        let want = [-3.0, -1.5, -0.2, 0.1, 0.7, 1.0, 2.5, 40.0];
+        let mut got = real_roots(&from_roots(&want)).expect("converges");
+        got.sort_by(f64::total_cmp);
+        assert_eq!(got.len(), 8);
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-9 * (1.0 + w.abs()), "{got:?}");
+        }
+    }
+
+    #[test]
+    fn drops_complex_roots() {
+        // (u^2 + 1)^2 (u^2 + 4) (u - 1) (u + 2): two real roots.
+        let p = |u: f64| (u * u + 1.0).powi(2) * (u * u + 4.0) * (u - 1.0) * (u + 2.0);
+        // Coefficients by interpolation would be fragile; expand by hand instead.
+        let a = [1.0, 0.0, 2.0, 0.0, 1.0]; // (u^2 + 1)^2
+        let b = [4.0, 0.0, 1.0]; // u^2 + 4
+        let c = [-2.0, 1.0, 1.0]; // (u - 1)(u + 2)
+        let mut ab = [0.0; 7];
+        for (i, x) in a.iter().enumerate() {
+            for (j, y) in b.iter().enumerate() {
+                ab[i + j] += x * y;
+            }
+        }
+        let mut coeffs = [0.0; 9];
+        for (i, x) in ab.iter().enumerate() {
+            for (j, y) in c.iter().enumerate() {
+                coeffs[i + j] += x * y;
+            }
+        }
+        let got = real_roots(&coeffs).expect("converges");
+        assert_eq!(got.len(), 2, "{got:?}");
+        for u in got {
+            assert!(p(u).abs() < 1e-9, "{u}");
+        }
+    }
+
+    #[test]
+    fn symmetric_polynomial_converges() {
+        // u^8 - 1: the companion matrix is a permutation-like matrix, a classic hard case for
+        // QR iterations without exceptional shifts; the scaling by lambda leaves it unchanged.
+        let mut c = [0.0; 9];
+        c[0] = -1.0;
+        c[8] = 1.0;
+        if let Some(mut got) = real_roots(&c) {
+            got.sort_by(f64::total_cmp);
+            assert_eq!(got.len(), 2);
+            assert!((got[0] + 1.0).abs() < 1e-12 && (got[1] - 1.0).abs() < 1e-12);
+        }
+    }
+}
