@@ -74,7 +74,7 @@
 //! The count is checked independently, by multi-start Newton from thousands of random
 //! attitudes, in `runtime/tests/direct_kinematics.rs`.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use super::positions::{a_3p, actuator_base, inverse_kinematics, wrap_angle, Positions};
 use crate::error::ModelError;
@@ -466,7 +466,7 @@ impl System {
             Matrix3::from_columns(&[e1, e2, e1.cross(&e2)])
         };
         let q = triad(&za, &zb) * triad(&self.v[0], &self.v[1]).transpose();
-        UnitQuaternion::from_matrix(&q)
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(q))
     }
 
     /// Closure residuals f_i = z2_i . (q v_i) - cos(gamma).

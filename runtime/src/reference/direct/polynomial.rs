@@ -10,22 +10,25 @@ const DEGREE: usize = 8;
 /// lost; the candidates are verified on the original equations afterwards.
 const IMAGINARY_TOLERANCE: f64 = 1e-3;
 
-/// The real parts of the nearly real roots of `sum_k c[k] u^k`, whose leading coefficient
-/// `c[8]` must be nonzero; `None` when the eigenvalue solver does not converge.
+/// The nearly real roots of `sum_k c[k] u^k`, whose leading coefficient `c[8]` must be
+/// nonzero, each refined by Newton's method on the polynomial; `None` when the eigenvalue
+/// solver does not converge.
 ///
-/// u is scaled first, `u = lambda v` with `lambda = |c_0 / c_8|^(1/8)`, so that the first and
-/// last coefficients of the polynomial in v have equal magnitude.
+/// u is scaled first, `u = lambda v` with Fujiwara's bound on the roots,
+/// `lambda = max_k |c_k / c_8|^(1 / (8 - k))`, so that every coefficient of the monic
+/// polynomial in v is at most 1 in magnitude and the companion matrix is well scaled.
 pub(super) fn real_roots(c: &[f64; DEGREE + 1]) -> Option<Vec<f64>> {
     let lead = c[DEGREE];
     if lead == 0.0 || !c.iter().all(|x| x.is_finite()) {
         return None;
     }
-    let ratio = (c[0] / lead).abs();
-    let lambda = if ratio > 0.0 {
-        ratio.powf(1.0 / DEGREE as f64)
-    } else {
-        1.0
-    };
+    let lambda = (0..DEGREE)
+        .map(|k| (c[k] / lead).abs().powf(1.0 / (DEGREE - k) as f64))
+        .fold(0.0_f64, f64::max);
+    if lambda == 0.0 {
+        // c = c_8 u^8: the only root is u = 0.
+        return Some(vec![0.0]);
+    }
     // Monic polynomial in v: b_k = c_k lambda^k / (c_8 lambda^8).
     let mut b = [0.0; DEGREE];
     for (k, bk) in b.iter_mut().enumerate() {
@@ -46,9 +49,32 @@ pub(super) fn real_roots(c: &[f64; DEGREE + 1]) -> Option<Vec<f64>> {
         .complex_eigenvalues()
         .iter()
         .filter(|z: &&Complex<f64>| z.im.abs() <= IMAGINARY_TOLERANCE * (1.0 + z.norm()))
-        .map(|z| z.re * lambda)
+        .map(|z| refine(c, z.re * lambda))
         .collect();
     Some(roots)
+}
+
+/// A few Newton steps on the polynomial from `u`, each kept only if it reduces |p(u)|.
+fn refine(c: &[f64; DEGREE + 1], mut u: f64) -> f64 {
+    let eval = |u: f64| {
+        // Horner's rule for p and p'.
+        c.iter()
+            .rev()
+            .fold((0.0, 0.0), |(p, dp), &ck| (p * u + ck, dp * u + p))
+    };
+    let (mut p, mut dp) = eval(u);
+    for _ in 0..8 {
+        if dp == 0.0 || p == 0.0 {
+            break;
+        }
+        let next = u - p / dp;
+        let (pn, dpn) = eval(next);
+        if !(pn.abs() < p.abs()) {
+            break;
+        }
+        (u, p, dp) = (next, pn, dpn);
+    }
+    u
 }
 
 #[cfg(test)]

@@ -1,0 +1,365 @@
+//! Direct kinematics (docs/model.md section 11), checked against the inverse kinematics and
+//! against an independent solver.
+//!
+//! - Round trip: for random reachable orientations R of both robots, the actuated angles of
+//!   the inverse kinematics give back a set of assemblies that contains R.
+//! - Every returned assembly closes all three legs, and the inverse kinematics with its
+//!   reported working modes gives back the actuated angles; the chain rebuilt from its joint
+//!   angles (test code only) equals `a_3P R`.
+//! - Completeness: the number of assemblies agrees, at a few actuated angles per robot, with
+//!   a count made without the elimination: damped Newton (Levenberg-Marquardt, finite-difference
+//!   Jacobian) from thousands of random attitudes, the converged solutions clustered.
+//!
+//! Number of poses: 10,000 per robot in release builds (`cargo test --release`), 500 in debug
+//! builds: the unoptimised solver takes 5 to 20 ms a call (nalgebra's Schur decomposition
+//! without optimisation), so 40,000 calls would take several minutes.
+
+mod common;
+
+use agile_wrist::platform::ry;
+use agile_wrist::reference::{direct_kinematics, inverse_kinematics, Assembly, DirectError};
+use agile_wrist::RobotParams;
+use common::{a_10, a_3p, leg_chain, max_abs_diff, robots, wrap, Rng, Worst};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+/// Random poses per robot for the round trip.
+const POSES: usize = if cfg!(debug_assertions) {
+    1_000
+} else {
+    10_000
+};
+
+/// Tolerance of the round trip: rotation angle between R and the nearest assembly \[rad\].
+const ROUND_TRIP_TOLERANCE: f64 = 1e-9;
+
+/// Random starting attitudes of the independent multi-start count.
+const STARTS: usize = 2_000;
+
+/// The rotation angle between two orientations (passive matrices), accurate near zero:
+/// `2 asin(|R1 - R2|_F / sqrt(8))`.
+fn angle_between(r1: &Matrix3<f64>, r2: &Matrix3<f64>) -> f64 {
+    2.0 * ((r1 - r2).norm() / 8.0_f64.sqrt()).min(1.0).asin()
+}
+
+/// Closure residuals `z2_i . z3_i - cos(gamma)` computed here from the chain of model section
+/// 3: z2 = row 3 of `ry(beta) a_10`, z3 = row 3 of `a_3P R`.
+fn closure(params: &RobotParams, phi10: [f64; 3], r: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::from_fn(|i, _| {
+        let z2 = (ry(params.beta) * a_10(params, i, phi10[i]))
+            .row(2)
+            .transpose();
+        let z3 = (a_3p(params, i) * r).row(2).transpose();
+        z2.dot(&z3) - params.gamma.cos()
+    })
+}
+
+/// Random orientations reachable by the robot's own working modes, with their actuated angles.
+fn reachable_poses(params: &RobotParams, seed: u64, n: usize) -> Vec<(Matrix3<f64>, [f64; 3])> {
+    let mut rng = Rng::new(seed);
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let r = rng.rotation();
+        if let Ok(pos) = inverse_kinematics(params, &r) {
+            out.push((r, pos.angles().phi10));
+        }
+    }
+    out
+}
+
+/// `|det [z2_i x z3_i]|`: the parallel-singularity figure of docs/model.md section 12 at R.
+fn parallel_figure(params: &RobotParams, phi10: [f64; 3], r: &Matrix3<f64>) -> f64 {
+    let rows: Vec<_> = (0..3)
+        .map(|i| {
+            let z2 = (ry(params.beta) * a_10(params, i, phi10[i]))
+                .row(2)
+                .transpose();
+            let z3 = (a_3p(params, i) * r).row(2).transpose();
+            z2.cross(&z3).transpose()
+        })
+        .collect();
+    Matrix3::from_rows(&rows).determinant().abs()
+}
+
+#[test]
+fn direct_kinematics_of_inverse_kinematics_contains_the_pose() {
+    for (name, params) in robots() {
+        let mut worst = Worst::new(format!(
+            "{name}: angle from R to its nearest assembly [rad]"
+        ));
+        let mut worst_near = Worst::new(format!("{name}: same, with near = R [rad]"));
+        let mut counts = [0usize; 17];
+        let start = std::time::Instant::now();
+        for (k, (r, phi10)) in reachable_poses(&params, 0xd1_2ec7, POSES)
+            .iter()
+            .enumerate()
+        {
+            let state = format!(
+                "pose {k}, phi10 = {phi10:?}, parallel figure {:.1e}",
+                parallel_figure(&params, *phi10, r)
+            );
+            let all = direct_kinematics(&params, *phi10, None)
+                .unwrap_or_else(|e| panic!("{name}: direct kinematics failed at {state}: {e}"));
+            counts[all.len()] += 1;
+            let nearest = all
+                .iter()
+                .map(|a| angle_between(&a.r, r))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest <= ROUND_TRIP_TOLERANCE,
+                "{name}: no assembly within {ROUND_TRIP_TOLERANCE:e} rad of R at {state}: \
+                 nearest {nearest:.3e}, R = {r:?}"
+            );
+            worst.record(nearest, &state);
+
+            // With the pose itself as `near`, it comes first.
+            let q = UnitQuaternion::from_matrix(&r.transpose());
+            let sorted = direct_kinematics(&params, *phi10, Some(&q)).expect("succeeded above");
+            assert_eq!(
+                sorted.len(),
+                all.len(),
+                "{name}: count depends on near at {state}"
+            );
+            let first = angle_between(&sorted[0].r, r);
+            assert!(
+                first <= ROUND_TRIP_TOLERANCE,
+                "{name}: the first assembly is {first:.3e} rad from near = R at {state}"
+            );
+            worst_near.record(first, &state);
+        }
+        worst.report();
+        worst_near.report();
+        println!(
+            "{name}: {POSES} poses in {:.2?}; poses by number of assemblies {:?}",
+            start.elapsed(),
+            counts
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| **c > 0)
+                .collect::<Vec<_>>()
+        );
+    }
+}
+
+/// Checks one assembly of `phi10`: closure, attitude conventions, modes and joint angles.
+fn check_assembly(name: &str, params: &RobotParams, phi10: [f64; 3], a: &Assembly, state: &str) {
+    let f = closure(params, phi10, &a.r).amax();
+    assert!(f <= 1e-12, "{name}: closure residual {f:.3e} at {state}");
+    assert!(
+        (a.residual - f).abs() <= 1e-15,
+        "{name}: reported residual {:.3e}, recomputed {f:.3e} at {state}",
+        a.residual
+    );
+    assert!(a.attitude.w >= 0.0, "{name}: qw < 0 at {state}");
+    let rot_t = a.attitude.to_rotation_matrix().matrix().transpose();
+    assert!(
+        max_abs_diff(&rot_t, &a.r) <= 1e-15,
+        "{name}: R != rot(q)^T at {state}"
+    );
+    let Ok(joints) = &a.joints else {
+        // Only a leg with its platform axis on its actuator axis has no inverse kinematics.
+        return;
+    };
+    let mut with_modes = params.clone();
+    with_modes.modes = joints.modes;
+    let pos = inverse_kinematics(&with_modes, &a.r).expect("the assembly's own modes reach R");
+    for i in 0..3 {
+        let err = wrap(pos.legs[i].phi10 - phi10[i]).abs();
+        assert!(
+            err <= 1e-9,
+            "{name}: modes {:?} give phi10 {:?}, want {phi10:?} (error {err:.3e}) at {state}",
+            joints.modes,
+            pos.angles().phi10
+        );
+        assert!(
+            joints.phi10_error >= err - 1e-15,
+            "{name}: phi10_error {:e} < {err:e} at {state}",
+            joints.phi10_error
+        );
+        // The chain rebuilt from the reported angles closes.
+        let l = &joints.positions.legs[i];
+        let [_, _, a30] = leg_chain(params, i, [l.phi10, l.phi21, l.phi32]);
+        let err = max_abs_diff(&a30, &(a_3p(params, i) * a.r));
+        assert!(
+            err <= 1e-12,
+            "{name}: leg {i} chain does not close ({err:.3e}) at {state}"
+        );
+    }
+    assert_eq!(
+        joints.positions, pos,
+        "{name}: reported joints differ at {state}"
+    );
+}
+
+#[test]
+fn every_assembly_closes_and_its_modes_reproduce_phi10() {
+    for (name, params) in robots() {
+        let mut rng = Rng::new(0xa55e_b1e5);
+        let mut checked = [0usize; 2];
+        for k in 0..300 {
+            // Actuated angles both from reachable poses and uniformly at random.
+            let phi10 = if k % 2 == 0 {
+                reachable_poses(&params, rng.next_u64(), 1)[0].1
+            } else {
+                rng.triple(std::f64::consts::PI)
+            };
+            let all = direct_kinematics(&params, phi10, None).expect("regular actuated angles");
+            for (j, a) in all.iter().enumerate() {
+                check_assembly(name, &params, phi10, a, &format!("phi10 {phi10:?}, #{j}"));
+                checked[usize::from(a.joints.is_ok())] += 1;
+            }
+            for w in all.windows(2) {
+                assert!(
+                    w[0].distance <= w[1].distance,
+                    "{name}: not sorted at {phi10:?}"
+                );
+            }
+            for a in &all {
+                let d = UnitQuaternion::identity().angle_to(&a.attitude);
+                assert!((a.distance - d).abs() < 1e-15, "{name}: distance to home");
+            }
+        }
+        println!(
+            "{name}: {} assemblies checked with joints, {} with a leg singular at position level",
+            checked[1], checked[0]
+        );
+    }
+}
+
+/// The closure equations for fixed actuated angles, for the multi-start solver: elbow axes
+/// z2_i (T0) and platform joint axes v_i (platform components, row 3 of a_3P), built here from
+/// the chain of model section 3.
+struct Closure {
+    z2: [Vector3<f64>; 3],
+    v: [Vector3<f64>; 3],
+    cos_gamma: f64,
+}
+
+impl Closure {
+    fn new(params: &RobotParams, phi10: [f64; 3]) -> Self {
+        Self {
+            z2: [0, 1, 2].map(|i| {
+                (ry(params.beta) * a_10(params, i, phi10[i]))
+                    .row(2)
+                    .transpose()
+            }),
+            v: [0, 1, 2].map(|i| a_3p(params, i).row(2).transpose()),
+            cos_gamma: params.gamma.cos(),
+        }
+    }
+
+    /// `z2_i . (R^T v_i) - cos(gamma)`.
+    fn residuals(&self, r: &Matrix3<f64>) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| self.z2[i].dot(&r.tr_mul(&self.v[i])) - self.cos_gamma)
+    }
+
+    /// Levenberg-Marquardt from the orientation `r0`, with a central-difference Jacobian over
+    /// right increments `R <- R rot(d)`. Returns the orientation if the residual falls below
+    /// 1e-13.
+    fn solve_from(&self, r0: Matrix3<f64>) -> Option<Matrix3<f64>> {
+        let turn = |r: &Matrix3<f64>, d: &Vector3<f64>| r * Rotation3::new(*d).matrix();
+        let mut r = r0;
+        let mut fr = self.residuals(&r);
+        let mut lambda = 1e-2;
+        for _ in 0..200 {
+            if fr.amax() < 1e-13 {
+                return Some(r);
+            }
+            let h = 1e-6;
+            let mut jac = Matrix3::zeros();
+            for k in 0..3 {
+                let d = Vector3::ith(k, h);
+                let df = self.residuals(&turn(&r, &d)) - self.residuals(&turn(&r, &-d));
+                jac.set_column(k, &(df / (2.0 * h)));
+            }
+            let jtj = jac.transpose() * jac;
+            let a = jtj + Matrix3::from_diagonal(&jtj.diagonal()) * lambda;
+            let step = a.lu().solve(&(-jac.transpose() * fr))?;
+            let trial = turn(&r, &step);
+            let ft = self.residuals(&trial);
+            if ft.norm() < fr.norm() {
+                (r, fr) = (trial, ft);
+                lambda = (lambda / 4.0).max(1e-12);
+            } else {
+                lambda *= 3.0;
+                if lambda > 1e12 {
+                    return None;
+                }
+            }
+        }
+        None
+    }
+}
+
+/// The distinct solutions found by [`Closure::solve_from`] from `STARTS` random orientations.
+fn multistart_count(params: &RobotParams, phi10: [f64; 3], seed: u64) -> Vec<Matrix3<f64>> {
+    let closure = Closure::new(params, phi10);
+    let mut rng = Rng::new(seed);
+    let mut found: Vec<Matrix3<f64>> = Vec::new();
+    for _ in 0..STARTS {
+        if let Some(r) = closure.solve_from(rng.rotation()) {
+            if found.iter().all(|s| angle_between(s, &r) > 1e-6) {
+                found.push(r);
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn assembly_count_agrees_with_multistart_newton() {
+    for (name, params) in robots() {
+        let mut cases: Vec<[f64; 3]> = reachable_poses(&params, 0xc0_0e7, 3)
+            .into_iter()
+            .map(|(_, phi10)| phi10)
+            .collect();
+        cases.push(
+            inverse_kinematics(&params, &Matrix3::identity())
+                .unwrap()
+                .angles()
+                .phi10,
+        );
+        cases.push([0.3, -2.0, 1.2]);
+        for (k, phi10) in cases.into_iter().enumerate() {
+            let direct = direct_kinematics(&params, phi10, None).expect("regular actuated angles");
+            let multi = multistart_count(&params, phi10, 0x57a7 + k as u64);
+            println!(
+                "{name}, phi10 = {phi10:?}: direct kinematics {} assemblies, multi-start {}",
+                direct.len(),
+                multi.len()
+            );
+            assert_eq!(
+                direct.len(),
+                multi.len(),
+                "{name}: counts differ at phi10 = {phi10:?}"
+            );
+            for r in &multi {
+                let nearest = direct
+                    .iter()
+                    .map(|a| angle_between(&a.r, r))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    nearest < 1e-9,
+                    "{name}: multi-start solution {r:?} missing at phi10 = {phi10:?} ({nearest:.3e})"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn non_finite_inputs_are_reported_by_name() {
+    let params = RobotParams::agile_wrist();
+    assert_eq!(
+        direct_kinematics(&params, [0.0, f64::NAN, 0.0], None),
+        Err(DirectError::NonFinite { input: "phi10" })
+    );
+    assert_eq!(
+        direct_kinematics(&params, [f64::INFINITY, 0.0, 0.0], None),
+        Err(DirectError::NonFinite { input: "phi10" })
+    );
+    let bad = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(f64::NAN, 0.0, 0.0, 0.0));
+    assert_eq!(
+        direct_kinematics(&params, [0.0; 3], Some(&bad)),
+        Err(DirectError::NonFinite { input: "near" })
+    );
+}
