@@ -7,8 +7,8 @@
 //!   reported working modes gives back the actuated angles; the chain rebuilt from its joint
 //!   angles (test code only) equals `a_3P R`.
 //! - Completeness: the number of assemblies agrees, at a few actuated angles per robot, with
-//!   a count made without the elimination: damped Newton (Levenberg-Marquardt, finite-difference
-//!   Jacobian) from thousands of random attitudes, the converged solutions clustered.
+//!   a count made without the elimination: damped Newton (Levenberg-Marquardt) from thousands
+//!   of random attitudes, the converged solutions clustered.
 //!
 //! Number of poses: 10,000 per robot in release builds (`cargo test --release`), 500 in debug
 //! builds: the unoptimised solver takes 5 to 20 ms a call (nalgebra's Schur decomposition
@@ -89,7 +89,7 @@ fn direct_kinematics_of_inverse_kinematics_contains_the_pose() {
         let mut worst_near = Worst::new(format!("{name}: same, with near = R [rad]"));
         let mut counts = [0usize; 17];
         let start = std::time::Instant::now();
-        for (k, (r, phi10)) in reachable_poses(&params, 0xd1_2ec7, POSES)
+        for (k, (r, phi10)) in reachable_poses(&params, 0xd12e_c700, POSES)
             .iter()
             .enumerate()
         {
@@ -252,9 +252,11 @@ impl Closure {
         Vector3::from_fn(|i, _| self.z2[i].dot(&r.tr_mul(&self.v[i])) - self.cos_gamma)
     }
 
-    /// Levenberg-Marquardt from the orientation `r0`, with a central-difference Jacobian over
-    /// right increments `R <- R rot(d)`. Returns the orientation if the residual falls below
-    /// 1e-13.
+    /// Levenberg-Marquardt from the orientation `r0` over right increments `R <- R rot(d)`.
+    /// Returns the orientation if the residual falls below 1e-13.
+    ///
+    /// Jacobian: `(R rot(d))^T v_i = rot(d)^T z3_i = z3_i - d x z3_i` to first order, so
+    /// `df_i = -z2_i . (d x z3_i) = (z2_i x z3_i) . d`.
     fn solve_from(&self, r0: Matrix3<f64>) -> Option<Matrix3<f64>> {
         let turn = |r: &Matrix3<f64>, d: &Vector3<f64>| r * Rotation3::new(*d).matrix();
         let mut r = r0;
@@ -264,13 +266,8 @@ impl Closure {
             if fr.amax() < 1e-13 {
                 return Some(r);
             }
-            let h = 1e-6;
-            let mut jac = Matrix3::zeros();
-            for k in 0..3 {
-                let d = Vector3::ith(k, h);
-                let df = self.residuals(&turn(&r, &d)) - self.residuals(&turn(&r, &-d));
-                jac.set_column(k, &(df / (2.0 * h)));
-            }
+            let rows = [0, 1, 2].map(|i| self.z2[i].cross(&r.tr_mul(&self.v[i])).transpose());
+            let jac = Matrix3::from_rows(&rows);
             let jtj = jac.transpose() * jac;
             let a = jtj + Matrix3::from_diagonal(&jtj.diagonal()) * lambda;
             let step = a.lu().solve(&(-jac.transpose() * fr))?;
@@ -308,7 +305,7 @@ fn multistart_count(params: &RobotParams, phi10: [f64; 3], seed: u64) -> Vec<Mat
 #[test]
 fn assembly_count_agrees_with_multistart_newton() {
     for (name, params) in robots() {
-        let mut cases: Vec<[f64; 3]> = reachable_poses(&params, 0xc0_0e7, 3)
+        let mut cases: Vec<[f64; 3]> = reachable_poses(&params, 0xc00e, 3)
             .into_iter()
             .map(|(_, phi10)| phi10)
             .collect();
@@ -343,6 +340,33 @@ fn assembly_count_agrees_with_multistart_newton() {
                 );
             }
         }
+    }
+}
+
+/// A wrist with beta != gamma (the non-orthogonal wrist with gamma = 60 degrees): it has no
+/// assembly that exists for every phi10 (model docs of `direct`), so some actuated angles admit
+/// none. The empty list, and the counts, are checked against the multi-start solver.
+#[test]
+fn counts_agree_with_multistart_newton_when_beta_differs_from_gamma() {
+    let mut params = RobotParams::non_orthogonal_wrist();
+    params.gamma = 60.0_f64.to_radians();
+    let mut rng = Rng::new(0xbe7a);
+    let mut by_count = std::collections::BTreeMap::new();
+    for _ in 0..400 {
+        let phi10 = rng.triple(std::f64::consts::PI);
+        let n = direct_kinematics(&params, phi10, None)
+            .expect("regular")
+            .len();
+        by_count.entry(n).or_insert(phi10);
+    }
+    println!("beta != gamma: actuated angles by number of assemblies {by_count:?}");
+    assert!(
+        by_count.contains_key(&0),
+        "no actuated angles without assembly found"
+    );
+    for (k, (&n, &phi10)) in by_count.iter().enumerate() {
+        let multi = multistart_count(&params, phi10, 0xbe + k as u64);
+        assert_eq!(n, multi.len(), "counts differ at phi10 = {phi10:?}");
     }
 }
 

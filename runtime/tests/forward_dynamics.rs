@@ -41,7 +41,7 @@ fn random_motion(rng: &mut Rng) -> PlatformMotion {
 fn mass_matrix_and_h_reproduce_inverse_dynamics() {
     for (name, params) in robots() {
         for model in DynamicModel::ALL {
-            let mut rng = Rng::new(0xf0_12a2d);
+            let mut rng = Rng::new(0xf012_a2d0);
             let mut worst = Worst::new(format!(
                 "{name}, {}: |K^T tau - (M e + h)| / scale",
                 model.name()
@@ -85,7 +85,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_at_least_the_platform_inertia(
                 DynamicModel::Complete => params.platform.clone(),
                 DynamicModel::Simplified => params.simplified_platform(),
             };
-            let mut rng = Rng::new(0x5_9d);
+            let mut rng = Rng::new(0x059d);
             let mut min_ratio = f64::INFINITY;
             let mut checked = 0;
             while checked < STATES / 4 {
@@ -138,7 +138,7 @@ fn half_w_m_w_is_the_kinetic_energy_from_finite_differences() {
     for (name, params) in robots() {
         for model in DynamicModel::ALL {
             let bodies = model_bodies(&params, model);
-            let mut rng = Rng::new(0xe_0e2);
+            let mut rng = Rng::new(0xe0e2);
             let mut worst = Worst::new(format!(
                 "{name}, {}: relative kinetic energy error",
                 model.name()
@@ -176,7 +176,7 @@ fn h_at_rest_is_the_gradient_of_the_potential_energy() {
         for model in DynamicModel::ALL {
             let bodies = model_bodies(&params, model);
             let gravity = Vector3::from(params.gravity);
-            let mut rng = Rng::new(0x9_2a7);
+            let mut rng = Rng::new(0x92a7);
             let mut worst = Worst::new(format!("{name}, {}: |h - grad V|", model.name()));
             for k in 0..50 {
                 let r0 = euler_to_rotation(rng.triple(0.5));
@@ -212,7 +212,7 @@ fn h_at_rest_is_the_gradient_of_the_potential_energy() {
 fn forward_dynamics_inverts_inverse_dynamics() {
     for (name, params) in robots() {
         for model in DynamicModel::ALL {
-            let mut rng = Rng::new(0x1_ea5e);
+            let mut rng = Rng::new(0x1ea5e);
             let mut worst = Worst::new(format!("{name}, {}: |e - e(tau(e))| / |e|", model.name()));
             for k in 0..STATES / 4 {
                 let motion = random_motion(&mut rng);
@@ -275,7 +275,7 @@ fn between(r0: &Matrix3<f64>, r1: &Matrix3<f64>, s: f64) -> Matrix3<f64> {
 fn leg_singular_poses_are_reported_like_the_kinematics() {
     // Bisect towards the edge of a leg's workspace, where det Z -> 0 (D = +-rho).
     let params = RobotParams::non_orthogonal_wrist();
-    let mut rng = Rng::new(0x1e_9);
+    let mut rng = Rng::new(0x01e9);
     let mut found = 0;
     while found < 5 {
         let (r_in, r_out) = (rng.rotation(), rng.rotation());
@@ -336,7 +336,7 @@ fn signed_parallel_figure(params: &RobotParams, r: &Matrix3<f64>) -> Option<f64>
 #[test]
 fn forward_dynamics_stays_finite_at_a_parallel_singularity() {
     for (name, params) in [("non_orthogonal_wrist", RobotParams::non_orthogonal_wrist())] {
-        let mut rng = Rng::new(0x9a_2a11);
+        let mut rng = Rng::new(0x9a2a_1100);
         let mut found = 0;
         let mut tries = 0;
         while found < 3 {

@@ -73,6 +73,26 @@
 //!
 //! The count is checked independently, by multi-start Newton from thousands of random
 //! attitudes, in `runtime/tests/direct_kinematics.rs`.
+//!
+//! # Assemblies with every leg singular
+//!
+//! When beta = gamma, the orientation that puts every platform joint axis on its actuator axis,
+//! `z3_i = z1_i`, closes every leg whatever phi10 (`z2 . z3 = z2 . z1 = cos(beta)`), if such a
+//! rotation exists; it does for both shipped robots (theta_p = theta_b). For beta = gamma =
+//! pi/2 the same holds for `z3_i = -z1_i`, and the Agile Wrist has four such orientations
+//! (sign patterns with a proper rotation). They are genuine solutions of the closure equations
+//! and are returned, but phi10 is undetermined there, so the inverse kinematics reports
+//! `LegSingular` and [`Assembly::joints`] holds that error. In the tests the Agile Wrist always
+//! had 8 assemblies (4 of them of this kind) and the non-orthogonal wrist 2, 4, 6 or 8 (one).
+//!
+//! # Accuracy
+//!
+//! The returned attitudes are polished to a residual of a few 1e-16, so their error is about
+//! that residual times the inverse of the parallel-singularity figure `|det [z2_i x z3_i]|`
+//! (the Jacobian of the closure equations has the rows `z3_i x z2_i`). Over 10,000 random
+//! reachable poses per robot the tests recover the pose behind the actuated angles to within
+//! 1.4e-13 rad (Agile Wrist) and 1.1e-10 rad (non-orthogonal wrist, at a pose whose figure is
+//! 3e-6; about 1e-13 rad at regular poses), and require 1e-9 rad.
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 

@@ -69,7 +69,8 @@ fn refine(c: &[f64; DEGREE + 1], mut u: f64) -> f64 {
         }
         let next = u - p / dp;
         let (pn, dpn) = eval(next);
-        if !(pn.abs() < p.abs()) {
+        // Stop unless the step strictly improves (also when pn is NaN).
+        if pn.abs().partial_cmp(&p.abs()) != Some(std::cmp::Ordering::Less) {
             break;
         }
         (u, p, dp) = (next, pn, dpn);
