@@ -53,7 +53,8 @@
 //! 1. The map R <-> (t1, t2) is one-to-one on the solution set (above), so every real
 //!    assembly gives a real root t2 of F, i.e. a real root u of the polynomial.
 //! 2. All eight complex roots of the polynomial are computed at once, as the eigenvalues of
-//!    its companion matrix (nalgebra's real Schur decomposition), and every root with a small
+//!    its companion matrix (nalgebra's real Schur decomposition; should it not converge, of
+//!    the Taylor-shifted polynomial, then of another shift t0), and every root with a small
 //!    imaginary part (`|Im u| <= 1e-3 (1 + |u|)`, far above the eigenvalue error even of a
 //!    double root) is kept as a candidate. No starting point is guessed.
 //! 3. For each candidate t2, every t1 that solves E1 or E2 (each is a line meeting the circle

@@ -14,26 +14,60 @@ const IMAGINARY_TOLERANCE: f64 = 1e-3;
 /// nonzero, each refined by Newton's method on the polynomial; `None` when the eigenvalue
 /// solver does not converge.
 ///
-/// u is scaled first, `u = lambda v` with Fujiwara's bound on the roots,
-/// `lambda = max_k |c_k / c_8|^(1 / (8 - k))`, so that every coefficient of the monic
-/// polynomial in v is at most 1 in magnitude and the companion matrix is well scaled.
+/// nalgebra's Schur decomposition has no exceptional shifts, so it can cycle on structured
+/// companion matrices (`u^8 - 1` is one). When it does not converge, the roots are sought
+/// again for the polynomial in `w = u - sigma` (a Taylor shift), for two values of sigma of the
+/// size of the roots, which destroys such structure; the roots of the original polynomial are
+/// then `w + sigma`.
 pub(super) fn real_roots(c: &[f64; DEGREE + 1]) -> Option<Vec<f64>> {
-    let lead = c[DEGREE];
-    if lead == 0.0 || !c.iter().all(|x| x.is_finite()) {
+    if c[DEGREE] == 0.0 || !c.iter().all(|x| x.is_finite()) {
         return None;
     }
-    let lambda = (0..DEGREE)
-        .map(|k| (c[k] / lead).abs().powf(1.0 / (DEGREE - k) as f64))
-        .fold(0.0_f64, f64::max);
+    let lambda = root_bound(c).max(f64::MIN_POSITIVE);
+    [0.0, 0.123_456_789, -0.314_159_265]
+        .into_iter()
+        .find_map(|fraction| {
+            let sigma = fraction * lambda;
+            let shifted = taylor_shift(c, sigma);
+            companion_roots(&shifted).map(|w| w.into_iter().map(|w| refine(c, w + sigma)).collect())
+        })
+}
+
+/// Fujiwara's bound on the roots, `max_k |c_k / c_8|^(1 / (8 - k))`.
+fn root_bound(c: &[f64; DEGREE + 1]) -> f64 {
+    (0..DEGREE)
+        .map(|k| (c[k] / c[DEGREE]).abs().powf(1.0 / (DEGREE - k) as f64))
+        .fold(0.0_f64, f64::max)
+}
+
+/// The coefficients of `p(w + sigma)` (repeated synthetic division).
+fn taylor_shift(c: &[f64; DEGREE + 1], sigma: f64) -> [f64; DEGREE + 1] {
+    let mut a = *c;
+    if sigma != 0.0 {
+        for k in 0..DEGREE {
+            for j in (k..DEGREE).rev() {
+                a[j] += sigma * a[j + 1];
+            }
+        }
+    }
+    a
+}
+
+/// The nearly real eigenvalues of the companion matrix of `c`, scaled first: `u = lambda v`
+/// with Fujiwara's bound lambda, so that every coefficient of the monic polynomial in v is at
+/// most 1 in magnitude and the companion matrix is well scaled.
+fn companion_roots(c: &[f64; DEGREE + 1]) -> Option<Vec<f64>> {
+    let lambda = root_bound(c);
     if lambda == 0.0 {
         // c = c_8 u^8: the only root is u = 0.
         return Some(vec![0.0]);
     }
-    // Monic polynomial in v: b_k = c_k lambda^k / (c_8 lambda^8).
-    let mut b = [0.0; DEGREE];
-    for (k, bk) in b.iter_mut().enumerate() {
-        *bk = c[k] / lead * lambda.powi(k as i32 - DEGREE as i32);
+    if !lambda.is_finite() {
+        return None;
     }
+    // Monic polynomial in v: b_k = c_k lambda^k / (c_8 lambda^8).
+    let b: [f64; DEGREE] =
+        std::array::from_fn(|k| c[k] / c[DEGREE] * lambda.powi(k as i32 - DEGREE as i32));
     // Companion matrix: ones on the subdiagonal, last column -b_k.
     let companion = SMatrix::<f64, DEGREE, DEGREE>::from_fn(|i, j| {
         if j == DEGREE - 1 {
@@ -45,11 +79,11 @@ pub(super) fn real_roots(c: &[f64; DEGREE + 1]) -> Option<Vec<f64>> {
         }
     });
     let schur = companion.try_schur(f64::EPSILON, 10_000)?;
-    let roots: Vec<f64> = schur
+    let roots = schur
         .complex_eigenvalues()
         .iter()
         .filter(|z: &&Complex<f64>| z.im.abs() <= IMAGINARY_TOLERANCE * (1.0 + z.norm()))
-        .map(|z| refine(c, z.re * lambda))
+        .map(|z| z.re * lambda)
         .collect();
     Some(roots)
 }
@@ -96,6 +130,16 @@ mod tests {
     }
 
     #[test]
+    fn taylor_shift_moves_the_roots() {
+        let c = from_roots(&[-3.0, -1.5, -0.2, 0.1, 0.7, 1.0, 2.5, 40.0]);
+        let shifted = taylor_shift(&c, 0.5);
+        let p = |c: &[f64; 9], u: f64| c.iter().rev().fold(0.0, |acc, &ck| acc * u + ck);
+        for w in [-1.0, 0.0, 0.3, 2.0] {
+            assert!((p(&shifted, w) - p(&c, w + 0.5)).abs() < 1e-9 * p(&c, w + 0.5).abs().max(1.0));
+        }
+    }
+
+    #[test]
     fn finds_eight_real_roots() {
         let want = [-3.0, -1.5, -0.2, 0.1, 0.7, 1.0, 2.5, 40.0];
         let mut got = real_roots(&from_roots(&want)).expect("converges");
@@ -135,12 +179,14 @@ mod tests {
 
     #[test]
     fn symmetric_polynomial_converges() {
-        // u^8 - 1: the companion matrix is a permutation-like matrix, a classic hard case for
-        // QR iterations without exceptional shifts; the scaling by lambda leaves it unchanged.
+        // u^8 - 1: the companion matrix is a permutation matrix, on which QR iterations
+        // without exceptional shifts cycle; the Taylor shift rescues it.
         let mut c = [0.0; 9];
         c[0] = -1.0;
         c[8] = 1.0;
-        if let Some(mut got) = real_roots(&c) {
+        let got = real_roots(&c);
+        assert!(got.is_some(), "the Schur decomposition did not converge");
+        if let Some(mut got) = got {
             got.sort_by(f64::total_cmp);
             assert_eq!(got.len(), 2);
             assert!((got[0] + 1.0).abs() < 1e-12 && (got[1] - 1.0).abs() < 1e-12);
