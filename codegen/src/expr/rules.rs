@@ -1030,19 +1030,17 @@ mod tests {
         assert_eq!(g.node(n), Node::Div(x, m3));
     }
 
-    /// Deterministic pseudo-random numbers (64-bit LCG), so the test needs no dependency.
-    struct Lcg(u64);
+    /// The project's one seeded generator (`rand`'s StdRng), with the one draw this test needs.
+    struct SeededRng(rand::rngs::StdRng);
 
-    impl Lcg {
-        fn next(&mut self) -> u64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            self.0 >> 33
+    impl SeededRng {
+        fn new(seed: u64) -> Self {
+            use rand::SeedableRng;
+            Self(rand::rngs::StdRng::seed_from_u64(seed))
         }
         fn below(&mut self, n: u64) -> u64 {
-            self.next() % n
+            use rand::RngExt;
+            self.0.random_range(0..n)
         }
     }
 
@@ -1052,7 +1050,7 @@ mod tests {
     fn simplification_preserves_values_of_random_expressions() {
         let inputs = [0.7, -1.3, 2.5];
         let consts = [0.0, 1.0, -1.0, 2.0, -0.5, 0.25, 3.0];
-        let mut rng = Lcg(12345);
+        let mut rng = SeededRng::new(12345);
         for case in 0..300 {
             let mut g = Graph::new();
             // (node, direct value, magnitude bound for the error estimate)
@@ -1061,7 +1059,7 @@ mod tests {
                 pool.push((g.input(0, i as u16), v, v.abs()));
             }
             for _ in 0..12 {
-                let pick = |rng: &mut Lcg, pool: &Vec<(NodeId, f64, f64)>| {
+                let pick = |rng: &mut SeededRng, pool: &Vec<(NodeId, f64, f64)>| {
                     pool[rng.below(pool.len() as u64) as usize]
                 };
                 let (a, va, ma) = pick(&mut rng, &pool);

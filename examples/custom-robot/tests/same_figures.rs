@@ -15,21 +15,10 @@ fn params() -> RobotParams {
     RobotParams::from_toml_str(ROBOT_TOML).expect("robot.toml is valid")
 }
 
-/// SplitMix64, seeded: the states are the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / u64::MAX as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.unit()
-    }
-}
+// The project's one seeded generator (runtime/tests/common/random.rs).
+#[path = "../../../runtime/tests/common/random.rs"]
+mod random;
+use random::Rng;
 
 fn generated_validity(m: &PlatformMotion) -> Validity {
     let v = robot::inverse_dynamics_complete(&row_major(&m.r), &m.w.into(), &m.e.into()).validity;
@@ -50,12 +39,12 @@ fn reference_figures(params: &RobotParams, m: &PlatformMotion) -> ([f64; 3], [f6
 #[test]
 fn reach_figures_are_bit_identical_in_both_engines() {
     let params = params();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for _ in 0..100_000 {
         let a = [
-            rng.range(-3.2, 3.2),
-            rng.range(-1.6, 1.6),
-            rng.range(-3.2, 3.2),
+            rng.uniform(-3.2, 3.2),
+            rng.uniform(-1.6, 1.6),
+            rng.uniform(-3.2, 3.2),
         ];
         let m = PlatformMotion::from_euler(a, [0.4, -0.3, 0.2], [1.0, 2.0, -3.0]);
         let g = generated_validity(&m);
@@ -100,13 +89,13 @@ fn verdicts_agree_at_every_probe_near_the_boundaries() {
         let reference = reference::inverse_dynamics(&params, &m, DynamicModel::Complete).err();
         (check(&g).err(), reference, tie)
     };
-    let mut rng = Rng(23);
+    let mut rng = Rng::new(23);
     let (mut probes, mut ties, mut errors) = (0, 0, 0);
     for _ in 0..300 {
         let d = [
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
         ];
         let at = |s: f64| d.map(|x| s * x);
         let (mut lo, mut hi) = (0.0, 6.0);

@@ -21,6 +21,11 @@ impl Rng {
         Self(StdRng::seed_from_u64(seed))
     }
 
+    /// The next 64 random bits (for seeding a derived generator).
+    pub fn next_u64(&mut self) -> u64 {
+        self.0.random::<u64>()
+    }
+
     /// Uniform in [0, 1).
     pub fn unit(&mut self) -> f64 {
         self.0.random::<f64>()
