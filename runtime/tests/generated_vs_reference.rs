@@ -480,9 +480,11 @@ fn rounding_ties_allow_both_sides_of_the_tied_threshold_only() {
         reach: [0.5, -1e-15, 0.5],
         ..regular
     };
+    // The reach margins of both engines are the same bits (reference::positions::
+    // reach_figures), so a margin is never tied, however close to 0.
     assert_eq!(
         tie_verdicts(&tied_reach, true),
-        [Some(ModelError::Unreachable { leg: Leg::B }), None]
+        [Some(ModelError::Unreachable { leg: Leg::B })]
     );
     assert_eq!(
         agree_up_to_ties(

@@ -19,36 +19,31 @@ use agile_wrist::ModelError;
 
 /// Relative distance to a threshold within which a figure counts as tied.
 ///
-/// The figures are made of unit vectors and carry a rounding error of a few 1e-16 absolute,
-/// a few 1e-9 relative at the thresholds 1e-7 (and 1e-14 for rho^2). Near a leg singularity
-/// they are worse conditioned than that: phi10 = atan2(B, A) + ... with A, B of size
-/// rho ~ 1e-7 is determined only to about 1e-16 / rho ~ 1e-9 rad, and so is z2. Measured
-/// over the bisected rays of `generated_vs_reference` (8,000 states, with a 1e-6 band), the two
-/// engines gave different verdicts with the generated figure up to 1.1e-8 (rho^2), 1.8e-7
-/// (det Z) and 9.9e-7 (det K prod det Z) relative from its threshold. That is this band; it
-/// is an observation about the two engines as they are, not a rounding model.
-pub const TIE: f64 = 1e-6;
+/// Both engines compute the position figures (rho^2 - D^2, rho^2, det Z) by the same formulas
+/// in the same order from the same constants (`reference::positions::reach_figures`), so those
+/// are the same bits and the reach margin is never tied ([`REACH_TIE`] = 0). Only
+/// det K prod det Z comes from each engine's own axes; measured over the bisected rays of
+/// `generated_vs_reference` and the custom robot's boundary rays, the verdicts differed only
+/// within 1e-8 relative of its threshold (`engine_decisions` probes this band too). A band of
+/// 1e-6, needed before the figures were unified, is no longer accepted.
+pub const TIE: f64 = 1e-8;
 
-/// The band of det Z of leg `i`: [`TIE`], or wider near a reach boundary. There det Z is
-/// sqrt(rho^2 - D^2) up to a constant factor (docs/model.md section 12: det Z =
-/// -m sin(beta) S), the square root of a difference of two numbers of size rho^2 each rounded
-/// to about eps rho^2, so its relative error is about eps rho^2 / det Z^2 = 2e-16 rho^2 / 1e-14
-/// at the threshold: 0.5 % for rho^2 = 0.23, seen in the custom robot's boundary test.
-fn det_z_band(v: &Validity, i: usize) -> f64 {
-    let d_sq = v.rho_sq[i] - v.reach[i];
-    TIE.max(8.0 * f64::EPSILON * v.rho_sq[i].abs().max(d_sq.abs()) / (TL * TL))
+/// The band of det Z of leg `i`: [`TIE`] (the same bits in both engines; kept as a band so
+/// that the decision's handling of a det Z tie stays tested).
+fn det_z_band(_v: &Validity, _i: usize) -> f64 {
+    TIE
 }
 
-/// The band of det K prod det Z is [`TIE`] times max(1, |det K|): the reference builds K from
-/// rows divided by det Z_i, and where all three legs are near singular (|det K| ~ 1e6) the
-/// engines' figures were seen to differ by 1e-5 relative.
+/// The band of det K prod det Z is [`TIE`] times max(1, |det K|): K's rows are divided by
+/// det Z_i, so where all three legs are near singular (|det K| ~ 1e6) the rounding of det K
+/// grows with it.
 fn parallel_band(v: &Validity) -> f64 {
     TIE * v.det_k.abs().max(1.0)
 }
 
-/// Relative size (to rho^2) of a reach margin rho^2 - D^2 that counts as tied with 0: the
-/// margin is a difference of two numbers of size rho^2, each rounded to about 1e-16.
-pub const REACH_TIE: f64 = 1e-12;
+/// Relative size (to rho^2) of a reach margin rho^2 - D^2 that counts as tied with 0: none,
+/// since both engines compute the same bits.
+pub const REACH_TIE: f64 = 0.0;
 
 /// `x` lies within `TIE` (relative) of `threshold`.
 fn near(x: f64, threshold: f64) -> bool {
