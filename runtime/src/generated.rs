@@ -19,6 +19,12 @@ use crate::validity::{check, check_motion, check_reach, finite};
 use crate::{DynamicModel, PlatformMotion};
 
 /// R as the row-major array the generated code takes: `r[3 i + j] = R[i][j]`.
+///
+/// ```
+/// use agile_wrist::generated::row_major;
+/// let r = nalgebra::Matrix3::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0);
+/// assert_eq!(row_major(&r), [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+/// ```
 pub fn row_major(r: &Matrix3<f64>) -> [f64; 9] {
     [
         r[(0, 0)],
@@ -38,6 +44,17 @@ fn motion_arrays(motion: &PlatformMotion) -> ([f64; 9], [f64; 3], [f64; 3]) {
 }
 
 /// Inverse kinematics of the example robot (generated code).
+///
+/// ```
+/// use agile_wrist::{generated, reference, RobotParams};
+/// let r = agile_wrist::platform::euler_to_rotation([0.2, -0.1, 0.3]);
+/// let fast = generated::inverse_kinematics(&r)?;
+/// let slow = reference::inverse_kinematics(&RobotParams::agile_wrist(), &r)?.angles();
+/// for i in 0..3 {
+///     approx::assert_relative_eq!(fast.phi10[i], slow.phi10[i], max_relative = 1e-12);
+/// }
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn inverse_kinematics(r: &Matrix3<f64>) -> Result<JointAngles, ModelError> {
     PlatformMotion::at_rest(*r).validate()?;
     let out = gen::inverse_kinematics(&row_major(r));
@@ -50,6 +67,17 @@ pub fn inverse_kinematics(r: &Matrix3<f64>) -> Result<JointAngles, ModelError> {
 }
 
 /// Angles, rates and accelerations of all nine joints of the example robot (generated code).
+///
+/// ```
+/// use agile_wrist::{generated, reference, PlatformMotion, RobotParams};
+/// let motion = PlatformMotion::from_euler([0.2, -0.1, 0.3], [0.5, 0.0, -0.4], [2.0, 1.0, 0.0]);
+/// let fast = generated::kinematics(&motion)?;
+/// let slow = reference::kinematics(&RobotParams::agile_wrist(), &motion)?.joints();
+/// for (k, leg) in (0..3).flat_map(|k| (0..3).map(move |leg| (k, leg))) {
+///     approx::assert_relative_eq!(fast.epsilon[k][leg], slow.epsilon[k][leg], max_relative = 1e-12);
+/// }
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn kinematics(motion: &PlatformMotion) -> Result<JointKinematics, ModelError> {
     check_motion(motion)?;
     let (r, w, e) = motion_arrays(motion);
@@ -75,6 +103,21 @@ pub fn kinematics(motion: &PlatformMotion) -> Result<JointKinematics, ModelError
 }
 
 /// Actuator torques and powers of the example robot (generated code).
+///
+/// ```
+/// use agile_wrist::{generated, DynamicModel, Leg, ModelError, PlatformMotion};
+/// let motion = PlatformMotion::from_euler([0.2, -0.1, 0.3], [0.5, 0.0, -0.4], [2.0, 1.0, 0.0]);
+/// let d = generated::inverse_dynamics(&motion, DynamicModel::Simplified)?;
+/// assert!(d.tau.iter().all(|t| t.is_finite()));
+/// // Bad input is a typed error, never a NaN.
+/// let bad = PlatformMotion { w: nalgebra::Vector3::new(f64::NAN, 0.0, 0.0), ..motion };
+/// assert_eq!(
+///     generated::inverse_dynamics(&bad, DynamicModel::Complete),
+///     Err(ModelError::NonFinite { input: "w" })
+/// );
+/// # let _ = Leg::A;
+/// # Ok::<(), ModelError>(())
+/// ```
 pub fn inverse_dynamics(
     motion: &PlatformMotion,
     model: DynamicModel,

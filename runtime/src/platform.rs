@@ -57,6 +57,15 @@ pub fn rz(t: f64) -> Matrix3<f64> {
 /// rounded within 1e-12 of a multiple of pi/12. The generator folds the same constants, so
 /// both engines evaluate the same robot (docs/model.md section 12). Joint and Euler angles,
 /// which vary, go through [`ry`].
+///
+/// ```
+/// use agile_wrist::platform::{ry, ry_param};
+/// use std::f64::consts::FRAC_PI_2;
+/// // Exact zeros at multiples of pi/12, where f64::cos(pi/2) leaves 6.1e-17.
+/// assert_eq!(ry_param(FRAC_PI_2)[(0, 0)], 0.0);
+/// assert_ne!(ry(FRAC_PI_2)[(0, 0)], 0.0);
+/// assert_eq!(ry_param(0.3), ry(0.3));
+/// ```
 pub fn ry_param(t: f64) -> Matrix3<f64> {
     let (s, c) = (sin_exact(t), cos_exact(t));
     Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
@@ -64,6 +73,13 @@ pub fn ry_param(t: f64) -> Matrix3<f64> {
 
 /// Passive rotation about z by a robot parameter `t` \[rad\] (a leg azimuth alpha_i, or
 /// alpha_i + delta_p), with exact trigonometry as [`ry_param`].
+///
+/// ```
+/// use agile_wrist::platform::rz_param;
+/// use std::f64::consts::PI;
+/// // cos(2 pi / 3) = -1/2 exactly.
+/// assert_eq!(rz_param(2.0 * PI / 3.0)[(0, 0)], -0.5);
+/// ```
 pub fn rz_param(t: f64) -> Matrix3<f64> {
     let (s, c) = (sin_exact(t), cos_exact(t));
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)

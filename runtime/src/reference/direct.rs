@@ -165,6 +165,15 @@ pub enum DirectError {
 
 /// Elbow axes z2 of legs A, B, C in T0 for the actuated angles `phi10` \[rad\]: row 3 of
 /// `ry(beta) rz(phi10) ry(theta_b) rz(alpha_i)`.
+///
+/// ```
+/// use agile_wrist::reference::direct::elbow_axes;
+/// use agile_wrist::RobotParams;
+/// // Unit vectors for any actuated angles.
+/// for z2 in elbow_axes(&RobotParams::non_orthogonal_wrist(), [0.3, -1.0, 2.0]) {
+///     assert!((z2.norm() - 1.0).abs() < 1e-15);
+/// }
+/// ```
 pub fn elbow_axes(params: &RobotParams, phi10: [f64; 3]) -> [Vector3<f64>; 3] {
     Leg::ALL.map(|leg| {
         elbow_frame(params, leg, phi10[leg.index()])
@@ -175,6 +184,17 @@ pub fn elbow_axes(params: &RobotParams, phi10: [f64; 3]) -> [Vector3<f64>; 3] {
 
 /// Closure residuals `f_i = z2_i . z3_i - cos(gamma)` of legs A, B, C for actuated angles
 /// `phi10` \[rad\] and platform orientation `r` = a_P0 (z3_i = row 3 of `a_3P r`).
+///
+/// ```
+/// use agile_wrist::reference::{self, direct::closure_residuals};
+/// use agile_wrist::RobotParams;
+/// let params = RobotParams::non_orthogonal_wrist();
+/// let r = agile_wrist::platform::euler_to_rotation([0.2, -0.1, 0.3]);
+/// let phi10 = reference::inverse_kinematics(&params, &r)?.angles().phi10;
+/// // The pose the actuated angles came from closes every leg.
+/// assert!(closure_residuals(&params, phi10, &r).amax() < 1e-14);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn closure_residuals(params: &RobotParams, phi10: [f64; 3], r: &Matrix3<f64>) -> Vector3<f64> {
     let z2 = elbow_axes(params, phi10);
     Vector3::from_fn(|i, _| {

@@ -46,18 +46,60 @@ pub struct BodyState {
 
 impl BodyState {
     /// Inertia tensor about O in T0 components: J = a_b0^T J_b a_b0 \[kg m^2\].
+    ///
+    /// ```
+    /// use agile_wrist::reference::{self, bodies};
+    /// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
+    /// let params = RobotParams::agile_wrist();
+    /// let motion = PlatformMotion::from_euler([0.1, -0.2, 0.05], [0.3, 0.2, -0.1], [1.0, 0.0, 2.0]);
+    /// let kin = reference::kinematics(&params, &motion)?;
+    /// let all = bodies(&params, &kin, DynamicModel::Complete);
+    /// // Rotating the inertia tensor keeps it symmetric and keeps its trace.
+    /// let (j, b) = (all[0].inertia_world(), &all[0].body);
+    /// assert!((j - j.transpose()).amax() < 1e-15);
+    /// assert!((j.trace() - (b.inertia[0][0] + b.inertia[1][1] + b.inertia[2][2])).abs() < 1e-15);
+    /// # Ok::<(), agile_wrist::ModelError>(())
+    /// ```
     pub fn inertia_world(&self) -> Matrix3<f64> {
         let j_b = Matrix3::from_fn(|i, k| self.body.inertia[i][k]);
         self.rotation.transpose() * j_b * self.rotation
     }
 
     /// Centre of mass in T0 components: c = a_b0^T c_b \[m\].
+    ///
+    /// ```
+    /// use agile_wrist::reference::{self, bodies};
+    /// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
+    /// let params = RobotParams::agile_wrist();
+    /// let motion = PlatformMotion::from_euler([0.1, -0.2, 0.05], [0.3, 0.2, -0.1], [1.0, 0.0, 2.0]);
+    /// let kin = reference::kinematics(&params, &motion)?;
+    /// let all = bodies(&params, &kin, DynamicModel::Complete);
+    /// let platform = all.last().expect("the platform comes last");
+    /// // The platform's centre of mass is 0.03 m from O, in any frame.
+    /// assert!((platform.com_world().norm() - 0.03).abs() < 1e-15);
+    /// # Ok::<(), agile_wrist::ModelError>(())
+    /// ```
     pub fn com_world(&self) -> Vector3<f64> {
         self.rotation.transpose() * Vector3::from(self.body.com)
     }
 
     /// M_b = J e_b + w_b x (J w_b) - c x (m_b g), T0 components \[N m\]: the moment about O
     /// the body needs (inertia minus gravity).
+    ///
+    /// ```
+    /// use agile_wrist::reference::{self, bodies};
+    /// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
+    /// use nalgebra::Vector3;
+    /// let params = RobotParams::agile_wrist();
+    /// // At rest, only gravity: M_b = -c x (m g).
+    /// let kin = reference::kinematics(&params, &PlatformMotion::at_rest(nalgebra::Matrix3::identity()))?;
+    /// let g = Vector3::from(params.gravity);
+    /// for b in bodies(&params, &kin, DynamicModel::Complete) {
+    ///     let expected = -b.com_world().cross(&(g * b.body.mass));
+    ///     assert!((b.required_moment(&g) - expected).norm() < 1e-15);
+    /// }
+    /// # Ok::<(), agile_wrist::ModelError>(())
+    /// ```
     pub fn required_moment(&self, gravity: &Vector3<f64>) -> Vector3<f64> {
         let j = self.inertia_world();
         let c = self.com_world();
@@ -67,6 +109,22 @@ impl BodyState {
 
 /// The bodies of `model` in the state `kin`: 3 proximal, 3 distal and the platform for the
 /// complete model; 3 augmented proximal links and the augmented platform for the simplified.
+///
+/// ```
+/// use agile_wrist::reference::{self, bodies};
+/// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
+/// let params = RobotParams::agile_wrist();
+/// let motion = PlatformMotion::from_euler([0.1, -0.2, 0.05], [0.3, 0.2, -0.1], [1.0, 0.0, 2.0]);
+/// let kin = reference::kinematics(&params, &motion)?;
+/// let all = bodies(&params, &kin, DynamicModel::Complete);
+/// // Seven rigid bodies in the complete model, four augmented ones in the simplified.
+/// assert_eq!(all.len(), 7);
+/// assert_eq!(bodies(&params, &kin, DynamicModel::Simplified).len(), 4);
+/// // Both models carry the same total mass.
+/// let mass = |m| bodies(&params, &kin, m).iter().map(|b| b.body.mass).sum::<f64>();
+/// assert!((mass(DynamicModel::Complete) - mass(DynamicModel::Simplified)).abs() < 1e-12);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn bodies(params: &RobotParams, kin: &Kinematics, model: DynamicModel) -> Vec<BodyState> {
     let (proximal, platform) = match model {
         DynamicModel::Complete => (params.proximal.clone(), params.platform.clone()),
@@ -117,6 +175,18 @@ pub fn bodies(params: &RobotParams, kin: &Kinematics, model: DynamicModel) -> Ve
 /// - `K = diag(1 / det Z_i) N`, where N has the bounded rows `n1_i`, so `K^-T v` is
 ///   `det Z_i (c_i . v) / det N` by Cramer's rule with the cofactor rows `c_i` of N
 ///   (`c_A = n1_B x n1_C`, cyclic; `det N = n1_A . c_A`).
+///
+/// ```
+/// use agile_wrist::{reference, DynamicModel, PlatformMotion, RobotParams};
+/// let params = RobotParams::agile_wrist();
+/// let motion = PlatformMotion::from_euler([0.1, -0.2, 0.05], [0.3, 0.2, -0.1], [1.0, 0.0, 2.0]);
+/// let d = reference::inverse_dynamics(&params, &motion, DynamicModel::Complete)?;
+/// // Power of each actuator: p_i = tau_i omega10_i.
+/// for i in 0..3 {
+///     assert_eq!(d.power[i], d.tau[i] * d.omega10[i]);
+/// }
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn inverse_dynamics(
     params: &RobotParams,
     motion: &PlatformMotion,

@@ -50,6 +50,19 @@ pub struct Kinematics {
 /// generated code's wrapper): `LegSingular` when `|det Z| < LEG_SINGULARITY_TOLERANCE`,
 /// `ParallelSingular` when `|det K det Z_A det Z_B det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`;
 /// and `Overflow` when a returned number is not finite.
+///
+/// ```
+/// use agile_wrist::{reference, PlatformMotion, RobotParams};
+/// let params = RobotParams::agile_wrist();
+/// let motion = PlatformMotion::from_euler([0.1, -0.2, 0.05], [0.3, 0.2, -0.1], [1.0, 0.0, 2.0]);
+/// let kin = reference::kinematics(&params, &motion)?;
+/// // The actuator rates are K w (docs/model.md section 5).
+/// let omega10 = kin.k_matrix * motion.w;
+/// for i in 0..3 {
+///     approx::assert_relative_eq!(kin.legs[i].omega.x, omega10[i], epsilon = 1e-14);
+/// }
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn kinematics(params: &RobotParams, motion: &PlatformMotion) -> Result<Kinematics, ModelError> {
     validity::check_motion(motion)?;
     let positions = inverse_kinematics(params, &motion.r)?;
@@ -148,6 +161,16 @@ fn leg_motion(pos: &LegPosition, motion: &PlatformMotion) -> LegMotion {
 
 impl Kinematics {
     /// Angles, rates and accelerations of the nine joints, in the engine-independent form.
+    ///
+    /// ```
+    /// use agile_wrist::{reference, PlatformMotion, RobotParams};
+    /// let motion = PlatformMotion::from_euler([0.1, -0.2, 0.05], [0.3, 0.2, -0.1], [0.0; 3]);
+    /// let kin = reference::kinematics(&RobotParams::agile_wrist(), &motion)?;
+    /// let joints = kin.joints();
+    /// // omega[k][leg]: rate of joint k of each leg.
+    /// assert_eq!(joints.omega[1], kin.legs.map(|l| l.omega.y));
+    /// # Ok::<(), agile_wrist::ModelError>(())
+    /// ```
     pub fn joints(&self) -> crate::joints::JointKinematics {
         crate::joints::JointKinematics {
             angles: self.positions.angles(),

@@ -40,6 +40,16 @@ pub struct LegPosition {
 
 impl LegPosition {
     /// Joint axes z1, z2, z3 in T0 components (rows 3 of a_10, a_20, a_30).
+    ///
+    /// ```
+    /// use agile_wrist::{reference, RobotParams};
+    /// let pos = reference::inverse_kinematics(&RobotParams::agile_wrist(), &nalgebra::Matrix3::identity())?;
+    /// let [z1, z2, z3] = pos.legs[0].axes();
+    /// // Unit axes; the proximal link spans beta = pi/2 from z1 to z2.
+    /// assert!((z1.norm() - 1.0).abs() < 1e-15 && z1.dot(&z2).abs() < 1e-15);
+    /// assert!((z2.norm() - 1.0).abs() < 1e-15 && (z3.norm() - 1.0).abs() < 1e-15);
+    /// # Ok::<(), agile_wrist::ModelError>(())
+    /// ```
     pub fn axes(&self) -> [Vector3<f64>; 3] {
         [
             self.a_10.row(2).transpose(),
@@ -63,6 +73,20 @@ pub struct Positions {
 /// too: per leg, `LegSingular` when its platform axis lies on its actuator axis (rho and |D|
 /// below `LEG_SINGULARITY_TOLERANCE`), then `Unreachable` when `rho^2 - D^2 < 0`. `Overflow`
 /// if a number of the result is not finite (a robot whose constants overflow).
+///
+/// ```
+/// use agile_wrist::{reference, RobotParams};
+/// use std::f64::consts::PI;
+/// // Check values at the home pose (docs/model.md section 4).
+/// let pos = reference::inverse_kinematics(&RobotParams::agile_wrist(), &nalgebra::Matrix3::identity())?;
+/// let angles = pos.angles();
+/// for leg in 0..3 {
+///     approx::assert_relative_eq!(angles.phi10[leg], -PI / 4.0, epsilon = 1e-14);
+///     approx::assert_relative_eq!(angles.phi21[leg], -PI / 2.0, epsilon = 1e-14);
+///     approx::assert_relative_eq!(angles.phi32[leg], 3.0 * PI / 4.0, epsilon = 1e-14);
+/// }
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn inverse_kinematics(params: &RobotParams, r: &Matrix3<f64>) -> Result<Positions, ModelError> {
     PlatformMotion::at_rest(*r).validate()?;
     let figures = Leg::ALL.map(|leg| reach_figures(params, r, leg));
@@ -78,6 +102,14 @@ pub fn inverse_kinematics(params: &RobotParams, r: &Matrix3<f64>) -> Result<Posi
 }
 
 /// Wraps an angle \[rad\] into (-pi, pi].
+///
+/// ```
+/// use agile_wrist::reference::positions::wrap_angle;
+/// use std::f64::consts::PI;
+/// assert_eq!(wrap_angle(-PI), PI);
+/// approx::assert_relative_eq!(wrap_angle(3.0 * PI / 2.0), -PI / 2.0, epsilon = 1e-15);
+/// assert_eq!(wrap_angle(0.5), 0.5);
+/// ```
 pub fn wrap_angle(x: f64) -> f64 {
     let y = x.rem_euclid(2.0 * PI);
     let y = if y > PI { y - 2.0 * PI } else { y };
@@ -86,6 +118,13 @@ pub fn wrap_angle(x: f64) -> f64 {
 
 /// `atan2(y, x)` in (-pi, pi]: atan2 returns -pi for `y = -0.0` or a tiny negative `y` with
 /// `x < 0`; the same angle is reported as +pi.
+///
+/// ```
+/// use agile_wrist::reference::positions::angle_of;
+/// use std::f64::consts::PI;
+/// assert_eq!(angle_of(-0.0, -1.0), PI); // atan2 gives -pi here
+/// assert_eq!(angle_of(1.0, 0.0), PI / 2.0);
+/// ```
 pub fn angle_of(y: f64, x: f64) -> f64 {
     half_open(y.atan2(x))
 }
@@ -100,11 +139,27 @@ fn half_open(a: f64) -> f64 {
 }
 
 /// a_3P = ry(theta_p) rz(alpha_i + delta_p): T_P -> T3 of leg `leg`.
+///
+/// ```
+/// use agile_wrist::{reference::positions::a_3p, Leg, RobotParams};
+/// let a = a_3p(&RobotParams::agile_wrist(), Leg::A);
+/// // A rotation: orthonormal with determinant +1.
+/// assert!((a * a.transpose() - nalgebra::Matrix3::identity()).amax() < 1e-15);
+/// assert!((a.determinant() - 1.0).abs() < 1e-15);
+/// ```
 pub fn a_3p(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
     ry_param(params.theta_p) * rz_param(params.leg_azimuths[leg.index()] + params.delta_p)
 }
 
 /// The constant part ry(theta_b) rz(alpha_i) of a_10 = rz(phi10) ry(theta_b) rz(alpha_i).
+///
+/// ```
+/// use agile_wrist::{reference::positions::actuator_base, Leg, RobotParams};
+/// let params = RobotParams::agile_wrist();
+/// // Row 3 is the actuator axis z1 in T0; the three axes are mutually orthogonal.
+/// let z1 = Leg::ALL.map(|leg| actuator_base(&params, leg).row(2).transpose());
+/// assert!(z1[0].dot(&z1[1]).abs() < 1e-15 && z1[1].dot(&z1[2]).abs() < 1e-15);
+/// ```
 pub fn actuator_base(params: &RobotParams, leg: Leg) -> Matrix3<f64> {
     ry_param(params.theta_b) * rz_param(params.leg_azimuths[leg.index()])
 }
@@ -135,6 +190,13 @@ pub struct ReachFigures {
 
 /// The reach figures of leg `leg` at orientation `r`: z3 = R^T n (n = row 3 of a_3P), then
 /// p and the margins, every dot product summed left to right.
+///
+/// ```
+/// use agile_wrist::{reference::positions::reach_figures, Leg, RobotParams};
+/// let f = reach_figures(&RobotParams::agile_wrist(), &nalgebra::Matrix3::identity(), Leg::B);
+/// // The home pose is reachable, and well away from the leg singularity.
+/// assert!(f.reach > 0.1 && f.rho_sq >= f.reach && f.det_z.abs() > 0.5);
+/// ```
 pub fn reach_figures(params: &RobotParams, r: &Matrix3<f64>, leg: Leg) -> ReachFigures {
     let (sb, cb, cg) = (
         sin_exact(params.beta),
@@ -202,6 +264,13 @@ fn leg_position(params: &RobotParams, r: &Matrix3<f64>, leg: Leg, f: &ReachFigur
 
 impl Positions {
     /// The nine joint angles, in the engine-independent form.
+    ///
+    /// ```
+    /// use agile_wrist::{reference, RobotParams};
+    /// let pos = reference::inverse_kinematics(&RobotParams::agile_wrist(), &nalgebra::Matrix3::identity())?;
+    /// assert_eq!(pos.angles().phi21, pos.legs.map(|l| l.phi21));
+    /// # Ok::<(), agile_wrist::ModelError>(())
+    /// ```
     pub fn angles(&self) -> crate::joints::JointAngles {
         crate::joints::JointAngles {
             phi10: self.legs.map(|l| l.phi10),
