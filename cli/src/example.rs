@@ -920,13 +920,22 @@ mod tests {
     }
 
     #[test]
-    fn csv_header_has_one_name_per_value() {
-        let names: Vec<&str> = CSV_HEADER.split(',').collect();
-        assert_eq!(names.len(), COLUMNS);
-        assert_eq!(names[0], "t");
-        assert_eq!(names[1], "phi10_A");
-        assert_eq!(names[16], "tau_complete_A");
-        assert_eq!(names[27], "power_simplified_C");
+    fn csv_header_names_each_value_by_quantity_and_leg() {
+        // The documented format: t, then each quantity of `Row::values` for legs A, B, C, the
+        // loads as <quantity>_<model>_<leg> with the models in DynamicModel::ALL order.
+        let mut expected = vec!["t".to_string()];
+        let mut groups: Vec<String> = ["phi10", "phi21", "phi32", "omega10", "epsilon10"]
+            .map(String::from)
+            .to_vec();
+        for model in DynamicModel::ALL {
+            groups.push(format!("tau_{model}"));
+            groups.push(format!("power_{model}"));
+        }
+        for group in &groups {
+            expected.extend(Leg::ALL.map(|leg| format!("{group}_{leg}")));
+        }
+        assert_eq!(CSV_HEADER, expected.join(","));
+        assert_eq!(expected.len(), row(0.0, 1.0).values().len());
     }
 
     #[test]

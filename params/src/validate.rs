@@ -378,13 +378,45 @@ mod tests {
 
     #[test]
     fn numbers_cover_every_float_field() {
-        // 3 azimuths, 6 scalars, 3 gravity, 3 bodies x (1 mass + 3 com + 9 inertia).
-        let numbers = RobotParams::agile_wrist().numbers();
-        assert_eq!(numbers.len(), 3 + 6 + 3 + 3 * 13);
-        assert_eq!(numbers[0].0, "leg_azimuths[0]");
-        assert_eq!(
-            numbers.last().map(|n| n.0.as_str()),
-            Some("platform.inertia[2][2]")
-        );
+        // The float leaves of the serialized parameters, named by their TOML paths: an
+        // independent list of every number, so a field missing from `numbers` shows up.
+        fn leaves(path: &str, value: &toml::Value, out: &mut Vec<(String, u64)>) {
+            match value {
+                toml::Value::Float(x) => out.push((path.to_owned(), x.to_bits())),
+                toml::Value::Array(items) => {
+                    for (i, item) in items.iter().enumerate() {
+                        leaves(&format!("{path}[{i}]"), item, out);
+                    }
+                }
+                toml::Value::Table(table) => {
+                    for (key, item) in table {
+                        let name = if path.is_empty() {
+                            key.clone()
+                        } else {
+                            format!("{path}.{key}")
+                        };
+                        leaves(&name, item, out);
+                    }
+                }
+                _ => {}
+            }
+        }
+        for params in [
+            RobotParams::agile_wrist(),
+            RobotParams::non_orthogonal_wrist(),
+        ] {
+            let value: toml::Value =
+                toml::from_str(&params.to_toml_string()).expect("serialized parameters parse");
+            let mut expected = Vec::new();
+            leaves("", &value, &mut expected);
+            let mut got: Vec<(String, u64)> = params
+                .numbers()
+                .into_iter()
+                .map(|(name, x)| (name, x.to_bits()))
+                .collect();
+            expected.sort();
+            got.sort();
+            assert_eq!(got, expected);
+        }
     }
 }

@@ -34,14 +34,23 @@ fn checked_in_files_are_up_to_date() {
 }
 
 #[test]
-fn the_checked_in_set_covers_the_generated_crate_and_both_robot_files() {
-    let files = checked_in::files();
-    let paths: Vec<String> = files.iter().map(|f| f.path.display().to_string()).collect();
-    for expected in [
-        "generated/src/agile_wrist.rs",
-        "robots/agile-wrist.toml",
-        "robots/non-orthogonal.toml",
-    ] {
-        assert!(paths.iter().any(|p| p == expected), "{paths:?}");
+fn every_shipped_robot_file_and_the_generated_source_are_checked() {
+    // Listed from the repository, not from the set: a robot file added without registering it
+    // in `checked_in::files` fails here.
+    let root = workspace_root();
+    let listed: Vec<PathBuf> = checked_in::files().into_iter().map(|f| f.path).collect();
+    let mut shipped: Vec<PathBuf> = std::fs::read_dir(root.join("robots"))
+        .expect("robots/ is readable")
+        .map(|e| PathBuf::from("robots").join(e.expect("entry").file_name()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    shipped.push(PathBuf::from(checked_in::GENERATED_SOURCE));
+    assert!(shipped.len() >= 3, "{shipped:?}");
+    for path in shipped {
+        assert!(
+            listed.contains(&path),
+            "{} is not checked: {listed:?}",
+            path.display()
+        );
     }
 }
