@@ -53,6 +53,7 @@ fn codegen_out_dash_prints_exactly_the_code_on_stdout_and_the_status_on_stderr()
         &RobotParams::agile_wrist(),
         &Options {
             math: MathBackend::Libm,
+            ..Options::default()
         },
     );
     assert!(

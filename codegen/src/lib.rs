@@ -22,6 +22,6 @@ pub mod generate;
 pub mod model;
 
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
-pub use expr::{MathBackend, OpCounts};
+pub use expr::{MathBackend, OpCounts, Precision};
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
-pub use generate::{entry_points, generate, EntryPoint, Options};
+pub use generate::{entry_points, generate, model, output_types, EntryPoint, Model, Options};

@@ -21,6 +21,7 @@ fn main() {
     // the tests compare. Written only when changed, so nothing downstream rebuilds needlessly.
     let no_std = Options {
         math: MathBackend::Libm,
+        ..Options::default()
     };
     for (name, options) in [("robot.rs", Options::default()), ("robot_libm.rs", no_std)] {
         let code = generate(&params, &options);

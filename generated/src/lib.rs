@@ -23,3 +23,12 @@ extern crate std;
 mod agile_wrist;
 
 pub use agile_wrist::*;
+
+/// The same functions and types in `f32` (feature `f32`): every constant rounded once from its
+/// `f64` value at generation, `f32` arithmetic throughout (nothing promoted to `f64`), and
+/// `f32::sqrt`/`f32::atan2` with `std`, `libm::sqrtf`/`libm::atan2f` without. Accuracy against
+/// the `f64` reference: BENCHMARKS.md, "f32 accuracy".
+#[cfg(feature = "f32")]
+#[rustfmt::skip]
+#[path = "agile_wrist_f32.rs"]
+pub mod f32;

@@ -3,10 +3,14 @@
 
 use std::path::{Path, PathBuf};
 
-use agile_wrist_codegen::{generate, Options, RobotParams};
+use agile_wrist_codegen::{generate, Options, Precision, RobotParams};
 
 /// The generated source of `agile-wrist-generated`, relative to the workspace root.
 pub const GENERATED_SOURCE: &str = "generated/src/agile_wrist.rs";
+
+/// The `f32` variant of the generated source (module `agile_wrist_generated::f32`, feature
+/// `f32`), relative to the workspace root.
+pub const GENERATED_F32_SOURCE: &str = "generated/src/agile_wrist_f32.rs";
 
 /// The command that rewrites every checked-in derived file.
 pub const REGENERATE_COMMAND: &str = "UPDATE_EXPECT=1 cargo test -p xtask --test freshness";
@@ -32,6 +36,15 @@ pub fn generated_source() -> String {
     generate(&RobotParams::agile_wrist(), &Options::no_std_crate())
 }
 
+/// What `generated/src/agile_wrist_f32.rs` must contain: the same code in `f32`.
+pub fn generated_f32_source() -> String {
+    let options = Options {
+        precision: Precision::F32,
+        ..Options::no_std_crate()
+    };
+    generate(&RobotParams::agile_wrist(), &options)
+}
+
 /// What a shipped robot file must contain: a comment naming its origin, then
 /// [`RobotParams::to_toml_string`].
 pub fn robot_file(constructor: &str, params: &RobotParams) -> String {
@@ -48,6 +61,10 @@ pub fn files() -> Vec<CheckedInFile> {
         CheckedInFile {
             path: PathBuf::from(GENERATED_SOURCE),
             contents: generated_source(),
+        },
+        CheckedInFile {
+            path: PathBuf::from(GENERATED_F32_SOURCE),
+            contents: generated_f32_source(),
         },
         CheckedInFile {
             path: PathBuf::from("robots/agile-wrist.toml"),

@@ -34,11 +34,12 @@ fn checked_in_files_are_up_to_date() {
 }
 
 #[test]
-fn the_checked_in_set_covers_the_generated_crate_and_both_robot_files() {
+fn the_checked_in_set_covers_the_generated_crate_in_both_precisions_and_both_robot_files() {
     let files = checked_in::files();
     let paths: Vec<String> = files.iter().map(|f| f.path.display().to_string()).collect();
     for expected in [
         "generated/src/agile_wrist.rs",
+        "generated/src/agile_wrist_f32.rs",
         "robots/agile-wrist.toml",
         "robots/non-orthogonal.toml",
     ] {

@@ -18,8 +18,8 @@ use std::fmt;
 use std::ops::{Add, AddAssign};
 use std::str::FromStr;
 
-use proc_macro2::{Ident, Literal, Span, TokenStream};
-use quote::{format_ident, quote};
+use proc_macro2::{Group, Ident, Literal, Span, TokenStream, TokenTree};
+use quote::{format_ident, quote, ToTokens};
 
 use super::graph::{Graph, Node, NodeId};
 
@@ -220,6 +220,55 @@ pub enum MathBackend {
     StdFeature,
 }
 
+/// The floating-point type of generated code.
+///
+/// `F32` code is the same graph with every constant rounded once, at generation, from its
+/// `f64` value (`value as f32`), `f32` literals and arguments, and the `f32` math functions
+/// (`f32::sqrt`, `libm::sqrtf`, ...): nothing is promoted to `f64`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Precision {
+    /// `f64` throughout (the default).
+    #[default]
+    F64,
+    /// `f32` throughout.
+    F32,
+}
+
+impl Precision {
+    /// The Rust type: `f64` or `f32`.
+    pub fn rust_type(self) -> &'static str {
+        match self {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
+        }
+    }
+
+    fn ident(self) -> Ident {
+        Ident::new(self.rust_type(), Span::call_site())
+    }
+}
+
+/// `tokens` with every `f64` identifier replaced by the type of `precision` (inside groups too;
+/// literals and doc strings are left alone): the output types, written once with `f64`, for
+/// `f32` code.
+pub fn retype(tokens: TokenStream, precision: Precision) -> TokenStream {
+    if precision == Precision::F64 {
+        return tokens;
+    }
+    tokens
+        .into_iter()
+        .map(|tree| match tree {
+            TokenTree::Ident(i) if i == "f64" => TokenTree::Ident(Ident::new("f32", i.span())),
+            TokenTree::Group(g) => {
+                let mut group = Group::new(g.delimiter(), retype(g.stream(), precision));
+                group.set_span(g.span());
+                TokenTree::Group(group)
+            }
+            other => other,
+        })
+        .collect()
+}
+
 /// The `sqrt` and `atan2` shims for `backend`. Emit it only if the code uses both, otherwise
 /// use [`math_shims_for`], which leaves out unused (dead-code) shims.
 pub fn math_shims(backend: MathBackend) -> TokenStream {
@@ -237,16 +286,25 @@ pub fn math_shims(backend: MathBackend) -> TokenStream {
 /// `fn atan2(y: f64, x: f64) -> f64` that `used` needs (pass the sum of the counts of every
 /// function of the generated module).
 pub fn math_shims_for(backend: MathBackend, used: &OpCounts) -> TokenStream {
-    let std_sqrt = quote!(f64::sqrt(x));
-    let libm_sqrt = quote!(::libm::sqrt(x));
-    let std_atan2 = quote!(f64::atan2(y, x));
-    let libm_atan2 = quote!(::libm::atan2(y, x));
+    math_shims_in(backend, used, Precision::F64)
+}
+
+/// [`math_shims_for`] in `precision`: for `f32`, `fn sqrt(x: f32) -> f32` over `f32::sqrt` or
+/// `libm::sqrtf`, and `atan2` over `f32::atan2` or `libm::atan2f`.
+pub fn math_shims_in(backend: MathBackend, used: &OpCounts, precision: Precision) -> TokenStream {
+    let real = precision.ident();
+    let (libm_sqrt, libm_atan2) = match precision {
+        Precision::F64 => (quote!(::libm::sqrt(x)), quote!(::libm::atan2(y, x))),
+        Precision::F32 => (quote!(::libm::sqrtf(x)), quote!(::libm::atan2f(y, x))),
+    };
+    let std_sqrt = quote!(#real::sqrt(x));
+    let std_atan2 = quote!(#real::atan2(y, x));
     let sqrt_shim = |body: &TokenStream, cfg: TokenStream| {
         quote! {
             /// Square root through the selected math backend.
             #cfg
             #[inline(always)]
-            fn sqrt(x: f64) -> f64 {
+            fn sqrt(x: #real) -> #real {
                 #body
             }
         }
@@ -256,7 +314,7 @@ pub fn math_shims_for(backend: MathBackend, used: &OpCounts) -> TokenStream {
             /// Four-quadrant arc tangent of `y / x`, in radians, through the selected math backend.
             #cfg
             #[inline(always)]
-            fn atan2(y: f64, x: f64) -> f64 {
+            fn atan2(y: #real, x: #real) -> #real {
                 #body
             }
         }
@@ -379,9 +437,31 @@ pub fn try_emit_function(
     graph: &Graph,
     f: &Function,
 ) -> Result<(TokenStream, OpCounts), EmitError> {
+    try_emit_function_in(graph, f, Precision::F64)
+}
+
+/// [`emit_function`] in `precision`: arguments `&[f32; N]`, constants rounded to `f32` and
+/// written as `f32` literals, and `f64` in the return type read as `f32` ([`retype`]).
+///
+/// # Panics
+/// Like [`emit_function`].
+pub fn emit_function_in(graph: &Graph, f: &Function, precision: Precision) -> (TokenStream, OpCounts) {
+    match try_emit_function_in(graph, f, precision) {
+        Ok(result) => result,
+        Err(e) => panic!("emit_function: {e}"),
+    }
+}
+
+/// Like [`emit_function_in`], with an error instead of a panic.
+pub fn try_emit_function_in(
+    graph: &Graph,
+    f: &Function,
+    precision: Precision,
+) -> Result<(TokenStream, OpCounts), EmitError> {
     let name = ident(&f.name, "function name", &f.name)?;
     let arg_names = check_args(f)?;
-    let return_type = parse_type(&f.return_type, f)?;
+    let return_type = retype(parse_type(&f.return_type, f)?.into_token_stream(), precision);
+    let real = precision.ident();
 
     let roots = f.output.roots();
     if let Some(&node) = roots.iter().find(|id| id.index() >= graph.len()) {
@@ -396,6 +476,7 @@ pub fn try_emit_function(
         graph,
         arg_names: &arg_names,
         temps: vec![None; graph.len()],
+        precision,
     };
     let mut arg_used = vec![false; f.args.len()];
     let mut counts = OpCounts::default();
@@ -458,7 +539,7 @@ pub fn try_emit_function(
                 format_ident!("_{}", n)
             };
             let len = Literal::usize_unsuffixed(a.len);
-            quote!(#n: &[f64; #len])
+            quote!(#n: &[#real; #len])
         });
     let docs = doc_lines(f, &counts)
         .into_iter()
@@ -510,6 +591,68 @@ pub fn constant_tokens(value: f64) -> TokenStream {
     } else {
         magnitude
     }
+}
+
+/// [`constant_tokens`] in `precision`: for `f32`, the value rounded once from `f64`
+/// (`value as f32`) and written as `0.5f32` or a `core::f32::consts` path.
+///
+/// # Panics
+/// If `value` is not finite, or overflows `f32`.
+pub fn constant_tokens_in(value: f64, precision: Precision) -> TokenStream {
+    match precision {
+        Precision::F64 => constant_tokens(value),
+        Precision::F32 => {
+            let single = value as f32;
+            assert!(
+                single.is_finite(),
+                "constant_tokens_in: constant {value:?} is not finite in f32"
+            );
+            let magnitude = magnitude_tokens_f32(single.abs());
+            if single.is_sign_negative() && single != 0.0 {
+                quote!(-#magnitude)
+            } else {
+                magnitude
+            }
+        }
+    }
+}
+
+/// `core::f32::consts` that `clippy::approx_constant` recognises, by name.
+const NAMED_CONSTANTS_F32: [(f32, &str); 19] = [
+    (core::f32::consts::E, "E"),
+    (core::f32::consts::FRAC_1_PI, "FRAC_1_PI"),
+    (core::f32::consts::FRAC_1_SQRT_2, "FRAC_1_SQRT_2"),
+    (core::f32::consts::FRAC_2_PI, "FRAC_2_PI"),
+    (core::f32::consts::FRAC_2_SQRT_PI, "FRAC_2_SQRT_PI"),
+    (core::f32::consts::FRAC_PI_2, "FRAC_PI_2"),
+    (core::f32::consts::FRAC_PI_3, "FRAC_PI_3"),
+    (core::f32::consts::FRAC_PI_4, "FRAC_PI_4"),
+    (core::f32::consts::FRAC_PI_6, "FRAC_PI_6"),
+    (core::f32::consts::FRAC_PI_8, "FRAC_PI_8"),
+    (core::f32::consts::LN_10, "LN_10"),
+    (core::f32::consts::LN_2, "LN_2"),
+    (core::f32::consts::LOG10_2, "LOG10_2"),
+    (core::f32::consts::LOG10_E, "LOG10_E"),
+    (core::f32::consts::LOG2_10, "LOG2_10"),
+    (core::f32::consts::LOG2_E, "LOG2_E"),
+    (core::f32::consts::PI, "PI"),
+    (core::f32::consts::SQRT_2, "SQRT_2"),
+    (core::f32::consts::TAU, "TAU"),
+];
+
+/// A non-negative finite `f32`: a `core::f32::consts` path or a suffixed literal in shortest
+/// round-trip form.
+fn magnitude_tokens_f32(magnitude: f32) -> TokenStream {
+    if let Some((_, name)) = NAMED_CONSTANTS_F32
+        .iter()
+        .find(|(c, _)| c.to_bits() == magnitude.to_bits())
+    {
+        let name = Ident::new(name, Span::call_site());
+        return quote!(::core::f32::consts::#name);
+    }
+    let literal = Literal::from_str(&format!("{magnitude:?}f32"))
+        .unwrap_or_else(|_| Literal::f32_suffixed(magnitude));
+    quote!(#literal)
 }
 
 /// `core::f64::consts` that `clippy::approx_constant` recognises, by name.
@@ -630,6 +773,8 @@ struct Emitter<'a> {
     arg_names: &'a [Ident],
     /// The temporary holding each emitted operation.
     temps: Vec<Option<Ident>>,
+    /// The type of every number.
+    precision: Precision,
 }
 
 impl Emitter<'_> {
@@ -646,7 +791,7 @@ impl Emitter<'_> {
             }
             Node::Const(c) => {
                 let value = c.value();
-                let tokens = constant_tokens(value);
+                let tokens = constant_tokens_in(value, self.precision);
                 if position == Position::Operand && value < 0.0 {
                     quote!((#tokens))
                 } else {

@@ -15,8 +15,9 @@ pub mod rules;
 pub mod sym;
 
 pub use emit::{
-    count_ops, emit_function, format_file, math_shims, math_shims_for, try_emit_function, Arg,
-    EmitError, Function, MathBackend, OpCounts, Output,
+    count_ops, emit_function, emit_function_in, format_file, math_shims, math_shims_for,
+    math_shims_in, retype, try_emit_function, try_emit_function_in, Arg, EmitError, Function,
+    MathBackend, OpCounts, Output, Precision,
 };
 pub use graph::{ConstBits, Graph, Node, NodeId};
 pub use sym::{Builder, Expr, Mat3, Vec3};
