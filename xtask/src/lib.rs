@@ -8,4 +8,5 @@
 //! `scripts/fixed-cost.sh`.
 
 pub mod checked_in;
+pub mod f32_accuracy;
 pub mod report;

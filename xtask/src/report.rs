@@ -24,6 +24,7 @@ use serde_json::Value;
 use agile_wrist_codegen::{entry_points, EntryPoint, OpCounts, RobotParams};
 
 use crate::checked_in;
+use crate::f32_accuracy::F32Accuracy;
 
 /// Default `--criterion-dir`: where `cargo bench` saves criterion's results.
 pub const DEFAULT_CRITERION_DIR: &str = "target/criterion";
@@ -402,6 +403,8 @@ pub struct ReportData {
     pub generated_up_to_date: bool,
     /// [`generated_fingerprint`] of this build.
     pub generated_fingerprint: String,
+    /// Errors of the `f32` generated code against the reference.
+    pub f32_accuracy: F32Accuracy,
 }
 
 impl ReportData {
@@ -514,6 +517,7 @@ pub fn render(data: &ReportData) -> String {
     render_example_motion(&mut md, data);
     render_wrapper(&mut md, data);
     render_fixed_cost(&mut md, &data.fixed_cost, &data.generated_fingerprint);
+    md.push_str(&crate::f32_accuracy::render_section(&data.f32_accuracy));
     render_estimates(&mut md, data);
     render_method(&mut md);
     md
@@ -1133,6 +1137,7 @@ pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
         fixed_cost: load_fixed_cost(&args.fixed_cost)?,
         generated_up_to_date: generated_up_to_date(),
         generated_fingerprint: generated_fingerprint(),
+        f32_accuracy: crate::f32_accuracy::measure(),
     };
     let list = targets(&data);
     let met = list.iter().filter(|t| t.met == Some(true)).count();
@@ -1154,6 +1159,29 @@ pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::f32_accuracy::F32Errors;
+
+    #[test]
+    fn report_has_the_f32_accuracy_section_with_measurements_and_bounds() {
+        let text = render(&fixture());
+        let section = text
+            .split("## f32 accuracy\n")
+            .nth(1)
+            .expect("f32 accuracy section");
+        let section = section.split("\n## ").next().unwrap_or(section);
+        assert!(
+            section.contains("| example motion | 1000 | 3.1e-7 | 1.2e-6 | 5.5e-7 | 3.6e-7 |"),
+            "{section}"
+        );
+        assert!(
+            section.contains("| 10000 | 3.4e-7 | 5.8e-7 | 1.7e-6 | 2.5e-6 |"),
+            "{section}"
+        );
+        assert!(
+            section.contains("| - | 1.5e-6 | 5.0e-6 | 1.0e-5 | 1.0e-5 |"),
+            "{section}"
+        );
+    }
 
     /// An estimates.json as criterion 0.8 writes it (shortened: the fields it has and we read).
     fn estimates_json(mean: f64, median: f64) -> String {
@@ -1235,6 +1263,22 @@ mod tests {
             fixed_cost: Err(PathBuf::from("target/fixed-cost.tsv")),
             generated_up_to_date: true,
             generated_fingerprint: "0123456789abcdef".into(),
+            f32_accuracy: F32Accuracy {
+                example: F32Errors {
+                    states: 1000,
+                    angle_abs: 3.1e-7,
+                    rate_rel: 1.2e-6,
+                    tau_complete_rel: 5.5e-7,
+                    tau_simplified_rel: 3.6e-7,
+                },
+                random: F32Errors {
+                    states: 10000,
+                    angle_abs: 3.4e-7,
+                    rate_rel: 5.8e-7,
+                    tau_complete_rel: 1.7e-6,
+                    tau_simplified_rel: 2.5e-6,
+                },
+            },
         }
     }
 

@@ -445,7 +445,11 @@ pub fn try_emit_function(
 ///
 /// # Panics
 /// Like [`emit_function`].
-pub fn emit_function_in(graph: &Graph, f: &Function, precision: Precision) -> (TokenStream, OpCounts) {
+pub fn emit_function_in(
+    graph: &Graph,
+    f: &Function,
+    precision: Precision,
+) -> (TokenStream, OpCounts) {
     match try_emit_function_in(graph, f, precision) {
         Ok(result) => result,
         Err(e) => panic!("emit_function: {e}"),
@@ -460,7 +464,10 @@ pub fn try_emit_function_in(
 ) -> Result<(TokenStream, OpCounts), EmitError> {
     let name = ident(&f.name, "function name", &f.name)?;
     let arg_names = check_args(f)?;
-    let return_type = retype(parse_type(&f.return_type, f)?.into_token_stream(), precision);
+    let return_type = retype(
+        parse_type(&f.return_type, f)?.into_token_stream(),
+        precision,
+    );
     let real = precision.ident();
 
     let roots = f.output.roots();
