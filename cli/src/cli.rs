@@ -11,8 +11,8 @@ use clap::{Args, Parser, Subcommand};
 
 use agile_wrist::RobotParams;
 use agile_wrist_codegen::{
-    ensure_file_contents, entry_points, generate, FileError, FileStatus, MathBackend, OpCounts,
-    Options, Update,
+    ensure_file_contents, entry_points, generate, generate_c, COptions, FileError, FileStatus,
+    MathBackend, OpCounts, Options, Precision, PrefixError, Update,
 };
 use agile_wrist_params::ParamsError;
 
@@ -39,7 +39,8 @@ pub enum Command {
     /// into the output folder and prints the summary (the full story in [`TORQUES_HELP`]).
     #[command(long_about = TORQUES_HELP)]
     Torques(TorquesArgs),
-    /// Generate straight-line Rust for a robot (what `agile-wrist-codegen` does from build.rs).
+    /// Generate straight-line Rust (what `agile-wrist-codegen` does from build.rs) or C99
+    /// (`--lang c`: DIR/<prefix>model.h and DIR/<prefix>model.c) for a robot.
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
     Ops(OpsArgs),
@@ -90,6 +91,33 @@ impl From<Math> for MathBackend {
     }
 }
 
+/// The language of the generated code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Lang {
+    /// One Rust file (a module body).
+    Rust,
+    /// A C99 header and source: `<prefix>model.h`, `<prefix>model.c`.
+    C,
+}
+
+/// The floating-point type of the generated code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PrecisionArg {
+    /// `f64` / `double`.
+    F64,
+    /// `f32` / `float` (constants rounded once from f64 at generation).
+    F32,
+}
+
+impl From<PrecisionArg> for Precision {
+    fn from(p: PrecisionArg) -> Self {
+        match p {
+            PrecisionArg::F64 => Precision::F64,
+            PrecisionArg::F32 => Precision::F32,
+        }
+    }
+}
+
 /// Arguments of `agile-wrist codegen`.
 #[derive(Clone, Debug, Args)]
 pub struct CodegenArgs {
@@ -97,12 +125,22 @@ pub struct CodegenArgs {
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
     /// The Rust file to write (rewritten only when its content changes), or `-` for stdout
-    /// (then only the code goes to stdout, the status line to stderr).
-    #[arg(long, value_name = "FILE.rs")]
+    /// (then only the code goes to stdout, the status line to stderr); with `--lang c`, the
+    /// folder that receives `<prefix>model.h` and `<prefix>model.c` (created if missing).
+    #[arg(long, value_name = "FILE.rs|DIR")]
     pub out: PathBuf,
-    /// Where `sqrt` and `atan2` come from.
+    /// Where `sqrt` and `atan2` come from (Rust only).
     #[arg(long, value_enum, default_value_t = Math::Std)]
     pub math: Math,
+    /// The language of the code.
+    #[arg(long, value_enum, default_value_t = Lang::Rust)]
+    pub lang: Lang,
+    /// The floating-point type of every number.
+    #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
+    pub precision: PrecisionArg,
+    /// Start of every public C name (`--lang c` only; a C identifier, default `aw_`).
+    #[arg(long, value_name = "PREFIX")]
+    pub prefix: Option<String>,
 }
 
 /// Arguments of `agile-wrist ops`.
@@ -210,6 +248,20 @@ pub enum CliError {
     /// The status line could not be written to stderr.
     #[error("cannot write to stderr: {0}")]
     Stderr(#[source] io::Error),
+    /// Options that do not go together.
+    #[error("{0}")]
+    Usage(String),
+    /// `--prefix` is not the start of a C identifier.
+    #[error(transparent)]
+    Prefix(#[from] PrefixError),
+    /// The folder of `--lang c --out DIR` could not be created.
+    #[error("cannot create the folder {}: {source}", path.display())]
+    OutDir {
+        /// The folder.
+        path: PathBuf,
+        /// What went wrong.
+        source: io::Error,
+    },
 }
 
 fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
@@ -263,11 +315,20 @@ pub fn run_codegen(
     stdout: &mut impl io::Write,
     stderr: &mut impl io::Write,
 ) -> Result<(), CliError> {
+    if args.lang == Lang::C {
+        return run_codegen_c(args, stdout);
+    }
+    if args.prefix.is_some() {
+        return Err(CliError::Usage(
+            "--prefix names C functions and types; use it with --lang c".into(),
+        ));
+    }
     let (params, _) = load_robot(args.robot.as_deref())?;
     let code = generate(
         &params,
         &Options {
             math: args.math.into(),
+            precision: args.precision.into(),
         },
     );
     if args.out.as_os_str() == "-" {
@@ -295,6 +356,47 @@ pub fn run_codegen(
             params.name
         ),
     )
+}
+
+/// `agile-wrist codegen --lang c`: writes `<prefix>model.h` and `<prefix>model.c` into the
+/// `--out` folder (each only when it changed).
+fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    if args.math != Math::Std {
+        return Err(CliError::Usage(
+            "--math chooses Rust's math functions; C code uses <math.h>".into(),
+        ));
+    }
+    if args.out.as_os_str() == "-" {
+        return Err(CliError::Usage(
+            "--lang c writes two files (header and source): give a folder with --out DIR".into(),
+        ));
+    }
+    let prefix = args.prefix.as_deref().unwrap_or(COptions::DEFAULT_PREFIX);
+    let options = COptions::new(args.precision.into(), prefix)?;
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    let (header, source) = generate_c(&params, &options);
+    std::fs::create_dir_all(&args.out).map_err(|source| CliError::OutDir {
+        path: args.out.clone(),
+        source,
+    })?;
+    let mut report = String::new();
+    for (name, text) in [
+        (options.header_name(), &header),
+        (options.source_name(), &source),
+    ] {
+        let path = args.out.join(name);
+        let verb = match ensure_file_contents(&path, text, Update::Write)? {
+            FileStatus::Unchanged => "unchanged",
+            FileStatus::Written => "wrote",
+        };
+        report.push_str(&format!(
+            "{verb} {} ({} lines, robot \"{}\")\n",
+            path.display(),
+            text.lines().count(),
+            params.name
+        ));
+    }
+    write_stdout(stdout, &report)
 }
 
 /// The operation counts of every entry point as an aligned table.

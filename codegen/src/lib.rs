@@ -3,6 +3,7 @@
 //! - [`expr`]: the symbolic engine (hash-consed DAG, rewrite rules, emission);
 //! - [`model`]: the model of docs/model.md sections 4-6 as symbolic expressions;
 //! - [`generate()`]: parameters in, formatted Rust source out (pure, no IO);
+//! - [`generate_c()`]: the same model as a C99 header and source (pure, no IO);
 //! - [`files`]: [`ensure_file_contents`], the one place that writes generated files.
 //!
 //! The robot description comes from `agile-wrist-params` (re-exported here). An integrator
@@ -19,9 +20,11 @@
 pub mod expr;
 pub mod files;
 pub mod generate;
+pub mod generate_c;
 pub mod model;
 
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
 pub use expr::{MathBackend, OpCounts, Precision};
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
 pub use generate::{entry_points, generate, model, output_types, EntryPoint, Model, Options};
+pub use generate_c::{generate_c, COptions, PrefixError};

@@ -114,9 +114,12 @@ fn angle_diff(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Largest `|single - reference| / max |reference|` over a group of three.
+/// Largest `|single - reference| / max |reference|` over a group of three; the absolute
+/// difference when the reference group is exactly zero (at rest), so that nothing is divided
+/// by zero and dropped as NaN.
 fn group_rel(single: [f32; 3], reference: [f64; 3]) -> f64 {
     let scale = reference.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let scale = if scale == 0.0 { 1.0 } else { scale };
     (0..3).fold(0.0_f64, |m, i| {
         m.max((f64::from(single[i]) - reference[i]).abs() / scale)
     })

@@ -7,8 +7,10 @@
 //! - [`exact`]: `cos`/`sin` exact at multiples of `pi/12`, constant 3x3 matrix helpers.
 //! - [`sym`]: [`Builder`], [`Expr`], [`Vec3`], [`Mat3`] with operators, for model code.
 //! - [`emit`]: dead-code elimination, operation counts and emission of functions.
+//! - [`emit_c`]: the same functions as C99.
 
 pub mod emit;
+pub mod emit_c;
 pub mod exact;
 pub mod graph;
 pub mod rules;

@@ -1,0 +1,412 @@
+//! The C99 backend: robot parameters in, a header and a source file out (pure, no IO).
+//!
+//! The functions are emitted from the same graph as the Rust code ([`crate::model`]), with the
+//! same operations in the same order ([`crate::expr::emit_c`]); the output structs are derived
+//! from the Rust output types ([`crate::output_types`]), so they have the same fields in the
+//! same order and the same layout as the `#[repr(C)]` Rust structs of that precision. Every
+//! public name starts with the prefix: functions `aw_kinematics`, types `aw_real`,
+//! `aw_Kinematics`, `aw_Validity` (the Rust type names, so that `aw_Kinematics` does not
+//! collide with the function `aw_kinematics`), and the include guard `AW_MODEL_H` (the prefix
+//! in capitals).
+
+use std::fmt::Write as _;
+
+use crate::expr::emit::Precision;
+use crate::expr::emit_c::{c_type, emit_c_function};
+use crate::generate::{model, output_types};
+use crate::RobotParams;
+
+/// How to generate C.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct COptions {
+    precision: Precision,
+    prefix: String,
+}
+
+/// Why a prefix cannot start C names.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum PrefixError {
+    /// Empty, or not `[A-Za-z_][A-Za-z0-9_]*`.
+    #[error(
+        "prefix `{0}` is not the start of a C identifier: use letters, digits and `_`, not \
+         starting with a digit, for example `aw_`"
+    )]
+    NotAnIdentifier(String),
+    /// Starts with `__` or `_` and a capital: names reserved for the C implementation.
+    #[error("prefix `{0}` starts with `__` or `_` and a capital letter, which C reserves")]
+    Reserved(String),
+}
+
+impl COptions {
+    /// The default prefix.
+    pub const DEFAULT_PREFIX: &'static str = "aw_";
+
+    /// Options with `prefix` (validated as the start of a C identifier).
+    pub fn new(precision: Precision, prefix: &str) -> Result<Self, PrefixError> {
+        let mut chars = prefix.chars();
+        let first_ok = chars
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+        if !first_ok
+            || !prefix
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            return Err(PrefixError::NotAnIdentifier(prefix.to_owned()));
+        }
+        let bytes = prefix.as_bytes();
+        if bytes[0] == b'_'
+            && bytes
+                .get(1)
+                .is_some_and(|&b| b == b'_' || b.is_ascii_uppercase())
+        {
+            return Err(PrefixError::Reserved(prefix.to_owned()));
+        }
+        Ok(Self {
+            precision,
+            prefix: prefix.to_owned(),
+        })
+    }
+
+    /// The precision of every number.
+    pub fn precision(&self) -> Precision {
+        self.precision
+    }
+
+    /// The prefix of every public name.
+    pub fn prefix(&self) -> &str {
+        &self.prefix
+    }
+
+    /// File name of the header: `<prefix>model.h`.
+    pub fn header_name(&self) -> String {
+        format!("{}model.h", self.prefix)
+    }
+
+    /// File name of the source: `<prefix>model.c`.
+    pub fn source_name(&self) -> String {
+        format!("{}model.c", self.prefix)
+    }
+}
+
+impl Default for COptions {
+    /// `f64`, prefix `aw_`.
+    fn default() -> Self {
+        Self {
+            precision: Precision::F64,
+            prefix: Self::DEFAULT_PREFIX.to_owned(),
+        }
+    }
+}
+
+/// One field of an output struct, from the Rust type.
+struct CField {
+    name: String,
+    doc: String,
+    /// `None` for a number, `Some(n)` for an array of n numbers.
+    len: Option<String>,
+    /// The Rust struct type of a nested struct.
+    struct_type: Option<String>,
+}
+
+struct CStruct {
+    name: String,
+    doc: String,
+    fields: Vec<CField>,
+}
+
+fn doc_of(attrs: &[syn::Attribute]) -> String {
+    let lines: Vec<String> = attrs
+        .iter()
+        .filter_map(|a| match &a.meta {
+            syn::Meta::NameValue(nv) if nv.path.is_ident("doc") => match &nv.value {
+                syn::Expr::Lit(syn::ExprLit {
+                    lit: syn::Lit::Str(s),
+                    ..
+                }) => Some(s.value().trim().to_owned()),
+                _ => None,
+            },
+            _ => None,
+        })
+        .collect();
+    plain(&lines.join(" "))
+}
+
+/// Rustdoc escapes removed, and nothing that would end a C comment.
+fn plain(text: &str) -> String {
+    text.replace("\\[", "[")
+        .replace("\\]", "]")
+        .replace("*/", "* /")
+}
+
+/// The output structs, in the order of the Rust file.
+fn c_structs() -> Vec<CStruct> {
+    // The tokens are built by this crate: failing to parse them is a generator bug.
+    let file: syn::File = syn::parse2(output_types())
+        .unwrap_or_else(|e| panic!("generator produced invalid output types: {e}"));
+    let mut structs = Vec::new();
+    for item in file.items {
+        let syn::Item::Struct(s) = item else { continue };
+        let fields = s
+            .fields
+            .iter()
+            .map(|field| {
+                let name = field
+                    .ident
+                    .as_ref()
+                    .map(ToString::to_string)
+                    .unwrap_or_else(|| panic!("output type {} has an unnamed field", s.ident));
+                let (len, struct_type) = match &field.ty {
+                    syn::Type::Array(a) => {
+                        let len = &a.len;
+                        (Some(quote::quote!(#len).to_string()), None)
+                    }
+                    syn::Type::Path(p) if p.path.is_ident("f64") => (None, None),
+                    syn::Type::Path(p) => {
+                        let last = p.path.segments.last().map(|s| s.ident.to_string());
+                        (None, last)
+                    }
+                    other => panic!(
+                        "output type {}: field {name} has a type the C backend does not know: {}",
+                        s.ident,
+                        quote::quote!(#other)
+                    ),
+                };
+                CField {
+                    name,
+                    doc: doc_of(&field.attrs),
+                    len,
+                    struct_type,
+                }
+            })
+            .collect();
+        structs.push(CStruct {
+            name: s.ident.to_string(),
+            doc: doc_of(&s.attrs),
+            fields,
+        });
+    }
+    structs
+}
+
+/// Wraps `text` into ` * ` comment lines of at most about 96 characters.
+fn comment_lines(text: &str, indent: &str) -> String {
+    let mut out = String::new();
+    for paragraph in text.split("\n\n") {
+        let mut line = String::new();
+        for word in paragraph.split_whitespace() {
+            if !line.is_empty() && line.len() + word.len() + 1 > 92 {
+                let _ = writeln!(out, "{indent} * {line}");
+                line.clear();
+            }
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+        if !line.is_empty() {
+            let _ = writeln!(out, "{indent} * {line}");
+        }
+        let _ = writeln!(out, "{indent} *");
+    }
+    // No trailing empty comment line.
+    if out.ends_with(&format!("{indent} *\n")) {
+        out.truncate(out.len() - indent.len() - 3);
+    }
+    out
+}
+
+/// The C header and source (`(<prefix>model.h, <prefix>model.c)`) of every entry point of the
+/// model for `params`: pure, deterministic, no IO.
+pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) {
+    let m = model(params);
+    let prefix = options.prefix();
+    let real = format!("{prefix}real");
+    let guard = format!("{}MODEL_H", prefix.to_ascii_uppercase());
+    let c_real = c_type(options.precision());
+    let functions: Vec<_> = m
+        .functions
+        .iter()
+        .map(|f| {
+            emit_c_function(&m.graph, f, options.precision(), prefix, &real)
+                .unwrap_or_else(|e| panic!("C backend: {e}"))
+        })
+        .collect();
+
+    let banner = format!(
+        "/* @generated by agile-wrist-codegen {} from {} ({c_real}); do not edit.\n * Rebuilt by \
+         `agile-wrist codegen --lang c --precision {} --prefix {prefix} --out DIR`\n * (or \
+         `agile_wrist_codegen::generate_c`). */\n",
+        env!("CARGO_PKG_VERSION"),
+        plain(&params.name),
+        options.precision().rust_type(),
+    );
+
+    let mut h = banner.clone();
+    let _ = write!(
+        h,
+        "\n#ifndef {guard}\n#define {guard}\n\n/*\n{}\n */\n\n",
+        comment_lines(
+            &format!(
+                "Kinematics and inverse dynamics of the robot \"{name}\", a 3-RRR spherical parallel \
+                 wrist (docs/model.md sections 4-6): straight-line C99 functions of fixed cost, no allocation, no \
+                 static state, no branch, no loop; numbers are `{real}` ({c_real}).\n\n\
+                 Inputs: `r` is the platform orientation R = a_P0 as 9 numbers in row-major \
+                 order, r[3 i + j] = R[i][j] (row n of R is axis n of the platform frame in T0 \
+                 components); `w` [rad/s] and `e` [rad/s^2] are the angular velocity and \
+                 acceleration of the platform in T0 components. SI units throughout: angles in \
+                 rad within (-pi, pi], rates in rad/s, accelerations in rad/s^2, torques in N m, \
+                 powers in W. Per-leg arrays are in the order A, B, C.\n\n\
+                 The functions never fail: every result comes with the validity figures \
+                 (`{prefix}Validity`, or reach and rho_sq for inverse kinematics), from which the \
+                 caller decides whether it means anything (docs/model.md section 12): a leg \
+                 cannot reach when reach = rho^2 - D^2 < 0, is singular when rho^2 and D^2 = \
+                 rho^2 - reach are both below 1e-14 or when |det_z| < 1e-7; the mechanism is in a \
+                 parallel singularity when |det_k det_z[0] det_z[1] det_z[2]| < 1e-7. Inputs \
+                 must be finite and R a rotation (orthonormal within 1e-9, det +1); outside \
+                 these the numbers are meaningless (possibly NaN or infinite), never undefined \
+                 behaviour.\n\n\
+                 Contract: every pointer must be valid and non-null, the arrays of the stated \
+                 lengths; `out` may not overlap the inputs. Compile without floating-point \
+                 contraction or reassociation (the default of -std=c99 in gcc and clang; no \
+                 -ffast-math) to get exactly the operations of the Rust code.",
+                name = plain(&params.name),
+            ),
+            ""
+        )
+        .trim_end_matches('\n')
+    );
+    let _ = write!(
+        h,
+        "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n/** The number type: {c_real}. */\ntypedef {c_real} {real};\n"
+    );
+    for s in c_structs() {
+        let _ = write!(
+            h,
+            "\n/**\n{} */\ntypedef struct {prefix}{name} {{\n",
+            comment_lines(&s.doc, ""),
+            name = s.name
+        );
+        for field in &s.fields {
+            let ty = match &field.struct_type {
+                Some(t) => format!("{prefix}{t}"),
+                None => real.clone(),
+            };
+            let len = field
+                .len
+                .as_ref()
+                .map_or_else(String::new, |n| format!("[{n}]"));
+            let _ = writeln!(h, "    /** {} */\n    {ty} {}{len};", field.doc, field.name);
+        }
+        let _ = writeln!(h, "}} {prefix}{name};", name = s.name);
+    }
+    for (f, c) in m.functions.iter().zip(&functions) {
+        let mut doc = plain(&f.doc);
+        doc.push_str("\n\n");
+        for a in &f.args {
+            let _ = write!(doc, "`{}`: {}. ", a.name, plain(&a.doc).replace('`', ""));
+        }
+        let _ = write!(
+            doc,
+            "`out`: the result.\n\nOperation count: {} ({} arithmetic).",
+            c.ops,
+            c.ops.arithmetic()
+        );
+        let _ = write!(
+            h,
+            "\n/**\n{} */\n{};\n",
+            comment_lines(&doc, ""),
+            c.prototype
+        );
+    }
+    let _ = write!(
+        h,
+        "\n#ifdef __cplusplus\n}}\n#endif\n\n#endif /* {guard} */\n"
+    );
+
+    let mut c = banner;
+    let _ = writeln!(
+        c,
+        "\n#include <math.h>\n\n#include \"{}\"",
+        options.header_name()
+    );
+    for f in &functions {
+        c.push('\n');
+        c.push_str(&f.definition);
+    }
+    (h, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prefixes_must_start_c_identifiers() {
+        for good in ["aw_", "x", "_a", "robot2_", "A_"] {
+            assert!(COptions::new(Precision::F64, good).is_ok(), "{good}");
+        }
+        for bad in ["", "2x", "a-b", "a b", "é_", "aw;"] {
+            assert!(
+                matches!(
+                    COptions::new(Precision::F64, bad),
+                    Err(PrefixError::NotAnIdentifier(_))
+                ),
+                "{bad}"
+            );
+        }
+        for reserved in ["__x", "_X"] {
+            assert!(matches!(
+                COptions::new(Precision::F64, reserved),
+                Err(PrefixError::Reserved(_))
+            ));
+        }
+    }
+
+    #[test]
+    fn every_public_name_starts_with_the_prefix() {
+        let options = COptions::new(Precision::F32, "rb_").unwrap();
+        let (h, c) = generate_c(&RobotParams::agile_wrist(), &options);
+        assert!(h.contains("typedef float rb_real;"), "{h}");
+        assert!(h.contains("#ifndef RB_MODEL_H"));
+        assert!(c.contains("#include \"rb_model.h\""));
+        for name in [
+            "void rb_inverse_kinematics(const rb_real r[9], rb_InverseKinematics *out);",
+            "void rb_kinematics(const rb_real r[9], const rb_real w[3], const rb_real e[3], rb_Kinematics *out);",
+            "void rb_inverse_dynamics_complete(const rb_real r[9], const rb_real w[3], const rb_real e[3], rb_Dynamics *out);",
+            "void rb_inverse_dynamics_simplified(",
+            "} rb_Validity;",
+            "    rb_Validity validity;",
+        ] {
+            assert!(h.contains(name), "{name} missing from\n{h}");
+        }
+        // Typedef, struct, function and macro names: each starts with the prefix.
+        for line in h.lines() {
+            for start in ["typedef ", "} ", "void ", "#define "] {
+                if let Some(rest) = line.strip_prefix(start) {
+                    let rest = rest.trim_start_matches("struct ");
+                    let rest = rest.split_whitespace().last().unwrap_or("");
+                    let name = if start == "void " || start == "#define " {
+                        line[start.len()..].split(['(', ' ']).next().unwrap_or("")
+                    } else {
+                        rest.trim_end_matches([';', '{'])
+                    };
+                    if !name.is_empty() {
+                        assert!(
+                            name.starts_with("rb_") || name.starts_with("RB_"),
+                            "`{name}` in `{line}`"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(!c.contains("double") && !h.contains("double"));
+    }
+
+    #[test]
+    fn c_output_is_deterministic() {
+        let options = COptions::default();
+        let params = RobotParams::agile_wrist();
+        assert_eq!(generate_c(&params, &options), generate_c(&params, &options));
+    }
+}

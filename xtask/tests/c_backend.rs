@@ -1,0 +1,414 @@
+//! The C99 backend (`agile-wrist codegen --lang c`), compiled by the system C compiler with
+//! `-std=c99 -Wall -Wextra -Werror -pedantic` (and `-Wdouble-promotion -Wconversion`) at `-O0`
+//! and `-O2`, in both precisions, and run through a harness that reads states on stdin and
+//! prints every output of every entry point:
+//!
+//! - every output equals, bit for bit, the expression graph evaluated in the same precision
+//!   (the operations of the Rust code, in the same order), for every entry point the model has;
+//! - the angles, rates, torques and powers agree with the `f64` reference within 1e-12
+//!   (`f64`, relative to the group) or within the documented `f32` bounds
+//!   (`xtask::f32_accuracy`).
+//!
+//! Without a C compiler (`$CC`, else `cc`), the test fails when `CI=true` and is skipped with a
+//! message otherwise.
+
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use agile_wrist::generated::row_major;
+use agile_wrist::{reference, DynamicModel, PlatformMotion, RobotParams};
+use agile_wrist_codegen::expr::{Function, Graph, Node, NodeId, Output};
+use agile_wrist_codegen::{generate_c, model, COptions, Precision};
+use xtask::f32_accuracy::{self, ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND};
+
+/// Relative tolerance of the f64 C code against the reference (docs/model.md section 9).
+const F64_TOL: f64 = 1e-12;
+
+/// Random regular states per precision (on top of the 1,000 instants of the example motion).
+const RANDOM: usize = 2000;
+
+const WARNINGS: [&str; 8] = [
+    "-std=c99",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+    "-Wdouble-promotion",
+    "-Wconversion",
+    "-Wshadow",
+];
+
+/// The C compiler, or `None` (skip) outside CI; fails in CI.
+fn compiler() -> Option<String> {
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
+    let found = Command::new(&cc)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if found {
+        return Some(cc);
+    }
+    let in_ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
+    assert!(
+        !in_ci,
+        "no C compiler: `{cc} --version` failed. CI needs one to test the C backend \
+         (.ci/run installs gcc when `cc` is missing)"
+    );
+    eprintln!("SKIPPED: no C compiler (`{cc} --version` failed); set CC or install gcc");
+    None
+}
+
+/// Every number of an output with its C lvalue below `place`, in order.
+fn leaves(output: &Output, place: &str, out: &mut Vec<(String, NodeId)>) {
+    match output {
+        Output::Scalar(id) => out.push((place.to_string(), *id)),
+        Output::Array(ids) => {
+            for (i, &id) in ids.iter().enumerate() {
+                out.push((format!("{place}[{i}]"), id));
+            }
+        }
+        Output::List(items) | Output::Tuple(items) => {
+            for (i, item) in items.iter().enumerate() {
+                leaves(item, &format!("{place}[{i}]"), out);
+            }
+        }
+        Output::Struct { fields, .. } => {
+            for (name, item) in fields {
+                let sub = if place.is_empty() {
+                    name.clone()
+                } else {
+                    format!("{place}.{name}")
+                };
+                leaves(item, &sub, out);
+            }
+        }
+    }
+}
+
+/// The arguments of all functions by name, in order of first appearance, with their lengths.
+fn all_args(functions: &[Function]) -> Vec<(String, usize)> {
+    let mut args: Vec<(String, usize)> = Vec::new();
+    for f in functions {
+        for a in &f.args {
+            if !args.iter().any(|(n, _)| *n == a.name) {
+                args.push((a.name.clone(), a.len));
+            }
+        }
+    }
+    args
+}
+
+/// A harness that reads the arguments (all of [`all_args`]) of one state per line and prints
+/// every leaf of every function on one line, `%.17g` (exact for double and float).
+fn harness(functions: &[Function], prefix: &str, header: &str) -> String {
+    let args = all_args(functions);
+    let total: usize = args.iter().map(|(_, n)| n).sum();
+    let mut c = format!(
+        "#include <stdio.h>\n#include \"{header}\"\n\nint main(void)\n{{\n    double in[{total}];\n    \
+         for (;;) {{\n        int i;\n        for (i = 0; i < {total}; i++) {{\n            if \
+         (scanf(\"%lf\", &in[i]) != 1) {{\n                return 0;\n            }}\n        }}\n        {{\n"
+    );
+    let mut offset = 0;
+    for (name, len) in &args {
+        let _ = writeln!(
+            c,
+            "            {prefix}real {name}[{len}];\n            for (i = 0; i < {len}; i++) {{ {name}[i] = ({prefix}real)in[{offset} + i]; }}"
+        );
+        offset += len;
+    }
+    for f in functions {
+        let names: Vec<&str> = f.args.iter().map(|a| a.name.as_str()).collect();
+        let _ = writeln!(
+            c,
+            "            {{\n                {prefix}{ty} out;\n                {prefix}{name}({args}, &out);",
+            ty = f.return_type,
+            name = f.name,
+            args = names.join(", ")
+        );
+        let mut l = Vec::new();
+        leaves(&f.output, "", &mut l);
+        for (place, _) in l {
+            let _ = writeln!(
+                c,
+                "                printf(\" %.17g\", (double)out.{place});"
+            );
+        }
+        c.push_str("            }\n");
+    }
+    c.push_str("            printf(\"\\n\");\n        }\n    }\n}\n");
+    c
+}
+
+/// The graph evaluated in f32: constants rounded once from f64, `f32` operations.
+fn eval_f32(graph: &Graph, args: &[&[f32]]) -> Vec<f32> {
+    let mut v: Vec<f32> = Vec::with_capacity(graph.len());
+    for node in graph.nodes() {
+        let x = match *node {
+            Node::Const(c) => c.value() as f32,
+            Node::Input { arg, index } => args[usize::from(arg)][usize::from(index)],
+            Node::Add(a, b) => v[a.index()] + v[b.index()],
+            Node::Sub(a, b) => v[a.index()] - v[b.index()],
+            Node::Mul(a, b) => v[a.index()] * v[b.index()],
+            Node::Div(a, b) => v[a.index()] / v[b.index()],
+            Node::Neg(a) => -v[a.index()],
+            Node::Sqrt(a) => v[a.index()].sqrt(),
+            Node::Atan2(y, x) => v[y.index()].atan2(v[x.index()]),
+        };
+        v.push(x);
+    }
+    v
+}
+
+/// The inputs of a state by argument name (R row-major, w, e).
+fn inputs(m: &PlatformMotion) -> HashMap<&'static str, Vec<f64>> {
+    let w: [f64; 3] = m.w.into();
+    let e: [f64; 3] = m.e.into();
+    HashMap::from([
+        ("r", row_major(&m.r).to_vec()),
+        ("w", w.to_vec()),
+        ("e", e.to_vec()),
+    ])
+}
+
+fn compile(cc: &str, dir: &Path, opt: &str, exe: &str, source: &str) {
+    let status = Command::new(cc)
+        .args(WARNINGS)
+        .arg(opt)
+        .args(["harness.c", source, "-lm", "-o", exe])
+        .current_dir(dir)
+        .output()
+        .expect("run the C compiler");
+    assert!(
+        status.status.success(),
+        "{cc} {} {opt} failed:\n{}",
+        WARNINGS.join(" "),
+        String::from_utf8_lossy(&status.stderr)
+    );
+}
+
+fn run(dir: &Path, exe: &str, input: &str) -> Vec<Vec<f64>> {
+    let mut child = Command::new(dir.join(exe))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("run the harness");
+    let mut stdin = child.stdin.take().expect("stdin");
+    let input = input.to_string();
+    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
+    let out = child.wait_with_output().expect("harness output");
+    writer.join().expect("writer").expect("write states");
+    assert!(out.status.success(), "harness failed");
+    String::from_utf8(out.stdout)
+        .expect("utf-8")
+        .lines()
+        .map(|line| {
+            line.split_whitespace()
+                .map(|x| x.parse::<f64>().unwrap_or_else(|_| panic!("number: {x}")))
+                .collect()
+        })
+        .collect()
+}
+
+fn angle_diff(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(2.0 * PI);
+    if d > PI {
+        d - 2.0 * PI
+    } else {
+        d
+    }
+}
+
+/// Tolerances against the reference: (angles absolute, rates relative, torques relative).
+fn tolerances(precision: Precision) -> (f64, f64, f64) {
+    match precision {
+        Precision::F64 => (F64_TOL, F64_TOL, F64_TOL),
+        Precision::F32 => (ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND),
+    }
+}
+
+/// Compares the named outputs of one function with the reference at state `m`.
+fn check_reference(
+    name: &str,
+    values: &HashMap<String, f64>,
+    m: &PlatformMotion,
+    precision: Precision,
+) {
+    let params = RobotParams::agile_wrist();
+    let (angle_tol, rate_tol, torque_tol) = tolerances(precision);
+    let group = |field: &str| -> [f64; 3] { [0, 1, 2].map(|i| values[&format!("{field}[{i}]")]) };
+    let check_group = |what: &str, got: [f64; 3], want: [f64; 3], tol: f64| {
+        let scale = want.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+        for leg in 0..3 {
+            // Relative to the group; absolute when the whole group is exactly zero (at rest).
+            let diff = (got[leg] - want[leg]).abs();
+            let err = if scale == 0.0 { diff } else { diff / scale };
+            assert!(
+                err <= tol,
+                "{precision:?} {name}.{what}[{leg}]: C {}, reference {}, relative error {err:e} > {tol:e}\nstate: {m:?}",
+                got[leg],
+                want[leg]
+            );
+        }
+    };
+    let check_angles = |what: &str, got: [f64; 3], want: [f64; 3]| {
+        for leg in 0..3 {
+            let d = angle_diff(got[leg], want[leg]).abs();
+            let tol = angle_tol * want[leg].abs().max(1.0);
+            assert!(
+                d <= tol,
+                "{precision:?} {name}.{what}[{leg}]: C {}, reference {}, difference {d:e} > {tol:e}\nstate: {m:?}",
+                got[leg],
+                want[leg]
+            );
+        }
+    };
+    match name {
+        "inverse_kinematics" => {
+            let a = reference::inverse_kinematics(&params, &m.r)
+                .expect("regular")
+                .angles();
+            check_angles("phi10", group("phi10"), a.phi10);
+            check_angles("phi21", group("phi21"), a.phi21);
+            check_angles("phi32", group("phi32"), a.phi32);
+        }
+        "kinematics" => {
+            let k = reference::kinematics(&params, m).expect("regular").joints();
+            check_angles("phi10", group("phi10"), k.angles.phi10);
+            check_angles("phi21", group("phi21"), k.angles.phi21);
+            check_angles("phi32", group("phi32"), k.angles.phi32);
+            for (j, joint) in ["10", "21", "32"].iter().enumerate() {
+                check_group(
+                    &format!("omega{joint}"),
+                    group(&format!("omega{joint}")),
+                    k.omega[j],
+                    rate_tol,
+                );
+                check_group(
+                    &format!("epsilon{joint}"),
+                    group(&format!("epsilon{joint}")),
+                    k.epsilon[j],
+                    rate_tol,
+                );
+            }
+        }
+        "inverse_dynamics_complete" | "inverse_dynamics_simplified" => {
+            let model = if name.ends_with("complete") {
+                DynamicModel::Complete
+            } else {
+                DynamicModel::Simplified
+            };
+            let d = reference::inverse_dynamics(&params, m, model).expect("regular");
+            check_group("tau", group("tau"), d.tau.into(), torque_tol);
+            check_group("omega10", group("omega10"), d.omega10.into(), rate_tol);
+            if precision == Precision::F64 {
+                check_group("power", group("power"), d.power.into(), F64_TOL);
+            }
+        }
+        // An entry point added later is still checked against the graph above.
+        _ => {}
+    }
+}
+
+fn check_precision(precision: Precision) {
+    let Some(cc) = compiler() else { return };
+    let params = RobotParams::agile_wrist();
+    let options = COptions::new(precision, "aw_").expect("valid prefix");
+    let (header, source) = generate_c(&params, &options);
+    let m = model(&params);
+    let dir = tempfile::tempdir().expect("temporary folder");
+    std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
+    std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");
+    let harness_text = harness(&m.functions, "aw_", &options.header_name());
+    std::fs::write(dir.path().join("harness.c"), &harness_text).expect("write harness");
+    let source_name = options.source_name();
+    compile(&cc, dir.path(), "-O0", "harness-O0", &source_name);
+    compile(&cc, dir.path(), "-O2", "harness-O2", &source_name);
+
+    let mut states = f32_accuracy::example_states();
+    states.extend(f32_accuracy::random_states(RANDOM, 0xc0de));
+    let args = all_args(&m.functions);
+    let mut input = String::new();
+    for s in &states {
+        let values = inputs(s);
+        for (name, len) in &args {
+            let v = &values[name.as_str()];
+            assert_eq!(v.len(), *len, "argument {name}");
+            for x in v {
+                let _ = write!(input, "{x:?} ");
+            }
+        }
+        input.push('\n');
+    }
+    let o0 = run(dir.path(), "harness-O0", &input);
+    let o2 = run(dir.path(), "harness-O2", &input);
+    assert_eq!(o0.len(), states.len(), "one line per state");
+    assert!(o0 == o2, "{precision:?}: -O0 and -O2 builds differ");
+
+    // One graph holds every entry point, and input nodes name arguments by position: every
+    // function's arguments are a prefix of the union, so the graph is evaluated once per state.
+    for f in &m.functions {
+        let names: Vec<&str> = f.args.iter().map(|a| a.name.as_str()).collect();
+        let prefix: Vec<&str> = args[..names.len()]
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .collect();
+        assert_eq!(names, prefix, "arguments of {}", f.name);
+    }
+    for (s, line) in states.iter().zip(&o2) {
+        let values = inputs(s);
+        let fargs: Vec<Vec<f64>> = args
+            .iter()
+            .map(|(name, _)| values[name.as_str()].clone())
+            .collect();
+        let expected: Vec<f64> = match precision {
+            Precision::F64 => {
+                let refs: Vec<&[f64]> = fargs.iter().map(Vec::as_slice).collect();
+                m.graph.eval(&refs)
+            }
+            Precision::F32 => {
+                let single: Vec<Vec<f32>> = fargs
+                    .iter()
+                    .map(|a| a.iter().map(|&x| x as f32).collect())
+                    .collect();
+                let refs: Vec<&[f32]> = single.iter().map(Vec::as_slice).collect();
+                eval_f32(&m.graph, &refs)
+                    .into_iter()
+                    .map(f64::from)
+                    .collect()
+            }
+        };
+        let mut column = 0;
+        for f in &m.functions {
+            let mut l = Vec::new();
+            leaves(&f.output, "", &mut l);
+            let mut named = HashMap::new();
+            for (place, id) in l {
+                let got = line[column];
+                let want = expected[id.index()];
+                assert!(
+                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                    "{precision:?} {}.{place}: C {got:e}, graph {want:e}\nstate: {s:?}",
+                    f.name
+                );
+                named.insert(place, got);
+                column += 1;
+            }
+            check_reference(&f.name, &named, s, precision);
+        }
+        assert_eq!(column, line.len(), "every printed number is checked");
+    }
+}
+
+#[test]
+fn c_backend_f64_compiles_cleanly_and_matches_the_graph_and_the_reference() {
+    check_precision(Precision::F64);
+}
+
+#[test]
+fn c_backend_f32_compiles_cleanly_and_matches_the_graph_and_the_f32_bounds() {
+    check_precision(Precision::F32);
+}
