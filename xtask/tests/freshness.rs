@@ -40,6 +40,7 @@ fn the_checked_in_set_covers_the_generated_crate_in_both_precisions_and_both_rob
     for expected in [
         "generated/src/agile_wrist.rs",
         "generated/src/agile_wrist_f32.rs",
+        "capi/include/agile_wrist.h",
         "robots/agile-wrist.toml",
         "robots/non-orthogonal.toml",
     ] {
