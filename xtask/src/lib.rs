@@ -8,5 +8,6 @@
 //! `scripts/fixed-cost.sh`.
 
 pub mod checked_in;
+pub mod cost_facts;
 pub mod f32_accuracy;
 pub mod report;

@@ -24,6 +24,7 @@ use serde_json::Value;
 use agile_wrist_codegen::{entry_points, EntryPoint, OpCounts, RobotParams};
 
 use crate::checked_in;
+use crate::cost_facts::{parse_cost_facts, CostFacts};
 use crate::f32_accuracy::F32Accuracy;
 
 /// Default `--criterion-dir`: where `cargo bench` saves criterion's results.
@@ -88,6 +89,10 @@ pub struct ReportArgs {
     /// when the file is missing.
     #[arg(long, value_name = "FILE.tsv", default_value = DEFAULT_FIXED_COST)]
     pub fixed_cost: PathBuf,
+    /// Code sizes and stack frames written by scripts/cost-facts.sh; the report says how to
+    /// make them when the file is missing.
+    #[arg(long, value_name = "FILE.tsv", default_value = crate::cost_facts::DEFAULT_COST_FACTS)]
+    pub cost_facts: PathBuf,
 }
 
 /// One criterion benchmark the report reads.
@@ -405,6 +410,8 @@ pub struct ReportData {
     pub generated_fingerprint: String,
     /// Errors of the `f32` generated code against the reference.
     pub f32_accuracy: F32Accuracy,
+    /// Code sizes and stack frames, or the file that was looked for.
+    pub cost_facts: Result<CostFacts, PathBuf>,
 }
 
 impl ReportData {
@@ -518,6 +525,10 @@ pub fn render(data: &ReportData) -> String {
     render_wrapper(&mut md, data);
     render_fixed_cost(&mut md, &data.fixed_cost, &data.generated_fingerprint);
     md.push_str(&crate::f32_accuracy::render_section(&data.f32_accuracy));
+    md.push_str(&crate::cost_facts::render_section(
+        &data.cost_facts,
+        &data.entry_points,
+    ));
     render_estimates(&mut md, data);
     render_method(&mut md);
     md
@@ -921,6 +932,9 @@ fn render_method(md: &mut String) {
 /// Why the report could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
+    /// The cost-facts table exists but cannot be read or parsed.
+    #[error("{0}")]
+    CostFacts(String),
     /// Criterion has not saved (all) the estimates the report needs.
     #[error(
         "no saved criterion estimates for {} in {}: run {} first (or `cargo bench -p agile-wrist` for all \
@@ -1004,6 +1018,20 @@ pub fn load_timings(
         });
     }
     Ok((timings, newest))
+}
+
+/// Reads the cost-facts table; `Err(path)` inside `Ok` when the file does not exist.
+pub fn load_cost_facts(path: &Path) -> Result<Result<CostFacts, PathBuf>, ReportError> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => parse_cost_facts(&text)
+            .map(Ok)
+            .map_err(|e| ReportError::CostFacts(e.to_string())),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Err(path.to_path_buf())),
+        Err(e) => Err(ReportError::CostFacts(format!(
+            "cannot read {}: {e}",
+            path.display()
+        ))),
+    }
 }
 
 /// Reads the fixed-cost table; `Err(path)` inside `Ok` when the file does not exist.
@@ -1138,6 +1166,7 @@ pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
         generated_up_to_date: generated_up_to_date(),
         generated_fingerprint: generated_fingerprint(),
         f32_accuracy: crate::f32_accuracy::measure(),
+        cost_facts: load_cost_facts(&args.cost_facts)?,
     };
     let list = targets(&data);
     let met = list.iter().filter(|t| t.met == Some(true)).count();
@@ -1263,6 +1292,7 @@ mod tests {
             fixed_cost: Err(PathBuf::from("target/fixed-cost.tsv")),
             generated_up_to_date: true,
             generated_fingerprint: "0123456789abcdef".into(),
+            cost_facts: Err(PathBuf::from("target/cost-facts.tsv")),
             f32_accuracy: F32Accuracy {
                 example: F32Errors {
                     states: 1000,
