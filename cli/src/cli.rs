@@ -40,7 +40,7 @@ pub enum Command {
     #[command(long_about = TORQUES_HELP)]
     Torques(TorquesArgs),
     /// Generate straight-line Rust (what `agile-wrist-codegen` does from build.rs) or C99
-    /// (`--lang c`: DIR/<prefix>model.h and DIR/<prefix>model.c) for a robot.
+    /// (`--lang c`: `DIR/<prefix>model.h` and `DIR/<prefix>model.c`) for a robot.
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
     Ops(OpsArgs),

@@ -63,7 +63,7 @@ pub struct Model {
 
 /// The model of `params` (graph and entry points), for backends other than [`generate`]
 /// (the C backend, tests that evaluate the graph).
-pub fn model(params: &RobotParams) -> Model {
+pub fn model_for(params: &RobotParams) -> Model {
     build_model(params)
 }
 

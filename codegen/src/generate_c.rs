@@ -1,6 +1,6 @@
 //! The C99 backend: robot parameters in, a header and a source file out (pure, no IO).
 //!
-//! The functions are emitted from the same graph as the Rust code ([`crate::model`]), with the
+//! The functions are emitted from the same graph as the Rust code ([`crate::model_for`]), with the
 //! same operations in the same order ([`crate::expr::emit_c`]); the output structs are derived
 //! from the Rust output types ([`crate::output_types`]), so they have the same fields in the
 //! same order and the same layout as the `#[repr(C)]` Rust structs of that precision. Every
@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 
 use crate::expr::emit::Precision;
 use crate::expr::emit_c::{c_type, emit_c_function};
-use crate::generate::{model, output_types};
+use crate::generate::{model_for, output_types};
 use crate::RobotParams;
 
 /// How to generate C.
@@ -219,7 +219,7 @@ fn comment_lines(text: &str, indent: &str) -> String {
 /// The C header and source (`(<prefix>model.h, <prefix>model.c)`) of every entry point of the
 /// model for `params`: pure, deterministic, no IO.
 pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) {
-    let m = model(params);
+    let m = model_for(params);
     let prefix = options.prefix();
     let real = format!("{prefix}real");
     let guard = format!("{}MODEL_H", prefix.to_ascii_uppercase());

@@ -26,5 +26,5 @@ pub mod model;
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
 pub use expr::{MathBackend, OpCounts, Precision};
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
-pub use generate::{entry_points, generate, model, output_types, EntryPoint, Model, Options};
+pub use generate::{entry_points, generate, model_for, output_types, EntryPoint, Model, Options};
 pub use generate_c::{generate_c, COptions, PrefixError};

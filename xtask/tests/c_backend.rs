@@ -22,7 +22,7 @@ use std::process::{Command, Stdio};
 use agile_wrist::generated::row_major;
 use agile_wrist::{reference, DynamicModel, PlatformMotion, RobotParams};
 use agile_wrist_codegen::expr::{Function, Graph, Node, NodeId, Output};
-use agile_wrist_codegen::{generate_c, model, COptions, Precision};
+use agile_wrist_codegen::{generate_c, model_for, COptions, Precision};
 use xtask::f32_accuracy::{self, ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND};
 
 /// Relative tolerance of the f64 C code against the reference (docs/model.md section 9).
@@ -318,7 +318,7 @@ fn check_precision(precision: Precision) {
     let params = RobotParams::agile_wrist();
     let options = COptions::new(precision, "aw_").expect("valid prefix");
     let (header, source) = generate_c(&params, &options);
-    let m = model(&params);
+    let m = model_for(&params);
     let dir = tempfile::tempdir().expect("temporary folder");
     std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
     std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");
