@@ -229,11 +229,13 @@ impl<'g> LegPosition<'g> {
 /// 4e292, or infinite (for `a + pi >= 2`). Then `2 pi / (1 + X)` is exactly `2 pi` for
 /// `a = -pi`, giving `-pi + 2 pi = pi` exactly, and at most 1.6e-292 otherwise, which leaves
 /// any `a` with `|a| > 1` unchanged when added (and is exactly 0 when X is infinite). NaN
-/// stays NaN. Cost: three additions, one multiplication and one division.
+/// stays NaN. Cost: three additions, one multiplication and one division. In `f32` code the
+/// factor is 2^127 (`emit::SATURATION`, `emit::f32_constant`) and the same holds with f32's
+/// ulp of pi, 2.4e-7.
 fn angle<'g>(y: Expr<'g>, x: Expr<'g>) -> Expr<'g> {
     use core::f64::consts::PI;
     let a = y.atan2(x);
-    a + (2.0 * PI) / (1.0 + 2f64.powi(1023) * (a + PI))
+    a + (2.0 * PI) / (1.0 + crate::expr::emit::SATURATION * (a + PI))
 }
 
 /// Joint angles \[rad\] in (-pi, pi] of one leg, by atan2 of the algebraic sines and

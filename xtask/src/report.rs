@@ -24,6 +24,8 @@ use serde_json::Value;
 use agile_wrist_codegen::{entry_points, EntryPoint, OpCounts, RobotParams};
 
 use crate::checked_in;
+use crate::cost_facts::{parse_cost_facts, CostFacts};
+use crate::f32_accuracy::F32Accuracy;
 
 /// Default `--criterion-dir`: where `cargo bench` saves criterion's results.
 pub const DEFAULT_CRITERION_DIR: &str = "target/criterion";
@@ -87,6 +89,10 @@ pub struct ReportArgs {
     /// when the file is missing.
     #[arg(long, value_name = "FILE.tsv", default_value = DEFAULT_FIXED_COST)]
     pub fixed_cost: PathBuf,
+    /// Code sizes and stack frames written by scripts/cost-facts.sh; the report says how to
+    /// make them when the file is missing.
+    #[arg(long, value_name = "FILE.tsv", default_value = crate::cost_facts::DEFAULT_COST_FACTS)]
+    pub cost_facts: PathBuf,
 }
 
 /// One criterion benchmark the report reads.
@@ -443,6 +449,10 @@ pub struct ReportData {
     pub generated_up_to_date: bool,
     /// [`generated_fingerprint`] of this build.
     pub generated_fingerprint: String,
+    /// Errors of the `f32` generated code against the reference.
+    pub f32_accuracy: F32Accuracy,
+    /// Code sizes and stack frames, or the file that was looked for.
+    pub cost_facts: Result<CostFacts, PathBuf>,
 }
 
 impl ReportData {
@@ -555,6 +565,11 @@ pub fn render(data: &ReportData) -> String {
     render_example_motion(&mut md, data);
     render_wrapper(&mut md, data);
     render_fixed_cost(&mut md, &data.fixed_cost, &data.generated_fingerprint);
+    md.push_str(&crate::f32_accuracy::render_section(&data.f32_accuracy));
+    md.push_str(&crate::cost_facts::render_section(
+        &data.cost_facts,
+        &data.entry_points,
+    ));
     render_estimates(&mut md, data);
     render_method(&mut md);
     md
@@ -958,6 +973,9 @@ fn render_method(md: &mut String) {
 /// Why the report could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
+    /// The cost-facts table exists but cannot be read or parsed.
+    #[error("{0}")]
+    CostFacts(String),
     /// Criterion has not saved (all) the estimates the report needs.
     #[error(
         "no saved criterion estimates for {} in {}: run {} first (or `cargo bench -p agile-wrist` for all \
@@ -1044,6 +1062,20 @@ pub fn load_timings(
         });
     }
     Ok((timings, newest))
+}
+
+/// Reads the cost-facts table; `Err(path)` inside `Ok` when the file does not exist.
+pub fn load_cost_facts(path: &Path) -> Result<Result<CostFacts, PathBuf>, ReportError> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => parse_cost_facts(&text)
+            .map(Ok)
+            .map_err(|e| ReportError::CostFacts(e.to_string())),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Err(path.to_path_buf())),
+        Err(e) => Err(ReportError::CostFacts(format!(
+            "cannot read {}: {e}",
+            path.display()
+        ))),
+    }
 }
 
 /// Reads the fixed-cost table; `Err(path)` inside `Ok` when the file does not exist.
@@ -1177,6 +1209,8 @@ pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
         fixed_cost: load_fixed_cost(&args.fixed_cost)?,
         generated_up_to_date: generated_up_to_date(),
         generated_fingerprint: generated_fingerprint(),
+        f32_accuracy: crate::f32_accuracy::measure(),
+        cost_facts: load_cost_facts(&args.cost_facts)?,
     };
     let list = targets(&data);
     let met = list.iter().filter(|t| t.met == Some(true)).count();
@@ -1198,6 +1232,29 @@ pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::f32_accuracy::F32Errors;
+
+    #[test]
+    fn report_has_the_f32_accuracy_section_with_measurements_and_bounds() {
+        let text = render(&fixture());
+        let section = text
+            .split("## f32 accuracy\n")
+            .nth(1)
+            .expect("f32 accuracy section");
+        let section = section.split("\n## ").next().unwrap_or(section);
+        assert!(
+            section.contains("| example motion | 1000 | 3.1e-7 | 1.2e-6 | 5.5e-7 | 3.6e-7 |"),
+            "{section}"
+        );
+        assert!(
+            section.contains("| 10000 | 3.4e-7 | 5.8e-7 | 1.7e-6 | 2.5e-6 |"),
+            "{section}"
+        );
+        assert!(
+            section.contains("| - | 1.5e-6 | 5.0e-6 | 1.0e-5 | 1.0e-5 |"),
+            "{section}"
+        );
+    }
 
     /// An estimates.json as criterion 0.8 writes it (shortened: the fields it has and we read).
     fn estimates_json(mean: f64, median: f64) -> String {
@@ -1279,6 +1336,23 @@ mod tests {
             fixed_cost: Err(PathBuf::from("target/fixed-cost.tsv")),
             generated_up_to_date: true,
             generated_fingerprint: "0123456789abcdef".into(),
+            cost_facts: Err(PathBuf::from("target/cost-facts.tsv")),
+            f32_accuracy: F32Accuracy {
+                example: F32Errors {
+                    states: 1000,
+                    angle_abs: 3.1e-7,
+                    rate_rel: 1.2e-6,
+                    tau_complete_rel: 5.5e-7,
+                    tau_simplified_rel: 3.6e-7,
+                },
+                random: F32Errors {
+                    states: 10000,
+                    angle_abs: 3.4e-7,
+                    rate_rel: 5.8e-7,
+                    tau_complete_rel: 1.7e-6,
+                    tau_simplified_rel: 2.5e-6,
+                },
+            },
         }
     }
 

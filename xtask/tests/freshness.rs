@@ -44,8 +44,16 @@ fn every_shipped_robot_file_and_the_generated_source_are_checked() {
         .map(|e| PathBuf::from("robots").join(e.expect("entry").file_name()))
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
-    shipped.push(PathBuf::from(checked_in::GENERATED_SOURCE));
-    assert!(shipped.len() >= 3, "{shipped:?}");
+    // And every derived file of the other crates: the generated code in both precisions and
+    // the C header of the static library.
+    for derived in [
+        checked_in::GENERATED_SOURCE,
+        "generated/src/agile_wrist_f32.rs",
+        "capi/include/agile_wrist.h",
+    ] {
+        shipped.push(PathBuf::from(derived));
+    }
+    assert!(shipped.len() >= 5, "{shipped:?}");
     for path in shipped {
         assert!(
             listed.contains(&path),

@@ -7,16 +7,19 @@
 //! - [`exact`]: `cos`/`sin` exact at multiples of `pi/12`, constant 3x3 matrix helpers.
 //! - [`sym`]: [`Builder`], [`Expr`], [`Vec3`], [`Mat3`] with operators, for model code.
 //! - [`emit`]: dead-code elimination, operation counts and emission of functions.
+//! - [`emit_c`]: the same functions as C99.
 
 pub mod emit;
+pub mod emit_c;
 pub mod exact;
 pub mod graph;
 pub mod rules;
 pub mod sym;
 
 pub use emit::{
-    count_ops, emit_function, format_file, math_shims, math_shims_for, try_emit_function, Arg,
-    EmitError, Function, MathBackend, OpCounts, Output,
+    count_ops, emit_function, emit_function_in, format_file, math_shims, math_shims_for,
+    math_shims_in, retype, try_emit_function, try_emit_function_in, Arg, EmitError, Function,
+    MathBackend, OpCounts, Output, Precision,
 };
 pub use graph::{ConstBits, Graph, Node, NodeId};
 pub use sym::{Builder, Expr, Mat3, Vec3};
