@@ -8,6 +8,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
+use nalgebra::UnitQuaternion;
 
 use agile_wrist::RobotParams;
 use agile_wrist_codegen::{
@@ -16,7 +17,9 @@ use agile_wrist_codegen::{
 };
 use agile_wrist_params::ParamsError;
 
+use crate::args;
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
+use crate::fk::{self, FkError};
 use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
@@ -43,6 +46,38 @@ pub enum Command {
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
     Ops(OpsArgs),
+    /// Direct kinematics: print every assembly mode of the platform for the actuated angles,
+    /// one line `qw,qx,qy,qz,residual` each, nearest first (the full story in [`FK_HELP`]).
+    #[command(long_about = FK_HELP)]
+    Fk(FkArgs),
+}
+
+/// The long help of `agile-wrist fk`.
+pub const FK_HELP: &str = "\
+    Direct kinematics: every assembly mode of the platform for the three actuated angles, \
+    from the reference implementation (docs/model.md section 11).\n\n\
+    Each assembly is printed on one line as qw,qx,qy,qz,residual: the platform attitude as a \
+    unit quaternion in nalgebra's sense (platform to T0 components, R = a_P0 is the transpose \
+    of its rotation matrix, as in the motion file of `torques`), with qw >= 0, and the closure \
+    residual max |z2 . z3 - cos(gamma)| over the legs. The lines are sorted by the rotation \
+    angle to --near, or to the home pose (R = I) without it. Numbers are written so that they \
+    read back to the same f64.\n\n\
+    When the legs cannot close (no real solution), nothing is printed on stdout, the error \
+    says so on stderr and the exit code is 1.";
+
+/// Arguments of `agile-wrist fk`.
+#[derive(Clone, Debug, Args)]
+pub struct FkArgs {
+    /// The actuated angles phi10 of legs A, B, C [rad], comma-separated.
+    #[arg(long, value_name = "A,B,C", value_parser = args::parse_phi10, allow_hyphen_values = true)]
+    pub phi10: [f64; 3],
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Sort the assemblies by their rotation angle to this attitude (a unit quaternion,
+    /// platform to T0 components; norms within 1e-6 of 1 are renormalised).
+    #[arg(long, value_name = "qw,qx,qy,qz", value_parser = args::parse_near, allow_hyphen_values = true)]
+    pub near: Option<UnitQuaternion<f64>>,
 }
 
 /// The long help of `agile-wrist torques`: the motion file and how missing rates are
@@ -204,6 +239,9 @@ pub enum CliError {
     /// The file given with `--out` (generated code) could not be written.
     #[error(transparent)]
     Write(#[from] FileError),
+    /// `fk` found no assembly, or the direct kinematics failed.
+    #[error(transparent)]
+    Fk(#[from] FkError),
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
@@ -232,6 +270,7 @@ pub fn run(
         Command::Torques(args) => run_torques(args, stdout),
         Command::Codegen(args) => run_codegen(args, stdout, stderr),
         Command::Ops(args) => run_ops(args, stdout),
+        Command::Fk(args) => run_fk(args, stdout),
     }
 }
 
@@ -330,6 +369,13 @@ pub fn ops_table(params: &RobotParams) -> String {
 pub fn run_ops(args: &OpsArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
     let (params, _) = load_robot(args.robot.as_deref())?;
     write_stdout(stdout, &ops_table(&params))
+}
+
+/// `agile-wrist fk`: prints every assembly mode (see [`FK_HELP`]).
+pub fn run_fk(args: &FkArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    let found = fk::assemblies(&params, args.phi10, args.near.as_ref())?;
+    write_stdout(stdout, &fk::format_assemblies(&found))
 }
 
 /// `agile-wrist example`: loads the robot, runs [`example::run`] and prints the report.

@@ -3,14 +3,18 @@
 //! file formats; nothing else depends on it.
 //!
 //! - [`cli`]: argument parsing and the subcommands;
+//! - [`args`]: parsers of the values made of several numbers;
+//! - [`fk`]: the direct kinematics, every assembly mode for given actuated angles;
 //! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
 //! - [`torques`]: torques and powers along your own motion, read by [`motion_file`];
 //! - [`output`]: the output folder, checked first and replaced all at once;
 //! - [`plot`]: the SVG plots;
 //! - [`sampled`]: angular velocity and acceleration derived from sampled attitudes.
 
+pub mod args;
 pub mod cli;
 pub mod example;
+pub mod fk;
 pub mod motion_file;
 pub mod output;
 pub mod plot;
