@@ -298,3 +298,89 @@ pub fn euler_angular_acceleration_platform(
         + (r3_dot * r2 + r3 * r2_dot) * (u1 * a1d)
         + r3 * r2 * (u1 * alpha_ddot[0])
 }
+
+/// Bonev's tilt-and-torsion angles of a platform attitude (docs/model.md section 11), all
+/// \[rad\]: the platform axis z_P points along
+/// `(cos(azimuth) sin(tilt), sin(azimuth) sin(tilt), cos(tilt))` in T0, and the torsion is
+/// the turn about it, `rot(q) = Rz(azimuth) Ry(tilt) Rz(torsion - azimuth)` with active
+/// rotations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TiltTorsion {
+    /// Azimuth phi of the tilt axis' plane \[rad\], in (-pi, pi]; 0 at tilt 0, where it is
+    /// undefined.
+    pub azimuth: f64,
+    /// Tilt theta: angle between z_P and z0 \[rad\], in [0, pi].
+    pub tilt: f64,
+    /// Torsion sigma \[rad\], in (-pi, pi]; 0 at tilt pi, where only `2 azimuth - torsion`
+    /// is defined.
+    pub torsion: f64,
+}
+
+/// The attitude (active sense, platform to T0 components, `v_0 = q * v_P`) with the
+/// tilt-and-torsion angles `azimuth` phi, `tilt` theta and `torsion` sigma \[rad\]:
+/// `rot(q) = Rz(phi) Ry(theta) Rz(sigma - phi)` with active rotations (docs/model.md section
+/// 11). The model's passive matrix is R = a_P0 = rot(q)^T; phi = theta = sigma = 0 is the home
+/// pose R = I.
+///
+/// ```
+/// use agile_wrist::platform::tilt_torsion_to_attitude;
+/// use nalgebra::Vector3;
+/// let (phi, theta) = (0.7_f64, 0.4_f64);
+/// let q = tilt_torsion_to_attitude(phi, theta, -0.2);
+/// // The platform axis z_P points along the azimuth and tilt.
+/// let z_p = q * Vector3::z();
+/// let expected = Vector3::new(phi.cos() * theta.sin(), phi.sin() * theta.sin(), theta.cos());
+/// assert!((z_p - expected).amax() < 1e-15);
+/// ```
+pub fn tilt_torsion_to_attitude(azimuth: f64, tilt: f64, torsion: f64) -> UnitQuaternion<f64> {
+    let rz = |t: f64| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), t);
+    rz(azimuth) * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), tilt) * rz(torsion - azimuth)
+}
+
+/// The tilt-and-torsion angles of the attitude `q` (active sense, platform to T0 components):
+/// the inverse of [`tilt_torsion_to_attitude`], with the ranges of [`TiltTorsion`].
+///
+/// From the components of `q = Rz(phi) Ry(theta) Rz(sigma - phi)`:
+/// `(w, z) = cos(theta/2) (cos(sigma/2), sin(sigma/2))` and
+/// `(y, -x) = sin(theta/2) (cos(phi - sigma/2), sin(phi - sigma/2))`, so every angle is an
+/// `atan2` of two components and none loses accuracy near tilt 0 or pi (q and -q give the
+/// same angles).
+///
+/// ```
+/// use agile_wrist::platform::{attitude_to_tilt_torsion, tilt_torsion_to_attitude};
+/// use approx::assert_relative_eq;
+/// let angles = attitude_to_tilt_torsion(&tilt_torsion_to_attitude(-2.0, 0.5, 1.0));
+/// assert_relative_eq!(angles.azimuth, -2.0, epsilon = 1e-14);
+/// assert_relative_eq!(angles.tilt, 0.5, epsilon = 1e-14);
+/// assert_relative_eq!(angles.torsion, 1.0, epsilon = 1e-14);
+/// // At tilt 0 the attitude is a pure torsion; the azimuth is reported as 0.
+/// let home = attitude_to_tilt_torsion(&nalgebra::UnitQuaternion::identity());
+/// assert_eq!((home.azimuth, home.tilt, home.torsion), (0.0, 0.0, 0.0));
+/// ```
+pub fn attitude_to_tilt_torsion(q: &UnitQuaternion<f64>) -> TiltTorsion {
+    use std::f64::consts::PI;
+    // Angles in (-pi, pi]: atan2 may return -pi.
+    let wrap = |a: f64| {
+        let a = (a + PI).rem_euclid(2.0 * PI) - PI;
+        if a <= -PI {
+            a + 2.0 * PI
+        } else {
+            a
+        }
+    };
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let cos_half = w.hypot(z);
+    let sin_half = x.hypot(y);
+    let tilt = 2.0 * sin_half.atan2(cos_half);
+    let half_torsion = if cos_half == 0.0 { 0.0 } else { z.atan2(w) };
+    let azimuth = if sin_half == 0.0 {
+        0.0
+    } else {
+        wrap((-x).atan2(y) + half_torsion)
+    };
+    TiltTorsion {
+        azimuth,
+        tilt,
+        torsion: wrap(2.0 * half_torsion),
+    }
+}
