@@ -10,6 +10,8 @@
 //!   reference;
 //! - [`platform`]: the platform motion (orientation, angular velocity and acceleration) and
 //!   its construction from Euler angles, a nalgebra `UnitQuaternion` or `Rotation3`;
+//! - [`simulation`]: forward simulation under motor torques (a Lie-group Runge-Kutta
+//!   integrator of order 4 over the reference forward dynamics);
 //! - [`trajectory`]: the example motion (model section 8) and motions sampled over time;
 //! - [`validity`]: the decision, shared by both engines, that turns validity figures into
 //!   [`ModelError`]s.
@@ -33,6 +35,7 @@ pub mod generated;
 pub mod joints;
 pub mod platform;
 pub mod reference;
+pub mod simulation;
 pub mod trajectory;
 pub mod validity;
 
