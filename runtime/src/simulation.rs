@@ -198,6 +198,9 @@ impl<E: fmt::Display> fmt::Display for SimulationError<E> {
                     ModelError::LegSingular { .. } | ModelError::ParallelSingular => {
                         "the motion reached a singularity"
                     }
+                    // The link rates grow like 1 / det Z: a step that jumps close to a leg
+                    // singularity overflows before it is detected as one.
+                    ModelError::Overflow => "the motion became too fast (as near a singularity)",
                     _ => "the model cannot be evaluated",
                 };
                 write!(f, "{what} at t = {t} s: {source}")
@@ -372,7 +375,7 @@ fn step_count<E>(span: f64, dt: f64) -> Result<usize, SimulationError<E>> {
     } else {
         ratio.ceil()
     };
-    if !(steps <= MAX_STEPS as f64) {
+    if steps.is_nan() || steps > MAX_STEPS as f64 {
         return Err(SimulationError::TooManySteps { steps });
     }
     Ok((steps as usize).max(1))
@@ -580,46 +583,43 @@ mod tests {
     use super::*;
     use std::convert::Infallible;
 
-    /// `rot(q(t)) = Rz(a t) Ry(b t)` (active): w = a z + Rz(a t) (b y) in T0, whose
-    /// derivative is known, so the integrator's attitude can be compared with the exact one.
-    fn prescribed(
-        a: f64,
-        b: f64,
-    ) -> (
-        impl Fn(f64) -> UnitQuaternion<f64>,
-        impl Fn(f64) -> Vector3<f64>,
-        impl Fn(f64) -> Vector3<f64>,
-    ) {
-        let q = move |t: f64| {
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a * t)
-                * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), b * t)
-        };
-        let w = move |t: f64| {
-            let (s, c) = (a * t).sin_cos();
-            Vector3::new(-b * s, b * c, a)
-        };
-        let e = move |t: f64| {
-            let (s, c) = (a * t).sin_cos();
-            Vector3::new(-a * b * c, -a * b * s, 0.0)
-        };
-        (q, w, e)
+    /// Rates of the prescribed rotation `rot(q(t)) = Rz(A t) Ry(B t)` (active): w = A z +
+    /// Rz(A t) (B y) in T0, whose derivative is known, so the integrator's attitude can be
+    /// compared with the exact one.
+    const A: f64 = 1.3;
+    const B: f64 = 2.1;
+
+    fn prescribed_q(t: f64) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), A * t)
+            * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), B * t)
+    }
+
+    fn prescribed_w(t: f64) -> Vector3<f64> {
+        let (s, c) = (A * t).sin_cos();
+        Vector3::new(-B * s, B * c, A)
+    }
+
+    fn prescribed_e(t: f64) -> Vector3<f64> {
+        let (s, c) = (A * t).sin_cos();
+        Vector3::new(-A * B * c, -A * B * s, 0.0)
     }
 
     /// Largest attitude error along [0, 1] with n steps of the prescribed rotation.
     fn prescribed_error(n: usize) -> f64 {
-        let (q, w, e) = prescribed(1.3, 2.1);
         let mut state = State {
             t: 0.0,
-            attitude: q(0.0),
-            w: w(0.0),
+            attitude: prescribed_q(0.0),
+            w: prescribed_w(0.0),
         };
         let mut worst = 0.0_f64;
         for j in 0..n {
             let t_next = (j + 1) as f64 / n as f64;
-            let (next, _) =
-                rkmk4(&state, t_next, |s| Ok::<_, Infallible>((e(s.t), 0.0))).expect("infallible");
+            let (next, _) = rkmk4(&state, t_next, |s| {
+                Ok::<_, Infallible>((prescribed_e(s.t), 0.0))
+            })
+            .expect("infallible");
             state = next;
-            worst = worst.max(state.attitude.angle_to(&q(state.t)));
+            worst = worst.max(state.attitude.angle_to(&prescribed_q(state.t)));
         }
         worst
     }
