@@ -8,9 +8,9 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
-use nalgebra::UnitQuaternion;
+use nalgebra::{UnitQuaternion, Vector3};
 
-use agile_wrist::RobotParams;
+use agile_wrist::{DynamicModel, RobotParams};
 use agile_wrist_codegen::{
     ensure_file_contents, entry_points, generate, FileError, FileStatus, MathBackend, OpCounts,
     Options, Update,
@@ -20,6 +20,7 @@ use agile_wrist_params::ParamsError;
 use crate::args;
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
 use crate::fk::{self, FkError};
+use crate::simulate::{self, SimulateConfig, SimulateError, SimulateOutput};
 use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
@@ -50,6 +51,95 @@ pub enum Command {
     /// one line `qw,qx,qy,qz,residual` each, nearest first (the full story in [`FK_HELP`]).
     #[command(long_about = FK_HELP)]
     Fk(FkArgs),
+    /// Simulate the wrist under motor torques given over time: reads a CSV file t,tau_A,
+    /// tau_B,tau_C, writes motion.csv and motion.svg (the full story in [`SIMULATE_HELP`]).
+    #[command(long_about = SIMULATE_HELP)]
+    Simulate(SimulateArgs),
+}
+
+/// The long help of `agile-wrist simulate`.
+pub const SIMULATE_HELP: &str = "\
+    Simulate the wrist under motor torques given over time (forward dynamics, docs/model.md \
+    section 11): reads a CSV file of torques, writes motion.csv and motion.svg into the output \
+    folder.\n\n\
+    The torque file's first line names the columns t [s] (strictly increasing) and tau_A, \
+    tau_B, tau_C [N m] (torque of each motor on its proximal link about +z1), in any order; \
+    other columns are an error. Every further non-blank line is one sample. The torques are \
+    interpolated linearly between samples and never extrapolated: the simulation runs from the \
+    first to the last t, in equal steps of at most --dt (the span divided by dt, rounded up).\n\n\
+    The integrator is a Runge-Kutta method of order 4 on the rotation group (RKMK4: the \
+    attitude is advanced by the exponential of a rotation vector, so it stays a unit \
+    quaternion). Note that linear interpolation of the torques is only second-order accurate \
+    in the sample spacing: with torques sampled at 1 kHz along the example motion it costs \
+    about 4e-6 rad, far more than the integrator at dt = 1 ms.\n\n\
+    motion.csv has the columns t,qw,qx,qy,qz,wx,wy,wz,phi10_A,phi10_B,phi10_C: the attitude \
+    as a unit quaternion in nalgebra's sense (platform to T0 components, qw >= 0), the angular \
+    velocity [rad/s] in T0 components and the actuated angles [rad], one row per step, the \
+    initial state first. motion.svg plots the actuated angles and the angular velocity.\n\n\
+    When the motion leaves the workspace or reaches a singularity, or a step would turn the \
+    platform by more than 0.1 rad (the motion is too fast for --dt, or the fixed step diverges \
+    as a leg nears its singularity, where the links' inertia grows without bound), the states \
+    computed up to there are written, the error says where it stopped, and the exit code is 1. Errors in the \
+    torque file name the line and column and leave the output folder as it was.";
+
+/// Which dynamic model to simulate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Model {
+    /// All seven bodies with their full inertia (docs/model.md section 6).
+    #[default]
+    Complete,
+    /// Distal links as point masses (docs/model.md section 6).
+    Simplified,
+}
+
+impl From<Model> for DynamicModel {
+    fn from(m: Model) -> Self {
+        match m {
+            Model::Complete => DynamicModel::Complete,
+            Model::Simplified => DynamicModel::Simplified,
+        }
+    }
+}
+
+/// Arguments of `agile-wrist simulate`.
+#[derive(Clone, Debug, Args)]
+pub struct SimulateArgs {
+    /// The torques: a CSV file with the columns t, tau_A, tau_B, tau_C (see above).
+    #[arg(long, value_name = "FILE.csv")]
+    pub torques: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Largest time step [s].
+    #[arg(long, value_name = "S", default_value_t = agile_wrist::simulation::DEFAULT_DT, value_parser = parse_dt, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Initial attitude (unit quaternion, platform to T0 components; norms within 1e-6 of 1
+    /// are renormalised) and angular velocity [rad/s, T0]; the home pose at rest by default.
+    #[arg(long, value_name = "qw,qx,qy,qz,wx,wy,wz", value_parser = parse_initial, allow_hyphen_values = true)]
+    pub initial: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
+    /// The dynamic model.
+    #[arg(long, value_enum, default_value_t = Model::Complete)]
+    pub model: Model,
+}
+
+/// Parses `--dt`: a positive finite number of seconds.
+fn parse_dt(text: &str) -> Result<f64, String> {
+    let [dt] = args::fixed::<1>(text, "--dt")?;
+    if dt > 0.0 {
+        Ok(dt)
+    } else {
+        Err(format!("the time step must be positive, got {dt} s"))
+    }
+}
+
+/// Parses `--initial qw,qx,qy,qz,wx,wy,wz`.
+fn parse_initial(text: &str) -> Result<(UnitQuaternion<f64>, Vector3<f64>), String> {
+    let v = args::fixed::<7>(text, "--initial")?;
+    let q = args::unit_quaternion([v[0], v[1], v[2], v[3]], "the attitude of --initial")?;
+    Ok((q, Vector3::new(v[4], v[5], v[6])))
 }
 
 /// The long help of `agile-wrist fk`.
@@ -242,6 +332,9 @@ pub enum CliError {
     /// `fk` found no assembly, or the direct kinematics failed.
     #[error(transparent)]
     Fk(#[from] FkError),
+    /// `simulate` failed or stopped early (the message says what was written).
+    #[error(transparent)]
+    Simulate(#[from] SimulateError),
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
@@ -271,6 +364,7 @@ pub fn run(
         Command::Codegen(args) => run_codegen(args, stdout, stderr),
         Command::Ops(args) => run_ops(args, stdout),
         Command::Fk(args) => run_fk(args, stdout),
+        Command::Simulate(args) => run_simulate(args, stdout),
     }
 }
 
@@ -376,6 +470,47 @@ pub fn run_fk(args: &FkArgs, stdout: &mut impl io::Write) -> Result<(), CliError
     let (params, _) = load_robot(args.robot.as_deref())?;
     let found = fk::assemblies(&params, args.phi10, args.near.as_ref())?;
     write_stdout(stdout, &fk::format_assemblies(&found))
+}
+
+/// `agile-wrist simulate`: loads the robot, runs [`simulate::run`] and prints the report.
+pub fn run_simulate(args: &SimulateArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = SimulateConfig {
+        torques: args.torques.clone(),
+        out_dir: args.out.clone(),
+        dt: args.dt,
+        initial: args
+            .initial
+            .unwrap_or((UnitQuaternion::identity(), Vector3::zeros())),
+        model: args.model.into(),
+    };
+    let output = simulate::run(&params, &config)?;
+    write_stdout(stdout, &simulate_report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `simulate` run.
+pub fn simulate_report(
+    params: &RobotParams,
+    robot: &str,
+    config: &SimulateConfig,
+    output: &SimulateOutput,
+) -> String {
+    let (t0, t1) = output.t_range;
+    let mut text = format!(
+        "Simulated robot \"{}\" ({robot}), {} model, under the torques of {} ({} samples, \
+         interpolated linearly): {} states from t = {t0} s to t = {t1} s, step {} s \
+         (RKMK4, order 4)\n",
+        params.name,
+        simulate::model_name(config.model),
+        config.torques.display(),
+        output.torque_samples,
+        output.states,
+        output.step,
+    );
+    for file in &output.files {
+        text.push_str(&format!("wrote {}\n", file.display()));
+    }
+    text
 }
 
 /// `agile-wrist example`: loads the robot, runs [`example::run`] and prints the report.

@@ -9,6 +9,8 @@
 //! - [`torques`]: torques and powers along your own motion, read by [`motion_file`];
 //! - [`output`]: the output folder, checked first and replaced all at once;
 //! - [`plot`]: the SVG plots;
+//! - [`simulate`]: the forward simulation under torques given over time, read by
+//!   [`torque_file`];
 //! - [`sampled`]: angular velocity and acceleration derived from sampled attitudes.
 
 pub mod args;
@@ -19,4 +21,6 @@ pub mod motion_file;
 pub mod output;
 pub mod plot;
 pub mod sampled;
+pub mod simulate;
+pub mod torque_file;
 pub mod torques;

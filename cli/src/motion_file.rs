@@ -64,8 +64,8 @@ fn error(line: usize, column: Option<usize>, problem: String) -> ParseError {
 }
 
 /// The fields of a line with the column (1-based, in characters) where each one's text
-/// starts; the text is trimmed.
-fn fields(line: &str) -> Vec<(usize, &str)> {
+/// starts; the text is trimmed. Shared with the torque file of `simulate`.
+pub fn fields(line: &str) -> Vec<(usize, &str)> {
     let mut out = Vec::new();
     let mut column = 1;
     for field in line.split(',') {

@@ -237,6 +237,146 @@ fn y_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Plots of several quantities over time, one panel per quantity with up to three labelled
+/// series each (e.g. the actuated angles of legs A, B, C): the plot of `simulate`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeSeriesPlot {
+    /// Title at the top of the figure.
+    pub title: String,
+    /// Sample times `[s]`.
+    pub t: Vec<f64>,
+    /// The panels, top to bottom, sharing the time axis.
+    pub panels: Vec<Panel>,
+}
+
+/// One panel of a [`TimeSeriesPlot`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Caption above the panel.
+    pub caption: String,
+    /// Label of the y axis, with the unit.
+    pub y_label: String,
+    /// `(legend label, one value per sample time)`; at most three series.
+    pub series: Vec<(String, Vec<f64>)>,
+}
+
+/// Colours of the series of a panel: blue, orange, green (distinct in grey too by their
+/// dashes: solid, long dashes, short dashes).
+const SERIES_COLORS: [RGBColor; 3] = [
+    RGBColor(31, 87, 160),
+    RGBColor(230, 110, 20),
+    RGBColor(40, 150, 70),
+];
+
+/// Renders `plot` as an SVG document (same size and style as [`comparison_svg`]).
+pub fn time_series_svg(plot: &TimeSeriesPlot) -> Result<String, PlotError> {
+    let n = plot.t.len();
+    let bad_series = |p: &Panel| p.series.len() > 3 || p.series.iter().any(|(_, v)| v.len() != n);
+    if n < 2
+        || plot.panels.is_empty()
+        || plot.panels.iter().any(bad_series)
+        || plot.t.iter().any(|t| !t.is_finite())
+        || plot
+            .panels
+            .iter()
+            .flat_map(|p| &p.series)
+            .flat_map(|(_, v)| v)
+            .any(|v| !v.is_finite())
+    {
+        return Err(PlotError::BadData);
+    }
+    let canvas = (WIDTH * SCALE as u32, HEIGHT * SCALE as u32);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, canvas).into_drawing_area();
+        draw_time_series(&root, plot).map_err(|e| PlotError::Drawing(e.to_string()))?;
+        root.present()
+            .map_err(|e| PlotError::Drawing(e.to_string()))?;
+    }
+    let canvas_size = format!("<svg width=\"{}\" height=\"{}\"", canvas.0, canvas.1);
+    let display_size = format!("<svg width=\"{WIDTH}\" height=\"{HEIGHT}\"");
+    Ok(svg.replacen(&canvas_size, &display_size, 1))
+}
+
+fn draw_time_series(root: &Area<'_>, plot: &TimeSeriesPlot) -> DrawResult {
+    root.fill(&WHITE)?;
+    let (header, body) = root.split_vertically(px(60));
+    let (width, _) = header.dim_in_pixel();
+    let title = TextStyle::from((FONT, f64::from(px(27))).into_font().style(FontStyle::Bold))
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    header.draw_text(&plot.title, &title, (width as i32 / 2, px(14)))?;
+    let (t0, t1) = (plot.t[0], plot.t[plot.t.len() - 1]);
+    let panels = body
+        .margin(0, px(10), px(10), px(20))
+        .split_evenly((plot.panels.len(), 1));
+    for (i, (area, panel)) in panels.iter().zip(&plot.panels).enumerate() {
+        let last = i == panels.len() - 1;
+        let (y0, y1) = y_range(panel.series.iter().flat_map(|(_, v)| v).copied());
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.caption, font(21))
+            .margin_top(px(4))
+            .margin_right(px(16))
+            .margin_bottom(px(if last { 0 } else { 8 }))
+            .x_label_area_size(px(if last { 54 } else { 28 }))
+            .y_label_area_size(px(80))
+            .build_cartesian_2d(t0..t1, y0..y1)?;
+        let mut mesh = chart.configure_mesh();
+        mesh.y_desc(panel.y_label.as_str())
+            .label_style(font(15))
+            .axis_desc_style(font(17))
+            .axis_style(BLACK.mix(0.6).stroke_width(px(1) as u32))
+            .bold_line_style(BLACK.mix(0.12).stroke_width(px(1) as u32))
+            .light_line_style(TRANSPARENT)
+            .set_all_tick_mark_size(px(5))
+            .x_labels(11)
+            .y_labels(7);
+        if last {
+            mesh.x_desc("time t [s]");
+        }
+        mesh.draw()?;
+        for (k, (label, values)) in panel.series.iter().enumerate() {
+            let color = SERIES_COLORS[k];
+            let style = color.stroke_width(px(2) as u32);
+            let points: Vec<(f64, f64)> =
+                plot.t.iter().copied().zip(values.iter().copied()).collect();
+            let dashes = [(0, 0), (px(12), px(6)), (px(4), px(4))][k];
+            let legend = move |(x, y): (i32, i32)| {
+                PathElement::new(
+                    vec![(x, y), (x + px(30), y)],
+                    color.stroke_width(px(2) as u32),
+                )
+            };
+            if dashes.0 == 0 {
+                chart
+                    .draw_series(LineSeries::new(points, style))?
+                    .label(label.as_str())
+                    .legend(legend);
+            } else {
+                chart
+                    .draw_series(DashedLineSeries::new(points, dashes.0, dashes.1, style))?
+                    .label(label.as_str())
+                    .legend(move |(x, y): (i32, i32)| {
+                        DashedPathElement::new(
+                            vec![(x, y), (x + px(30), y)],
+                            dashes.0,
+                            dashes.1,
+                            color.stroke_width(px(2) as u32),
+                        )
+                    });
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(font(15))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .legend_area_size(px(36))
+            .draw()?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -299,6 +439,37 @@ mod tests {
         let mut p = plot(2);
         p.t.truncate(1);
         assert!(matches!(comparison_svg(&p), Err(PlotError::BadData)));
+    }
+
+    #[test]
+    fn time_series_have_captions_legends_and_refuse_bad_data() {
+        let t: Vec<f64> = (0..11).map(|j| j as f64 / 10.0).collect();
+        let series = |k: f64| t.iter().map(|t| (k * t).sin()).collect::<Vec<f64>>();
+        let mut plot = TimeSeriesPlot {
+            title: "Simulated motion".into(),
+            panels: vec![Panel {
+                caption: "Actuated angles".into(),
+                y_label: "phi10 [rad]".into(),
+                series: vec![
+                    ("phi10_A".into(), series(1.0)),
+                    ("phi10_B".into(), series(2.0)),
+                    ("phi10_C".into(), series(3.0)),
+                ],
+            }],
+            t,
+        };
+        let svg = time_series_svg(&plot).expect("plot");
+        for text in [
+            "Simulated motion",
+            "Actuated angles",
+            "phi10 [rad]",
+            "phi10_C",
+            "time t [s]",
+        ] {
+            assert!(svg.contains(text), "missing {text:?}");
+        }
+        plot.panels[0].series[1].1[4] = f64::NAN;
+        assert!(matches!(time_series_svg(&plot), Err(PlotError::BadData)));
     }
 
     #[test]

@@ -35,7 +35,10 @@
 //! [`reference::kinematics`]: when the motion leaves the workspace (`Unreachable`) or reaches
 //! a leg or parallel singularity (`LegSingular`, `ParallelSingular`, with the tolerances of
 //! docs/model.md section 12), [`simulate`] stops with a [`Stopped`] error that keeps every
-//! state computed so far. A parallel singularity is not a singularity of the dynamics (M stays
+//! state computed so far. The edge of the workspace is a leg singularity (the leg stretched or
+//! folded), where the links' inertia in M grows like `1 / det Z^2`: the dynamics stiffen and a
+//! fixed step diverges before the tolerance is reached, so a step that turns the platform by
+//! more than [`MAX_STEP_ROTATION`] is refused too, and no diverging state is kept. A parallel singularity is not a singularity of the dynamics (M stays
 //! positive definite) but the motors lose their authority there, so the simulation stops too.
 
 use std::fmt;
@@ -47,6 +50,13 @@ use crate::{DynamicModel, ModelError, PlatformMotion, RobotParams};
 
 /// Default time step \[s\] (1 ms).
 pub const DEFAULT_DT: f64 = 1e-3;
+
+/// Largest rotation \[rad\] a step may make, `max(angle(q0, q1), |w1 - w0| h)`: beyond it
+/// the step is refused ([`SimulationError::StepTooLarge`]). A fourth-order step of 0.1 rad
+/// errs by about 1e-6 rad; near a leg singularity the dynamics stiffen (the links' rates
+/// grow like 1 / det Z) and a fixed-step integrator diverges, which this bound catches
+/// before a diverging state is kept.
+pub const MAX_STEP_ROTATION: f64 = 0.1;
 
 /// Largest number of steps [`simulate`] accepts (each kept state takes about 120 bytes).
 pub const MAX_STEPS: usize = 10_000_000;
@@ -161,6 +171,15 @@ pub enum SimulationError<E> {
         /// What the model reports (names the leg where there is one).
         source: ModelError,
     },
+    /// A step turns the platform by more than [`MAX_STEP_ROTATION`] (or changes its angular
+    /// velocity by more than that over the step): the step is too large for the motion, or
+    /// the integration diverges as the motion nears a singularity.
+    StepTooLarge {
+        /// Time at the start of the refused step \[s\].
+        t: f64,
+        /// `max(angle(q0, q1), |w1 - w0| h)` of the step \[rad\].
+        rotation: f64,
+    },
     /// The controller gave no torques.
     Controller {
         /// Time of the state \[s\].
@@ -208,6 +227,12 @@ impl<E: fmt::Display> fmt::Display for SimulationError<E> {
             Self::Controller { t, source } => {
                 write!(f, "the controller failed at t = {t} s: {source}")
             }
+            Self::StepTooLarge { t, rotation } => write!(
+                f,
+                "the step from t = {t} s turns the platform by {rotation:.3} rad, more than the \
+                 {MAX_STEP_ROTATION} rad allowed: the motion is too fast for the time step \
+                 (use a smaller one), or the integration diverges near a singularity"
+            ),
             Self::NonFiniteTorques { t, tau } => write!(
                 f,
                 "the controller gave non-finite torques ({}, {}, {}) at t = {t} s",
@@ -341,7 +366,7 @@ fn rkmk4<E>(
 ///
 /// Errors: a stage state outside the workspace or at a singularity (`Model`), the
 /// controller's error (`Controller`) or non-finite torques (`NonFiniteTorques`), each with
-/// the stage's time.
+/// the stage's time; a step turning by more than [`MAX_STEP_ROTATION`] (`StepTooLarge`).
 ///
 /// ```
 /// use agile_wrist::simulation::{step, State};
@@ -362,7 +387,19 @@ pub fn step<C: Controller>(
     t_next: f64,
     controller: &mut C,
 ) -> Result<(State, f64), SimulationError<C::Error>> {
-    rkmk4(state, t_next, |s| derivatives(params, model, s, controller))
+    let (next, work) = rkmk4(state, t_next, |s| derivatives(params, model, s, controller))?;
+    let h = t_next - state.t;
+    let rotation = state
+        .attitude
+        .angle_to(&next.attitude)
+        .max((next.w - state.w).norm() * h);
+    if rotation.is_nan() || rotation > MAX_STEP_ROTATION {
+        return Err(SimulationError::StepTooLarge {
+            t: state.t,
+            rotation,
+        });
+    }
+    Ok((next, work))
 }
 
 /// The number of equal steps of at most `dt` (to rounding) that cover `span`: `span / dt`

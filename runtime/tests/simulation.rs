@@ -170,8 +170,8 @@ fn the_motors_work_is_the_change_of_energy_to_fourth_order() {
 #[test]
 fn a_motion_leaving_the_workspace_stops_with_the_states_computed_so_far() {
     let params = RobotParams::non_orthogonal_wrist();
-    // Large constant torques drive the platform out of its workspace.
-    let mut push = |_: &State| Ok::<_, Infallible>(Vector3::new(30.0, 0.0, 0.0));
+    // A constant torque on motor A drives the platform towards the edge of its workspace.
+    let mut push = |_: &State| Ok::<_, Infallible>(Vector3::new(1.5, 0.0, 0.0));
     let stopped = simulate(
         &params,
         DynamicModel::Complete,
@@ -184,15 +184,25 @@ fn a_motion_leaving_the_workspace_stops_with_the_states_computed_so_far() {
     let n = stopped.samples.len();
     println!("stopped after {n} states: {stopped}");
     assert!(n > 10, "{stopped}");
-    assert!(matches!(
-        stopped.error,
-        SimulationError::Model {
-            source: ModelError::Unreachable { .. }
-                | ModelError::LegSingular { .. }
-                | ModelError::ParallelSingular,
-            ..
-        }
-    ));
+    // Near the edge of the workspace (a leg singularity: the leg is stretched or folded) the
+    // links' inertia grows like 1 / det Z^2 and the fixed step diverges; the diverging step is
+    // refused before the states (at most 0.1 rad per step) get absurd.
+    assert!(
+        matches!(
+            stopped.error,
+            SimulationError::Model {
+                source: ModelError::Unreachable { .. }
+                    | ModelError::LegSingular { .. }
+                    | ModelError::ParallelSingular,
+                ..
+            } | SimulationError::StepTooLarge { .. }
+        ),
+        "{stopped}"
+    );
+    for pair in stopped.samples.windows(2) {
+        let turn = pair[0].state.attitude.angle_to(&pair[1].state.attitude);
+        assert!(turn <= agile_wrist::simulation::MAX_STEP_ROTATION, "{turn}");
+    }
     // The states are those of the uninterrupted simulation up to there.
     let last = stopped.samples[n - 1].state.t;
     let again = simulate(

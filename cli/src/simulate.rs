@@ -1,0 +1,323 @@
+//! `agile-wrist simulate`: the motion of the wrist under motor torques given over time
+//! ([`crate::torque_file`]), by the forward simulation of `agile_wrist::simulation`.
+//!
+//! The torques are interpolated linearly between the samples and never extrapolated: the
+//! simulation runs from the first to the last sample time, in equal steps of at most `--dt`.
+//! It writes `motion.csv` ([`CSV_HEADER`], one row per step, the initial state first) and
+//! `motion.svg` (actuated angles and angular velocity over time).
+//!
+//! Order of the work: the torque file is read and checked (nothing is written for a bad
+//! file), the output folder is checked, then the simulation runs. When the motion leaves the
+//! workspace or reaches a singularity, the states computed up to there are written (the
+//! folder then holds that shorter motion) and the command fails with a message that says so.
+//! When not even the initial state can be evaluated, nothing is written.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use agile_wrist::simulation::{simulate, Sample, State, TorqueTable};
+use agile_wrist::{DynamicModel, RobotParams};
+
+use crate::motion_file::{self, ParseError};
+use crate::output::{OutputError, Staging};
+use crate::plot::{self, Panel, PlotError, TimeSeriesPlot};
+use crate::torque_file;
+
+/// File name of the simulated motion.
+pub const CSV_FILE: &str = "motion.csv";
+/// File name of its plot.
+pub const PLOT_FILE: &str = "motion.svg";
+/// The header of [`CSV_FILE`] (without the line break).
+pub const CSV_HEADER: &str = "t,qw,qx,qy,qz,wx,wy,wz,phi10_A,phi10_B,phi10_C";
+/// At most this many states are plotted; longer simulations are thinned evenly (the curves
+/// are smooth at the integrator's step).
+pub const PLOT_POINTS: usize = 2000;
+
+/// What [`run`] does.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulateConfig {
+    /// The torque file.
+    pub torques: PathBuf,
+    /// Folder of the results; created if missing.
+    pub out_dir: PathBuf,
+    /// Largest time step `[s]`.
+    pub dt: f64,
+    /// Initial attitude (platform to T0 components) and angular velocity (T0, `[rad/s]`).
+    pub initial: (UnitQuaternion<f64>, Vector3<f64>),
+    /// The dynamic model simulated.
+    pub model: DynamicModel,
+}
+
+/// What [`run`] computed and wrote.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulateOutput {
+    /// Number of states written (steps + 1).
+    pub states: usize,
+    /// Number of torque samples read.
+    pub torque_samples: usize,
+    /// First and last time `[s]`.
+    pub t_range: (f64, f64),
+    /// The step used `[s]` (the span divided by the number of steps).
+    pub step: f64,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// Why `simulate` failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// The torque file cannot be read.
+    #[error("cannot read the torque file {}: {source}", path.display())]
+    Read {
+        /// The torque file.
+        path: PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
+    /// The torque file is malformed.
+    #[error("{}: {source}", path.display())]
+    Parse {
+        /// The torque file.
+        path: PathBuf,
+        /// Where and what.
+        source: ParseError,
+    },
+    /// The output folder cannot take the results.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// The plot could not be drawn.
+    #[error("cannot draw {PLOT_FILE}: {0}")]
+    Plot(PlotError),
+    /// The simulation could not start (bad step, or the initial state cannot be evaluated);
+    /// nothing was written.
+    #[error("{message}; nothing was written")]
+    NotStarted {
+        /// What went wrong.
+        message: String,
+    },
+    /// The simulation stopped early (singularity, out of the workspace); the states up to
+    /// there were written.
+    #[error(
+        "{message}; the simulation stopped there: {} hold the {states} states computed from \
+         t = {} s to t = {} s",
+        files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(" and "),
+        t_range.0,
+        t_range.1
+    )]
+    Stopped {
+        /// Why it stopped.
+        message: String,
+        /// States written.
+        states: usize,
+        /// First and last time written `[s]`.
+        t_range: (f64, f64),
+        /// The files written.
+        files: Vec<PathBuf>,
+    },
+}
+
+/// Reads and checks the torque file: the table of torques.
+pub fn load_torques(path: &Path) -> Result<(TorqueTable, usize), SimulateError> {
+    let bytes = std::fs::read(path).map_err(|source| SimulateError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let parse_error = |source| SimulateError::Parse {
+        path: path.to_path_buf(),
+        source,
+    };
+    let samples =
+        torque_file::parse(motion_file::text(&bytes).map_err(parse_error)?).map_err(parse_error)?;
+    let n = samples.len();
+    let (t, tau) = samples.iter().map(|s| (s.t, s.tau)).unzip();
+    // parse() guarantees what new() checks: at least two finite, increasing samples.
+    let table = TorqueTable::new(t, tau).map_err(|e| SimulateError::NotStarted {
+        message: format!("{}: {e}", path.display()),
+    })?;
+    Ok((table, n))
+}
+
+/// One line of [`CSV_FILE`]: every number as `{:.16e}` (reads back to the same `f64`).
+pub fn csv_row(sample: &Sample) -> String {
+    let s = &sample.state;
+    let q = s.attitude;
+    // The representative with qw >= 0 (docs/model.md section 11).
+    let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
+    let values = [
+        s.t,
+        sign * q.w,
+        sign * q.i,
+        sign * q.j,
+        sign * q.k,
+        s.w.x,
+        s.w.y,
+        s.w.z,
+        sample.phi10[0],
+        sample.phi10[1],
+        sample.phi10[2],
+    ];
+    let mut line = String::with_capacity(values.len() * 25);
+    for (j, value) in values.iter().enumerate() {
+        if j > 0 {
+            line.push(',');
+        }
+        let _ = write!(line, "{:.16e}", value + 0.0);
+    }
+    line.push('\n');
+    line
+}
+
+/// The plot of the simulated states: actuated angles and angular velocity over time.
+pub fn motion_plot(samples: &[Sample], title: &str) -> TimeSeriesPlot {
+    let stride = samples.len().div_ceil(PLOT_POINTS).max(1);
+    let mut kept: Vec<&Sample> = samples.iter().step_by(stride).collect();
+    if let Some(last) = samples.last() {
+        if kept.last().map(|s| s.state.t) != Some(last.state.t) {
+            kept.push(last);
+        }
+    }
+    let series = |name: &str, f: &dyn Fn(&Sample) -> [f64; 3], suffixes: [&str; 3]| {
+        suffixes
+            .iter()
+            .enumerate()
+            .map(|(k, s)| (format!("{name}{s}"), kept.iter().map(|x| f(x)[k]).collect()))
+            .collect::<Vec<(String, Vec<f64>)>>()
+    };
+    TimeSeriesPlot {
+        title: title.to_string(),
+        t: kept.iter().map(|s| s.state.t).collect(),
+        panels: vec![
+            Panel {
+                caption: "Actuated angles".into(),
+                y_label: "phi10 [rad]".into(),
+                series: series("phi10_", &|s| s.phi10, ["A", "B", "C"]),
+            },
+            Panel {
+                caption: "Angular velocity of the platform (T0 components)".into(),
+                y_label: "w [rad/s]".into(),
+                series: series("w", &|s| s.state.w.into(), ["x", "y", "z"]),
+            },
+        ],
+    }
+}
+
+/// Writes the samples into the staged outputs and moves them into place.
+fn write_results(
+    mut staging: Staging,
+    samples: &[Sample],
+    title: &str,
+) -> Result<Vec<PathBuf>, SimulateError> {
+    let mut csv = String::with_capacity((samples.len() + 1) * 280);
+    csv.push_str(CSV_HEADER);
+    csv.push('\n');
+    for s in samples {
+        csv.push_str(&csv_row(s));
+    }
+    staging.write_all(0, csv.as_bytes())?;
+    let svg = if samples.len() >= 2 {
+        plot::time_series_svg(&motion_plot(samples, title)).map_err(SimulateError::Plot)?
+    } else {
+        // A single state (stopped at the first step): an empty figure says so.
+        empty_plot(title)
+    };
+    staging.write_all(1, svg.as_bytes())?;
+    Ok(staging.commit()?)
+}
+
+/// A minimal SVG document saying that there is nothing to plot.
+fn empty_plot(title: &str) -> String {
+    format!(
+        "<svg width=\"960\" height=\"200\" xmlns=\"http://www.w3.org/2000/svg\">\
+         <rect width=\"960\" height=\"200\" fill=\"white\"/>\
+         <text x=\"480\" y=\"100\" text-anchor=\"middle\" font-family=\"sans-serif\" \
+         font-size=\"20\">{title}: only the initial state, nothing to plot</text></svg>\n"
+    )
+}
+
+/// Simulates the wrist under the torques of `config.torques` and writes [`CSV_FILE`] and
+/// [`PLOT_FILE`] into `config.out_dir` (see the module documentation).
+pub fn run(params: &RobotParams, config: &SimulateConfig) -> Result<SimulateOutput, SimulateError> {
+    let (mut table, torque_samples) = load_torques(&config.torques)?;
+    let staging = Staging::prepare(&config.out_dir, &[CSV_FILE, PLOT_FILE])?;
+    let (t0, t1) = table.range();
+    let initial = State {
+        t: t0,
+        attitude: config.initial.0,
+        w: config.initial.1,
+    };
+    let name = config
+        .torques
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| config.torques.display().to_string());
+    let title = format!(
+        "Simulated motion under {name} ({} model)",
+        model_name(config.model)
+    );
+    match simulate(params, config.model, initial, t1, config.dt, &mut table) {
+        Ok(samples) => {
+            let files = write_results(staging, &samples, &title)?;
+            Ok(SimulateOutput {
+                states: samples.len(),
+                torque_samples,
+                t_range: (t0, t1),
+                step: (t1 - t0) / (samples.len() - 1) as f64,
+                files,
+            })
+        }
+        Err(stopped) if stopped.samples.is_empty() => Err(SimulateError::NotStarted {
+            message: stopped.error.to_string(),
+        }),
+        Err(stopped) => {
+            let samples = &stopped.samples;
+            let files = write_results(staging, samples, &title)?;
+            Err(SimulateError::Stopped {
+                message: stopped.error.to_string(),
+                states: samples.len(),
+                t_range: (samples[0].state.t, samples[samples.len() - 1].state.t),
+                files,
+            })
+        }
+    }
+}
+
+/// `complete` or `simplified`.
+pub fn model_name(model: DynamicModel) -> &'static str {
+    match model {
+        DynamicModel::Complete => "complete",
+        DynamicModel::Simplified => "simplified",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_have_the_header_s_columns_and_qw_non_negative() {
+        let sample = Sample {
+            state: State {
+                t: 0.5,
+                attitude: UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+                    -0.6, 0.0, 0.0, 0.8,
+                )),
+                w: Vector3::new(1.0, 2.0, 3.0),
+            },
+            phi10: [0.1, 0.2, 0.3],
+            omega10: Vector3::zeros(),
+            work: 0.0,
+        };
+        let row = csv_row(&sample);
+        let values: Vec<f64> = row
+            .trim_end()
+            .split(',')
+            .map(|f| f.parse().expect("number"))
+            .collect();
+        assert_eq!(values.len(), CSV_HEADER.split(',').count());
+        assert_eq!(values[..5], [0.5, 0.6, 0.0, 0.0, -0.8]);
+        assert_eq!(values[8..], [0.1, 0.2, 0.3]);
+        assert!(!row.contains("-0e0"), "{row}");
+    }
+}
