@@ -22,6 +22,7 @@ use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
 use crate::fk::{self, FkError};
 use crate::simulate::{self, SimulateConfig, SimulateError, SimulateOutput};
 use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
+use crate::workspace::{self, WorkspaceConfig, WorkspaceError, WorkspaceOutput};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
 #[derive(Clone, Debug, Parser)]
@@ -55,6 +56,86 @@ pub enum Command {
     /// tau_B,tau_C, writes motion.csv and motion.svg (the full story in [`SIMULATE_HELP`]).
     #[command(long_about = SIMULATE_HELP)]
     Simulate(SimulateArgs),
+    /// Map the orientation workspace in tilt-and-torsion coordinates, coloured by the inverse
+    /// condition number of K: workspace.csv and one polar SVG map per torsion (the full story
+    /// in [`WORKSPACE_HELP`]).
+    #[command(long_about = WORKSPACE_HELP)]
+    Workspace(WorkspaceArgs),
+}
+
+/// The long help of `agile-wrist workspace`.
+pub const WORKSPACE_HELP: &str = "\
+    Map the orientation workspace in Bonev's tilt-and-torsion coordinates (docs/model.md \
+    section 11): the attitude Rz(azimuth) Ry(tilt) Rz(torsion - azimuth), azimuth 0 to 360 deg \
+    (4 N steps), tilt 0 to --max-tilt (N steps, both ends), for each torsion.\n\n\
+    At each point the reference kinematics decides: regular points get the inverse condition \
+    number of K, sigma_min / sigma_max from the singular values (1 = isotropic, 0 = parallel \
+    singularity), and det K; leg and parallel singularities (the engines' tolerances) and \
+    unreachable points are marked.\n\n\
+    workspace.csv has the columns azimuth_deg,tilt_deg,torsion_deg,reachable,inv_cond,det_k: \
+    reachable is 1 or 0; at a singular point inv_cond is 0 (its limit there) and det_k empty; \
+    at an unreachable point both are empty. workspace_torsion_{T}.svg is a polar map per \
+    torsion T: tilt as the radius, azimuth as the angle (0 along x0, counter-clockwise seen \
+    from above), colour bar for inv_cond, red for singular and grey for unreachable points.";
+
+/// Arguments of `agile-wrist workspace`.
+#[derive(Clone, Debug, Args)]
+pub struct WorkspaceArgs {
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Torsions in degrees, comma-separated: one map each.
+    #[arg(long, value_name = "DEG,...", default_value = "0", value_parser = parse_torsions, allow_hyphen_values = true)]
+    pub torsion: Torsions,
+    /// Number of tilt steps from 0 to --max-tilt (the azimuth gets 4 times as many), 2 to 360.
+    #[arg(long, value_name = "N", default_value_t = workspace::DEFAULT_RESOLUTION, value_parser = parse_resolution)]
+    pub resolution: usize,
+    /// Largest tilt in degrees, above 0 and at most 180.
+    #[arg(long, value_name = "DEG", default_value_t = workspace::DEFAULT_MAX_TILT, value_parser = parse_max_tilt, allow_hyphen_values = true)]
+    pub max_tilt: f64,
+}
+
+/// The torsions of `--torsion`, in degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Torsions(pub Vec<f64>);
+
+fn parse_torsions(text: &str) -> Result<Torsions, String> {
+    let values = args::numbers(text, "--torsion")?;
+    if let Some(bad) = values.iter().find(|t| t.abs() > 360.0) {
+        return Err(format!(
+            "torsions are in degrees, within [-360, 360]; got {bad}"
+        ));
+    }
+    Ok(Torsions(values))
+}
+
+fn parse_resolution(text: &str) -> Result<usize, String> {
+    let n: i128 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number"))?;
+    if (2..=workspace::MAX_RESOLUTION as i128).contains(&n) {
+        Ok(n as usize)
+    } else {
+        Err(format!(
+            "the resolution must be from 2 to {}, got {n}",
+            workspace::MAX_RESOLUTION
+        ))
+    }
+}
+
+fn parse_max_tilt(text: &str) -> Result<f64, String> {
+    let [t] = args::fixed::<1>(text, "--max-tilt")?;
+    if t > 0.0 && t <= 180.0 {
+        Ok(t)
+    } else {
+        Err(format!(
+            "the largest tilt must be above 0 and at most 180 deg, got {t}"
+        ))
+    }
 }
 
 /// The long help of `agile-wrist simulate`.
@@ -113,11 +194,11 @@ pub struct SimulateArgs {
     /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
-    /// Largest time step [s].
+    /// Largest time step, in seconds.
     #[arg(long, value_name = "S", default_value_t = agile_wrist::simulation::DEFAULT_DT, value_parser = parse_dt, allow_hyphen_values = true)]
     pub dt: f64,
     /// Initial attitude (unit quaternion, platform to T0 components; norms within 1e-6 of 1
-    /// are renormalised) and angular velocity [rad/s, T0]; the home pose at rest by default.
+    /// are renormalised) and angular velocity (rad/s, T0 components); the home pose at rest by default.
     #[arg(long, value_name = "qw,qx,qy,qz,wx,wy,wz", value_parser = parse_initial, allow_hyphen_values = true)]
     pub initial: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
     /// The dynamic model.
@@ -158,7 +239,7 @@ pub const FK_HELP: &str = "\
 /// Arguments of `agile-wrist fk`.
 #[derive(Clone, Debug, Args)]
 pub struct FkArgs {
-    /// The actuated angles phi10 of legs A, B, C [rad], comma-separated.
+    /// The actuated angles phi10 of legs A, B, C in rad, comma-separated.
     #[arg(long, value_name = "A,B,C", value_parser = args::parse_phi10, allow_hyphen_values = true)]
     pub phi10: [f64; 3],
     /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
@@ -335,6 +416,9 @@ pub enum CliError {
     /// `simulate` failed or stopped early (the message says what was written).
     #[error(transparent)]
     Simulate(#[from] SimulateError),
+    /// `workspace` failed.
+    #[error(transparent)]
+    Workspace(#[from] WorkspaceError),
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
@@ -365,6 +449,7 @@ pub fn run(
         Command::Ops(args) => run_ops(args, stdout),
         Command::Fk(args) => run_fk(args, stdout),
         Command::Simulate(args) => run_simulate(args, stdout),
+        Command::Workspace(args) => run_workspace(args, stdout),
     }
 }
 
@@ -507,6 +592,53 @@ pub fn simulate_report(
         output.states,
         output.step,
     );
+    for file in &output.files {
+        text.push_str(&format!("wrote {}\n", file.display()));
+    }
+    text
+}
+
+/// `agile-wrist workspace`: maps the workspace and prints a summary per torsion.
+pub fn run_workspace(args: &WorkspaceArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = WorkspaceConfig {
+        out_dir: args.out.clone(),
+        torsions: args.torsion.0.clone(),
+        max_tilt: args.max_tilt,
+        resolution: args.resolution,
+    };
+    let output = workspace::run(&params, &config)?;
+    write_stdout(stdout, &workspace_report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `workspace` run.
+pub fn workspace_report(
+    params: &RobotParams,
+    robot: &str,
+    config: &WorkspaceConfig,
+    output: &WorkspaceOutput,
+) -> String {
+    let mut text = format!(
+        "Workspace of robot \"{}\" ({robot}): tilt 0 to {} deg in {} steps, azimuth 0 to 360 \
+         deg in {} steps, {} points per torsion\n",
+        params.name,
+        config.max_tilt,
+        config.resolution,
+        4 * config.resolution,
+        output.points
+    );
+    for (torsion, reachable, singular, lo, hi) in &output.summary {
+        let range = if lo <= hi {
+            format!("inverse condition number {lo:.3} to {hi:.3}")
+        } else {
+            "no regular point".to_string()
+        };
+        text.push_str(&format!(
+            "torsion {torsion} deg: {reachable} reachable ({singular} singular), {} unreachable; \
+             {range}\n",
+            output.points - reachable
+        ));
+    }
     for file in &output.files {
         text.push_str(&format!("wrote {}\n", file.display()));
     }

@@ -11,6 +11,7 @@
 //! - [`plot`]: the SVG plots;
 //! - [`simulate`]: the forward simulation under torques given over time, read by
 //!   [`torque_file`];
+//! - [`workspace`]: workspace maps in tilt-and-torsion coordinates;
 //! - [`sampled`]: angular velocity and acceleration derived from sampled attitudes.
 
 pub mod args;
@@ -24,3 +25,4 @@ pub mod sampled;
 pub mod simulate;
 pub mod torque_file;
 pub mod torques;
+pub mod workspace;

@@ -3,7 +3,7 @@
 //! The state is the platform's attitude q (a unit quaternion in the active sense, platform to
 //! T0 components, `R = a_P0 = rot(q)^T`) and its angular velocity w (T0 components). Given
 //! the motor torques tau(t, state) of a [`Controller`], the platform's angular acceleration
-//! is `e = M^-1 (K^T tau - h)` ([`reference::forward_dynamics`]), and the attitude follows
+//! is `e = M^-1 (K^T tau - h)` ([`forward_dynamics`]), and the attitude follows
 //! `d rot(q)/dt = [w]x rot(q)`, i.e. `q' = 1/2 (0, w) ⊗ q` (w multiplies from the left
 //! because it is given in the fixed frame T0).
 //!
@@ -32,7 +32,7 @@
 //! # Stopping
 //!
 //! Every state at which the model is evaluated (each stage of each step) is first checked by
-//! [`reference::kinematics`]: when the motion leaves the workspace (`Unreachable`) or reaches
+//! [`kinematics()`]: when the motion leaves the workspace (`Unreachable`) or reaches
 //! a leg or parallel singularity (`LegSingular`, `ParallelSingular`, with the tolerances of
 //! docs/model.md section 12), [`simulate`] stops with a [`Stopped`] error that keeps every
 //! state computed so far. The edge of the workspace is a leg singularity (the leg stretched or

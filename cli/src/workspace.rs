@@ -1,0 +1,523 @@
+//! `agile-wrist workspace`: maps of the orientation workspace in tilt-and-torsion coordinates
+//! (docs/model.md section 11), one per torsion, coloured by the inverse condition number of
+//! the velocity map K.
+//!
+//! The grid: tilt theta from 0 to `max_tilt` in `resolution` equal steps (both ends
+//! included), azimuth phi from 0 to 360 degrees (excluded) in `4 resolution` equal steps, for
+//! each torsion sigma. At each point the attitude is `Rz(phi) Ry(theta) Rz(sigma - phi)`
+//! (`agile_wrist::platform::tilt_torsion_to_attitude`) and the reference kinematics at rest
+//! decides:
+//!
+//! | status | `reachable` | `inv_cond` | `det_k` |
+//! |---|---|---|---|
+//! | regular | `1` | sigma_min(K) / sigma_max(K), in (0, 1] | det K |
+//! | singular (`LegSingular`, `ParallelSingular`) | `1` | `0` (the limit at a singularity) | empty |
+//! | unreachable (`Unreachable`) | `0` | empty | empty |
+//!
+//! The singular values come from nalgebra's SVD of `reference::kinematics(..).k_matrix`.
+//! `workspace.csv` holds every point of every torsion (columns [`CSV_HEADER`]);
+//! `workspace_torsion_{sigma}.svg` is a polar map per torsion: tilt as the radius, azimuth as
+//! the angle (0 along x0, counter-clockwise seen from above), regular points coloured by
+//! inv_cond (colour bar), singular points red, unreachable points grey.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use agile_wrist::platform::tilt_torsion_to_attitude;
+use agile_wrist::reference::kinematics;
+use agile_wrist::{ModelError, PlatformMotion, RobotParams};
+
+use crate::args::format_number;
+use crate::output::{OutputError, Staging};
+
+/// File name of the grid.
+pub const CSV_FILE: &str = "workspace.csv";
+/// Header of [`CSV_FILE`] (without the line break).
+pub const CSV_HEADER: &str = "azimuth_deg,tilt_deg,torsion_deg,reachable,inv_cond,det_k";
+/// Default largest tilt `[deg]`.
+pub const DEFAULT_MAX_TILT: f64 = 90.0;
+/// Default number of tilt steps.
+pub const DEFAULT_RESOLUTION: usize = 36;
+/// Largest accepted resolution (4 r (r + 1) points per torsion).
+pub const MAX_RESOLUTION: usize = 360;
+
+/// What a grid point is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Status {
+    /// Reachable and regular: the inverse condition number and det K.
+    Regular {
+        /// sigma_min(K) / sigma_max(K).
+        inv_cond: f64,
+        /// det K.
+        det_k: f64,
+    },
+    /// A leg or parallel singularity (the engines' tolerances, docs/model.md section 12).
+    Singular,
+    /// Out of reach of a leg.
+    Unreachable,
+}
+
+/// One grid point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    /// Azimuth phi `[deg]`.
+    pub azimuth: f64,
+    /// Tilt theta `[deg]`.
+    pub tilt: f64,
+    /// Torsion sigma `[deg]`.
+    pub torsion: f64,
+    /// What the model says there.
+    pub status: Status,
+}
+
+/// The inverse condition number of K, sigma_min / sigma_max (nalgebra's SVD).
+pub fn inverse_condition_number(k: &nalgebra::Matrix3<f64>) -> f64 {
+    let s = k.singular_values();
+    let (lo, hi) = (s.min(), s.max());
+    if hi > 0.0 {
+        lo / hi
+    } else {
+        0.0
+    }
+}
+
+/// The status of the orientation with tilt-and-torsion angles in degrees.
+pub fn evaluate(params: &RobotParams, azimuth: f64, tilt: f64, torsion: f64) -> Status {
+    let q = tilt_torsion_to_attitude(
+        azimuth.to_radians(),
+        tilt.to_radians(),
+        torsion.to_radians(),
+    );
+    let r = q.to_rotation_matrix().matrix().transpose();
+    match kinematics(params, &PlatformMotion::at_rest(r)) {
+        Ok(kin) => Status::Regular {
+            inv_cond: inverse_condition_number(&kin.k_matrix),
+            det_k: kin.det_k,
+        },
+        Err(ModelError::Unreachable { .. }) => Status::Unreachable,
+        // Singular, or figures too large to represent near a singularity.
+        Err(_) => Status::Singular,
+    }
+}
+
+/// The azimuths and tilts of the grid `[deg]`.
+pub fn grid(max_tilt: f64, resolution: usize) -> (Vec<f64>, Vec<f64>) {
+    let azimuths = (0..4 * resolution)
+        .map(|i| 360.0 * i as f64 / (4 * resolution) as f64)
+        .collect();
+    let tilts = (0..=resolution)
+        .map(|j| max_tilt * j as f64 / resolution as f64)
+        .collect();
+    (azimuths, tilts)
+}
+
+/// Every grid point of one torsion, tilt-major (all azimuths of tilt 0 first).
+pub fn map(params: &RobotParams, torsion: f64, max_tilt: f64, resolution: usize) -> Vec<Point> {
+    let (azimuths, tilts) = grid(max_tilt, resolution);
+    let mut points = Vec::with_capacity(azimuths.len() * tilts.len());
+    for &tilt in &tilts {
+        for &azimuth in &azimuths {
+            points.push(Point {
+                azimuth,
+                tilt,
+                torsion,
+                status: evaluate(params, azimuth, tilt, torsion),
+            });
+        }
+    }
+    points
+}
+
+/// One line of [`CSV_FILE`] (see the module documentation for the fields).
+pub fn csv_row(p: &Point) -> String {
+    let mut line = format!(
+        "{},{},{},",
+        format_number(p.azimuth),
+        format_number(p.tilt),
+        format_number(p.torsion)
+    );
+    let _ = match p.status {
+        Status::Regular { inv_cond, det_k } => {
+            write!(line, "1,{inv_cond:.16e},{det_k:.16e}")
+        }
+        Status::Singular => write!(line, "1,0,"),
+        Status::Unreachable => write!(line, "0,,"),
+    };
+    line.push('\n');
+    line
+}
+
+/// The SVG file name of the map of `torsion` `[deg]`.
+pub fn svg_name(torsion: f64) -> String {
+    format!("workspace_torsion_{}.svg", format_number(torsion))
+}
+
+/// What [`run`] does.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorkspaceConfig {
+    /// Folder of the results.
+    pub out_dir: PathBuf,
+    /// The torsions `[deg]`, one map each.
+    pub torsions: Vec<f64>,
+    /// Largest tilt `[deg]`.
+    pub max_tilt: f64,
+    /// Number of tilt steps (4 times as many azimuth steps).
+    pub resolution: usize,
+}
+
+/// What [`run`] computed and wrote.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorkspaceOutput {
+    /// Per torsion: (torsion, reachable points, singular points, smallest and largest
+    /// inv_cond of the regular points).
+    pub summary: Vec<(f64, usize, usize, f64, f64)>,
+    /// Points per map.
+    pub points: usize,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// Why `workspace` failed.
+#[derive(Debug, thiserror::Error)]
+pub enum WorkspaceError {
+    /// Two torsions give the same map.
+    #[error("the torsion {0} deg is given twice")]
+    DuplicateTorsion(f64),
+    /// The output folder cannot take the results.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// A map could not be drawn.
+    #[error("cannot draw {name}: {message}")]
+    Plot {
+        /// File name.
+        name: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// Maps the workspace of `params` and writes [`CSV_FILE`] and one SVG per torsion.
+pub fn run(
+    params: &RobotParams,
+    config: &WorkspaceConfig,
+) -> Result<WorkspaceOutput, WorkspaceError> {
+    let names: Vec<String> = config.torsions.iter().map(|t| svg_name(*t)).collect();
+    for (k, name) in names.iter().enumerate() {
+        if names[..k].contains(name) {
+            return Err(WorkspaceError::DuplicateTorsion(config.torsions[k]));
+        }
+    }
+    let mut all: Vec<&str> = vec![CSV_FILE];
+    all.extend(names.iter().map(String::as_str));
+    let mut staging = Staging::prepare(&config.out_dir, &all)?;
+    let mut csv = String::from(CSV_HEADER);
+    csv.push('\n');
+    let mut summary = Vec::new();
+    let mut points_per_map = 0;
+    for (k, &torsion) in config.torsions.iter().enumerate() {
+        let points = map(params, torsion, config.max_tilt, config.resolution);
+        points_per_map = points.len();
+        for p in &points {
+            csv.push_str(&csv_row(p));
+        }
+        let (mut reachable, mut singular) = (0, 0);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in &points {
+            match p.status {
+                Status::Regular { inv_cond, .. } => {
+                    reachable += 1;
+                    lo = lo.min(inv_cond);
+                    hi = hi.max(inv_cond);
+                }
+                Status::Singular => {
+                    reachable += 1;
+                    singular += 1;
+                }
+                Status::Unreachable => {}
+            }
+        }
+        summary.push((torsion, reachable, singular, lo, hi));
+        let svg = polar_svg(params, &points, torsion, config).map_err(|message| {
+            WorkspaceError::Plot {
+                name: names[k].clone(),
+                message,
+            }
+        })?;
+        staging.write_all(k + 1, svg.as_bytes())?;
+    }
+    staging.write_all(0, csv.as_bytes())?;
+    let files = staging.commit()?;
+    Ok(WorkspaceOutput {
+        summary,
+        points: points_per_map,
+        files,
+    })
+}
+
+/// Display size of a map `[px]`; drawn at twice that and scaled by the viewBox (see
+/// `crate::plot`).
+const SIZE: (u32, u32) = (1000, 860);
+const SCALE: i32 = 2;
+const FONT: &str = "sans-serif";
+const UNREACHABLE: RGBColor = RGBColor(205, 205, 205);
+const SINGULAR: RGBColor = RGBColor(215, 25, 28);
+
+const fn px(v: i32) -> i32 {
+    v * SCALE
+}
+
+fn font(size: i32) -> TextStyle<'static> {
+    TextStyle::from((FONT, f64::from(px(size))))
+}
+
+/// The viridis colour map at `x` in [0, 1] (piecewise linear through 9 of its colours):
+/// dark purple (0, singular side) to yellow (1, isotropic); ordered in lightness, so it reads
+/// in grey too.
+pub fn viridis(x: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (71, 44, 122),
+        (59, 81, 139),
+        (44, 113, 142),
+        (33, 144, 141),
+        (39, 173, 129),
+        (92, 200, 99),
+        (170, 220, 50),
+        (253, 231, 37),
+    ];
+    let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
+    let f = x * (STOPS.len() - 1) as f64;
+    let k = (f.floor() as usize).min(STOPS.len() - 2);
+    let s = f - k as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + s * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The polar map of one torsion as an SVG document.
+fn polar_svg(
+    params: &RobotParams,
+    points: &[Point],
+    torsion: f64,
+    config: &WorkspaceConfig,
+) -> Result<String, String> {
+    let canvas = (SIZE.0 * SCALE as u32, SIZE.1 * SCALE as u32);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, canvas).into_drawing_area();
+        draw_polar(&root, params, points, torsion, config).map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let canvas_size = format!("<svg width=\"{}\" height=\"{}\"", canvas.0, canvas.1);
+    let display_size = format!("<svg width=\"{}\" height=\"{}\"", SIZE.0, SIZE.1);
+    Ok(svg.replacen(&canvas_size, &display_size, 1))
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+type DrawResult =
+    Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>>;
+
+fn draw_polar(
+    root: &Area<'_>,
+    params: &RobotParams,
+    points: &[Point],
+    torsion: f64,
+    config: &WorkspaceConfig,
+) -> DrawResult {
+    root.fill(&WHITE)?;
+    let (header, body) = root.split_vertically(px(84));
+    let (width, _) = header.dim_in_pixel();
+    let centre = width as i32 / 2;
+    let title = TextStyle::from((FONT, f64::from(px(24))).into_font().style(FontStyle::Bold))
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    header.draw_text(
+        &format!(
+            "Workspace of \"{}\" at torsion {} deg",
+            params.name,
+            format_number(torsion)
+        ),
+        &title,
+        (centre, px(12)),
+    )?;
+    let subtitle = font(16).pos(Pos::new(HPos::Center, VPos::Top));
+    header.draw_text(
+        "colour: inverse condition number of K (sigma_min / sigma_max); radius: tilt θ, angle: \
+         azimuth φ [deg]",
+        &subtitle,
+        (centre, px(50)),
+    )?;
+    let (plot_area, side) = body.split_horizontally(px(760));
+    let r_max = config.max_tilt;
+    let extent = r_max * 1.13;
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(px(10))
+        .build_cartesian_2d(-extent..extent, -extent..extent)?;
+    let polar = |r: f64, a_deg: f64| {
+        let a = a_deg.to_radians();
+        (r * a.cos(), r * a.sin())
+    };
+    // Cells: tilt band around each tilt, azimuth sector around each azimuth (slightly
+    // enlarged so that neighbouring cells overlap and no seam shows).
+    let n_az = 4 * config.resolution;
+    let d_az = 360.0 / n_az as f64;
+    let d_tilt = r_max / config.resolution as f64;
+    chart.draw_series(points.iter().map(|p| {
+        let r0 = (p.tilt - 0.5 * d_tilt).max(0.0);
+        let r1 = (p.tilt + 0.5 * d_tilt).min(r_max) + 0.1 * d_tilt;
+        let (a0, a1) = (p.azimuth - 0.58 * d_az, p.azimuth + 0.58 * d_az);
+        let arc = 4;
+        let mut outline: Vec<(f64, f64)> = (0..=arc)
+            .map(|k| polar(r1, a0 + (a1 - a0) * k as f64 / arc as f64))
+            .collect();
+        outline.extend(
+            (0..=arc)
+                .rev()
+                .map(|k| polar(r0, a0 + (a1 - a0) * k as f64 / arc as f64)),
+        );
+        let color = match p.status {
+            Status::Regular { inv_cond, .. } => viridis(inv_cond),
+            Status::Singular => SINGULAR,
+            Status::Unreachable => UNREACHABLE,
+        };
+        Polygon::new(outline, color.filled())
+    }))?;
+    // Tilt rings and azimuth spokes with their labels.
+    let ring_step = if r_max > 120.0 {
+        45.0
+    } else if r_max > 45.0 {
+        15.0
+    } else {
+        5.0
+    };
+    let grid_style = BLACK.mix(0.45).stroke_width(px(1) as u32);
+    let mut ring = ring_step;
+    while ring <= r_max + 1e-9 {
+        let circle: Vec<(f64, f64)> = (0..=180).map(|k| polar(ring, 2.0 * k as f64)).collect();
+        chart.draw_series(std::iter::once(PathElement::new(circle, grid_style)))?;
+        // Tilt labels along the spoke at azimuth 105 deg, between the azimuth labels.
+        let label = font(14).pos(Pos::new(HPos::Center, VPos::Center));
+        let (x, y) = polar(ring, 105.0);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [
+                (x - 0.075 * r_max, y - 0.028 * r_max),
+                (x + 0.075 * r_max, y + 0.028 * r_max),
+            ],
+            WHITE.mix(0.75).filled(),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("θ {}°", format_number(ring)),
+            (x, y),
+            label,
+        )))?;
+        ring += ring_step;
+    }
+    for k in 0..12 {
+        let a = 30.0 * k as f64;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), polar(r_max, a)],
+            grid_style,
+        )))?;
+        let (x, y) = polar(r_max * 1.065, a);
+        let label = font(15).pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{}°", a as i32),
+            (x, y),
+            label,
+        )))?;
+    }
+    draw_side(&side)
+}
+
+/// The colour bar and the legend of the special colours.
+fn draw_side(side: &Area<'_>) -> DrawResult {
+    let (x0, top, bar_w, bar_h) = (px(40), px(60), px(36), px(420));
+    let steps = 100;
+    for k in 0..steps {
+        let v = (k as f64 + 0.5) / steps as f64;
+        let y1 = top + bar_h - (bar_h * k) / steps;
+        let y0 = top + bar_h - (bar_h * (k + 1)) / steps;
+        side.draw(&Rectangle::new(
+            [(x0, y0), (x0 + bar_w, y1 + 1)],
+            viridis(v).filled(),
+        ))?;
+    }
+    side.draw(&Rectangle::new(
+        [(x0, top), (x0 + bar_w, top + bar_h)],
+        BLACK.mix(0.6).stroke_width(px(1) as u32),
+    ))?;
+    let tick = font(15).pos(Pos::new(HPos::Left, VPos::Center));
+    for k in 0..=5 {
+        let v = k as f64 / 5.0;
+        let y = top + bar_h - (bar_h * k) / 5;
+        side.draw(&PathElement::new(
+            vec![(x0 + bar_w, y), (x0 + bar_w + px(6), y)],
+            BLACK.stroke_width(px(1) as u32),
+        ))?;
+        side.draw_text(&format!("{v:.1}"), &tick, (x0 + bar_w + px(10), y))?;
+    }
+    let caption = font(16).pos(Pos::new(HPos::Left, VPos::Bottom));
+    side.draw_text("inv. cond. of K", &caption, (x0 - px(10), top - px(14)))?;
+    let notes = font(14).pos(Pos::new(HPos::Left, VPos::Center));
+    side.draw_text("1 = isotropic", &notes, (x0 + bar_w + px(50), top))?;
+    side.draw_text("0 = singular", &notes, (x0 + bar_w + px(50), top + bar_h))?;
+    let legend = font(15).pos(Pos::new(HPos::Left, VPos::Center));
+    for (k, (color, text)) in [(SINGULAR, "singular"), (UNREACHABLE, "unreachable")]
+        .iter()
+        .enumerate()
+    {
+        let y = top + bar_h + px(60) + px(40) * k as i32;
+        side.draw(&Rectangle::new(
+            [(x0, y - px(12)), (x0 + bar_w, y + px(12))],
+            color.filled(),
+        ))?;
+        side.draw(&Rectangle::new(
+            [(x0, y - px(12)), (x0 + bar_w, y + px(12))],
+            BLACK.mix(0.6).stroke_width(px(1) as u32),
+        ))?;
+        side.draw_text(text, &legend, (x0 + bar_w + px(12), y))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_colour_map_runs_from_purple_to_yellow() {
+        assert_eq!(viridis(0.0), RGBColor(68, 1, 84));
+        assert_eq!(viridis(1.0), RGBColor(253, 231, 37));
+        assert_eq!(viridis(f64::NAN), viridis(0.0));
+        assert_eq!(viridis(2.0), viridis(1.0));
+    }
+
+    #[test]
+    fn rows_write_empty_fields_where_there_is_no_value() {
+        let p = |status| Point {
+            azimuth: 30.0,
+            tilt: 12.5,
+            torsion: -10.0,
+            status,
+        };
+        assert_eq!(csv_row(&p(Status::Unreachable)), "30,12.5,-10,0,,\n");
+        assert_eq!(csv_row(&p(Status::Singular)), "30,12.5,-10,1,0,\n");
+        let row = csv_row(&p(Status::Regular {
+            inv_cond: 0.5,
+            det_k: -2.0,
+        }));
+        assert_eq!(
+            row,
+            "30,12.5,-10,1,5.0000000000000000e-1,-2.0000000000000000e0\n"
+        );
+    }
+
+    #[test]
+    fn svg_names_are_distinct_per_torsion() {
+        assert_eq!(svg_name(0.0), "workspace_torsion_0.svg");
+        assert_eq!(svg_name(-30.0), "workspace_torsion_-30.svg");
+        assert_eq!(svg_name(12.5), "workspace_torsion_12.5.svg");
+    }
+}
