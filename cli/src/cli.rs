@@ -8,16 +8,21 @@ use std::io;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
+use nalgebra::{UnitQuaternion, Vector3};
 
-use agile_wrist::RobotParams;
+use agile_wrist::{DynamicModel, RobotParams};
 use agile_wrist_codegen::{
     ensure_file_contents, entry_points, generate, generate_c, COptions, FileError, FileStatus,
     MathBackend, OpCounts, Options, Precision, PrefixError, Update,
 };
 use agile_wrist_params::ParamsError;
 
+use crate::args;
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
+use crate::fk::{self, FkError};
+use crate::simulate::{self, SimulateConfig, SimulateError, SimulateOutput};
 use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
+use crate::workspace::{self, WorkspaceConfig, WorkspaceError, WorkspaceOutput};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
 #[derive(Clone, Debug, Parser)]
@@ -44,6 +49,207 @@ pub enum Command {
     Codegen(CodegenArgs),
     /// Print the operation counts of every generated entry point for a robot.
     Ops(OpsArgs),
+    /// Direct kinematics: print every assembly mode of the platform for the actuated angles,
+    /// one line `qw,qx,qy,qz,residual` each, nearest first (the full story in [`FK_HELP`]).
+    #[command(long_about = FK_HELP)]
+    Fk(FkArgs),
+    /// Simulate the wrist under motor torques given over time: reads a CSV file t,tau_A,
+    /// tau_B,tau_C, writes motion.csv and motion.svg (the full story in [`SIMULATE_HELP`]).
+    #[command(long_about = SIMULATE_HELP)]
+    Simulate(SimulateArgs),
+    /// Map the orientation workspace in tilt-and-torsion coordinates, coloured by the inverse
+    /// condition number of K: workspace.csv and one polar SVG map per torsion (the full story
+    /// in [`WORKSPACE_HELP`]).
+    #[command(long_about = WORKSPACE_HELP)]
+    Workspace(WorkspaceArgs),
+}
+
+/// The long help of `agile-wrist workspace`.
+pub const WORKSPACE_HELP: &str = "\
+    Map the orientation workspace in Bonev's tilt-and-torsion coordinates (docs/model.md \
+    section 11): the attitude Rz(azimuth) Ry(tilt) Rz(torsion - azimuth), azimuth 0 to 360 deg \
+    (4 N steps), tilt 0 to --max-tilt (N steps, both ends), for each torsion.\n\n\
+    At each point the reference kinematics decides: regular points get the inverse condition \
+    number of K, sigma_min / sigma_max from the singular values (1 = isotropic, 0 = parallel \
+    singularity), and det K; leg and parallel singularities (the engines' tolerances) and \
+    unreachable points are marked.\n\n\
+    workspace.csv has the columns azimuth_deg,tilt_deg,torsion_deg,reachable,inv_cond,det_k: \
+    reachable is 1 or 0; at a singular point inv_cond is 0 (its limit there) and det_k empty; \
+    at an unreachable point both are empty. workspace_torsion_{T}.svg is a polar map per \
+    torsion T: tilt as the radius, azimuth as the angle (0 along x0, counter-clockwise seen \
+    from above), colour bar for inv_cond, red for singular and grey for unreachable points.";
+
+/// Arguments of `agile-wrist workspace`.
+#[derive(Clone, Debug, Args)]
+pub struct WorkspaceArgs {
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Torsions in degrees, comma-separated: one map each.
+    #[arg(long, value_name = "DEG,...", default_value = "0", value_parser = parse_torsions, allow_hyphen_values = true)]
+    pub torsion: Torsions,
+    /// Number of tilt steps from 0 to --max-tilt (the azimuth gets 4 times as many), 2 to 360.
+    #[arg(long, value_name = "N", default_value_t = workspace::DEFAULT_RESOLUTION, value_parser = parse_resolution)]
+    pub resolution: usize,
+    /// Largest tilt in degrees, above 0 and at most 180.
+    #[arg(long, value_name = "DEG", default_value_t = workspace::DEFAULT_MAX_TILT, value_parser = parse_max_tilt, allow_hyphen_values = true)]
+    pub max_tilt: f64,
+}
+
+/// The torsions of `--torsion`, in degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Torsions(pub Vec<f64>);
+
+fn parse_torsions(text: &str) -> Result<Torsions, String> {
+    let values = args::numbers(text, "--torsion")?;
+    if let Some(bad) = values.iter().find(|t| t.abs() > 360.0) {
+        return Err(format!(
+            "torsions are in degrees, within [-360, 360]; got {bad}"
+        ));
+    }
+    Ok(Torsions(values))
+}
+
+fn parse_resolution(text: &str) -> Result<usize, String> {
+    let n: i128 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number"))?;
+    if (2..=workspace::MAX_RESOLUTION as i128).contains(&n) {
+        Ok(n as usize)
+    } else {
+        Err(format!(
+            "the resolution must be from 2 to {}, got {n}",
+            workspace::MAX_RESOLUTION
+        ))
+    }
+}
+
+fn parse_max_tilt(text: &str) -> Result<f64, String> {
+    let [t] = args::fixed::<1>(text, "--max-tilt")?;
+    if t > 0.0 && t <= 180.0 {
+        Ok(t)
+    } else {
+        Err(format!(
+            "the largest tilt must be above 0 and at most 180 deg, got {t}"
+        ))
+    }
+}
+
+/// The long help of `agile-wrist simulate`.
+pub const SIMULATE_HELP: &str = "\
+    Simulate the wrist under motor torques given over time (forward dynamics, docs/model.md \
+    section 11): reads a CSV file of torques, writes motion.csv and motion.svg into the output \
+    folder.\n\n\
+    The torque file's first line names the columns t [s] (strictly increasing) and tau_A, \
+    tau_B, tau_C [N m] (torque of each motor on its proximal link about +z1), in any order; \
+    other columns are an error. Every further non-blank line is one sample. The torques are \
+    interpolated linearly between samples and never extrapolated: the simulation runs from the \
+    first to the last t, in equal steps of at most --dt (the span divided by dt, rounded up).\n\n\
+    The integrator is a Runge-Kutta method of order 4 on the rotation group (RKMK4: the \
+    attitude is advanced by the exponential of a rotation vector, so it stays a unit \
+    quaternion). Note that linear interpolation of the torques is only second-order accurate \
+    in the sample spacing: with torques sampled at 1 kHz along the example motion it costs \
+    about 4e-6 rad, far more than the integrator at dt = 1 ms.\n\n\
+    motion.csv has the columns t,qw,qx,qy,qz,wx,wy,wz,phi10_A,phi10_B,phi10_C: the attitude \
+    as a unit quaternion in nalgebra's sense (platform to T0 components, qw >= 0), the angular \
+    velocity [rad/s] in T0 components and the actuated angles [rad], one row per step, the \
+    initial state first. motion.svg plots the actuated angles and the angular velocity.\n\n\
+    When the motion leaves the workspace or reaches a singularity, or a step would turn the \
+    platform by more than 0.1 rad (the motion is too fast for --dt, or the fixed step diverges \
+    as a leg nears its singularity, where the links' inertia grows without bound), the states \
+    computed up to there are written, the error says where it stopped, and the exit code is 1. Errors in the \
+    torque file name the line and column and leave the output folder as it was.";
+
+/// Which dynamic model to simulate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Model {
+    /// All seven bodies with their full inertia (docs/model.md section 6).
+    #[default]
+    Complete,
+    /// Distal links as point masses (docs/model.md section 6).
+    Simplified,
+}
+
+impl From<Model> for DynamicModel {
+    fn from(m: Model) -> Self {
+        match m {
+            Model::Complete => DynamicModel::Complete,
+            Model::Simplified => DynamicModel::Simplified,
+        }
+    }
+}
+
+/// Arguments of `agile-wrist simulate`.
+#[derive(Clone, Debug, Args)]
+pub struct SimulateArgs {
+    /// The torques: a CSV file with the columns t, tau_A, tau_B, tau_C (see above).
+    #[arg(long, value_name = "FILE.csv")]
+    pub torques: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Largest time step, in seconds.
+    #[arg(long, value_name = "S", default_value_t = agile_wrist::simulation::DEFAULT_DT, value_parser = parse_dt, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Initial attitude (unit quaternion, platform to T0 components; norms within 1e-6 of 1
+    /// are renormalised) and angular velocity (rad/s, T0 components); the home pose at rest by default.
+    #[arg(long, value_name = "qw,qx,qy,qz,wx,wy,wz", value_parser = parse_initial, allow_hyphen_values = true)]
+    pub initial: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
+    /// The dynamic model.
+    #[arg(long, value_enum, default_value_t = Model::Complete)]
+    pub model: Model,
+}
+
+/// Parses `--dt`: a positive finite number of seconds.
+fn parse_dt(text: &str) -> Result<f64, String> {
+    let [dt] = args::fixed::<1>(text, "--dt")?;
+    if dt > 0.0 {
+        Ok(dt)
+    } else {
+        Err(format!("the time step must be positive, got {dt} s"))
+    }
+}
+
+/// Parses `--initial qw,qx,qy,qz,wx,wy,wz`.
+fn parse_initial(text: &str) -> Result<(UnitQuaternion<f64>, Vector3<f64>), String> {
+    let v = args::fixed::<7>(text, "--initial")?;
+    let q = args::unit_quaternion([v[0], v[1], v[2], v[3]], "the attitude of --initial")?;
+    Ok((q, Vector3::new(v[4], v[5], v[6])))
+}
+
+/// The long help of `agile-wrist fk`.
+pub const FK_HELP: &str = "\
+    Direct kinematics: every assembly mode of the platform for the three actuated angles, \
+    from the reference implementation (docs/model.md section 11).\n\n\
+    Each assembly is printed on one line as qw,qx,qy,qz,residual: the platform attitude as a \
+    unit quaternion in nalgebra's sense (platform to T0 components, R = a_P0 is the transpose \
+    of its rotation matrix, as in the motion file of `torques`), with qw >= 0, and the closure \
+    residual max |z2 . z3 - cos(gamma)| over the legs. The lines are sorted by the rotation \
+    angle to --near, or to the home pose (R = I) without it. Numbers are written so that they \
+    read back to the same f64.\n\n\
+    When the legs cannot close (no real solution), nothing is printed on stdout, the error \
+    says so on stderr and the exit code is 1.";
+
+/// Arguments of `agile-wrist fk`.
+#[derive(Clone, Debug, Args)]
+pub struct FkArgs {
+    /// The actuated angles phi10 of legs A, B, C in rad, comma-separated.
+    #[arg(long, value_name = "A,B,C", value_parser = args::parse_phi10, allow_hyphen_values = true)]
+    pub phi10: [f64; 3],
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Sort the assemblies by their rotation angle to this attitude (a unit quaternion,
+    /// platform to T0 components; norms within 1e-6 of 1 are renormalised).
+    #[arg(long, value_name = "qw,qx,qy,qz", value_parser = args::parse_near, allow_hyphen_values = true)]
+    pub near: Option<UnitQuaternion<f64>>,
 }
 
 /// The long help of `agile-wrist torques`: the motion file and how missing rates are
@@ -242,6 +448,15 @@ pub enum CliError {
     /// The file given with `--out` (generated code) could not be written.
     #[error(transparent)]
     Write(#[from] FileError),
+    /// `fk` found no assembly, or the direct kinematics failed.
+    #[error(transparent)]
+    Fk(#[from] FkError),
+    /// `simulate` failed or stopped early (the message says what was written).
+    #[error(transparent)]
+    Simulate(#[from] SimulateError),
+    /// `workspace` failed.
+    #[error(transparent)]
+    Workspace(#[from] WorkspaceError),
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
@@ -284,6 +499,9 @@ pub fn run(
         Command::Torques(args) => run_torques(args, stdout),
         Command::Codegen(args) => run_codegen(args, stdout, stderr),
         Command::Ops(args) => run_ops(args, stdout),
+        Command::Fk(args) => run_fk(args, stdout),
+        Command::Simulate(args) => run_simulate(args, stdout),
+        Command::Workspace(args) => run_workspace(args, stdout),
     }
 }
 
@@ -432,6 +650,101 @@ pub fn ops_table(params: &RobotParams) -> String {
 pub fn run_ops(args: &OpsArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
     let (params, _) = load_robot(args.robot.as_deref())?;
     write_stdout(stdout, &ops_table(&params))
+}
+
+/// `agile-wrist fk`: prints every assembly mode (see [`FK_HELP`]).
+pub fn run_fk(args: &FkArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    let found = fk::assemblies(&params, args.phi10, args.near.as_ref())?;
+    write_stdout(stdout, &fk::format_assemblies(&found))
+}
+
+/// `agile-wrist simulate`: loads the robot, runs [`simulate::run`] and prints the report.
+pub fn run_simulate(args: &SimulateArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = SimulateConfig {
+        torques: args.torques.clone(),
+        out_dir: args.out.clone(),
+        dt: args.dt,
+        initial: args
+            .initial
+            .unwrap_or((UnitQuaternion::identity(), Vector3::zeros())),
+        model: args.model.into(),
+    };
+    let output = simulate::run(&params, &config)?;
+    write_stdout(stdout, &simulate_report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `simulate` run.
+pub fn simulate_report(
+    params: &RobotParams,
+    robot: &str,
+    config: &SimulateConfig,
+    output: &SimulateOutput,
+) -> String {
+    let (t0, t1) = output.t_range;
+    let mut text = format!(
+        "Simulated robot \"{}\" ({robot}), {} model, under the torques of {} ({} samples, \
+         interpolated linearly): {} states from t = {t0} s to t = {t1} s, step {} s \
+         (RKMK4, order 4)\n",
+        params.name,
+        simulate::model_name(config.model),
+        config.torques.display(),
+        output.torque_samples,
+        output.states,
+        output.step,
+    );
+    for file in &output.files {
+        text.push_str(&format!("wrote {}\n", file.display()));
+    }
+    text
+}
+
+/// `agile-wrist workspace`: maps the workspace and prints a summary per torsion.
+pub fn run_workspace(args: &WorkspaceArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = WorkspaceConfig {
+        out_dir: args.out.clone(),
+        torsions: args.torsion.0.clone(),
+        max_tilt: args.max_tilt,
+        resolution: args.resolution,
+    };
+    let output = workspace::run(&params, &config)?;
+    write_stdout(stdout, &workspace_report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `workspace` run.
+pub fn workspace_report(
+    params: &RobotParams,
+    robot: &str,
+    config: &WorkspaceConfig,
+    output: &WorkspaceOutput,
+) -> String {
+    let mut text = format!(
+        "Workspace of robot \"{}\" ({robot}): tilt 0 to {} deg in {} steps, azimuth 0 to 360 \
+         deg in {} steps, {} points per torsion\n",
+        params.name,
+        config.max_tilt,
+        config.resolution,
+        4 * config.resolution,
+        output.points
+    );
+    for (torsion, reachable, singular, lo, hi) in &output.summary {
+        let range = if lo <= hi {
+            format!("inverse condition number {lo:.3} to {hi:.3}")
+        } else {
+            "no regular point".to_string()
+        };
+        text.push_str(&format!(
+            "torsion {torsion} deg: {reachable} reachable ({singular} singular), {} unreachable; \
+             {range}\n",
+            output.points - reachable
+        ));
+    }
+    for file in &output.files {
+        text.push_str(&format!("wrote {}\n", file.display()));
+    }
+    text
 }
 
 /// `agile-wrist example`: loads the robot, runs [`example::run`] and prints the report.
