@@ -71,7 +71,7 @@ fn f32_angles_are_in_the_half_open_range_at_the_seam() {
                     a.is_nan() || (*a > -PI && *a <= PI),
                     "angle {a} outside (-pi, pi] at R = {r:?}"
                 );
-                near_seam += usize::from(a.abs() > 3.14);
+                near_seam += usize::from(a.abs() > PI - 1e-6);
             }
         }
     }
