@@ -8,6 +8,10 @@ use crate::expr::emit::{
 };
 use crate::expr::graph::Graph;
 use crate::expr::sym::{Builder, Expr};
+use crate::expr::sym::Mat3;
+use crate::model::mass_matrix::mass_matrix;
+use crate::model::tracker::{direct_kinematics_track, TRACK_STEPS};
+use crate::model::velocity_map::velocity_map;
 use crate::model::{inverse_dynamics, leg_angles, Inputs, Mechanism};
 use crate::{DynamicModel, Leg, RobotParams};
 
@@ -74,6 +78,29 @@ fn arg_e() -> Arg {
         len: 3,
         doc: "platform angular acceleration, T0 components \\[rad/s^2\\]".into(),
     }
+}
+
+fn arg_phi10() -> Arg {
+    Arg {
+        name: "phi10".into(),
+        len: 3,
+        doc: "actuated angles phi10 of legs A, B, C \\[rad\\], accurate for |phi10| <= 2 pi".into(),
+    }
+}
+
+fn arg_guess() -> Arg {
+    Arg {
+        name: "r_guess".into(),
+        len: 9,
+        doc: "guess of R = a_P0 (a rotation, e.g. the previous result), row-major: \
+              `r_guess[3 i + j] = R[i][j]`"
+            .into(),
+    }
+}
+
+/// A 3x3 matrix as 9 numbers, row-major.
+fn row_major(m: Mat3<'_>) -> Output {
+    Output::Array(m.ids().iter().flatten().copied().collect())
 }
 
 fn ids(v: [Expr<'_>; 3]) -> Output {
@@ -184,6 +211,88 @@ fn build_model(params: &RobotParams) -> Model {
             },
         });
     }
+
+    // The entry points of the closed loop (velocity map, mass matrix, direct kinematics),
+    // built after the others so that the code of those is unchanged.
+    let map = velocity_map(&mech);
+    functions.push(Function {
+        name: "jacobian".into(),
+        doc: "The velocity map omega10 = K w (docs/model.md sections 5 and 11): K and K^-1 (row-major), \
+              the singular values of K (largest first) and its inverse condition number \
+              sigma_min / sigma_max, with the validity figures."
+            .into(),
+        args: vec![arg_r()],
+        return_type: "VelocityMap".into(),
+        output: Output::Struct {
+            type_name: "VelocityMap".into(),
+            fields: vec![
+                field("k_matrix", row_major(map.k_matrix)),
+                field("k_inverse", row_major(map.k_inverse)),
+                field("singular_values", ids(map.singular_values)),
+                field("inverse_condition", Output::Scalar(map.inverse_condition.id())),
+                field("validity", validity(&mech, map.det_k)),
+            ],
+        },
+    });
+
+    for (name, model, what) in [
+        (
+            "mass_matrix_complete",
+            DynamicModel::Complete,
+            "complete model (all seven bodies)",
+        ),
+        (
+            "mass_matrix_simplified",
+            DynamicModel::Simplified,
+            "simplified model (distal links as point masses)",
+        ),
+    ] {
+        let mm = mass_matrix(&b, params, &inputs, model);
+        functions.push(Function {
+            name: name.into(),
+            doc: format!(
+                "The forward-dynamics form K^T tau = M e + h of the virtual-work equation \
+                 (docs/model.md section 11), {what}: M \\[kg m^2\\] (all nine entries, row-major), \
+                 h \\[N m\\] and K (row-major), with the validity figures."
+            ),
+            args: vec![arg_r(), arg_w()],
+            return_type: "MassMatrix".into(),
+            output: Output::Struct {
+                type_name: "MassMatrix".into(),
+                fields: vec![
+                    field(
+                        "m",
+                        Output::Array(mm.m.iter().flatten().map(|x| x.id()).collect()),
+                    ),
+                    field("h", mm.h.to_output()),
+                    field("k_matrix", row_major(mm.k_matrix)),
+                    field("validity", validity(&mech, mm.det_k)),
+                ],
+            },
+        });
+    }
+
+    let track = direct_kinematics_track(&b, params, TRACK_STEPS);
+    functions.push(Function {
+        name: "direct_kinematics_track".into(),
+        doc: format!(
+            "Direct kinematics by tracking (docs/model.md section 11): {TRACK_STEPS} Newton steps on the \
+             closure equations z2_i . z3_i = cos(gamma) from the guess, on the rotation group. \
+             Returns the final R (row-major), the closure residuals there, the last Newton step \
+             \\[rad\\] and det J = -det K det Z_A det Z_B det Z_C."
+        ),
+        args: vec![arg_phi10(), arg_guess()],
+        return_type: "Tracking".into(),
+        output: Output::Struct {
+            type_name: "Tracking".into(),
+            fields: vec![
+                field("r", row_major(track.r)),
+                field("residual", track.residual.to_output()),
+                field("step", track.step.to_output()),
+                field("det_j", Output::Scalar(track.det_j.id())),
+            ],
+        },
+    });
     Model {
         graph: b.into_graph(),
         functions,
@@ -261,6 +370,53 @@ fn output_types() -> TokenStream {
             pub omega10: [f64; 3],
             /// Validity figures.
             pub validity: Validity,
+        }
+
+        /// The velocity map omega10 = K w at one orientation (docs/model.md sections 5 and 11).
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct VelocityMap {
+            /// K, row-major (`k_matrix[3 i + j] = K[i][j]`): row i is K_i = (z2 x z3)_i / det Z_i.
+            pub k_matrix: [f64; 9],
+            /// K^-1, row-major: maps actuator rates \[rad/s\] to w \[rad/s\] (T0 components).
+            pub k_inverse: [f64; 9],
+            /// Singular values of K, largest first.
+            pub singular_values: [f64; 3],
+            /// sigma_min / sigma_max: 1 at an isotropic pose, 0 at a parallel singularity
+            /// (may exceed 1 by a rounding error).
+            pub inverse_condition: f64,
+            /// Validity figures (det K is the determinant of `k_matrix`).
+            pub validity: Validity,
+        }
+
+        /// K^T tau = M e + h at one state (R, w) (docs/model.md section 11).
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct MassMatrix {
+            /// M \[kg m^2\], all nine entries, row-major (`m[3 i + j] = M[i][j]`), each
+            /// computed on its own: symmetric up to rounding.
+            pub m: [f64; 9],
+            /// h \[N m\]: velocity-product and gravity terms, T0 components.
+            pub h: [f64; 3],
+            /// K, row-major.
+            pub k_matrix: [f64; 9],
+            /// Validity figures.
+            pub validity: Validity,
+        }
+
+        /// The result of the direct-kinematics tracker: the final iterate and the figures
+        /// from which a caller decides whether it converged (docs/model.md section 11).
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct Tracking {
+            /// R = a_P0 after the last step, row-major.
+            pub r: [f64; 9],
+            /// Closure residuals z2_i . z3_i - cos(gamma) at R, legs A, B, C.
+            pub residual: [f64; 3],
+            /// The last Newton step \[rad\], T0 components.
+            pub step: [f64; 3],
+            /// det J = -det K det Z_A det Z_B det Z_C at R: zero in a parallel singularity.
+            pub det_j: f64,
         }
     }
 }

@@ -14,6 +14,12 @@
 //! - with the IK solution substituted (see [`leg_position`]): `x1 . z3 = D / sin(beta)` and
 //!   `y1 . z3 = -m S`, so `det Z = -m sin(beta) S`, whose sign the working mode m fixes.
 
+pub mod linear;
+pub mod mass_matrix;
+pub mod series;
+pub mod tracker;
+pub mod velocity_map;
+
 use crate::expr::exact::{cos_exact, matmul, ry, rz, sin_exact};
 use crate::expr::sym::{Builder, Expr, Mat3, Vec3};
 use crate::{Body, DynamicModel, Leg, RobotParams};
@@ -387,21 +393,26 @@ impl<'g> Mechanism<'g> {
     }
 }
 
-/// Inverse dynamics by virtual work (docs/model.md section 6), rearranged.
-///
-/// With `s_i = z1 . (M_1 + M_2)` and `t_i = z2 . M_2`, the virtual-work equation
-/// `K^T tau = M_P + sum_i (K_i^T s_i + (z3 x z1) t_i / det Z_i)` and `K_i = n1_i / det Z_i`
-/// give `tau_i = s_i + det Z_i (u . c_i) / det N`, where `u = M_P + sum_i n2_i t_i / det Z_i`,
-/// N has rows n1_i and c_i are its cofactor rows. With the signs folded in (rows sigma_i n1_i,
-/// [`LegRates`]) the same reads `tau_i = s_i + |det Z_i| (u . c_i) / det N`. The link moments
-/// are computed in their own frames, where the inertia tensors are constant; the platform's
-/// in T_P.
-pub fn inverse_dynamics<'g>(
+/// The two parts of the virtual-work equation that every dynamic entry point needs, per leg
+/// `s_i = z1 . (M_1 + M_2)` and the vector `u = M_P + sum_i n2_i t_i / det Z_i` (T0
+/// components, `t_i = z2 . M_2`), with the mechanism they were built on (see
+/// [`inverse_dynamics`]).
+pub struct VirtualWork<'g> {
+    /// Positions and rates of the three legs.
+    pub mech: Mechanism<'g>,
+    /// s_i \[N m\], legs A, B, C.
+    pub s: [Expr<'g>; 3],
+    /// u \[N m\], T0 components.
+    pub u: Vec3<'g>,
+}
+
+/// [`VirtualWork`] of `model` for the platform motion `inputs`.
+pub fn virtual_work<'g>(
     b: &'g Builder,
     params: &RobotParams,
     inputs: &Inputs<'g>,
     model: DynamicModel,
-) -> DynamicsExprs<'g> {
+) -> VirtualWork<'g> {
     let t = LinkTrig::new(params);
     let mech = Mechanism::new(b, params, inputs);
     let (proximal, platform) = match model {
@@ -441,6 +452,25 @@ pub fn inverse_dynamics<'g>(
         DynamicModel::Complete => (0..3).fold(m_p, |u, i| u + mech.rates[i].n2 * t_over_det[i]),
         DynamicModel::Simplified => m_p,
     };
+    VirtualWork { mech, s, u }
+}
+
+/// Inverse dynamics by virtual work (docs/model.md section 6), rearranged.
+///
+/// With `s_i = z1 . (M_1 + M_2)` and `t_i = z2 . M_2`, the virtual-work equation
+/// `K^T tau = M_P + sum_i (K_i^T s_i + (z3 x z1) t_i / det Z_i)` and `K_i = n1_i / det Z_i`
+/// give `tau_i = s_i + det Z_i (u . c_i) / det N`, where `u = M_P + sum_i n2_i t_i / det Z_i`,
+/// N has rows n1_i and c_i are its cofactor rows. With the signs folded in (rows sigma_i n1_i,
+/// [`LegRates`]) the same reads `tau_i = s_i + |det Z_i| (u . c_i) / det N`. The link moments
+/// are computed in their own frames, where the inertia tensors are constant; the platform's
+/// in T_P.
+pub fn inverse_dynamics<'g>(
+    b: &'g Builder,
+    params: &RobotParams,
+    inputs: &Inputs<'g>,
+    model: DynamicModel,
+) -> DynamicsExprs<'g> {
+    let VirtualWork { mech, s, u } = virtual_work(b, params, inputs, model);
     let (det_n, c, det_k) = mech.k_solve();
     let inv_det_n = 1.0 / det_n;
     let tau = Leg::ALL.map(|leg| {
