@@ -12,10 +12,13 @@
 use agile_wrist_generated as gen;
 use nalgebra::{Matrix3, Vector3};
 
+use crate::error::PARALLEL_SINGULARITY_TOLERANCE;
+
 use crate::error::ModelError;
 use crate::joints::{JointAngles, JointKinematics};
-use crate::reference::Dynamics;
-use crate::validity::{check, check_motion, check_reach, finite};
+use crate::reference::direct::RESIDUAL_TOLERANCE;
+use crate::reference::{Dynamics, MassMatrix, VelocityMap};
+use crate::validity::{check, check_legs, check_motion, check_reach, finite};
 use crate::{DynamicModel, PlatformMotion};
 
 /// R as the row-major array the generated code takes: `r[3 i + j] = R[i][j]`.
@@ -90,5 +93,259 @@ pub fn inverse_dynamics(
         tau: Vector3::from(finite(out.tau)?),
         power: Vector3::from(finite(out.power)?),
         omega10: Vector3::from(finite(out.omega10)?),
+    })
+}
+
+/// A row-major array as a matrix: `m[(i, j)] = a[3 i + j]`.
+fn from_row_major(a: [f64; 9]) -> Matrix3<f64> {
+    Matrix3::from_row_slice(&a)
+}
+
+/// The velocity map K, K^-1 and the singular values of K at orientation `r` (generated
+/// code); the same results and errors as [`reference::jacobian`](crate::reference::jacobian).
+///
+/// The singular values come from closed forms with square roots and `atan2` only (the
+/// generator's `model::velocity_map`), accurate to a few units in the last place relative to
+/// each value, also where two or three of them coincide (the isotropic home pose). The
+/// inverse condition number is clamped to at most 1 (rounding can exceed it by an ulp).
+///
+/// ```
+/// use agile_wrist::generated;
+/// use nalgebra::Matrix3;
+/// let map = generated::jacobian(&Matrix3::identity())?;
+/// // Isotropic at home: every singular value is 1.
+/// assert!((map.singular_values.amax() - 1.0).abs() < 1e-15);
+/// assert!((map.inverse_condition - 1.0).abs() < 1e-15);
+/// assert!((map.k_matrix * map.k_inverse - Matrix3::identity()).amax() < 1e-15);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn jacobian(r: &Matrix3<f64>) -> Result<VelocityMap, ModelError> {
+    PlatformMotion::at_rest(*r).validate()?;
+    let out = gen::jacobian(&row_major(r));
+    check(&out.validity)?;
+    let [det_k] = finite([out.validity.det_k])?;
+    Ok(VelocityMap {
+        k_matrix: from_row_major(finite(out.k_matrix)?),
+        k_inverse: from_row_major(finite(out.k_inverse)?),
+        det_k,
+        det_z: finite(out.validity.det_z)?,
+        singular_values: Vector3::from(finite(out.singular_values)?),
+        inverse_condition: finite([out.inverse_condition])?[0].min(1.0),
+    })
+}
+
+/// M, h and K of `K^T tau = M e + h` at orientation `r` and angular velocity `w` \[rad/s\]
+/// (T0 components) for `model` (generated code); the same results and errors as
+/// [`reference::mass_matrix`](crate::reference::mass_matrix): `NonFinite`, `NotARotation`,
+/// `Unreachable`, `LegSingular` ([`check_legs`]: a parallel singularity is not an error
+/// here) and `Overflow`.
+///
+/// All nine entries of M come from the generated code, each computed on its own.
+///
+/// ```
+/// use agile_wrist::{generated, DynamicModel, PlatformMotion};
+/// let motion = PlatformMotion::from_euler([0.1, 0.2, -0.1], [0.5, -0.3, 0.2], [1.0, 2.0, -1.0]);
+/// let mm = generated::mass_matrix(&motion.r, &motion.w, DynamicModel::Complete)?;
+/// let tau = generated::inverse_dynamics(&motion, DynamicModel::Complete)?.tau;
+/// let lhs = mm.k_matrix.transpose() * tau;
+/// assert!((lhs - (mm.m * motion.e + mm.h)).amax() < 1e-12 * lhs.amax());
+/// assert!((mm.m - mm.m.transpose()).amax() < 1e-15);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn mass_matrix(
+    r: &Matrix3<f64>,
+    w: &Vector3<f64>,
+    model: DynamicModel,
+) -> Result<MassMatrix, ModelError> {
+    PlatformMotion {
+        r: *r,
+        w: *w,
+        e: Vector3::zeros(),
+    }
+    .validate()?;
+    let (r, w) = (row_major(r), (*w).into());
+    let out = match model {
+        DynamicModel::Complete => gen::mass_matrix_complete(&r, &w),
+        DynamicModel::Simplified => gen::mass_matrix_simplified(&r, &w),
+    };
+    check_legs(&out.validity)?;
+    Ok(MassMatrix {
+        m: from_row_major(finite(out.m)?),
+        h: Vector3::from(finite(out.h)?),
+        k_matrix: from_row_major(finite(out.k_matrix)?),
+    })
+}
+
+/// The platform's angular acceleration `e = M^-1 (K^T tau - h)` \[rad/s^2\] (T0 components)
+/// under the motor torques `tau` \[N m\] (legs A, B, C), from the generated [`mass_matrix`];
+/// the solve is nalgebra's Cholesky factorisation, as in
+/// [`reference::forward_dynamics`](crate::reference::forward_dynamics), with the same errors
+/// (`NonFinite` for `"tau"` after R and w; `ParallelSingular` if M is not positive definite,
+/// which validated parameters exclude).
+///
+/// ```
+/// use agile_wrist::{generated, DynamicModel, PlatformMotion};
+/// let motion = PlatformMotion::from_euler([0.1, 0.2, -0.1], [0.5, -0.3, 0.2], [1.0, 2.0, -1.0]);
+/// let tau = generated::inverse_dynamics(&motion, DynamicModel::Simplified)?.tau;
+/// let e = generated::forward_dynamics(&motion.r, &motion.w, &tau, DynamicModel::Simplified)?;
+/// assert!((e - motion.e).amax() < 1e-11);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn forward_dynamics(
+    r: &Matrix3<f64>,
+    w: &Vector3<f64>,
+    tau: &Vector3<f64>,
+    model: DynamicModel,
+) -> Result<Vector3<f64>, ModelError> {
+    PlatformMotion {
+        r: *r,
+        w: *w,
+        e: Vector3::zeros(),
+    }
+    .validate()?;
+    if !tau.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite { input: "tau" });
+    }
+    let mm = mass_matrix(r, w, model)?;
+    let rhs = mm.k_matrix.transpose() * tau - mm.h;
+    let e =
+        mm.m.cholesky()
+            .ok_or(ModelError::ParallelSingular)?
+            .solve(&rhs);
+    finite(e.into()).map(Vector3::from)
+}
+
+/// Largest closure residual `max_i |z2_i . z3_i - cos(gamma)|` (dimensionless) of a result
+/// of [`direct_kinematics_track`] that counts as converged: the reference's acceptance
+/// threshold for an assembly ([`RESIDUAL_TOLERANCE`]).
+pub const TRACK_RESIDUAL_TOLERANCE: f64 = RESIDUAL_TOLERANCE;
+
+/// A platform orientation found by [`direct_kinematics_track`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tracked {
+    /// R = a_P0 (orthogonal to rounding).
+    pub r: Matrix3<f64>,
+    /// Closure residual `max_i |z2_i . z3_i - cos(gamma)|` at R (dimensionless).
+    pub residual: f64,
+    /// Length of the last Newton step \[rad\]: about the error of the iterate before it; the
+    /// error of R is of the order of its square.
+    pub step: f64,
+    /// det J = -det K det Z_A det Z_B det Z_C at R (the Newton Jacobian of the closure
+    /// equations, rows `z3_i x z2_i`): the figure of the parallel singularity.
+    pub det_j: f64,
+}
+
+/// Why [`direct_kinematics_track`] gives no orientation.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum TrackError {
+    /// An input number is NaN or infinite; `input` names it (`"phi10"`, `"guess"`).
+    #[error("input {input} contains a non-finite number")]
+    NonFinite {
+        /// Name of the offending input.
+        input: &'static str,
+    },
+    /// The guess is not a rotation (`max |R^T R - I| > ROTATION_TOLERANCE` or `det R <= 0`).
+    #[error(
+        "the guess is not a rotation: max |R^T R - I| = {orthonormality_error:e}, det R = {determinant}"
+    )]
+    NotARotation {
+        /// `max |R^T R - I|` over the entries.
+        orthonormality_error: f64,
+        /// `det R`.
+        determinant: f64,
+    },
+    /// The Newton steps did not reach a residual of [`TRACK_RESIDUAL_TOLERANCE`]: the actuated
+    /// angles have no assembly (the reference's list is then empty), or none near the guess.
+    /// NaN when the steps broke down.
+    #[error("the tracker did not converge (closure residual {residual:e})")]
+    NotConverged {
+        /// The residual reached (NaN if the iteration broke down).
+        residual: f64,
+    },
+    /// The result is at a parallel singularity: `|det J| < PARALLEL_SINGULARITY_TOLERANCE`,
+    /// where the assemblies merge and the orientation is ill-determined.
+    #[error("the tracked orientation is at a parallel singularity (det J = {det_j:e})")]
+    ParallelSingular {
+        /// det J at the result.
+        det_j: f64,
+    },
+}
+
+/// Direct kinematics by tracking (generated code): the platform orientation for the actuated
+/// angles `phi10` \[rad\] (legs A, B, C) nearest to `guess` (R = a_P0, typically the result
+/// for the previous sample), by a fixed number of Newton steps on the closure equations.
+///
+/// `phi10` is first reduced to [-pi, pi]. Decision, in this order: `NonFinite` (`"phi10"`,
+/// then `"guess"`), `NotARotation` for the guess (the tolerance of model section 12),
+/// `NotConverged` when the closure residual at the result exceeds
+/// [`TRACK_RESIDUAL_TOLERANCE`] or is NaN, `ParallelSingular` when `|det J|` is below
+/// `PARALLEL_SINGULARITY_TOLERANCE`.
+///
+/// The steps converge quadratically from a guess within a few hundredths of a radian; from a
+/// far guess they may converge to another assembly mode or not at all. When the reference
+/// [`direct_kinematics`](crate::reference::direct_kinematics) finds no assembly, the residual
+/// cannot be small, so this returns `NotConverged`; when this returns an orientation, it is
+/// one of the reference's assemblies (both tested in `runtime/tests/tracker.rs`). A caller
+/// can fall back to the reference on an error.
+///
+/// ```
+/// use agile_wrist::{generated, platform::euler_to_rotation};
+/// use nalgebra::Matrix3;
+/// let r = euler_to_rotation([0.1, -0.05, 0.2]);
+/// let phi10 = generated::inverse_kinematics(&r)?.phi10;
+/// // From a guess 0.01 rad away.
+/// let guess = euler_to_rotation([0.105, -0.05, 0.195]);
+/// let tracked = generated::direct_kinematics_track(phi10, &guess).expect("converges");
+/// assert!((tracked.r - r).amax() < 1e-13);
+/// assert!(tracked.residual < 1e-15);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn direct_kinematics_track(
+    phi10: [f64; 3],
+    guess: &Matrix3<f64>,
+) -> Result<Tracked, TrackError> {
+    if !phi10.iter().all(|x| x.is_finite()) {
+        return Err(TrackError::NonFinite { input: "phi10" });
+    }
+    match PlatformMotion::at_rest(*guess).validate() {
+        Ok(()) => {}
+        Err(ModelError::NotARotation {
+            orthonormality_error,
+            determinant,
+        }) => {
+            return Err(TrackError::NotARotation {
+                orthonormality_error,
+                determinant,
+            })
+        }
+        Err(_) => return Err(TrackError::NonFinite { input: "guess" }),
+    }
+    let tau = 2.0 * std::f64::consts::PI;
+    let reduced = phi10.map(|x| x - tau * (x / tau).round());
+    let out = gen::direct_kinematics_track(&reduced, &row_major(guess));
+    // A NaN or infinity anywhere in R or the residuals makes the residual NaN.
+    let residual = if out.r.iter().all(|x| x.is_finite()) {
+        out.residual.iter().fold(0.0_f64, |m, x| {
+            if m.is_nan() || !x.is_finite() {
+                f64::NAN
+            } else {
+                m.max(x.abs())
+            }
+        })
+    } else {
+        f64::NAN
+    };
+    if !(residual <= TRACK_RESIDUAL_TOLERANCE) {
+        return Err(TrackError::NotConverged { residual });
+    }
+    if !(out.det_j.abs() >= PARALLEL_SINGULARITY_TOLERANCE) {
+        return Err(TrackError::ParallelSingular { det_j: out.det_j });
+    }
+    let step = out.step.iter().map(|x| x * x).sum::<f64>().sqrt();
+    Ok(Tracked {
+        r: from_row_major(out.r),
+        residual,
+        step,
+        det_j: out.det_j,
     })
 }

@@ -60,15 +60,32 @@ pub fn check_reach(reach: &[f64; 3], rho_sq: &[f64; 3]) -> Result<(), ModelError
 /// assert_eq!(check(&singular), Err(ModelError::LegSingular { leg: Leg::C }));
 /// ```
 pub fn check(v: &Validity) -> Result<(), ModelError> {
+    check_legs(v)?;
+    let scaled = v.det_k * v.det_z[0] * v.det_z[1] * v.det_z[2];
+    if below(scaled.abs(), PARALLEL_SINGULARITY_TOLERANCE) {
+        return Err(ModelError::ParallelSingular);
+    }
+    Ok(())
+}
+
+/// The leg figures of [`check`] only: [`check_reach`], then per leg `LegSingular` when
+/// `|det Z| < LEG_SINGULARITY_TOLERANCE`; no test of det K. For the mass matrix, which stays
+/// finite at a parallel singularity (see `reference::forward`).
+///
+/// ```
+/// use agile_wrist::validity::{check_legs, Validity};
+/// use agile_wrist::{Leg, ModelError};
+/// let parallel = Validity { reach: [0.5; 3], rho_sq: [1.0; 3], det_z: [0.9; 3], det_k: 0.0 };
+/// assert_eq!(check_legs(&parallel), Ok(()));
+/// let singular = Validity { det_z: [1e-9, 0.9, 0.9], ..parallel };
+/// assert_eq!(check_legs(&singular), Err(ModelError::LegSingular { leg: Leg::A }));
+/// ```
+pub fn check_legs(v: &Validity) -> Result<(), ModelError> {
     check_reach(&v.reach, &v.rho_sq)?;
     for leg in Leg::ALL {
         if below(v.det_z[leg.index()].abs(), LEG_SINGULARITY_TOLERANCE) {
             return Err(ModelError::LegSingular { leg });
         }
-    }
-    let scaled = v.det_k * v.det_z[0] * v.det_z[1] * v.det_z[2];
-    if below(scaled.abs(), PARALLEL_SINGULARITY_TOLERANCE) {
-        return Err(ModelError::ParallelSingular);
     }
     Ok(())
 }

@@ -5,11 +5,13 @@
 //! - [`kinematics`](mod@kinematics): joint rates and accelerations, body angular velocities (docs/model.md section 5);
 //! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (docs/model.md section 6);
 //! - [`direct`]: direct kinematics, every assembly mode for given actuated angles (docs/model.md section 11);
-//! - [`forward`]: the mass matrix and forward dynamics (docs/model.md section 11).
+//! - [`forward`]: the mass matrix and forward dynamics (docs/model.md section 11);
+//! - [`jacobian`](mod@jacobian): the velocity map K, its inverse and singular values (docs/model.md sections 5, 11).
 
 pub mod direct;
 pub mod dynamics;
 pub mod forward;
+pub mod jacobian;
 pub mod kinematics;
 pub mod positions;
 
@@ -19,5 +21,6 @@ pub use direct::{
 };
 pub use dynamics::{bodies, inverse_dynamics, BodyKind, BodyState, Dynamics};
 pub use forward::{forward_dynamics, mass_matrix, MassMatrix};
+pub use jacobian::{jacobian, VelocityMap};
 pub use kinematics::{kinematics, Kinematics, LegMotion};
 pub use positions::{inverse_kinematics, LegPosition, Positions};
