@@ -7,8 +7,8 @@ use crate::expr::emit::{
     emit_function, format_file, math_shims_for, Arg, Function, MathBackend, OpCounts, Output,
 };
 use crate::expr::graph::Graph;
-use crate::expr::sym::{Builder, Expr};
 use crate::expr::sym::Mat3;
+use crate::expr::sym::{Builder, Expr};
 use crate::model::mass_matrix::mass_matrix;
 use crate::model::tracker::{direct_kinematics_track, TRACK_STEPS};
 use crate::model::velocity_map::velocity_map;

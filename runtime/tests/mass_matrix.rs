@@ -112,7 +112,9 @@ fn generated_forward_dynamics_inverts_inverse_dynamics() {
             );
             worst = worst.max(err_ref);
         }
-        println!("{model:?}: forward dynamics, worst relative difference to the reference {worst:.2e}");
+        println!(
+            "{model:?}: forward dynamics, worst relative difference to the reference {worst:.2e}"
+        );
     }
 }
 
@@ -138,8 +140,13 @@ fn mass_matrix_errors_match_the_reference() {
         .matrix()
         .transpose();
     for model in MODELS {
-        let want = Err(ModelError::LegSingular { leg: agile_wrist::Leg::A });
-        assert_eq!(generated::mass_matrix(&r, &Vector3::zeros(), model).map(|_| ()), want);
+        let want = Err(ModelError::LegSingular {
+            leg: agile_wrist::Leg::A,
+        });
+        assert_eq!(
+            generated::mass_matrix(&r, &Vector3::zeros(), model).map(|_| ()),
+            want
+        );
         assert_eq!(
             reference::mass_matrix(&params, &r, &Vector3::zeros(), model).map(|_| ()),
             want

@@ -21,7 +21,9 @@ fn both(r: &Matrix3<f64>) -> (VelocityMap, VelocityMap) {
     let params = RobotParams::agile_wrist();
     match (generated::jacobian(r), reference::jacobian(&params, r)) {
         (Ok(g), Ok(f)) => (g, f),
-        (g, f) => panic!("jacobian rejected a regular pose: generated {g:?}, reference {f:?}\nR = {r}"),
+        (g, f) => {
+            panic!("jacobian rejected a regular pose: generated {g:?}, reference {f:?}\nR = {r}")
+        }
     }
 }
 
@@ -66,7 +68,10 @@ fn generated_jacobian_matches_reference_at_regular_states() {
         assert!(g.inverse_condition > 0.0 && g.inverse_condition <= 1.0);
     }
     for (k, (err, alpha)) in worst.iter().enumerate() {
-        println!("{}: worst relative error {err:.2e} at Euler angles {alpha:?}", NAMES[k]);
+        println!(
+            "{}: worst relative error {err:.2e} at Euler angles {alpha:?}",
+            NAMES[k]
+        );
     }
 }
 
@@ -81,7 +86,10 @@ fn singular_values_are_exact_at_the_isotropic_home_pose() {
         1.0 - f.inverse_condition
     );
     for i in 0..3 {
-        assert!((g.singular_values[i] - 1.0).abs() <= 4.0 * f64::EPSILON, "{g:?}");
+        assert!(
+            (g.singular_values[i] - 1.0).abs() <= 4.0 * f64::EPSILON,
+            "{g:?}"
+        );
     }
     assert!(1.0 - g.inverse_condition <= 4.0 * f64::EPSILON, "{g:?}");
 }
@@ -106,7 +114,10 @@ fn singular_values_stay_accurate_where_they_coincide() {
         for _ in 0..20 {
             let axis = nalgebra::Unit::new_normalize(rng.direction());
             let r = *Rotation3::from_axis_angle(&axis, angle).matrix();
-            record(&r, format!("{angle:e} rad from home about {:?}", axis.as_slice()));
+            record(
+                &r,
+                format!("{angle:e} rad from home about {:?}", axis.as_slice()),
+            );
         }
     }
     for k in -100..=100 {
@@ -126,7 +137,10 @@ fn singular_values_stay_accurate_where_they_coincide() {
             record(&tilt, format!("torsion {sigma}, tilt {off:e}"));
         }
     }
-    println!("coinciding singular values: worst relative error {:.2e} at {}", worst.0, worst.1);
+    println!(
+        "coinciding singular values: worst relative error {:.2e} at {}",
+        worst.0, worst.1
+    );
 }
 
 /// Over the whole rotation group (unreachable poses and singularities included), both
@@ -158,7 +172,11 @@ fn both_engines_agree_on_errors() {
             let g = generated::jacobian(&r).map(|_| ());
             let f = reference::jacobian(&params, &r).map(|_| ());
             assert_eq!(g, f, "leg {l}, sign {sign}");
-            assert_eq!(g, Err(ModelError::LegSingular { leg: l }), "leg {l}, sign {sign}");
+            assert_eq!(
+                g,
+                Err(ModelError::LegSingular { leg: l }),
+                "leg {l}, sign {sign}"
+            );
         }
     }
     // Bad inputs.

@@ -37,9 +37,12 @@ pub const ARG_PHI10: u16 = 0;
 /// Argument number of the guess of R = a_P0 (9 numbers, row-major).
 pub const ARG_GUESS: u16 = 1;
 
-/// Newton steps of the generated tracker. Along the example motion sampled at 1 kHz the
-/// guess is within 6e-4 rad of the solution; the errors after 1, 2, 3 steps are about
-/// 2e-7, 3e-14 and the rounding level (see the measurement in `runtime/tests/tracker.rs`).
+/// Newton steps of the generated tracker, chosen by measurement (the test
+/// `three_steps_track_the_example_motion_at_1_khz` below): along the example motion sampled
+/// at 1 kHz (rates up to 0.55 rad/s, the guess within 6e-4 rad), the worst orientation errors
+/// after 1, 2, 3 steps are 1.0e-7, 2.8e-15 and 6.8e-16 rad; ten times faster 1.0e-5, 2.5e-11
+/// and 5.1e-16 rad. Two steps would meet 1e-12 rad for the example motion only; three keep it
+/// up to rates of about 50 rad/s at 1 kHz, for a quarter more operations.
 pub const TRACK_STEPS: usize = 3;
 
 /// The tracker's results.
@@ -57,11 +60,7 @@ pub struct TrackerExprs<'g> {
 
 /// Elbow axes z2 of legs A, B, C (T0 components) for the actuated angles `phi10`: row 3 of
 /// `ry(beta) rz(phi10) ry(theta_b) rz(alpha_i)`.
-pub fn elbow_axes<'g>(
-    b: &'g Builder,
-    params: &RobotParams,
-    phi10: [Expr<'g>; 3],
-) -> [Vec3<'g>; 3] {
+pub fn elbow_axes<'g>(b: &'g Builder, params: &RobotParams, phi10: [Expr<'g>; 3]) -> [Vec3<'g>; 3] {
     let t = LinkTrig::new(params);
     Leg::ALL.map(|leg| {
         let (base, _) = leg_constants(params, leg);
@@ -104,21 +103,9 @@ fn newton_step<'g>(
     let k = 2.0 / (1.0 + (s0 + s1 + s2));
     let one = b.one();
     let q = Mat3::from_array([
-        [
-            one - k * (s1 + s2),
-            k * (c0 * c1 + c2),
-            k * (c0 * c2 - c1),
-        ],
-        [
-            k * (c0 * c1 - c2),
-            one - k * (s0 + s2),
-            k * (c1 * c2 + c0),
-        ],
-        [
-            k * (c0 * c2 + c1),
-            k * (c1 * c2 - c0),
-            one - k * (s0 + s1),
-        ],
+        [one - k * (s1 + s2), k * (c0 * c1 + c2), k * (c0 * c2 - c1)],
+        [k * (c0 * c1 - c2), one - k * (s0 + s2), k * (c1 * c2 + c0)],
+        [k * (c0 * c2 + c1), k * (c1 * c2 - c0), one - k * (s0 + s1)],
     ]);
     (r * q, d)
 }
@@ -160,5 +147,82 @@ pub fn direct_kinematics_track<'g>(
         residual: Vec3::from_array(f),
         step,
         det_j: j[0].dot(j[1].cross(j[2])),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::exact::{matmul, rx, ry, rz, transpose, Matrix3};
+    use crate::model::{leg_angles, Inputs, Mechanism};
+    use core::f64::consts::PI;
+
+    /// R of the example motion (docs/model.md section 8) of duration `duration` at time `t`.
+    fn example_r(t: f64, duration: f64) -> Matrix3 {
+        let a = [PI / 18.0, PI / 24.0, PI / 36.0].map(|s| s * (1.0 - (PI * t / duration).cos()));
+        matmul(&matmul(&rz(a[2]), &ry(a[1])), &rx(a[0]))
+    }
+
+    fn flat(m: &Matrix3) -> [f64; 9] {
+        [0, 1, 2, 3, 4, 5, 6, 7, 8].map(|k| m[k / 3][k % 3])
+    }
+
+    /// Rotation angle between two rotations, accurate for small angles: |vee(skew(A B^T))|.
+    fn angle_between(a: &Matrix3, b: &Matrix3) -> f64 {
+        let e = matmul(a, &transpose(b));
+        let v = [e[2][1] - e[1][2], e[0][2] - e[2][0], e[1][0] - e[0][1]];
+        0.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+    }
+
+    /// Chooses the number of steps: the worst orientation error along the example motion
+    /// sampled at 1 kHz (warm start from the previous result, R = I at t = 0) for 1 to 4 steps,
+    /// at its own pace (T = 1 s, rates up to 0.55 rad/s) and 10 and 100 times faster.
+    ///
+    /// Measured: T = 1 s: 1.0e-7, 2.8e-15, 6.8e-16, 6.2e-16 rad; T = 0.1 s: 1.0e-5, 2.5e-11,
+    /// 5.1e-16, 6.0e-16; T = 0.01 s (rates up to 55 rad/s): 1.0e-3, 2.6e-7, 8.3e-15, 3.7e-16.
+    /// Two steps would do for the example motion itself; three keep 1e-12 rad at 1 kHz up to
+    /// rates of about 50 rad/s.
+    #[test]
+    fn three_steps_track_the_example_motion_at_1_khz() {
+        let params = RobotParams::agile_wrist();
+        let ik = Builder::new();
+        let inputs = Inputs::new(&ik);
+        let mech = Mechanism::new(&ik, &params, &inputs);
+        let phi10 =
+            Leg::ALL.map(|leg| leg_angles(&params, &inputs, leg, &mech.pos[leg.index()])[0]);
+        let ik_graph = ik.graph();
+        let b = Builder::new();
+        let trackers: Vec<TrackerExprs<'_>> = (1..=4)
+            .map(|n| direct_kinematics_track(&b, &params, n))
+            .collect();
+        let g = b.graph();
+        let worst_for = |duration: f64| {
+            let mut worst = [0.0_f64; 4];
+            let samples = (1000.0 * duration).round() as u32;
+            for (n, tracker) in trackers.iter().enumerate() {
+                let mut r = flat(&crate::expr::exact::identity());
+                for k in 0..=samples {
+                    let truth = example_r(f64::from(k) / 1000.0, duration);
+                    let v = ik_graph.eval(&[&flat(&truth), &[0.0; 3], &[0.0; 3]]);
+                    let angles = phi10.map(|p| v[p.id().index()]);
+                    let out = g.eval(&[&angles, &r]);
+                    r = core::array::from_fn(|k| out[tracker.r.ids()[k / 3][k % 3].index()]);
+                    let m = [0, 1, 2].map(|i| [0, 1, 2].map(|j| r[3 * i + j]));
+                    worst[n] = worst[n].max(angle_between(&m, &truth));
+                }
+            }
+            println!(
+                "T = {duration} s: worst orientation error at 1 kHz after 1..4 steps {worst:?}"
+            );
+            worst
+        };
+        let (slow, fast) = (worst_for(1.0), worst_for(0.1));
+        let _ = worst_for(0.01);
+        assert!(slow[TRACK_STEPS - 1] < 1e-14, "{slow:?}");
+        assert!(fast[TRACK_STEPS - 1] < 1e-14, "{fast:?}");
+        assert!(
+            fast[TRACK_STEPS - 2] > 1e-12,
+            "fewer steps would do: {fast:?}"
+        );
     }
 }

@@ -121,9 +121,9 @@ pub fn velocity_map<'g>(mech: &Mechanism<'g>) -> VelocityMapExprs<'g> {
     let inv_det_n = 1.0 / det_n;
     let k_matrix = Mat3::from_rows([0, 1, 2].map(|i| n[i] * q[i]));
     let columns = [0, 1, 2].map(|i| c[i] * (mech.pos[i].abs_det_z * inv_det_n));
-    let k_inverse = Mat3::from_rows([0, 1, 2].map(|r| {
-        Vec3::new(columns[0].get(r), columns[1].get(r), columns[2].get(r))
-    }));
+    let k_inverse = Mat3::from_rows(
+        [0, 1, 2].map(|r| Vec3::new(columns[0].get(r), columns[1].get(r), columns[2].get(r))),
+    );
     let l1 = largest_eigenvalue(gram(n, q));
     let l1_l2 = largest_eigenvalue(gram(c, [q[1] * q[2], q[2] * q[0], q[0] * q[1]]));
     let sigma_max = l1.sqrt();

@@ -61,9 +61,7 @@ pub fn jacobian(params: &RobotParams, r: &Matrix3<f64>) -> Result<VelocityMap, M
         det_z,
         det_k,
     })?;
-    let k_inverse = k_matrix
-        .try_inverse()
-        .ok_or(ModelError::ParallelSingular)?;
+    let k_inverse = k_matrix.try_inverse().ok_or(ModelError::ParallelSingular)?;
     let mut sv: [f64; 3] = k_matrix.singular_values().into();
     sv.sort_by(|a, b| b.total_cmp(a));
     let singular_values = Vector3::from(sv);
