@@ -278,8 +278,9 @@ fn build_model(params: &RobotParams) -> Model {
         doc: format!(
             "Direct kinematics by tracking (docs/model.md section 11): {TRACK_STEPS} Newton steps on the \
              closure equations z2_i . z3_i = cos(gamma) from the guess, on the rotation group. \
-             Returns the final R (row-major), the closure residuals there, the last Newton step \
-             \\[rad\\] and det J = -det K det Z_A det Z_B det Z_C."
+             Returns the final R (row-major), the closure residuals there, the Newton correction \
+             -J^-1 f there (its orientation error to first order, \\[rad\\]) and \
+             det J = -det K det Z_A det Z_B det Z_C."
         ),
         args: vec![arg_phi10(), arg_guess()],
         return_type: "Tracking".into(),
@@ -288,7 +289,7 @@ fn build_model(params: &RobotParams) -> Model {
             fields: vec![
                 field("r", row_major(track.r)),
                 field("residual", track.residual.to_output()),
-                field("step", track.step.to_output()),
+                field("correction", track.correction.to_output()),
                 field("det_j", Output::Scalar(track.det_j.id())),
             ],
         },
@@ -413,8 +414,9 @@ fn output_types() -> TokenStream {
             pub r: [f64; 9],
             /// Closure residuals z2_i . z3_i - cos(gamma) at R, legs A, B, C.
             pub residual: [f64; 3],
-            /// The last Newton step \[rad\], T0 components.
-            pub step: [f64; 3],
+            /// The Newton correction -J^-1 f at R \[rad\], T0 components: the orientation
+            /// error of R to first order (the rotation-angle residual).
+            pub correction: [f64; 3],
             /// det J = -det K det Z_A det Z_B det Z_C at R: zero in a parallel singularity.
             pub det_j: f64,
         }

@@ -220,6 +220,11 @@ pub fn forward_dynamics(
 /// threshold for an assembly ([`RESIDUAL_TOLERANCE`]).
 pub const TRACK_RESIDUAL_TOLERANCE: f64 = RESIDUAL_TOLERANCE;
 
+/// Largest orientation error estimate \[rad\] (the length of the Newton correction
+/// `-J^-1 f` at the result, [`Tracked::error`]) of a result of [`direct_kinematics_track`]
+/// that counts as converged.
+pub const TRACK_ANGLE_TOLERANCE: f64 = 1e-10;
+
 /// A platform orientation found by [`direct_kinematics_track`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tracked {
@@ -227,9 +232,10 @@ pub struct Tracked {
     pub r: Matrix3<f64>,
     /// Closure residual `max_i |z2_i . z3_i - cos(gamma)|` at R (dimensionless).
     pub residual: f64,
-    /// Length of the last Newton step \[rad\]: about the error of the iterate before it; the
-    /// error of R is of the order of its square.
-    pub step: f64,
+    /// The orientation error of R to first order \[rad\]: the length of the Newton
+    /// correction `-J^-1 f` at R (the rotation-angle residual). At most
+    /// [`TRACK_ANGLE_TOLERANCE`].
+    pub error: f64,
     /// det J = -det K det Z_A det Z_B det Z_C at R (the Newton Jacobian of the closure
     /// equations, rows `z3_i x z2_i`): the figure of the parallel singularity.
     pub det_j: f64,
@@ -254,13 +260,18 @@ pub enum TrackError {
         /// `det R`.
         determinant: f64,
     },
-    /// The Newton steps did not reach a residual of [`TRACK_RESIDUAL_TOLERANCE`]: the actuated
-    /// angles have no assembly (the reference's list is then empty), or none near the guess.
-    /// NaN when the steps broke down.
-    #[error("the tracker did not converge (closure residual {residual:e})")]
+    /// The Newton steps did not reach a residual of [`TRACK_RESIDUAL_TOLERANCE`] and an error
+    /// estimate of [`TRACK_ANGLE_TOLERANCE`]: the actuated angles have no assembly (the
+    /// reference's list is then empty), or none near enough to the guess. NaN when the steps
+    /// broke down.
+    #[error(
+        "the tracker did not converge (closure residual {residual:e}, error estimate {error:e} rad)"
+    )]
     NotConverged {
-        /// The residual reached (NaN if the iteration broke down).
+        /// The closure residual reached (NaN if the iteration broke down).
         residual: f64,
+        /// The orientation error estimate reached \[rad\] (NaN if the iteration broke down).
+        error: f64,
     },
     /// The result is at a parallel singularity: `|det J| < PARALLEL_SINGULARITY_TOLERANCE`,
     /// where the assemblies merge and the orientation is ill-determined.
@@ -278,7 +289,8 @@ pub enum TrackError {
 /// `phi10` is first reduced to [-pi, pi]. Decision, in this order: `NonFinite` (`"phi10"`,
 /// then `"guess"`), `NotARotation` for the guess (the tolerance of model section 12),
 /// `NotConverged` when the closure residual at the result exceeds
-/// [`TRACK_RESIDUAL_TOLERANCE`] or is NaN, `ParallelSingular` when `|det J|` is below
+/// [`TRACK_RESIDUAL_TOLERANCE`] or the error estimate exceeds [`TRACK_ANGLE_TOLERANCE`] (or
+/// either is NaN), `ParallelSingular` when `|det J|` is below
 /// `PARALLEL_SINGULARITY_TOLERANCE`.
 ///
 /// The steps converge quadratically from a guess within a few hundredths of a radian; from a
@@ -297,7 +309,7 @@ pub enum TrackError {
 /// let guess = euler_to_rotation([0.105, -0.05, 0.195]);
 /// let tracked = generated::direct_kinematics_track(phi10, &guess).expect("converges");
 /// assert!((tracked.r - r).amax() < 1e-13);
-/// assert!(tracked.residual < 1e-15);
+/// assert!(tracked.residual < 1e-15 && tracked.error < 1e-15);
 /// # Ok::<(), agile_wrist::ModelError>(())
 /// ```
 pub fn direct_kinematics_track(
@@ -335,17 +347,17 @@ pub fn direct_kinematics_track(
     } else {
         f64::NAN
     };
-    if !(residual <= TRACK_RESIDUAL_TOLERANCE) {
-        return Err(TrackError::NotConverged { residual });
+    let error = out.correction.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if !(residual <= TRACK_RESIDUAL_TOLERANCE && error <= TRACK_ANGLE_TOLERANCE) {
+        return Err(TrackError::NotConverged { residual, error });
     }
     if !(out.det_j.abs() >= PARALLEL_SINGULARITY_TOLERANCE) {
         return Err(TrackError::ParallelSingular { det_j: out.det_j });
     }
-    let step = out.step.iter().map(|x| x * x).sum::<f64>().sqrt();
     Ok(Tracked {
         r: from_row_major(out.r),
         residual,
-        step,
+        error,
         det_j: out.det_j,
     })
 }

@@ -51,9 +51,10 @@ pub struct TrackerExprs<'g> {
     pub r: Mat3<'g>,
     /// Closure residuals `f_i = z2_i . z3_i - cos(gamma)` at the final R.
     pub residual: Vec3<'g>,
-    /// The last Newton step d \[rad\] (T0 components): about the error of the iterate it was
-    /// applied to; the final error is of the order of its square.
-    pub step: Vec3<'g>,
+    /// The Newton step a further iteration would take from the final R, `d = -J^-1 f` \[rad\]
+    /// (T0 components): the orientation error of R to first order (the rotation-angle
+    /// residual), since the steps converge quadratically.
+    pub correction: Vec3<'g>,
     /// det J at the final R: `-det K det Z_A det Z_B det Z_C`.
     pub det_j: Expr<'g>,
 }
@@ -85,18 +86,17 @@ fn closure<'g>(z2: &[Vec3<'g>; 3], v: &[Vector3; 3], cos_gamma: f64, r: Mat3<'g>
     }
 }
 
-/// One Newton step from `r`: the new R and the step d.
-fn newton_step<'g>(
-    b: &'g Builder,
-    z2: &[Vec3<'g>; 3],
-    v: &[Vector3; 3],
-    cos_gamma: f64,
-    r: Mat3<'g>,
-) -> (Mat3<'g>, Vec3<'g>) {
-    let Closure { f, j } = closure(z2, v, cos_gamma, r);
+/// The Newton step `d = -J^-1 f` of a closure (Cramer's rule) and det J.
+fn newton_correction<'g>(closure: &Closure<'g>) -> (Vec3<'g>, Expr<'g>) {
+    let Closure { f, j } = closure;
     let adj = [j[1].cross(j[2]), j[2].cross(j[0]), j[0].cross(j[1])];
     let det = j[0].dot(adj[0]);
     let d = (adj[0] * f[0] + adj[1] * f[1] + adj[2] * f[2]) * (-(1.0 / det));
+    (d, det)
+}
+
+/// `R exp(-~d)` by the Cayley rotation of `c = d / 2` (module documentation).
+fn rotate<'g>(b: &'g Builder, r: Mat3<'g>, d: Vec3<'g>) -> Mat3<'g> {
     let c = d * 0.5;
     let [c0, c1, c2] = c.to_array();
     let (s0, s1, s2) = (c0.square(), c1.square(), c2.square());
@@ -107,7 +107,7 @@ fn newton_step<'g>(
         [k * (c0 * c1 - c2), one - k * (s0 + s2), k * (c1 * c2 + c0)],
         [k * (c0 * c2 + c1), k * (c1 * c2 - c0), one - k * (s0 + s1)],
     ]);
-    (r * q, d)
+    r * q
 }
 
 /// The tracker with `steps` Newton steps, over the inputs `phi10` (argument [`ARG_PHI10`])
@@ -137,16 +137,17 @@ pub fn direct_kinematics_track<'g>(
     let gtg = g.transpose() * g;
     let half = Mat3::from_const(b, [[1.5, 0.0, 0.0], [0.0, 1.5, 0.0], [0.0, 0.0, 1.5]]) - gtg * 0.5;
     let mut r = g * half;
-    let mut step = Vec3::zero(b);
     for _ in 0..steps {
-        (r, step) = newton_step(b, &z2, &v, t.cg, r);
+        let (d, _) = newton_correction(&closure(&z2, &v, t.cg, r));
+        r = rotate(b, r, d);
     }
-    let Closure { f, j } = closure(&z2, &v, t.cg, r);
+    let last = closure(&z2, &v, t.cg, r);
+    let (correction, det_j) = newton_correction(&last);
     TrackerExprs {
         r,
-        residual: Vec3::from_array(f),
-        step,
-        det_j: j[0].dot(j[1].cross(j[2])),
+        residual: Vec3::from_array(last.f),
+        correction,
+        det_j,
     }
 }
 
