@@ -104,8 +104,25 @@ fn census(f: &syn::ItemFn) -> BodyCensus {
     c
 }
 
+/// The `atan2` and `sqrt` calls each entry point may make:
+/// - one sqrt per leg (the inverse kinematics' S) wherever the orientation R is an input;
+/// - atan2 for the nine reported angles of the inverse kinematics;
+/// - `jacobian`: two largest eigenvalues in closed form (each one `atan2`, the square roots of
+///   the discriminant and of p), and the three singular values from them (three more sqrt);
+/// - `direct_kinematics_track`: none (its cosines and sines are polynomials, its rotations
+///   Cayley maps).
+fn expected_calls(name: &str) -> (usize, usize) {
+    match name {
+        "inverse_kinematics" | "kinematics" => (9, 3),
+        "jacobian" => (2, 3 + 2 * 2 + 3),
+        "direct_kinematics_track" => (0, 0),
+        _ => (0, 3),
+    }
+}
+
 /// Every public function is straight-line code: no loops, branches, heap, panics or unsafe;
-/// trigonometry only as the atan2 of the nine angle outputs, and one sqrt per leg.
+/// trigonometry only as the atan2 of the nine angle outputs and of the closed-form
+/// eigenvalues, and square roots as [`expected_calls`] says.
 #[test]
 fn generated_code_is_straight_line_and_panic_free() {
     let text = expected_source();
@@ -117,9 +134,9 @@ fn generated_code_is_straight_line_and_panic_free() {
                 let name = f.sig.ident.to_string();
                 let c = census(f);
                 assert!(c.forbidden.is_empty(), "{name} contains {:?}", c.forbidden);
-                let angles = matches!(name.as_str(), "inverse_kinematics" | "kinematics");
-                assert_eq!(c.atan2, if angles { 9 } else { 0 }, "atan2 calls in {name}");
-                assert_eq!(c.sqrt, 3, "sqrt calls in {name}: one per leg");
+                let (atan2, sqrt) = expected_calls(&name);
+                assert_eq!(c.atan2, atan2, "atan2 calls in {name}");
+                assert_eq!(c.sqrt, sqrt, "sqrt calls in {name}");
                 seen.push(name);
             }
             // The private math shims and the output types.
@@ -139,7 +156,11 @@ fn generated_code_is_straight_line_and_panic_free() {
             "inverse_kinematics",
             "kinematics",
             "inverse_dynamics_complete",
-            "inverse_dynamics_simplified"
+            "inverse_dynamics_simplified",
+            "jacobian",
+            "mass_matrix_complete",
+            "mass_matrix_simplified",
+            "direct_kinematics_track"
         ]
     );
     for banned in ["unsafe", "unwrap", "panic!", "Vec<", "Box<"] {

@@ -154,11 +154,11 @@ pub fn group<'c>(
 /// each sample is the time of `iters` passes over the batch divided by `batch.len()`.
 ///
 /// Inputs and outputs go through [`black_box`], so nothing is constant-folded or dropped.
-pub fn per_call<O>(
+pub fn per_call<T, O>(
     group: &mut BenchmarkGroup<'_, criterion::measurement::WallTime>,
     id: &str,
-    batch: &[State],
-    mut f: impl FnMut(&State) -> O,
+    batch: &[T],
+    mut f: impl FnMut(&T) -> O,
 ) {
     let calls = batch.len() as f64;
     group.bench_function(id, |b| {
