@@ -348,10 +348,12 @@ pub fn direct_kinematics_track(
         f64::NAN
     };
     let error = out.correction.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if !(residual <= TRACK_RESIDUAL_TOLERANCE && error <= TRACK_ANGLE_TOLERANCE) {
+    // NaN compares false: not converged.
+    let converged = residual <= TRACK_RESIDUAL_TOLERANCE && error <= TRACK_ANGLE_TOLERANCE;
+    if !converged {
         return Err(TrackError::NotConverged { residual, error });
     }
-    if !(out.det_j.abs() >= PARALLEL_SINGULARITY_TOLERANCE) {
+    if out.det_j.is_nan() || out.det_j.abs() < PARALLEL_SINGULARITY_TOLERANCE {
         return Err(TrackError::ParallelSingular { det_j: out.det_j });
     }
     Ok(Tracked {

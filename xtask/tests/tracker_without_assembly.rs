@@ -52,7 +52,8 @@ fn no_assembly_means_no_convergence() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(0x7AC4_0A55);
     let (mut empty, mut converged_runs, mut regular) = (0, 0, 0);
     for _ in 0..400 {
-        let phi10: [f64; 3] = std::array::from_fn(|_| rng.random_range(-3.14..3.14));
+        let phi10: [f64; 3] =
+            std::array::from_fn(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
         let assemblies = reference::direct_kinematics(&params, phi10, None).expect("isolated");
         let mut guesses: Vec<Matrix3<f64>> = assemblies
             .iter()
