@@ -243,7 +243,7 @@ fn angle<'g>(y: Expr<'g>, x: Expr<'g>) -> Expr<'g> {
 }
 
 /// Joint angles \[rad\] in (-pi, pi] of one leg, by atan2 of the algebraic sines and
-/// cosines ([`angle`]).
+/// cosines (the private `angle`, which wraps to (-pi, pi] without a branch).
 pub fn leg_angles<'g>(
     params: &RobotParams,
     inputs: &Inputs<'g>,

@@ -102,7 +102,7 @@ fn from_row_major(a: [f64; 9]) -> Matrix3<f64> {
 }
 
 /// The velocity map K, K^-1 and the singular values of K at orientation `r` (generated
-/// code); the same results and errors as [`reference::jacobian`](crate::reference::jacobian).
+/// code); the same results and errors as [`reference::jacobian`](crate::reference::jacobian()).
 ///
 /// The singular values come from closed forms with square roots and `atan2` only (the
 /// generator's `model::velocity_map`), accurate to a few units in the last place relative to
