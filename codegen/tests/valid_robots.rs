@@ -16,7 +16,7 @@ fn generate_and_parse(params: &RobotParams, what: &str) {
     if let Err(error) = syn::parse_file(&code) {
         panic!("{what}: generated code does not parse: {error}\n{params:#?}");
     }
-    assert_eq!(entry_points(params).len(), 4, "{what}");
+    assert_eq!(entry_points(params).len(), 8, "{what}");
 }
 
 /// The robot the hostile tester edited: the Agile Wrist from its TOML, with one line changed.

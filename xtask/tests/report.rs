@@ -43,6 +43,10 @@ fn write_fixture(dir: &Path) {
         ("kinematics", 180.0, 1430.0),
         ("inverse_dynamics_complete", 90.0, 1890.0),
         ("inverse_dynamics_simplified", 57.0, 1870.0),
+        ("jacobian", 205.0, 1950.0),
+        ("mass_matrix_complete", 93.0, 1560.0),
+        ("mass_matrix_simplified", 56.0, 1510.0),
+        ("direct_kinematics_track", 154.0, 55800.0),
         ("example_motion", 88.0, 1800.0),
     ] {
         write_estimates(dir, group, "generated", generated);
