@@ -167,10 +167,18 @@ fn eval_f32(graph: &Graph, args: &[&[f32]]) -> Vec<f32> {
 fn inputs(m: &PlatformMotion) -> HashMap<&'static str, Vec<f64>> {
     let w: [f64; 3] = m.w.into();
     let e: [f64; 3] = m.e.into();
+    // The direct-kinematics tracker: the actuated angles of the pose (zeros where the
+    // reference cannot evaluate it) and the pose itself turned by about 0.01 rad as the guess.
+    let phi10 =
+        agile_wrist::reference::inverse_kinematics(&agile_wrist::RobotParams::agile_wrist(), &m.r)
+            .map_or([0.0; 3], |p| p.angles().phi10);
+    let guess = agile_wrist::platform::euler_to_rotation([0.01, -0.005, 0.007]) * m.r;
     HashMap::from([
         ("r", row_major(&m.r).to_vec()),
         ("w", w.to_vec()),
         ("e", e.to_vec()),
+        ("phi10", phi10.to_vec()),
+        ("r_guess", row_major(&guess).to_vec()),
     ])
 }
 
@@ -348,41 +356,46 @@ fn check_precision(precision: Precision) {
     assert_eq!(o0.len(), states.len(), "one line per state");
     assert!(o0 == o2, "{precision:?}: -O0 and -O2 builds differ");
 
-    // One graph holds every entry point, and input nodes name arguments by position: every
-    // function's arguments are a prefix of the union, so the graph is evaluated once per state.
-    for f in &m.functions {
-        let names: Vec<&str> = f.args.iter().map(|a| a.name.as_str()).collect();
-        let prefix: Vec<&str> = args[..names.len()]
-            .iter()
-            .map(|(n, _)| n.as_str())
-            .collect();
-        assert_eq!(names, prefix, "arguments of {}", f.name);
-    }
+    // One graph holds every entry point, and input nodes name arguments by position (the
+    // tracker's argument 0 is phi10 where the others' is R), so the graph is evaluated once
+    // per distinct argument list of the functions, with that list's values.
     for (s, line) in states.iter().zip(&o2) {
         let values = inputs(s);
-        let fargs: Vec<Vec<f64>> = args
-            .iter()
-            .map(|(name, _)| values[name.as_str()].clone())
-            .collect();
-        let expected: Vec<f64> = match precision {
-            Precision::F64 => {
-                let refs: Vec<&[f64]> = fargs.iter().map(Vec::as_slice).collect();
-                m.graph.eval(&refs)
-            }
-            Precision::F32 => {
-                let single: Vec<Vec<f32>> = fargs
-                    .iter()
-                    .map(|a| a.iter().map(|&x| x as f32).collect())
-                    .collect();
-                let refs: Vec<&[f32]> = single.iter().map(Vec::as_slice).collect();
-                eval_f32(&m.graph, &refs)
-                    .into_iter()
-                    .map(f64::from)
-                    .collect()
-            }
+        let mut evaluated: HashMap<Vec<String>, Vec<f64>> = HashMap::new();
+        let mut expected_for = |names: Vec<String>| -> Vec<f64> {
+            evaluated
+                .entry(names.clone())
+                .or_insert_with(|| {
+                    // Every node is evaluated: arguments the function does not take are zeros.
+                    let mut fargs: Vec<Vec<f64>> =
+                        names.iter().map(|n| values[n.as_str()].clone()).collect();
+                    fargs.resize(3, vec![0.0; 9]);
+                    for a in &mut fargs {
+                        a.resize(9, 0.0);
+                    }
+                    match precision {
+                        Precision::F64 => {
+                            let refs: Vec<&[f64]> = fargs.iter().map(Vec::as_slice).collect();
+                            m.graph.eval(&refs)
+                        }
+                        Precision::F32 => {
+                            let single: Vec<Vec<f32>> = fargs
+                                .iter()
+                                .map(|a| a.iter().map(|&x| x as f32).collect())
+                                .collect();
+                            let refs: Vec<&[f32]> = single.iter().map(Vec::as_slice).collect();
+                            eval_f32(&m.graph, &refs)
+                                .into_iter()
+                                .map(f64::from)
+                                .collect()
+                        }
+                    }
+                })
+                .clone()
         };
         let mut column = 0;
         for f in &m.functions {
+            let expected = expected_for(f.args.iter().map(|a| a.name.clone()).collect());
             let mut l = Vec::new();
             leaves(&f.output, "", &mut l);
             let mut named = HashMap::new();
