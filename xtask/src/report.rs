@@ -23,6 +23,7 @@ use serde_json::Value;
 
 use agile_wrist_codegen::{entry_points, EntryPoint, OpCounts, RobotParams};
 
+use crate::casadi_peer::{parse_casadi_peer, CasadiPeer};
 use crate::checked_in;
 use crate::cost_facts::{parse_cost_facts, CostFacts};
 use crate::f32_accuracy::F32Accuracy;
@@ -52,16 +53,6 @@ pub const COMPLETE_SQRT: usize = 3;
 pub const MAX_SIMPLIFIED_FRACTION: f64 = 0.60;
 /// Target (d): complete inverse dynamics, generated code, less than this per call \[ns\].
 pub const MAX_COMPLETE_NS: f64 = 150.0;
-
-/// Figures quoted for other code generators on the same model (not measured by us).
-pub mod peers {
-    /// CasADi SX with common-subexpression elimination, emitted as C: arithmetic operations.
-    pub const CASADI_ARITHMETIC: usize = 1199;
-    /// CasADi SX (CSE on), emitted as C: trigonometric calls.
-    pub const CASADI_TRIG: usize = 21;
-    /// CasADi SX (CSE on), emitted as C, gcc -O3: about this many ns per call.
-    pub const CASADI_NS: f64 = 440.0;
-}
 
 /// The complete and simplified inverse dynamics entry points of the generated code.
 const COMPLETE: &str = "inverse_dynamics_complete";
@@ -93,6 +84,10 @@ pub struct ReportArgs {
     /// make them when the file is missing.
     #[arg(long, value_name = "FILE.tsv", default_value = crate::cost_facts::DEFAULT_COST_FACTS)]
     pub cost_facts: PathBuf,
+    /// CasADi against the generated Rust, measured by scripts/casadi-peer.sh; the report says
+    /// how to make it when the file is missing.
+    #[arg(long, value_name = "FILE.tsv", default_value = crate::casadi_peer::DEFAULT_CASADI_PEER)]
+    pub casadi_peer: PathBuf,
 }
 
 /// One criterion benchmark the report reads.
@@ -453,6 +448,8 @@ pub struct ReportData {
     pub f32_accuracy: F32Accuracy,
     /// Code sizes and stack frames, or the file that was looked for.
     pub cost_facts: Result<CostFacts, PathBuf>,
+    /// CasADi and the generated Rust measured side by side, or the file that was looked for.
+    pub casadi_peer: Result<CasadiPeer, PathBuf>,
 }
 
 impl ReportData {
@@ -716,50 +713,10 @@ fn render_main_table(md: &mut String, data: &ReportData) {
 }
 
 fn render_peers(md: &mut String, data: &ReportData) {
-    md.push_str("## Compared with other code generators\n\n");
-    md.push_str(
-        "| implementation | arithmetic operations | sqrt | trigonometric calls | time per call [ns] \
-         | source |\n|---|--:|--:|--:|--:|---|\n",
-    );
-    let complete = data.ops(COMPLETE);
-    let ours = data.timings.mean(COMPLETE, "generated");
-    let _ = writeln!(
-        md,
-        "| agile-wrist generated Rust, complete model | {} | {} | {} | {} | measured here |",
-        complete.map_or_else(|| "-".into(), |o| o.arithmetic().to_string()),
-        complete.map_or_else(|| "-".into(), |o| o.sqrt.to_string()),
-        complete.map_or_else(|| "-".into(), |o| o.atan2.to_string()),
-        ns(ours),
-    );
-    let _ = writeln!(
-        md,
-        "| agile-wrist reference (nalgebra), complete model | - | - | - | {} | measured here |",
-        ns(data.timings.mean(COMPLETE, "reference")),
-    );
-    let _ = writeln!(
-        md,
-        "| CasADi SX (CSE on) emitted as C, gcc -O3 | {} | - | {} | about {:.0} | quoted, not measured by us |",
-        peers::CASADI_ARITHMETIC,
-        peers::CASADI_TRIG,
-        peers::CASADI_NS,
-    );
-    let _ = writeln!(
-        md,
-        "| SymPy cse + C | more than CasADi | - | - | about the same as CasADi | quoted, not measured by us |",
-    );
-    md.push('\n');
-    if let (Some(o), Some(t)) = (complete, ours) {
-        let _ = writeln!(
-            md,
-            "Against the quoted CasADi figures, the generated complete model uses {:.2}x fewer \
-             arithmetic operations, no trigonometric call instead of {}, and runs {:.1}x faster \
-             per call (our measurement against a quoted figure from similar machines: an \
-             indication, not a controlled comparison).\n",
-            peers::CASADI_ARITHMETIC as f64 / o.arithmetic().max(1) as f64,
-            peers::CASADI_TRIG,
-            peers::CASADI_NS / t,
-        );
-    }
+    md.push_str(&crate::casadi_peer::render_section(
+        &data.casadi_peer,
+        data.timings.mean(COMPLETE, "reference"),
+    ));
 }
 
 fn render_example_motion(md: &mut String, data: &ReportData) {
@@ -966,7 +923,14 @@ fn render_method(md: &mut String) {
          - Operation counts come from the generator at report time \
          (`agile_wrist::codegen::entry_points`), which the tests keep identical to the \
          checked-in generated code.\n\
-         - Peer figures (CasADi, SymPy) are quoted, not measured by us.\n",
+         - CasADi (`scripts/casadi-peer.sh`, optional, needs PyPI): the same inverse dynamics \
+         as CasADi SX expressions (`scripts/casadi_peer.py`, from docs/model.md and \
+         robots/agile-wrist.toml), C from CasADi's `CodeGenerator` with CSE, cc -O3, a C \
+         harness timing loops over the benchmarks' 1,024 states (written by the `casadi-peer` \
+         program of xtask from `benches/common/states.rs`, with the reference torques); the \
+         generated Rust is timed by that program with the same loop, interleaved in the same \
+         run; both must match the reference to 1e-10 relative. Read from \
+         `--casadi-peer` (default target/casadi-peer.tsv). SymPy is not measured.\n",
     );
 }
 
@@ -976,6 +940,9 @@ pub enum ReportError {
     /// The cost-facts table exists but cannot be read or parsed.
     #[error("{0}")]
     CostFacts(String),
+    /// The CasADi peer table exists but cannot be read or is invalid.
+    #[error("{0}")]
+    CasadiPeer(String),
     /// Criterion has not saved (all) the estimates the report needs.
     #[error(
         "no saved criterion estimates for {} in {}: run {} first (or `cargo bench -p agile-wrist` for all \
@@ -1072,6 +1039,20 @@ pub fn load_cost_facts(path: &Path) -> Result<Result<CostFacts, PathBuf>, Report
             .map_err(|e| ReportError::CostFacts(e.to_string())),
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Err(path.to_path_buf())),
         Err(e) => Err(ReportError::CostFacts(format!(
+            "cannot read {}: {e}",
+            path.display()
+        ))),
+    }
+}
+
+/// Reads the CasADi peer table; `Err(path)` inside `Ok` when the file does not exist.
+pub fn load_casadi_peer(path: &Path) -> Result<Result<CasadiPeer, PathBuf>, ReportError> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => parse_casadi_peer(&text)
+            .map(Ok)
+            .map_err(|e| ReportError::CasadiPeer(format!("{}: {e}", path.display()))),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Err(path.to_path_buf())),
+        Err(e) => Err(ReportError::CasadiPeer(format!(
             "cannot read {}: {e}",
             path.display()
         ))),
@@ -1211,6 +1192,7 @@ pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
         generated_fingerprint: generated_fingerprint(),
         f32_accuracy: crate::f32_accuracy::measure(),
         cost_facts: load_cost_facts(&args.cost_facts)?,
+        casadi_peer: load_casadi_peer(&args.casadi_peer)?,
     };
     let list = targets(&data);
     let met = list.iter().filter(|t| t.met == Some(true)).count();
@@ -1337,6 +1319,7 @@ mod tests {
             generated_up_to_date: true,
             generated_fingerprint: "0123456789abcdef".into(),
             cost_facts: Err(PathBuf::from("target/cost-facts.tsv")),
+            casadi_peer: Err(PathBuf::from("target/casadi-peer.tsv")),
             f32_accuracy: F32Accuracy {
                 example: F32Errors {
                     states: 1000,
@@ -1449,8 +1432,7 @@ mod tests {
             "| `inverse_dynamics_complete` | 232 | 396 | 7 | 3 | 638 | 3 | 0 | 90.0 | 1890.0 | 21.0x | 7.09 | +30.0 |",
             "| (c) simplified against complete | at most 60 % of the complete model's arithmetic | 62.2 % (397 / 638) | **NO** |",
             "**Not met: (c) simplified against complete.**",
-            "| CasADi SX (CSE on) emitted as C, gcc -O3 | 1199 | - | 21 | about 440 | quoted, not measured by us |",
-            "SymPy cse + C",
+            "## Compared with other code generators\n\nNot measured: `target/casadi-peer.tsv` is missing. Run `scripts/casadi-peer.sh`",
             "+30.0 ns (+33 %)",
             "| generated | 88.0 | 88.0 |",
             "Not measured: `target/fixed-cost.tsv` is missing",

@@ -1,0 +1,365 @@
+//! CasADi as a measured peer: the table written by `scripts/casadi-peer.sh` (CasADi SX emitted
+//! as C and the generated Rust, timed in one run on the benchmarks' states) and its section of
+//! BENCHMARKS.md, "Compared with other code generators".
+//!
+//! The table: `# key: value` lines (casadi and cc versions, date, machine, timing), a header
+//! line starting with `implementation`, then tab-separated rows
+//! `implementation model ns_per_call arithmetic instructions trig sqrt max_rel_error`, where
+//! implementation is `casadi` or `rust`, model `complete` or `simplified`, ns_per_call the
+//! median time of one call \[ns\], instructions CasADi's `n_instructions()` (`-` for Rust) and
+//! max_rel_error the largest over the states of max_i |tau_i - ref_i| / max_i |ref_i|.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Default `--casadi-peer`: the table written by `scripts/casadi-peer.sh`.
+pub const DEFAULT_CASADI_PEER: &str = "target/casadi-peer.tsv";
+
+/// Implementations of the table, with the name the report gives them.
+pub const IMPLEMENTATIONS: [(&str, &str); 2] = [
+    ("casadi", "CasADi SX (CSE on) emitted as C, cc -O3"),
+    ("rust", "agile-wrist generated Rust"),
+];
+
+/// Models of the table.
+pub const MODELS: [&str; 2] = ["complete", "simplified"];
+
+/// One measured implementation and model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeerRow {
+    /// `casadi` or `rust`.
+    pub implementation: String,
+    /// `complete` or `simplified`.
+    pub model: String,
+    /// Median time of one call \[ns\].
+    pub ns: f64,
+    /// Arithmetic operations (CasADi: add, sub, mul, div, neg, sq, twice, inv instructions).
+    pub arithmetic: u64,
+    /// CasADi's `n_instructions()`, inputs, outputs and constants included; `None` for Rust.
+    pub instructions: Option<u64>,
+    /// Calls of trigonometric functions (sin, cos, atan2, acos, ...).
+    pub trig: u64,
+    /// Calls of sqrt.
+    pub sqrt: u64,
+    /// Largest relative torque error against the reference over the states.
+    pub max_rel_error: f64,
+}
+
+/// The measurement.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CasadiPeer {
+    /// `# key: value` lines, in order.
+    pub meta: Vec<(String, String)>,
+    /// The rows in file order.
+    pub rows: Vec<PeerRow>,
+}
+
+impl CasadiPeer {
+    /// The row of `implementation` and `model`, if measured.
+    pub fn get(&self, implementation: &str, model: &str) -> Option<&PeerRow> {
+        self.rows
+            .iter()
+            .find(|r| r.implementation == implementation && r.model == model)
+    }
+}
+
+/// A malformed line of the table.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("casadi-peer table, line {line}: {message}")]
+pub struct CasadiPeerError {
+    /// 1-based line number.
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Parses and validates the table of `scripts/casadi-peer.sh`: times must be finite and
+/// positive, errors finite and not negative, counts whole numbers, each implementation and
+/// model known and listed once.
+pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
+    let mut table = CasadiPeer::default();
+    for (i, line) in text.lines().enumerate() {
+        let err = |message: String| CasadiPeerError {
+            line: i + 1,
+            message,
+        };
+        if let Some(meta) = line.strip_prefix("# ") {
+            let (k, v) = meta
+                .split_once(": ")
+                .ok_or_else(|| err(format!("`{line}` is not `# key: value`")))?;
+            table.meta.push((k.to_string(), v.to_string()));
+            continue;
+        }
+        if line.trim().is_empty() || line.starts_with("implementation\t") {
+            continue;
+        }
+        let cells: Vec<&str> = line.split('\t').collect();
+        let [implementation, model, ns, arithmetic, instructions, trig, sqrt, error] = cells[..]
+        else {
+            return Err(err(format!(
+                "expected 8 tab-separated cells, found {}",
+                cells.len()
+            )));
+        };
+        if !IMPLEMENTATIONS.iter().any(|(k, _)| *k == implementation) {
+            return Err(err(format!(
+                "unknown implementation `{implementation}` (casadi or rust)"
+            )));
+        }
+        if !MODELS.contains(&model) {
+            return Err(err(format!(
+                "unknown model `{model}` (complete or simplified)"
+            )));
+        }
+        let count = |s: &str, what: &str| {
+            s.parse::<u64>()
+                .map_err(|_| err(format!("{what} `{s}` is not a whole number")))
+        };
+        let ns = match ns.parse::<f64>() {
+            Ok(t) if t.is_finite() && t > 0.0 => t,
+            _ => {
+                return Err(err(format!(
+                    "time per call `{ns}` is not a finite positive number of ns"
+                )))
+            }
+        };
+        let max_rel_error = match error.parse::<f64>() {
+            Ok(e) if e.is_finite() && e >= 0.0 => e,
+            _ => {
+                return Err(err(format!(
+                    "max relative error `{error}` is not a finite number >= 0"
+                )))
+            }
+        };
+        let row = PeerRow {
+            implementation: implementation.to_string(),
+            model: model.to_string(),
+            ns,
+            arithmetic: count(arithmetic, "arithmetic")?,
+            instructions: match instructions {
+                "-" => None,
+                s => Some(count(s, "instructions")?),
+            },
+            trig: count(trig, "trig")?,
+            sqrt: count(sqrt, "sqrt")?,
+            max_rel_error,
+        };
+        if table.get(implementation, model).is_some() {
+            return Err(err(format!("{implementation} {model} is listed twice")));
+        }
+        table.rows.push(row);
+    }
+    if table.rows.is_empty() {
+        return Err(CasadiPeerError {
+            line: text.lines().count(),
+            message: "no rows".into(),
+        });
+    }
+    Ok(table)
+}
+
+fn ratio(num: f64, den: f64) -> String {
+    if den > 0.0 {
+        format!("{:.2}x", num / den)
+    } else {
+        "-".into()
+    }
+}
+
+/// The section "Compared with other code generators"; `Err(path)` says how to measure.
+/// `reference_ns` is criterion's mean of the reference, complete model, if measured.
+pub fn render_section(peer: &Result<CasadiPeer, PathBuf>, reference_ns: Option<f64>) -> String {
+    let mut md = String::from("## Compared with other code generators\n\n");
+    let peer = match peer {
+        Ok(p) => p,
+        Err(path) => {
+            let _ = write!(
+                md,
+                "Not measured: `{}` is missing. Run `scripts/casadi-peer.sh` (installs casadi \
+                 from PyPI into a virtual environment under target/), then write the report \
+                 again.\n\n",
+                path.display()
+            );
+            return md;
+        }
+    };
+    md.push_str(
+        "CasADi SX expressions of the same complete and simplified inverse dynamics (docs/model.md \
+         sections 4-6 written as a CasADi user would: rotation matrices with sin and cos of the \
+         joint angles, the 3x3 velocity and acceleration systems, the virtual-work sum, a 3x3 \
+         solve), emitted as C by CasADi's `CodeGenerator` with CSE and compiled with cc -O3 \
+         as its own translation unit, against the generated Rust: both checked against the \
+         reference and timed in the same run of `scripts/casadi-peer.sh`, on the benchmarks' \
+         1,024 states, C and Rust loops interleaved; times are medians over all loops.\n\n",
+    );
+    if !peer.meta.is_empty() {
+        let meta: Vec<String> = peer.meta.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        let _ = writeln!(md, "Measured with {}.\n", meta.join("; "));
+    }
+    md.push_str(
+        "| implementation | model | arithmetic operations | CasADi instructions | \
+         trigonometric calls | sqrt | time per call [ns] | max relative error vs reference |\n\
+         |---|---|--:|--:|--:|--:|--:|--:|\n",
+    );
+    for model in MODELS {
+        for (key, name) in IMPLEMENTATIONS {
+            if let Some(r) = peer.get(key, model) {
+                let _ = writeln!(
+                    md,
+                    "| {name} | {model} | {} | {} | {} | {} | {:.1} | {:.1e} |",
+                    r.arithmetic,
+                    r.instructions.map_or_else(|| "-".into(), |n| n.to_string()),
+                    r.trig,
+                    r.sqrt,
+                    r.ns,
+                    r.max_rel_error
+                );
+            }
+        }
+    }
+    md.push_str(
+        "\n| model | CasADi / generated Rust, arithmetic | CasADi / generated Rust, time |\n\
+         |---|--:|--:|\n",
+    );
+    for model in MODELS {
+        if let (Some(c), Some(r)) = (peer.get("casadi", model), peer.get("rust", model)) {
+            let _ = writeln!(
+                md,
+                "| {model} | {} | {} |",
+                ratio(c.arithmetic as f64, r.arithmetic as f64),
+                ratio(c.ns, r.ns)
+            );
+        }
+    }
+    md.push_str(
+        "\nArithmetic: CasADi's add, sub, mul, div, neg, sq, twice and inv instructions after \
+         its CSE; CasADi instructions also count inputs, outputs and constants. Trigonometric \
+         calls and sqrt are counted in the body of the generated C (CasADi folds what it can: \
+         the Agile Wrist's cos(beta) = cos(gamma) = 0 make D = 0 and acos(D / rho) a constant, \
+         so neither acos nor rho's sqrt is left). The generated Rust's counts are the \
+         generator's (table above).",
+    );
+    if let Some(t) = reference_ns {
+        let _ = write!(
+            md,
+            " The reference (nalgebra), complete model, takes {t:.1} ns per call (criterion, \
+             above)."
+        );
+    }
+    md.push_str(" SymPy is not measured.\n\n");
+    md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FIXTURE: &str = "\
+# casadi: 3.8.2
+# cc: cc (Debian 12.2.0-14) 12.2.0 -O3
+# date: 2026-01-02 03:04 UTC
+implementation\tmodel\tns_per_call\tarithmetic\tinstructions\ttrig\tsqrt\tmax_rel_error
+casadi\tcomplete\t378.92\t1518\t1608\t18\t0\t3.73e-15
+rust\tcomplete\t93.83\t616\t-\t0\t3\t4.69e-15
+casadi\tsimplified\t223.12\t940\t1016\t9\t0\t3.39e-15
+rust\tsimplified\t67.10\t351\t-\t0\t3\t3.46e-15
+";
+
+    #[test]
+    fn fixture_table_parses_with_meta_and_rows() {
+        let t = parse_casadi_peer(FIXTURE).expect("fixture parses");
+        assert_eq!(t.meta[0], ("casadi".into(), "3.8.2".into()));
+        assert_eq!(t.rows.len(), 4);
+        let c = t.get("casadi", "complete").expect("casadi complete");
+        assert_eq!(
+            (c.arithmetic, c.instructions, c.trig, c.sqrt),
+            (1518, Some(1608), 18, 0)
+        );
+        assert_eq!(
+            t.get("rust", "simplified").map(|r| r.instructions),
+            Some(None)
+        );
+    }
+
+    #[test]
+    fn section_shows_measured_rows_and_ratios() {
+        let md = render_section(&Ok(parse_casadi_peer(FIXTURE).unwrap()), Some(1890.0));
+        for expected in [
+            "| CasADi SX (CSE on) emitted as C, cc -O3 | complete | 1518 | 1608 | 18 | 0 | 378.9 | 3.7e-15 |",
+            "| agile-wrist generated Rust | complete | 616 | - | 0 | 3 | 93.8 | 4.7e-15 |",
+            "| agile-wrist generated Rust | simplified | 351 | - | 0 | 3 | 67.1 | 3.5e-15 |",
+            "| complete | 2.46x | 4.04x |",
+            "| simplified | 2.68x | 3.33x |",
+            "Measured with casadi: 3.8.2; cc: cc (Debian 12.2.0-14) 12.2.0 -O3; date: 2026-01-02 03:04 UTC.",
+            "takes 1890.0 ns per call",
+        ] {
+            assert!(md.contains(expected), "missing {expected:?} in\n{md}");
+        }
+        assert!(!md.contains("quoted"), "{md}");
+    }
+
+    #[test]
+    fn missing_table_says_how_to_measure() {
+        let md = render_section(&Err(PathBuf::from("target/casadi-peer.tsv")), None);
+        assert!(
+            md.contains(
+                "Not measured: `target/casadi-peer.tsv` is missing. Run `scripts/casadi-peer.sh`"
+            ),
+            "{md}"
+        );
+        assert!(!md.contains("| complete |"), "{md}");
+    }
+
+    #[test]
+    fn bad_rows_are_refused_naming_the_line() {
+        let header = "implementation\tmodel\tns_per_call\tarithmetic\tinstructions\ttrig\tsqrt\tmax_rel_error\n";
+        for (row, message) in [
+            (
+                "casadi\tcomplete\tNaN\t1\t2\t3\t0\t1e-15",
+                "time per call `NaN`",
+            ),
+            (
+                "casadi\tcomplete\tinf\t1\t2\t3\t0\t1e-15",
+                "time per call `inf`",
+            ),
+            (
+                "casadi\tcomplete\t0\t1\t2\t3\t0\t1e-15",
+                "time per call `0`",
+            ),
+            (
+                "casadi\tcomplete\t-5\t1\t2\t3\t0\t1e-15",
+                "time per call `-5`",
+            ),
+            (
+                "casadi\tcomplete\t5\t1\t2\t3\t0\tnan",
+                "max relative error `nan`",
+            ),
+            (
+                "casadi\tcomplete\t5\t1.5\t2\t3\t0\t1e-15",
+                "arithmetic `1.5`",
+            ),
+            (
+                "casadi\tcomplete\t5\t1\t2\t3\t0",
+                "expected 8 tab-separated cells, found 7",
+            ),
+            (
+                "sympy\tcomplete\t5\t1\t2\t3\t0\t1e-15",
+                "unknown implementation `sympy`",
+            ),
+            ("rust\tfull\t5\t1\t-\t3\t0\t1e-15", "unknown model `full`"),
+        ] {
+            let text = format!("# casadi: 3.8.2\n{header}{row}\n");
+            let e = parse_casadi_peer(&text).expect_err(row);
+            assert_eq!(e.line, 3, "{row}: {e}");
+            assert!(e.message.contains(message), "{row}: {e}");
+        }
+        let twice =
+            format!("{header}rust\tcomplete\t5\t1\t-\t0\t3\t0\nrust\tcomplete\t6\t1\t-\t0\t3\t0\n");
+        let e = parse_casadi_peer(&twice).expect_err("listed twice");
+        assert_eq!(
+            (e.line, e.message.as_str()),
+            (3, "rust complete is listed twice")
+        );
+        assert!(parse_casadi_peer(header).is_err(), "a table without rows");
+    }
+}
