@@ -25,6 +25,14 @@ enum Command {
     Report(ReportArgs),
     /// Rewrite the checked-in derived files (generated code, robot files) that are stale.
     Regenerate,
+    /// Print only the report's section "Compared with other code generators", from the table
+    /// of scripts/casadi-peer.sh (no criterion estimates needed; the reference's time is then
+    /// left out).
+    Peers {
+        /// The table written by scripts/casadi-peer.sh.
+        #[arg(long, value_name = "FILE.tsv", default_value = xtask::casadi_peer::DEFAULT_CASADI_PEER)]
+        casadi_peer: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -32,6 +40,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Report(args) => run_report(args),
         Command::Regenerate => regenerate(),
+        Command::Peers { casadi_peer } => report::load_casadi_peer(casadi_peer)
+            .map_err(|e| e.to_string())
+            .map(|peer| print!("{}", xtask::casadi_peer::render_section(&peer, None))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -133,6 +133,9 @@ fn max_rel_error(got: &[[f64; 3]], want: impl Iterator<Item = [f64; 3]>) -> f64 
 
 type Entry = fn(&[f64; 9], &[f64; 3], &[f64; 3]) -> gen::Dynamics;
 
+/// The reference torques of one model in a line of the states file.
+type Wanted = fn(&Line) -> [f64; 3];
+
 /// ns per call of each of `runs` timed loops of `reps` passes over `lines`.
 fn time_runs(lines: &[Line], f: Entry, runs: usize, reps: usize) -> Vec<f64> {
     (0..runs)
@@ -155,7 +158,7 @@ fn time(path: &str, runs: &str, reps: &str) -> Result<(), String> {
     };
     let (runs, reps) = (count(runs, "RUNS")?, count(reps, "REPS")?);
     let lines = read_states(path)?;
-    let models: [(&str, Entry, fn(&Line) -> [f64; 3]); 2] = [
+    let models: [(&str, Entry, Wanted); 2] = [
         ("complete", gen::inverse_dynamics_complete, |l| {
             l.tau_complete
         }),
