@@ -121,12 +121,15 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
     )
     .expect("write fixed-cost table");
     let out = dir.path().join("BENCHMARKS.md");
+    let no_peer = dir.path().join("no-casadi-peer.tsv");
     let output = xtask(&[
         "report",
         "--criterion-dir",
         criterion.to_str().expect("utf-8 path"),
         "--fixed-cost",
         fixed_cost.to_str().expect("utf-8 path"),
+        "--casadi-peer",
+        no_peer.to_str().expect("utf-8 path"),
         "--out",
         out.to_str().expect("utf-8 path"),
     ]);
@@ -143,7 +146,8 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
         "| entry point | add/sub | mul | div | neg | arithmetic | sqrt | atan2 | generated [ns/call]",
         "| (a) speed-up, complete inverse dynamics | generated at least 20x faster than the reference | 21.0x | yes |",
         "| (d) time per call, complete | under 150 ns | 90.0 ns | yes |",
-        "quoted, not measured by us",
+        // No CasADi table in the test's folder: the peers section says how to measure it.
+        "Run `scripts/casadi-peer.sh`",
         "| `inverse_dynamics_complete` | 2 | 1115 | yes | 0 |",
         "logical CPUs",
         "rustc",
