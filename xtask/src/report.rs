@@ -140,7 +140,58 @@ pub fn benchmarks(entries: &[EntryPoint]) -> Vec<Benchmark> {
         WRAPPER_OVERHEAD,
         "wrapper",
     ));
+    for name in PRECISION_ENTRY_POINTS {
+        for id in ["f64", "f32"] {
+            list.push(Benchmark::new(PRECISION_BENCH, &precision_group(name), id));
+        }
+    }
     list
+}
+
+/// The bench target of f32 against f64 (`benches/precision.rs`).
+pub const PRECISION_BENCH: &str = "precision";
+
+/// The entry points timed in both precisions.
+pub const PRECISION_ENTRY_POINTS: [&str; 4] =
+    ["inverse_kinematics", "kinematics", COMPLETE, SIMPLIFIED];
+
+/// Criterion group of an entry point in the precision bench: `precision_<entry point>`.
+pub fn precision_group(entry: &str) -> String {
+    format!("precision_{entry}")
+}
+
+/// The f32-against-f64 time table: per entry point, both times and their ratio.
+fn render_precision(md: &mut String, data: &ReportData) {
+    md.push_str(
+        "## f32 against f64 (time)
+
+",
+    );
+    md.push_str(
+        "The generated code of the example robot in both precisions \
+         (`agile_wrist_generated` and `agile_wrist_generated::f32`), on the same states (the \
+         f32 inputs rounded once from the f64 ones), `cargo bench -p agile-wrist --bench \
+         precision`.\n\n\
+         | entry point | f64 [ns/call] | f32 [ns/call] | f64 / f32 |\n|---|--:|--:|--:|\n",
+    );
+    for name in PRECISION_ENTRY_POINTS {
+        let group = precision_group(name);
+        let (f64_ns, f32_ns) = (
+            data.timings.mean(&group, "f64"),
+            data.timings.mean(&group, "f32"),
+        );
+        let ratio = match (f64_ns, f32_ns) {
+            (Some(a), Some(b)) => format!("{:.2}x", a / b),
+            _ => "-".to_string(),
+        };
+        let _ = writeln!(
+            md,
+            "| `{name}` | {} | {} | {ratio} |",
+            ns(f64_ns),
+            ns(f32_ns)
+        );
+    }
+    md.push('\n');
 }
 
 /// Criterion's estimates of one benchmark [ns per call].
@@ -563,6 +614,7 @@ pub fn render(data: &ReportData) -> String {
     render_wrapper(&mut md, data);
     render_fixed_cost(&mut md, &data.fixed_cost, &data.generated_fingerprint);
     md.push_str(&crate::f32_accuracy::render_section(&data.f32_accuracy));
+    render_precision(&mut md, data);
     md.push_str(&crate::cost_facts::render_section(
         &data.cost_facts,
         &data.entry_points,
@@ -1297,6 +1349,10 @@ mod tests {
         }
         timings.insert(WRAPPER_OVERHEAD, "raw", estimate(90.0));
         timings.insert(WRAPPER_OVERHEAD, "wrapper", estimate(120.0));
+        for name in PRECISION_ENTRY_POINTS {
+            timings.insert(&precision_group(name), "f64", estimate(100.0));
+            timings.insert(&precision_group(name), "f32", estimate(80.0));
+        }
         ReportData {
             robot: "Agile Wrist".into(),
             entry_points: vec![
@@ -1378,13 +1434,19 @@ mod tests {
     #[test]
     fn benchmark_paths_follow_criterion_layout() {
         let list = benchmarks(&fixture().entry_points);
-        assert_eq!(list.len(), 12);
+        // 4 entry points x 2 engines, example motion x 2, wrapper x 2, precision 4 x 2.
+        assert_eq!(list.len(), 8 + 2 + 2 + 8);
         assert_eq!(
             list[0].estimates_path(Path::new("target/criterion")),
             Path::new("target/criterion/inverse_kinematics/generated/new/estimates.json")
         );
         assert_eq!(list[11].name(), "wrapper_overhead/wrapper");
         assert_eq!(list[11].bench, "wrapper_overhead");
+        assert_eq!(
+            list[12].estimates_path(Path::new("c")),
+            Path::new("c/precision_inverse_kinematics/f64/new/estimates.json")
+        );
+        assert_eq!(list[19].bench, "precision");
     }
 
     #[test]

@@ -54,6 +54,16 @@ fn write_fixture(dir: &Path) {
     }
     write_estimates(dir, "wrapper_overhead", "raw", 90.0);
     write_estimates(dir, "wrapper_overhead", "wrapper", 120.0);
+    for (entry, f64_ns, f32_ns) in [
+        ("inverse_kinematics", 160.0, 150.0),
+        ("kinematics", 290.0, 260.0),
+        ("inverse_dynamics_complete", 90.0, 72.0),
+        ("inverse_dynamics_simplified", 57.0, 50.0),
+    ] {
+        let group = format!("precision_{entry}");
+        write_estimates(dir, &group, "f64", f64_ns);
+        write_estimates(dir, &group, "f32", f32_ns);
+    }
 }
 
 #[test]
@@ -151,6 +161,7 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
         "| `inverse_dynamics_complete` | 2 | 1115 | yes | 0 |",
         "logical CPUs",
         "rustc",
+        "| `inverse_dynamics_complete` | 90.0 | 72.0 | 1.25x |",
     ] {
         assert!(md.contains(expected), "missing {expected:?} in\n{md}");
     }
