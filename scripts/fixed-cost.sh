@@ -28,7 +28,8 @@ done
 out=${1:-target/fixed-cost.tsv}
 target_dir=${CARGO_TARGET_DIR:-target}
 bin=$target_dir/release/fixed-cost
-entries=(inverse_kinematics kinematics inverse_dynamics_complete inverse_dynamics_simplified)
+entries=(inverse_kinematics kinematics inverse_dynamics_complete inverse_dynamics_simplified
+    jacobian mass_matrix_complete mass_matrix_simplified direct_kinematics_track)
 
 cargo build --release -p xtask --bin fixed-cost >&2
 

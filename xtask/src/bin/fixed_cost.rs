@@ -78,11 +78,15 @@ const STATES: [NamedState; 6] = [
 ];
 
 /// The entry points, in the order of the generated file.
-const ENTRY_POINTS: [&str; 4] = [
+const ENTRY_POINTS: [&str; 8] = [
     "inverse_kinematics",
     "kinematics",
     "inverse_dynamics_complete",
     "inverse_dynamics_simplified",
+    "jacobian",
+    "mass_matrix_complete",
+    "mass_matrix_simplified",
+    "direct_kinematics_track",
 ];
 
 #[inline(never)]
@@ -105,7 +109,29 @@ fn measured_inverse_dynamics_simplified(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]
     gen::inverse_dynamics_simplified(r, w, e)
 }
 
-/// Evaluates `entry` at `(r, w, e)` once and returns a line describing the result.
+#[inline(never)]
+fn measured_jacobian(r: &[f64; 9]) -> gen::VelocityMap {
+    gen::jacobian(r)
+}
+
+#[inline(never)]
+fn measured_mass_matrix_complete(r: &[f64; 9], w: &[f64; 3]) -> gen::MassMatrix {
+    gen::mass_matrix_complete(r, w)
+}
+
+#[inline(never)]
+fn measured_mass_matrix_simplified(r: &[f64; 9], w: &[f64; 3]) -> gen::MassMatrix {
+    gen::mass_matrix_simplified(r, w)
+}
+
+#[inline(never)]
+fn measured_direct_kinematics_track(phi10: &[f64; 3], r_guess: &[f64; 9]) -> gen::Tracking {
+    gen::direct_kinematics_track(phi10, r_guess)
+}
+
+/// Evaluates `entry` at `(r, w, e)` once and returns a line describing the result. The
+/// tracker gets the state's actuated angles (from the generated inverse kinematics) and R
+/// itself as its guess.
 fn evaluate(entry: &str, r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Option<String> {
     let (r, w, e) = (black_box(r), black_box(w), black_box(e));
     let line = match entry {
@@ -120,6 +146,23 @@ fn evaluate(entry: &str, r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Option<Str
         "inverse_dynamics_complete" => {
             let out = black_box(measured_inverse_dynamics_complete(r, w, e));
             format!("tau {:?}, det K {:e}", out.tau, out.validity.det_k)
+        }
+        "jacobian" => {
+            let out = black_box(measured_jacobian(r));
+            format!("inverse condition {:e}", out.inverse_condition)
+        }
+        "mass_matrix_complete" => {
+            let out = black_box(measured_mass_matrix_complete(r, w));
+            format!("M {:?}", out.m)
+        }
+        "mass_matrix_simplified" => {
+            let out = black_box(measured_mass_matrix_simplified(r, w));
+            format!("M {:?}", out.m)
+        }
+        "direct_kinematics_track" => {
+            let phi10 = black_box(gen::inverse_kinematics(r).phi10);
+            let out = black_box(measured_direct_kinematics_track(&phi10, r));
+            format!("residual {:?}", out.residual)
         }
         "inverse_dynamics_simplified" => {
             let out = black_box(measured_inverse_dynamics_simplified(r, w, e));
