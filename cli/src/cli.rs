@@ -547,6 +547,7 @@ pub fn run_codegen(
         &Options {
             math: args.math.into(),
             precision: args.precision.into(),
+            ..Options::default()
         },
     );
     if args.out.as_os_str() == "-" {

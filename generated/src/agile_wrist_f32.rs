@@ -1926,6 +1926,2163 @@ pub fn inverse_dynamics_simplified(
     }
 }
 
+/// A vector of numbers evaluated in lock step by the batch forms (`*_lanes`, `*_batch`).
+///
+/// The arithmetic operators and [`Lanes::sqrt`] must be the IEEE 754 operations on each
+/// lane (no fused multiply-add, no reassociation): then every lane of a batch function
+/// gives the same bits as the scalar function. `atan2` is not part of the trait: the batch
+/// code calls the scalar `atan2` of this module on every lane.
+pub trait Lanes: Copy + ::core::ops::Add<
+        Output = Self,
+    > + ::core::ops::Sub<
+        Output = Self,
+    > + ::core::ops::Mul<
+        Output = Self,
+    > + ::core::ops::Div<Output = Self> + ::core::ops::Neg<Output = Self> {
+    /// The number of lanes.
+    const LANES: usize;
+    /// Every lane `x`.
+    fn splat(x: f32) -> Self;
+    /// Lane `i` is `f(i)`, for `i` in `0..LANES`.
+    fn from_fn(f: impl FnMut(usize) -> f32) -> Self;
+    /// Lane `i` (`i < LANES`).
+    fn lane(self, i: usize) -> f32;
+    /// The correctly rounded square root of every lane.
+    fn sqrt(self) -> Self;
+}
+
+/// One lane: the batch forms over a plain number, the same code as the scalar functions.
+impl Lanes for f32 {
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f32) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn lane(self, _i: usize) -> f32 {
+        self
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        sqrt(self)
+    }
+}
+
+/// An entry point with a batch form, for code generic over the entry points (choosing the
+/// lane type at run time, splitting a batch across threads).
+pub trait Batch {
+    /// The input slices, one per argument, in the order of the scalar function.
+    type States<'a>: Copy;
+    /// The result of one state.
+    type Output: Copy + Default;
+    /// The argument names, in order.
+    const ARGS: &'static [&'static str];
+    /// The length of the slice of argument `arg` (0 for `arg >= ARGS.len()`).
+    fn len(states: &Self::States<'_>, arg: usize) -> usize;
+    /// The states `start..end` of every argument (clamped to each slice's length).
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a>;
+    /// `out[k]` for state `k` of every argument, for `k` below the shortest length,
+    /// in chunks of `L::LANES` states (the `*_batch` function).
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]);
+}
+
+/// `s[start..end]` clamped to `s` (empty when `start >= s.len()`): `Batch::slice`.
+#[inline]
+fn clamp<T>(s: &[T], start: usize, end: usize) -> &[T] {
+    let end = end.min(s.len());
+    s.get(start.min(end)..end).unwrap_or(&[])
+}
+
+/// `atan2` of every lane through this module's scalar `atan2`: the same bits as the scalar code.
+#[inline(always)]
+fn lanes_atan2<L: Lanes>(y: L, x: L) -> L {
+    L::from_fn(|i| atan2(y.lane(i), x.lane(i)))
+}
+
+/// The batch body of [`inverse_kinematics`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn inverse_kinematics_lanes<L: Lanes>(r: &[L; 9], out: &mut [InverseKinematics]) {
+    let t0 = L::splat(-0.4082483f32) * r[0];
+    let t1 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.57735026f32) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.4082483f32) * r[1];
+    let t6 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.57735026f32) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.4082483f32) * r[2];
+    let t11 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.57735026f32) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.57735026f32) * t4;
+    let t16 = L::splat(0.8164966f32) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.8164966f32) * t4;
+    let t19 = L::splat(0.57735026f32) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f32) / t24;
+    let t26 = t9 * t25;
+    let t27 = -t26;
+    let t28 = t17 * t25;
+    let t29 = L::splat(-0.57735026f32) * t28;
+    let t30 = L::splat(0.8164966f32) * t28;
+    let t31 = -t24;
+    let t32 = -t20;
+    let t33 = L::splat(0.8164966f32) * r[0];
+    let t34 = t3 + t33;
+    let t35 = L::splat(0.8164966f32) * r[1];
+    let t36 = t8 + t35;
+    let t37 = L::splat(0.8164966f32) * r[2];
+    let t38 = t13 + t37;
+    let t39 = L::splat(0.5f32) * t36;
+    let t40 = L::splat(0.28867513f32) * t34;
+    let t41 = t39 - t40;
+    let t42 = L::splat(0.8164966f32) * t38;
+    let t43 = t41 - t42;
+    let t44 = L::splat(-0.8660254f32) * t34;
+    let t45 = t44 - t39;
+    let t46 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t36;
+    let t47 = L::splat(0.4082483f32) * t34;
+    let t48 = t46 - t47;
+    let t49 = L::splat(0.57735026f32) * t38;
+    let t50 = t48 + t49;
+    let t51 = t43 * t43;
+    let t52 = t45 * t45;
+    let t53 = t51 + t52;
+    let t54 = L::sqrt(t53);
+    let t55 = L::splat(1.0f32) / t54;
+    let t56 = t45 * t55;
+    let t57 = -t56;
+    let t58 = t43 * t55;
+    let t59 = L::splat(0.5f32) * t58;
+    let t60 = L::splat(0.8660254f32) * t56;
+    let t61 = L::splat(0.5f32) * t56;
+    let t62 = L::splat(0.28867513f32) * t58;
+    let t63 = t60 + t62;
+    let t64 = t61 - t59;
+    let t65 = L::splat(0.8164966f32) * t58;
+    let t66 = -t54;
+    let t67 = -t50;
+    let t68 = L::splat(0.4082483f32) * r[0];
+    let t69 = t1 - t68;
+    let t70 = t3 + t69;
+    let t71 = L::splat(0.4082483f32) * r[1];
+    let t72 = t6 - t71;
+    let t73 = t8 + t72;
+    let t74 = L::splat(0.4082483f32) * r[2];
+    let t75 = t11 - t74;
+    let t76 = t13 + t75;
+    let t77 = L::splat(-0.28867513f32) * t70;
+    let t78 = L::splat(0.5f32) * t73;
+    let t79 = t77 - t78;
+    let t80 = L::splat(0.8164966f32) * t76;
+    let t81 = t79 - t80;
+    let t82 = L::splat(0.8660254f32) * t70;
+    let t83 = t82 - t78;
+    let t84 = L::splat(-0.4082483f32) * t70;
+    let t85 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t73;
+    let t86 = t84 - t85;
+    let t87 = L::splat(0.57735026f32) * t76;
+    let t88 = t86 + t87;
+    let t89 = t81 * t81;
+    let t90 = t83 * t83;
+    let t91 = t89 + t90;
+    let t92 = L::sqrt(t91);
+    let t93 = L::splat(1.0f32) / t92;
+    let t94 = t83 * t93;
+    let t95 = -t94;
+    let t96 = t81 * t93;
+    let t97 = L::splat(0.5f32) * t94;
+    let t98 = L::splat(0.5f32) * t96;
+    let t99 = L::splat(0.28867513f32) * t96;
+    let t100 = L::splat(0.8660254f32) * t94;
+    let t101 = t99 - t100;
+    let t102 = t97 + t98;
+    let t103 = L::splat(0.8164966f32) * t96;
+    let t104 = -t92;
+    let t105 = -t88;
+    let t106 = t20 * t29;
+    let t107 = t20 * t26;
+    let t108 = t20 * t30;
+    let t109 = L::splat(0.8164966f32) * t24;
+    let t110 = L::splat(0.57735026f32) * t24;
+    let t111 = t106 + t109;
+    let t112 = t108 + t110;
+    let t113 = r[0] * t111;
+    let t114 = r[1] * t107;
+    let t115 = t114 - t113;
+    let t116 = r[2] * t112;
+    let t117 = t115 - t116;
+    let t118 = r[3] * t111;
+    let t119 = r[4] * t107;
+    let t120 = t119 - t118;
+    let t121 = r[5] * t112;
+    let t122 = t120 - t121;
+    let t123 = r[6] * t111;
+    let t124 = r[7] * t107;
+    let t125 = t124 - t123;
+    let t126 = r[8] * t112;
+    let t127 = t125 - t126;
+    let t128 = L::splat(0.8660254f32) * t117;
+    let t129 = L::splat(-0.5f32) * t122;
+    let t130 = L::splat(0.5f32) * t122;
+    let t131 = t128 - t130;
+    let t132 = L::splat(0.28867513f32) * t117;
+    let t133 = t129 - t132;
+    let t134 = L::splat(0.8164966f32) * t127;
+    let t135 = t133 - t134;
+    let t136 = lanes_atan2(t28, t27);
+    let t137 = L::splat(::core::f32::consts::PI) + t136;
+    let t138 = L::splat(1.7014118e38f32) * t137;
+    let t139 = L::splat(1.0f32) + t138;
+    let t140 = L::splat(::core::f32::consts::TAU) / t139;
+    let t141 = t136 + t140;
+    let t142 = lanes_atan2(t31, t32);
+    let t143 = L::splat(::core::f32::consts::PI) + t142;
+    let t144 = L::splat(1.7014118e38f32) * t143;
+    let t145 = L::splat(1.0f32) + t144;
+    let t146 = L::splat(::core::f32::consts::TAU) / t145;
+    let t147 = t142 + t146;
+    let t148 = lanes_atan2(t135, t131);
+    let t149 = L::splat(::core::f32::consts::PI) + t148;
+    let t150 = L::splat(1.7014118e38f32) * t149;
+    let t151 = L::splat(1.0f32) + t150;
+    let t152 = L::splat(::core::f32::consts::TAU) / t151;
+    let t153 = t148 + t152;
+    let t154 = t50 * t63;
+    let t155 = t50 * t64;
+    let t156 = t50 * t65;
+    let t157 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t54;
+    let t158 = L::splat(0.57735026f32) * t54;
+    let t159 = L::splat(0.4082483f32) * t54;
+    let t160 = t159 - t154;
+    let t161 = t155 + t157;
+    let t162 = t156 + t158;
+    let t163 = r[0] * t160;
+    let t164 = r[1] * t161;
+    let t165 = t163 - t164;
+    let t166 = r[2] * t162;
+    let t167 = t165 - t166;
+    let t168 = r[3] * t160;
+    let t169 = r[4] * t161;
+    let t170 = t168 - t169;
+    let t171 = r[5] * t162;
+    let t172 = t170 - t171;
+    let t173 = r[6] * t160;
+    let t174 = r[7] * t161;
+    let t175 = t173 - t174;
+    let t176 = r[8] * t162;
+    let t177 = t175 - t176;
+    let t178 = L::splat(0.57735026f32) * t167;
+    let t179 = L::splat(0.8164966f32) * t177;
+    let t180 = t178 - t179;
+    let t181 = lanes_atan2(t58, t57);
+    let t182 = L::splat(::core::f32::consts::PI) + t181;
+    let t183 = L::splat(1.7014118e38f32) * t182;
+    let t184 = L::splat(1.0f32) + t183;
+    let t185 = L::splat(::core::f32::consts::TAU) / t184;
+    let t186 = t181 + t185;
+    let t187 = lanes_atan2(t66, t67);
+    let t188 = L::splat(::core::f32::consts::PI) + t187;
+    let t189 = L::splat(1.7014118e38f32) * t188;
+    let t190 = L::splat(1.0f32) + t189;
+    let t191 = L::splat(::core::f32::consts::TAU) / t190;
+    let t192 = t187 + t191;
+    let t193 = lanes_atan2(t180, t172);
+    let t194 = L::splat(::core::f32::consts::PI) + t193;
+    let t195 = L::splat(1.7014118e38f32) * t194;
+    let t196 = L::splat(1.0f32) + t195;
+    let t197 = L::splat(::core::f32::consts::TAU) / t196;
+    let t198 = t193 + t197;
+    let t199 = t88 * t101;
+    let t200 = t88 * t102;
+    let t201 = t88 * t103;
+    let t202 = L::splat(0.57735026f32) * t92;
+    let t203 = L::splat(0.4082483f32) * t92;
+    let t204 = t203 - t199;
+    let t205 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t92;
+    let t206 = t205 - t200;
+    let t207 = t201 + t202;
+    let t208 = r[0] * t204;
+    let t209 = r[1] * t206;
+    let t210 = t208 + t209;
+    let t211 = r[2] * t207;
+    let t212 = t210 - t211;
+    let t213 = r[3] * t204;
+    let t214 = r[4] * t206;
+    let t215 = t213 + t214;
+    let t216 = r[5] * t207;
+    let t217 = t215 - t216;
+    let t218 = r[6] * t204;
+    let t219 = r[7] * t206;
+    let t220 = t218 + t219;
+    let t221 = r[8] * t207;
+    let t222 = t220 - t221;
+    let t223 = L::splat(-0.8660254f32) * t212;
+    let t224 = L::splat(0.5f32) * t217;
+    let t225 = t223 - t224;
+    let t226 = L::splat(0.28867513f32) * t212;
+    let t227 = t224 - t226;
+    let t228 = L::splat(0.8164966f32) * t222;
+    let t229 = t227 - t228;
+    let t230 = lanes_atan2(t96, t95);
+    let t231 = L::splat(::core::f32::consts::PI) + t230;
+    let t232 = L::splat(1.7014118e38f32) * t231;
+    let t233 = L::splat(1.0f32) + t232;
+    let t234 = L::splat(::core::f32::consts::TAU) / t233;
+    let t235 = t230 + t234;
+    let t236 = lanes_atan2(t104, t105);
+    let t237 = L::splat(::core::f32::consts::PI) + t236;
+    let t238 = L::splat(1.7014118e38f32) * t237;
+    let t239 = L::splat(1.0f32) + t238;
+    let t240 = L::splat(::core::f32::consts::TAU) / t239;
+    let t241 = t236 + t240;
+    let t242 = lanes_atan2(t229, t225);
+    let t243 = L::splat(::core::f32::consts::PI) + t242;
+    let t244 = L::splat(1.7014118e38f32) * t243;
+    let t245 = L::splat(1.0f32) + t244;
+    let t246 = L::splat(::core::f32::consts::TAU) / t245;
+    let t247 = t242 + t246;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = InverseKinematics {
+            phi10: [t141.lane(i), t186.lane(i), t235.lane(i)],
+            phi21: [t147.lane(i), t192.lane(i), t241.lane(i)],
+            phi32: [t153.lane(i), t198.lane(i), t247.lane(i)],
+            reach: [t23.lane(i), t53.lane(i), t91.lane(i)],
+            rho_sq: [t23.lane(i), t53.lane(i), t91.lane(i)],
+        };
+    }
+}
+
+/// [`inverse_kinematics`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`inverse_kinematics_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn inverse_kinematics_batch<L: Lanes>(
+    r: &[[f32; 9]],
+    out: &mut [InverseKinematics],
+) {
+    let n = out.len().min(r.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        inverse_kinematics_lanes(&r, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`inverse_kinematics`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InverseKinematicsBatch;
+
+impl Batch for InverseKinematicsBatch {
+    type States<'a> = (&'a [[f32; 9]],);
+    type Output = InverseKinematics;
+    const ARGS: &'static [&'static str] = &["r"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (clamp(states.0, start, end),)
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        inverse_kinematics_batch::<L>(states.0, out);
+    }
+}
+
+/// The batch body of [`kinematics`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn kinematics_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    e: &[L; 3],
+    out: &mut [Kinematics],
+) {
+    let t0 = L::splat(-0.4082483f32) * r[0];
+    let t1 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.57735026f32) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.4082483f32) * r[1];
+    let t6 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.57735026f32) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.4082483f32) * r[2];
+    let t11 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.57735026f32) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.57735026f32) * t4;
+    let t16 = L::splat(0.8164966f32) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.8164966f32) * t4;
+    let t19 = L::splat(0.57735026f32) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f32) / t24;
+    let t26 = t9 * t25;
+    let t27 = -t26;
+    let t28 = t17 * t25;
+    let t29 = L::splat(-0.57735026f32) * t26;
+    let t30 = L::splat(0.8164966f32) * t26;
+    let t31 = L::splat(0.57735026f32) * t28;
+    let t32 = L::splat(-0.8164966f32) * t28;
+    let t33 = L::splat(-0.57735026f32) * t28;
+    let t34 = L::splat(0.8164966f32) * t28;
+    let t35 = -t24;
+    let t36 = -t20;
+    let t37 = L::splat(0.8164966f32) * r[0];
+    let t38 = t3 + t37;
+    let t39 = L::splat(0.8164966f32) * r[1];
+    let t40 = t8 + t39;
+    let t41 = L::splat(0.8164966f32) * r[2];
+    let t42 = t13 + t41;
+    let t43 = L::splat(0.5f32) * t40;
+    let t44 = L::splat(0.28867513f32) * t38;
+    let t45 = t43 - t44;
+    let t46 = L::splat(0.8164966f32) * t42;
+    let t47 = t45 - t46;
+    let t48 = L::splat(-0.8660254f32) * t38;
+    let t49 = t48 - t43;
+    let t50 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t40;
+    let t51 = L::splat(0.4082483f32) * t38;
+    let t52 = t50 - t51;
+    let t53 = L::splat(0.57735026f32) * t42;
+    let t54 = t52 + t53;
+    let t55 = t47 * t47;
+    let t56 = t49 * t49;
+    let t57 = t55 + t56;
+    let t58 = L::sqrt(t57);
+    let t59 = L::splat(1.0f32) / t58;
+    let t60 = t49 * t59;
+    let t61 = -t60;
+    let t62 = t47 * t59;
+    let t63 = L::splat(0.28867513f32) * t60;
+    let t64 = L::splat(-0.5f32) * t60;
+    let t65 = L::splat(0.8164966f32) * t60;
+    let t66 = L::splat(0.8660254f32) * t62;
+    let t67 = t63 - t66;
+    let t68 = L::splat(0.5f32) * t62;
+    let t69 = t64 - t68;
+    let t70 = L::splat(0.8660254f32) * t60;
+    let t71 = L::splat(0.5f32) * t60;
+    let t72 = L::splat(-0.8164966f32) * t62;
+    let t73 = L::splat(0.28867513f32) * t62;
+    let t74 = t70 + t73;
+    let t75 = t71 - t68;
+    let t76 = L::splat(0.8164966f32) * t62;
+    let t77 = -t58;
+    let t78 = -t54;
+    let t79 = L::splat(0.4082483f32) * r[0];
+    let t80 = t1 - t79;
+    let t81 = t3 + t80;
+    let t82 = L::splat(0.4082483f32) * r[1];
+    let t83 = t6 - t82;
+    let t84 = t8 + t83;
+    let t85 = L::splat(0.4082483f32) * r[2];
+    let t86 = t11 - t85;
+    let t87 = t13 + t86;
+    let t88 = L::splat(-0.28867513f32) * t81;
+    let t89 = L::splat(0.5f32) * t84;
+    let t90 = t88 - t89;
+    let t91 = L::splat(0.8164966f32) * t87;
+    let t92 = t90 - t91;
+    let t93 = L::splat(0.8660254f32) * t81;
+    let t94 = t93 - t89;
+    let t95 = L::splat(-0.4082483f32) * t81;
+    let t96 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t84;
+    let t97 = t95 - t96;
+    let t98 = L::splat(0.57735026f32) * t87;
+    let t99 = t97 + t98;
+    let t100 = t92 * t92;
+    let t101 = t94 * t94;
+    let t102 = t100 + t101;
+    let t103 = L::sqrt(t102);
+    let t104 = L::splat(1.0f32) / t103;
+    let t105 = t94 * t104;
+    let t106 = -t105;
+    let t107 = t92 * t104;
+    let t108 = L::splat(0.28867513f32) * t105;
+    let t109 = L::splat(0.5f32) * t105;
+    let t110 = L::splat(0.8164966f32) * t105;
+    let t111 = L::splat(0.8660254f32) * t107;
+    let t112 = t108 + t111;
+    let t113 = L::splat(0.5f32) * t107;
+    let t114 = t109 - t113;
+    let t115 = L::splat(-0.8164966f32) * t107;
+    let t116 = L::splat(0.28867513f32) * t107;
+    let t117 = L::splat(0.8660254f32) * t105;
+    let t118 = t116 - t117;
+    let t119 = t109 + t113;
+    let t120 = L::splat(0.8164966f32) * t107;
+    let t121 = -t103;
+    let t122 = -t99;
+    let t123 = t9 * t30;
+    let t124 = t14 * t28;
+    let t125 = t123 - t124;
+    let t126 = t14 * t29;
+    let t127 = t4 * t30;
+    let t128 = t126 - t127;
+    let t129 = t4 * t28;
+    let t130 = t9 * t29;
+    let t131 = t129 - t130;
+    let t132 = L::splat(-0.57735026f32) * t9;
+    let t133 = L::splat(0.8164966f32) * t9;
+    let t134 = L::splat(0.8164966f32) * w[0];
+    let t135 = L::splat(0.57735026f32) * w[2];
+    let t136 = t134 + t135;
+    let t137 = w[0] * t29;
+    let t138 = w[1] * t28;
+    let t139 = t137 + t138;
+    let t140 = w[2] * t30;
+    let t141 = t139 + t140;
+    let t142 = w[0] * t4;
+    let t143 = w[1] * t9;
+    let t144 = t142 + t143;
+    let t145 = w[2] * t14;
+    let t146 = t144 + t145;
+    let t147 = w[0] * w[0];
+    let t148 = w[1] * w[1];
+    let t149 = t147 + t148;
+    let t150 = w[2] * w[2];
+    let t151 = t149 + t150;
+    let t152 = w[0] * t125;
+    let t153 = w[1] * t128;
+    let t154 = t152 + t153;
+    let t155 = w[2] * t131;
+    let t156 = t154 + t155;
+    let t157 = t25 * t156;
+    let t158 = w[0] * t132;
+    let t159 = w[1] * t17;
+    let t160 = t158 + t159;
+    let t161 = w[2] * t133;
+    let t162 = t160 + t161;
+    let t163 = t25 * t162;
+    let t164 = w[0] * t31;
+    let t165 = w[1] * t26;
+    let t166 = t164 + t165;
+    let t167 = w[2] * t32;
+    let t168 = t166 + t167;
+    let t169 = t25 * t168;
+    let t170 = t20 * t141;
+    let t171 = t157 * t170;
+    let t172 = t141 * t146;
+    let t173 = t172 - t171;
+    let t174 = t136 * t146;
+    let t175 = t20 * t151;
+    let t176 = t175 - t174;
+    let t177 = t141 * t157;
+    let t178 = e[0] * t125;
+    let t179 = e[1] * t128;
+    let t180 = t178 + t179;
+    let t181 = e[2] * t131;
+    let t182 = t180 + t181;
+    let t183 = t173 + t182;
+    let t184 = t183 - t171;
+    let t185 = t25 * t184;
+    let t186 = e[0] * t132;
+    let t187 = e[1] * t17;
+    let t188 = t186 + t187;
+    let t189 = e[2] * t133;
+    let t190 = t188 + t189;
+    let t191 = t176 + t190;
+    let t192 = t163 * t170;
+    let t193 = t191 - t192;
+    let t194 = t25 * t193;
+    let t195 = e[0] * t31;
+    let t196 = e[1] * t26;
+    let t197 = t195 + t196;
+    let t198 = e[2] * t32;
+    let t199 = t197 + t198;
+    let t200 = t177 + t199;
+    let t201 = t169 * t170;
+    let t202 = t200 - t201;
+    let t203 = t25 * t202;
+    let t204 = t40 * t65;
+    let t205 = t42 * t69;
+    let t206 = t204 - t205;
+    let t207 = t42 * t67;
+    let t208 = t38 * t65;
+    let t209 = t207 - t208;
+    let t210 = t38 * t69;
+    let t211 = t40 * t67;
+    let t212 = t210 - t211;
+    let t213 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t42;
+    let t214 = L::splat(0.57735026f32) * t40;
+    let t215 = t213 - t214;
+    let t216 = L::splat(0.57735026f32) * t38;
+    let t217 = L::splat(0.4082483f32) * t42;
+    let t218 = t216 + t217;
+    let t219 = L::splat(-0.4082483f32) * t40;
+    let t220 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t38;
+    let t221 = t219 - t220;
+    let t222 = t68 - t71;
+    let t223 = L::splat(-0.4082483f32) * w[0];
+    let t224 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * w[1];
+    let t225 = L::splat(0.4082483f32) * w[0];
+    let t226 = t224 - t225;
+    let t227 = t135 + t226;
+    let t228 = w[0] * t67;
+    let t229 = w[1] * t69;
+    let t230 = t228 + t229;
+    let t231 = w[2] * t65;
+    let t232 = t230 + t231;
+    let t233 = w[0] * t38;
+    let t234 = w[1] * t40;
+    let t235 = t233 + t234;
+    let t236 = w[2] * t42;
+    let t237 = t235 + t236;
+    let t238 = w[0] * t206;
+    let t239 = w[1] * t209;
+    let t240 = t238 + t239;
+    let t241 = w[2] * t212;
+    let t242 = t240 + t241;
+    let t243 = t59 * t242;
+    let t244 = w[0] * t215;
+    let t245 = w[1] * t218;
+    let t246 = t244 + t245;
+    let t247 = w[2] * t221;
+    let t248 = t246 + t247;
+    let t249 = t59 * t248;
+    let t250 = w[0] * t74;
+    let t251 = w[1] * t222;
+    let t252 = t251 - t250;
+    let t253 = w[2] * t72;
+    let t254 = t252 + t253;
+    let t255 = t59 * t254;
+    let t256 = t54 * t232;
+    let t257 = t243 * t256;
+    let t258 = t232 * t237;
+    let t259 = t258 - t257;
+    let t260 = t227 * t237;
+    let t261 = t54 * t151;
+    let t262 = t261 - t260;
+    let t263 = t232 * t243;
+    let t264 = e[0] * t206;
+    let t265 = e[1] * t209;
+    let t266 = t264 + t265;
+    let t267 = e[2] * t212;
+    let t268 = t266 + t267;
+    let t269 = t259 + t268;
+    let t270 = t269 - t257;
+    let t271 = t59 * t270;
+    let t272 = e[0] * t215;
+    let t273 = e[1] * t218;
+    let t274 = t272 + t273;
+    let t275 = e[2] * t221;
+    let t276 = t274 + t275;
+    let t277 = t262 + t276;
+    let t278 = t249 * t256;
+    let t279 = t277 - t278;
+    let t280 = t59 * t279;
+    let t281 = e[0] * t74;
+    let t282 = e[1] * t222;
+    let t283 = t282 - t281;
+    let t284 = e[2] * t72;
+    let t285 = t283 + t284;
+    let t286 = t263 + t285;
+    let t287 = t255 * t256;
+    let t288 = t286 - t287;
+    let t289 = t59 * t288;
+    let t290 = t84 * t110;
+    let t291 = t87 * t114;
+    let t292 = t290 - t291;
+    let t293 = t87 * t112;
+    let t294 = t81 * t110;
+    let t295 = t293 - t294;
+    let t296 = t81 * t114;
+    let t297 = t84 * t112;
+    let t298 = t296 - t297;
+    let t299 = L::splat(-::core::f32::consts::FRAC_1_SQRT_2) * t87;
+    let t300 = L::splat(0.57735026f32) * t84;
+    let t301 = t299 - t300;
+    let t302 = L::splat(0.57735026f32) * t81;
+    let t303 = L::splat(0.4082483f32) * t87;
+    let t304 = t302 + t303;
+    let t305 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t81;
+    let t306 = L::splat(0.4082483f32) * t84;
+    let t307 = t305 - t306;
+    let t308 = t117 - t116;
+    let t309 = t223 - t224;
+    let t310 = t135 + t309;
+    let t311 = w[0] * t112;
+    let t312 = w[1] * t114;
+    let t313 = t311 + t312;
+    let t314 = w[2] * t110;
+    let t315 = t313 + t314;
+    let t316 = w[0] * t81;
+    let t317 = w[1] * t84;
+    let t318 = t316 + t317;
+    let t319 = w[2] * t87;
+    let t320 = t318 + t319;
+    let t321 = w[0] * t292;
+    let t322 = w[1] * t295;
+    let t323 = t321 + t322;
+    let t324 = w[2] * t298;
+    let t325 = t323 + t324;
+    let t326 = t104 * t325;
+    let t327 = w[0] * t301;
+    let t328 = w[1] * t304;
+    let t329 = t327 + t328;
+    let t330 = w[2] * t307;
+    let t331 = t329 + t330;
+    let t332 = t104 * t331;
+    let t333 = w[0] * t308;
+    let t334 = w[1] * t119;
+    let t335 = t333 - t334;
+    let t336 = w[2] * t115;
+    let t337 = t335 + t336;
+    let t338 = t104 * t337;
+    let t339 = t99 * t315;
+    let t340 = t326 * t339;
+    let t341 = t315 * t320;
+    let t342 = t341 - t340;
+    let t343 = t310 * t320;
+    let t344 = t99 * t151;
+    let t345 = t344 - t343;
+    let t346 = t315 * t326;
+    let t347 = e[0] * t292;
+    let t348 = e[1] * t295;
+    let t349 = t347 + t348;
+    let t350 = e[2] * t298;
+    let t351 = t349 + t350;
+    let t352 = t342 + t351;
+    let t353 = t352 - t340;
+    let t354 = t104 * t353;
+    let t355 = e[0] * t301;
+    let t356 = e[1] * t304;
+    let t357 = t355 + t356;
+    let t358 = e[2] * t307;
+    let t359 = t357 + t358;
+    let t360 = t345 + t359;
+    let t361 = t332 * t339;
+    let t362 = t360 - t361;
+    let t363 = t104 * t362;
+    let t364 = e[0] * t308;
+    let t365 = e[1] * t119;
+    let t366 = t364 - t365;
+    let t367 = e[2] * t115;
+    let t368 = t366 + t367;
+    let t369 = t346 + t368;
+    let t370 = t338 * t339;
+    let t371 = t369 - t370;
+    let t372 = t104 * t371;
+    let t373 = t20 * t33;
+    let t374 = t20 * t26;
+    let t375 = t20 * t34;
+    let t376 = L::splat(0.8164966f32) * t24;
+    let t377 = L::splat(0.57735026f32) * t24;
+    let t378 = t373 + t376;
+    let t379 = t375 + t377;
+    let t380 = r[0] * t378;
+    let t381 = r[1] * t374;
+    let t382 = t381 - t380;
+    let t383 = r[2] * t379;
+    let t384 = t382 - t383;
+    let t385 = r[3] * t378;
+    let t386 = r[4] * t374;
+    let t387 = t386 - t385;
+    let t388 = r[5] * t379;
+    let t389 = t387 - t388;
+    let t390 = r[6] * t378;
+    let t391 = r[7] * t374;
+    let t392 = t391 - t390;
+    let t393 = r[8] * t379;
+    let t394 = t392 - t393;
+    let t395 = L::splat(0.8660254f32) * t384;
+    let t396 = L::splat(-0.5f32) * t389;
+    let t397 = L::splat(0.5f32) * t389;
+    let t398 = t395 - t397;
+    let t399 = L::splat(0.28867513f32) * t384;
+    let t400 = t396 - t399;
+    let t401 = L::splat(0.8164966f32) * t394;
+    let t402 = t400 - t401;
+    let t403 = lanes_atan2(t28, t27);
+    let t404 = L::splat(::core::f32::consts::PI) + t403;
+    let t405 = L::splat(1.7014118e38f32) * t404;
+    let t406 = L::splat(1.0f32) + t405;
+    let t407 = L::splat(::core::f32::consts::TAU) / t406;
+    let t408 = t403 + t407;
+    let t409 = lanes_atan2(t35, t36);
+    let t410 = L::splat(::core::f32::consts::PI) + t409;
+    let t411 = L::splat(1.7014118e38f32) * t410;
+    let t412 = L::splat(1.0f32) + t411;
+    let t413 = L::splat(::core::f32::consts::TAU) / t412;
+    let t414 = t409 + t413;
+    let t415 = lanes_atan2(t402, t398);
+    let t416 = L::splat(::core::f32::consts::PI) + t415;
+    let t417 = L::splat(1.7014118e38f32) * t416;
+    let t418 = L::splat(1.0f32) + t417;
+    let t419 = L::splat(::core::f32::consts::TAU) / t418;
+    let t420 = t415 + t419;
+    let t421 = t54 * t74;
+    let t422 = t54 * t75;
+    let t423 = t54 * t76;
+    let t424 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t58;
+    let t425 = L::splat(0.57735026f32) * t58;
+    let t426 = L::splat(0.4082483f32) * t58;
+    let t427 = t426 - t421;
+    let t428 = t422 + t424;
+    let t429 = t423 + t425;
+    let t430 = r[0] * t427;
+    let t431 = r[1] * t428;
+    let t432 = t430 - t431;
+    let t433 = r[2] * t429;
+    let t434 = t432 - t433;
+    let t435 = r[3] * t427;
+    let t436 = r[4] * t428;
+    let t437 = t435 - t436;
+    let t438 = r[5] * t429;
+    let t439 = t437 - t438;
+    let t440 = r[6] * t427;
+    let t441 = r[7] * t428;
+    let t442 = t440 - t441;
+    let t443 = r[8] * t429;
+    let t444 = t442 - t443;
+    let t445 = L::splat(0.57735026f32) * t434;
+    let t446 = L::splat(0.8164966f32) * t444;
+    let t447 = t445 - t446;
+    let t448 = lanes_atan2(t62, t61);
+    let t449 = L::splat(::core::f32::consts::PI) + t448;
+    let t450 = L::splat(1.7014118e38f32) * t449;
+    let t451 = L::splat(1.0f32) + t450;
+    let t452 = L::splat(::core::f32::consts::TAU) / t451;
+    let t453 = t448 + t452;
+    let t454 = lanes_atan2(t77, t78);
+    let t455 = L::splat(::core::f32::consts::PI) + t454;
+    let t456 = L::splat(1.7014118e38f32) * t455;
+    let t457 = L::splat(1.0f32) + t456;
+    let t458 = L::splat(::core::f32::consts::TAU) / t457;
+    let t459 = t454 + t458;
+    let t460 = lanes_atan2(t447, t439);
+    let t461 = L::splat(::core::f32::consts::PI) + t460;
+    let t462 = L::splat(1.7014118e38f32) * t461;
+    let t463 = L::splat(1.0f32) + t462;
+    let t464 = L::splat(::core::f32::consts::TAU) / t463;
+    let t465 = t460 + t464;
+    let t466 = t99 * t118;
+    let t467 = t99 * t119;
+    let t468 = t99 * t120;
+    let t469 = L::splat(0.57735026f32) * t103;
+    let t470 = L::splat(0.4082483f32) * t103;
+    let t471 = t470 - t466;
+    let t472 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t103;
+    let t473 = t472 - t467;
+    let t474 = t468 + t469;
+    let t475 = r[0] * t471;
+    let t476 = r[1] * t473;
+    let t477 = t475 + t476;
+    let t478 = r[2] * t474;
+    let t479 = t477 - t478;
+    let t480 = r[3] * t471;
+    let t481 = r[4] * t473;
+    let t482 = t480 + t481;
+    let t483 = r[5] * t474;
+    let t484 = t482 - t483;
+    let t485 = r[6] * t471;
+    let t486 = r[7] * t473;
+    let t487 = t485 + t486;
+    let t488 = r[8] * t474;
+    let t489 = t487 - t488;
+    let t490 = L::splat(-0.8660254f32) * t479;
+    let t491 = L::splat(0.5f32) * t484;
+    let t492 = t490 - t491;
+    let t493 = L::splat(0.28867513f32) * t479;
+    let t494 = t491 - t493;
+    let t495 = L::splat(0.8164966f32) * t489;
+    let t496 = t494 - t495;
+    let t497 = lanes_atan2(t107, t106);
+    let t498 = L::splat(::core::f32::consts::PI) + t497;
+    let t499 = L::splat(1.7014118e38f32) * t498;
+    let t500 = L::splat(1.0f32) + t499;
+    let t501 = L::splat(::core::f32::consts::TAU) / t500;
+    let t502 = t497 + t501;
+    let t503 = lanes_atan2(t121, t122);
+    let t504 = L::splat(::core::f32::consts::PI) + t503;
+    let t505 = L::splat(1.7014118e38f32) * t504;
+    let t506 = L::splat(1.0f32) + t505;
+    let t507 = L::splat(::core::f32::consts::TAU) / t506;
+    let t508 = t503 + t507;
+    let t509 = lanes_atan2(t496, t492);
+    let t510 = L::splat(::core::f32::consts::PI) + t509;
+    let t511 = L::splat(1.7014118e38f32) * t510;
+    let t512 = L::splat(1.0f32) + t511;
+    let t513 = L::splat(::core::f32::consts::TAU) / t512;
+    let t514 = t509 + t513;
+    let t515 = t209 * t298;
+    let t516 = t212 * t295;
+    let t517 = t515 - t516;
+    let t518 = t212 * t292;
+    let t519 = t206 * t298;
+    let t520 = t518 - t519;
+    let t521 = t206 * t295;
+    let t522 = t209 * t292;
+    let t523 = t521 - t522;
+    let t524 = t125 * t517;
+    let t525 = t128 * t520;
+    let t526 = t524 + t525;
+    let t527 = t131 * t523;
+    let t528 = t526 + t527;
+    let t529 = t25 * t528;
+    let t530 = t59 * t529;
+    let t531 = t104 * t530;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = Kinematics {
+            phi10: [t408.lane(i), t453.lane(i), t502.lane(i)],
+            phi21: [t414.lane(i), t459.lane(i), t508.lane(i)],
+            phi32: [t420.lane(i), t465.lane(i), t514.lane(i)],
+            omega10: [t157.lane(i), t243.lane(i), t326.lane(i)],
+            omega21: [t163.lane(i), t249.lane(i), t332.lane(i)],
+            omega32: [t169.lane(i), t255.lane(i), t338.lane(i)],
+            epsilon10: [t185.lane(i), t271.lane(i), t354.lane(i)],
+            epsilon21: [t194.lane(i), t280.lane(i), t363.lane(i)],
+            epsilon32: [t203.lane(i), t289.lane(i), t372.lane(i)],
+            validity: Validity {
+                reach: [t23.lane(i), t57.lane(i), t102.lane(i)],
+                rho_sq: [t23.lane(i), t57.lane(i), t102.lane(i)],
+                det_z: [t35.lane(i), t77.lane(i), t121.lane(i)],
+                det_k: t531.lane(i),
+            },
+        };
+    }
+}
+
+/// [`kinematics`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`kinematics_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn kinematics_batch<L: Lanes>(
+    r: &[[f32; 9]],
+    w: &[[f32; 3]],
+    e: &[[f32; 3]],
+    out: &mut [Kinematics],
+) {
+    let n = out.len().min(r.len()).min(w.len()).min(e.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        let e: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            e[(start + i).min(last)][j]
+        }));
+        kinematics_lanes(&r, &w, &e, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`kinematics`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct KinematicsBatch;
+
+impl Batch for KinematicsBatch {
+    type States<'a> = (&'a [[f32; 9]], &'a [[f32; 3]], &'a [[f32; 3]]);
+    type Output = Kinematics;
+    const ARGS: &'static [&'static str] = &["r", "w", "e"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            2 => states.2.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (
+            clamp(states.0, start, end),
+            clamp(states.1, start, end),
+            clamp(states.2, start, end),
+        )
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        kinematics_batch::<L>(states.0, states.1, states.2, out);
+    }
+}
+
+/// The batch body of [`inverse_dynamics_complete`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn inverse_dynamics_complete_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    e: &[L; 3],
+    out: &mut [Dynamics],
+) {
+    let t0 = L::splat(-0.4082483f32) * r[0];
+    let t1 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.57735026f32) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.4082483f32) * r[1];
+    let t6 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.57735026f32) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.4082483f32) * r[2];
+    let t11 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.57735026f32) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.57735026f32) * t4;
+    let t16 = L::splat(0.8164966f32) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.8164966f32) * t4;
+    let t19 = L::splat(0.57735026f32) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f32) / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = L::splat(-0.57735026f32) * t26;
+    let t29 = L::splat(0.8164966f32) * t26;
+    let t30 = L::splat(0.8164966f32) * t27;
+    let t31 = -t24;
+    let t32 = L::splat(0.8164966f32) * r[0];
+    let t33 = t3 + t32;
+    let t34 = L::splat(0.8164966f32) * r[1];
+    let t35 = t8 + t34;
+    let t36 = L::splat(0.8164966f32) * r[2];
+    let t37 = t13 + t36;
+    let t38 = L::splat(0.5f32) * t35;
+    let t39 = L::splat(0.28867513f32) * t33;
+    let t40 = t38 - t39;
+    let t41 = L::splat(0.8164966f32) * t37;
+    let t42 = t40 - t41;
+    let t43 = L::splat(-0.8660254f32) * t33;
+    let t44 = t43 - t38;
+    let t45 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t35;
+    let t46 = L::splat(0.4082483f32) * t33;
+    let t47 = t45 - t46;
+    let t48 = L::splat(0.57735026f32) * t37;
+    let t49 = t47 + t48;
+    let t50 = t42 * t42;
+    let t51 = t44 * t44;
+    let t52 = t50 + t51;
+    let t53 = L::sqrt(t52);
+    let t54 = L::splat(1.0f32) / t53;
+    let t55 = t44 * t54;
+    let t56 = t42 * t54;
+    let t57 = L::splat(0.28867513f32) * t55;
+    let t58 = L::splat(-0.5f32) * t55;
+    let t59 = L::splat(0.8164966f32) * t55;
+    let t60 = L::splat(0.8660254f32) * t56;
+    let t61 = t57 - t60;
+    let t62 = L::splat(0.5f32) * t56;
+    let t63 = t58 - t62;
+    let t64 = L::splat(0.8164966f32) * t56;
+    let t65 = -t53;
+    let t66 = L::splat(0.4082483f32) * r[0];
+    let t67 = t1 - t66;
+    let t68 = t3 + t67;
+    let t69 = L::splat(0.4082483f32) * r[1];
+    let t70 = t6 - t69;
+    let t71 = t8 + t70;
+    let t72 = L::splat(0.4082483f32) * r[2];
+    let t73 = t11 - t72;
+    let t74 = t13 + t73;
+    let t75 = L::splat(-0.28867513f32) * t68;
+    let t76 = L::splat(0.5f32) * t71;
+    let t77 = t75 - t76;
+    let t78 = L::splat(0.8164966f32) * t74;
+    let t79 = t77 - t78;
+    let t80 = L::splat(0.8660254f32) * t68;
+    let t81 = t80 - t76;
+    let t82 = L::splat(-0.4082483f32) * t68;
+    let t83 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t71;
+    let t84 = t82 - t83;
+    let t85 = L::splat(0.57735026f32) * t74;
+    let t86 = t84 + t85;
+    let t87 = t79 * t79;
+    let t88 = t81 * t81;
+    let t89 = t87 + t88;
+    let t90 = L::sqrt(t89);
+    let t91 = L::splat(1.0f32) / t90;
+    let t92 = t81 * t91;
+    let t93 = t79 * t91;
+    let t94 = L::splat(0.28867513f32) * t92;
+    let t95 = L::splat(0.5f32) * t92;
+    let t96 = L::splat(0.8164966f32) * t92;
+    let t97 = L::splat(0.8660254f32) * t93;
+    let t98 = t94 + t97;
+    let t99 = L::splat(0.5f32) * t93;
+    let t100 = t95 - t99;
+    let t101 = L::splat(0.8164966f32) * t93;
+    let t102 = -t90;
+    let t103 = t9 * t29;
+    let t104 = t14 * t27;
+    let t105 = t103 - t104;
+    let t106 = t14 * t28;
+    let t107 = t4 * t29;
+    let t108 = t106 - t107;
+    let t109 = t4 * t27;
+    let t110 = t9 * t28;
+    let t111 = t109 - t110;
+    let t112 = L::splat(-0.57735026f32) * t9;
+    let t113 = L::splat(0.8164966f32) * t9;
+    let t114 = L::splat(0.8164966f32) * w[0];
+    let t115 = L::splat(0.57735026f32) * w[2];
+    let t116 = t114 + t115;
+    let t117 = w[0] * t28;
+    let t118 = w[1] * t27;
+    let t119 = t117 + t118;
+    let t120 = w[2] * t29;
+    let t121 = t119 + t120;
+    let t122 = w[0] * t4;
+    let t123 = w[1] * t9;
+    let t124 = t122 + t123;
+    let t125 = w[2] * t14;
+    let t126 = t124 + t125;
+    let t127 = w[0] * w[0];
+    let t128 = w[1] * w[1];
+    let t129 = t127 + t128;
+    let t130 = w[2] * w[2];
+    let t131 = t129 + t130;
+    let t132 = w[0] * t105;
+    let t133 = w[1] * t108;
+    let t134 = t132 + t133;
+    let t135 = w[2] * t111;
+    let t136 = t134 + t135;
+    let t137 = t25 * t136;
+    let t138 = w[0] * t112;
+    let t139 = w[1] * t17;
+    let t140 = t138 + t139;
+    let t141 = w[2] * t113;
+    let t142 = t140 + t141;
+    let t143 = t25 * t142;
+    let t144 = t20 * t121;
+    let t145 = t137 * t144;
+    let t146 = t121 * t126;
+    let t147 = t146 - t145;
+    let t148 = t116 * t126;
+    let t149 = t20 * t131;
+    let t150 = t149 - t148;
+    let t151 = e[0] * t105;
+    let t152 = e[1] * t108;
+    let t153 = t151 + t152;
+    let t154 = e[2] * t111;
+    let t155 = t153 + t154;
+    let t156 = t147 + t155;
+    let t157 = t156 - t145;
+    let t158 = t25 * t157;
+    let t159 = e[0] * t112;
+    let t160 = e[1] * t17;
+    let t161 = t159 + t160;
+    let t162 = e[2] * t113;
+    let t163 = t161 + t162;
+    let t164 = t150 + t163;
+    let t165 = t143 * t144;
+    let t166 = t164 - t165;
+    let t167 = t25 * t166;
+    let t168 = t35 * t59;
+    let t169 = t37 * t63;
+    let t170 = t168 - t169;
+    let t171 = t37 * t61;
+    let t172 = t33 * t59;
+    let t173 = t171 - t172;
+    let t174 = t33 * t63;
+    let t175 = t35 * t61;
+    let t176 = t174 - t175;
+    let t177 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t37;
+    let t178 = L::splat(0.57735026f32) * t35;
+    let t179 = t177 - t178;
+    let t180 = L::splat(0.57735026f32) * t33;
+    let t181 = L::splat(0.4082483f32) * t37;
+    let t182 = t180 + t181;
+    let t183 = L::splat(-0.4082483f32) * t35;
+    let t184 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t33;
+    let t185 = t183 - t184;
+    let t186 = L::splat(-0.4082483f32) * w[0];
+    let t187 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * w[1];
+    let t188 = L::splat(0.4082483f32) * w[0];
+    let t189 = t187 - t188;
+    let t190 = t115 + t189;
+    let t191 = w[0] * t61;
+    let t192 = w[1] * t63;
+    let t193 = t191 + t192;
+    let t194 = w[2] * t59;
+    let t195 = t193 + t194;
+    let t196 = w[0] * t33;
+    let t197 = w[1] * t35;
+    let t198 = t196 + t197;
+    let t199 = w[2] * t37;
+    let t200 = t198 + t199;
+    let t201 = w[0] * t170;
+    let t202 = w[1] * t173;
+    let t203 = t201 + t202;
+    let t204 = w[2] * t176;
+    let t205 = t203 + t204;
+    let t206 = t54 * t205;
+    let t207 = w[0] * t179;
+    let t208 = w[1] * t182;
+    let t209 = t207 + t208;
+    let t210 = w[2] * t185;
+    let t211 = t209 + t210;
+    let t212 = t54 * t211;
+    let t213 = t49 * t195;
+    let t214 = t206 * t213;
+    let t215 = t195 * t200;
+    let t216 = t215 - t214;
+    let t217 = t190 * t200;
+    let t218 = t49 * t131;
+    let t219 = t218 - t217;
+    let t220 = e[0] * t170;
+    let t221 = e[1] * t173;
+    let t222 = t220 + t221;
+    let t223 = e[2] * t176;
+    let t224 = t222 + t223;
+    let t225 = t216 + t224;
+    let t226 = t225 - t214;
+    let t227 = t54 * t226;
+    let t228 = e[0] * t179;
+    let t229 = e[1] * t182;
+    let t230 = t228 + t229;
+    let t231 = e[2] * t185;
+    let t232 = t230 + t231;
+    let t233 = t219 + t232;
+    let t234 = t212 * t213;
+    let t235 = t233 - t234;
+    let t236 = t54 * t235;
+    let t237 = t71 * t96;
+    let t238 = t74 * t100;
+    let t239 = t237 - t238;
+    let t240 = t74 * t98;
+    let t241 = t68 * t96;
+    let t242 = t240 - t241;
+    let t243 = t68 * t100;
+    let t244 = t71 * t98;
+    let t245 = t243 - t244;
+    let t246 = L::splat(-::core::f32::consts::FRAC_1_SQRT_2) * t74;
+    let t247 = L::splat(0.57735026f32) * t71;
+    let t248 = t246 - t247;
+    let t249 = L::splat(0.57735026f32) * t68;
+    let t250 = L::splat(0.4082483f32) * t74;
+    let t251 = t249 + t250;
+    let t252 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t68;
+    let t253 = L::splat(0.4082483f32) * t71;
+    let t254 = t252 - t253;
+    let t255 = t186 - t187;
+    let t256 = t115 + t255;
+    let t257 = w[0] * t98;
+    let t258 = w[1] * t100;
+    let t259 = t257 + t258;
+    let t260 = w[2] * t96;
+    let t261 = t259 + t260;
+    let t262 = w[0] * t68;
+    let t263 = w[1] * t71;
+    let t264 = t262 + t263;
+    let t265 = w[2] * t74;
+    let t266 = t264 + t265;
+    let t267 = w[0] * t239;
+    let t268 = w[1] * t242;
+    let t269 = t267 + t268;
+    let t270 = w[2] * t245;
+    let t271 = t269 + t270;
+    let t272 = t91 * t271;
+    let t273 = w[0] * t248;
+    let t274 = w[1] * t251;
+    let t275 = t273 + t274;
+    let t276 = w[2] * t254;
+    let t277 = t275 + t276;
+    let t278 = t91 * t277;
+    let t279 = t86 * t261;
+    let t280 = t272 * t279;
+    let t281 = t261 * t266;
+    let t282 = t281 - t280;
+    let t283 = t256 * t266;
+    let t284 = t86 * t131;
+    let t285 = t284 - t283;
+    let t286 = e[0] * t239;
+    let t287 = e[1] * t242;
+    let t288 = t286 + t287;
+    let t289 = e[2] * t245;
+    let t290 = t288 + t289;
+    let t291 = t282 + t290;
+    let t292 = t291 - t280;
+    let t293 = t91 * t292;
+    let t294 = e[0] * t248;
+    let t295 = e[1] * t251;
+    let t296 = t294 + t295;
+    let t297 = e[2] * t254;
+    let t298 = t296 + t297;
+    let t299 = t285 + t298;
+    let t300 = t278 * t279;
+    let t301 = t299 - t300;
+    let t302 = t91 * t301;
+    let t303 = t20 * t30;
+    let t304 = L::splat(0.57735026f32) * t24;
+    let t305 = t303 + t304;
+    let t306 = t49 * t64;
+    let t307 = L::splat(0.57735026f32) * t53;
+    let t308 = t306 + t307;
+    let t309 = t86 * t101;
+    let t310 = L::splat(0.57735026f32) * t90;
+    let t311 = t309 + t310;
+    let t312 = t173 * t245;
+    let t313 = t176 * t242;
+    let t314 = t312 - t313;
+    let t315 = t176 * t239;
+    let t316 = t170 * t245;
+    let t317 = t315 - t316;
+    let t318 = t170 * t242;
+    let t319 = t173 * t239;
+    let t320 = t318 - t319;
+    let t321 = t111 * t242;
+    let t322 = t108 * t245;
+    let t323 = t321 - t322;
+    let t324 = t105 * t245;
+    let t325 = t111 * t239;
+    let t326 = t324 - t325;
+    let t327 = t108 * t239;
+    let t328 = t105 * t242;
+    let t329 = t327 - t328;
+    let t330 = t108 * t176;
+    let t331 = t111 * t173;
+    let t332 = t330 - t331;
+    let t333 = t111 * t170;
+    let t334 = t105 * t176;
+    let t335 = t333 - t334;
+    let t336 = t105 * t173;
+    let t337 = t108 * t170;
+    let t338 = t336 - t337;
+    let t339 = t105 * t314;
+    let t340 = t108 * t317;
+    let t341 = t339 + t340;
+    let t342 = t111 * t320;
+    let t343 = t341 + t342;
+    let t344 = t25 * t343;
+    let t345 = t54 * t344;
+    let t346 = t91 * t345;
+    let t347 = L::splat(0.0135f32) * t158;
+    let t348 = L::splat(0.9178591f32) * t27;
+    let t349 = t347 + t348;
+    let t350 = t20 * t137;
+    let t351 = t24 * t137;
+    let t352 = t137 * t143;
+    let t353 = t20 * t158;
+    let t354 = t24 * t158;
+    let t355 = t24 * t352;
+    let t356 = t20 * t352;
+    let t357 = t353 - t355;
+    let t358 = t354 + t356;
+    let t359 = L::splat(0.57735026f32) * t20;
+    let t360 = t24 * t30;
+    let t361 = t359 - t360;
+    let t362 = L::splat(0.010125f32) * t357;
+    let t363 = L::splat(0.0064457753f32) * t167;
+    let t364 = t362 - t363;
+    let t365 = L::splat(0.010125f32) * t167;
+    let t366 = L::splat(0.0064457753f32) * t357;
+    let t367 = t365 - t366;
+    let t368 = L::splat(0.010125f32) * t350;
+    let t369 = L::splat(0.0064457753f32) * t143;
+    let t370 = t368 - t369;
+    let t371 = L::splat(-0.02025f32) * t351;
+    let t372 = L::splat(0.010125f32) * t143;
+    let t373 = L::splat(0.0064457753f32) * t350;
+    let t374 = t372 - t373;
+    let t375 = t351 * t374;
+    let t376 = t143 * t371;
+    let t377 = t375 + t376;
+    let t378 = t143 * t370;
+    let t379 = t350 * t374;
+    let t380 = t378 - t379;
+    let t381 = t350 * t371;
+    let t382 = t351 * t370;
+    let t383 = t381 + t382;
+    let t384 = t364 - t377;
+    let t385 = L::splat(0.02025f32) * t358;
+    let t386 = t380 - t385;
+    let t387 = t367 + t383;
+    let t388 = L::splat(0.8431074f32) * t305;
+    let t389 = L::splat(0.6883943f32) * t26;
+    let t390 = L::splat(0.8431074f32) * t361;
+    let t391 = t389 - t390;
+    let t392 = t384 + t388;
+    let t393 = t386 - t391;
+    let t394 = t387 - t388;
+    let t395 = t20 * t392;
+    let t396 = t24 * t393;
+    let t397 = t395 - t396;
+    let t398 = t349 + t397;
+    let t399 = t25 * t394;
+    let t400 = L::splat(0.0135f32) * t227;
+    let t401 = L::splat(0.9178591f32) * t56;
+    let t402 = t400 + t401;
+    let t403 = t49 * t206;
+    let t404 = t53 * t206;
+    let t405 = t206 * t212;
+    let t406 = t49 * t227;
+    let t407 = t53 * t227;
+    let t408 = t53 * t405;
+    let t409 = t49 * t405;
+    let t410 = t406 - t408;
+    let t411 = t407 + t409;
+    let t412 = L::splat(0.57735026f32) * t49;
+    let t413 = t53 * t64;
+    let t414 = t412 - t413;
+    let t415 = L::splat(0.010125f32) * t410;
+    let t416 = L::splat(0.0064457753f32) * t236;
+    let t417 = t415 - t416;
+    let t418 = L::splat(0.010125f32) * t236;
+    let t419 = L::splat(0.0064457753f32) * t410;
+    let t420 = t418 - t419;
+    let t421 = L::splat(0.010125f32) * t403;
+    let t422 = L::splat(0.0064457753f32) * t212;
+    let t423 = t421 - t422;
+    let t424 = L::splat(-0.02025f32) * t404;
+    let t425 = L::splat(0.010125f32) * t212;
+    let t426 = L::splat(0.0064457753f32) * t403;
+    let t427 = t425 - t426;
+    let t428 = t404 * t427;
+    let t429 = t212 * t424;
+    let t430 = t428 + t429;
+    let t431 = t212 * t423;
+    let t432 = t403 * t427;
+    let t433 = t431 - t432;
+    let t434 = t403 * t424;
+    let t435 = t404 * t423;
+    let t436 = t434 + t435;
+    let t437 = t417 - t430;
+    let t438 = L::splat(0.02025f32) * t411;
+    let t439 = t433 - t438;
+    let t440 = t420 + t436;
+    let t441 = L::splat(0.8431074f32) * t308;
+    let t442 = L::splat(0.6883943f32) * t55;
+    let t443 = L::splat(0.8431074f32) * t414;
+    let t444 = t442 - t443;
+    let t445 = t437 + t441;
+    let t446 = t439 - t444;
+    let t447 = t440 - t441;
+    let t448 = t49 * t445;
+    let t449 = t53 * t446;
+    let t450 = t448 - t449;
+    let t451 = t402 + t450;
+    let t452 = t54 * t447;
+    let t453 = L::splat(0.0135f32) * t293;
+    let t454 = L::splat(0.9178591f32) * t93;
+    let t455 = t453 + t454;
+    let t456 = t86 * t272;
+    let t457 = t90 * t272;
+    let t458 = t272 * t278;
+    let t459 = t86 * t293;
+    let t460 = t90 * t293;
+    let t461 = t90 * t458;
+    let t462 = t86 * t458;
+    let t463 = t459 - t461;
+    let t464 = t460 + t462;
+    let t465 = L::splat(0.57735026f32) * t86;
+    let t466 = t90 * t101;
+    let t467 = t465 - t466;
+    let t468 = L::splat(0.010125f32) * t463;
+    let t469 = L::splat(0.0064457753f32) * t302;
+    let t470 = t468 - t469;
+    let t471 = L::splat(0.010125f32) * t302;
+    let t472 = L::splat(0.0064457753f32) * t463;
+    let t473 = t471 - t472;
+    let t474 = L::splat(0.010125f32) * t456;
+    let t475 = L::splat(0.0064457753f32) * t278;
+    let t476 = t474 - t475;
+    let t477 = L::splat(-0.02025f32) * t457;
+    let t478 = L::splat(0.010125f32) * t278;
+    let t479 = L::splat(0.0064457753f32) * t456;
+    let t480 = t478 - t479;
+    let t481 = t457 * t480;
+    let t482 = t278 * t477;
+    let t483 = t481 + t482;
+    let t484 = t278 * t476;
+    let t485 = t456 * t480;
+    let t486 = t484 - t485;
+    let t487 = t456 * t477;
+    let t488 = t457 * t476;
+    let t489 = t487 + t488;
+    let t490 = t470 - t483;
+    let t491 = L::splat(0.02025f32) * t464;
+    let t492 = t486 - t491;
+    let t493 = t473 + t489;
+    let t494 = L::splat(0.8431074f32) * t311;
+    let t495 = L::splat(0.6883943f32) * t92;
+    let t496 = L::splat(0.8431074f32) * t467;
+    let t497 = t495 - t496;
+    let t498 = t490 + t494;
+    let t499 = t492 - t497;
+    let t500 = t493 - t494;
+    let t501 = t86 * t498;
+    let t502 = t90 * t499;
+    let t503 = t501 - t502;
+    let t504 = t455 + t503;
+    let t505 = t91 * t500;
+    let t506 = r[0] * w[0];
+    let t507 = r[1] * w[1];
+    let t508 = t506 + t507;
+    let t509 = r[2] * w[2];
+    let t510 = t508 + t509;
+    let t511 = r[3] * w[0];
+    let t512 = r[4] * w[1];
+    let t513 = t511 + t512;
+    let t514 = r[5] * w[2];
+    let t515 = t513 + t514;
+    let t516 = r[6] * w[0];
+    let t517 = r[7] * w[1];
+    let t518 = t516 + t517;
+    let t519 = r[8] * w[2];
+    let t520 = t518 + t519;
+    let t521 = r[0] * e[0];
+    let t522 = r[1] * e[1];
+    let t523 = t521 + t522;
+    let t524 = r[2] * e[2];
+    let t525 = t523 + t524;
+    let t526 = r[3] * e[0];
+    let t527 = r[4] * e[1];
+    let t528 = t526 + t527;
+    let t529 = r[5] * e[2];
+    let t530 = t528 + t529;
+    let t531 = r[6] * e[0];
+    let t532 = r[7] * e[1];
+    let t533 = t531 + t532;
+    let t534 = r[8] * e[2];
+    let t535 = t533 + t534;
+    let t536 = L::splat(0.0097875f32) * t525;
+    let t537 = L::splat(0.0097875f32) * t530;
+    let t538 = L::splat(0.016875f32) * t535;
+    let t539 = L::splat(0.0097875f32) * t510;
+    let t540 = L::splat(0.0097875f32) * t515;
+    let t541 = L::splat(0.016875f32) * t520;
+    let t542 = t515 * t541;
+    let t543 = t520 * t540;
+    let t544 = t542 - t543;
+    let t545 = t520 * t539;
+    let t546 = t510 * t541;
+    let t547 = t545 - t546;
+    let t548 = t510 * t540;
+    let t549 = t515 * t539;
+    let t550 = t548 - t549;
+    let t551 = t536 + t544;
+    let t552 = t537 + t547;
+    let t553 = t538 + t550;
+    let t554 = L::splat(0.44145f32) * r[5];
+    let t555 = t551 - t554;
+    let t556 = L::splat(0.44145f32) * r[2];
+    let t557 = t552 + t556;
+    let t558 = r[0] * t555;
+    let t559 = r[3] * t557;
+    let t560 = t558 + t559;
+    let t561 = r[6] * t553;
+    let t562 = t560 + t561;
+    let t563 = r[1] * t555;
+    let t564 = r[4] * t557;
+    let t565 = t563 + t564;
+    let t566 = r[7] * t553;
+    let t567 = t565 + t566;
+    let t568 = r[2] * t555;
+    let t569 = r[5] * t557;
+    let t570 = t568 + t569;
+    let t571 = r[8] * t553;
+    let t572 = t570 + t571;
+    let t573 = t112 * t399;
+    let t574 = t17 * t399;
+    let t575 = t113 * t399;
+    let t576 = t562 + t573;
+    let t577 = t567 + t574;
+    let t578 = t572 + t575;
+    let t579 = t179 * t452;
+    let t580 = t182 * t452;
+    let t581 = t185 * t452;
+    let t582 = t576 + t579;
+    let t583 = t577 + t580;
+    let t584 = t578 + t581;
+    let t585 = t248 * t505;
+    let t586 = t251 * t505;
+    let t587 = t254 * t505;
+    let t588 = t582 + t585;
+    let t589 = t583 + t586;
+    let t590 = t584 + t587;
+    let t591 = L::splat(1.0f32) / t343;
+    let t592 = t314 * t588;
+    let t593 = t317 * t589;
+    let t594 = t592 + t593;
+    let t595 = t320 * t590;
+    let t596 = t594 + t595;
+    let t597 = t24 * t596;
+    let t598 = t591 * t597;
+    let t599 = t398 + t598;
+    let t600 = t323 * t588;
+    let t601 = t326 * t589;
+    let t602 = t600 + t601;
+    let t603 = t329 * t590;
+    let t604 = t602 + t603;
+    let t605 = t53 * t604;
+    let t606 = t591 * t605;
+    let t607 = t451 + t606;
+    let t608 = t332 * t588;
+    let t609 = t335 * t589;
+    let t610 = t608 + t609;
+    let t611 = t338 * t590;
+    let t612 = t610 + t611;
+    let t613 = t90 * t612;
+    let t614 = t591 * t613;
+    let t615 = t504 + t614;
+    let t616 = t137 * t599;
+    let t617 = t206 * t607;
+    let t618 = t272 * t615;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = Dynamics {
+            tau: [t599.lane(i), t607.lane(i), t615.lane(i)],
+            power: [t616.lane(i), t617.lane(i), t618.lane(i)],
+            omega10: [t137.lane(i), t206.lane(i), t272.lane(i)],
+            validity: Validity {
+                reach: [t23.lane(i), t52.lane(i), t89.lane(i)],
+                rho_sq: [t23.lane(i), t52.lane(i), t89.lane(i)],
+                det_z: [t31.lane(i), t65.lane(i), t102.lane(i)],
+                det_k: t346.lane(i),
+            },
+        };
+    }
+}
+
+/// [`inverse_dynamics_complete`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`inverse_dynamics_complete_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn inverse_dynamics_complete_batch<L: Lanes>(
+    r: &[[f32; 9]],
+    w: &[[f32; 3]],
+    e: &[[f32; 3]],
+    out: &mut [Dynamics],
+) {
+    let n = out.len().min(r.len()).min(w.len()).min(e.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        let e: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            e[(start + i).min(last)][j]
+        }));
+        inverse_dynamics_complete_lanes(&r, &w, &e, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`inverse_dynamics_complete`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InverseDynamicsCompleteBatch;
+
+impl Batch for InverseDynamicsCompleteBatch {
+    type States<'a> = (&'a [[f32; 9]], &'a [[f32; 3]], &'a [[f32; 3]]);
+    type Output = Dynamics;
+    const ARGS: &'static [&'static str] = &["r", "w", "e"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            2 => states.2.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (
+            clamp(states.0, start, end),
+            clamp(states.1, start, end),
+            clamp(states.2, start, end),
+        )
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        inverse_dynamics_complete_batch::<L>(states.0, states.1, states.2, out);
+    }
+}
+
+/// The batch body of [`inverse_dynamics_simplified`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn inverse_dynamics_simplified_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    e: &[L; 3],
+    out: &mut [Dynamics],
+) {
+    let t0 = L::splat(-0.4082483f32) * r[0];
+    let t1 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.57735026f32) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.4082483f32) * r[1];
+    let t6 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.57735026f32) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.4082483f32) * r[2];
+    let t11 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.57735026f32) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.57735026f32) * t4;
+    let t16 = L::splat(0.8164966f32) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.8164966f32) * t4;
+    let t19 = L::splat(0.57735026f32) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f32) / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = L::splat(-0.57735026f32) * t26;
+    let t29 = L::splat(0.8164966f32) * t26;
+    let t30 = -t24;
+    let t31 = L::splat(0.8164966f32) * r[0];
+    let t32 = t3 + t31;
+    let t33 = L::splat(0.8164966f32) * r[1];
+    let t34 = t8 + t33;
+    let t35 = L::splat(0.8164966f32) * r[2];
+    let t36 = t13 + t35;
+    let t37 = L::splat(0.5f32) * t34;
+    let t38 = L::splat(0.28867513f32) * t32;
+    let t39 = t37 - t38;
+    let t40 = L::splat(0.8164966f32) * t36;
+    let t41 = t39 - t40;
+    let t42 = L::splat(-0.8660254f32) * t32;
+    let t43 = t42 - t37;
+    let t44 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t34;
+    let t45 = L::splat(0.4082483f32) * t32;
+    let t46 = t44 - t45;
+    let t47 = L::splat(0.57735026f32) * t36;
+    let t48 = t46 + t47;
+    let t49 = t41 * t41;
+    let t50 = t43 * t43;
+    let t51 = t49 + t50;
+    let t52 = L::sqrt(t51);
+    let t53 = L::splat(1.0f32) / t52;
+    let t54 = t43 * t53;
+    let t55 = t41 * t53;
+    let t56 = L::splat(0.28867513f32) * t54;
+    let t57 = L::splat(-0.5f32) * t54;
+    let t58 = L::splat(0.8164966f32) * t54;
+    let t59 = L::splat(0.8660254f32) * t55;
+    let t60 = t56 - t59;
+    let t61 = L::splat(0.5f32) * t55;
+    let t62 = t57 - t61;
+    let t63 = -t52;
+    let t64 = L::splat(0.4082483f32) * r[0];
+    let t65 = t1 - t64;
+    let t66 = t3 + t65;
+    let t67 = L::splat(0.4082483f32) * r[1];
+    let t68 = t6 - t67;
+    let t69 = t8 + t68;
+    let t70 = L::splat(0.4082483f32) * r[2];
+    let t71 = t11 - t70;
+    let t72 = t13 + t71;
+    let t73 = L::splat(-0.28867513f32) * t66;
+    let t74 = L::splat(0.5f32) * t69;
+    let t75 = t73 - t74;
+    let t76 = L::splat(0.8164966f32) * t72;
+    let t77 = t75 - t76;
+    let t78 = L::splat(0.8660254f32) * t66;
+    let t79 = t78 - t74;
+    let t80 = L::splat(-0.4082483f32) * t66;
+    let t81 = L::splat(::core::f32::consts::FRAC_1_SQRT_2) * t69;
+    let t82 = t80 - t81;
+    let t83 = L::splat(0.57735026f32) * t72;
+    let t84 = t82 + t83;
+    let t85 = t77 * t77;
+    let t86 = t79 * t79;
+    let t87 = t85 + t86;
+    let t88 = L::sqrt(t87);
+    let t89 = L::splat(1.0f32) / t88;
+    let t90 = t79 * t89;
+    let t91 = t77 * t89;
+    let t92 = L::splat(0.28867513f32) * t90;
+    let t93 = L::splat(0.5f32) * t90;
+    let t94 = L::splat(0.8164966f32) * t90;
+    let t95 = L::splat(0.8660254f32) * t91;
+    let t96 = t92 + t95;
+    let t97 = L::splat(0.5f32) * t91;
+    let t98 = t93 - t97;
+    let t99 = -t88;
+    let t100 = t9 * t29;
+    let t101 = t14 * t27;
+    let t102 = t100 - t101;
+    let t103 = t14 * t28;
+    let t104 = t4 * t29;
+    let t105 = t103 - t104;
+    let t106 = t4 * t27;
+    let t107 = t9 * t28;
+    let t108 = t106 - t107;
+    let t109 = w[0] * t28;
+    let t110 = w[1] * t27;
+    let t111 = t109 + t110;
+    let t112 = w[2] * t29;
+    let t113 = t111 + t112;
+    let t114 = w[0] * t4;
+    let t115 = w[1] * t9;
+    let t116 = t114 + t115;
+    let t117 = w[2] * t14;
+    let t118 = t116 + t117;
+    let t119 = w[0] * t102;
+    let t120 = w[1] * t105;
+    let t121 = t119 + t120;
+    let t122 = w[2] * t108;
+    let t123 = t121 + t122;
+    let t124 = t25 * t123;
+    let t125 = t20 * t113;
+    let t126 = t124 * t125;
+    let t127 = t113 * t118;
+    let t128 = t127 - t126;
+    let t129 = e[0] * t102;
+    let t130 = e[1] * t105;
+    let t131 = t129 + t130;
+    let t132 = e[2] * t108;
+    let t133 = t131 + t132;
+    let t134 = t128 + t133;
+    let t135 = t134 - t126;
+    let t136 = t25 * t135;
+    let t137 = t34 * t58;
+    let t138 = t36 * t62;
+    let t139 = t137 - t138;
+    let t140 = t36 * t60;
+    let t141 = t32 * t58;
+    let t142 = t140 - t141;
+    let t143 = t32 * t62;
+    let t144 = t34 * t60;
+    let t145 = t143 - t144;
+    let t146 = w[0] * t60;
+    let t147 = w[1] * t62;
+    let t148 = t146 + t147;
+    let t149 = w[2] * t58;
+    let t150 = t148 + t149;
+    let t151 = w[0] * t32;
+    let t152 = w[1] * t34;
+    let t153 = t151 + t152;
+    let t154 = w[2] * t36;
+    let t155 = t153 + t154;
+    let t156 = w[0] * t139;
+    let t157 = w[1] * t142;
+    let t158 = t156 + t157;
+    let t159 = w[2] * t145;
+    let t160 = t158 + t159;
+    let t161 = t53 * t160;
+    let t162 = t48 * t150;
+    let t163 = t161 * t162;
+    let t164 = t150 * t155;
+    let t165 = t164 - t163;
+    let t166 = e[0] * t139;
+    let t167 = e[1] * t142;
+    let t168 = t166 + t167;
+    let t169 = e[2] * t145;
+    let t170 = t168 + t169;
+    let t171 = t165 + t170;
+    let t172 = t171 - t163;
+    let t173 = t53 * t172;
+    let t174 = t69 * t94;
+    let t175 = t72 * t98;
+    let t176 = t174 - t175;
+    let t177 = t72 * t96;
+    let t178 = t66 * t94;
+    let t179 = t177 - t178;
+    let t180 = t66 * t98;
+    let t181 = t69 * t96;
+    let t182 = t180 - t181;
+    let t183 = w[0] * t96;
+    let t184 = w[1] * t98;
+    let t185 = t183 + t184;
+    let t186 = w[2] * t94;
+    let t187 = t185 + t186;
+    let t188 = w[0] * t66;
+    let t189 = w[1] * t69;
+    let t190 = t188 + t189;
+    let t191 = w[2] * t72;
+    let t192 = t190 + t191;
+    let t193 = w[0] * t176;
+    let t194 = w[1] * t179;
+    let t195 = t193 + t194;
+    let t196 = w[2] * t182;
+    let t197 = t195 + t196;
+    let t198 = t89 * t197;
+    let t199 = t84 * t187;
+    let t200 = t198 * t199;
+    let t201 = t187 * t192;
+    let t202 = t201 - t200;
+    let t203 = e[0] * t176;
+    let t204 = e[1] * t179;
+    let t205 = t203 + t204;
+    let t206 = e[2] * t182;
+    let t207 = t205 + t206;
+    let t208 = t202 + t207;
+    let t209 = t208 - t200;
+    let t210 = t89 * t209;
+    let t211 = t142 * t182;
+    let t212 = t145 * t179;
+    let t213 = t211 - t212;
+    let t214 = t145 * t176;
+    let t215 = t139 * t182;
+    let t216 = t214 - t215;
+    let t217 = t139 * t179;
+    let t218 = t142 * t176;
+    let t219 = t217 - t218;
+    let t220 = t108 * t179;
+    let t221 = t105 * t182;
+    let t222 = t220 - t221;
+    let t223 = t102 * t182;
+    let t224 = t108 * t176;
+    let t225 = t223 - t224;
+    let t226 = t105 * t176;
+    let t227 = t102 * t179;
+    let t228 = t226 - t227;
+    let t229 = t105 * t145;
+    let t230 = t108 * t142;
+    let t231 = t229 - t230;
+    let t232 = t108 * t139;
+    let t233 = t102 * t145;
+    let t234 = t232 - t233;
+    let t235 = t102 * t142;
+    let t236 = t105 * t139;
+    let t237 = t235 - t236;
+    let t238 = t102 * t213;
+    let t239 = t105 * t216;
+    let t240 = t238 + t239;
+    let t241 = t108 * t219;
+    let t242 = t240 + t241;
+    let t243 = t25 * t242;
+    let t244 = t53 * t243;
+    let t245 = t89 * t244;
+    let t246 = r[0] * w[0];
+    let t247 = r[1] * w[1];
+    let t248 = t246 + t247;
+    let t249 = r[2] * w[2];
+    let t250 = t248 + t249;
+    let t251 = r[3] * w[0];
+    let t252 = r[4] * w[1];
+    let t253 = t251 + t252;
+    let t254 = r[5] * w[2];
+    let t255 = t253 + t254;
+    let t256 = r[6] * w[0];
+    let t257 = r[7] * w[1];
+    let t258 = t256 + t257;
+    let t259 = r[8] * w[2];
+    let t260 = t258 + t259;
+    let t261 = r[0] * e[0];
+    let t262 = r[1] * e[1];
+    let t263 = t261 + t262;
+    let t264 = r[2] * e[2];
+    let t265 = t263 + t264;
+    let t266 = r[3] * e[0];
+    let t267 = r[4] * e[1];
+    let t268 = t266 + t267;
+    let t269 = r[5] * e[2];
+    let t270 = t268 + t269;
+    let t271 = r[6] * e[0];
+    let t272 = r[7] * e[1];
+    let t273 = t271 + t272;
+    let t274 = r[8] * e[2];
+    let t275 = t273 + t274;
+    let t276 = L::splat(1.0f32) / t242;
+    let t277 = L::splat(0.023625f32) * t136;
+    let t278 = L::splat(1.4585227f32) * t27;
+    let t279 = t277 + t278;
+    let t280 = L::splat(0.023625f32) * t173;
+    let t281 = L::splat(1.4585227f32) * t55;
+    let t282 = t280 + t281;
+    let t283 = L::splat(0.023625f32) * t210;
+    let t284 = L::splat(1.4585227f32) * t91;
+    let t285 = t283 + t284;
+    let t286 = L::splat(0.0300375f32) * t265;
+    let t287 = L::splat(0.0300375f32) * t270;
+    let t288 = L::splat(0.037125f32) * t275;
+    let t289 = L::splat(0.0300375f32) * t250;
+    let t290 = L::splat(0.0300375f32) * t255;
+    let t291 = L::splat(0.037125f32) * t260;
+    let t292 = t255 * t291;
+    let t293 = t260 * t290;
+    let t294 = t292 - t293;
+    let t295 = t260 * t289;
+    let t296 = t250 * t291;
+    let t297 = t295 - t296;
+    let t298 = t250 * t290;
+    let t299 = t255 * t289;
+    let t300 = t298 - t299;
+    let t301 = t286 + t294;
+    let t302 = t287 + t297;
+    let t303 = t288 + t300;
+    let t304 = L::splat(1.5883708f32) * r[5];
+    let t305 = L::splat(3.4035276e-17f32) * r[8];
+    let t306 = L::splat(1.5883708f32) * r[2];
+    let t307 = t305 - t306;
+    let t308 = t301 - t304;
+    let t309 = t302 - t307;
+    let t310 = L::splat(3.4035276e-17f32) * r[5];
+    let t311 = t303 + t310;
+    let t312 = r[0] * t308;
+    let t313 = r[3] * t309;
+    let t314 = t312 + t313;
+    let t315 = r[6] * t311;
+    let t316 = t314 + t315;
+    let t317 = r[1] * t308;
+    let t318 = r[4] * t309;
+    let t319 = t317 + t318;
+    let t320 = r[7] * t311;
+    let t321 = t319 + t320;
+    let t322 = r[2] * t308;
+    let t323 = r[5] * t309;
+    let t324 = t322 + t323;
+    let t325 = r[8] * t311;
+    let t326 = t324 + t325;
+    let t327 = t213 * t316;
+    let t328 = t216 * t321;
+    let t329 = t327 + t328;
+    let t330 = t219 * t326;
+    let t331 = t329 + t330;
+    let t332 = t24 * t331;
+    let t333 = t276 * t332;
+    let t334 = t279 + t333;
+    let t335 = t222 * t316;
+    let t336 = t225 * t321;
+    let t337 = t335 + t336;
+    let t338 = t228 * t326;
+    let t339 = t337 + t338;
+    let t340 = t52 * t339;
+    let t341 = t276 * t340;
+    let t342 = t282 + t341;
+    let t343 = t231 * t316;
+    let t344 = t234 * t321;
+    let t345 = t343 + t344;
+    let t346 = t237 * t326;
+    let t347 = t345 + t346;
+    let t348 = t88 * t347;
+    let t349 = t276 * t348;
+    let t350 = t285 + t349;
+    let t351 = t124 * t334;
+    let t352 = t161 * t342;
+    let t353 = t198 * t350;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = Dynamics {
+            tau: [t334.lane(i), t342.lane(i), t350.lane(i)],
+            power: [t351.lane(i), t352.lane(i), t353.lane(i)],
+            omega10: [t124.lane(i), t161.lane(i), t198.lane(i)],
+            validity: Validity {
+                reach: [t23.lane(i), t51.lane(i), t87.lane(i)],
+                rho_sq: [t23.lane(i), t51.lane(i), t87.lane(i)],
+                det_z: [t30.lane(i), t63.lane(i), t99.lane(i)],
+                det_k: t245.lane(i),
+            },
+        };
+    }
+}
+
+/// [`inverse_dynamics_simplified`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`inverse_dynamics_simplified_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn inverse_dynamics_simplified_batch<L: Lanes>(
+    r: &[[f32; 9]],
+    w: &[[f32; 3]],
+    e: &[[f32; 3]],
+    out: &mut [Dynamics],
+) {
+    let n = out.len().min(r.len()).min(w.len()).min(e.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        let e: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            e[(start + i).min(last)][j]
+        }));
+        inverse_dynamics_simplified_lanes(&r, &w, &e, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`inverse_dynamics_simplified`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InverseDynamicsSimplifiedBatch;
+
+impl Batch for InverseDynamicsSimplifiedBatch {
+    type States<'a> = (&'a [[f32; 9]], &'a [[f32; 3]], &'a [[f32; 3]]);
+    type Output = Dynamics;
+    const ARGS: &'static [&'static str] = &["r", "w", "e"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            2 => states.2.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (
+            clamp(states.0, start, end),
+            clamp(states.1, start, end),
+            clamp(states.2, start, end),
+        )
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        inverse_dynamics_simplified_batch::<L>(states.0, states.1, states.2, out);
+    }
+}
+
 /// Square root through the selected math backend.
 #[cfg(feature = "std")]
 #[inline(always)]
