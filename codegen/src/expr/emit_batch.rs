@@ -82,9 +82,9 @@ pub fn batch_support(precision: Precision) -> TokenStream {
         /// lane type at run time, splitting a batch across threads).
         pub trait Batch {
             /// The input slices, one per argument, in the order of the scalar function.
-            type States<'a>: Copy;
+            type States<'a>: Copy + Send + Sync;
             /// The result of one state.
-            type Output: Copy + Default;
+            type Output: Copy + Default + Send;
             /// The argument names, in order.
             const ARGS: &'static [&'static str];
             /// The length of the slice of argument `arg` (0 for `arg >= ARGS.len()`).
