@@ -16,10 +16,11 @@ use common::random::Rng;
 
 const STATES: usize = 10_000;
 
-/// `(r, w, e)` of `STATES` states, and how many of them the validity decision refuses as
-/// unreachable and as singular (leg or parallel).
-fn states() -> (Vec<[f64; 9]>, Vec<[f64; 3]>, Vec<[f64; 3]>) {
-    let mut rng = Rng::new(0xBA7C_4_1D3_u64);
+/// `(r, w, e)` of `STATES` states.
+type States = (Vec<[f64; 9]>, Vec<[f64; 3]>, Vec<[f64; 3]>);
+
+fn states() -> States {
+    let mut rng = Rng::new(0xBA7C_41D3_u64);
     let (mut r, mut w, mut e) = (Vec::new(), Vec::new(), Vec::new());
     let identity = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
     // Degenerate and non-finite inputs first (the raw functions take anything).
@@ -84,7 +85,7 @@ fn singular_motion(rng: &mut Rng) -> PlatformMotion {
         let at = |t: f64| [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]));
         let (mut lo, mut hi) = (0.0, 1.0);
         let f_lo = figure(at(lo), which);
-        if !(f_lo * figure(at(hi), which) < 0.0) {
+        if f_lo * figure(at(hi), which) >= 0.0 || f_lo.is_nan() {
             continue;
         }
         for _ in 0..60 {
