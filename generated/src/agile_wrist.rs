@@ -4888,6 +4888,5344 @@ pub fn direct_kinematics_track(phi10: &[f64; 3], r_guess: &[f64; 9]) -> Tracking
     }
 }
 
+/// A vector of numbers evaluated in lock step by the batch forms (`*_lanes`, `*_batch`).
+///
+/// The arithmetic operators and [`Lanes::sqrt`] must be the IEEE 754 operations on each
+/// lane (no fused multiply-add, no reassociation): then every lane of a batch function
+/// gives the same bits as the scalar function. `atan2` is not part of the trait: the batch
+/// code calls the scalar `atan2` of this module on every lane.
+pub trait Lanes: Copy + ::core::ops::Add<
+        Output = Self,
+    > + ::core::ops::Sub<
+        Output = Self,
+    > + ::core::ops::Mul<
+        Output = Self,
+    > + ::core::ops::Div<Output = Self> + ::core::ops::Neg<Output = Self> {
+    /// The number of lanes.
+    const LANES: usize;
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// Lane `i` is `f(i)`, for `i` in `0..LANES`.
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// Lane `i` (`i < LANES`).
+    fn lane(self, i: usize) -> f64;
+    /// The correctly rounded square root of every lane.
+    fn sqrt(self) -> Self;
+}
+
+/// One lane: the batch forms over a plain number, the same code as the scalar functions.
+impl Lanes for f64 {
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn lane(self, _i: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        sqrt(self)
+    }
+}
+
+/// An entry point with a batch form, for code generic over the entry points (choosing the
+/// lane type at run time, splitting a batch across threads).
+pub trait Batch {
+    /// The input slices, one per argument, in the order of the scalar function.
+    type States<'a>: Copy + Send + Sync;
+    /// The result of one state.
+    type Output: Copy + Default + Send;
+    /// The argument names, in order.
+    const ARGS: &'static [&'static str];
+    /// The length of the slice of argument `arg` (0 for `arg >= ARGS.len()`).
+    fn len(states: &Self::States<'_>, arg: usize) -> usize;
+    /// The states `start..end` of every argument (clamped to each slice's length).
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a>;
+    /// `out[k]` for state `k` of every argument, for `k` below the shortest length,
+    /// in chunks of `L::LANES` states (the `*_batch` function).
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]);
+}
+
+/// `s[start..end]` clamped to `s` (empty when `start >= s.len()`): `Batch::slice`.
+#[inline]
+fn clamp<T>(s: &[T], start: usize, end: usize) -> &[T] {
+    let end = end.min(s.len());
+    s.get(start.min(end)..end).unwrap_or(&[])
+}
+
+/// `atan2` of every lane through this module's scalar `atan2`: the same bits as the scalar code.
+#[inline(always)]
+fn lanes_atan2<L: Lanes>(y: L, x: L) -> L {
+    L::from_fn(|i| atan2(y.lane(i), x.lane(i)))
+}
+
+/// The batch body of [`inverse_kinematics`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn inverse_kinematics_lanes<L: Lanes>(r: &[L; 9], out: &mut [InverseKinematics]) {
+    let t0 = L::splat(-0.408248290463863f64) * r[0];
+    let t1 = L::splat(0.7071067811865475f64) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.5773502691896258f64) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.408248290463863f64) * r[1];
+    let t6 = L::splat(0.7071067811865475f64) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.5773502691896258f64) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.408248290463863f64) * r[2];
+    let t11 = L::splat(0.7071067811865475f64) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.5773502691896258f64) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.5773502691896258f64) * t4;
+    let t16 = L::splat(0.816496580927726f64) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.816496580927726f64) * t4;
+    let t19 = L::splat(0.5773502691896258f64) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f64) / t24;
+    let t26 = t9 * t25;
+    let t27 = -t26;
+    let t28 = t17 * t25;
+    let t29 = L::splat(-0.5773502691896258f64) * t28;
+    let t30 = L::splat(0.816496580927726f64) * t28;
+    let t31 = -t24;
+    let t32 = -t20;
+    let t33 = L::splat(0.816496580927726f64) * r[0];
+    let t34 = t3 + t33;
+    let t35 = L::splat(0.816496580927726f64) * r[1];
+    let t36 = t8 + t35;
+    let t37 = L::splat(0.816496580927726f64) * r[2];
+    let t38 = t13 + t37;
+    let t39 = L::splat(0.5f64) * t36;
+    let t40 = L::splat(0.2886751345948129f64) * t34;
+    let t41 = t39 - t40;
+    let t42 = L::splat(0.816496580927726f64) * t38;
+    let t43 = t41 - t42;
+    let t44 = L::splat(-0.8660254037844386f64) * t34;
+    let t45 = t44 - t39;
+    let t46 = L::splat(0.7071067811865475f64) * t36;
+    let t47 = L::splat(0.408248290463863f64) * t34;
+    let t48 = t46 - t47;
+    let t49 = L::splat(0.5773502691896258f64) * t38;
+    let t50 = t48 + t49;
+    let t51 = t43 * t43;
+    let t52 = t45 * t45;
+    let t53 = t51 + t52;
+    let t54 = L::sqrt(t53);
+    let t55 = L::splat(1.0f64) / t54;
+    let t56 = t45 * t55;
+    let t57 = -t56;
+    let t58 = t43 * t55;
+    let t59 = L::splat(0.5f64) * t58;
+    let t60 = L::splat(0.8660254037844386f64) * t56;
+    let t61 = L::splat(0.5f64) * t56;
+    let t62 = L::splat(0.2886751345948129f64) * t58;
+    let t63 = t60 + t62;
+    let t64 = t61 - t59;
+    let t65 = L::splat(0.816496580927726f64) * t58;
+    let t66 = -t54;
+    let t67 = -t50;
+    let t68 = L::splat(0.408248290463863f64) * r[0];
+    let t69 = t1 - t68;
+    let t70 = t3 + t69;
+    let t71 = L::splat(0.408248290463863f64) * r[1];
+    let t72 = t6 - t71;
+    let t73 = t8 + t72;
+    let t74 = L::splat(0.408248290463863f64) * r[2];
+    let t75 = t11 - t74;
+    let t76 = t13 + t75;
+    let t77 = L::splat(-0.2886751345948129f64) * t70;
+    let t78 = L::splat(0.5f64) * t73;
+    let t79 = t77 - t78;
+    let t80 = L::splat(0.816496580927726f64) * t76;
+    let t81 = t79 - t80;
+    let t82 = L::splat(0.8660254037844386f64) * t70;
+    let t83 = t82 - t78;
+    let t84 = L::splat(-0.408248290463863f64) * t70;
+    let t85 = L::splat(0.7071067811865475f64) * t73;
+    let t86 = t84 - t85;
+    let t87 = L::splat(0.5773502691896258f64) * t76;
+    let t88 = t86 + t87;
+    let t89 = t81 * t81;
+    let t90 = t83 * t83;
+    let t91 = t89 + t90;
+    let t92 = L::sqrt(t91);
+    let t93 = L::splat(1.0f64) / t92;
+    let t94 = t83 * t93;
+    let t95 = -t94;
+    let t96 = t81 * t93;
+    let t97 = L::splat(0.5f64) * t94;
+    let t98 = L::splat(0.5f64) * t96;
+    let t99 = L::splat(0.2886751345948129f64) * t96;
+    let t100 = L::splat(0.8660254037844386f64) * t94;
+    let t101 = t99 - t100;
+    let t102 = t97 + t98;
+    let t103 = L::splat(0.816496580927726f64) * t96;
+    let t104 = -t92;
+    let t105 = -t88;
+    let t106 = t20 * t29;
+    let t107 = t20 * t26;
+    let t108 = t20 * t30;
+    let t109 = L::splat(0.816496580927726f64) * t24;
+    let t110 = L::splat(0.5773502691896258f64) * t24;
+    let t111 = t106 + t109;
+    let t112 = t108 + t110;
+    let t113 = r[0] * t111;
+    let t114 = r[1] * t107;
+    let t115 = t114 - t113;
+    let t116 = r[2] * t112;
+    let t117 = t115 - t116;
+    let t118 = r[3] * t111;
+    let t119 = r[4] * t107;
+    let t120 = t119 - t118;
+    let t121 = r[5] * t112;
+    let t122 = t120 - t121;
+    let t123 = r[6] * t111;
+    let t124 = r[7] * t107;
+    let t125 = t124 - t123;
+    let t126 = r[8] * t112;
+    let t127 = t125 - t126;
+    let t128 = L::splat(0.8660254037844386f64) * t117;
+    let t129 = L::splat(-0.5f64) * t122;
+    let t130 = L::splat(0.5f64) * t122;
+    let t131 = t128 - t130;
+    let t132 = L::splat(0.2886751345948129f64) * t117;
+    let t133 = t129 - t132;
+    let t134 = L::splat(0.816496580927726f64) * t127;
+    let t135 = t133 - t134;
+    let t136 = lanes_atan2(t28, t27);
+    let t137 = L::splat(::core::f64::consts::PI) + t136;
+    let t138 = L::splat(8.98846567431158e307f64) * t137;
+    let t139 = L::splat(1.0f64) + t138;
+    let t140 = L::splat(::core::f64::consts::TAU) / t139;
+    let t141 = t136 + t140;
+    let t142 = lanes_atan2(t31, t32);
+    let t143 = L::splat(::core::f64::consts::PI) + t142;
+    let t144 = L::splat(8.98846567431158e307f64) * t143;
+    let t145 = L::splat(1.0f64) + t144;
+    let t146 = L::splat(::core::f64::consts::TAU) / t145;
+    let t147 = t142 + t146;
+    let t148 = lanes_atan2(t135, t131);
+    let t149 = L::splat(::core::f64::consts::PI) + t148;
+    let t150 = L::splat(8.98846567431158e307f64) * t149;
+    let t151 = L::splat(1.0f64) + t150;
+    let t152 = L::splat(::core::f64::consts::TAU) / t151;
+    let t153 = t148 + t152;
+    let t154 = t50 * t63;
+    let t155 = t50 * t64;
+    let t156 = t50 * t65;
+    let t157 = L::splat(0.7071067811865475f64) * t54;
+    let t158 = L::splat(0.5773502691896258f64) * t54;
+    let t159 = L::splat(0.408248290463863f64) * t54;
+    let t160 = t159 - t154;
+    let t161 = t155 + t157;
+    let t162 = t156 + t158;
+    let t163 = r[0] * t160;
+    let t164 = r[1] * t161;
+    let t165 = t163 - t164;
+    let t166 = r[2] * t162;
+    let t167 = t165 - t166;
+    let t168 = r[3] * t160;
+    let t169 = r[4] * t161;
+    let t170 = t168 - t169;
+    let t171 = r[5] * t162;
+    let t172 = t170 - t171;
+    let t173 = r[6] * t160;
+    let t174 = r[7] * t161;
+    let t175 = t173 - t174;
+    let t176 = r[8] * t162;
+    let t177 = t175 - t176;
+    let t178 = L::splat(0.5773502691896258f64) * t167;
+    let t179 = L::splat(0.816496580927726f64) * t177;
+    let t180 = t178 - t179;
+    let t181 = lanes_atan2(t58, t57);
+    let t182 = L::splat(::core::f64::consts::PI) + t181;
+    let t183 = L::splat(8.98846567431158e307f64) * t182;
+    let t184 = L::splat(1.0f64) + t183;
+    let t185 = L::splat(::core::f64::consts::TAU) / t184;
+    let t186 = t181 + t185;
+    let t187 = lanes_atan2(t66, t67);
+    let t188 = L::splat(::core::f64::consts::PI) + t187;
+    let t189 = L::splat(8.98846567431158e307f64) * t188;
+    let t190 = L::splat(1.0f64) + t189;
+    let t191 = L::splat(::core::f64::consts::TAU) / t190;
+    let t192 = t187 + t191;
+    let t193 = lanes_atan2(t180, t172);
+    let t194 = L::splat(::core::f64::consts::PI) + t193;
+    let t195 = L::splat(8.98846567431158e307f64) * t194;
+    let t196 = L::splat(1.0f64) + t195;
+    let t197 = L::splat(::core::f64::consts::TAU) / t196;
+    let t198 = t193 + t197;
+    let t199 = t88 * t101;
+    let t200 = t88 * t102;
+    let t201 = t88 * t103;
+    let t202 = L::splat(0.5773502691896258f64) * t92;
+    let t203 = L::splat(0.408248290463863f64) * t92;
+    let t204 = t203 - t199;
+    let t205 = L::splat(0.7071067811865475f64) * t92;
+    let t206 = t205 - t200;
+    let t207 = t201 + t202;
+    let t208 = r[0] * t204;
+    let t209 = r[1] * t206;
+    let t210 = t208 + t209;
+    let t211 = r[2] * t207;
+    let t212 = t210 - t211;
+    let t213 = r[3] * t204;
+    let t214 = r[4] * t206;
+    let t215 = t213 + t214;
+    let t216 = r[5] * t207;
+    let t217 = t215 - t216;
+    let t218 = r[6] * t204;
+    let t219 = r[7] * t206;
+    let t220 = t218 + t219;
+    let t221 = r[8] * t207;
+    let t222 = t220 - t221;
+    let t223 = L::splat(-0.8660254037844386f64) * t212;
+    let t224 = L::splat(0.5f64) * t217;
+    let t225 = t223 - t224;
+    let t226 = L::splat(0.2886751345948129f64) * t212;
+    let t227 = t224 - t226;
+    let t228 = L::splat(0.816496580927726f64) * t222;
+    let t229 = t227 - t228;
+    let t230 = lanes_atan2(t96, t95);
+    let t231 = L::splat(::core::f64::consts::PI) + t230;
+    let t232 = L::splat(8.98846567431158e307f64) * t231;
+    let t233 = L::splat(1.0f64) + t232;
+    let t234 = L::splat(::core::f64::consts::TAU) / t233;
+    let t235 = t230 + t234;
+    let t236 = lanes_atan2(t104, t105);
+    let t237 = L::splat(::core::f64::consts::PI) + t236;
+    let t238 = L::splat(8.98846567431158e307f64) * t237;
+    let t239 = L::splat(1.0f64) + t238;
+    let t240 = L::splat(::core::f64::consts::TAU) / t239;
+    let t241 = t236 + t240;
+    let t242 = lanes_atan2(t229, t225);
+    let t243 = L::splat(::core::f64::consts::PI) + t242;
+    let t244 = L::splat(8.98846567431158e307f64) * t243;
+    let t245 = L::splat(1.0f64) + t244;
+    let t246 = L::splat(::core::f64::consts::TAU) / t245;
+    let t247 = t242 + t246;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = InverseKinematics {
+            phi10: [t141.lane(i), t186.lane(i), t235.lane(i)],
+            phi21: [t147.lane(i), t192.lane(i), t241.lane(i)],
+            phi32: [t153.lane(i), t198.lane(i), t247.lane(i)],
+            reach: [t23.lane(i), t53.lane(i), t91.lane(i)],
+            rho_sq: [t23.lane(i), t53.lane(i), t91.lane(i)],
+        };
+    }
+}
+
+/// [`inverse_kinematics`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`inverse_kinematics_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn inverse_kinematics_batch<L: Lanes>(
+    r: &[[f64; 9]],
+    out: &mut [InverseKinematics],
+) {
+    let n = out.len().min(r.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        inverse_kinematics_lanes(&r, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`inverse_kinematics`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InverseKinematicsBatch;
+
+impl Batch for InverseKinematicsBatch {
+    type States<'a> = (&'a [[f64; 9]],);
+    type Output = InverseKinematics;
+    const ARGS: &'static [&'static str] = &["r"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (clamp(states.0, start, end),)
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        inverse_kinematics_batch::<L>(states.0, out);
+    }
+}
+
+/// The batch body of [`kinematics`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn kinematics_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    e: &[L; 3],
+    out: &mut [Kinematics],
+) {
+    let t0 = L::splat(-0.408248290463863f64) * r[0];
+    let t1 = L::splat(0.7071067811865475f64) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.5773502691896258f64) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.408248290463863f64) * r[1];
+    let t6 = L::splat(0.7071067811865475f64) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.5773502691896258f64) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.408248290463863f64) * r[2];
+    let t11 = L::splat(0.7071067811865475f64) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.5773502691896258f64) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.5773502691896258f64) * t4;
+    let t16 = L::splat(0.816496580927726f64) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.816496580927726f64) * t4;
+    let t19 = L::splat(0.5773502691896258f64) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f64) / t24;
+    let t26 = t9 * t25;
+    let t27 = -t26;
+    let t28 = t17 * t25;
+    let t29 = L::splat(-0.5773502691896258f64) * t26;
+    let t30 = L::splat(0.816496580927726f64) * t26;
+    let t31 = L::splat(0.5773502691896258f64) * t28;
+    let t32 = L::splat(-0.816496580927726f64) * t28;
+    let t33 = L::splat(-0.5773502691896258f64) * t28;
+    let t34 = L::splat(0.816496580927726f64) * t28;
+    let t35 = -t24;
+    let t36 = -t20;
+    let t37 = L::splat(0.816496580927726f64) * r[0];
+    let t38 = t3 + t37;
+    let t39 = L::splat(0.816496580927726f64) * r[1];
+    let t40 = t8 + t39;
+    let t41 = L::splat(0.816496580927726f64) * r[2];
+    let t42 = t13 + t41;
+    let t43 = L::splat(0.5f64) * t40;
+    let t44 = L::splat(0.2886751345948129f64) * t38;
+    let t45 = t43 - t44;
+    let t46 = L::splat(0.816496580927726f64) * t42;
+    let t47 = t45 - t46;
+    let t48 = L::splat(-0.8660254037844386f64) * t38;
+    let t49 = t48 - t43;
+    let t50 = L::splat(0.7071067811865475f64) * t40;
+    let t51 = L::splat(0.408248290463863f64) * t38;
+    let t52 = t50 - t51;
+    let t53 = L::splat(0.5773502691896258f64) * t42;
+    let t54 = t52 + t53;
+    let t55 = t47 * t47;
+    let t56 = t49 * t49;
+    let t57 = t55 + t56;
+    let t58 = L::sqrt(t57);
+    let t59 = L::splat(1.0f64) / t58;
+    let t60 = t49 * t59;
+    let t61 = -t60;
+    let t62 = t47 * t59;
+    let t63 = L::splat(0.2886751345948129f64) * t60;
+    let t64 = L::splat(-0.5f64) * t60;
+    let t65 = L::splat(0.816496580927726f64) * t60;
+    let t66 = L::splat(0.8660254037844386f64) * t62;
+    let t67 = t63 - t66;
+    let t68 = L::splat(0.5f64) * t62;
+    let t69 = t64 - t68;
+    let t70 = L::splat(0.8660254037844386f64) * t60;
+    let t71 = L::splat(0.5f64) * t60;
+    let t72 = L::splat(-0.816496580927726f64) * t62;
+    let t73 = L::splat(0.2886751345948129f64) * t62;
+    let t74 = t70 + t73;
+    let t75 = t71 - t68;
+    let t76 = L::splat(0.816496580927726f64) * t62;
+    let t77 = -t58;
+    let t78 = -t54;
+    let t79 = L::splat(0.408248290463863f64) * r[0];
+    let t80 = t1 - t79;
+    let t81 = t3 + t80;
+    let t82 = L::splat(0.408248290463863f64) * r[1];
+    let t83 = t6 - t82;
+    let t84 = t8 + t83;
+    let t85 = L::splat(0.408248290463863f64) * r[2];
+    let t86 = t11 - t85;
+    let t87 = t13 + t86;
+    let t88 = L::splat(-0.2886751345948129f64) * t81;
+    let t89 = L::splat(0.5f64) * t84;
+    let t90 = t88 - t89;
+    let t91 = L::splat(0.816496580927726f64) * t87;
+    let t92 = t90 - t91;
+    let t93 = L::splat(0.8660254037844386f64) * t81;
+    let t94 = t93 - t89;
+    let t95 = L::splat(-0.408248290463863f64) * t81;
+    let t96 = L::splat(0.7071067811865475f64) * t84;
+    let t97 = t95 - t96;
+    let t98 = L::splat(0.5773502691896258f64) * t87;
+    let t99 = t97 + t98;
+    let t100 = t92 * t92;
+    let t101 = t94 * t94;
+    let t102 = t100 + t101;
+    let t103 = L::sqrt(t102);
+    let t104 = L::splat(1.0f64) / t103;
+    let t105 = t94 * t104;
+    let t106 = -t105;
+    let t107 = t92 * t104;
+    let t108 = L::splat(0.2886751345948129f64) * t105;
+    let t109 = L::splat(0.5f64) * t105;
+    let t110 = L::splat(0.816496580927726f64) * t105;
+    let t111 = L::splat(0.8660254037844386f64) * t107;
+    let t112 = t108 + t111;
+    let t113 = L::splat(0.5f64) * t107;
+    let t114 = t109 - t113;
+    let t115 = L::splat(-0.816496580927726f64) * t107;
+    let t116 = L::splat(0.2886751345948129f64) * t107;
+    let t117 = L::splat(0.8660254037844386f64) * t105;
+    let t118 = t116 - t117;
+    let t119 = t109 + t113;
+    let t120 = L::splat(0.816496580927726f64) * t107;
+    let t121 = -t103;
+    let t122 = -t99;
+    let t123 = t9 * t30;
+    let t124 = t14 * t28;
+    let t125 = t123 - t124;
+    let t126 = t14 * t29;
+    let t127 = t4 * t30;
+    let t128 = t126 - t127;
+    let t129 = t4 * t28;
+    let t130 = t9 * t29;
+    let t131 = t129 - t130;
+    let t132 = L::splat(-0.5773502691896258f64) * t9;
+    let t133 = L::splat(0.816496580927726f64) * t9;
+    let t134 = L::splat(0.816496580927726f64) * w[0];
+    let t135 = L::splat(0.5773502691896258f64) * w[2];
+    let t136 = t134 + t135;
+    let t137 = w[0] * t29;
+    let t138 = w[1] * t28;
+    let t139 = t137 + t138;
+    let t140 = w[2] * t30;
+    let t141 = t139 + t140;
+    let t142 = w[0] * t4;
+    let t143 = w[1] * t9;
+    let t144 = t142 + t143;
+    let t145 = w[2] * t14;
+    let t146 = t144 + t145;
+    let t147 = w[0] * w[0];
+    let t148 = w[1] * w[1];
+    let t149 = t147 + t148;
+    let t150 = w[2] * w[2];
+    let t151 = t149 + t150;
+    let t152 = w[0] * t125;
+    let t153 = w[1] * t128;
+    let t154 = t152 + t153;
+    let t155 = w[2] * t131;
+    let t156 = t154 + t155;
+    let t157 = t25 * t156;
+    let t158 = w[0] * t132;
+    let t159 = w[1] * t17;
+    let t160 = t158 + t159;
+    let t161 = w[2] * t133;
+    let t162 = t160 + t161;
+    let t163 = t25 * t162;
+    let t164 = w[0] * t31;
+    let t165 = w[1] * t26;
+    let t166 = t164 + t165;
+    let t167 = w[2] * t32;
+    let t168 = t166 + t167;
+    let t169 = t25 * t168;
+    let t170 = t20 * t141;
+    let t171 = t157 * t170;
+    let t172 = t141 * t146;
+    let t173 = t172 - t171;
+    let t174 = t136 * t146;
+    let t175 = t20 * t151;
+    let t176 = t175 - t174;
+    let t177 = t141 * t157;
+    let t178 = e[0] * t125;
+    let t179 = e[1] * t128;
+    let t180 = t178 + t179;
+    let t181 = e[2] * t131;
+    let t182 = t180 + t181;
+    let t183 = t173 + t182;
+    let t184 = t183 - t171;
+    let t185 = t25 * t184;
+    let t186 = e[0] * t132;
+    let t187 = e[1] * t17;
+    let t188 = t186 + t187;
+    let t189 = e[2] * t133;
+    let t190 = t188 + t189;
+    let t191 = t176 + t190;
+    let t192 = t163 * t170;
+    let t193 = t191 - t192;
+    let t194 = t25 * t193;
+    let t195 = e[0] * t31;
+    let t196 = e[1] * t26;
+    let t197 = t195 + t196;
+    let t198 = e[2] * t32;
+    let t199 = t197 + t198;
+    let t200 = t177 + t199;
+    let t201 = t169 * t170;
+    let t202 = t200 - t201;
+    let t203 = t25 * t202;
+    let t204 = t40 * t65;
+    let t205 = t42 * t69;
+    let t206 = t204 - t205;
+    let t207 = t42 * t67;
+    let t208 = t38 * t65;
+    let t209 = t207 - t208;
+    let t210 = t38 * t69;
+    let t211 = t40 * t67;
+    let t212 = t210 - t211;
+    let t213 = L::splat(0.7071067811865475f64) * t42;
+    let t214 = L::splat(0.5773502691896258f64) * t40;
+    let t215 = t213 - t214;
+    let t216 = L::splat(0.5773502691896258f64) * t38;
+    let t217 = L::splat(0.408248290463863f64) * t42;
+    let t218 = t216 + t217;
+    let t219 = L::splat(-0.408248290463863f64) * t40;
+    let t220 = L::splat(0.7071067811865475f64) * t38;
+    let t221 = t219 - t220;
+    let t222 = t68 - t71;
+    let t223 = L::splat(-0.408248290463863f64) * w[0];
+    let t224 = L::splat(0.7071067811865475f64) * w[1];
+    let t225 = L::splat(0.408248290463863f64) * w[0];
+    let t226 = t224 - t225;
+    let t227 = t135 + t226;
+    let t228 = w[0] * t67;
+    let t229 = w[1] * t69;
+    let t230 = t228 + t229;
+    let t231 = w[2] * t65;
+    let t232 = t230 + t231;
+    let t233 = w[0] * t38;
+    let t234 = w[1] * t40;
+    let t235 = t233 + t234;
+    let t236 = w[2] * t42;
+    let t237 = t235 + t236;
+    let t238 = w[0] * t206;
+    let t239 = w[1] * t209;
+    let t240 = t238 + t239;
+    let t241 = w[2] * t212;
+    let t242 = t240 + t241;
+    let t243 = t59 * t242;
+    let t244 = w[0] * t215;
+    let t245 = w[1] * t218;
+    let t246 = t244 + t245;
+    let t247 = w[2] * t221;
+    let t248 = t246 + t247;
+    let t249 = t59 * t248;
+    let t250 = w[0] * t74;
+    let t251 = w[1] * t222;
+    let t252 = t251 - t250;
+    let t253 = w[2] * t72;
+    let t254 = t252 + t253;
+    let t255 = t59 * t254;
+    let t256 = t54 * t232;
+    let t257 = t243 * t256;
+    let t258 = t232 * t237;
+    let t259 = t258 - t257;
+    let t260 = t227 * t237;
+    let t261 = t54 * t151;
+    let t262 = t261 - t260;
+    let t263 = t232 * t243;
+    let t264 = e[0] * t206;
+    let t265 = e[1] * t209;
+    let t266 = t264 + t265;
+    let t267 = e[2] * t212;
+    let t268 = t266 + t267;
+    let t269 = t259 + t268;
+    let t270 = t269 - t257;
+    let t271 = t59 * t270;
+    let t272 = e[0] * t215;
+    let t273 = e[1] * t218;
+    let t274 = t272 + t273;
+    let t275 = e[2] * t221;
+    let t276 = t274 + t275;
+    let t277 = t262 + t276;
+    let t278 = t249 * t256;
+    let t279 = t277 - t278;
+    let t280 = t59 * t279;
+    let t281 = e[0] * t74;
+    let t282 = e[1] * t222;
+    let t283 = t282 - t281;
+    let t284 = e[2] * t72;
+    let t285 = t283 + t284;
+    let t286 = t263 + t285;
+    let t287 = t255 * t256;
+    let t288 = t286 - t287;
+    let t289 = t59 * t288;
+    let t290 = t84 * t110;
+    let t291 = t87 * t114;
+    let t292 = t290 - t291;
+    let t293 = t87 * t112;
+    let t294 = t81 * t110;
+    let t295 = t293 - t294;
+    let t296 = t81 * t114;
+    let t297 = t84 * t112;
+    let t298 = t296 - t297;
+    let t299 = L::splat(-0.7071067811865475f64) * t87;
+    let t300 = L::splat(0.5773502691896258f64) * t84;
+    let t301 = t299 - t300;
+    let t302 = L::splat(0.5773502691896258f64) * t81;
+    let t303 = L::splat(0.408248290463863f64) * t87;
+    let t304 = t302 + t303;
+    let t305 = L::splat(0.7071067811865475f64) * t81;
+    let t306 = L::splat(0.408248290463863f64) * t84;
+    let t307 = t305 - t306;
+    let t308 = t117 - t116;
+    let t309 = t223 - t224;
+    let t310 = t135 + t309;
+    let t311 = w[0] * t112;
+    let t312 = w[1] * t114;
+    let t313 = t311 + t312;
+    let t314 = w[2] * t110;
+    let t315 = t313 + t314;
+    let t316 = w[0] * t81;
+    let t317 = w[1] * t84;
+    let t318 = t316 + t317;
+    let t319 = w[2] * t87;
+    let t320 = t318 + t319;
+    let t321 = w[0] * t292;
+    let t322 = w[1] * t295;
+    let t323 = t321 + t322;
+    let t324 = w[2] * t298;
+    let t325 = t323 + t324;
+    let t326 = t104 * t325;
+    let t327 = w[0] * t301;
+    let t328 = w[1] * t304;
+    let t329 = t327 + t328;
+    let t330 = w[2] * t307;
+    let t331 = t329 + t330;
+    let t332 = t104 * t331;
+    let t333 = w[0] * t308;
+    let t334 = w[1] * t119;
+    let t335 = t333 - t334;
+    let t336 = w[2] * t115;
+    let t337 = t335 + t336;
+    let t338 = t104 * t337;
+    let t339 = t99 * t315;
+    let t340 = t326 * t339;
+    let t341 = t315 * t320;
+    let t342 = t341 - t340;
+    let t343 = t310 * t320;
+    let t344 = t99 * t151;
+    let t345 = t344 - t343;
+    let t346 = t315 * t326;
+    let t347 = e[0] * t292;
+    let t348 = e[1] * t295;
+    let t349 = t347 + t348;
+    let t350 = e[2] * t298;
+    let t351 = t349 + t350;
+    let t352 = t342 + t351;
+    let t353 = t352 - t340;
+    let t354 = t104 * t353;
+    let t355 = e[0] * t301;
+    let t356 = e[1] * t304;
+    let t357 = t355 + t356;
+    let t358 = e[2] * t307;
+    let t359 = t357 + t358;
+    let t360 = t345 + t359;
+    let t361 = t332 * t339;
+    let t362 = t360 - t361;
+    let t363 = t104 * t362;
+    let t364 = e[0] * t308;
+    let t365 = e[1] * t119;
+    let t366 = t364 - t365;
+    let t367 = e[2] * t115;
+    let t368 = t366 + t367;
+    let t369 = t346 + t368;
+    let t370 = t338 * t339;
+    let t371 = t369 - t370;
+    let t372 = t104 * t371;
+    let t373 = t20 * t33;
+    let t374 = t20 * t26;
+    let t375 = t20 * t34;
+    let t376 = L::splat(0.816496580927726f64) * t24;
+    let t377 = L::splat(0.5773502691896258f64) * t24;
+    let t378 = t373 + t376;
+    let t379 = t375 + t377;
+    let t380 = r[0] * t378;
+    let t381 = r[1] * t374;
+    let t382 = t381 - t380;
+    let t383 = r[2] * t379;
+    let t384 = t382 - t383;
+    let t385 = r[3] * t378;
+    let t386 = r[4] * t374;
+    let t387 = t386 - t385;
+    let t388 = r[5] * t379;
+    let t389 = t387 - t388;
+    let t390 = r[6] * t378;
+    let t391 = r[7] * t374;
+    let t392 = t391 - t390;
+    let t393 = r[8] * t379;
+    let t394 = t392 - t393;
+    let t395 = L::splat(0.8660254037844386f64) * t384;
+    let t396 = L::splat(-0.5f64) * t389;
+    let t397 = L::splat(0.5f64) * t389;
+    let t398 = t395 - t397;
+    let t399 = L::splat(0.2886751345948129f64) * t384;
+    let t400 = t396 - t399;
+    let t401 = L::splat(0.816496580927726f64) * t394;
+    let t402 = t400 - t401;
+    let t403 = lanes_atan2(t28, t27);
+    let t404 = L::splat(::core::f64::consts::PI) + t403;
+    let t405 = L::splat(8.98846567431158e307f64) * t404;
+    let t406 = L::splat(1.0f64) + t405;
+    let t407 = L::splat(::core::f64::consts::TAU) / t406;
+    let t408 = t403 + t407;
+    let t409 = lanes_atan2(t35, t36);
+    let t410 = L::splat(::core::f64::consts::PI) + t409;
+    let t411 = L::splat(8.98846567431158e307f64) * t410;
+    let t412 = L::splat(1.0f64) + t411;
+    let t413 = L::splat(::core::f64::consts::TAU) / t412;
+    let t414 = t409 + t413;
+    let t415 = lanes_atan2(t402, t398);
+    let t416 = L::splat(::core::f64::consts::PI) + t415;
+    let t417 = L::splat(8.98846567431158e307f64) * t416;
+    let t418 = L::splat(1.0f64) + t417;
+    let t419 = L::splat(::core::f64::consts::TAU) / t418;
+    let t420 = t415 + t419;
+    let t421 = t54 * t74;
+    let t422 = t54 * t75;
+    let t423 = t54 * t76;
+    let t424 = L::splat(0.7071067811865475f64) * t58;
+    let t425 = L::splat(0.5773502691896258f64) * t58;
+    let t426 = L::splat(0.408248290463863f64) * t58;
+    let t427 = t426 - t421;
+    let t428 = t422 + t424;
+    let t429 = t423 + t425;
+    let t430 = r[0] * t427;
+    let t431 = r[1] * t428;
+    let t432 = t430 - t431;
+    let t433 = r[2] * t429;
+    let t434 = t432 - t433;
+    let t435 = r[3] * t427;
+    let t436 = r[4] * t428;
+    let t437 = t435 - t436;
+    let t438 = r[5] * t429;
+    let t439 = t437 - t438;
+    let t440 = r[6] * t427;
+    let t441 = r[7] * t428;
+    let t442 = t440 - t441;
+    let t443 = r[8] * t429;
+    let t444 = t442 - t443;
+    let t445 = L::splat(0.5773502691896258f64) * t434;
+    let t446 = L::splat(0.816496580927726f64) * t444;
+    let t447 = t445 - t446;
+    let t448 = lanes_atan2(t62, t61);
+    let t449 = L::splat(::core::f64::consts::PI) + t448;
+    let t450 = L::splat(8.98846567431158e307f64) * t449;
+    let t451 = L::splat(1.0f64) + t450;
+    let t452 = L::splat(::core::f64::consts::TAU) / t451;
+    let t453 = t448 + t452;
+    let t454 = lanes_atan2(t77, t78);
+    let t455 = L::splat(::core::f64::consts::PI) + t454;
+    let t456 = L::splat(8.98846567431158e307f64) * t455;
+    let t457 = L::splat(1.0f64) + t456;
+    let t458 = L::splat(::core::f64::consts::TAU) / t457;
+    let t459 = t454 + t458;
+    let t460 = lanes_atan2(t447, t439);
+    let t461 = L::splat(::core::f64::consts::PI) + t460;
+    let t462 = L::splat(8.98846567431158e307f64) * t461;
+    let t463 = L::splat(1.0f64) + t462;
+    let t464 = L::splat(::core::f64::consts::TAU) / t463;
+    let t465 = t460 + t464;
+    let t466 = t99 * t118;
+    let t467 = t99 * t119;
+    let t468 = t99 * t120;
+    let t469 = L::splat(0.5773502691896258f64) * t103;
+    let t470 = L::splat(0.408248290463863f64) * t103;
+    let t471 = t470 - t466;
+    let t472 = L::splat(0.7071067811865475f64) * t103;
+    let t473 = t472 - t467;
+    let t474 = t468 + t469;
+    let t475 = r[0] * t471;
+    let t476 = r[1] * t473;
+    let t477 = t475 + t476;
+    let t478 = r[2] * t474;
+    let t479 = t477 - t478;
+    let t480 = r[3] * t471;
+    let t481 = r[4] * t473;
+    let t482 = t480 + t481;
+    let t483 = r[5] * t474;
+    let t484 = t482 - t483;
+    let t485 = r[6] * t471;
+    let t486 = r[7] * t473;
+    let t487 = t485 + t486;
+    let t488 = r[8] * t474;
+    let t489 = t487 - t488;
+    let t490 = L::splat(-0.8660254037844386f64) * t479;
+    let t491 = L::splat(0.5f64) * t484;
+    let t492 = t490 - t491;
+    let t493 = L::splat(0.2886751345948129f64) * t479;
+    let t494 = t491 - t493;
+    let t495 = L::splat(0.816496580927726f64) * t489;
+    let t496 = t494 - t495;
+    let t497 = lanes_atan2(t107, t106);
+    let t498 = L::splat(::core::f64::consts::PI) + t497;
+    let t499 = L::splat(8.98846567431158e307f64) * t498;
+    let t500 = L::splat(1.0f64) + t499;
+    let t501 = L::splat(::core::f64::consts::TAU) / t500;
+    let t502 = t497 + t501;
+    let t503 = lanes_atan2(t121, t122);
+    let t504 = L::splat(::core::f64::consts::PI) + t503;
+    let t505 = L::splat(8.98846567431158e307f64) * t504;
+    let t506 = L::splat(1.0f64) + t505;
+    let t507 = L::splat(::core::f64::consts::TAU) / t506;
+    let t508 = t503 + t507;
+    let t509 = lanes_atan2(t496, t492);
+    let t510 = L::splat(::core::f64::consts::PI) + t509;
+    let t511 = L::splat(8.98846567431158e307f64) * t510;
+    let t512 = L::splat(1.0f64) + t511;
+    let t513 = L::splat(::core::f64::consts::TAU) / t512;
+    let t514 = t509 + t513;
+    let t515 = t209 * t298;
+    let t516 = t212 * t295;
+    let t517 = t515 - t516;
+    let t518 = t212 * t292;
+    let t519 = t206 * t298;
+    let t520 = t518 - t519;
+    let t521 = t206 * t295;
+    let t522 = t209 * t292;
+    let t523 = t521 - t522;
+    let t524 = t125 * t517;
+    let t525 = t128 * t520;
+    let t526 = t524 + t525;
+    let t527 = t131 * t523;
+    let t528 = t526 + t527;
+    let t529 = t25 * t528;
+    let t530 = t59 * t529;
+    let t531 = t104 * t530;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = Kinematics {
+            phi10: [t408.lane(i), t453.lane(i), t502.lane(i)],
+            phi21: [t414.lane(i), t459.lane(i), t508.lane(i)],
+            phi32: [t420.lane(i), t465.lane(i), t514.lane(i)],
+            omega10: [t157.lane(i), t243.lane(i), t326.lane(i)],
+            omega21: [t163.lane(i), t249.lane(i), t332.lane(i)],
+            omega32: [t169.lane(i), t255.lane(i), t338.lane(i)],
+            epsilon10: [t185.lane(i), t271.lane(i), t354.lane(i)],
+            epsilon21: [t194.lane(i), t280.lane(i), t363.lane(i)],
+            epsilon32: [t203.lane(i), t289.lane(i), t372.lane(i)],
+            validity: Validity {
+                reach: [t23.lane(i), t57.lane(i), t102.lane(i)],
+                rho_sq: [t23.lane(i), t57.lane(i), t102.lane(i)],
+                det_z: [t35.lane(i), t77.lane(i), t121.lane(i)],
+                det_k: t531.lane(i),
+            },
+        };
+    }
+}
+
+/// [`kinematics`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`kinematics_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn kinematics_batch<L: Lanes>(
+    r: &[[f64; 9]],
+    w: &[[f64; 3]],
+    e: &[[f64; 3]],
+    out: &mut [Kinematics],
+) {
+    let n = out.len().min(r.len()).min(w.len()).min(e.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        let e: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            e[(start + i).min(last)][j]
+        }));
+        kinematics_lanes(&r, &w, &e, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`kinematics`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct KinematicsBatch;
+
+impl Batch for KinematicsBatch {
+    type States<'a> = (&'a [[f64; 9]], &'a [[f64; 3]], &'a [[f64; 3]]);
+    type Output = Kinematics;
+    const ARGS: &'static [&'static str] = &["r", "w", "e"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            2 => states.2.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (
+            clamp(states.0, start, end),
+            clamp(states.1, start, end),
+            clamp(states.2, start, end),
+        )
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        kinematics_batch::<L>(states.0, states.1, states.2, out);
+    }
+}
+
+/// The batch body of [`inverse_dynamics_complete`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn inverse_dynamics_complete_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    e: &[L; 3],
+    out: &mut [Dynamics],
+) {
+    let t0 = L::splat(-0.408248290463863f64) * r[0];
+    let t1 = L::splat(0.7071067811865475f64) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.5773502691896258f64) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.408248290463863f64) * r[1];
+    let t6 = L::splat(0.7071067811865475f64) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.5773502691896258f64) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.408248290463863f64) * r[2];
+    let t11 = L::splat(0.7071067811865475f64) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.5773502691896258f64) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.5773502691896258f64) * t4;
+    let t16 = L::splat(0.816496580927726f64) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.816496580927726f64) * t4;
+    let t19 = L::splat(0.5773502691896258f64) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f64) / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = L::splat(-0.5773502691896258f64) * t26;
+    let t29 = L::splat(0.816496580927726f64) * t26;
+    let t30 = L::splat(0.816496580927726f64) * t27;
+    let t31 = -t24;
+    let t32 = L::splat(0.816496580927726f64) * r[0];
+    let t33 = t3 + t32;
+    let t34 = L::splat(0.816496580927726f64) * r[1];
+    let t35 = t8 + t34;
+    let t36 = L::splat(0.816496580927726f64) * r[2];
+    let t37 = t13 + t36;
+    let t38 = L::splat(0.5f64) * t35;
+    let t39 = L::splat(0.2886751345948129f64) * t33;
+    let t40 = t38 - t39;
+    let t41 = L::splat(0.816496580927726f64) * t37;
+    let t42 = t40 - t41;
+    let t43 = L::splat(-0.8660254037844386f64) * t33;
+    let t44 = t43 - t38;
+    let t45 = L::splat(0.7071067811865475f64) * t35;
+    let t46 = L::splat(0.408248290463863f64) * t33;
+    let t47 = t45 - t46;
+    let t48 = L::splat(0.5773502691896258f64) * t37;
+    let t49 = t47 + t48;
+    let t50 = t42 * t42;
+    let t51 = t44 * t44;
+    let t52 = t50 + t51;
+    let t53 = L::sqrt(t52);
+    let t54 = L::splat(1.0f64) / t53;
+    let t55 = t44 * t54;
+    let t56 = t42 * t54;
+    let t57 = L::splat(0.2886751345948129f64) * t55;
+    let t58 = L::splat(-0.5f64) * t55;
+    let t59 = L::splat(0.816496580927726f64) * t55;
+    let t60 = L::splat(0.8660254037844386f64) * t56;
+    let t61 = t57 - t60;
+    let t62 = L::splat(0.5f64) * t56;
+    let t63 = t58 - t62;
+    let t64 = L::splat(0.816496580927726f64) * t56;
+    let t65 = -t53;
+    let t66 = L::splat(0.408248290463863f64) * r[0];
+    let t67 = t1 - t66;
+    let t68 = t3 + t67;
+    let t69 = L::splat(0.408248290463863f64) * r[1];
+    let t70 = t6 - t69;
+    let t71 = t8 + t70;
+    let t72 = L::splat(0.408248290463863f64) * r[2];
+    let t73 = t11 - t72;
+    let t74 = t13 + t73;
+    let t75 = L::splat(-0.2886751345948129f64) * t68;
+    let t76 = L::splat(0.5f64) * t71;
+    let t77 = t75 - t76;
+    let t78 = L::splat(0.816496580927726f64) * t74;
+    let t79 = t77 - t78;
+    let t80 = L::splat(0.8660254037844386f64) * t68;
+    let t81 = t80 - t76;
+    let t82 = L::splat(-0.408248290463863f64) * t68;
+    let t83 = L::splat(0.7071067811865475f64) * t71;
+    let t84 = t82 - t83;
+    let t85 = L::splat(0.5773502691896258f64) * t74;
+    let t86 = t84 + t85;
+    let t87 = t79 * t79;
+    let t88 = t81 * t81;
+    let t89 = t87 + t88;
+    let t90 = L::sqrt(t89);
+    let t91 = L::splat(1.0f64) / t90;
+    let t92 = t81 * t91;
+    let t93 = t79 * t91;
+    let t94 = L::splat(0.2886751345948129f64) * t92;
+    let t95 = L::splat(0.5f64) * t92;
+    let t96 = L::splat(0.816496580927726f64) * t92;
+    let t97 = L::splat(0.8660254037844386f64) * t93;
+    let t98 = t94 + t97;
+    let t99 = L::splat(0.5f64) * t93;
+    let t100 = t95 - t99;
+    let t101 = L::splat(0.816496580927726f64) * t93;
+    let t102 = -t90;
+    let t103 = t9 * t29;
+    let t104 = t14 * t27;
+    let t105 = t103 - t104;
+    let t106 = t14 * t28;
+    let t107 = t4 * t29;
+    let t108 = t106 - t107;
+    let t109 = t4 * t27;
+    let t110 = t9 * t28;
+    let t111 = t109 - t110;
+    let t112 = L::splat(-0.5773502691896258f64) * t9;
+    let t113 = L::splat(0.816496580927726f64) * t9;
+    let t114 = L::splat(0.816496580927726f64) * w[0];
+    let t115 = L::splat(0.5773502691896258f64) * w[2];
+    let t116 = t114 + t115;
+    let t117 = w[0] * t28;
+    let t118 = w[1] * t27;
+    let t119 = t117 + t118;
+    let t120 = w[2] * t29;
+    let t121 = t119 + t120;
+    let t122 = w[0] * t4;
+    let t123 = w[1] * t9;
+    let t124 = t122 + t123;
+    let t125 = w[2] * t14;
+    let t126 = t124 + t125;
+    let t127 = w[0] * w[0];
+    let t128 = w[1] * w[1];
+    let t129 = t127 + t128;
+    let t130 = w[2] * w[2];
+    let t131 = t129 + t130;
+    let t132 = w[0] * t105;
+    let t133 = w[1] * t108;
+    let t134 = t132 + t133;
+    let t135 = w[2] * t111;
+    let t136 = t134 + t135;
+    let t137 = t25 * t136;
+    let t138 = w[0] * t112;
+    let t139 = w[1] * t17;
+    let t140 = t138 + t139;
+    let t141 = w[2] * t113;
+    let t142 = t140 + t141;
+    let t143 = t25 * t142;
+    let t144 = t20 * t121;
+    let t145 = t137 * t144;
+    let t146 = t121 * t126;
+    let t147 = t146 - t145;
+    let t148 = t116 * t126;
+    let t149 = t20 * t131;
+    let t150 = t149 - t148;
+    let t151 = e[0] * t105;
+    let t152 = e[1] * t108;
+    let t153 = t151 + t152;
+    let t154 = e[2] * t111;
+    let t155 = t153 + t154;
+    let t156 = t147 + t155;
+    let t157 = t156 - t145;
+    let t158 = t25 * t157;
+    let t159 = e[0] * t112;
+    let t160 = e[1] * t17;
+    let t161 = t159 + t160;
+    let t162 = e[2] * t113;
+    let t163 = t161 + t162;
+    let t164 = t150 + t163;
+    let t165 = t143 * t144;
+    let t166 = t164 - t165;
+    let t167 = t25 * t166;
+    let t168 = t35 * t59;
+    let t169 = t37 * t63;
+    let t170 = t168 - t169;
+    let t171 = t37 * t61;
+    let t172 = t33 * t59;
+    let t173 = t171 - t172;
+    let t174 = t33 * t63;
+    let t175 = t35 * t61;
+    let t176 = t174 - t175;
+    let t177 = L::splat(0.7071067811865475f64) * t37;
+    let t178 = L::splat(0.5773502691896258f64) * t35;
+    let t179 = t177 - t178;
+    let t180 = L::splat(0.5773502691896258f64) * t33;
+    let t181 = L::splat(0.408248290463863f64) * t37;
+    let t182 = t180 + t181;
+    let t183 = L::splat(-0.408248290463863f64) * t35;
+    let t184 = L::splat(0.7071067811865475f64) * t33;
+    let t185 = t183 - t184;
+    let t186 = L::splat(-0.408248290463863f64) * w[0];
+    let t187 = L::splat(0.7071067811865475f64) * w[1];
+    let t188 = L::splat(0.408248290463863f64) * w[0];
+    let t189 = t187 - t188;
+    let t190 = t115 + t189;
+    let t191 = w[0] * t61;
+    let t192 = w[1] * t63;
+    let t193 = t191 + t192;
+    let t194 = w[2] * t59;
+    let t195 = t193 + t194;
+    let t196 = w[0] * t33;
+    let t197 = w[1] * t35;
+    let t198 = t196 + t197;
+    let t199 = w[2] * t37;
+    let t200 = t198 + t199;
+    let t201 = w[0] * t170;
+    let t202 = w[1] * t173;
+    let t203 = t201 + t202;
+    let t204 = w[2] * t176;
+    let t205 = t203 + t204;
+    let t206 = t54 * t205;
+    let t207 = w[0] * t179;
+    let t208 = w[1] * t182;
+    let t209 = t207 + t208;
+    let t210 = w[2] * t185;
+    let t211 = t209 + t210;
+    let t212 = t54 * t211;
+    let t213 = t49 * t195;
+    let t214 = t206 * t213;
+    let t215 = t195 * t200;
+    let t216 = t215 - t214;
+    let t217 = t190 * t200;
+    let t218 = t49 * t131;
+    let t219 = t218 - t217;
+    let t220 = e[0] * t170;
+    let t221 = e[1] * t173;
+    let t222 = t220 + t221;
+    let t223 = e[2] * t176;
+    let t224 = t222 + t223;
+    let t225 = t216 + t224;
+    let t226 = t225 - t214;
+    let t227 = t54 * t226;
+    let t228 = e[0] * t179;
+    let t229 = e[1] * t182;
+    let t230 = t228 + t229;
+    let t231 = e[2] * t185;
+    let t232 = t230 + t231;
+    let t233 = t219 + t232;
+    let t234 = t212 * t213;
+    let t235 = t233 - t234;
+    let t236 = t54 * t235;
+    let t237 = t71 * t96;
+    let t238 = t74 * t100;
+    let t239 = t237 - t238;
+    let t240 = t74 * t98;
+    let t241 = t68 * t96;
+    let t242 = t240 - t241;
+    let t243 = t68 * t100;
+    let t244 = t71 * t98;
+    let t245 = t243 - t244;
+    let t246 = L::splat(-0.7071067811865475f64) * t74;
+    let t247 = L::splat(0.5773502691896258f64) * t71;
+    let t248 = t246 - t247;
+    let t249 = L::splat(0.5773502691896258f64) * t68;
+    let t250 = L::splat(0.408248290463863f64) * t74;
+    let t251 = t249 + t250;
+    let t252 = L::splat(0.7071067811865475f64) * t68;
+    let t253 = L::splat(0.408248290463863f64) * t71;
+    let t254 = t252 - t253;
+    let t255 = t186 - t187;
+    let t256 = t115 + t255;
+    let t257 = w[0] * t98;
+    let t258 = w[1] * t100;
+    let t259 = t257 + t258;
+    let t260 = w[2] * t96;
+    let t261 = t259 + t260;
+    let t262 = w[0] * t68;
+    let t263 = w[1] * t71;
+    let t264 = t262 + t263;
+    let t265 = w[2] * t74;
+    let t266 = t264 + t265;
+    let t267 = w[0] * t239;
+    let t268 = w[1] * t242;
+    let t269 = t267 + t268;
+    let t270 = w[2] * t245;
+    let t271 = t269 + t270;
+    let t272 = t91 * t271;
+    let t273 = w[0] * t248;
+    let t274 = w[1] * t251;
+    let t275 = t273 + t274;
+    let t276 = w[2] * t254;
+    let t277 = t275 + t276;
+    let t278 = t91 * t277;
+    let t279 = t86 * t261;
+    let t280 = t272 * t279;
+    let t281 = t261 * t266;
+    let t282 = t281 - t280;
+    let t283 = t256 * t266;
+    let t284 = t86 * t131;
+    let t285 = t284 - t283;
+    let t286 = e[0] * t239;
+    let t287 = e[1] * t242;
+    let t288 = t286 + t287;
+    let t289 = e[2] * t245;
+    let t290 = t288 + t289;
+    let t291 = t282 + t290;
+    let t292 = t291 - t280;
+    let t293 = t91 * t292;
+    let t294 = e[0] * t248;
+    let t295 = e[1] * t251;
+    let t296 = t294 + t295;
+    let t297 = e[2] * t254;
+    let t298 = t296 + t297;
+    let t299 = t285 + t298;
+    let t300 = t278 * t279;
+    let t301 = t299 - t300;
+    let t302 = t91 * t301;
+    let t303 = t20 * t30;
+    let t304 = L::splat(0.5773502691896258f64) * t24;
+    let t305 = t303 + t304;
+    let t306 = t49 * t64;
+    let t307 = L::splat(0.5773502691896258f64) * t53;
+    let t308 = t306 + t307;
+    let t309 = t86 * t101;
+    let t310 = L::splat(0.5773502691896258f64) * t90;
+    let t311 = t309 + t310;
+    let t312 = t173 * t245;
+    let t313 = t176 * t242;
+    let t314 = t312 - t313;
+    let t315 = t176 * t239;
+    let t316 = t170 * t245;
+    let t317 = t315 - t316;
+    let t318 = t170 * t242;
+    let t319 = t173 * t239;
+    let t320 = t318 - t319;
+    let t321 = t111 * t242;
+    let t322 = t108 * t245;
+    let t323 = t321 - t322;
+    let t324 = t105 * t245;
+    let t325 = t111 * t239;
+    let t326 = t324 - t325;
+    let t327 = t108 * t239;
+    let t328 = t105 * t242;
+    let t329 = t327 - t328;
+    let t330 = t108 * t176;
+    let t331 = t111 * t173;
+    let t332 = t330 - t331;
+    let t333 = t111 * t170;
+    let t334 = t105 * t176;
+    let t335 = t333 - t334;
+    let t336 = t105 * t173;
+    let t337 = t108 * t170;
+    let t338 = t336 - t337;
+    let t339 = t105 * t314;
+    let t340 = t108 * t317;
+    let t341 = t339 + t340;
+    let t342 = t111 * t320;
+    let t343 = t341 + t342;
+    let t344 = t25 * t343;
+    let t345 = t54 * t344;
+    let t346 = t91 * t345;
+    let t347 = L::splat(0.0135f64) * t158;
+    let t348 = L::splat(0.9178590744122834f64) * t27;
+    let t349 = t347 + t348;
+    let t350 = t20 * t137;
+    let t351 = t24 * t137;
+    let t352 = t137 * t143;
+    let t353 = t20 * t158;
+    let t354 = t24 * t158;
+    let t355 = t24 * t352;
+    let t356 = t20 * t352;
+    let t357 = t353 - t355;
+    let t358 = t354 + t356;
+    let t359 = L::splat(0.5773502691896258f64) * t20;
+    let t360 = t24 * t30;
+    let t361 = t359 - t360;
+    let t362 = L::splat(0.010125f64) * t357;
+    let t363 = L::splat(0.0064457751952217614f64) * t167;
+    let t364 = t362 - t363;
+    let t365 = L::splat(0.010125f64) * t167;
+    let t366 = L::splat(0.0064457751952217614f64) * t357;
+    let t367 = t365 - t366;
+    let t368 = L::splat(0.010125f64) * t350;
+    let t369 = L::splat(0.0064457751952217614f64) * t143;
+    let t370 = t368 - t369;
+    let t371 = L::splat(-0.02025f64) * t351;
+    let t372 = L::splat(0.010125f64) * t143;
+    let t373 = L::splat(0.0064457751952217614f64) * t350;
+    let t374 = t372 - t373;
+    let t375 = t351 * t374;
+    let t376 = t143 * t371;
+    let t377 = t375 + t376;
+    let t378 = t143 * t370;
+    let t379 = t350 * t374;
+    let t380 = t378 - t379;
+    let t381 = t350 * t371;
+    let t382 = t351 * t370;
+    let t383 = t381 + t382;
+    let t384 = t364 - t377;
+    let t385 = L::splat(0.02025f64) * t358;
+    let t386 = t380 - t385;
+    let t387 = t367 + t383;
+    let t388 = L::splat(0.8431073955350064f64) * t305;
+    let t389 = L::splat(0.6883943058092126f64) * t26;
+    let t390 = L::splat(0.8431073955350064f64) * t361;
+    let t391 = t389 - t390;
+    let t392 = t384 + t388;
+    let t393 = t386 - t391;
+    let t394 = t387 - t388;
+    let t395 = t20 * t392;
+    let t396 = t24 * t393;
+    let t397 = t395 - t396;
+    let t398 = t349 + t397;
+    let t399 = t25 * t394;
+    let t400 = L::splat(0.0135f64) * t227;
+    let t401 = L::splat(0.9178590744122834f64) * t56;
+    let t402 = t400 + t401;
+    let t403 = t49 * t206;
+    let t404 = t53 * t206;
+    let t405 = t206 * t212;
+    let t406 = t49 * t227;
+    let t407 = t53 * t227;
+    let t408 = t53 * t405;
+    let t409 = t49 * t405;
+    let t410 = t406 - t408;
+    let t411 = t407 + t409;
+    let t412 = L::splat(0.5773502691896258f64) * t49;
+    let t413 = t53 * t64;
+    let t414 = t412 - t413;
+    let t415 = L::splat(0.010125f64) * t410;
+    let t416 = L::splat(0.0064457751952217614f64) * t236;
+    let t417 = t415 - t416;
+    let t418 = L::splat(0.010125f64) * t236;
+    let t419 = L::splat(0.0064457751952217614f64) * t410;
+    let t420 = t418 - t419;
+    let t421 = L::splat(0.010125f64) * t403;
+    let t422 = L::splat(0.0064457751952217614f64) * t212;
+    let t423 = t421 - t422;
+    let t424 = L::splat(-0.02025f64) * t404;
+    let t425 = L::splat(0.010125f64) * t212;
+    let t426 = L::splat(0.0064457751952217614f64) * t403;
+    let t427 = t425 - t426;
+    let t428 = t404 * t427;
+    let t429 = t212 * t424;
+    let t430 = t428 + t429;
+    let t431 = t212 * t423;
+    let t432 = t403 * t427;
+    let t433 = t431 - t432;
+    let t434 = t403 * t424;
+    let t435 = t404 * t423;
+    let t436 = t434 + t435;
+    let t437 = t417 - t430;
+    let t438 = L::splat(0.02025f64) * t411;
+    let t439 = t433 - t438;
+    let t440 = t420 + t436;
+    let t441 = L::splat(0.8431073955350064f64) * t308;
+    let t442 = L::splat(0.6883943058092126f64) * t55;
+    let t443 = L::splat(0.8431073955350064f64) * t414;
+    let t444 = t442 - t443;
+    let t445 = t437 + t441;
+    let t446 = t439 - t444;
+    let t447 = t440 - t441;
+    let t448 = t49 * t445;
+    let t449 = t53 * t446;
+    let t450 = t448 - t449;
+    let t451 = t402 + t450;
+    let t452 = t54 * t447;
+    let t453 = L::splat(0.0135f64) * t293;
+    let t454 = L::splat(0.9178590744122834f64) * t93;
+    let t455 = t453 + t454;
+    let t456 = t86 * t272;
+    let t457 = t90 * t272;
+    let t458 = t272 * t278;
+    let t459 = t86 * t293;
+    let t460 = t90 * t293;
+    let t461 = t90 * t458;
+    let t462 = t86 * t458;
+    let t463 = t459 - t461;
+    let t464 = t460 + t462;
+    let t465 = L::splat(0.5773502691896258f64) * t86;
+    let t466 = t90 * t101;
+    let t467 = t465 - t466;
+    let t468 = L::splat(0.010125f64) * t463;
+    let t469 = L::splat(0.0064457751952217614f64) * t302;
+    let t470 = t468 - t469;
+    let t471 = L::splat(0.010125f64) * t302;
+    let t472 = L::splat(0.0064457751952217614f64) * t463;
+    let t473 = t471 - t472;
+    let t474 = L::splat(0.010125f64) * t456;
+    let t475 = L::splat(0.0064457751952217614f64) * t278;
+    let t476 = t474 - t475;
+    let t477 = L::splat(-0.02025f64) * t457;
+    let t478 = L::splat(0.010125f64) * t278;
+    let t479 = L::splat(0.0064457751952217614f64) * t456;
+    let t480 = t478 - t479;
+    let t481 = t457 * t480;
+    let t482 = t278 * t477;
+    let t483 = t481 + t482;
+    let t484 = t278 * t476;
+    let t485 = t456 * t480;
+    let t486 = t484 - t485;
+    let t487 = t456 * t477;
+    let t488 = t457 * t476;
+    let t489 = t487 + t488;
+    let t490 = t470 - t483;
+    let t491 = L::splat(0.02025f64) * t464;
+    let t492 = t486 - t491;
+    let t493 = t473 + t489;
+    let t494 = L::splat(0.8431073955350064f64) * t311;
+    let t495 = L::splat(0.6883943058092126f64) * t92;
+    let t496 = L::splat(0.8431073955350064f64) * t467;
+    let t497 = t495 - t496;
+    let t498 = t490 + t494;
+    let t499 = t492 - t497;
+    let t500 = t493 - t494;
+    let t501 = t86 * t498;
+    let t502 = t90 * t499;
+    let t503 = t501 - t502;
+    let t504 = t455 + t503;
+    let t505 = t91 * t500;
+    let t506 = r[0] * w[0];
+    let t507 = r[1] * w[1];
+    let t508 = t506 + t507;
+    let t509 = r[2] * w[2];
+    let t510 = t508 + t509;
+    let t511 = r[3] * w[0];
+    let t512 = r[4] * w[1];
+    let t513 = t511 + t512;
+    let t514 = r[5] * w[2];
+    let t515 = t513 + t514;
+    let t516 = r[6] * w[0];
+    let t517 = r[7] * w[1];
+    let t518 = t516 + t517;
+    let t519 = r[8] * w[2];
+    let t520 = t518 + t519;
+    let t521 = r[0] * e[0];
+    let t522 = r[1] * e[1];
+    let t523 = t521 + t522;
+    let t524 = r[2] * e[2];
+    let t525 = t523 + t524;
+    let t526 = r[3] * e[0];
+    let t527 = r[4] * e[1];
+    let t528 = t526 + t527;
+    let t529 = r[5] * e[2];
+    let t530 = t528 + t529;
+    let t531 = r[6] * e[0];
+    let t532 = r[7] * e[1];
+    let t533 = t531 + t532;
+    let t534 = r[8] * e[2];
+    let t535 = t533 + t534;
+    let t536 = L::splat(0.0097875f64) * t525;
+    let t537 = L::splat(0.0097875f64) * t530;
+    let t538 = L::splat(0.016874999999999998f64) * t535;
+    let t539 = L::splat(0.0097875f64) * t510;
+    let t540 = L::splat(0.0097875f64) * t515;
+    let t541 = L::splat(0.016874999999999998f64) * t520;
+    let t542 = t515 * t541;
+    let t543 = t520 * t540;
+    let t544 = t542 - t543;
+    let t545 = t520 * t539;
+    let t546 = t510 * t541;
+    let t547 = t545 - t546;
+    let t548 = t510 * t540;
+    let t549 = t515 * t539;
+    let t550 = t548 - t549;
+    let t551 = t536 + t544;
+    let t552 = t537 + t547;
+    let t553 = t538 + t550;
+    let t554 = L::splat(0.44145f64) * r[5];
+    let t555 = t551 - t554;
+    let t556 = L::splat(0.44145f64) * r[2];
+    let t557 = t552 + t556;
+    let t558 = r[0] * t555;
+    let t559 = r[3] * t557;
+    let t560 = t558 + t559;
+    let t561 = r[6] * t553;
+    let t562 = t560 + t561;
+    let t563 = r[1] * t555;
+    let t564 = r[4] * t557;
+    let t565 = t563 + t564;
+    let t566 = r[7] * t553;
+    let t567 = t565 + t566;
+    let t568 = r[2] * t555;
+    let t569 = r[5] * t557;
+    let t570 = t568 + t569;
+    let t571 = r[8] * t553;
+    let t572 = t570 + t571;
+    let t573 = t112 * t399;
+    let t574 = t17 * t399;
+    let t575 = t113 * t399;
+    let t576 = t562 + t573;
+    let t577 = t567 + t574;
+    let t578 = t572 + t575;
+    let t579 = t179 * t452;
+    let t580 = t182 * t452;
+    let t581 = t185 * t452;
+    let t582 = t576 + t579;
+    let t583 = t577 + t580;
+    let t584 = t578 + t581;
+    let t585 = t248 * t505;
+    let t586 = t251 * t505;
+    let t587 = t254 * t505;
+    let t588 = t582 + t585;
+    let t589 = t583 + t586;
+    let t590 = t584 + t587;
+    let t591 = L::splat(1.0f64) / t343;
+    let t592 = t314 * t588;
+    let t593 = t317 * t589;
+    let t594 = t592 + t593;
+    let t595 = t320 * t590;
+    let t596 = t594 + t595;
+    let t597 = t24 * t596;
+    let t598 = t591 * t597;
+    let t599 = t398 + t598;
+    let t600 = t323 * t588;
+    let t601 = t326 * t589;
+    let t602 = t600 + t601;
+    let t603 = t329 * t590;
+    let t604 = t602 + t603;
+    let t605 = t53 * t604;
+    let t606 = t591 * t605;
+    let t607 = t451 + t606;
+    let t608 = t332 * t588;
+    let t609 = t335 * t589;
+    let t610 = t608 + t609;
+    let t611 = t338 * t590;
+    let t612 = t610 + t611;
+    let t613 = t90 * t612;
+    let t614 = t591 * t613;
+    let t615 = t504 + t614;
+    let t616 = t137 * t599;
+    let t617 = t206 * t607;
+    let t618 = t272 * t615;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = Dynamics {
+            tau: [t599.lane(i), t607.lane(i), t615.lane(i)],
+            power: [t616.lane(i), t617.lane(i), t618.lane(i)],
+            omega10: [t137.lane(i), t206.lane(i), t272.lane(i)],
+            validity: Validity {
+                reach: [t23.lane(i), t52.lane(i), t89.lane(i)],
+                rho_sq: [t23.lane(i), t52.lane(i), t89.lane(i)],
+                det_z: [t31.lane(i), t65.lane(i), t102.lane(i)],
+                det_k: t346.lane(i),
+            },
+        };
+    }
+}
+
+/// [`inverse_dynamics_complete`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`inverse_dynamics_complete_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn inverse_dynamics_complete_batch<L: Lanes>(
+    r: &[[f64; 9]],
+    w: &[[f64; 3]],
+    e: &[[f64; 3]],
+    out: &mut [Dynamics],
+) {
+    let n = out.len().min(r.len()).min(w.len()).min(e.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        let e: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            e[(start + i).min(last)][j]
+        }));
+        inverse_dynamics_complete_lanes(&r, &w, &e, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`inverse_dynamics_complete`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InverseDynamicsCompleteBatch;
+
+impl Batch for InverseDynamicsCompleteBatch {
+    type States<'a> = (&'a [[f64; 9]], &'a [[f64; 3]], &'a [[f64; 3]]);
+    type Output = Dynamics;
+    const ARGS: &'static [&'static str] = &["r", "w", "e"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            2 => states.2.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (
+            clamp(states.0, start, end),
+            clamp(states.1, start, end),
+            clamp(states.2, start, end),
+        )
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        inverse_dynamics_complete_batch::<L>(states.0, states.1, states.2, out);
+    }
+}
+
+/// The batch body of [`inverse_dynamics_simplified`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn inverse_dynamics_simplified_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    e: &[L; 3],
+    out: &mut [Dynamics],
+) {
+    let t0 = L::splat(-0.408248290463863f64) * r[0];
+    let t1 = L::splat(0.7071067811865475f64) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.5773502691896258f64) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.408248290463863f64) * r[1];
+    let t6 = L::splat(0.7071067811865475f64) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.5773502691896258f64) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.408248290463863f64) * r[2];
+    let t11 = L::splat(0.7071067811865475f64) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.5773502691896258f64) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.5773502691896258f64) * t4;
+    let t16 = L::splat(0.816496580927726f64) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.816496580927726f64) * t4;
+    let t19 = L::splat(0.5773502691896258f64) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f64) / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = L::splat(-0.5773502691896258f64) * t26;
+    let t29 = L::splat(0.816496580927726f64) * t26;
+    let t30 = -t24;
+    let t31 = L::splat(0.816496580927726f64) * r[0];
+    let t32 = t3 + t31;
+    let t33 = L::splat(0.816496580927726f64) * r[1];
+    let t34 = t8 + t33;
+    let t35 = L::splat(0.816496580927726f64) * r[2];
+    let t36 = t13 + t35;
+    let t37 = L::splat(0.5f64) * t34;
+    let t38 = L::splat(0.2886751345948129f64) * t32;
+    let t39 = t37 - t38;
+    let t40 = L::splat(0.816496580927726f64) * t36;
+    let t41 = t39 - t40;
+    let t42 = L::splat(-0.8660254037844386f64) * t32;
+    let t43 = t42 - t37;
+    let t44 = L::splat(0.7071067811865475f64) * t34;
+    let t45 = L::splat(0.408248290463863f64) * t32;
+    let t46 = t44 - t45;
+    let t47 = L::splat(0.5773502691896258f64) * t36;
+    let t48 = t46 + t47;
+    let t49 = t41 * t41;
+    let t50 = t43 * t43;
+    let t51 = t49 + t50;
+    let t52 = L::sqrt(t51);
+    let t53 = L::splat(1.0f64) / t52;
+    let t54 = t43 * t53;
+    let t55 = t41 * t53;
+    let t56 = L::splat(0.2886751345948129f64) * t54;
+    let t57 = L::splat(-0.5f64) * t54;
+    let t58 = L::splat(0.816496580927726f64) * t54;
+    let t59 = L::splat(0.8660254037844386f64) * t55;
+    let t60 = t56 - t59;
+    let t61 = L::splat(0.5f64) * t55;
+    let t62 = t57 - t61;
+    let t63 = -t52;
+    let t64 = L::splat(0.408248290463863f64) * r[0];
+    let t65 = t1 - t64;
+    let t66 = t3 + t65;
+    let t67 = L::splat(0.408248290463863f64) * r[1];
+    let t68 = t6 - t67;
+    let t69 = t8 + t68;
+    let t70 = L::splat(0.408248290463863f64) * r[2];
+    let t71 = t11 - t70;
+    let t72 = t13 + t71;
+    let t73 = L::splat(-0.2886751345948129f64) * t66;
+    let t74 = L::splat(0.5f64) * t69;
+    let t75 = t73 - t74;
+    let t76 = L::splat(0.816496580927726f64) * t72;
+    let t77 = t75 - t76;
+    let t78 = L::splat(0.8660254037844386f64) * t66;
+    let t79 = t78 - t74;
+    let t80 = L::splat(-0.408248290463863f64) * t66;
+    let t81 = L::splat(0.7071067811865475f64) * t69;
+    let t82 = t80 - t81;
+    let t83 = L::splat(0.5773502691896258f64) * t72;
+    let t84 = t82 + t83;
+    let t85 = t77 * t77;
+    let t86 = t79 * t79;
+    let t87 = t85 + t86;
+    let t88 = L::sqrt(t87);
+    let t89 = L::splat(1.0f64) / t88;
+    let t90 = t79 * t89;
+    let t91 = t77 * t89;
+    let t92 = L::splat(0.2886751345948129f64) * t90;
+    let t93 = L::splat(0.5f64) * t90;
+    let t94 = L::splat(0.816496580927726f64) * t90;
+    let t95 = L::splat(0.8660254037844386f64) * t91;
+    let t96 = t92 + t95;
+    let t97 = L::splat(0.5f64) * t91;
+    let t98 = t93 - t97;
+    let t99 = -t88;
+    let t100 = t9 * t29;
+    let t101 = t14 * t27;
+    let t102 = t100 - t101;
+    let t103 = t14 * t28;
+    let t104 = t4 * t29;
+    let t105 = t103 - t104;
+    let t106 = t4 * t27;
+    let t107 = t9 * t28;
+    let t108 = t106 - t107;
+    let t109 = w[0] * t28;
+    let t110 = w[1] * t27;
+    let t111 = t109 + t110;
+    let t112 = w[2] * t29;
+    let t113 = t111 + t112;
+    let t114 = w[0] * t4;
+    let t115 = w[1] * t9;
+    let t116 = t114 + t115;
+    let t117 = w[2] * t14;
+    let t118 = t116 + t117;
+    let t119 = w[0] * t102;
+    let t120 = w[1] * t105;
+    let t121 = t119 + t120;
+    let t122 = w[2] * t108;
+    let t123 = t121 + t122;
+    let t124 = t25 * t123;
+    let t125 = t20 * t113;
+    let t126 = t124 * t125;
+    let t127 = t113 * t118;
+    let t128 = t127 - t126;
+    let t129 = e[0] * t102;
+    let t130 = e[1] * t105;
+    let t131 = t129 + t130;
+    let t132 = e[2] * t108;
+    let t133 = t131 + t132;
+    let t134 = t128 + t133;
+    let t135 = t134 - t126;
+    let t136 = t25 * t135;
+    let t137 = t34 * t58;
+    let t138 = t36 * t62;
+    let t139 = t137 - t138;
+    let t140 = t36 * t60;
+    let t141 = t32 * t58;
+    let t142 = t140 - t141;
+    let t143 = t32 * t62;
+    let t144 = t34 * t60;
+    let t145 = t143 - t144;
+    let t146 = w[0] * t60;
+    let t147 = w[1] * t62;
+    let t148 = t146 + t147;
+    let t149 = w[2] * t58;
+    let t150 = t148 + t149;
+    let t151 = w[0] * t32;
+    let t152 = w[1] * t34;
+    let t153 = t151 + t152;
+    let t154 = w[2] * t36;
+    let t155 = t153 + t154;
+    let t156 = w[0] * t139;
+    let t157 = w[1] * t142;
+    let t158 = t156 + t157;
+    let t159 = w[2] * t145;
+    let t160 = t158 + t159;
+    let t161 = t53 * t160;
+    let t162 = t48 * t150;
+    let t163 = t161 * t162;
+    let t164 = t150 * t155;
+    let t165 = t164 - t163;
+    let t166 = e[0] * t139;
+    let t167 = e[1] * t142;
+    let t168 = t166 + t167;
+    let t169 = e[2] * t145;
+    let t170 = t168 + t169;
+    let t171 = t165 + t170;
+    let t172 = t171 - t163;
+    let t173 = t53 * t172;
+    let t174 = t69 * t94;
+    let t175 = t72 * t98;
+    let t176 = t174 - t175;
+    let t177 = t72 * t96;
+    let t178 = t66 * t94;
+    let t179 = t177 - t178;
+    let t180 = t66 * t98;
+    let t181 = t69 * t96;
+    let t182 = t180 - t181;
+    let t183 = w[0] * t96;
+    let t184 = w[1] * t98;
+    let t185 = t183 + t184;
+    let t186 = w[2] * t94;
+    let t187 = t185 + t186;
+    let t188 = w[0] * t66;
+    let t189 = w[1] * t69;
+    let t190 = t188 + t189;
+    let t191 = w[2] * t72;
+    let t192 = t190 + t191;
+    let t193 = w[0] * t176;
+    let t194 = w[1] * t179;
+    let t195 = t193 + t194;
+    let t196 = w[2] * t182;
+    let t197 = t195 + t196;
+    let t198 = t89 * t197;
+    let t199 = t84 * t187;
+    let t200 = t198 * t199;
+    let t201 = t187 * t192;
+    let t202 = t201 - t200;
+    let t203 = e[0] * t176;
+    let t204 = e[1] * t179;
+    let t205 = t203 + t204;
+    let t206 = e[2] * t182;
+    let t207 = t205 + t206;
+    let t208 = t202 + t207;
+    let t209 = t208 - t200;
+    let t210 = t89 * t209;
+    let t211 = t142 * t182;
+    let t212 = t145 * t179;
+    let t213 = t211 - t212;
+    let t214 = t145 * t176;
+    let t215 = t139 * t182;
+    let t216 = t214 - t215;
+    let t217 = t139 * t179;
+    let t218 = t142 * t176;
+    let t219 = t217 - t218;
+    let t220 = t108 * t179;
+    let t221 = t105 * t182;
+    let t222 = t220 - t221;
+    let t223 = t102 * t182;
+    let t224 = t108 * t176;
+    let t225 = t223 - t224;
+    let t226 = t105 * t176;
+    let t227 = t102 * t179;
+    let t228 = t226 - t227;
+    let t229 = t105 * t145;
+    let t230 = t108 * t142;
+    let t231 = t229 - t230;
+    let t232 = t108 * t139;
+    let t233 = t102 * t145;
+    let t234 = t232 - t233;
+    let t235 = t102 * t142;
+    let t236 = t105 * t139;
+    let t237 = t235 - t236;
+    let t238 = t102 * t213;
+    let t239 = t105 * t216;
+    let t240 = t238 + t239;
+    let t241 = t108 * t219;
+    let t242 = t240 + t241;
+    let t243 = t25 * t242;
+    let t244 = t53 * t243;
+    let t245 = t89 * t244;
+    let t246 = r[0] * w[0];
+    let t247 = r[1] * w[1];
+    let t248 = t246 + t247;
+    let t249 = r[2] * w[2];
+    let t250 = t248 + t249;
+    let t251 = r[3] * w[0];
+    let t252 = r[4] * w[1];
+    let t253 = t251 + t252;
+    let t254 = r[5] * w[2];
+    let t255 = t253 + t254;
+    let t256 = r[6] * w[0];
+    let t257 = r[7] * w[1];
+    let t258 = t256 + t257;
+    let t259 = r[8] * w[2];
+    let t260 = t258 + t259;
+    let t261 = r[0] * e[0];
+    let t262 = r[1] * e[1];
+    let t263 = t261 + t262;
+    let t264 = r[2] * e[2];
+    let t265 = t263 + t264;
+    let t266 = r[3] * e[0];
+    let t267 = r[4] * e[1];
+    let t268 = t266 + t267;
+    let t269 = r[5] * e[2];
+    let t270 = t268 + t269;
+    let t271 = r[6] * e[0];
+    let t272 = r[7] * e[1];
+    let t273 = t271 + t272;
+    let t274 = r[8] * e[2];
+    let t275 = t273 + t274;
+    let t276 = L::splat(1.0f64) / t242;
+    let t277 = L::splat(0.023625f64) * t136;
+    let t278 = L::splat(1.4585226978881005f64) * t27;
+    let t279 = t277 + t278;
+    let t280 = L::splat(0.023625f64) * t173;
+    let t281 = L::splat(1.4585226978881005f64) * t55;
+    let t282 = t280 + t281;
+    let t283 = L::splat(0.023625f64) * t210;
+    let t284 = L::splat(1.4585226978881005f64) * t91;
+    let t285 = t283 + t284;
+    let t286 = L::splat(0.0300375f64) * t265;
+    let t287 = L::splat(0.030037500000000005f64) * t270;
+    let t288 = L::splat(0.03712499999999999f64) * t275;
+    let t289 = L::splat(0.0300375f64) * t250;
+    let t290 = L::splat(0.030037500000000005f64) * t255;
+    let t291 = L::splat(0.03712499999999999f64) * t260;
+    let t292 = t255 * t291;
+    let t293 = t260 * t290;
+    let t294 = t292 - t293;
+    let t295 = t260 * t289;
+    let t296 = t250 * t291;
+    let t297 = t295 - t296;
+    let t298 = t250 * t290;
+    let t299 = t255 * t289;
+    let t300 = t298 - t299;
+    let t301 = t286 + t294;
+    let t302 = t287 + t297;
+    let t303 = t288 + t300;
+    let t304 = L::splat(1.5883707435019216f64) * r[5];
+    let t305 = L::splat(3.4035274598664957e-17f64) * r[8];
+    let t306 = L::splat(1.5883707435019216f64) * r[2];
+    let t307 = t305 - t306;
+    let t308 = t301 - t304;
+    let t309 = t302 - t307;
+    let t310 = L::splat(3.4035274598664957e-17f64) * r[5];
+    let t311 = t303 + t310;
+    let t312 = r[0] * t308;
+    let t313 = r[3] * t309;
+    let t314 = t312 + t313;
+    let t315 = r[6] * t311;
+    let t316 = t314 + t315;
+    let t317 = r[1] * t308;
+    let t318 = r[4] * t309;
+    let t319 = t317 + t318;
+    let t320 = r[7] * t311;
+    let t321 = t319 + t320;
+    let t322 = r[2] * t308;
+    let t323 = r[5] * t309;
+    let t324 = t322 + t323;
+    let t325 = r[8] * t311;
+    let t326 = t324 + t325;
+    let t327 = t213 * t316;
+    let t328 = t216 * t321;
+    let t329 = t327 + t328;
+    let t330 = t219 * t326;
+    let t331 = t329 + t330;
+    let t332 = t24 * t331;
+    let t333 = t276 * t332;
+    let t334 = t279 + t333;
+    let t335 = t222 * t316;
+    let t336 = t225 * t321;
+    let t337 = t335 + t336;
+    let t338 = t228 * t326;
+    let t339 = t337 + t338;
+    let t340 = t52 * t339;
+    let t341 = t276 * t340;
+    let t342 = t282 + t341;
+    let t343 = t231 * t316;
+    let t344 = t234 * t321;
+    let t345 = t343 + t344;
+    let t346 = t237 * t326;
+    let t347 = t345 + t346;
+    let t348 = t88 * t347;
+    let t349 = t276 * t348;
+    let t350 = t285 + t349;
+    let t351 = t124 * t334;
+    let t352 = t161 * t342;
+    let t353 = t198 * t350;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = Dynamics {
+            tau: [t334.lane(i), t342.lane(i), t350.lane(i)],
+            power: [t351.lane(i), t352.lane(i), t353.lane(i)],
+            omega10: [t124.lane(i), t161.lane(i), t198.lane(i)],
+            validity: Validity {
+                reach: [t23.lane(i), t51.lane(i), t87.lane(i)],
+                rho_sq: [t23.lane(i), t51.lane(i), t87.lane(i)],
+                det_z: [t30.lane(i), t63.lane(i), t99.lane(i)],
+                det_k: t245.lane(i),
+            },
+        };
+    }
+}
+
+/// [`inverse_dynamics_simplified`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`inverse_dynamics_simplified_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn inverse_dynamics_simplified_batch<L: Lanes>(
+    r: &[[f64; 9]],
+    w: &[[f64; 3]],
+    e: &[[f64; 3]],
+    out: &mut [Dynamics],
+) {
+    let n = out.len().min(r.len()).min(w.len()).min(e.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        let e: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            e[(start + i).min(last)][j]
+        }));
+        inverse_dynamics_simplified_lanes(&r, &w, &e, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`inverse_dynamics_simplified`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InverseDynamicsSimplifiedBatch;
+
+impl Batch for InverseDynamicsSimplifiedBatch {
+    type States<'a> = (&'a [[f64; 9]], &'a [[f64; 3]], &'a [[f64; 3]]);
+    type Output = Dynamics;
+    const ARGS: &'static [&'static str] = &["r", "w", "e"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            2 => states.2.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (
+            clamp(states.0, start, end),
+            clamp(states.1, start, end),
+            clamp(states.2, start, end),
+        )
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        inverse_dynamics_simplified_batch::<L>(states.0, states.1, states.2, out);
+    }
+}
+
+/// The batch body of [`jacobian`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn jacobian_lanes<L: Lanes>(r: &[L; 9], out: &mut [VelocityMap]) {
+    let t0 = L::splat(-0.408248290463863f64) * r[0];
+    let t1 = L::splat(0.7071067811865475f64) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.5773502691896258f64) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.408248290463863f64) * r[1];
+    let t6 = L::splat(0.7071067811865475f64) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.5773502691896258f64) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.408248290463863f64) * r[2];
+    let t11 = L::splat(0.7071067811865475f64) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.5773502691896258f64) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.5773502691896258f64) * t4;
+    let t16 = L::splat(0.816496580927726f64) * t14;
+    let t17 = t15 - t16;
+    let t18 = t17 * t17;
+    let t19 = t9 * t9;
+    let t20 = t18 + t19;
+    let t21 = L::sqrt(t20);
+    let t22 = L::splat(1.0f64) / t21;
+    let t23 = t9 * t22;
+    let t24 = t17 * t22;
+    let t25 = L::splat(-0.5773502691896258f64) * t23;
+    let t26 = L::splat(0.816496580927726f64) * t23;
+    let t27 = -t21;
+    let t28 = L::splat(0.816496580927726f64) * r[0];
+    let t29 = t3 + t28;
+    let t30 = L::splat(0.816496580927726f64) * r[1];
+    let t31 = t8 + t30;
+    let t32 = L::splat(0.816496580927726f64) * r[2];
+    let t33 = t13 + t32;
+    let t34 = L::splat(0.5f64) * t31;
+    let t35 = L::splat(0.2886751345948129f64) * t29;
+    let t36 = t34 - t35;
+    let t37 = L::splat(0.816496580927726f64) * t33;
+    let t38 = t36 - t37;
+    let t39 = L::splat(-0.8660254037844386f64) * t29;
+    let t40 = t39 - t34;
+    let t41 = t38 * t38;
+    let t42 = t40 * t40;
+    let t43 = t41 + t42;
+    let t44 = L::sqrt(t43);
+    let t45 = L::splat(1.0f64) / t44;
+    let t46 = t40 * t45;
+    let t47 = t38 * t45;
+    let t48 = L::splat(0.2886751345948129f64) * t46;
+    let t49 = L::splat(-0.5f64) * t46;
+    let t50 = L::splat(0.816496580927726f64) * t46;
+    let t51 = L::splat(0.8660254037844386f64) * t47;
+    let t52 = t48 - t51;
+    let t53 = L::splat(0.5f64) * t47;
+    let t54 = t49 - t53;
+    let t55 = -t44;
+    let t56 = L::splat(0.408248290463863f64) * r[0];
+    let t57 = t1 - t56;
+    let t58 = t3 + t57;
+    let t59 = L::splat(0.408248290463863f64) * r[1];
+    let t60 = t6 - t59;
+    let t61 = t8 + t60;
+    let t62 = L::splat(0.408248290463863f64) * r[2];
+    let t63 = t11 - t62;
+    let t64 = t13 + t63;
+    let t65 = L::splat(-0.2886751345948129f64) * t58;
+    let t66 = L::splat(0.5f64) * t61;
+    let t67 = t65 - t66;
+    let t68 = L::splat(0.816496580927726f64) * t64;
+    let t69 = t67 - t68;
+    let t70 = L::splat(0.8660254037844386f64) * t58;
+    let t71 = t70 - t66;
+    let t72 = t69 * t69;
+    let t73 = t71 * t71;
+    let t74 = t72 + t73;
+    let t75 = L::sqrt(t74);
+    let t76 = L::splat(1.0f64) / t75;
+    let t77 = t71 * t76;
+    let t78 = t69 * t76;
+    let t79 = L::splat(0.2886751345948129f64) * t77;
+    let t80 = L::splat(0.5f64) * t77;
+    let t81 = L::splat(0.816496580927726f64) * t77;
+    let t82 = L::splat(0.8660254037844386f64) * t78;
+    let t83 = t79 + t82;
+    let t84 = L::splat(0.5f64) * t78;
+    let t85 = t80 - t84;
+    let t86 = -t75;
+    let t87 = t9 * t26;
+    let t88 = t14 * t24;
+    let t89 = t87 - t88;
+    let t90 = t14 * t25;
+    let t91 = t4 * t26;
+    let t92 = t90 - t91;
+    let t93 = t4 * t24;
+    let t94 = t9 * t25;
+    let t95 = t93 - t94;
+    let t96 = t31 * t50;
+    let t97 = t33 * t54;
+    let t98 = t96 - t97;
+    let t99 = t33 * t52;
+    let t100 = t29 * t50;
+    let t101 = t99 - t100;
+    let t102 = t29 * t54;
+    let t103 = t31 * t52;
+    let t104 = t102 - t103;
+    let t105 = t61 * t81;
+    let t106 = t64 * t85;
+    let t107 = t105 - t106;
+    let t108 = t64 * t83;
+    let t109 = t58 * t81;
+    let t110 = t108 - t109;
+    let t111 = t58 * t85;
+    let t112 = t61 * t83;
+    let t113 = t111 - t112;
+    let t114 = t101 * t113;
+    let t115 = t104 * t110;
+    let t116 = t114 - t115;
+    let t117 = t104 * t107;
+    let t118 = t98 * t113;
+    let t119 = t117 - t118;
+    let t120 = t98 * t110;
+    let t121 = t101 * t107;
+    let t122 = t120 - t121;
+    let t123 = t95 * t110;
+    let t124 = t92 * t113;
+    let t125 = t123 - t124;
+    let t126 = t89 * t113;
+    let t127 = t95 * t107;
+    let t128 = t126 - t127;
+    let t129 = t92 * t107;
+    let t130 = t89 * t110;
+    let t131 = t129 - t130;
+    let t132 = t92 * t104;
+    let t133 = t95 * t101;
+    let t134 = t132 - t133;
+    let t135 = t95 * t98;
+    let t136 = t89 * t104;
+    let t137 = t135 - t136;
+    let t138 = t89 * t101;
+    let t139 = t92 * t98;
+    let t140 = t138 - t139;
+    let t141 = t89 * t116;
+    let t142 = t92 * t119;
+    let t143 = t141 + t142;
+    let t144 = t95 * t122;
+    let t145 = t143 + t144;
+    let t146 = t22 * t145;
+    let t147 = t45 * t146;
+    let t148 = t76 * t147;
+    let t149 = L::splat(1.0f64) / t145;
+    let t150 = t22 * t89;
+    let t151 = t22 * t92;
+    let t152 = t22 * t95;
+    let t153 = t45 * t98;
+    let t154 = t45 * t101;
+    let t155 = t45 * t104;
+    let t156 = t76 * t107;
+    let t157 = t76 * t110;
+    let t158 = t76 * t113;
+    let t159 = t21 * t149;
+    let t160 = t116 * t159;
+    let t161 = t119 * t159;
+    let t162 = t122 * t159;
+    let t163 = t44 * t149;
+    let t164 = t125 * t163;
+    let t165 = t128 * t163;
+    let t166 = t131 * t163;
+    let t167 = t75 * t149;
+    let t168 = t134 * t167;
+    let t169 = t137 * t167;
+    let t170 = t140 * t167;
+    let t171 = t89 * t89;
+    let t172 = t92 * t92;
+    let t173 = t171 + t172;
+    let t174 = t95 * t95;
+    let t175 = t173 + t174;
+    let t176 = t22 * t22;
+    let t177 = t175 * t176;
+    let t178 = t98 * t98;
+    let t179 = t101 * t101;
+    let t180 = t178 + t179;
+    let t181 = t104 * t104;
+    let t182 = t180 + t181;
+    let t183 = t45 * t45;
+    let t184 = t182 * t183;
+    let t185 = t107 * t107;
+    let t186 = t110 * t110;
+    let t187 = t185 + t186;
+    let t188 = t113 * t113;
+    let t189 = t187 + t188;
+    let t190 = t76 * t76;
+    let t191 = t189 * t190;
+    let t192 = t89 * t98;
+    let t193 = t92 * t101;
+    let t194 = t192 + t193;
+    let t195 = t95 * t104;
+    let t196 = t194 + t195;
+    let t197 = t22 * t45;
+    let t198 = t196 * t197;
+    let t199 = t89 * t107;
+    let t200 = t92 * t110;
+    let t201 = t199 + t200;
+    let t202 = t95 * t113;
+    let t203 = t201 + t202;
+    let t204 = t22 * t76;
+    let t205 = t203 * t204;
+    let t206 = t98 * t107;
+    let t207 = t101 * t110;
+    let t208 = t206 + t207;
+    let t209 = t104 * t113;
+    let t210 = t208 + t209;
+    let t211 = t45 * t76;
+    let t212 = t210 * t211;
+    let t213 = t177 + t184;
+    let t214 = t191 + t213;
+    let t215 = L::splat(0.3333333333333333f64) * t214;
+    let t216 = t177 - t215;
+    let t217 = t184 - t215;
+    let t218 = t191 - t215;
+    let t219 = t198 * t198;
+    let t220 = t205 * t205;
+    let t221 = t219 + t220;
+    let t222 = t212 * t212;
+    let t223 = t221 + t222;
+    let t224 = t216 * t216;
+    let t225 = t217 * t217;
+    let t226 = t224 + t225;
+    let t227 = t218 * t218;
+    let t228 = t226 + t227;
+    let t229 = L::splat(2.0f64) * t223;
+    let t230 = t228 + t229;
+    let t231 = L::splat(0.16666666666666666f64) * t230;
+    let t232 = t217 * t218;
+    let t233 = t232 - t222;
+    let t234 = t216 * t233;
+    let t235 = t198 * t218;
+    let t236 = t205 * t212;
+    let t237 = t235 - t236;
+    let t238 = t198 * t237;
+    let t239 = t234 - t238;
+    let t240 = t198 * t212;
+    let t241 = t205 * t217;
+    let t242 = t240 - t241;
+    let t243 = t205 * t242;
+    let t244 = t239 + t243;
+    let t245 = L::splat(0.3333333333333333f64) * t230;
+    let t246 = t219 + t224;
+    let t247 = t220 + t246;
+    let t248 = t247 - t245;
+    let t249 = t219 + t225;
+    let t250 = t222 + t249;
+    let t251 = t250 - t245;
+    let t252 = t220 + t222;
+    let t253 = t227 + t252;
+    let t254 = t253 - t245;
+    let t255 = t198 * t216;
+    let t256 = t198 * t217;
+    let t257 = t255 + t256;
+    let t258 = t236 + t257;
+    let t259 = t205 * t216;
+    let t260 = t240 + t259;
+    let t261 = t205 * t218;
+    let t262 = t260 + t261;
+    let t263 = t198 * t205;
+    let t264 = t212 * t217;
+    let t265 = t263 + t264;
+    let t266 = t212 * t218;
+    let t267 = t265 + t266;
+    let t268 = t216 * t251;
+    let t269 = t217 * t248;
+    let t270 = t268 - t269;
+    let t271 = t270 * t270;
+    let t272 = t216 * t254;
+    let t273 = t218 * t248;
+    let t274 = t272 - t273;
+    let t275 = t274 * t274;
+    let t276 = t271 + t275;
+    let t277 = t217 * t254;
+    let t278 = t218 * t251;
+    let t279 = t277 - t278;
+    let t280 = t279 * t279;
+    let t281 = t276 + t280;
+    let t282 = t216 * t258;
+    let t283 = t198 * t248;
+    let t284 = t282 - t283;
+    let t285 = t284 * t284;
+    let t286 = t216 * t262;
+    let t287 = t205 * t248;
+    let t288 = t286 - t287;
+    let t289 = t288 * t288;
+    let t290 = t285 + t289;
+    let t291 = t216 * t267;
+    let t292 = t212 * t248;
+    let t293 = t291 - t292;
+    let t294 = t293 * t293;
+    let t295 = t290 + t294;
+    let t296 = t217 * t258;
+    let t297 = t198 * t251;
+    let t298 = t296 - t297;
+    let t299 = t298 * t298;
+    let t300 = t295 + t299;
+    let t301 = t217 * t262;
+    let t302 = t205 * t251;
+    let t303 = t301 - t302;
+    let t304 = t303 * t303;
+    let t305 = t300 + t304;
+    let t306 = t217 * t267;
+    let t307 = t212 * t251;
+    let t308 = t306 - t307;
+    let t309 = t308 * t308;
+    let t310 = t305 + t309;
+    let t311 = t218 * t258;
+    let t312 = t198 * t254;
+    let t313 = t311 - t312;
+    let t314 = t313 * t313;
+    let t315 = t310 + t314;
+    let t316 = t218 * t262;
+    let t317 = t205 * t254;
+    let t318 = t316 - t317;
+    let t319 = t318 * t318;
+    let t320 = t315 + t319;
+    let t321 = t218 * t267;
+    let t322 = t212 * t254;
+    let t323 = t321 - t322;
+    let t324 = t323 * t323;
+    let t325 = t320 + t324;
+    let t326 = t198 * t262;
+    let t327 = t205 * t258;
+    let t328 = t326 - t327;
+    let t329 = t328 * t328;
+    let t330 = t198 * t267;
+    let t331 = t212 * t258;
+    let t332 = t330 - t331;
+    let t333 = t332 * t332;
+    let t334 = t329 + t333;
+    let t335 = t205 * t267;
+    let t336 = t212 * t262;
+    let t337 = t335 - t336;
+    let t338 = t337 * t337;
+    let t339 = t334 + t338;
+    let t340 = L::splat(2.0f64) * t325;
+    let t341 = t281 + t340;
+    let t342 = L::splat(4.0f64) * t339;
+    let t343 = t341 + t342;
+    let t344 = L::sqrt(t343);
+    let t345 = L::splat(3.0f64) * t244;
+    let t346 = lanes_atan2(t344, t345);
+    let t347 = L::sqrt(t231);
+    let t348 = L::splat(0.3333333333333333f64) * t346;
+    let t349 = t348 * t348;
+    let t350 = L::splat(4.110317623312165e-19f64) * t349;
+    let t351 = t350 - L::splat(1.5619206968586225e-16f64);
+    let t352 = t349 * t351;
+    let t353 = L::splat(4.779477332387385e-14f64) + t352;
+    let t354 = t349 * t353;
+    let t355 = t354 - L::splat(1.1470745597729725e-11f64);
+    let t356 = t349 * t355;
+    let t357 = L::splat(2.08767569878681e-9f64) + t356;
+    let t358 = t349 * t357;
+    let t359 = t358 - L::splat(2.755731922398589e-7f64);
+    let t360 = t349 * t359;
+    let t361 = L::splat(2.48015873015873e-5f64) + t360;
+    let t362 = t349 * t361;
+    let t363 = t362 - L::splat(0.001388888888888889f64);
+    let t364 = t349 * t363;
+    let t365 = L::splat(0.041666666666666664f64) + t364;
+    let t366 = t349 * t365;
+    let t367 = t366 - L::splat(0.5f64);
+    let t368 = t349 * t367;
+    let t369 = L::splat(1.0f64) + t368;
+    let t370 = t347 * t369;
+    let t371 = L::splat(2.0f64) * t370;
+    let t372 = t215 + t371;
+    let t373 = t116 * t116;
+    let t374 = t119 * t119;
+    let t375 = t373 + t374;
+    let t376 = t122 * t122;
+    let t377 = t375 + t376;
+    let t378 = t211 * t211;
+    let t379 = t377 * t378;
+    let t380 = t125 * t125;
+    let t381 = t128 * t128;
+    let t382 = t380 + t381;
+    let t383 = t131 * t131;
+    let t384 = t382 + t383;
+    let t385 = t204 * t204;
+    let t386 = t384 * t385;
+    let t387 = t134 * t134;
+    let t388 = t137 * t137;
+    let t389 = t387 + t388;
+    let t390 = t140 * t140;
+    let t391 = t389 + t390;
+    let t392 = t197 * t197;
+    let t393 = t391 * t392;
+    let t394 = t116 * t125;
+    let t395 = t119 * t128;
+    let t396 = t394 + t395;
+    let t397 = t122 * t131;
+    let t398 = t396 + t397;
+    let t399 = t204 * t211;
+    let t400 = t398 * t399;
+    let t401 = t116 * t134;
+    let t402 = t119 * t137;
+    let t403 = t401 + t402;
+    let t404 = t122 * t140;
+    let t405 = t403 + t404;
+    let t406 = t197 * t211;
+    let t407 = t405 * t406;
+    let t408 = t125 * t134;
+    let t409 = t128 * t137;
+    let t410 = t408 + t409;
+    let t411 = t131 * t140;
+    let t412 = t410 + t411;
+    let t413 = t197 * t204;
+    let t414 = t412 * t413;
+    let t415 = t379 + t386;
+    let t416 = t393 + t415;
+    let t417 = L::splat(0.3333333333333333f64) * t416;
+    let t418 = t379 - t417;
+    let t419 = t386 - t417;
+    let t420 = t393 - t417;
+    let t421 = t400 * t400;
+    let t422 = t407 * t407;
+    let t423 = t421 + t422;
+    let t424 = t414 * t414;
+    let t425 = t423 + t424;
+    let t426 = t418 * t418;
+    let t427 = t419 * t419;
+    let t428 = t426 + t427;
+    let t429 = t420 * t420;
+    let t430 = t428 + t429;
+    let t431 = L::splat(2.0f64) * t425;
+    let t432 = t430 + t431;
+    let t433 = L::splat(0.16666666666666666f64) * t432;
+    let t434 = t419 * t420;
+    let t435 = t434 - t424;
+    let t436 = t418 * t435;
+    let t437 = t400 * t420;
+    let t438 = t407 * t414;
+    let t439 = t437 - t438;
+    let t440 = t400 * t439;
+    let t441 = t436 - t440;
+    let t442 = t400 * t414;
+    let t443 = t407 * t419;
+    let t444 = t442 - t443;
+    let t445 = t407 * t444;
+    let t446 = t441 + t445;
+    let t447 = L::splat(0.3333333333333333f64) * t432;
+    let t448 = t421 + t426;
+    let t449 = t422 + t448;
+    let t450 = t449 - t447;
+    let t451 = t421 + t427;
+    let t452 = t424 + t451;
+    let t453 = t452 - t447;
+    let t454 = t422 + t424;
+    let t455 = t429 + t454;
+    let t456 = t455 - t447;
+    let t457 = t400 * t418;
+    let t458 = t400 * t419;
+    let t459 = t457 + t458;
+    let t460 = t438 + t459;
+    let t461 = t407 * t418;
+    let t462 = t442 + t461;
+    let t463 = t407 * t420;
+    let t464 = t462 + t463;
+    let t465 = t400 * t407;
+    let t466 = t414 * t419;
+    let t467 = t465 + t466;
+    let t468 = t414 * t420;
+    let t469 = t467 + t468;
+    let t470 = t418 * t453;
+    let t471 = t419 * t450;
+    let t472 = t470 - t471;
+    let t473 = t472 * t472;
+    let t474 = t418 * t456;
+    let t475 = t420 * t450;
+    let t476 = t474 - t475;
+    let t477 = t476 * t476;
+    let t478 = t473 + t477;
+    let t479 = t419 * t456;
+    let t480 = t420 * t453;
+    let t481 = t479 - t480;
+    let t482 = t481 * t481;
+    let t483 = t478 + t482;
+    let t484 = t418 * t460;
+    let t485 = t400 * t450;
+    let t486 = t484 - t485;
+    let t487 = t486 * t486;
+    let t488 = t418 * t464;
+    let t489 = t407 * t450;
+    let t490 = t488 - t489;
+    let t491 = t490 * t490;
+    let t492 = t487 + t491;
+    let t493 = t418 * t469;
+    let t494 = t414 * t450;
+    let t495 = t493 - t494;
+    let t496 = t495 * t495;
+    let t497 = t492 + t496;
+    let t498 = t419 * t460;
+    let t499 = t400 * t453;
+    let t500 = t498 - t499;
+    let t501 = t500 * t500;
+    let t502 = t497 + t501;
+    let t503 = t419 * t464;
+    let t504 = t407 * t453;
+    let t505 = t503 - t504;
+    let t506 = t505 * t505;
+    let t507 = t502 + t506;
+    let t508 = t419 * t469;
+    let t509 = t414 * t453;
+    let t510 = t508 - t509;
+    let t511 = t510 * t510;
+    let t512 = t507 + t511;
+    let t513 = t420 * t460;
+    let t514 = t400 * t456;
+    let t515 = t513 - t514;
+    let t516 = t515 * t515;
+    let t517 = t512 + t516;
+    let t518 = t420 * t464;
+    let t519 = t407 * t456;
+    let t520 = t518 - t519;
+    let t521 = t520 * t520;
+    let t522 = t517 + t521;
+    let t523 = t420 * t469;
+    let t524 = t414 * t456;
+    let t525 = t523 - t524;
+    let t526 = t525 * t525;
+    let t527 = t522 + t526;
+    let t528 = t400 * t464;
+    let t529 = t407 * t460;
+    let t530 = t528 - t529;
+    let t531 = t530 * t530;
+    let t532 = t400 * t469;
+    let t533 = t414 * t460;
+    let t534 = t532 - t533;
+    let t535 = t534 * t534;
+    let t536 = t531 + t535;
+    let t537 = t407 * t469;
+    let t538 = t414 * t464;
+    let t539 = t537 - t538;
+    let t540 = t539 * t539;
+    let t541 = t536 + t540;
+    let t542 = L::splat(2.0f64) * t527;
+    let t543 = t483 + t542;
+    let t544 = L::splat(4.0f64) * t541;
+    let t545 = t543 + t544;
+    let t546 = L::sqrt(t545);
+    let t547 = L::splat(3.0f64) * t446;
+    let t548 = lanes_atan2(t546, t547);
+    let t549 = L::sqrt(t433);
+    let t550 = L::splat(0.3333333333333333f64) * t548;
+    let t551 = t550 * t550;
+    let t552 = L::splat(4.110317623312165e-19f64) * t551;
+    let t553 = t552 - L::splat(1.5619206968586225e-16f64);
+    let t554 = t551 * t553;
+    let t555 = L::splat(4.779477332387385e-14f64) + t554;
+    let t556 = t551 * t555;
+    let t557 = t556 - L::splat(1.1470745597729725e-11f64);
+    let t558 = t551 * t557;
+    let t559 = L::splat(2.08767569878681e-9f64) + t558;
+    let t560 = t551 * t559;
+    let t561 = t560 - L::splat(2.755731922398589e-7f64);
+    let t562 = t551 * t561;
+    let t563 = L::splat(2.48015873015873e-5f64) + t562;
+    let t564 = t551 * t563;
+    let t565 = t564 - L::splat(0.001388888888888889f64);
+    let t566 = t551 * t565;
+    let t567 = L::splat(0.041666666666666664f64) + t566;
+    let t568 = t551 * t567;
+    let t569 = t568 - L::splat(0.5f64);
+    let t570 = t551 * t569;
+    let t571 = L::splat(1.0f64) + t570;
+    let t572 = t549 * t571;
+    let t573 = L::splat(2.0f64) * t572;
+    let t574 = t417 + t573;
+    let t575 = L::sqrt(t372);
+    let t576 = L::sqrt(t574);
+    let t577 = t576 / t575;
+    let t578 = t148 * t148;
+    let t579 = L::sqrt(t578);
+    let t580 = t579 / t576;
+    let t581 = t580 / t575;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = VelocityMap {
+            k_matrix: [
+                t150.lane(i),
+                t151.lane(i),
+                t152.lane(i),
+                t153.lane(i),
+                t154.lane(i),
+                t155.lane(i),
+                t156.lane(i),
+                t157.lane(i),
+                t158.lane(i),
+            ],
+            k_inverse: [
+                t160.lane(i),
+                t164.lane(i),
+                t168.lane(i),
+                t161.lane(i),
+                t165.lane(i),
+                t169.lane(i),
+                t162.lane(i),
+                t166.lane(i),
+                t170.lane(i),
+            ],
+            singular_values: [t575.lane(i), t577.lane(i), t580.lane(i)],
+            inverse_condition: t581.lane(i),
+            validity: Validity {
+                reach: [t20.lane(i), t43.lane(i), t74.lane(i)],
+                rho_sq: [t20.lane(i), t43.lane(i), t74.lane(i)],
+                det_z: [t27.lane(i), t55.lane(i), t86.lane(i)],
+                det_k: t148.lane(i),
+            },
+        };
+    }
+}
+
+/// [`jacobian`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`jacobian_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn jacobian_batch<L: Lanes>(r: &[[f64; 9]], out: &mut [VelocityMap]) {
+    let n = out.len().min(r.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        jacobian_lanes(&r, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`jacobian`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct JacobianBatch;
+
+impl Batch for JacobianBatch {
+    type States<'a> = (&'a [[f64; 9]],);
+    type Output = VelocityMap;
+    const ARGS: &'static [&'static str] = &["r"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (clamp(states.0, start, end),)
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        jacobian_batch::<L>(states.0, out);
+    }
+}
+
+/// The batch body of [`mass_matrix_complete`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn mass_matrix_complete_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    out: &mut [MassMatrix],
+) {
+    let t0 = L::splat(-0.408248290463863f64) * r[0];
+    let t1 = L::splat(0.7071067811865475f64) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.5773502691896258f64) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.408248290463863f64) * r[1];
+    let t6 = L::splat(0.7071067811865475f64) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.5773502691896258f64) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.408248290463863f64) * r[2];
+    let t11 = L::splat(0.7071067811865475f64) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.5773502691896258f64) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.5773502691896258f64) * t4;
+    let t16 = L::splat(0.816496580927726f64) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.816496580927726f64) * t4;
+    let t19 = L::splat(0.5773502691896258f64) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f64) / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = L::splat(-0.5773502691896258f64) * t26;
+    let t29 = L::splat(0.816496580927726f64) * t26;
+    let t30 = L::splat(0.816496580927726f64) * t27;
+    let t31 = -t24;
+    let t32 = L::splat(0.816496580927726f64) * r[0];
+    let t33 = t3 + t32;
+    let t34 = L::splat(0.816496580927726f64) * r[1];
+    let t35 = t8 + t34;
+    let t36 = L::splat(0.816496580927726f64) * r[2];
+    let t37 = t13 + t36;
+    let t38 = L::splat(0.5f64) * t35;
+    let t39 = L::splat(0.2886751345948129f64) * t33;
+    let t40 = t38 - t39;
+    let t41 = L::splat(0.816496580927726f64) * t37;
+    let t42 = t40 - t41;
+    let t43 = L::splat(-0.8660254037844386f64) * t33;
+    let t44 = t43 - t38;
+    let t45 = L::splat(0.7071067811865475f64) * t35;
+    let t46 = L::splat(0.408248290463863f64) * t33;
+    let t47 = t45 - t46;
+    let t48 = L::splat(0.5773502691896258f64) * t37;
+    let t49 = t47 + t48;
+    let t50 = t42 * t42;
+    let t51 = t44 * t44;
+    let t52 = t50 + t51;
+    let t53 = L::sqrt(t52);
+    let t54 = L::splat(1.0f64) / t53;
+    let t55 = t44 * t54;
+    let t56 = t42 * t54;
+    let t57 = L::splat(0.2886751345948129f64) * t55;
+    let t58 = L::splat(-0.5f64) * t55;
+    let t59 = L::splat(0.816496580927726f64) * t55;
+    let t60 = L::splat(0.8660254037844386f64) * t56;
+    let t61 = t57 - t60;
+    let t62 = L::splat(0.5f64) * t56;
+    let t63 = t58 - t62;
+    let t64 = L::splat(0.816496580927726f64) * t56;
+    let t65 = -t53;
+    let t66 = L::splat(0.408248290463863f64) * r[0];
+    let t67 = t1 - t66;
+    let t68 = t3 + t67;
+    let t69 = L::splat(0.408248290463863f64) * r[1];
+    let t70 = t6 - t69;
+    let t71 = t8 + t70;
+    let t72 = L::splat(0.408248290463863f64) * r[2];
+    let t73 = t11 - t72;
+    let t74 = t13 + t73;
+    let t75 = L::splat(-0.2886751345948129f64) * t68;
+    let t76 = L::splat(0.5f64) * t71;
+    let t77 = t75 - t76;
+    let t78 = L::splat(0.816496580927726f64) * t74;
+    let t79 = t77 - t78;
+    let t80 = L::splat(0.8660254037844386f64) * t68;
+    let t81 = t80 - t76;
+    let t82 = L::splat(-0.408248290463863f64) * t68;
+    let t83 = L::splat(0.7071067811865475f64) * t71;
+    let t84 = t82 - t83;
+    let t85 = L::splat(0.5773502691896258f64) * t74;
+    let t86 = t84 + t85;
+    let t87 = t79 * t79;
+    let t88 = t81 * t81;
+    let t89 = t87 + t88;
+    let t90 = L::sqrt(t89);
+    let t91 = L::splat(1.0f64) / t90;
+    let t92 = t81 * t91;
+    let t93 = t79 * t91;
+    let t94 = L::splat(0.2886751345948129f64) * t92;
+    let t95 = L::splat(0.5f64) * t92;
+    let t96 = L::splat(0.816496580927726f64) * t92;
+    let t97 = L::splat(0.8660254037844386f64) * t93;
+    let t98 = t94 + t97;
+    let t99 = L::splat(0.5f64) * t93;
+    let t100 = t95 - t99;
+    let t101 = L::splat(0.816496580927726f64) * t93;
+    let t102 = -t90;
+    let t103 = t9 * t29;
+    let t104 = t14 * t27;
+    let t105 = t103 - t104;
+    let t106 = t14 * t28;
+    let t107 = t4 * t29;
+    let t108 = t106 - t107;
+    let t109 = t4 * t27;
+    let t110 = t9 * t28;
+    let t111 = t109 - t110;
+    let t112 = L::splat(-0.5773502691896258f64) * t9;
+    let t113 = L::splat(0.816496580927726f64) * t9;
+    let t114 = L::splat(0.816496580927726f64) * w[0];
+    let t115 = L::splat(0.5773502691896258f64) * w[2];
+    let t116 = t114 + t115;
+    let t117 = w[0] * t28;
+    let t118 = w[1] * t27;
+    let t119 = t117 + t118;
+    let t120 = w[2] * t29;
+    let t121 = t119 + t120;
+    let t122 = w[0] * t4;
+    let t123 = w[1] * t9;
+    let t124 = t122 + t123;
+    let t125 = w[2] * t14;
+    let t126 = t124 + t125;
+    let t127 = w[0] * w[0];
+    let t128 = w[1] * w[1];
+    let t129 = t127 + t128;
+    let t130 = w[2] * w[2];
+    let t131 = t129 + t130;
+    let t132 = w[0] * t105;
+    let t133 = w[1] * t108;
+    let t134 = t132 + t133;
+    let t135 = w[2] * t111;
+    let t136 = t134 + t135;
+    let t137 = t25 * t136;
+    let t138 = w[0] * t112;
+    let t139 = w[1] * t17;
+    let t140 = t138 + t139;
+    let t141 = w[2] * t113;
+    let t142 = t140 + t141;
+    let t143 = t25 * t142;
+    let t144 = t20 * t121;
+    let t145 = t137 * t144;
+    let t146 = t121 * t126;
+    let t147 = t146 - t145;
+    let t148 = t116 * t126;
+    let t149 = t20 * t131;
+    let t150 = t149 - t148;
+    let t151 = t143 * t144;
+    let t152 = t35 * t59;
+    let t153 = t37 * t63;
+    let t154 = t152 - t153;
+    let t155 = t37 * t61;
+    let t156 = t33 * t59;
+    let t157 = t155 - t156;
+    let t158 = t33 * t63;
+    let t159 = t35 * t61;
+    let t160 = t158 - t159;
+    let t161 = L::splat(0.7071067811865475f64) * t37;
+    let t162 = L::splat(0.5773502691896258f64) * t35;
+    let t163 = t161 - t162;
+    let t164 = L::splat(0.5773502691896258f64) * t33;
+    let t165 = L::splat(0.408248290463863f64) * t37;
+    let t166 = t164 + t165;
+    let t167 = L::splat(-0.408248290463863f64) * t35;
+    let t168 = L::splat(0.7071067811865475f64) * t33;
+    let t169 = t167 - t168;
+    let t170 = L::splat(-0.408248290463863f64) * w[0];
+    let t171 = L::splat(0.7071067811865475f64) * w[1];
+    let t172 = L::splat(0.408248290463863f64) * w[0];
+    let t173 = t171 - t172;
+    let t174 = t115 + t173;
+    let t175 = w[0] * t61;
+    let t176 = w[1] * t63;
+    let t177 = t175 + t176;
+    let t178 = w[2] * t59;
+    let t179 = t177 + t178;
+    let t180 = w[0] * t33;
+    let t181 = w[1] * t35;
+    let t182 = t180 + t181;
+    let t183 = w[2] * t37;
+    let t184 = t182 + t183;
+    let t185 = w[0] * t154;
+    let t186 = w[1] * t157;
+    let t187 = t185 + t186;
+    let t188 = w[2] * t160;
+    let t189 = t187 + t188;
+    let t190 = t54 * t189;
+    let t191 = w[0] * t163;
+    let t192 = w[1] * t166;
+    let t193 = t191 + t192;
+    let t194 = w[2] * t169;
+    let t195 = t193 + t194;
+    let t196 = t54 * t195;
+    let t197 = t49 * t179;
+    let t198 = t190 * t197;
+    let t199 = t179 * t184;
+    let t200 = t199 - t198;
+    let t201 = t174 * t184;
+    let t202 = t49 * t131;
+    let t203 = t202 - t201;
+    let t204 = t196 * t197;
+    let t205 = t71 * t96;
+    let t206 = t74 * t100;
+    let t207 = t205 - t206;
+    let t208 = t74 * t98;
+    let t209 = t68 * t96;
+    let t210 = t208 - t209;
+    let t211 = t68 * t100;
+    let t212 = t71 * t98;
+    let t213 = t211 - t212;
+    let t214 = L::splat(-0.7071067811865475f64) * t74;
+    let t215 = L::splat(0.5773502691896258f64) * t71;
+    let t216 = t214 - t215;
+    let t217 = L::splat(0.5773502691896258f64) * t68;
+    let t218 = L::splat(0.408248290463863f64) * t74;
+    let t219 = t217 + t218;
+    let t220 = L::splat(0.7071067811865475f64) * t68;
+    let t221 = L::splat(0.408248290463863f64) * t71;
+    let t222 = t220 - t221;
+    let t223 = t170 - t171;
+    let t224 = t115 + t223;
+    let t225 = w[0] * t98;
+    let t226 = w[1] * t100;
+    let t227 = t225 + t226;
+    let t228 = w[2] * t96;
+    let t229 = t227 + t228;
+    let t230 = w[0] * t68;
+    let t231 = w[1] * t71;
+    let t232 = t230 + t231;
+    let t233 = w[2] * t74;
+    let t234 = t232 + t233;
+    let t235 = w[0] * t207;
+    let t236 = w[1] * t210;
+    let t237 = t235 + t236;
+    let t238 = w[2] * t213;
+    let t239 = t237 + t238;
+    let t240 = t91 * t239;
+    let t241 = w[0] * t216;
+    let t242 = w[1] * t219;
+    let t243 = t241 + t242;
+    let t244 = w[2] * t222;
+    let t245 = t243 + t244;
+    let t246 = t91 * t245;
+    let t247 = t86 * t229;
+    let t248 = t240 * t247;
+    let t249 = t229 * t234;
+    let t250 = t249 - t248;
+    let t251 = t224 * t234;
+    let t252 = t86 * t131;
+    let t253 = t252 - t251;
+    let t254 = t246 * t247;
+    let t255 = t20 * t30;
+    let t256 = L::splat(0.5773502691896258f64) * t24;
+    let t257 = t255 + t256;
+    let t258 = t49 * t64;
+    let t259 = L::splat(0.5773502691896258f64) * t53;
+    let t260 = t258 + t259;
+    let t261 = t86 * t101;
+    let t262 = L::splat(0.5773502691896258f64) * t90;
+    let t263 = t261 + t262;
+    let t264 = t157 * t213;
+    let t265 = t160 * t210;
+    let t266 = t264 - t265;
+    let t267 = t160 * t207;
+    let t268 = t154 * t213;
+    let t269 = t267 - t268;
+    let t270 = t154 * t210;
+    let t271 = t157 * t207;
+    let t272 = t270 - t271;
+    let t273 = t105 * t266;
+    let t274 = t108 * t269;
+    let t275 = t273 + t274;
+    let t276 = t111 * t272;
+    let t277 = t275 + t276;
+    let t278 = t25 * t277;
+    let t279 = t54 * t278;
+    let t280 = t91 * t279;
+    let t281 = L::splat(0.9178590744122834f64) * t27;
+    let t282 = t20 * t137;
+    let t283 = t24 * t137;
+    let t284 = t137 * t143;
+    let t285 = t24 * t284;
+    let t286 = t20 * t284;
+    let t287 = L::splat(0.5773502691896258f64) * t20;
+    let t288 = t24 * t30;
+    let t289 = t287 - t288;
+    let t290 = L::splat(0.010125f64) * t282;
+    let t291 = L::splat(0.0064457751952217614f64) * t143;
+    let t292 = t290 - t291;
+    let t293 = L::splat(-0.02025f64) * t283;
+    let t294 = L::splat(0.010125f64) * t143;
+    let t295 = L::splat(0.0064457751952217614f64) * t282;
+    let t296 = t294 - t295;
+    let t297 = t283 * t296;
+    let t298 = t143 * t293;
+    let t299 = t297 + t298;
+    let t300 = t143 * t292;
+    let t301 = t282 * t296;
+    let t302 = t300 - t301;
+    let t303 = t282 * t293;
+    let t304 = t283 * t292;
+    let t305 = t303 + t304;
+    let t306 = L::splat(0.8431073955350064f64) * t257;
+    let t307 = L::splat(0.6883943058092126f64) * t26;
+    let t308 = L::splat(0.8431073955350064f64) * t289;
+    let t309 = t307 - t308;
+    let t310 = L::splat(0.9178590744122834f64) * t56;
+    let t311 = t49 * t190;
+    let t312 = t53 * t190;
+    let t313 = t190 * t196;
+    let t314 = t53 * t313;
+    let t315 = t49 * t313;
+    let t316 = L::splat(0.5773502691896258f64) * t49;
+    let t317 = t53 * t64;
+    let t318 = t316 - t317;
+    let t319 = L::splat(0.010125f64) * t311;
+    let t320 = L::splat(0.0064457751952217614f64) * t196;
+    let t321 = t319 - t320;
+    let t322 = L::splat(-0.02025f64) * t312;
+    let t323 = L::splat(0.010125f64) * t196;
+    let t324 = L::splat(0.0064457751952217614f64) * t311;
+    let t325 = t323 - t324;
+    let t326 = t312 * t325;
+    let t327 = t196 * t322;
+    let t328 = t326 + t327;
+    let t329 = t196 * t321;
+    let t330 = t311 * t325;
+    let t331 = t329 - t330;
+    let t332 = t311 * t322;
+    let t333 = t312 * t321;
+    let t334 = t332 + t333;
+    let t335 = L::splat(0.8431073955350064f64) * t260;
+    let t336 = L::splat(0.6883943058092126f64) * t55;
+    let t337 = L::splat(0.8431073955350064f64) * t318;
+    let t338 = t336 - t337;
+    let t339 = L::splat(0.9178590744122834f64) * t93;
+    let t340 = t86 * t240;
+    let t341 = t90 * t240;
+    let t342 = t240 * t246;
+    let t343 = t90 * t342;
+    let t344 = t86 * t342;
+    let t345 = L::splat(0.5773502691896258f64) * t86;
+    let t346 = t90 * t101;
+    let t347 = t345 - t346;
+    let t348 = L::splat(0.010125f64) * t340;
+    let t349 = L::splat(0.0064457751952217614f64) * t246;
+    let t350 = t348 - t349;
+    let t351 = L::splat(-0.02025f64) * t341;
+    let t352 = L::splat(0.010125f64) * t246;
+    let t353 = L::splat(0.0064457751952217614f64) * t340;
+    let t354 = t352 - t353;
+    let t355 = t341 * t354;
+    let t356 = t246 * t351;
+    let t357 = t355 + t356;
+    let t358 = t246 * t350;
+    let t359 = t340 * t354;
+    let t360 = t358 - t359;
+    let t361 = t340 * t351;
+    let t362 = t341 * t350;
+    let t363 = t361 + t362;
+    let t364 = L::splat(0.8431073955350064f64) * t263;
+    let t365 = L::splat(0.6883943058092126f64) * t92;
+    let t366 = L::splat(0.8431073955350064f64) * t347;
+    let t367 = t365 - t366;
+    let t368 = r[0] * w[0];
+    let t369 = r[1] * w[1];
+    let t370 = t368 + t369;
+    let t371 = r[2] * w[2];
+    let t372 = t370 + t371;
+    let t373 = r[3] * w[0];
+    let t374 = r[4] * w[1];
+    let t375 = t373 + t374;
+    let t376 = r[5] * w[2];
+    let t377 = t375 + t376;
+    let t378 = r[6] * w[0];
+    let t379 = r[7] * w[1];
+    let t380 = t378 + t379;
+    let t381 = r[8] * w[2];
+    let t382 = t380 + t381;
+    let t383 = L::splat(0.0097875f64) * t372;
+    let t384 = L::splat(0.0097875f64) * t377;
+    let t385 = L::splat(0.016874999999999998f64) * t382;
+    let t386 = t377 * t385;
+    let t387 = t382 * t384;
+    let t388 = t386 - t387;
+    let t389 = t382 * t383;
+    let t390 = t372 * t385;
+    let t391 = t389 - t390;
+    let t392 = t372 * t384;
+    let t393 = t377 * t383;
+    let t394 = t392 - t393;
+    let t395 = L::splat(0.44145f64) * r[5];
+    let t396 = L::splat(0.44145f64) * r[2];
+    let t397 = t25 * t105;
+    let t398 = t25 * t108;
+    let t399 = t25 * t111;
+    let t400 = t54 * t154;
+    let t401 = t54 * t157;
+    let t402 = t54 * t160;
+    let t403 = t91 * t207;
+    let t404 = t91 * t210;
+    let t405 = t91 * t213;
+    let t406 = t25 * t112;
+    let t407 = t54 * t163;
+    let t408 = t91 * t216;
+    let t409 = L::splat(0.0135f64) * t397;
+    let t410 = t20 * t397;
+    let t411 = t24 * t397;
+    let t412 = L::splat(0.010125f64) * t410;
+    let t413 = L::splat(0.0064457751952217614f64) * t406;
+    let t414 = t412 - t413;
+    let t415 = L::splat(0.010125f64) * t406;
+    let t416 = L::splat(0.0064457751952217614f64) * t410;
+    let t417 = t415 - t416;
+    let t418 = L::splat(-0.02025f64) * t411;
+    let t419 = t20 * t414;
+    let t420 = t24 * t418;
+    let t421 = t419 - t420;
+    let t422 = t409 + t421;
+    let t423 = t25 * t417;
+    let t424 = L::splat(0.0135f64) * t400;
+    let t425 = t49 * t400;
+    let t426 = t53 * t400;
+    let t427 = L::splat(0.010125f64) * t425;
+    let t428 = L::splat(0.0064457751952217614f64) * t407;
+    let t429 = t427 - t428;
+    let t430 = L::splat(0.010125f64) * t407;
+    let t431 = L::splat(0.0064457751952217614f64) * t425;
+    let t432 = t430 - t431;
+    let t433 = L::splat(-0.02025f64) * t426;
+    let t434 = t49 * t429;
+    let t435 = t53 * t433;
+    let t436 = t434 - t435;
+    let t437 = t424 + t436;
+    let t438 = t54 * t432;
+    let t439 = L::splat(0.0135f64) * t403;
+    let t440 = t86 * t403;
+    let t441 = t90 * t403;
+    let t442 = L::splat(0.010125f64) * t440;
+    let t443 = L::splat(0.0064457751952217614f64) * t408;
+    let t444 = t442 - t443;
+    let t445 = L::splat(0.010125f64) * t408;
+    let t446 = L::splat(0.0064457751952217614f64) * t440;
+    let t447 = t445 - t446;
+    let t448 = L::splat(-0.02025f64) * t441;
+    let t449 = t86 * t444;
+    let t450 = t90 * t448;
+    let t451 = t449 - t450;
+    let t452 = t439 + t451;
+    let t453 = t91 * t447;
+    let t454 = L::splat(0.0097875f64) * r[0];
+    let t455 = L::splat(0.0097875f64) * r[3];
+    let t456 = L::splat(0.016874999999999998f64) * r[6];
+    let t457 = r[0] * t454;
+    let t458 = r[3] * t455;
+    let t459 = t457 + t458;
+    let t460 = r[6] * t456;
+    let t461 = t459 + t460;
+    let t462 = r[1] * t454;
+    let t463 = r[4] * t455;
+    let t464 = t462 + t463;
+    let t465 = r[7] * t456;
+    let t466 = t464 + t465;
+    let t467 = r[2] * t454;
+    let t468 = r[5] * t455;
+    let t469 = t467 + t468;
+    let t470 = r[8] * t456;
+    let t471 = t469 + t470;
+    let t472 = t112 * t423;
+    let t473 = t17 * t423;
+    let t474 = t113 * t423;
+    let t475 = t461 + t472;
+    let t476 = t466 + t473;
+    let t477 = t471 + t474;
+    let t478 = t163 * t438;
+    let t479 = t166 * t438;
+    let t480 = t169 * t438;
+    let t481 = t475 + t478;
+    let t482 = t476 + t479;
+    let t483 = t477 + t480;
+    let t484 = t216 * t453;
+    let t485 = t219 * t453;
+    let t486 = t222 * t453;
+    let t487 = t481 + t484;
+    let t488 = t482 + t485;
+    let t489 = t483 + t486;
+    let t490 = t397 * t422;
+    let t491 = t398 * t422;
+    let t492 = t399 * t422;
+    let t493 = t487 + t490;
+    let t494 = t488 + t491;
+    let t495 = t489 + t492;
+    let t496 = t400 * t437;
+    let t497 = t401 * t437;
+    let t498 = t402 * t437;
+    let t499 = t493 + t496;
+    let t500 = t494 + t497;
+    let t501 = t495 + t498;
+    let t502 = t403 * t452;
+    let t503 = t404 * t452;
+    let t504 = t405 * t452;
+    let t505 = t499 + t502;
+    let t506 = t500 + t503;
+    let t507 = t501 + t504;
+    let t508 = t54 * t166;
+    let t509 = t91 * t219;
+    let t510 = L::splat(0.0135f64) * t398;
+    let t511 = t20 * t398;
+    let t512 = t24 * t398;
+    let t513 = L::splat(0.010125f64) * t511;
+    let t514 = L::splat(0.0064457751952217614f64) * t27;
+    let t515 = t513 - t514;
+    let t516 = L::splat(0.010125f64) * t27;
+    let t517 = L::splat(0.0064457751952217614f64) * t511;
+    let t518 = t516 - t517;
+    let t519 = L::splat(-0.02025f64) * t512;
+    let t520 = t20 * t515;
+    let t521 = t24 * t519;
+    let t522 = t520 - t521;
+    let t523 = t510 + t522;
+    let t524 = t25 * t518;
+    let t525 = L::splat(0.0135f64) * t401;
+    let t526 = t49 * t401;
+    let t527 = t53 * t401;
+    let t528 = L::splat(0.010125f64) * t526;
+    let t529 = L::splat(0.0064457751952217614f64) * t508;
+    let t530 = t528 - t529;
+    let t531 = L::splat(0.010125f64) * t508;
+    let t532 = L::splat(0.0064457751952217614f64) * t526;
+    let t533 = t531 - t532;
+    let t534 = L::splat(-0.02025f64) * t527;
+    let t535 = t49 * t530;
+    let t536 = t53 * t534;
+    let t537 = t535 - t536;
+    let t538 = t525 + t537;
+    let t539 = t54 * t533;
+    let t540 = L::splat(0.0135f64) * t404;
+    let t541 = t86 * t404;
+    let t542 = t90 * t404;
+    let t543 = L::splat(0.010125f64) * t541;
+    let t544 = L::splat(0.0064457751952217614f64) * t509;
+    let t545 = t543 - t544;
+    let t546 = L::splat(0.010125f64) * t509;
+    let t547 = L::splat(0.0064457751952217614f64) * t541;
+    let t548 = t546 - t547;
+    let t549 = L::splat(-0.02025f64) * t542;
+    let t550 = t86 * t545;
+    let t551 = t90 * t549;
+    let t552 = t550 - t551;
+    let t553 = t540 + t552;
+    let t554 = t91 * t548;
+    let t555 = L::splat(0.0097875f64) * r[1];
+    let t556 = L::splat(0.0097875f64) * r[4];
+    let t557 = L::splat(0.016874999999999998f64) * r[7];
+    let t558 = r[0] * t555;
+    let t559 = r[3] * t556;
+    let t560 = t558 + t559;
+    let t561 = r[6] * t557;
+    let t562 = t560 + t561;
+    let t563 = r[1] * t555;
+    let t564 = r[4] * t556;
+    let t565 = t563 + t564;
+    let t566 = r[7] * t557;
+    let t567 = t565 + t566;
+    let t568 = r[2] * t555;
+    let t569 = r[5] * t556;
+    let t570 = t568 + t569;
+    let t571 = r[8] * t557;
+    let t572 = t570 + t571;
+    let t573 = t112 * t524;
+    let t574 = t17 * t524;
+    let t575 = t113 * t524;
+    let t576 = t562 + t573;
+    let t577 = t567 + t574;
+    let t578 = t572 + t575;
+    let t579 = t163 * t539;
+    let t580 = t166 * t539;
+    let t581 = t169 * t539;
+    let t582 = t576 + t579;
+    let t583 = t577 + t580;
+    let t584 = t578 + t581;
+    let t585 = t216 * t554;
+    let t586 = t219 * t554;
+    let t587 = t222 * t554;
+    let t588 = t582 + t585;
+    let t589 = t583 + t586;
+    let t590 = t584 + t587;
+    let t591 = t397 * t523;
+    let t592 = t398 * t523;
+    let t593 = t399 * t523;
+    let t594 = t588 + t591;
+    let t595 = t589 + t592;
+    let t596 = t590 + t593;
+    let t597 = t400 * t538;
+    let t598 = t401 * t538;
+    let t599 = t402 * t538;
+    let t600 = t594 + t597;
+    let t601 = t595 + t598;
+    let t602 = t596 + t599;
+    let t603 = t403 * t553;
+    let t604 = t404 * t553;
+    let t605 = t405 * t553;
+    let t606 = t600 + t603;
+    let t607 = t601 + t604;
+    let t608 = t602 + t605;
+    let t609 = t25 * t113;
+    let t610 = t54 * t169;
+    let t611 = t91 * t222;
+    let t612 = L::splat(0.0135f64) * t399;
+    let t613 = t20 * t399;
+    let t614 = t24 * t399;
+    let t615 = L::splat(0.010125f64) * t613;
+    let t616 = L::splat(0.0064457751952217614f64) * t609;
+    let t617 = t615 - t616;
+    let t618 = L::splat(0.010125f64) * t609;
+    let t619 = L::splat(0.0064457751952217614f64) * t613;
+    let t620 = t618 - t619;
+    let t621 = L::splat(-0.02025f64) * t614;
+    let t622 = t20 * t617;
+    let t623 = t24 * t621;
+    let t624 = t622 - t623;
+    let t625 = t612 + t624;
+    let t626 = t25 * t620;
+    let t627 = L::splat(0.0135f64) * t402;
+    let t628 = t49 * t402;
+    let t629 = t53 * t402;
+    let t630 = L::splat(0.010125f64) * t628;
+    let t631 = L::splat(0.0064457751952217614f64) * t610;
+    let t632 = t630 - t631;
+    let t633 = L::splat(0.010125f64) * t610;
+    let t634 = L::splat(0.0064457751952217614f64) * t628;
+    let t635 = t633 - t634;
+    let t636 = L::splat(-0.02025f64) * t629;
+    let t637 = t49 * t632;
+    let t638 = t53 * t636;
+    let t639 = t637 - t638;
+    let t640 = t627 + t639;
+    let t641 = t54 * t635;
+    let t642 = L::splat(0.0135f64) * t405;
+    let t643 = t86 * t405;
+    let t644 = t90 * t405;
+    let t645 = L::splat(0.010125f64) * t643;
+    let t646 = L::splat(0.0064457751952217614f64) * t611;
+    let t647 = t645 - t646;
+    let t648 = L::splat(0.010125f64) * t611;
+    let t649 = L::splat(0.0064457751952217614f64) * t643;
+    let t650 = t648 - t649;
+    let t651 = L::splat(-0.02025f64) * t644;
+    let t652 = t86 * t647;
+    let t653 = t90 * t651;
+    let t654 = t652 - t653;
+    let t655 = t642 + t654;
+    let t656 = t91 * t650;
+    let t657 = L::splat(0.0097875f64) * r[2];
+    let t658 = L::splat(0.0097875f64) * r[5];
+    let t659 = L::splat(0.016874999999999998f64) * r[8];
+    let t660 = r[0] * t657;
+    let t661 = r[3] * t658;
+    let t662 = t660 + t661;
+    let t663 = r[6] * t659;
+    let t664 = t662 + t663;
+    let t665 = r[1] * t657;
+    let t666 = r[4] * t658;
+    let t667 = t665 + t666;
+    let t668 = r[7] * t659;
+    let t669 = t667 + t668;
+    let t670 = r[2] * t657;
+    let t671 = r[5] * t658;
+    let t672 = t670 + t671;
+    let t673 = r[8] * t659;
+    let t674 = t672 + t673;
+    let t675 = t112 * t626;
+    let t676 = t17 * t626;
+    let t677 = t113 * t626;
+    let t678 = t664 + t675;
+    let t679 = t669 + t676;
+    let t680 = t674 + t677;
+    let t681 = t163 * t641;
+    let t682 = t166 * t641;
+    let t683 = t169 * t641;
+    let t684 = t678 + t681;
+    let t685 = t679 + t682;
+    let t686 = t680 + t683;
+    let t687 = t216 * t656;
+    let t688 = t219 * t656;
+    let t689 = t222 * t656;
+    let t690 = t684 + t687;
+    let t691 = t685 + t688;
+    let t692 = t686 + t689;
+    let t693 = t397 * t625;
+    let t694 = t398 * t625;
+    let t695 = t399 * t625;
+    let t696 = t690 + t693;
+    let t697 = t691 + t694;
+    let t698 = t692 + t695;
+    let t699 = t400 * t640;
+    let t700 = t401 * t640;
+    let t701 = t402 * t640;
+    let t702 = t696 + t699;
+    let t703 = t697 + t700;
+    let t704 = t698 + t701;
+    let t705 = t403 * t655;
+    let t706 = t404 * t655;
+    let t707 = t405 * t655;
+    let t708 = t702 + t705;
+    let t709 = t703 + t706;
+    let t710 = t704 + t707;
+    let t711 = t147 - t145;
+    let t712 = t25 * t711;
+    let t713 = t150 - t151;
+    let t714 = t25 * t713;
+    let t715 = t200 - t198;
+    let t716 = t54 * t715;
+    let t717 = t203 - t204;
+    let t718 = t54 * t717;
+    let t719 = t250 - t248;
+    let t720 = t91 * t719;
+    let t721 = t253 - t254;
+    let t722 = t91 * t721;
+    let t723 = L::splat(0.0135f64) * t712;
+    let t724 = t281 + t723;
+    let t725 = t20 * t712;
+    let t726 = t24 * t712;
+    let t727 = t725 - t285;
+    let t728 = t286 + t726;
+    let t729 = L::splat(0.010125f64) * t727;
+    let t730 = L::splat(0.0064457751952217614f64) * t714;
+    let t731 = t729 - t730;
+    let t732 = L::splat(0.010125f64) * t714;
+    let t733 = L::splat(0.0064457751952217614f64) * t727;
+    let t734 = t732 - t733;
+    let t735 = t731 - t299;
+    let t736 = L::splat(0.02025f64) * t728;
+    let t737 = t302 - t736;
+    let t738 = t305 + t734;
+    let t739 = t306 + t735;
+    let t740 = t737 - t309;
+    let t741 = t738 - t306;
+    let t742 = t20 * t739;
+    let t743 = t24 * t740;
+    let t744 = t742 - t743;
+    let t745 = t724 + t744;
+    let t746 = t25 * t741;
+    let t747 = L::splat(0.0135f64) * t716;
+    let t748 = t310 + t747;
+    let t749 = t49 * t716;
+    let t750 = t53 * t716;
+    let t751 = t749 - t314;
+    let t752 = t315 + t750;
+    let t753 = L::splat(0.010125f64) * t751;
+    let t754 = L::splat(0.0064457751952217614f64) * t718;
+    let t755 = t753 - t754;
+    let t756 = L::splat(0.010125f64) * t718;
+    let t757 = L::splat(0.0064457751952217614f64) * t751;
+    let t758 = t756 - t757;
+    let t759 = t755 - t328;
+    let t760 = L::splat(0.02025f64) * t752;
+    let t761 = t331 - t760;
+    let t762 = t334 + t758;
+    let t763 = t335 + t759;
+    let t764 = t761 - t338;
+    let t765 = t762 - t335;
+    let t766 = t49 * t763;
+    let t767 = t53 * t764;
+    let t768 = t766 - t767;
+    let t769 = t748 + t768;
+    let t770 = t54 * t765;
+    let t771 = L::splat(0.0135f64) * t720;
+    let t772 = t339 + t771;
+    let t773 = t86 * t720;
+    let t774 = t90 * t720;
+    let t775 = t773 - t343;
+    let t776 = t344 + t774;
+    let t777 = L::splat(0.010125f64) * t775;
+    let t778 = L::splat(0.0064457751952217614f64) * t722;
+    let t779 = t777 - t778;
+    let t780 = L::splat(0.010125f64) * t722;
+    let t781 = L::splat(0.0064457751952217614f64) * t775;
+    let t782 = t780 - t781;
+    let t783 = t779 - t357;
+    let t784 = L::splat(0.02025f64) * t776;
+    let t785 = t360 - t784;
+    let t786 = t363 + t782;
+    let t787 = t364 + t783;
+    let t788 = t785 - t367;
+    let t789 = t786 - t364;
+    let t790 = t86 * t787;
+    let t791 = t90 * t788;
+    let t792 = t790 - t791;
+    let t793 = t772 + t792;
+    let t794 = t91 * t789;
+    let t795 = t388 - t395;
+    let t796 = t391 + t396;
+    let t797 = r[0] * t795;
+    let t798 = r[3] * t796;
+    let t799 = t797 + t798;
+    let t800 = r[6] * t394;
+    let t801 = t799 + t800;
+    let t802 = r[1] * t795;
+    let t803 = r[4] * t796;
+    let t804 = t802 + t803;
+    let t805 = r[7] * t394;
+    let t806 = t804 + t805;
+    let t807 = r[2] * t795;
+    let t808 = r[5] * t796;
+    let t809 = t807 + t808;
+    let t810 = r[8] * t394;
+    let t811 = t809 + t810;
+    let t812 = t112 * t746;
+    let t813 = t17 * t746;
+    let t814 = t113 * t746;
+    let t815 = t801 + t812;
+    let t816 = t806 + t813;
+    let t817 = t811 + t814;
+    let t818 = t163 * t770;
+    let t819 = t166 * t770;
+    let t820 = t169 * t770;
+    let t821 = t815 + t818;
+    let t822 = t816 + t819;
+    let t823 = t817 + t820;
+    let t824 = t216 * t794;
+    let t825 = t219 * t794;
+    let t826 = t222 * t794;
+    let t827 = t821 + t824;
+    let t828 = t822 + t825;
+    let t829 = t823 + t826;
+    let t830 = t397 * t745;
+    let t831 = t398 * t745;
+    let t832 = t399 * t745;
+    let t833 = t827 + t830;
+    let t834 = t828 + t831;
+    let t835 = t829 + t832;
+    let t836 = t400 * t769;
+    let t837 = t401 * t769;
+    let t838 = t402 * t769;
+    let t839 = t833 + t836;
+    let t840 = t834 + t837;
+    let t841 = t835 + t838;
+    let t842 = t403 * t793;
+    let t843 = t404 * t793;
+    let t844 = t405 * t793;
+    let t845 = t839 + t842;
+    let t846 = t840 + t843;
+    let t847 = t841 + t844;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = MassMatrix {
+            m: [
+                t505.lane(i),
+                t606.lane(i),
+                t708.lane(i),
+                t506.lane(i),
+                t607.lane(i),
+                t709.lane(i),
+                t507.lane(i),
+                t608.lane(i),
+                t710.lane(i),
+            ],
+            h: [t845.lane(i), t846.lane(i), t847.lane(i)],
+            k_matrix: [
+                t397.lane(i),
+                t398.lane(i),
+                t399.lane(i),
+                t400.lane(i),
+                t401.lane(i),
+                t402.lane(i),
+                t403.lane(i),
+                t404.lane(i),
+                t405.lane(i),
+            ],
+            validity: Validity {
+                reach: [t23.lane(i), t52.lane(i), t89.lane(i)],
+                rho_sq: [t23.lane(i), t52.lane(i), t89.lane(i)],
+                det_z: [t31.lane(i), t65.lane(i), t102.lane(i)],
+                det_k: t280.lane(i),
+            },
+        };
+    }
+}
+
+/// [`mass_matrix_complete`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`mass_matrix_complete_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn mass_matrix_complete_batch<L: Lanes>(
+    r: &[[f64; 9]],
+    w: &[[f64; 3]],
+    out: &mut [MassMatrix],
+) {
+    let n = out.len().min(r.len()).min(w.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        mass_matrix_complete_lanes(&r, &w, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`mass_matrix_complete`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MassMatrixCompleteBatch;
+
+impl Batch for MassMatrixCompleteBatch {
+    type States<'a> = (&'a [[f64; 9]], &'a [[f64; 3]]);
+    type Output = MassMatrix;
+    const ARGS: &'static [&'static str] = &["r", "w"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (clamp(states.0, start, end), clamp(states.1, start, end))
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        mass_matrix_complete_batch::<L>(states.0, states.1, out);
+    }
+}
+
+/// The batch body of [`mass_matrix_simplified`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn mass_matrix_simplified_lanes<L: Lanes>(
+    r: &[L; 9],
+    w: &[L; 3],
+    out: &mut [MassMatrix],
+) {
+    let t0 = L::splat(-0.408248290463863f64) * r[0];
+    let t1 = L::splat(0.7071067811865475f64) * r[3];
+    let t2 = t0 - t1;
+    let t3 = L::splat(0.5773502691896258f64) * r[6];
+    let t4 = t2 + t3;
+    let t5 = L::splat(-0.408248290463863f64) * r[1];
+    let t6 = L::splat(0.7071067811865475f64) * r[4];
+    let t7 = t5 - t6;
+    let t8 = L::splat(0.5773502691896258f64) * r[7];
+    let t9 = t7 + t8;
+    let t10 = L::splat(-0.408248290463863f64) * r[2];
+    let t11 = L::splat(0.7071067811865475f64) * r[5];
+    let t12 = t10 - t11;
+    let t13 = L::splat(0.5773502691896258f64) * r[8];
+    let t14 = t12 + t13;
+    let t15 = L::splat(0.5773502691896258f64) * t4;
+    let t16 = L::splat(0.816496580927726f64) * t14;
+    let t17 = t15 - t16;
+    let t18 = L::splat(0.816496580927726f64) * t4;
+    let t19 = L::splat(0.5773502691896258f64) * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = L::sqrt(t23);
+    let t25 = L::splat(1.0f64) / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = L::splat(-0.5773502691896258f64) * t26;
+    let t29 = L::splat(0.816496580927726f64) * t26;
+    let t30 = -t24;
+    let t31 = L::splat(0.816496580927726f64) * r[0];
+    let t32 = t3 + t31;
+    let t33 = L::splat(0.816496580927726f64) * r[1];
+    let t34 = t8 + t33;
+    let t35 = L::splat(0.816496580927726f64) * r[2];
+    let t36 = t13 + t35;
+    let t37 = L::splat(0.5f64) * t34;
+    let t38 = L::splat(0.2886751345948129f64) * t32;
+    let t39 = t37 - t38;
+    let t40 = L::splat(0.816496580927726f64) * t36;
+    let t41 = t39 - t40;
+    let t42 = L::splat(-0.8660254037844386f64) * t32;
+    let t43 = t42 - t37;
+    let t44 = L::splat(0.7071067811865475f64) * t34;
+    let t45 = L::splat(0.408248290463863f64) * t32;
+    let t46 = t44 - t45;
+    let t47 = L::splat(0.5773502691896258f64) * t36;
+    let t48 = t46 + t47;
+    let t49 = t41 * t41;
+    let t50 = t43 * t43;
+    let t51 = t49 + t50;
+    let t52 = L::sqrt(t51);
+    let t53 = L::splat(1.0f64) / t52;
+    let t54 = t43 * t53;
+    let t55 = t41 * t53;
+    let t56 = L::splat(0.2886751345948129f64) * t54;
+    let t57 = L::splat(-0.5f64) * t54;
+    let t58 = L::splat(0.816496580927726f64) * t54;
+    let t59 = L::splat(0.8660254037844386f64) * t55;
+    let t60 = t56 - t59;
+    let t61 = L::splat(0.5f64) * t55;
+    let t62 = t57 - t61;
+    let t63 = -t52;
+    let t64 = L::splat(0.408248290463863f64) * r[0];
+    let t65 = t1 - t64;
+    let t66 = t3 + t65;
+    let t67 = L::splat(0.408248290463863f64) * r[1];
+    let t68 = t6 - t67;
+    let t69 = t8 + t68;
+    let t70 = L::splat(0.408248290463863f64) * r[2];
+    let t71 = t11 - t70;
+    let t72 = t13 + t71;
+    let t73 = L::splat(-0.2886751345948129f64) * t66;
+    let t74 = L::splat(0.5f64) * t69;
+    let t75 = t73 - t74;
+    let t76 = L::splat(0.816496580927726f64) * t72;
+    let t77 = t75 - t76;
+    let t78 = L::splat(0.8660254037844386f64) * t66;
+    let t79 = t78 - t74;
+    let t80 = L::splat(-0.408248290463863f64) * t66;
+    let t81 = L::splat(0.7071067811865475f64) * t69;
+    let t82 = t80 - t81;
+    let t83 = L::splat(0.5773502691896258f64) * t72;
+    let t84 = t82 + t83;
+    let t85 = t77 * t77;
+    let t86 = t79 * t79;
+    let t87 = t85 + t86;
+    let t88 = L::sqrt(t87);
+    let t89 = L::splat(1.0f64) / t88;
+    let t90 = t79 * t89;
+    let t91 = t77 * t89;
+    let t92 = L::splat(0.2886751345948129f64) * t90;
+    let t93 = L::splat(0.5f64) * t90;
+    let t94 = L::splat(0.816496580927726f64) * t90;
+    let t95 = L::splat(0.8660254037844386f64) * t91;
+    let t96 = t92 + t95;
+    let t97 = L::splat(0.5f64) * t91;
+    let t98 = t93 - t97;
+    let t99 = -t88;
+    let t100 = t9 * t29;
+    let t101 = t14 * t27;
+    let t102 = t100 - t101;
+    let t103 = t14 * t28;
+    let t104 = t4 * t29;
+    let t105 = t103 - t104;
+    let t106 = t4 * t27;
+    let t107 = t9 * t28;
+    let t108 = t106 - t107;
+    let t109 = w[0] * t28;
+    let t110 = w[1] * t27;
+    let t111 = t109 + t110;
+    let t112 = w[2] * t29;
+    let t113 = t111 + t112;
+    let t114 = w[0] * t4;
+    let t115 = w[1] * t9;
+    let t116 = t114 + t115;
+    let t117 = w[2] * t14;
+    let t118 = t116 + t117;
+    let t119 = w[0] * t102;
+    let t120 = w[1] * t105;
+    let t121 = t119 + t120;
+    let t122 = w[2] * t108;
+    let t123 = t121 + t122;
+    let t124 = t25 * t123;
+    let t125 = t20 * t113;
+    let t126 = t124 * t125;
+    let t127 = t113 * t118;
+    let t128 = t127 - t126;
+    let t129 = t34 * t58;
+    let t130 = t36 * t62;
+    let t131 = t129 - t130;
+    let t132 = t36 * t60;
+    let t133 = t32 * t58;
+    let t134 = t132 - t133;
+    let t135 = t32 * t62;
+    let t136 = t34 * t60;
+    let t137 = t135 - t136;
+    let t138 = w[0] * t60;
+    let t139 = w[1] * t62;
+    let t140 = t138 + t139;
+    let t141 = w[2] * t58;
+    let t142 = t140 + t141;
+    let t143 = w[0] * t32;
+    let t144 = w[1] * t34;
+    let t145 = t143 + t144;
+    let t146 = w[2] * t36;
+    let t147 = t145 + t146;
+    let t148 = w[0] * t131;
+    let t149 = w[1] * t134;
+    let t150 = t148 + t149;
+    let t151 = w[2] * t137;
+    let t152 = t150 + t151;
+    let t153 = t53 * t152;
+    let t154 = t48 * t142;
+    let t155 = t153 * t154;
+    let t156 = t142 * t147;
+    let t157 = t156 - t155;
+    let t158 = t69 * t94;
+    let t159 = t72 * t98;
+    let t160 = t158 - t159;
+    let t161 = t72 * t96;
+    let t162 = t66 * t94;
+    let t163 = t161 - t162;
+    let t164 = t66 * t98;
+    let t165 = t69 * t96;
+    let t166 = t164 - t165;
+    let t167 = w[0] * t96;
+    let t168 = w[1] * t98;
+    let t169 = t167 + t168;
+    let t170 = w[2] * t94;
+    let t171 = t169 + t170;
+    let t172 = w[0] * t66;
+    let t173 = w[1] * t69;
+    let t174 = t172 + t173;
+    let t175 = w[2] * t72;
+    let t176 = t174 + t175;
+    let t177 = w[0] * t160;
+    let t178 = w[1] * t163;
+    let t179 = t177 + t178;
+    let t180 = w[2] * t166;
+    let t181 = t179 + t180;
+    let t182 = t89 * t181;
+    let t183 = t84 * t171;
+    let t184 = t182 * t183;
+    let t185 = t171 * t176;
+    let t186 = t185 - t184;
+    let t187 = t134 * t166;
+    let t188 = t137 * t163;
+    let t189 = t187 - t188;
+    let t190 = t137 * t160;
+    let t191 = t131 * t166;
+    let t192 = t190 - t191;
+    let t193 = t131 * t163;
+    let t194 = t134 * t160;
+    let t195 = t193 - t194;
+    let t196 = t102 * t189;
+    let t197 = t105 * t192;
+    let t198 = t196 + t197;
+    let t199 = t108 * t195;
+    let t200 = t198 + t199;
+    let t201 = t25 * t200;
+    let t202 = t53 * t201;
+    let t203 = t89 * t202;
+    let t204 = r[0] * w[0];
+    let t205 = r[1] * w[1];
+    let t206 = t204 + t205;
+    let t207 = r[2] * w[2];
+    let t208 = t206 + t207;
+    let t209 = r[3] * w[0];
+    let t210 = r[4] * w[1];
+    let t211 = t209 + t210;
+    let t212 = r[5] * w[2];
+    let t213 = t211 + t212;
+    let t214 = r[6] * w[0];
+    let t215 = r[7] * w[1];
+    let t216 = t214 + t215;
+    let t217 = r[8] * w[2];
+    let t218 = t216 + t217;
+    let t219 = L::splat(1.4585226978881005f64) * t27;
+    let t220 = L::splat(1.4585226978881005f64) * t55;
+    let t221 = L::splat(1.4585226978881005f64) * t91;
+    let t222 = L::splat(0.0300375f64) * t208;
+    let t223 = L::splat(0.030037500000000005f64) * t213;
+    let t224 = L::splat(0.03712499999999999f64) * t218;
+    let t225 = t213 * t224;
+    let t226 = t218 * t223;
+    let t227 = t225 - t226;
+    let t228 = t218 * t222;
+    let t229 = t208 * t224;
+    let t230 = t228 - t229;
+    let t231 = t208 * t223;
+    let t232 = t213 * t222;
+    let t233 = t231 - t232;
+    let t234 = L::splat(1.5883707435019216f64) * r[5];
+    let t235 = L::splat(3.4035274598664957e-17f64) * r[8];
+    let t236 = L::splat(1.5883707435019216f64) * r[2];
+    let t237 = t235 - t236;
+    let t238 = L::splat(3.4035274598664957e-17f64) * r[5];
+    let t239 = t25 * t102;
+    let t240 = t25 * t105;
+    let t241 = t25 * t108;
+    let t242 = t53 * t131;
+    let t243 = t53 * t134;
+    let t244 = t53 * t137;
+    let t245 = t89 * t160;
+    let t246 = t89 * t163;
+    let t247 = t89 * t166;
+    let t248 = t128 - t126;
+    let t249 = t25 * t248;
+    let t250 = t157 - t155;
+    let t251 = t53 * t250;
+    let t252 = t186 - t184;
+    let t253 = t89 * t252;
+    let t254 = L::splat(0.023625f64) * t239;
+    let t255 = L::splat(0.023625f64) * t242;
+    let t256 = L::splat(0.023625f64) * t245;
+    let t257 = L::splat(0.0300375f64) * r[0];
+    let t258 = L::splat(0.030037500000000005f64) * r[3];
+    let t259 = L::splat(0.03712499999999999f64) * r[6];
+    let t260 = r[0] * t257;
+    let t261 = r[3] * t258;
+    let t262 = t260 + t261;
+    let t263 = r[6] * t259;
+    let t264 = t262 + t263;
+    let t265 = r[1] * t257;
+    let t266 = r[4] * t258;
+    let t267 = t265 + t266;
+    let t268 = r[7] * t259;
+    let t269 = t267 + t268;
+    let t270 = r[2] * t257;
+    let t271 = r[5] * t258;
+    let t272 = t270 + t271;
+    let t273 = r[8] * t259;
+    let t274 = t272 + t273;
+    let t275 = t239 * t254;
+    let t276 = t240 * t254;
+    let t277 = t241 * t254;
+    let t278 = t264 + t275;
+    let t279 = t269 + t276;
+    let t280 = t274 + t277;
+    let t281 = t242 * t255;
+    let t282 = t243 * t255;
+    let t283 = t244 * t255;
+    let t284 = t278 + t281;
+    let t285 = t279 + t282;
+    let t286 = t280 + t283;
+    let t287 = t245 * t256;
+    let t288 = t246 * t256;
+    let t289 = t247 * t256;
+    let t290 = t284 + t287;
+    let t291 = t285 + t288;
+    let t292 = t286 + t289;
+    let t293 = L::splat(0.023625f64) * t240;
+    let t294 = L::splat(0.023625f64) * t243;
+    let t295 = L::splat(0.023625f64) * t246;
+    let t296 = L::splat(0.0300375f64) * r[1];
+    let t297 = L::splat(0.030037500000000005f64) * r[4];
+    let t298 = L::splat(0.03712499999999999f64) * r[7];
+    let t299 = r[0] * t296;
+    let t300 = r[3] * t297;
+    let t301 = t299 + t300;
+    let t302 = r[6] * t298;
+    let t303 = t301 + t302;
+    let t304 = r[1] * t296;
+    let t305 = r[4] * t297;
+    let t306 = t304 + t305;
+    let t307 = r[7] * t298;
+    let t308 = t306 + t307;
+    let t309 = r[2] * t296;
+    let t310 = r[5] * t297;
+    let t311 = t309 + t310;
+    let t312 = r[8] * t298;
+    let t313 = t311 + t312;
+    let t314 = t239 * t293;
+    let t315 = t240 * t293;
+    let t316 = t241 * t293;
+    let t317 = t303 + t314;
+    let t318 = t308 + t315;
+    let t319 = t313 + t316;
+    let t320 = t242 * t294;
+    let t321 = t243 * t294;
+    let t322 = t244 * t294;
+    let t323 = t317 + t320;
+    let t324 = t318 + t321;
+    let t325 = t319 + t322;
+    let t326 = t245 * t295;
+    let t327 = t246 * t295;
+    let t328 = t247 * t295;
+    let t329 = t323 + t326;
+    let t330 = t324 + t327;
+    let t331 = t325 + t328;
+    let t332 = L::splat(0.023625f64) * t241;
+    let t333 = L::splat(0.023625f64) * t244;
+    let t334 = L::splat(0.023625f64) * t247;
+    let t335 = L::splat(0.0300375f64) * r[2];
+    let t336 = L::splat(0.030037500000000005f64) * r[5];
+    let t337 = L::splat(0.03712499999999999f64) * r[8];
+    let t338 = r[0] * t335;
+    let t339 = r[3] * t336;
+    let t340 = t338 + t339;
+    let t341 = r[6] * t337;
+    let t342 = t340 + t341;
+    let t343 = r[1] * t335;
+    let t344 = r[4] * t336;
+    let t345 = t343 + t344;
+    let t346 = r[7] * t337;
+    let t347 = t345 + t346;
+    let t348 = r[2] * t335;
+    let t349 = r[5] * t336;
+    let t350 = t348 + t349;
+    let t351 = r[8] * t337;
+    let t352 = t350 + t351;
+    let t353 = t239 * t332;
+    let t354 = t240 * t332;
+    let t355 = t241 * t332;
+    let t356 = t342 + t353;
+    let t357 = t347 + t354;
+    let t358 = t352 + t355;
+    let t359 = t242 * t333;
+    let t360 = t243 * t333;
+    let t361 = t244 * t333;
+    let t362 = t356 + t359;
+    let t363 = t357 + t360;
+    let t364 = t358 + t361;
+    let t365 = t245 * t334;
+    let t366 = t246 * t334;
+    let t367 = t247 * t334;
+    let t368 = t362 + t365;
+    let t369 = t363 + t366;
+    let t370 = t364 + t367;
+    let t371 = L::splat(0.023625f64) * t249;
+    let t372 = t219 + t371;
+    let t373 = L::splat(0.023625f64) * t251;
+    let t374 = t220 + t373;
+    let t375 = L::splat(0.023625f64) * t253;
+    let t376 = t221 + t375;
+    let t377 = t227 - t234;
+    let t378 = t230 - t237;
+    let t379 = t233 + t238;
+    let t380 = r[0] * t377;
+    let t381 = r[3] * t378;
+    let t382 = t380 + t381;
+    let t383 = r[6] * t379;
+    let t384 = t382 + t383;
+    let t385 = r[1] * t377;
+    let t386 = r[4] * t378;
+    let t387 = t385 + t386;
+    let t388 = r[7] * t379;
+    let t389 = t387 + t388;
+    let t390 = r[2] * t377;
+    let t391 = r[5] * t378;
+    let t392 = t390 + t391;
+    let t393 = r[8] * t379;
+    let t394 = t392 + t393;
+    let t395 = t239 * t372;
+    let t396 = t240 * t372;
+    let t397 = t241 * t372;
+    let t398 = t384 + t395;
+    let t399 = t389 + t396;
+    let t400 = t394 + t397;
+    let t401 = t242 * t374;
+    let t402 = t243 * t374;
+    let t403 = t244 * t374;
+    let t404 = t398 + t401;
+    let t405 = t399 + t402;
+    let t406 = t400 + t403;
+    let t407 = t245 * t376;
+    let t408 = t246 * t376;
+    let t409 = t247 * t376;
+    let t410 = t404 + t407;
+    let t411 = t405 + t408;
+    let t412 = t406 + t409;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = MassMatrix {
+            m: [
+                t290.lane(i),
+                t329.lane(i),
+                t368.lane(i),
+                t291.lane(i),
+                t330.lane(i),
+                t369.lane(i),
+                t292.lane(i),
+                t331.lane(i),
+                t370.lane(i),
+            ],
+            h: [t410.lane(i), t411.lane(i), t412.lane(i)],
+            k_matrix: [
+                t239.lane(i),
+                t240.lane(i),
+                t241.lane(i),
+                t242.lane(i),
+                t243.lane(i),
+                t244.lane(i),
+                t245.lane(i),
+                t246.lane(i),
+                t247.lane(i),
+            ],
+            validity: Validity {
+                reach: [t23.lane(i), t51.lane(i), t87.lane(i)],
+                rho_sq: [t23.lane(i), t51.lane(i), t87.lane(i)],
+                det_z: [t30.lane(i), t63.lane(i), t99.lane(i)],
+                det_k: t203.lane(i),
+            },
+        };
+    }
+}
+
+/// [`mass_matrix_simplified`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`mass_matrix_simplified_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn mass_matrix_simplified_batch<L: Lanes>(
+    r: &[[f64; 9]],
+    w: &[[f64; 3]],
+    out: &mut [MassMatrix],
+) {
+    let n = out.len().min(r.len()).min(w.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let r: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r[(start + i).min(last)][j]
+        }));
+        let w: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            w[(start + i).min(last)][j]
+        }));
+        mass_matrix_simplified_lanes(&r, &w, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`mass_matrix_simplified`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MassMatrixSimplifiedBatch;
+
+impl Batch for MassMatrixSimplifiedBatch {
+    type States<'a> = (&'a [[f64; 9]], &'a [[f64; 3]]);
+    type Output = MassMatrix;
+    const ARGS: &'static [&'static str] = &["r", "w"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (clamp(states.0, start, end), clamp(states.1, start, end))
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        mass_matrix_simplified_batch::<L>(states.0, states.1, out);
+    }
+}
+
+/// The batch body of [`direct_kinematics_track`]: the same operations in the same order on every lane of `L`; lane `i` is written to `out[i]` for `i < min(L::LANES, out.len())`.
+#[inline(always)]
+pub fn direct_kinematics_track_lanes<L: Lanes>(
+    phi10: &[L; 3],
+    r_guess: &[L; 9],
+    out: &mut [Tracking],
+) {
+    let t0 = r_guess[0] * r_guess[0];
+    let t1 = r_guess[1] * r_guess[1];
+    let t2 = r_guess[2] * r_guess[2];
+    let t3 = L::splat(0.125f64) * phi10[0];
+    let t4 = t3 * t3;
+    let t5 = L::splat(4.779477332387385e-14f64) * t4;
+    let t6 = t5 - L::splat(1.1470745597729725e-11f64);
+    let t7 = t4 * t6;
+    let t8 = L::splat(2.08767569878681e-9f64) + t7;
+    let t9 = t4 * t8;
+    let t10 = t9 - L::splat(2.755731922398589e-7f64);
+    let t11 = t4 * t10;
+    let t12 = L::splat(2.48015873015873e-5f64) + t11;
+    let t13 = t4 * t12;
+    let t14 = t13 - L::splat(0.001388888888888889f64);
+    let t15 = t4 * t14;
+    let t16 = L::splat(0.041666666666666664f64) + t15;
+    let t17 = t4 * t16;
+    let t18 = t17 - L::splat(0.5f64);
+    let t19 = t4 * t18;
+    let t20 = L::splat(1.0f64) + t19;
+    let t21 = L::splat(2.8114572543455206e-15f64) * t4;
+    let t22 = t21 - L::splat(7.647163731819816e-13f64);
+    let t23 = t4 * t22;
+    let t24 = L::splat(1.6059043836821613e-10f64) + t23;
+    let t25 = t4 * t24;
+    let t26 = t25 - L::splat(2.505210838544172e-8f64);
+    let t27 = t4 * t26;
+    let t28 = L::splat(2.7557319223985893e-6f64) + t27;
+    let t29 = t4 * t28;
+    let t30 = t29 - L::splat(0.0001984126984126984f64);
+    let t31 = t4 * t30;
+    let t32 = L::splat(0.008333333333333333f64) + t31;
+    let t33 = t4 * t32;
+    let t34 = t33 - L::splat(0.16666666666666666f64);
+    let t35 = t4 * t34;
+    let t36 = L::splat(1.0f64) + t35;
+    let t37 = t3 * t36;
+    let t38 = t20 - t37;
+    let t39 = t20 + t37;
+    let t40 = t38 * t39;
+    let t41 = t20 * t37;
+    let t42 = L::splat(2.0f64) * t41;
+    let t43 = t40 - t42;
+    let t44 = t40 + t42;
+    let t45 = t43 * t44;
+    let t46 = t40 * t42;
+    let t47 = L::splat(2.0f64) * t46;
+    let t48 = t45 - t47;
+    let t49 = t45 + t47;
+    let t50 = t48 * t49;
+    let t51 = t45 * t47;
+    let t52 = L::splat(2.0f64) * t51;
+    let t53 = L::splat(0.5773502691896258f64) * t50;
+    let t54 = L::splat(-0.816496580927726f64) * t50;
+    let t55 = L::splat(0.125f64) * phi10[1];
+    let t56 = t55 * t55;
+    let t57 = L::splat(4.779477332387385e-14f64) * t56;
+    let t58 = t57 - L::splat(1.1470745597729725e-11f64);
+    let t59 = t56 * t58;
+    let t60 = L::splat(2.08767569878681e-9f64) + t59;
+    let t61 = t56 * t60;
+    let t62 = t61 - L::splat(2.755731922398589e-7f64);
+    let t63 = t56 * t62;
+    let t64 = L::splat(2.48015873015873e-5f64) + t63;
+    let t65 = t56 * t64;
+    let t66 = t65 - L::splat(0.001388888888888889f64);
+    let t67 = t56 * t66;
+    let t68 = L::splat(0.041666666666666664f64) + t67;
+    let t69 = t56 * t68;
+    let t70 = t69 - L::splat(0.5f64);
+    let t71 = t56 * t70;
+    let t72 = L::splat(1.0f64) + t71;
+    let t73 = L::splat(2.8114572543455206e-15f64) * t56;
+    let t74 = t73 - L::splat(7.647163731819816e-13f64);
+    let t75 = t56 * t74;
+    let t76 = L::splat(1.6059043836821613e-10f64) + t75;
+    let t77 = t56 * t76;
+    let t78 = t77 - L::splat(2.505210838544172e-8f64);
+    let t79 = t56 * t78;
+    let t80 = L::splat(2.7557319223985893e-6f64) + t79;
+    let t81 = t56 * t80;
+    let t82 = t81 - L::splat(0.0001984126984126984f64);
+    let t83 = t56 * t82;
+    let t84 = L::splat(0.008333333333333333f64) + t83;
+    let t85 = t56 * t84;
+    let t86 = t85 - L::splat(0.16666666666666666f64);
+    let t87 = t56 * t86;
+    let t88 = L::splat(1.0f64) + t87;
+    let t89 = t55 * t88;
+    let t90 = t72 - t89;
+    let t91 = t72 + t89;
+    let t92 = t90 * t91;
+    let t93 = t72 * t89;
+    let t94 = L::splat(2.0f64) * t93;
+    let t95 = t92 - t94;
+    let t96 = t92 + t94;
+    let t97 = t95 * t96;
+    let t98 = t92 * t94;
+    let t99 = L::splat(2.0f64) * t98;
+    let t100 = t97 - t99;
+    let t101 = t97 + t99;
+    let t102 = t100 * t101;
+    let t103 = t97 * t99;
+    let t104 = L::splat(-0.2886751345948129f64) * t102;
+    let t105 = L::splat(0.5f64) * t102;
+    let t106 = L::splat(-0.816496580927726f64) * t102;
+    let t107 = L::splat(1.7320508075688772f64) * t103;
+    let t108 = t104 - t107;
+    let t109 = t105 - t103;
+    let t110 = L::splat(0.125f64) * phi10[2];
+    let t111 = t110 * t110;
+    let t112 = L::splat(4.779477332387385e-14f64) * t111;
+    let t113 = t112 - L::splat(1.1470745597729725e-11f64);
+    let t114 = t111 * t113;
+    let t115 = L::splat(2.08767569878681e-9f64) + t114;
+    let t116 = t111 * t115;
+    let t117 = t116 - L::splat(2.755731922398589e-7f64);
+    let t118 = t111 * t117;
+    let t119 = L::splat(2.48015873015873e-5f64) + t118;
+    let t120 = t111 * t119;
+    let t121 = t120 - L::splat(0.001388888888888889f64);
+    let t122 = t111 * t121;
+    let t123 = L::splat(0.041666666666666664f64) + t122;
+    let t124 = t111 * t123;
+    let t125 = t124 - L::splat(0.5f64);
+    let t126 = t111 * t125;
+    let t127 = L::splat(1.0f64) + t126;
+    let t128 = L::splat(2.8114572543455206e-15f64) * t111;
+    let t129 = t128 - L::splat(7.647163731819816e-13f64);
+    let t130 = t111 * t129;
+    let t131 = L::splat(1.6059043836821613e-10f64) + t130;
+    let t132 = t111 * t131;
+    let t133 = t132 - L::splat(2.505210838544172e-8f64);
+    let t134 = t111 * t133;
+    let t135 = L::splat(2.7557319223985893e-6f64) + t134;
+    let t136 = t111 * t135;
+    let t137 = t136 - L::splat(0.0001984126984126984f64);
+    let t138 = t111 * t137;
+    let t139 = L::splat(0.008333333333333333f64) + t138;
+    let t140 = t111 * t139;
+    let t141 = t140 - L::splat(0.16666666666666666f64);
+    let t142 = t111 * t141;
+    let t143 = L::splat(1.0f64) + t142;
+    let t144 = t110 * t143;
+    let t145 = t127 - t144;
+    let t146 = t127 + t144;
+    let t147 = t145 * t146;
+    let t148 = t127 * t144;
+    let t149 = L::splat(2.0f64) * t148;
+    let t150 = t147 - t149;
+    let t151 = t147 + t149;
+    let t152 = t150 * t151;
+    let t153 = t147 * t149;
+    let t154 = L::splat(2.0f64) * t153;
+    let t155 = t152 - t154;
+    let t156 = t152 + t154;
+    let t157 = t155 * t156;
+    let t158 = t152 * t154;
+    let t159 = L::splat(-0.5f64) * t157;
+    let t160 = L::splat(-0.816496580927726f64) * t157;
+    let t161 = L::splat(1.7320508075688772f64) * t158;
+    let t162 = L::splat(0.2886751345948129f64) * t157;
+    let t163 = t161 - t162;
+    let t164 = t159 - t158;
+    let t165 = r_guess[3] * r_guess[3];
+    let t166 = t0 + t165;
+    let t167 = r_guess[6] * r_guess[6];
+    let t168 = t166 + t167;
+    let t169 = r_guess[0] * r_guess[1];
+    let t170 = r_guess[3] * r_guess[4];
+    let t171 = t169 + t170;
+    let t172 = r_guess[6] * r_guess[7];
+    let t173 = t171 + t172;
+    let t174 = r_guess[0] * r_guess[2];
+    let t175 = r_guess[3] * r_guess[5];
+    let t176 = t174 + t175;
+    let t177 = r_guess[6] * r_guess[8];
+    let t178 = t176 + t177;
+    let t179 = r_guess[4] * r_guess[4];
+    let t180 = t1 + t179;
+    let t181 = r_guess[7] * r_guess[7];
+    let t182 = t180 + t181;
+    let t183 = r_guess[1] * r_guess[2];
+    let t184 = r_guess[4] * r_guess[5];
+    let t185 = t183 + t184;
+    let t186 = r_guess[7] * r_guess[8];
+    let t187 = t185 + t186;
+    let t188 = r_guess[5] * r_guess[5];
+    let t189 = t2 + t188;
+    let t190 = r_guess[8] * r_guess[8];
+    let t191 = t189 + t190;
+    let t192 = L::splat(0.5f64) * t168;
+    let t193 = L::splat(0.5f64) * t182;
+    let t194 = L::splat(0.5f64) * t191;
+    let t195 = L::splat(1.5f64) - t192;
+    let t196 = L::splat(-0.5f64) * t173;
+    let t197 = L::splat(-0.5f64) * t178;
+    let t198 = L::splat(1.5f64) - t193;
+    let t199 = L::splat(-0.5f64) * t187;
+    let t200 = L::splat(1.5f64) - t194;
+    let t201 = r_guess[0] * t195;
+    let t202 = r_guess[1] * t196;
+    let t203 = t201 + t202;
+    let t204 = r_guess[2] * t197;
+    let t205 = t203 + t204;
+    let t206 = r_guess[0] * t196;
+    let t207 = r_guess[1] * t198;
+    let t208 = t206 + t207;
+    let t209 = r_guess[2] * t199;
+    let t210 = t208 + t209;
+    let t211 = r_guess[0] * t197;
+    let t212 = r_guess[1] * t199;
+    let t213 = t211 + t212;
+    let t214 = r_guess[2] * t200;
+    let t215 = t213 + t214;
+    let t216 = r_guess[3] * t195;
+    let t217 = r_guess[4] * t196;
+    let t218 = t216 + t217;
+    let t219 = r_guess[5] * t197;
+    let t220 = t218 + t219;
+    let t221 = r_guess[3] * t196;
+    let t222 = r_guess[4] * t198;
+    let t223 = t221 + t222;
+    let t224 = r_guess[5] * t199;
+    let t225 = t223 + t224;
+    let t226 = r_guess[3] * t197;
+    let t227 = r_guess[4] * t199;
+    let t228 = t226 + t227;
+    let t229 = r_guess[5] * t200;
+    let t230 = t228 + t229;
+    let t231 = r_guess[6] * t195;
+    let t232 = r_guess[7] * t196;
+    let t233 = t231 + t232;
+    let t234 = r_guess[8] * t197;
+    let t235 = t233 + t234;
+    let t236 = r_guess[6] * t196;
+    let t237 = r_guess[7] * t198;
+    let t238 = t236 + t237;
+    let t239 = r_guess[8] * t199;
+    let t240 = t238 + t239;
+    let t241 = r_guess[6] * t197;
+    let t242 = r_guess[7] * t199;
+    let t243 = t241 + t242;
+    let t244 = r_guess[8] * t200;
+    let t245 = t243 + t244;
+    let t246 = L::splat(-0.408248290463863f64) * t205;
+    let t247 = L::splat(0.7071067811865475f64) * t220;
+    let t248 = t246 - t247;
+    let t249 = L::splat(0.5773502691896258f64) * t235;
+    let t250 = t248 + t249;
+    let t251 = L::splat(-0.408248290463863f64) * t210;
+    let t252 = L::splat(0.7071067811865475f64) * t225;
+    let t253 = t251 - t252;
+    let t254 = L::splat(0.5773502691896258f64) * t240;
+    let t255 = t253 + t254;
+    let t256 = L::splat(-0.408248290463863f64) * t215;
+    let t257 = L::splat(0.7071067811865475f64) * t230;
+    let t258 = t256 - t257;
+    let t259 = L::splat(0.5773502691896258f64) * t245;
+    let t260 = t258 + t259;
+    let t261 = L::splat(0.816496580927726f64) * t205;
+    let t262 = t249 + t261;
+    let t263 = L::splat(0.816496580927726f64) * t210;
+    let t264 = t254 + t263;
+    let t265 = L::splat(0.816496580927726f64) * t215;
+    let t266 = t259 + t265;
+    let t267 = L::splat(0.408248290463863f64) * t205;
+    let t268 = t247 - t267;
+    let t269 = t249 + t268;
+    let t270 = L::splat(0.408248290463863f64) * t210;
+    let t271 = t252 - t270;
+    let t272 = t254 + t271;
+    let t273 = L::splat(0.408248290463863f64) * t215;
+    let t274 = t257 - t273;
+    let t275 = t259 + t274;
+    let t276 = t53 * t250;
+    let t277 = t52 * t255;
+    let t278 = t276 + t277;
+    let t279 = t54 * t260;
+    let t280 = t278 + t279;
+    let t281 = t108 * t262;
+    let t282 = t109 * t264;
+    let t283 = t281 + t282;
+    let t284 = t106 * t266;
+    let t285 = t283 + t284;
+    let t286 = t163 * t269;
+    let t287 = t164 * t272;
+    let t288 = t286 + t287;
+    let t289 = t160 * t275;
+    let t290 = t288 + t289;
+    let t291 = t54 * t255;
+    let t292 = t52 * t260;
+    let t293 = t291 - t292;
+    let t294 = t53 * t260;
+    let t295 = t54 * t250;
+    let t296 = t294 - t295;
+    let t297 = t52 * t250;
+    let t298 = t53 * t255;
+    let t299 = t297 - t298;
+    let t300 = t106 * t264;
+    let t301 = t109 * t266;
+    let t302 = t300 - t301;
+    let t303 = t108 * t266;
+    let t304 = t106 * t262;
+    let t305 = t303 - t304;
+    let t306 = t109 * t262;
+    let t307 = t108 * t264;
+    let t308 = t306 - t307;
+    let t309 = t160 * t272;
+    let t310 = t164 * t275;
+    let t311 = t309 - t310;
+    let t312 = t163 * t275;
+    let t313 = t160 * t269;
+    let t314 = t312 - t313;
+    let t315 = t164 * t269;
+    let t316 = t163 * t272;
+    let t317 = t315 - t316;
+    let t318 = t305 * t317;
+    let t319 = t308 * t314;
+    let t320 = t318 - t319;
+    let t321 = t308 * t311;
+    let t322 = t302 * t317;
+    let t323 = t321 - t322;
+    let t324 = t302 * t314;
+    let t325 = t305 * t311;
+    let t326 = t324 - t325;
+    let t327 = t299 * t314;
+    let t328 = t296 * t317;
+    let t329 = t327 - t328;
+    let t330 = t293 * t317;
+    let t331 = t299 * t311;
+    let t332 = t330 - t331;
+    let t333 = t296 * t311;
+    let t334 = t293 * t314;
+    let t335 = t333 - t334;
+    let t336 = t296 * t308;
+    let t337 = t299 * t305;
+    let t338 = t336 - t337;
+    let t339 = t299 * t302;
+    let t340 = t293 * t308;
+    let t341 = t339 - t340;
+    let t342 = t293 * t305;
+    let t343 = t296 * t302;
+    let t344 = t342 - t343;
+    let t345 = t293 * t320;
+    let t346 = t296 * t323;
+    let t347 = t345 + t346;
+    let t348 = t299 * t326;
+    let t349 = t347 + t348;
+    let t350 = t280 * t320;
+    let t351 = t280 * t323;
+    let t352 = t280 * t326;
+    let t353 = t285 * t329;
+    let t354 = t285 * t332;
+    let t355 = t285 * t335;
+    let t356 = t350 + t353;
+    let t357 = t351 + t354;
+    let t358 = t352 + t355;
+    let t359 = t290 * t338;
+    let t360 = t290 * t341;
+    let t361 = t290 * t344;
+    let t362 = t356 + t359;
+    let t363 = t357 + t360;
+    let t364 = t358 + t361;
+    let t365 = L::splat(1.0f64) / t349;
+    let t366 = t362 * t365;
+    let t367 = t363 * t365;
+    let t368 = t364 * t365;
+    let t369 = L::splat(-0.5f64) * t366;
+    let t370 = L::splat(-0.5f64) * t367;
+    let t371 = L::splat(-0.5f64) * t368;
+    let t372 = t369 * t369;
+    let t373 = t370 * t370;
+    let t374 = t371 * t371;
+    let t375 = t372 + t373;
+    let t376 = t374 + t375;
+    let t377 = L::splat(1.0f64) + t376;
+    let t378 = L::splat(2.0f64) / t377;
+    let t379 = t373 + t374;
+    let t380 = t378 * t379;
+    let t381 = L::splat(1.0f64) - t380;
+    let t382 = t369 * t370;
+    let t383 = L::splat(0.5f64) * t368;
+    let t384 = t382 - t383;
+    let t385 = t378 * t384;
+    let t386 = t369 * t371;
+    let t387 = L::splat(0.5f64) * t367;
+    let t388 = t386 + t387;
+    let t389 = t378 * t388;
+    let t390 = t382 + t383;
+    let t391 = t378 * t390;
+    let t392 = t372 + t374;
+    let t393 = t378 * t392;
+    let t394 = L::splat(1.0f64) - t393;
+    let t395 = t370 * t371;
+    let t396 = L::splat(0.5f64) * t366;
+    let t397 = t395 - t396;
+    let t398 = t378 * t397;
+    let t399 = t386 - t387;
+    let t400 = t378 * t399;
+    let t401 = t395 + t396;
+    let t402 = t378 * t401;
+    let t403 = t375 * t378;
+    let t404 = L::splat(1.0f64) - t403;
+    let t405 = t205 * t381;
+    let t406 = t210 * t391;
+    let t407 = t405 + t406;
+    let t408 = t215 * t400;
+    let t409 = t407 + t408;
+    let t410 = t205 * t385;
+    let t411 = t210 * t394;
+    let t412 = t410 + t411;
+    let t413 = t215 * t402;
+    let t414 = t412 + t413;
+    let t415 = t205 * t389;
+    let t416 = t210 * t398;
+    let t417 = t415 + t416;
+    let t418 = t215 * t404;
+    let t419 = t417 + t418;
+    let t420 = t220 * t381;
+    let t421 = t225 * t391;
+    let t422 = t420 + t421;
+    let t423 = t230 * t400;
+    let t424 = t422 + t423;
+    let t425 = t220 * t385;
+    let t426 = t225 * t394;
+    let t427 = t425 + t426;
+    let t428 = t230 * t402;
+    let t429 = t427 + t428;
+    let t430 = t220 * t389;
+    let t431 = t225 * t398;
+    let t432 = t430 + t431;
+    let t433 = t230 * t404;
+    let t434 = t432 + t433;
+    let t435 = t235 * t381;
+    let t436 = t240 * t391;
+    let t437 = t435 + t436;
+    let t438 = t245 * t400;
+    let t439 = t437 + t438;
+    let t440 = t235 * t385;
+    let t441 = t240 * t394;
+    let t442 = t440 + t441;
+    let t443 = t245 * t402;
+    let t444 = t442 + t443;
+    let t445 = t235 * t389;
+    let t446 = t240 * t398;
+    let t447 = t445 + t446;
+    let t448 = t245 * t404;
+    let t449 = t447 + t448;
+    let t450 = L::splat(-0.408248290463863f64) * t409;
+    let t451 = L::splat(0.7071067811865475f64) * t424;
+    let t452 = t450 - t451;
+    let t453 = L::splat(0.5773502691896258f64) * t439;
+    let t454 = t452 + t453;
+    let t455 = L::splat(-0.408248290463863f64) * t414;
+    let t456 = L::splat(0.7071067811865475f64) * t429;
+    let t457 = t455 - t456;
+    let t458 = L::splat(0.5773502691896258f64) * t444;
+    let t459 = t457 + t458;
+    let t460 = L::splat(-0.408248290463863f64) * t419;
+    let t461 = L::splat(0.7071067811865475f64) * t434;
+    let t462 = t460 - t461;
+    let t463 = L::splat(0.5773502691896258f64) * t449;
+    let t464 = t462 + t463;
+    let t465 = L::splat(0.816496580927726f64) * t409;
+    let t466 = t453 + t465;
+    let t467 = L::splat(0.816496580927726f64) * t414;
+    let t468 = t458 + t467;
+    let t469 = L::splat(0.816496580927726f64) * t419;
+    let t470 = t463 + t469;
+    let t471 = L::splat(0.408248290463863f64) * t409;
+    let t472 = t451 - t471;
+    let t473 = t453 + t472;
+    let t474 = L::splat(0.408248290463863f64) * t414;
+    let t475 = t456 - t474;
+    let t476 = t458 + t475;
+    let t477 = L::splat(0.408248290463863f64) * t419;
+    let t478 = t461 - t477;
+    let t479 = t463 + t478;
+    let t480 = t53 * t454;
+    let t481 = t52 * t459;
+    let t482 = t480 + t481;
+    let t483 = t54 * t464;
+    let t484 = t482 + t483;
+    let t485 = t108 * t466;
+    let t486 = t109 * t468;
+    let t487 = t485 + t486;
+    let t488 = t106 * t470;
+    let t489 = t487 + t488;
+    let t490 = t163 * t473;
+    let t491 = t164 * t476;
+    let t492 = t490 + t491;
+    let t493 = t160 * t479;
+    let t494 = t492 + t493;
+    let t495 = t54 * t459;
+    let t496 = t52 * t464;
+    let t497 = t495 - t496;
+    let t498 = t53 * t464;
+    let t499 = t54 * t454;
+    let t500 = t498 - t499;
+    let t501 = t52 * t454;
+    let t502 = t53 * t459;
+    let t503 = t501 - t502;
+    let t504 = t106 * t468;
+    let t505 = t109 * t470;
+    let t506 = t504 - t505;
+    let t507 = t108 * t470;
+    let t508 = t106 * t466;
+    let t509 = t507 - t508;
+    let t510 = t109 * t466;
+    let t511 = t108 * t468;
+    let t512 = t510 - t511;
+    let t513 = t160 * t476;
+    let t514 = t164 * t479;
+    let t515 = t513 - t514;
+    let t516 = t163 * t479;
+    let t517 = t160 * t473;
+    let t518 = t516 - t517;
+    let t519 = t164 * t473;
+    let t520 = t163 * t476;
+    let t521 = t519 - t520;
+    let t522 = t509 * t521;
+    let t523 = t512 * t518;
+    let t524 = t522 - t523;
+    let t525 = t512 * t515;
+    let t526 = t506 * t521;
+    let t527 = t525 - t526;
+    let t528 = t506 * t518;
+    let t529 = t509 * t515;
+    let t530 = t528 - t529;
+    let t531 = t503 * t518;
+    let t532 = t500 * t521;
+    let t533 = t531 - t532;
+    let t534 = t497 * t521;
+    let t535 = t503 * t515;
+    let t536 = t534 - t535;
+    let t537 = t500 * t515;
+    let t538 = t497 * t518;
+    let t539 = t537 - t538;
+    let t540 = t500 * t512;
+    let t541 = t503 * t509;
+    let t542 = t540 - t541;
+    let t543 = t503 * t506;
+    let t544 = t497 * t512;
+    let t545 = t543 - t544;
+    let t546 = t497 * t509;
+    let t547 = t500 * t506;
+    let t548 = t546 - t547;
+    let t549 = t497 * t524;
+    let t550 = t500 * t527;
+    let t551 = t549 + t550;
+    let t552 = t503 * t530;
+    let t553 = t551 + t552;
+    let t554 = t484 * t524;
+    let t555 = t484 * t527;
+    let t556 = t484 * t530;
+    let t557 = t489 * t533;
+    let t558 = t489 * t536;
+    let t559 = t489 * t539;
+    let t560 = t554 + t557;
+    let t561 = t555 + t558;
+    let t562 = t556 + t559;
+    let t563 = t494 * t542;
+    let t564 = t494 * t545;
+    let t565 = t494 * t548;
+    let t566 = t560 + t563;
+    let t567 = t561 + t564;
+    let t568 = t562 + t565;
+    let t569 = L::splat(1.0f64) / t553;
+    let t570 = t566 * t569;
+    let t571 = t567 * t569;
+    let t572 = t568 * t569;
+    let t573 = L::splat(-0.5f64) * t570;
+    let t574 = L::splat(-0.5f64) * t571;
+    let t575 = L::splat(-0.5f64) * t572;
+    let t576 = t573 * t573;
+    let t577 = t574 * t574;
+    let t578 = t575 * t575;
+    let t579 = t576 + t577;
+    let t580 = t578 + t579;
+    let t581 = L::splat(1.0f64) + t580;
+    let t582 = L::splat(2.0f64) / t581;
+    let t583 = t577 + t578;
+    let t584 = t582 * t583;
+    let t585 = L::splat(1.0f64) - t584;
+    let t586 = t573 * t574;
+    let t587 = L::splat(0.5f64) * t572;
+    let t588 = t586 - t587;
+    let t589 = t582 * t588;
+    let t590 = t573 * t575;
+    let t591 = L::splat(0.5f64) * t571;
+    let t592 = t590 + t591;
+    let t593 = t582 * t592;
+    let t594 = t586 + t587;
+    let t595 = t582 * t594;
+    let t596 = t576 + t578;
+    let t597 = t582 * t596;
+    let t598 = L::splat(1.0f64) - t597;
+    let t599 = t574 * t575;
+    let t600 = L::splat(0.5f64) * t570;
+    let t601 = t599 - t600;
+    let t602 = t582 * t601;
+    let t603 = t590 - t591;
+    let t604 = t582 * t603;
+    let t605 = t599 + t600;
+    let t606 = t582 * t605;
+    let t607 = t579 * t582;
+    let t608 = L::splat(1.0f64) - t607;
+    let t609 = t409 * t585;
+    let t610 = t414 * t595;
+    let t611 = t609 + t610;
+    let t612 = t419 * t604;
+    let t613 = t611 + t612;
+    let t614 = t409 * t589;
+    let t615 = t414 * t598;
+    let t616 = t614 + t615;
+    let t617 = t419 * t606;
+    let t618 = t616 + t617;
+    let t619 = t409 * t593;
+    let t620 = t414 * t602;
+    let t621 = t619 + t620;
+    let t622 = t419 * t608;
+    let t623 = t621 + t622;
+    let t624 = t424 * t585;
+    let t625 = t429 * t595;
+    let t626 = t624 + t625;
+    let t627 = t434 * t604;
+    let t628 = t626 + t627;
+    let t629 = t424 * t589;
+    let t630 = t429 * t598;
+    let t631 = t629 + t630;
+    let t632 = t434 * t606;
+    let t633 = t631 + t632;
+    let t634 = t424 * t593;
+    let t635 = t429 * t602;
+    let t636 = t634 + t635;
+    let t637 = t434 * t608;
+    let t638 = t636 + t637;
+    let t639 = t439 * t585;
+    let t640 = t444 * t595;
+    let t641 = t639 + t640;
+    let t642 = t449 * t604;
+    let t643 = t641 + t642;
+    let t644 = t439 * t589;
+    let t645 = t444 * t598;
+    let t646 = t644 + t645;
+    let t647 = t449 * t606;
+    let t648 = t646 + t647;
+    let t649 = t439 * t593;
+    let t650 = t444 * t602;
+    let t651 = t649 + t650;
+    let t652 = t449 * t608;
+    let t653 = t651 + t652;
+    let t654 = L::splat(-0.408248290463863f64) * t613;
+    let t655 = L::splat(0.7071067811865475f64) * t628;
+    let t656 = t654 - t655;
+    let t657 = L::splat(0.5773502691896258f64) * t643;
+    let t658 = t656 + t657;
+    let t659 = L::splat(-0.408248290463863f64) * t618;
+    let t660 = L::splat(0.7071067811865475f64) * t633;
+    let t661 = t659 - t660;
+    let t662 = L::splat(0.5773502691896258f64) * t648;
+    let t663 = t661 + t662;
+    let t664 = L::splat(-0.408248290463863f64) * t623;
+    let t665 = L::splat(0.7071067811865475f64) * t638;
+    let t666 = t664 - t665;
+    let t667 = L::splat(0.5773502691896258f64) * t653;
+    let t668 = t666 + t667;
+    let t669 = L::splat(0.816496580927726f64) * t613;
+    let t670 = t657 + t669;
+    let t671 = L::splat(0.816496580927726f64) * t618;
+    let t672 = t662 + t671;
+    let t673 = L::splat(0.816496580927726f64) * t623;
+    let t674 = t667 + t673;
+    let t675 = L::splat(0.408248290463863f64) * t613;
+    let t676 = t655 - t675;
+    let t677 = t657 + t676;
+    let t678 = L::splat(0.408248290463863f64) * t618;
+    let t679 = t660 - t678;
+    let t680 = t662 + t679;
+    let t681 = L::splat(0.408248290463863f64) * t623;
+    let t682 = t665 - t681;
+    let t683 = t667 + t682;
+    let t684 = t53 * t658;
+    let t685 = t52 * t663;
+    let t686 = t684 + t685;
+    let t687 = t54 * t668;
+    let t688 = t686 + t687;
+    let t689 = t108 * t670;
+    let t690 = t109 * t672;
+    let t691 = t689 + t690;
+    let t692 = t106 * t674;
+    let t693 = t691 + t692;
+    let t694 = t163 * t677;
+    let t695 = t164 * t680;
+    let t696 = t694 + t695;
+    let t697 = t160 * t683;
+    let t698 = t696 + t697;
+    let t699 = t54 * t663;
+    let t700 = t52 * t668;
+    let t701 = t699 - t700;
+    let t702 = t53 * t668;
+    let t703 = t54 * t658;
+    let t704 = t702 - t703;
+    let t705 = t52 * t658;
+    let t706 = t53 * t663;
+    let t707 = t705 - t706;
+    let t708 = t106 * t672;
+    let t709 = t109 * t674;
+    let t710 = t708 - t709;
+    let t711 = t108 * t674;
+    let t712 = t106 * t670;
+    let t713 = t711 - t712;
+    let t714 = t109 * t670;
+    let t715 = t108 * t672;
+    let t716 = t714 - t715;
+    let t717 = t160 * t680;
+    let t718 = t164 * t683;
+    let t719 = t717 - t718;
+    let t720 = t163 * t683;
+    let t721 = t160 * t677;
+    let t722 = t720 - t721;
+    let t723 = t164 * t677;
+    let t724 = t163 * t680;
+    let t725 = t723 - t724;
+    let t726 = t713 * t725;
+    let t727 = t716 * t722;
+    let t728 = t726 - t727;
+    let t729 = t716 * t719;
+    let t730 = t710 * t725;
+    let t731 = t729 - t730;
+    let t732 = t710 * t722;
+    let t733 = t713 * t719;
+    let t734 = t732 - t733;
+    let t735 = t707 * t722;
+    let t736 = t704 * t725;
+    let t737 = t735 - t736;
+    let t738 = t701 * t725;
+    let t739 = t707 * t719;
+    let t740 = t738 - t739;
+    let t741 = t704 * t719;
+    let t742 = t701 * t722;
+    let t743 = t741 - t742;
+    let t744 = t704 * t716;
+    let t745 = t707 * t713;
+    let t746 = t744 - t745;
+    let t747 = t707 * t710;
+    let t748 = t701 * t716;
+    let t749 = t747 - t748;
+    let t750 = t701 * t713;
+    let t751 = t704 * t710;
+    let t752 = t750 - t751;
+    let t753 = t701 * t728;
+    let t754 = t704 * t731;
+    let t755 = t753 + t754;
+    let t756 = t707 * t734;
+    let t757 = t755 + t756;
+    let t758 = t688 * t728;
+    let t759 = t688 * t731;
+    let t760 = t688 * t734;
+    let t761 = t693 * t737;
+    let t762 = t693 * t740;
+    let t763 = t693 * t743;
+    let t764 = t758 + t761;
+    let t765 = t759 + t762;
+    let t766 = t760 + t763;
+    let t767 = t698 * t746;
+    let t768 = t698 * t749;
+    let t769 = t698 * t752;
+    let t770 = t764 + t767;
+    let t771 = t765 + t768;
+    let t772 = t766 + t769;
+    let t773 = L::splat(1.0f64) / t757;
+    let t774 = t770 * t773;
+    let t775 = t771 * t773;
+    let t776 = t772 * t773;
+    let t777 = L::splat(-0.5f64) * t774;
+    let t778 = L::splat(-0.5f64) * t775;
+    let t779 = L::splat(-0.5f64) * t776;
+    let t780 = t777 * t777;
+    let t781 = t778 * t778;
+    let t782 = t779 * t779;
+    let t783 = t780 + t781;
+    let t784 = t782 + t783;
+    let t785 = L::splat(1.0f64) + t784;
+    let t786 = L::splat(2.0f64) / t785;
+    let t787 = t781 + t782;
+    let t788 = t786 * t787;
+    let t789 = L::splat(1.0f64) - t788;
+    let t790 = t777 * t778;
+    let t791 = L::splat(0.5f64) * t776;
+    let t792 = t790 - t791;
+    let t793 = t786 * t792;
+    let t794 = t777 * t779;
+    let t795 = L::splat(0.5f64) * t775;
+    let t796 = t794 + t795;
+    let t797 = t786 * t796;
+    let t798 = t790 + t791;
+    let t799 = t786 * t798;
+    let t800 = t780 + t782;
+    let t801 = t786 * t800;
+    let t802 = L::splat(1.0f64) - t801;
+    let t803 = t778 * t779;
+    let t804 = L::splat(0.5f64) * t774;
+    let t805 = t803 - t804;
+    let t806 = t786 * t805;
+    let t807 = t794 - t795;
+    let t808 = t786 * t807;
+    let t809 = t803 + t804;
+    let t810 = t786 * t809;
+    let t811 = t783 * t786;
+    let t812 = L::splat(1.0f64) - t811;
+    let t813 = t613 * t789;
+    let t814 = t618 * t799;
+    let t815 = t813 + t814;
+    let t816 = t623 * t808;
+    let t817 = t815 + t816;
+    let t818 = t613 * t793;
+    let t819 = t618 * t802;
+    let t820 = t818 + t819;
+    let t821 = t623 * t810;
+    let t822 = t820 + t821;
+    let t823 = t613 * t797;
+    let t824 = t618 * t806;
+    let t825 = t823 + t824;
+    let t826 = t623 * t812;
+    let t827 = t825 + t826;
+    let t828 = t628 * t789;
+    let t829 = t633 * t799;
+    let t830 = t828 + t829;
+    let t831 = t638 * t808;
+    let t832 = t830 + t831;
+    let t833 = t628 * t793;
+    let t834 = t633 * t802;
+    let t835 = t833 + t834;
+    let t836 = t638 * t810;
+    let t837 = t835 + t836;
+    let t838 = t628 * t797;
+    let t839 = t633 * t806;
+    let t840 = t838 + t839;
+    let t841 = t638 * t812;
+    let t842 = t840 + t841;
+    let t843 = t643 * t789;
+    let t844 = t648 * t799;
+    let t845 = t843 + t844;
+    let t846 = t653 * t808;
+    let t847 = t845 + t846;
+    let t848 = t643 * t793;
+    let t849 = t648 * t802;
+    let t850 = t848 + t849;
+    let t851 = t653 * t810;
+    let t852 = t850 + t851;
+    let t853 = t643 * t797;
+    let t854 = t648 * t806;
+    let t855 = t853 + t854;
+    let t856 = t653 * t812;
+    let t857 = t855 + t856;
+    let t858 = L::splat(-0.408248290463863f64) * t817;
+    let t859 = L::splat(0.7071067811865475f64) * t832;
+    let t860 = t858 - t859;
+    let t861 = L::splat(0.5773502691896258f64) * t847;
+    let t862 = t860 + t861;
+    let t863 = L::splat(-0.408248290463863f64) * t822;
+    let t864 = L::splat(0.7071067811865475f64) * t837;
+    let t865 = t863 - t864;
+    let t866 = L::splat(0.5773502691896258f64) * t852;
+    let t867 = t865 + t866;
+    let t868 = L::splat(-0.408248290463863f64) * t827;
+    let t869 = L::splat(0.7071067811865475f64) * t842;
+    let t870 = t868 - t869;
+    let t871 = L::splat(0.5773502691896258f64) * t857;
+    let t872 = t870 + t871;
+    let t873 = L::splat(0.816496580927726f64) * t817;
+    let t874 = t861 + t873;
+    let t875 = L::splat(0.816496580927726f64) * t822;
+    let t876 = t866 + t875;
+    let t877 = L::splat(0.816496580927726f64) * t827;
+    let t878 = t871 + t877;
+    let t879 = L::splat(0.408248290463863f64) * t817;
+    let t880 = t859 - t879;
+    let t881 = t861 + t880;
+    let t882 = L::splat(0.408248290463863f64) * t822;
+    let t883 = t864 - t882;
+    let t884 = t866 + t883;
+    let t885 = L::splat(0.408248290463863f64) * t827;
+    let t886 = t869 - t885;
+    let t887 = t871 + t886;
+    let t888 = t53 * t862;
+    let t889 = t52 * t867;
+    let t890 = t888 + t889;
+    let t891 = t54 * t872;
+    let t892 = t890 + t891;
+    let t893 = t108 * t874;
+    let t894 = t109 * t876;
+    let t895 = t893 + t894;
+    let t896 = t106 * t878;
+    let t897 = t895 + t896;
+    let t898 = t163 * t881;
+    let t899 = t164 * t884;
+    let t900 = t898 + t899;
+    let t901 = t160 * t887;
+    let t902 = t900 + t901;
+    let t903 = t54 * t867;
+    let t904 = t52 * t872;
+    let t905 = t903 - t904;
+    let t906 = t53 * t872;
+    let t907 = t54 * t862;
+    let t908 = t906 - t907;
+    let t909 = t52 * t862;
+    let t910 = t53 * t867;
+    let t911 = t909 - t910;
+    let t912 = t106 * t876;
+    let t913 = t109 * t878;
+    let t914 = t912 - t913;
+    let t915 = t108 * t878;
+    let t916 = t106 * t874;
+    let t917 = t915 - t916;
+    let t918 = t109 * t874;
+    let t919 = t108 * t876;
+    let t920 = t918 - t919;
+    let t921 = t160 * t884;
+    let t922 = t164 * t887;
+    let t923 = t921 - t922;
+    let t924 = t163 * t887;
+    let t925 = t160 * t881;
+    let t926 = t924 - t925;
+    let t927 = t164 * t881;
+    let t928 = t163 * t884;
+    let t929 = t927 - t928;
+    let t930 = t917 * t929;
+    let t931 = t920 * t926;
+    let t932 = t930 - t931;
+    let t933 = t920 * t923;
+    let t934 = t914 * t929;
+    let t935 = t933 - t934;
+    let t936 = t914 * t926;
+    let t937 = t917 * t923;
+    let t938 = t936 - t937;
+    let t939 = t911 * t926;
+    let t940 = t908 * t929;
+    let t941 = t939 - t940;
+    let t942 = t905 * t929;
+    let t943 = t911 * t923;
+    let t944 = t942 - t943;
+    let t945 = t908 * t923;
+    let t946 = t905 * t926;
+    let t947 = t945 - t946;
+    let t948 = t908 * t920;
+    let t949 = t911 * t917;
+    let t950 = t948 - t949;
+    let t951 = t911 * t914;
+    let t952 = t905 * t920;
+    let t953 = t951 - t952;
+    let t954 = t905 * t917;
+    let t955 = t908 * t914;
+    let t956 = t954 - t955;
+    let t957 = t905 * t932;
+    let t958 = t908 * t935;
+    let t959 = t957 + t958;
+    let t960 = t911 * t938;
+    let t961 = t959 + t960;
+    let t962 = t892 * t932;
+    let t963 = t892 * t935;
+    let t964 = t892 * t938;
+    let t965 = t897 * t941;
+    let t966 = t897 * t944;
+    let t967 = t897 * t947;
+    let t968 = t962 + t965;
+    let t969 = t963 + t966;
+    let t970 = t964 + t967;
+    let t971 = t902 * t950;
+    let t972 = t902 * t953;
+    let t973 = t902 * t956;
+    let t974 = t968 + t971;
+    let t975 = t969 + t972;
+    let t976 = t970 + t973;
+    let t977 = L::splat(1.0f64) / t961;
+    let t978 = t974 * t977;
+    let t979 = -t978;
+    let t980 = t975 * t977;
+    let t981 = -t980;
+    let t982 = t976 * t977;
+    let t983 = -t982;
+    for (i, o) in out.iter_mut().enumerate().take(L::LANES) {
+        *o = Tracking {
+            r: [
+                t817.lane(i),
+                t822.lane(i),
+                t827.lane(i),
+                t832.lane(i),
+                t837.lane(i),
+                t842.lane(i),
+                t847.lane(i),
+                t852.lane(i),
+                t857.lane(i),
+            ],
+            residual: [t892.lane(i), t897.lane(i), t902.lane(i)],
+            correction: [t979.lane(i), t981.lane(i), t983.lane(i)],
+            det_j: t961.lane(i),
+        };
+    }
+}
+
+/// [`direct_kinematics_track`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of `L::LANES` states through [`direct_kinematics_track_lanes`] (the last chunk padded by repeating its last state; only valid outputs are written).
+#[inline(always)]
+pub fn direct_kinematics_track_batch<L: Lanes>(
+    phi10: &[[f64; 3]],
+    r_guess: &[[f64; 9]],
+    out: &mut [Tracking],
+) {
+    let n = out.len().min(phi10.len()).min(r_guess.len());
+    let mut start = 0;
+    while start < n {
+        let end = if n - start < L::LANES { n } else { start + L::LANES };
+        let last = end - 1;
+        let phi10: [L; 3] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            phi10[(start + i).min(last)][j]
+        }));
+        let r_guess: [L; 9] = ::core::array::from_fn(|j| L::from_fn(|i| {
+            r_guess[(start + i).min(last)][j]
+        }));
+        direct_kinematics_track_lanes(&phi10, &r_guess, &mut out[start..end]);
+        start = end;
+    }
+}
+
+/// The entry point [`direct_kinematics_track`], for code generic over entry points ([`Batch`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DirectKinematicsTrackBatch;
+
+impl Batch for DirectKinematicsTrackBatch {
+    type States<'a> = (&'a [[f64; 3]], &'a [[f64; 9]]);
+    type Output = Tracking;
+    const ARGS: &'static [&'static str] = &["phi10", "r_guess"];
+    #[inline]
+    fn len(states: &Self::States<'_>, arg: usize) -> usize {
+        match arg {
+            0 => states.0.len(),
+            1 => states.1.len(),
+            _ => 0,
+        }
+    }
+    #[inline]
+    fn slice<'a>(
+        states: &Self::States<'a>,
+        start: usize,
+        end: usize,
+    ) -> Self::States<'a> {
+        (clamp(states.0, start, end), clamp(states.1, start, end))
+    }
+    #[inline(always)]
+    fn evaluate<L: Lanes>(states: Self::States<'_>, out: &mut [Self::Output]) {
+        direct_kinematics_track_batch::<L>(states.0, states.1, out);
+    }
+}
+
 /// Square root through the selected math backend.
 #[cfg(feature = "std")]
 #[inline(always)]
