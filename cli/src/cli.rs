@@ -547,7 +547,6 @@ pub fn run_codegen(
         &Options {
             math: args.math.into(),
             precision: args.precision.into(),
-            ..Options::default()
         },
     );
     if args.out.as_os_str() == "-" {

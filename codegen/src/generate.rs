@@ -7,7 +7,6 @@ use crate::expr::emit::{
     emit_function, emit_function_in, format_file, math_shims_in, retype, Arg, Function,
     MathBackend, OpCounts, Output, Precision,
 };
-use crate::expr::emit_batch::{batch_support, emit_batch_function};
 use crate::expr::graph::Graph;
 use crate::expr::sym::Mat3;
 use crate::expr::sym::{Builder, Expr};
@@ -24,9 +23,6 @@ pub struct Options {
     pub math: MathBackend,
     /// The floating-point type of every number (`f64` by default).
     pub precision: Precision,
-    /// Also emit the batch forms of every entry point (`*_lanes`, `*_batch`, the `Lanes` and
-    /// `Batch` traits; [`crate::expr::emit_batch`]). Off by default.
-    pub batch: bool,
 }
 
 impl Default for Options {
@@ -35,7 +31,6 @@ impl Default for Options {
         Self {
             math: MathBackend::Std,
             precision: Precision::F64,
-            batch: false,
         }
     }
 }
@@ -47,7 +42,6 @@ impl Options {
         Self {
             math: MathBackend::StdFeature,
             precision: Precision::F64,
-            batch: false,
         }
     }
 }
@@ -470,29 +464,12 @@ pub fn generate(params: &RobotParams, options: &Options) -> String {
         .iter()
         .map(|f| emit_function_in(&model.graph, f, options.precision))
         .collect();
-    let mut total: OpCounts = emitted.iter().map(|(_, ops)| *ops).sum();
-    let batch = if options.batch {
-        // The batch support uses both shims (`impl Lanes for f64`, `lanes_atan2`).
-        total.sqrt += 1;
-        total.atan2 += 1;
-        let support = batch_support(options.precision);
-        let forms = model
-            .functions
-            .iter()
-            .map(|f| emit_batch_function(&model.graph, f, options.precision));
-        quote! {
-            #support
-            #(#forms)*
-        }
-    } else {
-        TokenStream::new()
-    };
+    let total: OpCounts = emitted.iter().map(|(_, ops)| *ops).sum();
     let shims = math_shims_in(options.math, &total, options.precision);
     let bodies = emitted.iter().map(|(tokens, _)| tokens);
     let file = quote! {
         #types
         #(#bodies)*
-        #batch
         #shims
     };
     // The tokens are built by this crate: failing to parse them is a generator bug.

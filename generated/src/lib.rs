@@ -12,14 +12,6 @@
 //! decides whether it is meaningful: the functions themselves never branch.
 //!
 //! `sqrt` and `atan2` come from `std` with the `std` feature and from `libm` without it.
-//!
-//! Every entry point also has batch forms, generic over a lane type [`Lanes`]:
-//! `name_lanes` (the same graph on `L::LANES` states at once, same operations in the same order,
-//! `atan2` through the scalar shim on every lane, so the bits equal the scalar function's),
-//! `name_batch` (slices of states, chunked, the tail padded by repeating the last state) and a
-//! unit struct `NameBatch` implementing [`Batch`] for code generic over entry points. The SIMD
-//! lane types and the run-time choice of the widest one live in the runtime crate
-//! (`agile_wrist::batch`).
 #![no_std]
 #![forbid(unsafe_code)]
 

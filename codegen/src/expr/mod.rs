@@ -8,10 +8,8 @@
 //! - [`sym`]: [`Builder`], [`Expr`], [`Vec3`], [`Mat3`] with operators, for model code.
 //! - [`emit`]: dead-code elimination, operation counts and emission of functions.
 //! - [`emit_c`]: the same functions as C99.
-//! - [`emit_batch`]: the batch forms of the same functions, over a lane type.
 
 pub mod emit;
-pub mod emit_batch;
 pub mod emit_c;
 pub mod exact;
 pub mod graph;
