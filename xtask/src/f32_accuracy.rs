@@ -71,18 +71,13 @@ pub fn example_states() -> Vec<PlatformMotion> {
 
 /// `n` random states with Euler angles within +-0.5 rad, Euler rates within +-2 rad/s and
 /// accelerations within +-20 rad/s^2 (the ranges of the generated-vs-reference tests), each
-/// regular for the reference (a candidate with an error is drawn again), from SplitMix64.
+/// regular for the reference (a candidate with an error is drawn again), from the project's one
+/// seeded generator (`rand`'s `StdRng`).
 pub fn random_states(n: usize, seed: u64) -> Vec<PlatformMotion> {
+    use rand::{RngExt, SeedableRng};
     let params = RobotParams::agile_wrist();
-    let mut state = seed;
-    let mut unit = move || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    };
-    let mut triple = |half: f64| [(); 3].map(|()| half * (2.0 * unit() - 1.0));
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let mut triple = |half: f64| [(); 3].map(|()| rng.random_range(-half..half));
     let mut states = Vec::with_capacity(n);
     while states.len() < n {
         let m = PlatformMotion::from_euler(triple(0.5), triple(2.0), triple(20.0));

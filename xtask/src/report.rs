@@ -843,7 +843,7 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
     md.push_str(
         "Instructions executed by one call of each generated entry point (`Ir`, counted by \
          `valgrind --tool=callgrind` with collection on only inside the `#[inline(never)]` \
-         wrapper of `examples/fixed_cost.rs`), one process per state. \"Generated code\" is \
+         wrapper of `xtask/src/bin/fixed_cost.rs`), one process per state. \"Generated code\" is \
          everything but libm: `sqrt` compiles to one instruction, `atan2` is a call into the \
          system libm, whose path depends on its arguments.\n\n",
     );
