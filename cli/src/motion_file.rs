@@ -76,6 +76,150 @@ pub fn fields(line: &str) -> Vec<(usize, &str)> {
     out
 }
 
+/// The header line and the non-blank data lines (with their 1-based numbers) of a CSV file:
+/// a leading byte-order mark and final `\r`s are dropped. `example` names the columns for the
+/// message when the header is missing. Shared with the torque file of `simulate`.
+pub fn table<'a>(
+    text: &'a str,
+    example: &[&str],
+) -> Result<(&'a str, impl Iterator<Item = (usize, &'a str)>), ParseError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
+    let header = lines
+        .next()
+        .filter(|h| !h.trim().is_empty())
+        .ok_or_else(|| {
+            error(
+                1,
+                None,
+                format!(
+                    "the file must start with a header naming the columns, e.g. `{}`",
+                    example.join(",")
+                ),
+            )
+        })?;
+    let rows = lines
+        .enumerate()
+        .map(|(n, line)| (n + 2, line))
+        .filter(|(_, line)| !line.trim().is_empty());
+    Ok((header, rows))
+}
+
+/// The header's column names, each one of `known` and none twice; `columns` lists the known
+/// columns for the message. Shared with the torque file of `simulate`.
+pub fn header_names<'a>(
+    header: &'a str,
+    known: &[&str],
+    columns: &str,
+) -> Result<Vec<&'a str>, ParseError> {
+    let header_fields = fields(header);
+    let mut names: Vec<&str> = Vec::with_capacity(header_fields.len());
+    for (column, name) in &header_fields {
+        if !known.contains(name) {
+            let shown = if name.is_empty() { "(empty)" } else { name };
+            return Err(error(
+                1,
+                Some(*column),
+                format!("unknown column `{shown}` in the header; the columns are {columns}"),
+            ));
+        }
+        if let Some(first) = names.iter().position(|n| n == name) {
+            return Err(error(
+                1,
+                Some(*column),
+                format!(
+                    "column `{name}` appears twice (first at column {})",
+                    header_fields[first].0
+                ),
+            ));
+        }
+        names.push(name);
+    }
+    Ok(names)
+}
+
+/// Where each of `required` stands among the header's `names`, or the error naming the first
+/// one missing.
+pub fn required_columns<const N: usize>(
+    names: &[&str],
+    required: [&str; N],
+) -> Result<[usize; N], ParseError> {
+    let mut index = [0; N];
+    for (slot, name) in index.iter_mut().zip(required) {
+        *slot = names.iter().position(|n| *n == name).ok_or_else(|| {
+            error(
+                1,
+                None,
+                format!(
+                    "the header lacks the column `{name}` (required: {})",
+                    required.join(", ")
+                ),
+            )
+        })?;
+    }
+    Ok(index)
+}
+
+/// The numbers of data line `line_number`, each with the column where it starts: one finite
+/// number per column of the header's `names`, or the error at the first field that is not.
+pub fn numeric_row(
+    line_number: usize,
+    line: &str,
+    names: &[&str],
+) -> Result<Vec<(usize, f64)>, ParseError> {
+    let row = fields(line);
+    let width = names.len();
+    if row.len() != width {
+        // Point at the first extra field, or just past the end of a short line.
+        let column = match row.get(width) {
+            Some((column, _)) => *column,
+            None => line.chars().count() + 1,
+        };
+        return Err(error(
+            line_number,
+            Some(column),
+            format!("{} fields, but the header names {width}", row.len()),
+        ));
+    }
+    let mut values = Vec::with_capacity(width);
+    for ((column, field), name) in row.iter().zip(names) {
+        let value: f64 = field.parse().map_err(|_| {
+            error(
+                line_number,
+                Some(*column),
+                format!("`{field}` in column {name} is not a number"),
+            )
+        })?;
+        if !value.is_finite() {
+            return Err(error(
+                line_number,
+                Some(*column),
+                format!("`{field}` in column {name} is not a finite number"),
+            ));
+        }
+        values.push((*column, value));
+    }
+    Ok(values)
+}
+
+/// The error when the time `t` of line `line_number` (at `column`) does not increase from the
+/// previous sample's `(line, t)`.
+pub fn check_increasing(
+    line_number: usize,
+    column: usize,
+    t: f64,
+    previous: Option<(usize, f64)>,
+) -> Result<(), ParseError> {
+    match previous {
+        Some((line, before)) if t <= before => Err(error(
+            line_number,
+            Some(column),
+            format!("t = {t} s does not increase (line {line} has t = {before} s)"),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Index of every column in a data line.
 struct Layout {
     index: [usize; 5],
@@ -91,49 +235,19 @@ fn layout(header: &str) -> Result<Layout, ParseError> {
         .chain(&ACCELERATION_COLUMNS)
         .copied()
         .collect();
-    let header_fields = fields(header);
-    let mut names: Vec<String> = Vec::with_capacity(header_fields.len());
-    for (column, name) in &header_fields {
-        if !known.contains(name) {
-            let shown = if name.is_empty() { "(empty)" } else { name };
-            return Err(error(
-                1,
-                Some(*column),
-                format!(
-                    "unknown column `{shown}` in the header; the columns are {} (optional: {} \
-                     and {})",
-                    REQUIRED.join(", "),
-                    RATE_COLUMNS.join(", "),
-                    ACCELERATION_COLUMNS.join(", ")
-                ),
-            ));
-        }
-        if let Some(first) = names.iter().position(|n| n == name) {
-            return Err(error(
-                1,
-                Some(*column),
-                format!(
-                    "column `{name}` appears twice (first at column {})",
-                    header_fields[first].0
-                ),
-            ));
-        }
-        names.push(name.to_string());
-    }
+    let columns = format!(
+        "{} (optional: {} and {})",
+        REQUIRED.join(", "),
+        RATE_COLUMNS.join(", "),
+        ACCELERATION_COLUMNS.join(", ")
+    );
+    let names: Vec<String> = header_names(header, &known, &columns)?
+        .into_iter()
+        .map(String::from)
+        .collect();
     let find = |name: &str| names.iter().position(|n| n == name);
-    let mut index = [0; 5];
-    for (slot, name) in index.iter_mut().zip(REQUIRED) {
-        *slot = find(name).ok_or_else(|| {
-            error(
-                1,
-                None,
-                format!(
-                    "the header lacks the column `{name}` (required: {})",
-                    REQUIRED.join(", ")
-                ),
-            )
-        })?;
-    }
+    let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let index = required_columns(&name_refs, REQUIRED)?;
     let group = |group: [&str; 3]| -> Result<Option<[usize; 3]>, ParseError> {
         let found = group.map(find);
         match found {
@@ -168,74 +282,21 @@ fn layout(header: &str) -> Result<Layout, ParseError> {
 
 /// Parses the text of a motion file (see the module documentation).
 pub fn parse(text: &str) -> Result<Vec<Sample>, ParseError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
-    let header = lines
-        .next()
-        .filter(|h| !h.trim().is_empty())
-        .ok_or_else(|| {
-            error(
-                1,
-                None,
-                format!(
-                    "the file must start with a header naming the columns, e.g. `{}`",
-                    REQUIRED.join(",")
-                ),
-            )
-        })?;
+    let (header, rows) = table(text, &REQUIRED)?;
     let layout = layout(header)?;
-    let width = layout.names.len();
+    let names: Vec<&str> = layout.names.iter().map(String::as_str).collect();
     let mut samples: Vec<Sample> = Vec::new();
-    for (n, line) in lines.enumerate() {
-        let line_number = n + 2;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let row = fields(line);
-        if row.len() != width {
-            // Point at the first extra field, or just past the end of a short line.
-            let column = match row.get(width) {
-                Some((column, _)) => *column,
-                None => line.chars().count() + 1,
-            };
-            return Err(error(
-                line_number,
-                Some(column),
-                format!("{} fields, but the header names {width}", row.len()),
-            ));
-        }
-        let mut values = Vec::with_capacity(width);
-        for ((column, field), name) in row.iter().zip(&layout.names) {
-            let value: f64 = field.parse().map_err(|_| {
-                error(
-                    line_number,
-                    Some(*column),
-                    format!("`{field}` in column {name} is not a number"),
-                )
-            })?;
-            if !value.is_finite() {
-                return Err(error(
-                    line_number,
-                    Some(*column),
-                    format!("`{field}` in column {name} is not a finite number"),
-                ));
-            }
-            values.push(value);
-        }
+    for (line_number, line) in rows {
+        let row = numeric_row(line_number, line, &names)?;
+        let values: Vec<f64> = row.iter().map(|&(_, value)| value).collect();
         let [it, iw, ix, iy, iz] = layout.index;
         let t = values[it];
-        if let Some(previous) = samples.last() {
-            if t <= previous.t {
-                return Err(error(
-                    line_number,
-                    Some(row[it].0),
-                    format!(
-                        "t = {t} s does not increase (line {} has t = {} s)",
-                        previous.line, previous.t
-                    ),
-                ));
-            }
-        }
+        check_increasing(
+            line_number,
+            row[it].0,
+            t,
+            samples.last().map(|p| (p.line, p.t)),
+        )?;
         let raw = Quaternion::new(values[iw], values[ix], values[iy], values[iz]);
         let norm = raw.norm();
         if (norm - 1.0).abs() > NORM_TOLERANCE {

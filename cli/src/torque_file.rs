@@ -9,7 +9,9 @@
 
 use nalgebra::Vector3;
 
-use crate::motion_file::{fields, ParseError};
+use crate::motion_file::{
+    check_increasing, header_names, numeric_row, required_columns, table, ParseError,
+};
 
 /// The columns, all required.
 pub const COLUMNS: [&str; 4] = ["t", "tau_A", "tau_B", "tau_C"];
@@ -33,126 +35,30 @@ fn error(line: usize, column: Option<usize>, problem: String) -> ParseError {
     }
 }
 
-/// The index of every column of [`COLUMNS`] in a data line.
-fn layout(header: &str) -> Result<[usize; 4], ParseError> {
-    let header_fields = fields(header);
-    let mut names: Vec<&str> = Vec::with_capacity(header_fields.len());
-    for (column, name) in &header_fields {
-        if !COLUMNS.contains(name) {
-            let shown = if name.is_empty() { "(empty)" } else { name };
-            return Err(error(
-                1,
-                Some(*column),
-                format!(
-                    "unknown column `{shown}` in the header; the columns are {}",
-                    COLUMNS.join(", ")
-                ),
-            ));
-        }
-        if let Some(first) = names.iter().position(|n| n == name) {
-            return Err(error(
-                1,
-                Some(*column),
-                format!(
-                    "column `{name}` appears twice (first at column {})",
-                    header_fields[first].0
-                ),
-            ));
-        }
-        names.push(name);
-    }
-    let mut index = [0; 4];
-    for (slot, name) in index.iter_mut().zip(COLUMNS) {
-        *slot = names.iter().position(|n| *n == name).ok_or_else(|| {
-            error(
-                1,
-                None,
-                format!(
-                    "the header lacks the column `{name}` (required: {})",
-                    COLUMNS.join(", ")
-                ),
-            )
-        })?;
-    }
-    Ok(index)
+/// The index of every column of [`COLUMNS`] in a data line, and the header's names.
+fn layout(header: &str) -> Result<([usize; 4], Vec<&str>), ParseError> {
+    let names = header_names(header, &COLUMNS, &COLUMNS.join(", "))?;
+    Ok((required_columns(&names, COLUMNS)?, names))
 }
 
 /// Parses the text of a torque file (see the module documentation); at least two samples.
 pub fn parse(text: &str) -> Result<Vec<TorqueSample>, ParseError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
-    let header = lines
-        .next()
-        .filter(|h| !h.trim().is_empty())
-        .ok_or_else(|| {
-            error(
-                1,
-                None,
-                format!(
-                    "the file must start with a header naming the columns, e.g. `{}`",
-                    COLUMNS.join(",")
-                ),
-            )
-        })?;
-    let index = layout(header)?;
+    let (header, rows) = table(text, &COLUMNS)?;
+    let (index, names) = layout(header)?;
     let mut samples: Vec<TorqueSample> = Vec::new();
-    for (n, line) in lines.enumerate() {
-        let line_number = n + 2;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let row = fields(line);
-        if row.len() != COLUMNS.len() {
-            let column = match row.get(COLUMNS.len()) {
-                Some((column, _)) => *column,
-                None => line.chars().count() + 1,
-            };
-            return Err(error(
-                line_number,
-                Some(column),
-                format!(
-                    "{} fields, but the header names {}",
-                    row.len(),
-                    COLUMNS.len()
-                ),
-            ));
-        }
-        let mut values = [0.0; 4];
-        for (slot, (k, name)) in values.iter_mut().zip(COLUMNS.iter().enumerate()) {
-            let (column, field) = row[index[k]];
-            let value: f64 = field.parse().map_err(|_| {
-                error(
-                    line_number,
-                    Some(column),
-                    format!("`{field}` in column {name} is not a number"),
-                )
-            })?;
-            if !value.is_finite() {
-                return Err(error(
-                    line_number,
-                    Some(column),
-                    format!("`{field}` in column {name} is not a finite number"),
-                ));
-            }
-            *slot = value;
-        }
-        let t = values[0];
-        if let Some(previous) = samples.last() {
-            if t <= previous.t {
-                return Err(error(
-                    line_number,
-                    Some(row[index[0]].0),
-                    format!(
-                        "t = {t} s does not increase (line {} has t = {} s)",
-                        previous.line, previous.t
-                    ),
-                ));
-            }
-        }
+    for (line_number, line) in rows {
+        let row = numeric_row(line_number, line, &names)?;
+        let [t, a, b, c] = index.map(|i| row[i].1);
+        check_increasing(
+            line_number,
+            row[index[0]].0,
+            t,
+            samples.last().map(|p| (p.line, p.t)),
+        )?;
         samples.push(TorqueSample {
             line: line_number,
             t,
-            tau: Vector3::new(values[1], values[2], values[3]),
+            tau: Vector3::new(a, b, c),
         });
     }
     if samples.len() < 2 {
