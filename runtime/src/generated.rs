@@ -240,22 +240,8 @@ pub fn forward_dynamics(
     tau: &Vector3<f64>,
     model: DynamicModel,
 ) -> Result<Vector3<f64>, ModelError> {
-    PlatformMotion {
-        r: *r,
-        w: *w,
-        e: Vector3::zeros(),
-    }
-    .validate()?;
-    if !tau.iter().all(|x| x.is_finite()) {
-        return Err(ModelError::NonFinite { input: "tau" });
-    }
-    let mm = mass_matrix(r, w, model)?;
-    let rhs = mm.k_matrix.transpose() * tau - mm.h;
-    let e =
-        mm.m.cholesky()
-            .ok_or(ModelError::ParallelSingular)?
-            .solve(&rhs);
-    finite(e.into()).map(Vector3::from)
+    crate::reference::forward::validate_forward_inputs(r, w, tau)?;
+    mass_matrix(r, w, model)?.acceleration(tau)
 }
 
 /// Largest closure residual `max_i |z2_i . z3_i - cos(gamma)|` (dimensionless) of a result

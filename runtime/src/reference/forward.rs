@@ -53,6 +53,52 @@ pub struct MassMatrix {
     pub k_matrix: Matrix3<f64>,
 }
 
+impl MassMatrix {
+    /// The platform's angular acceleration under actuator torques `tau` \[N m\]:
+    /// e = M^-1 (K^T tau - h) \[rad/s^2\], by Cholesky; `ParallelSingular` if M is not positive
+    /// definite (which validated parameters exclude), `Overflow` if e is not finite. The one
+    /// solve of both engines' `forward_dynamics`.
+    ///
+    /// ```
+    /// use agile_wrist::reference::{mass_matrix, inverse_dynamics};
+    /// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
+    /// let params = RobotParams::agile_wrist();
+    /// let motion = PlatformMotion::from_euler([0.1, 0.2, -0.1], [0.5, -0.3, 0.2], [1.0, 2.0, -1.0]);
+    /// let tau = inverse_dynamics(&params, &motion, DynamicModel::Complete)?.tau;
+    /// let mm = mass_matrix(&params, &motion.r, &motion.w, DynamicModel::Complete)?;
+    /// assert!((mm.acceleration(&tau)? - motion.e).amax() < 1e-11);
+    /// # Ok::<(), agile_wrist::ModelError>(())
+    /// ```
+    pub fn acceleration(&self, tau: &Vector3<f64>) -> Result<Vector3<f64>, ModelError> {
+        let rhs = self.k_matrix.transpose() * tau - self.h;
+        let e = self
+            .m
+            .cholesky()
+            .ok_or(ModelError::ParallelSingular)?
+            .solve(&rhs);
+        finite(e.into()).map(Vector3::from)
+    }
+}
+
+/// Checks the inputs of `forward_dynamics` (both engines): R a rotation and w finite, then
+/// `NonFinite { input: "tau" }` for a non-finite torque.
+pub(crate) fn validate_forward_inputs(
+    r: &Matrix3<f64>,
+    w: &Vector3<f64>,
+    tau: &Vector3<f64>,
+) -> Result<(), ModelError> {
+    PlatformMotion {
+        r: *r,
+        w: *w,
+        e: Vector3::zeros(),
+    }
+    .validate()?;
+    if !tau.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite { input: "tau" });
+    }
+    Ok(())
+}
+
 /// One body's contribution: projection G_b, rotation a_b0, body data, velocity w_b and
 /// velocity-product acceleration g_b (T0 components).
 struct Term<'a> {
@@ -193,20 +239,6 @@ pub fn forward_dynamics(
     tau: &Vector3<f64>,
     model: DynamicModel,
 ) -> Result<Vector3<f64>, ModelError> {
-    PlatformMotion {
-        r: *r,
-        w: *w,
-        e: Vector3::zeros(),
-    }
-    .validate()?;
-    if !tau.iter().all(|x| x.is_finite()) {
-        return Err(ModelError::NonFinite { input: "tau" });
-    }
-    let mm = mass_matrix(params, r, w, model)?;
-    let rhs = mm.k_matrix.transpose() * tau - mm.h;
-    let e =
-        mm.m.cholesky()
-            .ok_or(ModelError::ParallelSingular)?
-            .solve(&rhs);
-    finite(e.into()).map(Vector3::from)
+    validate_forward_inputs(r, w, tau)?;
+    mass_matrix(params, r, w, model)?.acceleration(tau)
 }
