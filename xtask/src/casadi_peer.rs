@@ -77,30 +77,16 @@ pub struct CasadiPeerError {
 /// positive, errors finite and not negative, counts whole numbers, each implementation and
 /// model known and listed once.
 pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
-    let mut table = CasadiPeer::default();
-    for (i, line) in text.lines().enumerate() {
-        let err = |message: String| CasadiPeerError {
-            line: i + 1,
-            message,
-        };
-        if let Some(meta) = line.strip_prefix("# ") {
-            let (k, v) = meta
-                .split_once(": ")
-                .ok_or_else(|| err(format!("`{line}` is not `# key: value`")))?;
-            table.meta.push((k.to_string(), v.to_string()));
-            continue;
-        }
-        if line.trim().is_empty() || line.starts_with("implementation\t") {
-            continue;
-        }
-        let cells: Vec<&str> = line.split('\t').collect();
-        let [implementation, model, ns, arithmetic, instructions, trig, sqrt, error] = cells[..]
-        else {
-            return Err(err(format!(
-                "expected 8 tab-separated cells, found {}",
-                cells.len()
-            )));
-        };
+    let split = crate::tsv::split::<8>(text, "implementation")
+        .map_err(|(line, message)| CasadiPeerError { line, message })?;
+    let mut table = CasadiPeer {
+        meta: split.meta,
+        ..CasadiPeer::default()
+    };
+    for (line, [implementation, model, ns, arithmetic, instructions, trig, sqrt, error]) in
+        split.rows
+    {
+        let err = |message: String| CasadiPeerError { line, message };
         if !IMPLEMENTATIONS.iter().any(|(k, _)| *k == implementation) {
             return Err(err(format!(
                 "unknown implementation `{implementation}` (casadi or rust)"

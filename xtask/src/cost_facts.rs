@@ -50,29 +50,14 @@ pub struct CostFactsError {
 
 /// Parses the table of `scripts/cost-facts.sh`.
 pub fn parse_cost_facts(text: &str) -> Result<CostFacts, CostFactsError> {
-    let mut facts = CostFacts::default();
-    for (i, line) in text.lines().enumerate() {
-        let err = |message: String| CostFactsError {
-            line: i + 1,
-            message,
-        };
-        if let Some(meta) = line.strip_prefix("# ") {
-            let (k, v) = meta
-                .split_once(": ")
-                .ok_or_else(|| err(format!("`{line}` is not `# key: value`")))?;
-            facts.meta.push((k.to_string(), v.to_string()));
-            continue;
-        }
-        if line.trim().is_empty() || line.starts_with("entry\t") {
-            continue;
-        }
-        let cells: Vec<&str> = line.split('\t').collect();
-        let [entry, target, code, stack] = cells[..] else {
-            return Err(err(format!(
-                "expected 4 tab-separated cells, found {}",
-                cells.len()
-            )));
-        };
+    let table = crate::tsv::split::<4>(text, "entry")
+        .map_err(|(line, message)| CostFactsError { line, message })?;
+    let mut facts = CostFacts {
+        meta: table.meta,
+        ..CostFacts::default()
+    };
+    for (line, [entry, target, code, stack]) in table.rows {
+        let err = |message: String| CostFactsError { line, message };
         let number = |s: &str, what: &str| {
             s.parse::<u64>()
                 .map_err(|_| err(format!("{what} `{s}` is not a number of bytes")))

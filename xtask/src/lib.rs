@@ -14,3 +14,4 @@ pub mod checked_in;
 pub mod cost_facts;
 pub mod f32_accuracy;
 pub mod report;
+pub mod tsv;
