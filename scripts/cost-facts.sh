@@ -18,8 +18,9 @@
 #   -mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2.
 # - c-cortex-m7-f64: the C backend in double, arm-none-eabi-gcc -mcpu=cortex-m7 -mthumb
 #   -mfpu=fpv5-d16 -mfloat-abi=hard -O2.
-# Sizes are those of the function itself: calls into libm (atan2, on Cortex-M also sqrt's
-# errno path) are not included.
+# Sizes are those of the function itself: what it calls (aw_atan2 in C when gcc does not
+# inline it, which has its own row; on Cortex-M sqrt's errno path in libm) is not included.
+# The Rust functions have the branch-free atan2 inlined.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -42,6 +43,9 @@ cli=$target_dir/debug/agile-wrist
 "$cli" codegen --lang c --precision f64 --out "$work/f64" >/dev/null
 "$cli" codegen --lang c --precision f32 --out "$work/f32" >/dev/null
 entries=$(grep -o '^void aw_[a-z_0-9]*' "$work/f64/aw_model.c" | sed 's/^void //')
+# The branch-free atan2 of the C code (its own row; the entry points call it unless gcc
+# inlines it).
+c_entries="$entries $(grep -o '^aw_real aw_atan2' "$work/f64/aw_model.c" | sed 's/^aw_real //')"
 
 rows=$work/rows.tsv
 : >"$rows"
@@ -54,7 +58,7 @@ c_target() {
     mkdir -p "$dir"
     cp "$work/$precision/aw_model.c" "$work/$precision/aw_model.h" "$dir/"
     (cd "$dir" && "$cc" -std=c99 -O2 -fstack-usage "$@" -c aw_model.c -o aw_model.o)
-    for e in $entries; do
+    for e in $c_entries; do
         local size stack
         size=$((16#$("$nm" -S "$dir/aw_model.o" | awk -v s="$e" '$4 == s { print $2 }')))
         stack=$(awk -F'\t' -v s="$e" '{ n = split($1, p, ":"); if (p[n] == s) print $2 }' "$dir/aw_model.su")

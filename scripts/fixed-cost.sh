@@ -11,9 +11,10 @@
 #
 # How: collection is on only inside `measured_<entry point>` (an #[inline(never)] wrapper
 # around the generated function), so the count is that call and everything it calls.
-# "libm" = what callgrind_annotate attributes to functions named *atan2* / *sqrt* or to libm's
-# object; "code" = the rest (the generated straight-line code; f64::sqrt is the sqrtsd
-# instruction, not a call). LD_BIND_NOW=1 resolves libm's symbols at start-up, so the first
+# "libm" = what callgrind_annotate attributes to libm's object; "code" = the rest (the
+# generated straight-line code with its branch-free atan2; f64::sqrt is the sqrtsd
+# instruction, not a call). `atan2` is the generated atan2 alone, `atan2_platform` libm's, at
+# the state's plane point. LD_BIND_NOW=1 resolves libm's symbols at start-up, so the first
 # atan2 call does not include the dynamic linker's lazy binding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,7 +30,8 @@ out=${1:-target/fixed-cost.tsv}
 target_dir=${CARGO_TARGET_DIR:-target}
 bin=$target_dir/release/fixed-cost
 entries=(inverse_kinematics kinematics inverse_dynamics_complete inverse_dynamics_simplified
-    jacobian mass_matrix_complete mass_matrix_simplified direct_kinematics_track)
+    jacobian mass_matrix_complete mass_matrix_simplified direct_kinematics_track
+    atan2 atan2_platform)
 
 cargo build --release -p xtask --bin fixed-cost >&2
 
@@ -58,7 +60,7 @@ cpu=$(awk -F': *' '/^model name/ { print $2; exit }' /proc/cpuinfo 2>/dev/null |
             # Lines "  1,234 (12.3%)  file:function [object]"; the first is PROGRAM TOTALS.
             read -r total libm < <(awk '
                 /PROGRAM TOTALS/ { gsub(",", "", $1); total = $1; next }
-                /^ *[0-9,]+ +\(/ && (/atan2|sqrt|libm[.-]/) { gsub(",", "", $1); libm += $1 }
+                /^ *[0-9,]+ +\(/ && /libm[.-]/ { gsub(",", "", $1); libm += $1 }
                 END { print total + 0, libm + 0 }' "$work/annotate")
             if [ "$total" -eq 0 ]; then
                 echo "fixed-cost.sh: nothing collected for $entry at $state" >&2

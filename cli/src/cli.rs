@@ -12,8 +12,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use agile_wrist::{DynamicModel, RobotParams};
 use agile_wrist_codegen::{
-    ensure_file_contents, entry_points, generate, generate_c, COptions, FileError, FileStatus,
-    MathBackend, OpCounts, Options, Precision, PrefixError, Update,
+    ensure_file_contents, entry_points, generate, generate_c, Atan2, COptions, FileError,
+    FileStatus, MathBackend, OpCounts, Options, Precision, PrefixError, Update,
 };
 use agile_wrist_params::ParamsError;
 
@@ -324,6 +324,26 @@ impl From<PrecisionArg> for Precision {
     }
 }
 
+/// Which `atan2` the generated angles use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Atan2Arg {
+    /// The generator's branch-free polynomial: the same instructions for every input, at most
+    /// 2 ulp from the platform's (docs/model.md section 13).
+    BranchFree,
+    /// The platform's `atan2` (std, libm or `<math.h>`): correctly rounded on glibc, with a
+    /// cost that depends on the argument.
+    Platform,
+}
+
+impl From<Atan2Arg> for Atan2 {
+    fn from(a: Atan2Arg) -> Self {
+        match a {
+            Atan2Arg::BranchFree => Atan2::BranchFree,
+            Atan2Arg::Platform => Atan2::Platform,
+        }
+    }
+}
+
 /// Arguments of `agile-wrist codegen`.
 #[derive(Clone, Debug, Args)]
 pub struct CodegenArgs {
@@ -344,6 +364,9 @@ pub struct CodegenArgs {
     /// The floating-point type of every number.
     #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
     pub precision: PrecisionArg,
+    /// Which `atan2` the angles use.
+    #[arg(long, value_enum, default_value_t = Atan2Arg::BranchFree)]
+    pub atan2: Atan2Arg,
     /// Start of every public C name (`--lang c` only; a C identifier, default `aw_`).
     #[arg(long, value_name = "PREFIX")]
     pub prefix: Option<String>,
@@ -547,6 +570,7 @@ pub fn run_codegen(
         &Options {
             math: args.math.into(),
             precision: args.precision.into(),
+            atan2: args.atan2.into(),
         },
     );
     if args.out.as_os_str() == "-" {
@@ -590,7 +614,7 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
         ));
     }
     let prefix = args.prefix.as_deref().unwrap_or(COptions::DEFAULT_PREFIX);
-    let options = COptions::new(args.precision.into(), prefix)?;
+    let options = COptions::new(args.precision.into(), prefix)?.with_atan2(args.atan2.into());
     let (params, _) = load_robot(args.robot.as_deref())?;
     let (header, source) = generate_c(&params, &options);
     std::fs::create_dir_all(&args.out).map_err(|source| CliError::OutDir {

@@ -3,6 +3,7 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
+use crate::expr::atan2::Atan2;
 use crate::expr::emit::{
     emit_function, emit_function_in, format_file, math_shims_in, retype, Arg, Function,
     MathBackend, OpCounts, Output, Precision,
@@ -23,14 +24,18 @@ pub struct Options {
     pub math: MathBackend,
     /// The floating-point type of every number (`f64` by default).
     pub precision: Precision,
+    /// Which `atan2` the angles use: the branch-free polynomial by default
+    /// (docs/model.md section 13).
+    pub atan2: Atan2,
 }
 
 impl Default for Options {
-    /// Code for a crate with `std`: `f64::sqrt`, `f64::atan2`.
+    /// Code for a crate with `std`: `f64::sqrt` and the branch-free `atan2`.
     fn default() -> Self {
         Self {
             math: MathBackend::Std,
             precision: Precision::F64,
+            atan2: Atan2::BranchFree,
         }
     }
 }
@@ -41,7 +46,7 @@ impl Options {
     pub fn no_std_crate() -> Self {
         Self {
             math: MathBackend::StdFeature,
-            precision: Precision::F64,
+            ..Self::default()
         }
     }
 }
@@ -465,7 +470,7 @@ pub fn generate(params: &RobotParams, options: &Options) -> String {
         .map(|f| emit_function_in(&model.graph, f, options.precision))
         .collect();
     let total: OpCounts = emitted.iter().map(|(_, ops)| *ops).sum();
-    let shims = math_shims_in(options.math, &total, options.precision);
+    let shims = math_shims_in(options.math, options.atan2, &total, options.precision);
     let bodies = emitted.iter().map(|(tokens, _)| tokens);
     let file = quote! {
         #types

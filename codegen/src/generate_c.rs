@@ -11,6 +11,7 @@
 
 use std::fmt::Write as _;
 
+use crate::expr::atan2::{c_function, Atan2};
 use crate::expr::emit::Precision;
 use crate::expr::emit_c::{c_type, emit_c_function};
 use crate::generate::{model_for, output_types};
@@ -21,6 +22,7 @@ use crate::RobotParams;
 pub struct COptions {
     precision: Precision,
     prefix: String,
+    atan2: Atan2,
 }
 
 /// Why a prefix cannot start C names.
@@ -65,7 +67,18 @@ impl COptions {
         Ok(Self {
             precision,
             prefix: prefix.to_owned(),
+            atan2: Atan2::default(),
         })
+    }
+
+    /// The same options with `atan2` (the branch-free `<prefix>atan2` by default).
+    pub fn with_atan2(self, atan2: Atan2) -> Self {
+        Self { atan2, ..self }
+    }
+
+    /// Which `atan2` the angles use.
+    pub fn atan2(&self) -> Atan2 {
+        self.atan2
     }
 
     /// The precision of every number.
@@ -95,6 +108,7 @@ impl Default for COptions {
         Self {
             precision: Precision::F64,
             prefix: Self::DEFAULT_PREFIX.to_owned(),
+            atan2: Atan2::default(),
         }
     }
 }
@@ -228,8 +242,15 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
         .functions
         .iter()
         .map(|f| {
-            emit_c_function(&m.graph, f, options.precision(), prefix, &real)
-                .unwrap_or_else(|e| panic!("C backend: {e}"))
+            emit_c_function(
+                &m.graph,
+                f,
+                options.precision(),
+                options.atan2(),
+                prefix,
+                &real,
+            )
+            .unwrap_or_else(|e| panic!("C backend: {e}"))
         })
         .collect();
 
@@ -300,6 +321,23 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
         }
         let _ = writeln!(h, "}} {prefix}{name};", name = s.name);
     }
+    if options.atan2() == Atan2::BranchFree {
+        let max_ulp = match options.precision() {
+            Precision::F64 => crate::expr::atan2::MAX_ULP_F64,
+            Precision::F32 => crate::expr::atan2::MAX_ULP_F32,
+        };
+        let doc = format!(
+            "Four-quadrant arc tangent of y / x in [-pi, pi], branch-free: the same instructions \
+             for every input (docs/model.md section 13), which the angles of every function \
+             use. At most {max_ulp} ulp from the platform's atan2 over the plane; zeros, axes, \
+             infinities and the -pi/pi seam as in C99 Annex F; NaN in, NaN out."
+        );
+        let _ = write!(
+            h,
+            "\n/**\n{} */\n{real} {prefix}atan2({real} y, {real} x);\n",
+            comment_lines(&doc, "")
+        );
+    }
     for (f, c) in m.functions.iter().zip(&functions) {
         let mut doc = plain(&f.doc);
         doc.push_str("\n\n");
@@ -327,9 +365,13 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
     let mut c = banner;
     let _ = writeln!(
         c,
-        "\n#include <math.h>\n\n#include \"{}\"",
+        "\n#include <math.h>\n#include <stdint.h>\n\n#include \"{}\"",
         options.header_name()
     );
+    if options.atan2() == Atan2::BranchFree {
+        c.push('\n');
+        c.push_str(&c_function(options.precision(), prefix, &real));
+    }
     for f in &functions {
         c.push('\n');
         c.push_str(&f.definition);

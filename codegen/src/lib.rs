@@ -24,7 +24,7 @@ pub mod generate_c;
 pub mod model;
 
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
-pub use expr::{MathBackend, OpCounts, Precision};
+pub use expr::{Atan2, MathBackend, OpCounts, Precision};
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
 pub use generate::{entry_points, generate, model_for, output_types, EntryPoint, Model, Options};
 pub use generate_c::{generate_c, COptions, PrefixError};

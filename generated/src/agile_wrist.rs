@@ -4902,16 +4902,49 @@ fn sqrt(x: f64) -> f64 {
     ::libm::sqrt(x)
 }
 
-/// Four-quadrant arc tangent of `y / x`, in radians, through the selected math backend.
-#[cfg(feature = "std")]
+/// Four-quadrant arc tangent of `y / x` in \[-pi, pi\], branch-free: the same instructions for every input (docs/model.md section 13). At most 2 ulp from the platform's `atan2` over the plane; zeros, axes, infinities and the -pi/pi seam as in IEEE 754; NaN in, NaN out.
 #[inline(always)]
-fn atan2(y: f64, x: f64) -> f64 {
-    f64::atan2(y, x)
-}
-
-/// Four-quadrant arc tangent of `y / x`, in radians, through the selected math backend.
-#[cfg(not(feature = "std"))]
-#[inline(always)]
-fn atan2(y: f64, x: f64) -> f64 {
-    ::libm::atan2(y, x)
+pub fn atan2(y: f64, x: f64) -> f64 {
+    const SIGN: u64 = 0x8000_0000_0000_0000;
+    const ONE: u64 = 0x3ff0_0000_0000_0000;
+    const INFINITY: u64 = 0x7ff0_0000_0000_0000;
+    let mask = |flag: bool| (flag as u64).wrapping_neg();
+    let select = |m: u64, a: u64, b: u64| (a & m) | (b & !m);
+    let (xb, yb) = (x.to_bits(), y.to_bits());
+    let (ax, ay) = (xb & !SIGN, yb & !SIGN);
+    let swap = mask(ay > ax);
+    let num = select(swap, ax, ay);
+    let den = select(swap, ay, ax);
+    let both_infinite = mask(num == INFINITY) & mask(den == INFINITY);
+    let num = select(both_infinite, ONE, num);
+    let den = select(both_infinite | mask(den == 0), ONE, den);
+    let t = f64::from_bits(num) / f64::from_bits(den);
+    let s = t * t;
+    let p = -2.025853092076122e-5f64;
+    let p = p * s + 0.00022302218576995646f64;
+    let p = p * s - 0.0011640707910558462f64;
+    let p = p * s + 0.0038559722045492582f64;
+    let p = p * s - 0.009184554046120928f64;
+    let p = p * s + 0.01697802875462528f64;
+    let p = p * s - 0.02582678957209261f64;
+    let p = p * s + 0.03406780544224133f64;
+    let p = p * s - 0.04092637904494918f64;
+    let p = p * s + 0.04673949464358622f64;
+    let p = p * s - 0.05239232950492257f64;
+    let p = p * s + 0.058773077574447684f64;
+    let p = p * s - 0.0666586036040998f64;
+    let p = p * s + 0.07692212930161942f64;
+    let p = p * s - 0.0909090123535805f64;
+    let p = p * s + 0.11111110678746688f64;
+    let p = p * s - 0.14285714271334715f64;
+    let p = p * s + 0.19999999999755017f64;
+    let p = p * s - 0.3333333333333186f64;
+    let a = t + t * (s * p);
+    let x_negative = (xb >> 63).wrapping_neg();
+    let hi = select(swap, 0x3ff921fb54442d18, x_negative & 0x400921fb54442d18);
+    let lo = select(swap, 0x3c91a62633145c07, x_negative & 0x3ca1a62633145c07);
+    let minus = (swap ^ x_negative) & SIGN;
+    let a = (f64::from_bits(lo) + f64::from_bits(a.to_bits() ^ minus))
+        + f64::from_bits(hi);
+    f64::from_bits(a.to_bits() | (yb & SIGN))
 }

@@ -4902,16 +4902,38 @@ fn sqrt(x: f32) -> f32 {
     ::libm::sqrtf(x)
 }
 
-/// Four-quadrant arc tangent of `y / x`, in radians, through the selected math backend.
-#[cfg(feature = "std")]
+/// Four-quadrant arc tangent of `y / x` in \[-pi, pi\], branch-free: the same instructions for every input (docs/model.md section 13). At most 2 ulp from the platform's `atan2` over the plane; zeros, axes, infinities and the -pi/pi seam as in IEEE 754; NaN in, NaN out.
 #[inline(always)]
-fn atan2(y: f32, x: f32) -> f32 {
-    f32::atan2(y, x)
-}
-
-/// Four-quadrant arc tangent of `y / x`, in radians, through the selected math backend.
-#[cfg(not(feature = "std"))]
-#[inline(always)]
-fn atan2(y: f32, x: f32) -> f32 {
-    ::libm::atan2f(y, x)
+pub fn atan2(y: f32, x: f32) -> f32 {
+    const SIGN: u32 = 0x8000_0000;
+    const ONE: u32 = 0x3f80_0000;
+    const INFINITY: u32 = 0x7f80_0000;
+    let mask = |flag: bool| (flag as u32).wrapping_neg();
+    let select = |m: u32, a: u32, b: u32| (a & m) | (b & !m);
+    let (xb, yb) = (x.to_bits(), y.to_bits());
+    let (ax, ay) = (xb & !SIGN, yb & !SIGN);
+    let swap = mask(ay > ax);
+    let num = select(swap, ax, ay);
+    let den = select(swap, ay, ax);
+    let both_infinite = mask(num == INFINITY) & mask(den == INFINITY);
+    let num = select(both_infinite, ONE, num);
+    let den = select(both_infinite | mask(den == 0), ONE, den);
+    let t = f32::from_bits(num) / f32::from_bits(den);
+    let s = t * t;
+    let p = 0.0029206912f32;
+    let p = p * s - 0.016367923f32;
+    let p = p * s + 0.04321185f32;
+    let p = p * s - 0.07552213f32;
+    let p = p * s + 0.10666004f32;
+    let p = p * s - 0.14211056f32;
+    let p = p * s + 0.19993773f32;
+    let p = p * s - 0.33333153f32;
+    let a = t + t * (s * p);
+    let x_negative = (xb >> 31).wrapping_neg();
+    let hi = select(swap, 0x3fc90fdb, x_negative & 0x40490fdb);
+    let lo = select(swap, 0xb33bbd2e, x_negative & 0xb3bbbd2e);
+    let minus = (swap ^ x_negative) & SIGN;
+    let a = (f32::from_bits(lo) + f32::from_bits(a.to_bits() ^ minus))
+        + f32::from_bits(hi);
+    f32::from_bits(a.to_bits() | (yb & SIGN))
 }

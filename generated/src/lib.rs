@@ -11,7 +11,9 @@
 //! result carries the validity figures (reach margins, det Z, det K) from which a caller
 //! decides whether it is meaningful: the functions themselves never branch.
 //!
-//! `sqrt` and `atan2` come from `std` with the `std` feature and from `libm` without it.
+//! `sqrt` comes from `std` with the `std` feature and from `libm` without it; `atan2` is the
+//! generated branch-free function [`atan2`] (docs/model.md section 13), the same instructions
+//! for every input.
 #![no_std]
 #![forbid(unsafe_code)]
 
@@ -26,7 +28,7 @@ pub use agile_wrist::*;
 
 /// The same functions and types in `f32` (feature `f32`): every constant rounded once from its
 /// `f64` value at generation, `f32` arithmetic throughout (nothing promoted to `f64`), and
-/// `f32::sqrt`/`f32::atan2` with `std`, `libm::sqrtf`/`libm::atan2f` without. Accuracy against
+/// `f32::sqrt` with `std`, `libm::sqrtf` without, and the f32 branch-free `atan2`. Accuracy against
 /// the `f64` reference: BENCHMARKS.md, "f32 accuracy".
 #[cfg(feature = "f32")]
 #[rustfmt::skip]

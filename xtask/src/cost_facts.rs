@@ -94,8 +94,9 @@ pub fn render_section(
          ops`). C: `agile-wrist codegen --lang c`, size from `nm -S`, stack from gcc's \
          `-fstack-usage`. Rust: the `extern \"C\"` functions of `agile-wrist-capi` (each the \
          generated function inlined behind its null checks), stack from the disassembly: \
-         pushes, the `sub` of %rsp and the deepest use of the red zone. Calls into libm \
-         (`atan2`) are not included.\n\n",
+         pushes, the `sub` of %rsp and the deepest use of the red zone. The Rust functions \
+         have the branch-free `atan2` inlined; the C functions call `aw_atan2` (row `atan2`) \
+         where gcc does not inline it, and its size is not included in theirs.\n\n",
     );
     if !facts.meta.is_empty() {
         let meta: Vec<String> = facts
@@ -122,6 +123,16 @@ pub fn render_section(
         ));
         for (target, _) in TARGETS {
             match facts.rows.get(&(e.name.clone(), target.to_string())) {
+                Some((code, stack)) => md.push_str(&format!(" {code} / {stack} |")),
+                None => md.push_str(" - |"),
+            }
+        }
+        md.push('\n');
+    }
+    if facts.rows.keys().any(|(entry, _)| entry == "atan2") {
+        md.push_str("| `atan2` (branch-free) | - | - | - |");
+        for (target, _) in TARGETS {
+            match facts.rows.get(&("atan2".to_string(), target.to_string())) {
                 Some((code, stack)) => md.push_str(&format!(" {code} / {stack} |")),
                 None => md.push_str(" - |"),
             }

@@ -145,7 +145,70 @@ pub fn benchmarks(entries: &[EntryPoint]) -> Vec<Benchmark> {
             list.push(Benchmark::new(PRECISION_BENCH, &precision_group(name), id));
         }
     }
+    for group in ATAN2_GROUPS {
+        for id in ["branch_free", "platform"] {
+            list.push(Benchmark::new(ATAN2_BENCH, group, id));
+        }
+    }
     list
+}
+
+/// The bench target of the branch-free atan2 against the platform's (`benches/atan2.rs`).
+pub const ATAN2_BENCH: &str = "atan2";
+
+/// Its criterion groups, one per precision.
+pub const ATAN2_GROUPS: [&str; 2] = ["atan2_f64", "atan2_f32"];
+
+/// The generated `atan2` against the platform's: time per call and, from the fixed-cost
+/// table, instructions per call.
+fn render_atan2(md: &mut String, data: &ReportData) {
+    md.push_str("## atan2: branch-free against the platform\n\n");
+    md.push_str(
+        "The generated `atan2` (docs/model.md section 13: at most 2 ulp from the platform's, \
+         no branch) against the system libm's `atan2` (glibc, correctly rounded), on the same \
+         1,024 points of [-1, 1]^2, `cargo bench -p agile-wrist --bench atan2`.\n\n\
+         | precision | branch-free [ns/call] | platform [ns/call] | platform / branch-free |\n\
+         |---|--:|--:|--:|\n",
+    );
+    for (group, precision) in ATAN2_GROUPS.iter().zip(["f64", "f32"]) {
+        let (ours, platform) = (
+            data.timings.mean(group, "branch_free"),
+            data.timings.mean(group, "platform"),
+        );
+        let ratio = match (ours, platform) {
+            (Some(a), Some(b)) => format!("{:.2}x", b / a),
+            _ => "-".to_string(),
+        };
+        let _ = writeln!(
+            md,
+            "| {precision} | {} | {} | {ratio} |",
+            ns(ours),
+            ns(platform)
+        );
+    }
+    if let Ok(table) = &data.fixed_cost {
+        let summary = summarize_fixed_cost(&table.rows);
+        let find = |entry: &str| summary.iter().find(|s| s.entry == entry);
+        if let (Some(ours), Some(platform)) = (find("atan2"), find(PLATFORM_ATAN2_ROW)) {
+            let range = |(lo, hi): (u64, u64)| {
+                if lo == hi {
+                    lo.to_string()
+                } else {
+                    format!("{lo} to {hi}")
+                }
+            };
+            let total = |s: &FixedCostSummary| (s.code.0 + s.libm.0, s.code.1 + s.libm.1);
+            let _ = writeln!(
+                md,
+                "\nInstructions per call (callgrind, f64, at the {} plane points of the \
+                 fixed-cost states): branch-free {}, platform {}.",
+                ours.states,
+                range(total(ours)),
+                range(total(platform))
+            );
+        }
+    }
+    md.push('\n');
 }
 
 /// The bench target of f32 against f64 (`benches/precision.rs`).
@@ -428,6 +491,9 @@ pub fn parse_fixed_cost(text: &str) -> Result<FixedCost, FixedCostError> {
     Ok(table)
 }
 
+/// The fixed-cost row of the platform's `atan2`, measured for comparison only.
+pub const PLATFORM_ATAN2_ROW: &str = "atan2_platform";
+
 /// Instruction counts of one entry point over all measured states.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FixedCostSummary {
@@ -615,6 +681,7 @@ pub fn render(data: &ReportData) -> String {
     render_fixed_cost(&mut md, &data.fixed_cost, &data.generated_fingerprint);
     md.push_str(&crate::f32_accuracy::render_section(&data.f32_accuracy));
     render_precision(&mut md, data);
+    render_atan2(&mut md, data);
     md.push_str(&crate::cost_facts::render_section(
         &data.cost_facts,
         &data.entry_points,
@@ -755,12 +822,18 @@ fn render_main_table(md: &mut String, data: &ReportData) {
         .map(|e| format!("`{}` ({} calls)", e.name, e.ops.atan2))
         .collect();
     if !with_atan2.is_empty() {
-        let _ = writeln!(
-            md,
-            "{} call the system libm's `atan2`; the fixed-cost section shows the instructions \
-             spent there.\n",
-            with_atan2.join(" and ")
-        );
+        let which = match agile_wrist_codegen::Options::no_std_crate().atan2 {
+            agile_wrist_codegen::Atan2::BranchFree => {
+                "call the generated branch-free `atan2` (docs/model.md section 13: 1 division, \
+                 21 multiplications, 21 additions and about 20 integer operations per call, no \
+                 branch); the fixed-cost section compares it with the system libm's"
+            }
+            agile_wrist_codegen::Atan2::Platform => {
+                "call the system libm's `atan2`; the fixed-cost section shows the instructions \
+                 spent there"
+            }
+        };
+        let _ = writeln!(md, "{} {which}.\n", with_atan2.join(" and "));
     }
 }
 
@@ -844,8 +917,11 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
         "Instructions executed by one call of each generated entry point (`Ir`, counted by \
          `valgrind --tool=callgrind` with collection on only inside the `#[inline(never)]` \
          wrapper of `xtask/src/bin/fixed_cost.rs`), one process per state. \"Generated code\" is \
-         everything but libm: `sqrt` compiles to one instruction, `atan2` is a call into the \
-         system libm, whose path depends on its arguments.\n\n",
+         everything but libm: `sqrt` compiles to one instruction and `atan2` is the generated \
+         branch-free function (docs/model.md section 13). The rows `atan2` and \
+         `atan2_platform` measure one call of the generated `atan2` and of the system libm's \
+         (`f64::atan2`, whose path depends on its arguments) at the plane point listed with \
+         each state.\n\n",
     );
     if !table.meta.is_empty() {
         let meta: Vec<String> = table
@@ -911,10 +987,23 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
         );
     }
     md.push('\n');
-    if summary.iter().all(FixedCostSummary::fixed) {
+    let calls_libm: Vec<String> = summary
+        .iter()
+        .filter(|s| s.entry != PLATFORM_ATAN2_ROW && s.libm.1 > 0)
+        .map(|s| format!("`{}`", s.entry))
+        .collect();
+    if summary.iter().all(FixedCostSummary::fixed) && calls_libm.is_empty() {
         md.push_str(
             "The generated code executes the same number of instructions in every state, for \
-             every entry point; only the instructions spent inside libm vary.\n\n",
+             every entry point, and calls nothing in libm: the cost of a call does not depend \
+             on its input.\n\n",
+        );
+    } else if summary.iter().all(FixedCostSummary::fixed) {
+        let _ = writeln!(
+            md,
+            "The generated code executes the same number of instructions in every state, for \
+             every entry point; only the instructions spent inside libm vary (called by {}).\n",
+            calls_libm.join(", ")
         );
     } else {
         md.push_str(

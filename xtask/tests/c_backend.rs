@@ -22,7 +22,8 @@ use std::process::{Command, Stdio};
 use agile_wrist::generated::row_major;
 use agile_wrist::{reference, DynamicModel, PlatformMotion, RobotParams};
 use agile_wrist_codegen::expr::{Function, Graph, Node, NodeId, Output};
-use agile_wrist_codegen::{generate_c, model_for, COptions, Precision};
+use agile_wrist_codegen::{generate_c, model_for, Atan2, COptions, Precision};
+use rand::{RngExt, SeedableRng};
 use xtask::f32_accuracy::{self, ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND};
 
 /// Relative tolerance of the f64 C code against the reference (docs/model.md section 9).
@@ -143,8 +144,8 @@ fn harness(functions: &[Function], prefix: &str, header: &str) -> String {
     c
 }
 
-/// The graph evaluated in f32: constants rounded once from f64, `f32` operations.
-fn eval_f32(graph: &Graph, args: &[&[f32]]) -> Vec<f32> {
+/// The graph evaluated in f32: constants rounded once from f64, `f32` operations, `atan2`.
+fn eval_f32(graph: &Graph, args: &[&[f32]], atan2: fn(f32, f32) -> f32) -> Vec<f32> {
     let mut v: Vec<f32> = Vec::with_capacity(graph.len());
     for node in graph.nodes() {
         let x = match *node {
@@ -156,7 +157,7 @@ fn eval_f32(graph: &Graph, args: &[&[f32]]) -> Vec<f32> {
             Node::Div(a, b) => v[a.index()] / v[b.index()],
             Node::Neg(a) => -v[a.index()],
             Node::Sqrt(a) => v[a.index()].sqrt(),
-            Node::Atan2(y, x) => v[y.index()].atan2(v[x.index()]),
+            Node::Atan2(y, x) => atan2(v[y.index()], v[x.index()]),
         };
         v.push(x);
     }
@@ -321,10 +322,23 @@ fn check_reference(
     }
 }
 
-fn check_precision(precision: Precision) {
+/// An `atan2` over one precision.
+type Atan2Of<T> = fn(T, T) -> T;
+
+fn check_precision(precision: Precision, atan2: Atan2, random: usize) {
     let Some(cc) = compiler() else { return };
     let params = RobotParams::agile_wrist();
-    let options = COptions::new(precision, "aw_").expect("valid prefix");
+    let options = COptions::new(precision, "aw_")
+        .expect("valid prefix")
+        .with_atan2(atan2);
+    // The graph evaluated with the atan2 the C code calls.
+    let (atan2_f64, atan2_f32): (Atan2Of<f64>, Atan2Of<f32>) = match atan2 {
+        Atan2::BranchFree => (
+            agile_wrist_generated::atan2,
+            agile_wrist_generated::f32::atan2,
+        ),
+        Atan2::Platform => (f64::atan2, f32::atan2),
+    };
     let (header, source) = generate_c(&params, &options);
     let m = model_for(&params);
     let dir = tempfile::tempdir().expect("temporary folder");
@@ -337,7 +351,7 @@ fn check_precision(precision: Precision) {
     compile(&cc, dir.path(), "-O2", "harness-O2", &source_name);
 
     let mut states = f32_accuracy::example_states();
-    states.extend(f32_accuracy::random_states(RANDOM, 0xc0de));
+    states.extend(f32_accuracy::random_states(random, 0xc0de));
     let args = all_args(&m.functions);
     let mut input = String::new();
     for s in &states {
@@ -376,7 +390,7 @@ fn check_precision(precision: Precision) {
                     match precision {
                         Precision::F64 => {
                             let refs: Vec<&[f64]> = fargs.iter().map(Vec::as_slice).collect();
-                            m.graph.eval(&refs)
+                            m.graph.eval_with_atan2(&refs, atan2_f64)
                         }
                         Precision::F32 => {
                             let single: Vec<Vec<f32>> = fargs
@@ -384,7 +398,7 @@ fn check_precision(precision: Precision) {
                                 .map(|a| a.iter().map(|&x| x as f32).collect())
                                 .collect();
                             let refs: Vec<&[f32]> = single.iter().map(Vec::as_slice).collect();
-                            eval_f32(&m.graph, &refs)
+                            eval_f32(&m.graph, &refs, atan2_f32)
                                 .into_iter()
                                 .map(f64::from)
                                 .collect()
@@ -404,7 +418,7 @@ fn check_precision(precision: Precision) {
                 let want = expected[id.index()];
                 assert!(
                     got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
-                    "{precision:?} {}.{place}: C {got:e}, graph {want:e}\nstate: {s:?}",
+                    "{precision:?} {atan2:?} {}.{place}: C {got:e}, graph {want:e}\nstate: {s:?}",
                     f.name
                 );
                 named.insert(place, got);
@@ -418,10 +432,114 @@ fn check_precision(precision: Precision) {
 
 #[test]
 fn c_backend_f64_compiles_cleanly_and_matches_the_graph_and_the_reference() {
-    check_precision(Precision::F64);
+    check_precision(Precision::F64, Atan2::BranchFree, RANDOM);
 }
 
 #[test]
 fn c_backend_f32_compiles_cleanly_and_matches_the_graph_and_the_f32_bounds() {
-    check_precision(Precision::F32);
+    check_precision(Precision::F32, Atan2::BranchFree, RANDOM);
+}
+
+#[test]
+fn c_backend_with_the_platform_atan2_matches_the_graph_and_the_reference() {
+    // The rest of the code is the same as with the branch-free atan2: fewer random states.
+    check_precision(Precision::F64, Atan2::Platform, RANDOM / 10);
+    check_precision(Precision::F32, Atan2::Platform, RANDOM / 10);
+}
+
+/// Points of the whole plane for the atan2 comparison: every pair of special values (signed
+/// zeros, subnormals, 1, the largest number, infinities, NaN) and random points over every
+/// binade and over the unit square.
+fn plane_points() -> Vec<(f64, f64)> {
+    let specials = [
+        0.0,
+        -0.0,
+        5e-324,
+        -5e-324,
+        f64::MIN_POSITIVE,
+        1.0,
+        -1.0,
+        0.75,
+        f64::MAX,
+        -f64::MAX,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    let mut points: Vec<(f64, f64)> = specials
+        .iter()
+        .flat_map(|&y| specials.iter().map(move |&x| (y, x)))
+        .collect();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(0xa7a2);
+    for _ in 0..20_000 {
+        let any = |rng: &mut rand::rngs::StdRng| {
+            let e: i32 = rng.random_range(-1000..1000);
+            rng.random_range(-2.0..2.0) * 2f64.powi(e)
+        };
+        points.push((any(&mut rng), any(&mut rng)));
+        points.push((rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)));
+    }
+    points
+}
+
+/// `<prefix>atan2` of the C code is the Rust function bit for bit, over the plane, in both
+/// precisions and at -O0 and -O2.
+#[test]
+fn c_atan2_is_the_rust_atan2_bit_for_bit() {
+    let Some(cc) = compiler() else { return };
+    let points = plane_points();
+    let mut input = String::new();
+    for (y, x) in &points {
+        let _ = writeln!(input, "{y:?} {x:?}");
+    }
+    for precision in [Precision::F64, Precision::F32] {
+        let options = COptions::new(precision, "aw_").expect("valid prefix");
+        let (header, source) = generate_c(&RobotParams::agile_wrist(), &options);
+        let dir = tempfile::tempdir().expect("temporary folder");
+        std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
+        std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");
+        let (uint, bits) = match precision {
+            Precision::F64 => ("uint64_t", "u.f = aw_atan2(y, x);"),
+            Precision::F32 => ("uint32_t", "u.f = aw_atan2((float)y, (float)x);"),
+        };
+        let harness = format!(
+            "#include <stdint.h>\n#include <stdio.h>\n#include \"{}\"\n\nint main(void)\n{{\n    double y, x;\n    \
+             union {{ aw_real f; {uint} u; }} u;\n    while (scanf(\"%lf %lf\", &y, &x) == 2) {{\n        \
+             {bits}\n        printf(\"%llu\\n\", (unsigned long long)u.u);\n    }}\n    \
+             return 0;\n}}\n",
+            options.header_name()
+        );
+        std::fs::write(dir.path().join("harness.c"), harness).expect("write harness");
+        for opt in ["-O0", "-O2"] {
+            compile(&cc, dir.path(), opt, "atan2", &options.source_name());
+            let mut child = Command::new(dir.path().join("atan2"))
+                .stdin(Stdio::piped())
+                .stdout(Stdio::piped())
+                .spawn()
+                .expect("run the harness");
+            let mut stdin = child.stdin.take().expect("stdin");
+            let text = input.clone();
+            let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
+            let out = child.wait_with_output().expect("harness output");
+            writer.join().expect("writer").expect("write points");
+            let lines: Vec<u64> = String::from_utf8(out.stdout)
+                .expect("utf-8")
+                .lines()
+                .map(|l| l.parse().expect("bits"))
+                .collect();
+            assert_eq!(lines.len(), points.len(), "one line per point");
+            for (&(y, x), &c) in points.iter().zip(&lines) {
+                let rust = match precision {
+                    Precision::F64 => agile_wrist_generated::atan2(y, x).to_bits(),
+                    Precision::F32 => {
+                        u64::from(agile_wrist_generated::f32::atan2(y as f32, x as f32).to_bits())
+                    }
+                };
+                assert_eq!(
+                    c, rust,
+                    "{precision:?} {opt}: C and Rust atan2({y:e}, {x:e})"
+                );
+            }
+        }
+    }
 }

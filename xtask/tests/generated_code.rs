@@ -83,6 +83,49 @@ fn census_expr(e: &syn::Expr, c: &mut BodyCensus) {
     }
 }
 
+/// Walks an expression of the branch-free atan2: arithmetic, bit operations, comparisons
+/// turned into masks, casts, the closures `mask` and `select`, `to_bits`/`from_bits` and
+/// `wrapping_neg` pass; any `if`, `match`, loop, index, macro, `?`, return or other call
+/// (a branch or a panic) goes to `forbidden`.
+fn branch_free_expr(e: &syn::Expr, forbidden: &mut Vec<String>) {
+    use syn::Expr;
+    match e {
+        // `&&` and `||` short-circuit: a branch.
+        Expr::Binary(b) if matches!(b.op, syn::BinOp::And(_) | syn::BinOp::Or(_)) => {
+            forbidden.push(quote::quote!(#e).to_string());
+        }
+        Expr::Binary(b) => {
+            branch_free_expr(&b.left, forbidden);
+            branch_free_expr(&b.right, forbidden);
+        }
+        Expr::Unary(u) => branch_free_expr(&u.expr, forbidden),
+        Expr::Paren(p) => branch_free_expr(&p.expr, forbidden),
+        Expr::Cast(c) => branch_free_expr(&c.expr, forbidden),
+        Expr::Lit(_) | Expr::Path(_) => {}
+        Expr::Tuple(t) => t.elems.iter().for_each(|x| branch_free_expr(x, forbidden)),
+        Expr::Closure(c) => branch_free_expr(&c.body, forbidden),
+        Expr::MethodCall(m)
+            if ["to_bits", "wrapping_neg"].contains(&m.method.to_string().as_str()) =>
+        {
+            branch_free_expr(&m.receiver, forbidden);
+        }
+        Expr::Call(call) => {
+            let name = match &*call.func {
+                Expr::Path(p) => quote::quote!(#p).to_string(),
+                _ => String::new(),
+            };
+            let allowed = ["mask", "select", "f64 :: from_bits", "f32 :: from_bits"];
+            if !allowed.contains(&name.as_str()) {
+                forbidden.push(quote::quote!(#e).to_string());
+            }
+            call.args
+                .iter()
+                .for_each(|a| branch_free_expr(a, forbidden));
+        }
+        other => forbidden.push(quote::quote!(#other).to_string()),
+    }
+}
+
 fn census(f: &syn::ItemFn) -> BodyCensus {
     let mut c = BodyCensus::default();
     for stmt in &f.block.stmts {
@@ -130,6 +173,29 @@ fn generated_code_is_straight_line_and_panic_free() {
     let mut seen = Vec::new();
     for item in &file.items {
         match item {
+            // The branch-free atan2 (docs/model.md section 13).
+            syn::Item::Fn(f) if f.sig.ident == "atan2" => {
+                assert!(
+                    matches!(f.vis, syn::Visibility::Public(_)),
+                    "atan2 is public"
+                );
+                let mut forbidden = Vec::new();
+                for stmt in &f.block.stmts {
+                    match stmt {
+                        syn::Stmt::Local(syn::Local {
+                            init: Some(init), ..
+                        }) if init.diverge.is_none() => {
+                            branch_free_expr(&init.expr, &mut forbidden)
+                        }
+                        syn::Stmt::Expr(e, None) => branch_free_expr(e, &mut forbidden),
+                        syn::Stmt::Item(syn::Item::Const(c)) => {
+                            branch_free_expr(&c.expr, &mut forbidden)
+                        }
+                        other => forbidden.push(quote::quote!(#other).to_string()),
+                    }
+                }
+                assert!(forbidden.is_empty(), "atan2 contains {forbidden:?}");
+            }
             syn::Item::Fn(f) if matches!(f.vis, syn::Visibility::Public(_)) => {
                 let name = f.sig.ident.to_string();
                 let c = census(f);
@@ -139,10 +205,8 @@ fn generated_code_is_straight_line_and_panic_free() {
                 assert_eq!(c.sqrt, sqrt, "sqrt calls in {name}");
                 seen.push(name);
             }
-            // The private math shims and the output types.
-            syn::Item::Fn(f) => {
-                assert!(matches!(f.sig.ident.to_string().as_str(), "sqrt" | "atan2"))
-            }
+            // The private sqrt shims and the output types.
+            syn::Item::Fn(f) => assert_eq!(f.sig.ident, "sqrt"),
             syn::Item::Struct(_) => {}
             other => panic!(
                 "unexpected item in generated code: {}",

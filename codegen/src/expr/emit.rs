@@ -21,6 +21,7 @@ use std::str::FromStr;
 use proc_macro2::{Group, Ident, Literal, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote, ToTokens};
 
+use super::atan2::Atan2;
 use super::graph::{Graph, Node, NodeId};
 
 /// A function argument, emitted as `name: &[f64; len]`.
@@ -269,8 +270,9 @@ pub fn retype(tokens: TokenStream, precision: Precision) -> TokenStream {
         .collect()
 }
 
-/// The `sqrt` and `atan2` shims for `backend`. Emit it only if the code uses both, otherwise
-/// use [`math_shims_for`], which leaves out unused (dead-code) shims.
+/// The `sqrt` and `atan2` shims for `backend`, with the platform's `atan2`. Emit it only if
+/// the code uses both, otherwise use [`math_shims_for`], which leaves out unused (dead-code)
+/// shims.
 pub fn math_shims(backend: MathBackend) -> TokenStream {
     math_shims_for(
         backend,
@@ -283,15 +285,22 @@ pub fn math_shims(backend: MathBackend) -> TokenStream {
 }
 
 /// The private `#[inline(always)]` shims `fn sqrt(x: f64) -> f64` and
-/// `fn atan2(y: f64, x: f64) -> f64` that `used` needs (pass the sum of the counts of every
-/// function of the generated module).
+/// `fn atan2(y: f64, x: f64) -> f64` (the platform's) that `used` needs (pass the sum of the
+/// counts of every function of the generated module).
 pub fn math_shims_for(backend: MathBackend, used: &OpCounts) -> TokenStream {
-    math_shims_in(backend, used, Precision::F64)
+    math_shims_in(backend, Atan2::Platform, used, Precision::F64)
 }
 
-/// [`math_shims_for`] in `precision`: for `f32`, `fn sqrt(x: f32) -> f32` over `f32::sqrt` or
-/// `libm::sqrtf`, and `atan2` over `f32::atan2` or `libm::atan2f`.
-pub fn math_shims_in(backend: MathBackend, used: &OpCounts, precision: Precision) -> TokenStream {
+/// [`math_shims_for`] with the choice of `atan2` and in `precision`. For `f32`,
+/// `fn sqrt(x: f32) -> f32` over `f32::sqrt` or `libm::sqrtf`, and `atan2` over `f32::atan2`
+/// or `libm::atan2f`. With [`Atan2::BranchFree`], `atan2` is the public branch-free function
+/// of [`super::atan2::rust_function`], the same with or without `std`.
+pub fn math_shims_in(
+    backend: MathBackend,
+    atan2: Atan2,
+    used: &OpCounts,
+    precision: Precision,
+) -> TokenStream {
     let real = precision.ident();
     let (libm_sqrt, libm_atan2) = match precision {
         Precision::F64 => (quote!(::libm::sqrt(x)), quote!(::libm::atan2(y, x))),
@@ -333,7 +342,9 @@ pub fn math_shims_in(backend: MathBackend, used: &OpCounts, precision: Precision
             }
         });
     }
-    if used.atan2 > 0 {
+    if used.atan2 > 0 && atan2 == Atan2::BranchFree {
+        tokens.extend(super::atan2::rust_function(precision));
+    } else if used.atan2 > 0 {
         tokens.extend(match backend {
             MathBackend::Std => atan2_shim(&std_atan2, quote!()),
             MathBackend::Libm => atan2_shim(&libm_atan2, quote!()),

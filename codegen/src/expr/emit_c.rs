@@ -7,10 +7,12 @@
 //! <prefix>Type *out)`; the result is written field by field through `out`. Constants are
 //! written in shortest round-trip form (`0.5`, `-2.0`, `1e-7`), for `f32` rounded once from the
 //! `f64` value and suffixed `f` (`0.70710677f`), negative ones parenthesised as operands.
-//! `sqrt` and `atan2` are `<math.h>`'s `sqrt`/`atan2` or `sqrtf`/`atan2f`.
+//! `sqrt` is `<math.h>`'s `sqrt`/`sqrtf`; `atan2` is `<prefix>atan2` (the branch-free function
+//! of [`super::atan2`]) or `<math.h>`'s `atan2`/`atan2f`.
 
 use std::fmt::Write as _;
 
+use super::atan2::Atan2;
 use super::emit::{Function, OpCounts, Output, Precision};
 use super::graph::{Graph, Node, NodeId};
 
@@ -91,11 +93,13 @@ pub struct CFunction {
 }
 
 /// Emits `f` as a C function named `<prefix><name>`, numbers of type `real` (a typedef of
-/// `double` or `float` matching `precision`), the result struct `<prefix><ReturnType>`.
+/// `double` or `float` matching `precision`), the result struct `<prefix><ReturnType>`;
+/// angles through `atan2` (with [`Atan2::BranchFree`], the caller emits `<prefix>atan2`).
 pub fn emit_c_function(
     graph: &Graph,
     f: &Function,
     precision: Precision,
+    atan2: Atan2,
     prefix: &str,
     real: &str,
 ) -> Result<CFunction, CEmitError> {
@@ -116,9 +120,13 @@ pub fn emit_c_function(
         )));
     }
     let live = graph.live_nodes(roots.iter().copied());
-    let (sqrt, atan2) = match precision {
+    let (sqrt, platform_atan2) = match precision {
         Precision::F64 => ("sqrt", "atan2"),
         Precision::F32 => ("sqrtf", "atan2f"),
+    };
+    let atan2 = match atan2 {
+        Atan2::BranchFree => format!("{prefix}atan2"),
+        Atan2::Platform => platform_atan2.to_owned(),
     };
 
     let mut temps: Vec<Option<usize>> = vec![None; graph.len()];
@@ -343,7 +351,7 @@ mod tests {
     #[test]
     fn c_function_writes_every_field_through_out_and_voids_unused_arguments() {
         let (g, f) = sample();
-        let c = emit_c_function(&g, &f, Precision::F64, "aw_", "aw_real").unwrap();
+        let c = emit_c_function(&g, &f, Precision::F64, Atan2::Platform, "aw_", "aw_real").unwrap();
         println!("{}", c.definition);
         assert_eq!(
             c.prototype,
@@ -373,7 +381,7 @@ mod tests {
     #[test]
     fn f32_functions_use_float_math_and_suffixed_constants() {
         let (g, f) = sample();
-        let c = emit_c_function(&g, &f, Precision::F32, "x_", "x_real").unwrap();
+        let c = emit_c_function(&g, &f, Precision::F32, Atan2::Platform, "x_", "x_real").unwrap();
         assert!(c.definition.contains("sqrtf(t2)"), "{}", c.definition);
         assert!(
             c.definition.contains("atan2f(q[0], q[1])"),
@@ -406,7 +414,7 @@ mod tests {
         let (g, mut f) = sample();
         f.output = Output::Scalar(f.output.roots()[0]);
         assert!(matches!(
-            emit_c_function(&g, &f, Precision::F64, "aw_", "aw_real"),
+            emit_c_function(&g, &f, Precision::F64, Atan2::Platform, "aw_", "aw_real"),
             Err(CEmitError::NotAStruct { .. })
         ));
     }

@@ -313,8 +313,28 @@ impl Graph {
         }
     }
 
+    /// Like [`Graph::eval`] with `atan2` in place of `f64::atan2`: the values of code emitted
+    /// with another `atan2` (the branch-free one of [`super::atan2`], say).
+    ///
+    /// # Panics
+    /// If an input node reads an argument or element that `args` does not provide.
+    pub fn eval_with_atan2(&self, args: &[&[f64]], atan2: fn(f64, f64) -> f64) -> Vec<f64> {
+        match self.try_eval_with(args, atan2) {
+            Ok(values) => values,
+            Err(e) => panic!("Graph::eval_with_atan2: {e}"),
+        }
+    }
+
     /// Like [`Graph::eval`], with an error instead of a panic for missing inputs.
     pub fn try_eval(&self, args: &[&[f64]]) -> Result<Vec<f64>, EvalError> {
+        self.try_eval_with(args, f64::atan2)
+    }
+
+    fn try_eval_with(
+        &self,
+        args: &[&[f64]],
+        atan2: fn(f64, f64) -> f64,
+    ) -> Result<Vec<f64>, EvalError> {
         let mut v: Vec<f64> = Vec::with_capacity(self.nodes.len());
         for (i, node) in self.nodes.iter().enumerate() {
             let x = match *node {
@@ -334,7 +354,7 @@ impl Graph {
                 Node::Div(a, b) => v[a.index()] / v[b.index()],
                 Node::Neg(a) => -v[a.index()],
                 Node::Sqrt(a) => f64::sqrt(v[a.index()]),
-                Node::Atan2(y, x) => f64::atan2(v[y.index()], v[x.index()]),
+                Node::Atan2(y, x) => atan2(v[y.index()], v[x.index()]),
             };
             v.push(x);
         }

@@ -8,7 +8,9 @@
 //! - [`sym`]: [`Builder`], [`Expr`], [`Vec3`], [`Mat3`] with operators, for model code.
 //! - [`emit`]: dead-code elimination, operation counts and emission of functions.
 //! - [`emit_c`]: the same functions as C99.
+//! - [`atan2`]: the branch-free `atan2` both backends emit by default.
 
+pub mod atan2;
 pub mod emit;
 pub mod emit_c;
 pub mod exact;
@@ -16,6 +18,7 @@ pub mod graph;
 pub mod rules;
 pub mod sym;
 
+pub use atan2::Atan2;
 pub use emit::{
     count_ops, emit_function, emit_function_in, format_file, math_shims, math_shims_for,
     math_shims_in, retype, try_emit_function, try_emit_function_in, Arg, EmitError, Function,

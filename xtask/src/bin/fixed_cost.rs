@@ -29,6 +29,8 @@ struct NamedState {
     alpha: [f64; 3],
     alpha_dot: [f64; 3],
     alpha_ddot: [f64; 3],
+    /// The point `(y, x)` of the `atan2` probes in this state.
+    atan2_at: (f64, f64),
 }
 
 const STATES: [NamedState; 6] = [
@@ -38,6 +40,7 @@ const STATES: [NamedState; 6] = [
         alpha: [0.0; 3],
         alpha_dot: [0.0; 3],
         alpha_ddot: [0.0; 3],
+        atan2_at: (0.0, 1.0),
     },
     NamedState {
         name: "tilted",
@@ -45,6 +48,7 @@ const STATES: [NamedState; 6] = [
         alpha: [0.3, -0.2, 0.1],
         alpha_dot: [0.5, -0.4, 0.3],
         alpha_ddot: [2.0, -3.0, 1.0],
+        atan2_at: (0.3, -0.7),
     },
     NamedState {
         name: "tilted-far",
@@ -52,6 +56,7 @@ const STATES: [NamedState; 6] = [
         alpha: [1.2, -0.9, 2.0],
         alpha_dot: [-1.0, 1.5, 0.8],
         alpha_ddot: [-10.0, 5.0, 15.0],
+        atan2_at: (-2.5, 1e-3),
     },
     NamedState {
         name: "high-rates",
@@ -60,6 +65,7 @@ const STATES: [NamedState; 6] = [
         alpha: [0.2, 0.1, -0.3],
         alpha_dot: [30.0, -25.0, 40.0],
         alpha_ddot: [500.0, -400.0, 300.0],
+        atan2_at: (1e300, -1e-300),
     },
     NamedState {
         name: "near-singular",
@@ -67,6 +73,7 @@ const STATES: [NamedState; 6] = [
         alpha: [0.0, PI - 1e-3, 0.0],
         alpha_dot: [0.3, -0.2, 0.1],
         alpha_ddot: [1.0, -1.0, 2.0],
+        atan2_at: (-0.0, -1.0),
     },
     NamedState {
         name: "zero-motion",
@@ -74,11 +81,13 @@ const STATES: [NamedState; 6] = [
         alpha: [0.4, -0.3, 0.2],
         alpha_dot: [0.0; 3],
         alpha_ddot: [0.0; 3],
+        atan2_at: (5e-324, -0.0),
     },
 ];
 
-/// The entry points, in the order of the generated file.
-const ENTRY_POINTS: [&str; 8] = [
+/// The entry points, in the order of the generated file, then the generated `atan2` and, for
+/// comparison, the platform's (`f64::atan2`, libm).
+const ENTRY_POINTS: [&str; 10] = [
     "inverse_kinematics",
     "kinematics",
     "inverse_dynamics_complete",
@@ -87,6 +96,8 @@ const ENTRY_POINTS: [&str; 8] = [
     "mass_matrix_complete",
     "mass_matrix_simplified",
     "direct_kinematics_track",
+    "atan2",
+    "atan2_platform",
 ];
 
 #[inline(never)]
@@ -129,12 +140,31 @@ fn measured_direct_kinematics_track(phi10: &[f64; 3], r_guess: &[f64; 9]) -> gen
     gen::direct_kinematics_track(phi10, r_guess)
 }
 
+#[inline(never)]
+fn measured_atan2(y: f64, x: f64) -> f64 {
+    gen::atan2(y, x)
+}
+
+#[inline(never)]
+fn measured_atan2_platform(y: f64, x: f64) -> f64 {
+    y.atan2(x)
+}
+
 /// Evaluates `entry` at `(r, w, e)` once and returns a line describing the result. The
 /// tracker gets the state's actuated angles (from the generated inverse kinematics) and R
 /// itself as its guess.
-fn evaluate(entry: &str, r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Option<String> {
+fn evaluate(
+    entry: &str,
+    r: &[f64; 9],
+    w: &[f64; 3],
+    e: &[f64; 3],
+    (y, x): (f64, f64),
+) -> Option<String> {
     let (r, w, e) = (black_box(r), black_box(w), black_box(e));
+    let (y, x) = (black_box(y), black_box(x));
     let line = match entry {
+        "atan2" => format!("atan2 {:e}", black_box(measured_atan2(y, x))),
+        "atan2_platform" => format!("atan2 {:e}", black_box(measured_atan2_platform(y, x))),
         "inverse_kinematics" => {
             let out = black_box(measured_inverse_kinematics(r));
             format!("phi10 {:?}, reach {:?}", out.phi10, out.reach)
@@ -188,7 +218,8 @@ fn main() -> ExitCode {
     let (state, entry) = match args.as_slice() {
         ["--list"] => {
             for s in &STATES {
-                println!("{}\t{}", s.name, s.description);
+                let (y, x) = s.atan2_at;
+                println!("{}\t{}; atan2 at ({y:e}, {x:e})", s.name, s.description);
             }
             return ExitCode::SUCCESS;
         }
@@ -216,7 +247,7 @@ fn main() -> ExitCode {
     let (r, w, e) = (row_major(&motion.r), motion.w.into(), motion.e.into());
     println!("state {}: {}", state.name, state.description);
     for entry in entries {
-        match evaluate(entry, &r, &w, &e) {
+        match evaluate(entry, &r, &w, &e, state.atan2_at) {
             Some(line) => println!("  {entry}: {line}"),
             None => {
                 eprintln!("unknown entry point `{entry}`\n{}", usage());
