@@ -76,7 +76,12 @@ c_target c-cortex-m7-f64 f64 arm-none-eabi-gcc arm-none-eabi-nm \
 cargo build -q --profile capi -p agile-wrist-capi --no-default-features --features panic-handler
 lib=$target_dir/capi/libagile_wrist_capi.a
 for e in $entries; do
-    size=$((16#$(nm -S "$lib" 2>/dev/null | awk -v s="$e" '$4 == s && $3 == "T" { print $2 }' | head -1)))
+    hex=$(nm -S "$lib" 2>/dev/null | awk -v s="$e" '$4 == s && $3 == "T" { print $2 }' | head -1)
+    if [ -z "$hex" ]; then
+        echo "cost-facts.sh: $e is not exported by agile-wrist-capi; no Rust row" >&2
+        continue
+    fi
+    size=$((16#$hex))
     # "pushes frame_hex red_zone_hex": pushes and the first `sub $N, %rsp` of the function
     # (after its null-pointer early return), and the deepest use of the red zone below %rsp
     # (`-0xNN(%rsp)`, up to 128 bytes that leaf functions use without moving %rsp).

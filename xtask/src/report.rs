@@ -1523,8 +1523,11 @@ mod tests {
     #[test]
     fn benchmark_paths_follow_criterion_layout() {
         let list = benchmarks(&fixture().entry_points);
-        // 4 entry points x 2 engines, example motion x 2, wrapper x 2, precision 4 x 2.
-        assert_eq!(list.len(), 8 + 2 + 2 + 8);
+        // 4 entry points x 2 engines, example motion x 2, wrapper x 2, precision 4 x 2,
+        // atan2 2 precisions x 2.
+        assert_eq!(list.len(), 8 + 2 + 2 + 8 + 4);
+        assert_eq!(list[20].name(), "atan2_f64/branch_free");
+        assert_eq!(list[23].bench, "atan2");
         assert_eq!(
             list[0].estimates_path(Path::new("target/criterion")),
             Path::new("target/criterion/inverse_kinematics/generated/new/estimates.json")

@@ -64,6 +64,10 @@ fn write_fixture(dir: &Path) {
         write_estimates(dir, &group, "f64", f64_ns);
         write_estimates(dir, &group, "f32", f32_ns);
     }
+    for (group, branch_free, platform) in [("atan2_f64", 4.0, 10.0), ("atan2_f32", 3.0, 8.0)] {
+        write_estimates(dir, group, "branch_free", branch_free);
+        write_estimates(dir, group, "platform", platform);
+    }
 }
 
 #[test]
@@ -127,7 +131,11 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
         "# valgrind: valgrind-3.19.0\n\
          entry\tstate\tcode_ir\tlibm_ir\ttotal_ir\tdescription\n\
          inverse_dynamics_complete\thome\t1115\t0\t1115\thome pose, at rest\n\
-         inverse_dynamics_complete\ttilted\t1115\t0\t1115\ttilted pose\n",
+         inverse_dynamics_complete\ttilted\t1115\t0\t1115\ttilted pose\n\
+         atan2\thome\t99\t0\t99\thome pose, at rest\n\
+         atan2\ttilted\t99\t0\t99\ttilted pose\n\
+         atan2_platform\thome\t5\t52\t57\thome pose, at rest\n\
+         atan2_platform\ttilted\t5\t137\t142\ttilted pose\n",
     )
     .expect("write fixed-cost table");
     let out = dir.path().join("BENCHMARKS.md");
@@ -162,6 +170,10 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
         "logical CPUs",
         "rustc",
         "| `inverse_dynamics_complete` | 90.0 | 72.0 | 1.25x |",
+        // The atan2 section: times, their ratio and the instruction counts.
+        "| f64 | 4.0 | 10.0 | 2.50x |",
+        "branch-free 99, platform 57 to 142",
+        "and calls nothing in libm",
     ] {
         assert!(md.contains(expected), "missing {expected:?} in\n{md}");
     }

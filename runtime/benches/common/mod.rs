@@ -24,6 +24,8 @@ mod random;
 /// The batch of states, without criterion: also included by xtask's `casadi-peer` program, so
 /// that the CasADi comparison runs on exactly these states.
 mod states;
+// (the atan2 bench draws its own points)
+#[allow(unused_imports)]
 pub use states::*;
 
 /// Criterion settings of every bench target: 50 samples, 1 s warm-up, 4 s of measurement
