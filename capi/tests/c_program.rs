@@ -1,20 +1,28 @@
 //! Builds the no_std static library (`--profile capi --no-default-features --features
-//! panic-handler`, what firmware links), compiles a C99 program against the checked-in header
-//! with `-Wall -Wextra -Werror -pedantic`, links it with nothing but the library, and checks
-//! its results against the generated Rust code and its null-pointer handling.
+//! panic-handler,f32`, what firmware links), compiles a C99 program against both checked-in
+//! headers with `-Wall -Wextra -Werror -pedantic`, links it with nothing but the library, calls
+//! every exported function in both precisions at a few states and checks the results against
+//! the generated Rust code, and the null-pointer handling of every argument of every function
+//! (status 1, output untouched).
 //!
 //! Without a C compiler (`$CC`, else `cc`) the test fails when `CI=true` and is skipped with a
 //! message otherwise.
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use agile_wrist_generated as gen;
+use agile_wrist_generated::f32 as gen32;
 
-/// The library's `atan2` is the `libm` crate's, the Rust side's the system's: they may differ
-/// in the last bit, and angles are about 1. Everything else is the same code.
-const TOL: f64 = 1e-15;
+/// Relative tolerance (to max(|x|, 1)) of the `f64` results of the entry points that call
+/// `atan2`: the library's is the `libm` crate's (no_std), the Rust side's the system's, and
+/// they may differ in the last bit. Every other result must be bit-identical: same code, and
+/// `sqrt` is correctly rounded in both backends.
+const TOL_F64: f64 = 1e-15;
+/// The same for the `f32` results.
+const TOL_F32: f64 = 1e-6;
 
 fn compiler() -> Option<String> {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
@@ -52,7 +60,7 @@ fn build_staticlib() -> PathBuf {
             "agile-wrist-capi",
             "--no-default-features",
             "--features",
-            "panic-handler",
+            "panic-handler,f32",
             "--target-dir",
         ])
         .arg(&target)
@@ -67,68 +75,390 @@ fn build_staticlib() -> PathBuf {
     target.join("capi").join("libagile_wrist_capi.a")
 }
 
-const R: [f64; 9] = [
-    0.9362933635841992,
-    -0.2750958473402997,
-    0.21835066314633442,
-    0.28962947762551555,
-    0.9564250858492325,
-    -0.03695701352462464,
-    -0.19866933079506122,
-    0.0978433950072557,
-    0.9751703272018158,
-];
-const W: [f64; 3] = [0.3, -0.2, 0.5];
-const E: [f64; 3] = [2.0, 1.0, -3.0];
+/// One state: R (row-major), w \[rad/s\], e \[rad/s^2\], and the tracker's inputs (the actuated
+/// angles at R and a guess near R).
+struct State {
+    r: [f64; 9],
+    w: [f64; 3],
+    e: [f64; 3],
+    phi10: [f64; 3],
+    r_guess: [f64; 9],
+}
 
-fn array(name: &str, values: &[f64]) -> String {
-    let items: Vec<String> = values.iter().map(|x| format!("{x:?}")).collect();
+/// The rotation by `angle` \[rad\] about the unit vector along `axis`, row-major.
+fn rotation(axis: [f64; 3], angle: f64) -> [f64; 9] {
+    let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    let [x, y, z] = axis.map(|a| a / n);
+    let (s, c) = angle.sin_cos();
+    let v = 1.0 - c;
+    [
+        c + x * x * v,
+        x * y * v - z * s,
+        x * z * v + y * s,
+        y * x * v + z * s,
+        c + y * y * v,
+        y * z * v - x * s,
+        z * x * v - y * s,
+        z * y * v + x * s,
+        c + z * z * v,
+    ]
+}
+
+fn states() -> Vec<State> {
+    [
+        ([0.2, 0.5, 1.0], 0.35, [0.3, -0.2, 0.5], [2.0, 1.0, -3.0]),
+        ([1.0, 0.0, 0.0], 0.0, [0.0, 0.0, 1.5], [0.0, 0.0, 0.0]),
+        ([1.0, 2.0, -1.0], 0.6, [-0.4, 0.1, 0.2], [0.5, -1.5, 1.0]),
+    ]
+    .into_iter()
+    .map(|(axis, angle, w, e)| {
+        let r = rotation(axis, angle);
+        State {
+            r,
+            w,
+            e,
+            phi10: gen::inverse_kinematics(&r).phi10,
+            r_guess: rotation(axis, angle - 0.02),
+        }
+    })
+    .collect()
+}
+
+/// Appends numbers to a flat list, widened to `f64` (exact for `f32`).
+trait Flat {
+    fn push_to(&self, out: &mut Vec<f64>);
+}
+
+impl Flat for f64 {
+    fn push_to(&self, out: &mut Vec<f64>) {
+        out.push(*self);
+    }
+}
+
+impl Flat for f32 {
+    fn push_to(&self, out: &mut Vec<f64>) {
+        out.push(f64::from(*self));
+    }
+}
+
+impl<T: Flat, const N: usize> Flat for [T; N] {
+    fn push_to(&self, out: &mut Vec<f64>) {
+        for x in self {
+            x.push_to(out);
+        }
+    }
+}
+
+/// The C field paths of an output and its values in that order.
+macro_rules! flat {
+    ($x:expr; $($($f:ident).+),+) => {{
+        let x = $x;
+        let mut values = Vec::new();
+        $( Flat::push_to(&x.$($f).+, &mut values); )+
+        (vec![$(stringify!($($f).+).replace(' ', "")),+], values)
+    }};
+}
+
+/// Every field of every output type (the same names in both precisions).
+macro_rules! fields {
+    (InverseKinematics, $x:expr) => { flat!($x; phi10, phi21, phi32, reach, rho_sq) };
+    (Kinematics, $x:expr) => {
+        flat!($x; phi10, phi21, phi32, omega10, omega21, omega32, epsilon10, epsilon21,
+            epsilon32, validity.reach, validity.rho_sq, validity.det_z, validity.det_k)
+    };
+    (Dynamics, $x:expr) => {
+        flat!($x; tau, power, omega10, validity.reach, validity.rho_sq, validity.det_z,
+            validity.det_k)
+    };
+    (VelocityMap, $x:expr) => {
+        flat!($x; k_matrix, k_inverse, singular_values, inverse_condition, validity.reach,
+            validity.rho_sq, validity.det_z, validity.det_k)
+    };
+    (MassMatrix, $x:expr) => {
+        flat!($x; m, h, k_matrix, validity.reach, validity.rho_sq, validity.det_z,
+            validity.det_k)
+    };
+    (Tracking, $x:expr) => { flat!($x; r, residual, correction, det_j) };
+}
+
+/// One call of the C program: the entry point, the names of its input arrays, its output
+/// type, whether it calls `atan2` (and so may differ in the last bits), and what the Rust
+/// code gives (field paths, values).
+struct Call {
+    name: &'static str,
+    args: &'static [&'static str],
+    ty: &'static str,
+    atan2: bool,
+    fields: Vec<String>,
+    expected: Vec<f64>,
+}
+
+/// Every entry point of the generated module `$g` at the arrays `$s` (of its precision).
+macro_rules! calls {
+    ($g:ident, $s:expr) => {{
+        let (r, w, e, phi10, r_guess) = $s;
+        macro_rules! call {
+            ($name:ident, $args:expr, $ty:ident, $atan2:expr, $value:expr) => {{
+                let (fields, expected) = fields!($ty, $value);
+                Call {
+                    name: stringify!($name),
+                    args: $args,
+                    ty: stringify!($ty),
+                    atan2: $atan2,
+                    fields,
+                    expected,
+                }
+            }};
+        }
+        vec![
+            call!(
+                inverse_kinematics,
+                &["r"],
+                InverseKinematics,
+                true,
+                $g::inverse_kinematics(r)
+            ),
+            call!(
+                kinematics,
+                &["r", "w", "e"],
+                Kinematics,
+                true,
+                $g::kinematics(r, w, e)
+            ),
+            call!(
+                inverse_dynamics_complete,
+                &["r", "w", "e"],
+                Dynamics,
+                false,
+                $g::inverse_dynamics_complete(r, w, e)
+            ),
+            call!(
+                inverse_dynamics_simplified,
+                &["r", "w", "e"],
+                Dynamics,
+                false,
+                $g::inverse_dynamics_simplified(r, w, e)
+            ),
+            call!(jacobian, &["r"], VelocityMap, true, $g::jacobian(r)),
+            call!(
+                mass_matrix_complete,
+                &["r", "w"],
+                MassMatrix,
+                false,
+                $g::mass_matrix_complete(r, w)
+            ),
+            call!(
+                mass_matrix_simplified,
+                &["r", "w"],
+                MassMatrix,
+                false,
+                $g::mass_matrix_simplified(r, w)
+            ),
+            call!(
+                direct_kinematics_track,
+                &["phi10", "r_guess"],
+                Tracking,
+                false,
+                $g::direct_kinematics_track(phi10, r_guess)
+            ),
+        ]
+    }};
+}
+
+/// One precision of the C ABI: C type, function and type prefix, and digits that print every
+/// number exactly.
+struct Precision {
+    label: &'static str,
+    real: &'static str,
+    prefix: &'static str,
+    literal_suffix: &'static str,
+    digits: usize,
+}
+
+const F64: Precision = Precision {
+    label: "f64",
+    real: "double",
+    prefix: "aw_",
+    literal_suffix: "",
+    digits: 17,
+};
+const F32: Precision = Precision {
+    label: "f32",
+    real: "float",
+    prefix: "aw_f32_",
+    literal_suffix: "f",
+    digits: 9,
+};
+
+/// `const <real> <name><state>[n] = {...};` with every number exactly (shortest round-trip
+/// decimal, with `f` for `float` so that the compiler rounds once).
+fn c_array(p: &Precision, name: &str, state: usize, values: &[String]) -> String {
+    let items: Vec<String> = values
+        .iter()
+        .map(|x| format!("{x}{}", p.literal_suffix))
+        .collect();
     format!(
-        "    const double {name}[{}] = {{{}}};\n",
+        "    const {} {name}{state}[{}] = {{{}}};\n",
+        p.real,
         values.len(),
         items.join(", ")
     )
 }
 
-fn program() -> String {
-    let mut c = String::from(
-        "#include <stdio.h>\n#include \"agile_wrist.h\"\n\n\
-         static void print(const double *x, int n)\n{\n    int i;\n    for (i = 0; i < n; i++) {\n        \
-         printf(\" %.17g\", x[i]);\n    }\n}\n\nint main(void)\n{\n",
+/// The C statements of one call at one state: every argument null in turn (status and whether
+/// the output changed), then the call itself and every field of its output, one line each:
+/// `null <label> <argument> <status> <changed>` and `value <label> <status> <numbers>`.
+fn c_call(p: &Precision, call: &Call, state: usize) -> String {
+    let label = format!("{} {} {state}", p.label, call.name);
+    let mut args: Vec<String> = call.args.iter().map(|a| format!("&{a}{state}")).collect();
+    args.push("&out".into());
+    let mut c = format!(
+        "    {{\n        {prefix}{ty} out, before;\n        int s;\n        \
+         memset(&out, 0x5a, sizeof out);\n        before = out;\n",
+        prefix = p.prefix,
+        ty = call.ty
     );
-    c.push_str(&array("r", &R));
-    c.push_str(&array("w", &W));
-    c.push_str(&array("e", &E));
-    c.push_str(
-        "    aw_InverseKinematics ik;\n    aw_Kinematics k;\n    aw_Dynamics dc;\n    aw_Dynamics ds;\n\
-         \x20   int s = aw_inverse_kinematics(&r, &ik);\n\
-         \x20   s |= aw_kinematics(&r, &w, &e, &k);\n\
-         \x20   s |= aw_inverse_dynamics_complete(&r, &w, &e, &dc);\n\
-         \x20   s |= aw_inverse_dynamics_simplified(&r, &w, &e, &ds);\n\
-         \x20   printf(\"status %d\\n\", s);\n\
-         \x20   print(ik.phi10, 3); print(ik.phi21, 3); print(ik.phi32, 3); printf(\"\\n\");\n\
-         \x20   print(k.omega21, 3); print(k.epsilon32, 3); print(&k.validity.det_k, 1); printf(\"\\n\");\n\
-         \x20   print(dc.tau, 3); print(dc.power, 3); printf(\"\\n\");\n\
-         \x20   print(ds.tau, 3); printf(\"\\n\");\n\
-         \x20   printf(\"null %d %d %d %d\\n\", aw_inverse_kinematics(NULL, &ik), aw_kinematics(&r, NULL, &e, &k),\n\
-         \x20          aw_inverse_dynamics_complete(&r, &w, &e, NULL), aw_inverse_dynamics_simplified(NULL, NULL, NULL, NULL));\n\
-         \x20   return 0;\n}\n",
+    for i in 0..args.len() {
+        let mut with_null = args.clone();
+        with_null[i] = "NULL".into();
+        let _ = writeln!(
+            c,
+            "        s = {}{}({});\n        printf(\"null {label} {i} %d %d\\n\", s, \
+             memcmp(&out, &before, sizeof out) != 0);",
+            p.prefix,
+            call.name,
+            with_null.join(", ")
+        );
+    }
+    let _ = writeln!(
+        c,
+        "        s = {}{}({});\n        printf(\"value {label} %d\", s);",
+        p.prefix,
+        call.name,
+        args.join(", ")
     );
+    for field in &call.fields {
+        let _ = writeln!(
+            c,
+            "        print_{real}((const {real} *)&out.{field}, sizeof out.{field} / sizeof({real}));",
+            real = p.real
+        );
+    }
+    c.push_str("        printf(\"\\n\");\n    }\n");
     c
 }
 
-fn numbers(line: &str) -> Vec<f64> {
-    line.split_whitespace()
-        .map(|x| x.parse().expect("number"))
-        .collect()
+/// The C program and, by label, the calls it makes.
+fn program(states: &[State]) -> (String, BTreeMap<String, Call>) {
+    let mut c = String::from(
+        "#include <stdio.h>\n#include <string.h>\n#include \"agile_wrist.h\"\n\
+         #include \"agile_wrist_f32.h\"\n\n\
+         static void print_double(const double *x, size_t n)\n{\n    size_t i;\n    \
+         for (i = 0; i < n; i++) {\n        printf(\" %.17g\", x[i]);\n    }\n}\n\n\
+         static void print_float(const float *x, size_t n)\n{\n    size_t i;\n    \
+         for (i = 0; i < n; i++) {\n        printf(\" %.9g\", (double)x[i]);\n    }\n}\n\n\
+         int main(void)\n{\n",
+    );
+    let mut calls = BTreeMap::new();
+    for (i, s) in states.iter().enumerate() {
+        let s32 = (
+            s.r.map(|x| x as f32),
+            s.w.map(|x| x as f32),
+            s.e.map(|x| x as f32),
+            s.phi10.map(|x| x as f32),
+            s.r_guess.map(|x| x as f32),
+        );
+        let arrays64: [(&str, Vec<String>); 5] = [
+            ("r", s.r.iter().map(|x| format!("{x:?}")).collect()),
+            ("w", s.w.iter().map(|x| format!("{x:?}")).collect()),
+            ("e", s.e.iter().map(|x| format!("{x:?}")).collect()),
+            ("phi10", s.phi10.iter().map(|x| format!("{x:?}")).collect()),
+            (
+                "r_guess",
+                s.r_guess.iter().map(|x| format!("{x:?}")).collect(),
+            ),
+        ];
+        let arrays32: [(&str, Vec<String>); 5] = [
+            ("r", s32.0.iter().map(|x| format!("{x:?}")).collect()),
+            ("w", s32.1.iter().map(|x| format!("{x:?}")).collect()),
+            ("e", s32.2.iter().map(|x| format!("{x:?}")).collect()),
+            ("phi10", s32.3.iter().map(|x| format!("{x:?}")).collect()),
+            ("r_guess", s32.4.iter().map(|x| format!("{x:?}")).collect()),
+        ];
+        let both = [
+            (
+                &F64,
+                arrays64,
+                calls!(gen, (&s.r, &s.w, &s.e, &s.phi10, &s.r_guess)),
+            ),
+            (
+                &F32,
+                arrays32,
+                calls!(gen32, (&s32.0, &s32.1, &s32.2, &s32.3, &s32.4)),
+            ),
+        ];
+        for (p, arrays, list) in both {
+            c.push_str("    {\n");
+            for (name, values) in &arrays {
+                c.push_str(&c_array(p, name, i, values));
+            }
+            for call in list {
+                c.push_str(&c_call(p, &call, i));
+                calls.insert(format!("{} {} {i}", p.label, call.name), call);
+            }
+            c.push_str("    }\n");
+        }
+    }
+    c.push_str("    return 0;\n}\n");
+    (c, calls)
+}
+
+/// The differences of one `value` line from the Rust results (empty when it agrees).
+fn compare(label: &str, status: &str, numbers: &[&str], call: &Call) -> String {
+    let mut report = String::new();
+    if status != "0" {
+        let _ = writeln!(report, "{label}: status {status}, expected 0");
+    }
+    if numbers.len() != call.expected.len() {
+        let _ = writeln!(
+            report,
+            "{label}: {} numbers, expected {} ({:?})",
+            numbers.len(),
+            call.expected.len(),
+            call.fields
+        );
+        return report;
+    }
+    let f32 = label.starts_with("f32");
+    let tol = if !call.atan2 {
+        0.0
+    } else if f32 {
+        TOL_F32
+    } else {
+        TOL_F64
+    };
+    for (k, (text, &want)) in numbers.iter().zip(&call.expected).enumerate() {
+        let got = if f32 {
+            f64::from(text.parse::<f32>().expect("number"))
+        } else {
+            text.parse::<f64>().expect("number")
+        };
+        let same = got.to_bits() == want.to_bits();
+        if !same && (got - want).abs() > tol * want.abs().max(1.0) {
+            let _ = writeln!(report, "{label}: number {k}: C {got:e}, Rust {want:e}");
+        }
+    }
+    report
 }
 
 #[test]
-fn a_c_program_links_the_no_std_staticlib_and_gets_the_generated_results() {
+fn a_c_program_calls_every_function_of_the_no_std_staticlib_in_both_precisions() {
     let Some(cc) = compiler() else { return };
     let lib = build_staticlib();
     let dir = tempfile::tempdir().expect("temporary folder");
-    std::fs::write(dir.path().join("main.c"), program()).expect("write program");
+    let states = states();
+    let (source, calls) = program(&states);
+    std::fs::write(dir.path().join("main.c"), source).expect("write program");
     let include = workspace_root().join("capi").join("include");
     let exe = dir.path().join("main");
     let out = Command::new(&cc)
@@ -161,29 +491,37 @@ fn a_c_program_links_the_no_std_staticlib_and_gets_the_generated_results() {
     let run = Command::new(&exe).output().expect("run the program");
     assert!(run.status.success(), "the C program failed");
     let text = String::from_utf8(run.stdout).expect("utf-8");
-    let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines[0], "status 0", "{text}");
-    assert_eq!(lines[5], "null 1 1 1 1", "{text}");
 
-    let ik = gen::inverse_kinematics(&R);
-    let k = gen::kinematics(&R, &W, &E);
-    let dc = gen::inverse_dynamics_complete(&R, &W, &E);
-    let ds = gen::inverse_dynamics_simplified(&R, &W, &E);
-    let expected: [Vec<f64>; 4] = [
-        [ik.phi10, ik.phi21, ik.phi32].concat(),
-        [&k.omega21[..], &k.epsilon32[..], &[k.validity.det_k][..]].concat(),
-        [dc.tau, dc.power].concat(),
-        ds.tau.to_vec(),
-    ];
     let mut report = String::new();
-    for (line, want) in lines[1..5].iter().zip(&expected) {
-        let got = numbers(line);
-        assert_eq!(got.len(), want.len(), "{line}");
-        for (g, w) in got.iter().zip(want) {
-            if (g - w).abs() > TOL * w.abs().max(1.0) {
-                let _ = writeln!(report, "C {g:e}, Rust {w:e}");
+    let mut seen = Vec::new();
+    let mut null_checks = 0;
+    for line in text.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words.as_slice() {
+            ["null", precision, name, state, argument, status, changed] => {
+                null_checks += 1;
+                if (*status, *changed) != ("1", "0") {
+                    let _ = writeln!(
+                        report,
+                        "{precision} {name} {state}: argument {argument} null gave status \
+                         {status}, output changed: {changed}"
+                    );
+                }
             }
+            ["value", precision, name, state, status, numbers @ ..] => {
+                let label = format!("{precision} {name} {state}");
+                let call = calls.get(&label).expect("a call of the program");
+                report.push_str(&compare(&label, status, numbers, call));
+                seen.push(label);
+            }
+            _ => panic!("unexpected line {line:?}"),
         }
     }
+    seen.sort();
+    let expected: Vec<&String> = calls.keys().collect();
+    assert_eq!(seen.iter().collect::<Vec<_>>(), expected, "calls made");
+    assert_eq!(seen.len(), 2 * 8 * states.len());
+    let pointers: usize = calls.values().map(|c| c.args.len() + 1).sum();
+    assert_eq!(null_checks, pointers, "null-pointer checks made");
     assert!(report.is_empty(), "C results differ from Rust:\n{report}");
 }

@@ -45,15 +45,20 @@ fn every_shipped_robot_file_and_the_generated_source_are_checked() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     // And every derived file of the other crates: the generated code in both precisions and
-    // the C header of the static library.
+    // the C headers of the static library (listed from capi/include/ too).
     for derived in [
         checked_in::GENERATED_SOURCE,
         "generated/src/agile_wrist_f32.rs",
-        "capi/include/agile_wrist.h",
     ] {
         shipped.push(PathBuf::from(derived));
     }
-    assert!(shipped.len() >= 5, "{shipped:?}");
+    shipped.extend(
+        std::fs::read_dir(root.join("capi/include"))
+            .expect("capi/include/ is readable")
+            .map(|e| PathBuf::from("capi/include").join(e.expect("entry").file_name()))
+            .filter(|p| p.extension().is_some_and(|e| e == "h")),
+    );
+    assert!(shipped.len() >= 6, "{shipped:?}");
     for path in shipped {
         assert!(
             listed.contains(&path),
