@@ -16,13 +16,12 @@ use std::process::Command;
 use agile_wrist_generated as gen;
 use agile_wrist_generated::f32 as gen32;
 
-/// Relative tolerance (to max(|x|, 1)) of the `f64` results of the entry points that call
-/// `atan2`: the library's is the `libm` crate's (no_std), the Rust side's the system's, and
-/// they may differ in the last bit. Every other result must be bit-identical: same code, and
-/// `sqrt` is correctly rounded in both backends.
-const TOL_F64: f64 = 1e-15;
-/// The same for the `f32` results.
-const TOL_F32: f64 = 1e-6;
+/// Units in the last place by which a result of an entry point that calls `atan2` may differ:
+/// the library's `atan2` is the `libm` crate's (no_std), the Rust side's the system's, and
+/// they may differ in the last bit (1 ulp seen in f64 angles, none in f32 at these states).
+/// Every other result must be bit-identical: same code, and `sqrt` is correctly rounded in
+/// both backends.
+const ATAN2_ULPS: u64 = 2;
 
 fn compiler() -> Option<String> {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
@@ -149,13 +148,19 @@ impl<T: Flat, const N: usize> Flat for [T; N] {
     }
 }
 
-/// The C field paths of an output and its values in that order.
+/// The C field paths of an output, the number of values of each, and the values in that
+/// order.
 macro_rules! flat {
     ($x:expr; $($($f:ident).+),+) => {{
         let x = $x;
         let mut values = Vec::new();
-        $( Flat::push_to(&x.$($f).+, &mut values); )+
-        (vec![$(stringify!($($f).+).replace(' ', "")),+], values)
+        let mut lengths = Vec::new();
+        $(
+            let before = values.len();
+            Flat::push_to(&x.$($f).+, &mut values);
+            lengths.push(values.len() - before);
+        )+
+        (vec![$(stringify!($($f).+).replace(' ', "")),+], lengths, values)
     }};
 }
 
@@ -183,13 +188,14 @@ macro_rules! fields {
 
 /// One call of the C program: the entry point, the names of its input arrays, its output
 /// type, whether it calls `atan2` (and so may differ in the last bits), and what the Rust
-/// code gives (field paths, values).
+/// code gives (field paths, their lengths, the values).
 struct Call {
     name: &'static str,
     args: &'static [&'static str],
     ty: &'static str,
     atan2: bool,
     fields: Vec<String>,
+    lengths: Vec<usize>,
     expected: Vec<f64>,
 }
 
@@ -199,13 +205,14 @@ macro_rules! calls {
         let (r, w, e, phi10, r_guess) = $s;
         macro_rules! call {
             ($name:ident, $args:expr, $ty:ident, $atan2:expr, $value:expr) => {{
-                let (fields, expected) = fields!($ty, $value);
+                let (fields, lengths, expected) = fields!($ty, $value);
                 Call {
                     name: stringify!($name),
                     args: $args,
                     ty: stringify!($ty),
                     atan2: $atan2,
                     fields,
+                    lengths,
                     expected,
                 }
             }};
@@ -265,14 +272,12 @@ macro_rules! calls {
     }};
 }
 
-/// One precision of the C ABI: C type, function and type prefix, and digits that print every
-/// number exactly.
+/// One precision of the C ABI: C type, function and type prefix, and the suffix of its literals.
 struct Precision {
     label: &'static str,
     real: &'static str,
     prefix: &'static str,
     literal_suffix: &'static str,
-    digits: usize,
 }
 
 const F64: Precision = Precision {
@@ -280,14 +285,12 @@ const F64: Precision = Precision {
     real: "double",
     prefix: "aw_",
     literal_suffix: "",
-    digits: 17,
 };
 const F32: Precision = Precision {
     label: "f32",
     real: "float",
     prefix: "aw_f32_",
     literal_suffix: "f",
-    digits: 9,
 };
 
 /// `const <real> <name><state>[n] = {...};` with every number exactly (shortest round-trip
@@ -305,8 +308,8 @@ fn c_array(p: &Precision, name: &str, state: usize, values: &[String]) -> String
     )
 }
 
-/// The C statements of one call at one state: every argument null in turn (status and whether
-/// the output changed), then the call itself and every field of its output, one line each:
+/// The C statements of one call at one state: every argument null in turn, each time into an
+/// output filled with a byte pattern (status, and whether the output changed), then the call itself and every field of its output, one line each:
 /// `null <label> <argument> <status> <changed>` and `value <label> <status> <numbers>`.
 fn c_call(p: &Precision, call: &Call, state: usize) -> String {
     let label = format!("{} {} {state}", p.label, call.name);
@@ -314,7 +317,7 @@ fn c_call(p: &Precision, call: &Call, state: usize) -> String {
     args.push("&out".into());
     let mut c = format!(
         "    {{\n        {prefix}{ty} out, before;\n        int s;\n        \
-         memset(&out, 0x5a, sizeof out);\n        before = out;\n",
+         memset(&before, 0x5a, sizeof before);\n",
         prefix = p.prefix,
         ty = call.ty
     );
@@ -323,8 +326,8 @@ fn c_call(p: &Precision, call: &Call, state: usize) -> String {
         with_null[i] = "NULL".into();
         let _ = writeln!(
             c,
-            "        s = {}{}({});\n        printf(\"null {label} {i} %d %d\\n\", s, \
-             memcmp(&out, &before, sizeof out) != 0);",
+            "        memcpy(&out, &before, sizeof out);\n        s = {}{}({});\n        \
+             printf(\"null {label} {i} %d %d\\n\", s, memcmp(&out, &before, sizeof out) != 0);",
             p.prefix,
             call.name,
             with_null.join(", ")
@@ -413,6 +416,40 @@ fn program(states: &[State]) -> (String, BTreeMap<String, Call>) {
     (c, calls)
 }
 
+/// Units in the last place between two `f64` (`u64::MAX` for different signs or non-finite).
+fn ulp_distance_f64(a: f64, b: f64) -> u64 {
+    if a.to_bits() == b.to_bits() {
+        0
+    } else if a.is_finite() && b.is_finite() && a.is_sign_negative() == b.is_sign_negative() {
+        a.to_bits().abs_diff(b.to_bits())
+    } else {
+        u64::MAX
+    }
+}
+
+/// Units in the last place between two `f32` (`u64::MAX` for different signs or non-finite).
+fn ulp_distance_f32(a: f32, b: f32) -> u64 {
+    if a.to_bits() == b.to_bits() {
+        0
+    } else if a.is_finite() && b.is_finite() && a.is_sign_negative() == b.is_sign_negative() {
+        u64::from(a.to_bits().abs_diff(b.to_bits()))
+    } else {
+        u64::MAX
+    }
+}
+
+/// The field of an output that number `k` of its flat list belongs to, with the index in it.
+fn field_of(call: &Call, k: usize) -> String {
+    let mut start = 0;
+    for (field, len) in call.fields.iter().zip(&call.lengths) {
+        if k < start + len {
+            return format!("{field}[{}]", k - start);
+        }
+        start += len;
+    }
+    format!("number {k}")
+}
+
 /// The differences of one `value` line from the Rust results (empty when it agrees).
 fn compare(label: &str, status: &str, numbers: &[&str], call: &Call) -> String {
     let mut report = String::new();
@@ -430,22 +467,23 @@ fn compare(label: &str, status: &str, numbers: &[&str], call: &Call) -> String {
         return report;
     }
     let f32 = label.starts_with("f32");
-    let tol = if !call.atan2 {
-        0.0
-    } else if f32 {
-        TOL_F32
-    } else {
-        TOL_F64
-    };
+    let allowed = if call.atan2 { ATAN2_ULPS } else { 0 };
     for (k, (text, &want)) in numbers.iter().zip(&call.expected).enumerate() {
-        let got = if f32 {
-            f64::from(text.parse::<f32>().expect("number"))
+        // Distance in units in the last place of the precision (same-signed, finite numbers;
+        // anything else is "far").
+        let (got, ulps) = if f32 {
+            let got: f32 = text.parse().expect("number");
+            (f64::from(got), ulp_distance_f32(got, want as f32))
         } else {
-            text.parse::<f64>().expect("number")
+            let got: f64 = text.parse().expect("number");
+            (got, ulp_distance_f64(got, want))
         };
-        let same = got.to_bits() == want.to_bits();
-        if !same && (got - want).abs() > tol * want.abs().max(1.0) {
-            let _ = writeln!(report, "{label}: number {k}: C {got:e}, Rust {want:e}");
+        if ulps > allowed {
+            let _ = writeln!(
+                report,
+                "{label}: {} (number {k}): C {got:e}, Rust {want:e} ({ulps} ulp, {allowed} allowed)",
+                field_of(call, k)
+            );
         }
     }
     report
