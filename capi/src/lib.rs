@@ -8,10 +8,10 @@
 //!   [`aw_inverse_dynamics_simplified`], [`aw_jacobian`], [`aw_mass_matrix_complete`],
 //!   [`aw_mass_matrix_simplified`], [`aw_direct_kinematics_track`]) with the output types
 //!   `aw_InverseKinematics`, `aw_Kinematics`, `aw_Dynamics`, `aw_VelocityMap`, `aw_MassMatrix`,
-//!   `aw_Tracking` and `aw_Validity` (module [`f64`], re-exported here).
+//!   `aw_Tracking` and `aw_Validity` (module [`mod@f64`], re-exported here).
 //! - `capi/include/agile_wrist_f32.h` (includes the first): the same functions over `float`,
 //!   named `aw_f32_<entry point>`, with the output types `aw_f32_Dynamics`, ... (module
-//!   [`f32`], feature `f32`, on by default). The two headers can be included together.
+//!   [`mod@f32`], feature `f32`, on by default). The two headers can be included together.
 //!
 //! The precisions are separate modules and headers because cbindgen resolves types by name,
 //! and the generated output types have the same Rust names in both precisions: each header is

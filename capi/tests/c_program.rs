@@ -309,7 +309,8 @@ fn c_array(p: &Precision, name: &str, state: usize, values: &[String]) -> String
 }
 
 /// The C statements of one call at one state: every argument null in turn, each time into an
-/// output filled with a byte pattern (status, and whether the output changed), then the call itself and every field of its output, one line each:
+/// output filled with a byte pattern (status, and whether the output changed), then the call
+/// itself and every field of its output, one line each:
 /// `null <label> <argument> <status> <changed>` and `value <label> <status> <numbers>`.
 fn c_call(p: &Precision, call: &Call, state: usize) -> String {
     let label = format!("{} {} {state}", p.label, call.name);
@@ -343,7 +344,8 @@ fn c_call(p: &Precision, call: &Call, state: usize) -> String {
     for field in &call.fields {
         let _ = writeln!(
             c,
-            "        print_{real}((const {real} *)&out.{field}, sizeof out.{field} / sizeof({real}));",
+            "        print_{real}((const {real} *)&out.{field}, \
+             sizeof out.{field} / sizeof({real}));",
             real = p.real
         );
     }
@@ -481,7 +483,8 @@ fn compare(label: &str, status: &str, numbers: &[&str], call: &Call) -> String {
         if ulps > allowed {
             let _ = writeln!(
                 report,
-                "{label}: {} (number {k}): C {got:e}, Rust {want:e} ({ulps} ulp, {allowed} allowed)",
+                "{label}: {} (number {k}): C {got:e}, Rust {want:e} \
+                 ({ulps} ulp, {allowed} allowed)",
                 field_of(call, k)
             );
         }
