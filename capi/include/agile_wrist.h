@@ -293,6 +293,14 @@ int32_t aw_direct_kinematics_track(const double (*phi10)[3],
                                    const double (*r_guess)[9],
                                    struct aw_Tracking *out);
 
+/**
+ * Four-quadrant arc tangent of `y / x` \[rad\] in \[-pi, pi\]: the generated branch-free
+ * `atan2` that the entry points use (docs/model.md section 13), the same instructions for
+ * every input, at most 2 ulp from the platform's; zeros, axes, infinities and the -pi/pi seam
+ * as in IEEE 754, NaN in, NaN out. Numbers by value: no pointer, no status.
+ */
+double aw_atan2(double y, double x);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif  // __cplusplus

@@ -6,12 +6,14 @@
 //! - `capi/include/agile_wrist.h`: the status codes and the `double` functions
 //!   ([`aw_inverse_kinematics`], [`aw_kinematics`], [`aw_inverse_dynamics_complete`],
 //!   [`aw_inverse_dynamics_simplified`], [`aw_jacobian`], [`aw_mass_matrix_complete`],
-//!   [`aw_mass_matrix_simplified`], [`aw_direct_kinematics_track`]) with the output types
-//!   `aw_InverseKinematics`, `aw_Kinematics`, `aw_Dynamics`, `aw_VelocityMap`, `aw_MassMatrix`,
-//!   `aw_Tracking` and `aw_Validity` (module [`mod@f64`], re-exported here).
+//!   [`aw_mass_matrix_simplified`], [`aw_direct_kinematics_track`]), the branch-free
+//!   [`aw_atan2`] that they use, and the output types `aw_InverseKinematics`,
+//!   `aw_Kinematics`, `aw_Dynamics`, `aw_VelocityMap`, `aw_MassMatrix`, `aw_Tracking` and
+//!   `aw_Validity` (module [`mod@f64`], re-exported here).
 //! - `capi/include/agile_wrist_f32.h` (includes the first): the same functions over `float`,
-//!   named `aw_f32_<entry point>`, with the output types `aw_f32_Dynamics`, ... (module
-//!   [`mod@f32`], feature `f32`, on by default). The two headers can be included together.
+//!   named `aw_f32_<entry point>` (and `aw_f32_atan2`), with the output types
+//!   `aw_f32_Dynamics`, ... (module [`mod@f32`], feature `f32`, on by default). The two headers
+//!   can be included together.
 //!
 //! The precisions are separate modules and headers because cbindgen resolves types by name,
 //! and the generated output types have the same Rust names in both precisions: each header is
@@ -27,7 +29,7 @@
 //!   numbers (inputs) or to writable memory (output) that does not overlap the inputs. A null
 //!   pointer is detected (the parameters are `Option<&T>`, which has the layout of a nullable
 //!   pointer), nothing is written and [`STATUS_NULL_POINTER`] is returned; otherwise the function
-//!   writes `*out` and returns [`STATUS_OK`]. A dangling or misaligned non-null pointer cannot be
+//!   writes `*out` and returns [`STATUS_OK`] (`atan2` takes and returns numbers by value). A dangling or misaligned non-null pointer cannot be
 //!   detected and is undefined behaviour, as in C.
 //! - Nothing panics, allocates or keeps state; every call costs the same.
 //!

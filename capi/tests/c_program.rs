@@ -1,8 +1,10 @@
 //! Builds the no_std static library (`--profile capi --no-default-features --features
 //! panic-handler,f32`, what firmware links), compiles a C99 program against both checked-in
 //! headers with `-Wall -Wextra -Werror -pedantic`, links it with nothing but the library, calls
-//! every exported function in both precisions at a few states and checks the results against
-//! the generated Rust code, and the null-pointer handling of every argument of every function
+//! every exported function in both precisions at a few states (and `atan2` over zeros, axes,
+//! the seam, infinities and NaN) and checks that the results are bit-identical to the generated
+//! Rust code's (the same code: `sqrt` is correctly rounded in both backends and `atan2` is the
+//! generated one), and the null-pointer handling of every argument of every entry point
 //! (status 1, output untouched).
 //!
 //! Without a C compiler (`$CC`, else `cc`) the test fails when `CI=true` and is skipped with a
@@ -15,13 +17,6 @@ use std::process::Command;
 
 use agile_wrist_generated as gen;
 use agile_wrist_generated::f32 as gen32;
-
-/// Units in the last place by which a result of an entry point that calls `atan2` may differ:
-/// the library's `atan2` is the `libm` crate's (no_std), the Rust side's the system's, and
-/// they may differ in the last bit (1 ulp seen in f64 angles, none in f32 at these states).
-/// Every other result must be bit-identical: same code, and `sqrt` is correctly rounded in
-/// both backends.
-const ATAN2_ULPS: u64 = 2;
 
 fn compiler() -> Option<String> {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
@@ -187,13 +182,11 @@ macro_rules! fields {
 }
 
 /// One call of the C program: the entry point, the names of its input arrays, its output
-/// type, whether it calls `atan2` (and so may differ in the last bits), and what the Rust
-/// code gives (field paths, their lengths, the values).
+/// type, and what the Rust code gives (field paths, their lengths, the values).
 struct Call {
     name: &'static str,
     args: &'static [&'static str],
     ty: &'static str,
-    atan2: bool,
     fields: Vec<String>,
     lengths: Vec<usize>,
     expected: Vec<f64>,
@@ -204,13 +197,12 @@ macro_rules! calls {
     ($g:ident, $s:expr) => {{
         let (r, w, e, phi10, r_guess) = $s;
         macro_rules! call {
-            ($name:ident, $args:expr, $ty:ident, $atan2:expr, $value:expr) => {{
+            ($name:ident, $args:expr, $ty:ident, $value:expr) => {{
                 let (fields, lengths, expected) = fields!($ty, $value);
                 Call {
                     name: stringify!($name),
                     args: $args,
                     ty: stringify!($ty),
-                    atan2: $atan2,
                     fields,
                     lengths,
                     expected,
@@ -222,50 +214,43 @@ macro_rules! calls {
                 inverse_kinematics,
                 &["r"],
                 InverseKinematics,
-                true,
                 $g::inverse_kinematics(r)
             ),
             call!(
                 kinematics,
                 &["r", "w", "e"],
                 Kinematics,
-                true,
                 $g::kinematics(r, w, e)
             ),
             call!(
                 inverse_dynamics_complete,
                 &["r", "w", "e"],
                 Dynamics,
-                false,
                 $g::inverse_dynamics_complete(r, w, e)
             ),
             call!(
                 inverse_dynamics_simplified,
                 &["r", "w", "e"],
                 Dynamics,
-                false,
                 $g::inverse_dynamics_simplified(r, w, e)
             ),
-            call!(jacobian, &["r"], VelocityMap, true, $g::jacobian(r)),
+            call!(jacobian, &["r"], VelocityMap, $g::jacobian(r)),
             call!(
                 mass_matrix_complete,
                 &["r", "w"],
                 MassMatrix,
-                false,
                 $g::mass_matrix_complete(r, w)
             ),
             call!(
                 mass_matrix_simplified,
                 &["r", "w"],
                 MassMatrix,
-                false,
                 $g::mass_matrix_simplified(r, w)
             ),
             call!(
                 direct_kinematics_track,
                 &["phi10", "r_guess"],
                 Tracking,
-                false,
                 $g::direct_kinematics_track(phi10, r_guess)
             ),
         ]
@@ -353,10 +338,101 @@ fn c_call(p: &Precision, call: &Call, state: usize) -> String {
     c
 }
 
+/// Arguments of `atan2` in `f64`: every pair of zeros of both signs, the axes, the -pi/pi
+/// seam, subnormal, huge, infinite and NaN numbers, as bits `(y, x)`.
+fn atan2_points_f64() -> Vec<(u64, u64)> {
+    let values = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        -3.0,
+        1e-300,
+        -1e300,
+        5e-324,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    let mut points = Vec::new();
+    for y in values {
+        for x in values {
+            points.push((y.to_bits(), x.to_bits()));
+        }
+    }
+    points
+}
+
+/// The same in `f32`, as bits widened to `u64`.
+fn atan2_points_f32() -> Vec<(u64, u64)> {
+    let values = [
+        0.0f32,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        -3.0,
+        1e-38,
+        -1e38,
+        1e-45,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+    ];
+    let mut points = Vec::new();
+    for y in values {
+        for x in values {
+            points.push((u64::from(y.to_bits()), u64::from(x.to_bits())));
+        }
+    }
+    points
+}
+
+/// The C statements that call `<prefix>atan2` at every point (given as bits, so that zeros,
+/// infinities and NaN need no literals) and print `atan2 <label> <index> <bits of the result>`.
+fn c_atan2(label: &str, real: &str, prefix: &str, bits: u32, points: &[(u64, u64)]) -> String {
+    let hex = |v: &mut dyn Iterator<Item = u64>| -> String {
+        v.map(|b| format!("UINT{bits}_C(0x{b:x})"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let n = points.len();
+    format!(
+        "    {{\n        static const uint{bits}_t y_bits[{n}] = {{{}}};\n        \
+         static const uint{bits}_t x_bits[{n}] = {{{}}};\n        size_t i;\n        \
+         for (i = 0; i < {n}; i++) {{\n            {real} y, x, a;\n            \
+         uint{bits}_t b;\n            memcpy(&y, &y_bits[i], sizeof y);\n            \
+         memcpy(&x, &x_bits[i], sizeof x);\n            a = {prefix}atan2(y, x);\n            \
+         memcpy(&b, &a, sizeof b);\n            \
+         printf(\"atan2 {label} %lu %\" PRIx{bits} \"\\n\", (unsigned long)i, b);\n        \
+         }}\n    }}\n",
+        hex(&mut points.iter().map(|p| p.0)),
+        hex(&mut points.iter().map(|p| p.1)),
+    )
+}
+
+/// Whether `<label>atan2` gave `got` (bits) at point `i`: the bits of the Rust function's
+/// result, or any NaN where it gives NaN.
+fn atan2_agrees(label: &str, i: usize, got: u64) -> bool {
+    if label == "f64" {
+        let (y, x) = atan2_points_f64()[i];
+        let want = gen::atan2(f64::from_bits(y), f64::from_bits(x));
+        got == want.to_bits() || (want.is_nan() && f64::from_bits(got).is_nan())
+    } else {
+        let (y, x) = atan2_points_f32()[i];
+        let (y, x) = (y as u32, x as u32);
+        let want = gen32::atan2(f32::from_bits(y), f32::from_bits(x));
+        u32::try_from(got)
+            .is_ok_and(|g| g == want.to_bits() || (want.is_nan() && f32::from_bits(g).is_nan()))
+    }
+}
+
 /// The C program and, by label, the calls it makes.
 fn program(states: &[State]) -> (String, BTreeMap<String, Call>) {
     let mut c = String::from(
-        "#include <stdio.h>\n#include <string.h>\n#include \"agile_wrist.h\"\n\
+        "#include <inttypes.h>\n#include <stdio.h>\n#include <string.h>\n\
+         #include \"agile_wrist.h\"\n\
          #include \"agile_wrist_f32.h\"\n\n\
          static void print_double(const double *x, size_t n)\n{\n    size_t i;\n    \
          for (i = 0; i < n; i++) {\n        printf(\" %.17g\", x[i]);\n    }\n}\n\n\
@@ -414,6 +490,8 @@ fn program(states: &[State]) -> (String, BTreeMap<String, Call>) {
             c.push_str("    }\n");
         }
     }
+    c.push_str(&c_atan2("f64", "double", "aw_", 64, &atan2_points_f64()));
+    c.push_str(&c_atan2("f32", "float", "aw_f32_", 32, &atan2_points_f32()));
     c.push_str("    return 0;\n}\n");
     (c, calls)
 }
@@ -469,7 +547,6 @@ fn compare(label: &str, status: &str, numbers: &[&str], call: &Call) -> String {
         return report;
     }
     let f32 = label.starts_with("f32");
-    let allowed = if call.atan2 { ATAN2_ULPS } else { 0 };
     for (k, (text, &want)) in numbers.iter().zip(&call.expected).enumerate() {
         // Distance in units in the last place of the precision (same-signed, finite numbers;
         // anything else is "far").
@@ -480,11 +557,10 @@ fn compare(label: &str, status: &str, numbers: &[&str], call: &Call) -> String {
             let got: f64 = text.parse().expect("number");
             (got, ulp_distance_f64(got, want))
         };
-        if ulps > allowed {
+        if ulps != 0 {
             let _ = writeln!(
                 report,
-                "{label}: {} (number {k}): C {got:e}, Rust {want:e} \
-                 ({ulps} ulp, {allowed} allowed)",
+                "{label}: {} (number {k}): C {got:e}, Rust {want:e} ({ulps} ulp)",
                 field_of(call, k)
             );
         }
@@ -536,6 +612,7 @@ fn a_c_program_calls_every_function_of_the_no_std_staticlib_in_both_precisions()
     let mut report = String::new();
     let mut seen = Vec::new();
     let mut null_checks = 0;
+    let mut atan2_checks = 0;
     for line in text.lines() {
         let words: Vec<&str> = line.split_whitespace().collect();
         match words.as_slice() {
@@ -555,6 +632,14 @@ fn a_c_program_calls_every_function_of_the_no_std_staticlib_in_both_precisions()
                 report.push_str(&compare(&label, status, numbers, call));
                 seen.push(label);
             }
+            ["atan2", precision, index, bits] => {
+                let i: usize = index.parse().expect("index");
+                let got = u64::from_str_radix(bits, 16).expect("bits");
+                atan2_checks += 1;
+                if !atan2_agrees(precision, i, got) {
+                    let _ = writeln!(report, "{precision} atan2 at point {i}: C bits {got:x}");
+                }
+            }
             _ => panic!("unexpected line {line:?}"),
         }
     }
@@ -564,5 +649,10 @@ fn a_c_program_calls_every_function_of_the_no_std_staticlib_in_both_precisions()
     assert_eq!(seen.len(), 2 * 8 * states.len());
     let pointers: usize = calls.values().map(|c| c.args.len() + 1).sum();
     assert_eq!(null_checks, pointers, "null-pointer checks made");
+    assert_eq!(
+        atan2_checks,
+        atan2_points_f64().len() + atan2_points_f32().len(),
+        "atan2 calls made"
+    );
     assert!(report.is_empty(), "C results differ from Rust:\n{report}");
 }
