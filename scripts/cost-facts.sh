@@ -43,8 +43,8 @@ cli=$target_dir/debug/agile-wrist
 "$cli" codegen --lang c --precision f64 --out "$work/f64" >/dev/null
 "$cli" codegen --lang c --precision f32 --out "$work/f32" >/dev/null
 entries=$(grep -o '^void aw_[a-z_0-9]*' "$work/f64/aw_model.c" | sed 's/^void //')
-# The branch-free atan2 of the C code (its own row; the entry points call it unless gcc
-# inlines it).
+# The branch-free atan2 (its own row; in C the entry points call it unless gcc inlines it,
+# in Rust it is inlined and aw_atan2 is the C ABI's export of it).
 c_entries="$entries $(grep -o '^aw_real aw_atan2' "$work/f64/aw_model.c" | sed 's/^aw_real //')"
 
 rows=$work/rows.tsv
@@ -75,7 +75,7 @@ c_target c-cortex-m7-f64 f64 arm-none-eabi-gcc arm-none-eabi-nm \
 # The Rust code: the no_std static library built as firmware builds it.
 cargo build -q --profile capi -p agile-wrist-capi --no-default-features --features panic-handler
 lib=$target_dir/capi/libagile_wrist_capi.a
-for e in $entries; do
+for e in $c_entries; do
     hex=$(nm -S "$lib" 2>/dev/null | awk -v s="$e" '$4 == s && $3 == "T" { print $2 }' | head -1)
     if [ -z "$hex" ]; then
         echo "cost-facts.sh: $e is not exported by agile-wrist-capi; no Rust row" >&2
