@@ -23,6 +23,29 @@ pub const NORM_TOLERANCE: f64 = 1e-6;
 
 /// The columns that must be present.
 pub const REQUIRED: [&str; 5] = ["t", "qw", "qx", "qy", "qz"];
+
+/// Largest motion or torque file read \[bytes\]: 1 GiB, about 5 million samples of 13
+/// numbers in full precision (the `example` command writes at most 10^7 instants, but only
+/// its output, which nothing reads back whole).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// The bytes of `path`, at most [`MAX_FILE_BYTES`]: a larger file, or an endless one such as
+/// `/dev/zero`, is an error of kind `InvalidData` after reading one byte more than the limit,
+/// never an exhausted memory.
+pub fn read_capped(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("the file is larger than {MAX_FILE_BYTES} bytes (1 GiB), the limit"),
+        ));
+    }
+    Ok(bytes)
+}
 /// The optional angular velocity columns (all or none).
 pub const RATE_COLUMNS: [&str; 3] = ["wx", "wy", "wz"];
 /// The optional angular acceleration columns (all or none).

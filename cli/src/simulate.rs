@@ -120,7 +120,7 @@ pub enum SimulateError {
 
 /// Reads and checks the torque file: the table of torques.
 pub fn load_torques(path: &Path) -> Result<(TorqueTable, usize), SimulateError> {
-    let bytes = std::fs::read(path).map_err(|source| SimulateError::Read {
+    let bytes = motion_file::read_capped(path).map_err(|source| SimulateError::Read {
         path: path.to_path_buf(),
         source,
     })?;

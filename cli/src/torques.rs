@@ -176,7 +176,7 @@ pub fn platform_motions(
 pub fn load_motion(
     path: &Path,
 ) -> Result<(Vec<Sample>, Vec<PlatformMotion>, Derived), TorquesError> {
-    let bytes = std::fs::read(path).map_err(|source| TorquesError::Read {
+    let bytes = motion_file::read_capped(path).map_err(|source| TorquesError::Read {
         path: path.to_path_buf(),
         source,
     })?;

@@ -252,3 +252,26 @@ fn generated_engine_accepts_the_example_robot_under_another_name() {
     ]);
     assert!(output.status.success(), "{}", text(&output.stderr));
 }
+
+/// Motion and torque files are read up to 1 GiB: an endless file (`/dev/zero`) or a huge
+/// sparse one is refused with the limit named, without exhausting memory and without output.
+#[test]
+fn endless_or_huge_motion_and_torque_files_are_refused_at_the_limit() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let out = dir.path().join("out");
+    let stderr = run_failing(&["torques", "--motion", "/dev/zero", "--out", utf8(&out)]);
+    assert!(
+        stderr.contains("/dev/zero") && stderr.contains("larger than 1073741824 bytes"),
+        "{stderr}"
+    );
+    let huge = dir.path().join("huge.csv");
+    fs::File::create(&huge)
+        .and_then(|f| f.set_len(3 << 30))
+        .expect("sparse 3 GiB file");
+    let stderr = run_failing(&["simulate", "--torques", utf8(&huge), "--out", utf8(&out)]);
+    assert!(
+        stderr.contains("huge.csv") && stderr.contains("larger than 1073741824 bytes"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "no output folder after a refused input");
+}
