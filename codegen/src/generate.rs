@@ -494,3 +494,28 @@ pub fn generate(params: &RobotParams, options: &Options) -> String {
     );
     header + &text
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atan2_option_chooses_the_emitted_function() {
+        let params = RobotParams::agile_wrist();
+        let branch_free = generate(&params, &Options::default());
+        assert!(branch_free.contains("pub fn atan2(y: f64, x: f64) -> f64 {"));
+        assert!(!branch_free.contains("f64::atan2("));
+        let platform = generate(
+            &params,
+            &Options {
+                atan2: Atan2::Platform,
+                ..Options::default()
+            },
+        );
+        assert!(platform.contains("fn atan2(y: f64, x: f64) -> f64 {\n    f64::atan2(y, x)\n}"));
+        assert!(!platform.contains("pub fn atan2"));
+        // Only the shim differs: the entry points call `atan2` either way.
+        let bodies = |text: &str| text[..text.find("fn sqrt").expect("shim")].to_string();
+        assert!(bodies(&branch_free) == bodies(&platform));
+    }
+}

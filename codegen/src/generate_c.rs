@@ -443,6 +443,34 @@ mod tests {
             }
         }
         assert!(!c.contains("double") && !h.contains("double"));
+        assert!(h.contains("rb_real rb_atan2(rb_real y, rb_real x);"), "{h}");
+    }
+
+    #[test]
+    fn the_atan2_is_branch_free_or_the_platforms() {
+        let params = RobotParams::agile_wrist();
+        for precision in [Precision::F64, Precision::F32] {
+            let (h, c) = generate_c(&params, &COptions::new(precision, "aw_").unwrap());
+            let start = c.find("aw_real aw_atan2(").expect("aw_atan2 defined");
+            let body = &c[start..start + c[start..].find("\n}\n").expect("end")];
+            for branch in ["if", "?", "for", "while", "switch", "&&", "||", "goto"] {
+                let found = body
+                    .split(|ch: char| !(ch.is_alphanumeric() || "?&|".contains(ch)))
+                    .any(|token| token == branch);
+                assert!(!found, "`{branch}` in\n{body}");
+            }
+            assert!(c.contains("aw_atan2(t") && !c.contains(" atan2(") && !c.contains("atan2f("));
+            assert!(h.contains("aw_atan2("));
+            let platform = COptions::new(precision, "aw_")
+                .unwrap()
+                .with_atan2(Atan2::Platform);
+            let (h, c) = generate_c(&params, &platform);
+            let call = match precision {
+                Precision::F64 => "atan2(t",
+                Precision::F32 => "atan2f(t",
+            };
+            assert!(c.contains(call) && !c.contains("aw_atan2") && !h.contains("aw_atan2"));
+        }
     }
 
     #[test]
