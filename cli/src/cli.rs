@@ -370,6 +370,10 @@ pub struct CodegenArgs {
     /// Start of every public C name (`--lang c` only; a C identifier, default `aw_`).
     #[arg(long, value_name = "PREFIX")]
     pub prefix: Option<String>,
+    /// Also emit the batch forms of every entry point (modules `batch`, `batch_sse2`,
+    /// `batch_avx`: several states per instruction; Rust only).
+    #[arg(long)]
+    pub batch: bool,
 }
 
 /// Arguments of `agile-wrist ops`.
@@ -571,6 +575,7 @@ pub fn run_codegen(
             math: args.math.into(),
             precision: args.precision.into(),
             atan2: args.atan2.into(),
+            batch: args.batch,
         },
     );
     if args.out.as_os_str() == "-" {
@@ -603,6 +608,11 @@ pub fn run_codegen(
 /// `agile-wrist codegen --lang c`: writes `<prefix>model.h` and `<prefix>model.c` into the
 /// `--out` folder (each only when it changed).
 fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    if args.batch {
+        return Err(CliError::Usage(
+            "--batch emits Rust batch forms; the C backend has none".into(),
+        ));
+    }
     if args.math != Math::Std {
         return Err(CliError::Usage(
             "--math chooses Rust's math functions; C code uses <math.h>".into(),

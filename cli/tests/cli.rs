@@ -380,6 +380,7 @@ fn codegen_writes_the_checked_in_code_for_the_example_robot() {
         out.to_str().expect("utf-8 path"),
         "--math",
         "std-feature",
+        "--batch",
     ];
     let first = agile_wrist(&args);
     assert!(first.status.success(), "{}", text(&first.stderr));

@@ -8,6 +8,7 @@ use crate::expr::emit::{
     emit_function, emit_function_in, format_file, math_shims_in, retype, Arg, Function,
     MathBackend, OpCounts, Output, Precision,
 };
+use crate::expr::emit_batch::batch_modules;
 use crate::expr::graph::Graph;
 use crate::expr::sym::Mat3;
 use crate::expr::sym::{Builder, Expr};
@@ -27,6 +28,10 @@ pub struct Options {
     /// Which `atan2` the angles use: the branch-free polynomial by default
     /// (docs/model.md section 13).
     pub atan2: Atan2,
+    /// Also emit the batch forms of every entry point (`*_batch` over several states at once,
+    /// in the modules `batch`, `batch_sse2` and `batch_avx`; [`crate::expr::emit_batch`]).
+    /// Off by default.
+    pub batch: bool,
 }
 
 impl Default for Options {
@@ -36,6 +41,7 @@ impl Default for Options {
             math: MathBackend::Std,
             precision: Precision::F64,
             atan2: Atan2::BranchFree,
+            batch: false,
         }
     }
 }
@@ -472,9 +478,15 @@ pub fn generate(params: &RobotParams, options: &Options) -> String {
     let total: OpCounts = emitted.iter().map(|(_, ops)| *ops).sum();
     let shims = math_shims_in(options.math, options.atan2, &total, options.precision);
     let bodies = emitted.iter().map(|(tokens, _)| tokens);
+    let batch = if options.batch {
+        batch_modules(&model.graph, &model.functions, options.precision, &total)
+    } else {
+        TokenStream::new()
+    };
     let file = quote! {
         #types
         #(#bodies)*
+        #batch
         #shims
     };
     // The tokens are built by this crate: failing to parse them is a generator bug.

@@ -14,6 +14,16 @@
 //! `sqrt` comes from `std` with the `std` feature and from `libm` without it; `atan2` is the
 //! generated branch-free function [`atan2`] (docs/model.md section 13), the same instructions
 //! for every input.
+//!
+//! Batch forms: every entry point also has `name_batch(args: &[[f64; N]], ..., out: &mut [T])`,
+//! `out[k]` from state `k` of every argument, in three modules with the same operations in the
+//! same order over several states at once, so every state gets the scalar function's bits:
+//! [`batch`] (portable safe Rust over arrays of 4 `f64` or 8 `f32`), and on x86-64
+//! `batch_sse2` (128-bit `core::arch` vectors) and `batch_avx` (256-bit). The vector functions
+//! are `#[target_feature]` functions (safe code; a caller without the feature calls them in
+//! `unsafe` after checking the CPU): the runtime crate's `agile_wrist::batch` does that and
+//! checks the slice lengths. The batch functions loop over chunks of states (the last chunk is
+//! padded by repeating its last state); their bodies are straight-line like the scalar ones.
 #![no_std]
 #![forbid(unsafe_code)]
 

@@ -36,13 +36,18 @@ pub fn workspace_root() -> PathBuf {
 
 /// What `generated/src/agile_wrist.rs` must contain: the no_std code of the example robot.
 pub fn generated_source() -> String {
-    generate(&RobotParams::agile_wrist(), &Options::no_std_crate())
+    let options = Options {
+        batch: true,
+        ..Options::no_std_crate()
+    };
+    generate(&RobotParams::agile_wrist(), &options)
 }
 
 /// What `generated/src/agile_wrist_f32.rs` must contain: the same code in `f32`.
 pub fn generated_f32_source() -> String {
     let options = Options {
         precision: Precision::F32,
+        batch: true,
         ..Options::no_std_crate()
     };
     generate(&RobotParams::agile_wrist(), &options)
@@ -130,6 +135,8 @@ fn capi_config(
         ..cbindgen::Config::default()
     };
     config.export.prefix = Some(type_prefix.into());
+    // The lane count of the Rust batch modules is no part of the C ABI.
+    config.export.exclude = vec!["LANES".into(), "Lanes".into()];
     config
 }
 

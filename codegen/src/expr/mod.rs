@@ -9,9 +9,11 @@
 //! - [`emit`]: dead-code elimination, operation counts and emission of functions.
 //! - [`emit_c`]: the same functions as C99.
 //! - [`atan2`]: the branch-free `atan2` both backends emit by default.
+//! - [`emit_batch`]: the batch forms of the same functions, over lanes of several states.
 
 pub mod atan2;
 pub mod emit;
+pub mod emit_batch;
 pub mod emit_c;
 pub mod exact;
 pub mod graph;

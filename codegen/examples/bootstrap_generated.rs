@@ -1,0 +1,36 @@
+//! Writes the checked-in generated sources of the example robot (f64 and f32, with batch
+//! forms) using the generator alone: for when the runtime (and so xtask) cannot build because
+//! those very files are stale. `cargo run -p agile-wrist-codegen --example bootstrap_generated`
+//! from the workspace root; the freshness test then checks the result as usual.
+
+use agile_wrist_codegen::{
+    ensure_file_contents, generate, Options, Precision, RobotParams, Update,
+};
+
+fn main() {
+    let params = RobotParams::agile_wrist();
+    let f64_options = Options {
+        batch: true,
+        ..Options::no_std_crate()
+    };
+    let f32_options = Options {
+        precision: Precision::F32,
+        ..f64_options
+    };
+    for (path, options) in [
+        ("generated/src/agile_wrist.rs", f64_options),
+        ("generated/src/agile_wrist_f32.rs", f32_options),
+    ] {
+        match ensure_file_contents(
+            std::path::Path::new(path),
+            &generate(&params, &options),
+            Update::Write,
+        ) {
+            Ok(status) => println!("{path}: {status:?}"),
+            Err(err) => {
+                eprintln!("{err}");
+                std::process::exit(1);
+            }
+        }
+    }
+}
