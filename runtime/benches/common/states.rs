@@ -55,11 +55,16 @@ impl State {
 /// A candidate is kept only when both engines evaluate every entry point at it without error
 /// (reachable, away from singularities), so no benchmark times an error path.
 pub fn batch() -> Vec<State> {
+    batch_of(BATCH_LEN)
+}
+
+/// `len` states drawn as [`batch`] draws them (the first [`BATCH_LEN`] are the batch).
+pub fn batch_of(len: usize) -> Vec<State> {
     let params = RobotParams::agile_wrist();
     let mut rng = random::Rng::new(SEED);
-    let mut states = Vec::with_capacity(BATCH_LEN);
+    let mut states = Vec::with_capacity(len);
     let mut rejected = 0usize;
-    while states.len() < BATCH_LEN {
+    while states.len() < len {
         let alpha = rng.triple(MAX_ANGLE);
         let alpha_dot = rng.triple(MAX_RATE);
         let alpha_ddot = rng.triple(MAX_ACCELERATION);
@@ -68,10 +73,7 @@ pub fn batch() -> Vec<State> {
             states.push(State::new(motion));
         } else {
             rejected += 1;
-            assert!(
-                rejected < 100 * BATCH_LEN,
-                "almost no random state is valid"
-            );
+            assert!(rejected < 100 * len, "almost no random state is valid");
         }
     }
     assert_distinct(&states);

@@ -1,0 +1,208 @@
+//! Batch evaluation of the generated code over slices of states, several states per
+//! instruction (SIMD lanes), with results bit-identical to the scalar generated functions.
+//!
+//! Every entry point of `agile-wrist-generated` has batch forms, `name_batch`, in three
+//! modules of that crate: `batch_avx` (x86-64 AVX, 256-bit vectors: 4 `f64` or 8 `f32` states
+//! per instruction), `batch_sse2` (x86-64 SSE2, 128-bit vectors: 2 or 4) and `batch` (portable
+//! arrays, 4 or 8). This module checks the lengths of the slices ([`BatchError`], never a panic,
+//! nothing written on error) and picks the widest code the machine runs, at run time
+//! ([`lane_kind`]): no `RUSTFLAGS` needed.
+//!
+//! Bit-identity: each lane executes the scalar function's operations in the same order
+//! (IEEE 754 `+ - * /` and `sqrt` are correctly rounded per lane; Rust never contracts them into
+//! fused multiply-adds and FMA is not enabled), and `atan2` is the scalar `atan2` called on
+//! every lane. The last chunk of a batch is padded by repeating its last state, so the tail runs
+//! through the same code.
+//!
+//! The outputs are the raw generated structs with their validity figures; decide on each with
+//! [`crate::validity::check`], as the scalar wrappers of [`crate::generated`] do.
+//!
+//! With the `rayon` feature, `par_name` splits a long batch across threads in chunks of
+//! `PAR_CHUNK` states (the same results, bit for bit).
+
+/// Why a batch was refused: the slices do not hold the same number of states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum BatchError {
+    /// Input `input` has `len` states where the output has room for `expected`.
+    #[error("input {input} has {len} states, but the output has room for {expected}")]
+    LengthMismatch {
+        /// The argument name (`"r"`, `"w"`, `"e"`, `"phi10"`, `"r_guess"`).
+        input: &'static str,
+        /// Its number of states.
+        len: usize,
+        /// The length of the output slice.
+        expected: usize,
+    },
+}
+
+/// `Ok` when input `input` has `len == expected` states.
+fn check(input: &'static str, len: usize, expected: usize) -> Result<(), BatchError> {
+    if len == expected {
+        Ok(())
+    } else {
+        Err(BatchError::LengthMismatch {
+            input,
+            len,
+            expected,
+        })
+    }
+}
+
+/// States per task of the `par_` functions: large enough that a task costs far more than its
+/// scheduling, small enough to balance two to a few dozen cores; a multiple of both lane
+/// counts, so only the last task pads.
+#[cfg(feature = "rayon")]
+pub const PAR_CHUNK: usize = 512;
+
+/// The lane type the batch functions use on this machine: `"avx"` (x86-64 with AVX, detected
+/// at run time: 256-bit vectors), `"sse2"` (other x86-64 CPUs: 128-bit vectors) or
+/// `"portable"` (arrays, other architectures).
+///
+/// ```
+/// let kind = agile_wrist::batch::lane_kind();
+/// assert!(["avx", "sse2", "portable"].contains(&kind));
+/// ```
+pub fn lane_kind() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx") {
+            "avx"
+        } else {
+            "sse2"
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        "portable"
+    }
+}
+
+/// The safe batch wrapper `$name` (and `par_$name` with rayon) of the generated `$batch` of
+/// module `$gen`, arguments `$arg` of `$len` numbers of type `$real`, output `$out`.
+macro_rules! batch_entry {
+    (
+        $gen:literal, $module:literal, $real:ident, $name:ident, $par:ident, $batch:ident, $out:ident,
+        ($($arg:ident: $len:literal),+), $example:literal
+    ) => {
+        #[doc = concat!(
+            "[`", $gen, "::", stringify!($name),
+            "`] of every state: `out[k]` from state `k` of every input, several states per \
+             instruction (256-bit AVX vectors when the machine has them, see [`lane_kind`](crate::batch::lane_kind)), the same bits as the scalar function.\n\n",
+            "# Errors\n",
+            "[`BatchError::LengthMismatch`] (and nothing written) when an input's length \
+             differs from `out.len()`.\n\n",
+            "```\n",
+            "use agile_wrist::batch::", $module, " as batch;\n",
+            "use ", $gen, " as gen;\n",
+            "let n = 11;\n",
+            $("let ", stringify!($arg), ": Vec<[", stringify!($real), "; ", stringify!($len),
+              "]> = (0..n).map(|k| ::core::array::from_fn(|j| (0.3 * (k + j) as ",
+              stringify!($real), ").sin())).collect();\n",)+
+            "let mut out = vec![gen::", stringify!($out), "::default(); n];\n",
+            "batch::", stringify!($name), "(", $("&", stringify!($arg), ", ",)+ "&mut out)?;\n",
+            "for k in 0..n {\n",
+            "    let scalar = gen::", stringify!($name), "(", $("&", stringify!($arg), "[k], ",)+ ");\n",
+            "    assert_eq!(format!(\"{:?}\", out[k]), format!(\"{scalar:?}\"));\n",
+            "}\n",
+            $example,
+            "# Ok::<(), agile_wrist::batch::BatchError>(())\n",
+            "```"
+        )]
+        pub fn $name($($arg: &[[$real; $len]],)+ out: &mut [gen::$out]) -> Result<(), BatchError> {
+            $(check(stringify!($arg), $arg.len(), out.len())?;)+
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::is_x86_feature_detected!("avx") {
+                    // SAFETY: the function is safe code compiled with the `avx` target feature;
+                    // calling it is sound when the CPU has AVX, which was just detected.
+                    unsafe { gen::batch_avx::$batch($($arg,)+ out) };
+                } else {
+                    // SAFETY: as above with `sse2`, which every x86-64 CPU has (it is part of
+                    // the x86-64 baseline, `cfg(target_feature = "sse2")`).
+                    unsafe { gen::batch_sse2::$batch($($arg,)+ out) };
+                }
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            gen::batch::$batch($($arg,)+ out);
+            Ok(())
+        }
+
+        #[cfg(feature = "rayon")]
+        #[doc = concat!(
+            "[`", stringify!($name), "`] split across threads (rayon) in chunks of \
+             [`PAR_CHUNK`](crate::batch::PAR_CHUNK) states; the same results, bit for bit.\n\n",
+            "# Errors\n",
+            "As [`", stringify!($name), "`].\n\n",
+            "```\n",
+            "use agile_wrist::batch::", $module, " as batch;\n",
+            "let n = 2000;\n",
+            $("let ", stringify!($arg), ": Vec<[", stringify!($real), "; ", stringify!($len),
+              "]> = (0..n).map(|k| ::core::array::from_fn(|j| (0.01 * (k + j) as ",
+              stringify!($real), ").cos())).collect();\n",)+
+            "let mut par = vec![Default::default(); n];\n",
+            "let mut one = vec![Default::default(); n];\n",
+            "batch::", stringify!($par), "(", $("&", stringify!($arg), ", ",)+ "&mut par)?;\n",
+            "batch::", stringify!($name), "(", $("&", stringify!($arg), ", ",)+ "&mut one)?;\n",
+            "assert_eq!(format!(\"{par:?}\"), format!(\"{one:?}\"));\n",
+            "# Ok::<(), agile_wrist::batch::BatchError>(())\n",
+            "```"
+        )]
+        pub fn $par($($arg: &[[$real; $len]],)+ out: &mut [gen::$out]) -> Result<(), BatchError> {
+            use rayon::prelude::*;
+            $(check(stringify!($arg), $arg.len(), out.len())?;)+
+            out.par_chunks_mut($crate::batch::PAR_CHUNK)
+                .enumerate()
+                .try_for_each(|(k, chunk)| {
+                    let start = k * $crate::batch::PAR_CHUNK;
+                    let end = start + chunk.len();
+                    $name($(&$arg[start..end],)+ chunk)
+                })
+        }
+    };
+}
+
+/// Every entry point of module `$gen` (`f64` or `f32`), numbers of type `$real`.
+macro_rules! batch_entries {
+    ($gen:literal, $module:literal, $real:ident, $($path:tt)+) => {
+        use $($path)+ as gen;
+
+        use super::{check, BatchError};
+
+        pub use gen::{Dynamics, InverseKinematics, Kinematics, MassMatrix, Tracking, VelocityMap};
+
+        batch_entry!($gen, $module, $real, inverse_kinematics, par_inverse_kinematics,
+            inverse_kinematics_batch, InverseKinematics, (r: 9),
+            "let bad = batch::inverse_kinematics(&r[1..], &mut out);\n\
+             assert_eq!(bad, Err(agile_wrist::batch::BatchError::LengthMismatch { input: \"r\", len: 10, expected: 11 }));\n");
+        batch_entry!($gen, $module, $real, kinematics, par_kinematics, kinematics_batch, Kinematics,
+            (r: 9, w: 3, e: 3), "");
+        batch_entry!($gen, $module, $real, inverse_dynamics_complete, par_inverse_dynamics_complete,
+            inverse_dynamics_complete_batch, Dynamics, (r: 9, w: 3, e: 3),
+            "let bad = batch::inverse_dynamics_complete(&r, &w[..3], &e, &mut out);\n\
+             assert_eq!(bad, Err(agile_wrist::batch::BatchError::LengthMismatch { input: \"w\", len: 3, expected: 11 }));\n");
+        batch_entry!($gen, $module, $real, inverse_dynamics_simplified, par_inverse_dynamics_simplified,
+            inverse_dynamics_simplified_batch, Dynamics, (r: 9, w: 3, e: 3), "");
+        batch_entry!($gen, $module, $real, jacobian, par_jacobian, jacobian_batch, VelocityMap, (r: 9), "");
+        batch_entry!($gen, $module, $real, mass_matrix_complete, par_mass_matrix_complete,
+            mass_matrix_complete_batch, MassMatrix, (r: 9, w: 3), "");
+        batch_entry!($gen, $module, $real, mass_matrix_simplified, par_mass_matrix_simplified,
+            mass_matrix_simplified_batch, MassMatrix, (r: 9, w: 3), "");
+        batch_entry!($gen, $module, $real, direct_kinematics_track, par_direct_kinematics_track,
+            direct_kinematics_track_batch, Tracking, (phi10: 3, r_guess: 9), "");
+    };
+}
+
+/// The `f64` batch forms (`agile_wrist_generated`), four lanes.
+pub mod f64 {
+    batch_entries!("agile_wrist_generated", "f64", f64, agile_wrist_generated);
+}
+
+/// The `f32` batch forms (`agile_wrist_generated::f32`), eight lanes.
+pub mod f32 {
+    batch_entries!(
+        "agile_wrist_generated::f32",
+        "f32",
+        f32,
+        agile_wrist_generated::f32
+    );
+}
