@@ -150,6 +150,11 @@ pub fn benchmarks(entries: &[EntryPoint]) -> Vec<Benchmark> {
             list.push(Benchmark::new(ATAN2_BENCH, group, id));
         }
     }
+    for (group, _) in BATCH_GROUPS {
+        for id in BATCH_IDS {
+            list.push(Benchmark::new(BATCH_BENCH, group, id));
+        }
+    }
     list
 }
 
@@ -207,6 +212,87 @@ fn render_atan2(md: &mut String, data: &ReportData) {
                 range(total(platform))
             );
         }
+    }
+    md.push('\n');
+}
+
+/// The bench target of the batch forms (`benches/batch.rs`).
+pub const BATCH_BENCH: &str = "batch";
+
+/// Groups of the batch bench (entry point and precision) and the target per state \[ns\]
+/// where the issue set one (complete inverse dynamics).
+pub const BATCH_GROUPS: [(&str, Option<f64>); 3] = [
+    ("batch_inverse_dynamics_complete_f64", Some(25.0)),
+    ("batch_inverse_dynamics_complete_f32", Some(15.0)),
+    ("batch_kinematics_f64", None),
+];
+
+/// Ids of every batch group: the scalar function per state, the safe batch wrapper (AVX when
+/// the CPU has it), the generated SSE2 and portable forms.
+pub const BATCH_IDS: [&str; 4] = ["scalar", "batch", "batch_sse2", "batch_portable"];
+
+/// Id of the batch split across threads, measured only with `--features rayon` (optional).
+pub const BATCH_PAR: &str = "par";
+
+/// Reads the optional `par` estimates of the batch groups into `timings` (when saved).
+fn load_batch_par(dir: &Path, timings: &mut Timings) -> Result<(), ReportError> {
+    for (group, _) in BATCH_GROUPS {
+        let b = Benchmark::new(BATCH_BENCH, group, BATCH_PAR);
+        let path = b.estimates_path(dir);
+        match std::fs::read_to_string(&path) {
+            Ok(text) => {
+                let estimate = parse_estimates(&text).map_err(|source| ReportError::Estimates {
+                    benchmark: b.name(),
+                    path: path.clone(),
+                    source,
+                })?;
+                timings.insert(group, BATCH_PAR, estimate);
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(source) => return Err(ReportError::Read { path, source }),
+        }
+    }
+    Ok(())
+}
+
+/// The batch table: per group, the time per state of every form and the speed-ups.
+fn render_batch(md: &mut String, data: &ReportData) {
+    md.push_str("## Batch evaluation\n\n");
+    md.push_str(
+        "The batch forms (`agile_wrist::batch`, bit-identical to the scalar functions) beside \
+         the scalar generated function, in one criterion run on the same 4,096 random reachable \
+         states, time per state [ns] (`cargo bench -p agile-wrist --bench batch --features \
+         rayon`). `batch`: the safe wrapper, which runs the AVX module (256-bit vectors: 4 `f64` \
+         or 8 `f32` states per instruction) when the CPU has AVX; `SSE2`: the 128-bit module (2 \
+         or 4 states), the x86-64 baseline; `portable`: the array module, compiled for the \
+         baseline target; `par`: the wrapper split across all cores by rayon (`-` when not \
+         measured).\n\n\
+         | group | scalar | batch | SSE2 | portable | par | scalar / batch | batch / par | target | met |\n\
+         |---|--:|--:|--:|--:|--:|--:|--:|--:|---|\n",
+    );
+    for (group, target) in BATCH_GROUPS {
+        let t = |id: &str| data.timings.mean(group, id);
+        let ratio = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => format!("{:.2}x", a / b),
+            _ => "-".to_string(),
+        };
+        let batch = t("batch");
+        let met = match (target, batch) {
+            (Some(target), Some(b)) => yes_no(Some(b <= target)),
+            _ => "-",
+        };
+        let target = target.map_or_else(|| "-".to_string(), |x| format!("{x:.0}"));
+        let _ = writeln!(
+            md,
+            "| `{group}` | {} | {} | {} | {} | {} | {} | {} | {target} | {met} |",
+            ns(t("scalar")),
+            ns(batch),
+            ns(t("batch_sse2")),
+            ns(t("batch_portable")),
+            ns(t(BATCH_PAR)),
+            ratio(t("scalar"), batch),
+            ratio(batch, t(BATCH_PAR)),
+        );
     }
     md.push('\n');
 }
@@ -682,6 +768,7 @@ pub fn render(data: &ReportData) -> String {
     md.push_str(&crate::f32_accuracy::render_section(&data.f32_accuracy));
     render_precision(&mut md, data);
     render_atan2(&mut md, data);
+    render_batch(&mut md, data);
     md.push_str(&crate::cost_facts::render_section(
         &data.cost_facts,
         &data.entry_points,
@@ -1318,7 +1405,8 @@ pub struct Rendered {
 pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
     let params = RobotParams::agile_wrist();
     let entries = entry_points(&params);
-    let (timings, newest) = load_timings(&args.criterion_dir, &benchmarks(&entries))?;
+    let (mut timings, newest) = load_timings(&args.criterion_dir, &benchmarks(&entries))?;
+    load_batch_par(&args.criterion_dir, &mut timings)?;
     let data = ReportData {
         robot: params.name.clone(),
         entry_points: entries,
@@ -1485,6 +1573,38 @@ mod tests {
     }
 
     #[test]
+    fn batch_table_gives_speed_ups_and_the_target_verdict() {
+        let mut data = fixture();
+        let group = BATCH_GROUPS[0].0;
+        for (id, mean) in [
+            ("scalar", 72.0),
+            ("batch", 24.0),
+            ("batch_sse2", 36.0),
+            ("batch_portable", 70.0),
+            (BATCH_PAR, 12.0),
+        ] {
+            data.timings.insert(group, id, estimate(mean));
+        }
+        let mut md = String::new();
+        render_batch(&mut md, &data);
+        assert!(md.contains("## Batch evaluation"), "{md}");
+        assert!(
+            md.contains(&format!(
+                "| `{group}` | 72.0 | 24.0 | 36.0 | 70.0 | 12.0 | 3.00x | 2.00x | 25 | yes |"
+            )),
+            "{md}"
+        );
+        // Unmeasured groups show dashes, not a verdict.
+        let f32_group = BATCH_GROUPS[1].0;
+        assert!(
+            md.contains(&format!(
+                "| `{f32_group}` | - | - | - | - | - | - | - | 15 | - |"
+            )),
+            "{md}"
+        );
+    }
+
+    #[test]
     fn estimates_are_read_from_criterion_json() {
         let e = parse_estimates(&estimates_json(88.5, 87.25)).expect("valid estimates");
         assert_eq!(
@@ -1524,8 +1644,8 @@ mod tests {
     fn benchmark_paths_follow_criterion_layout() {
         let list = benchmarks(&fixture().entry_points);
         // 4 entry points x 2 engines, example motion x 2, wrapper x 2, precision 4 x 2,
-        // atan2 2 precisions x 2.
-        assert_eq!(list.len(), 8 + 2 + 2 + 8 + 4);
+        // atan2 2 precisions x 2, batch 3 x 4.
+        assert_eq!(list.len(), 8 + 2 + 2 + 8 + 4 + 12);
         assert_eq!(list[20].name(), "atan2_f64/branch_free");
         assert_eq!(list[23].bench, "atan2");
         assert_eq!(

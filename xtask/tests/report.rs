@@ -68,6 +68,21 @@ fn write_fixture(dir: &Path) {
         write_estimates(dir, group, "branch_free", branch_free);
         write_estimates(dir, group, "platform", platform);
     }
+    // The batch bench (its optional `par` ids left out).
+    for group in [
+        "batch_inverse_dynamics_complete_f64",
+        "batch_inverse_dynamics_complete_f32",
+        "batch_kinematics_f64",
+    ] {
+        for (id, ns) in [
+            ("scalar", 90.0),
+            ("batch", 40.0),
+            ("batch_sse2", 45.0),
+            ("batch_portable", 88.0),
+        ] {
+            write_estimates(dir, group, id, ns);
+        }
+    }
 }
 
 #[test]
