@@ -536,7 +536,7 @@ impl PlotDecimator {
                 }
             }
         }
-        if self.pushed % self.bucket_size == 0 {
+        if self.pushed.is_multiple_of(self.bucket_size) {
             self.close_bucket();
         }
     }

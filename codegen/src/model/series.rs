@@ -24,7 +24,7 @@ fn sinc_series(x2: Expr<'_>, n: u32) -> Expr<'_> {
 fn series(x2: Expr<'_>, n: u32, offset: u32) -> Expr<'_> {
     let coefficient = |k: u32| {
         let factorial = (1..=2 * k + offset).fold(1.0_f64, |f, m| f * f64::from(m));
-        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        let sign = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
         sign / factorial
     };
     (0..n)
