@@ -35,10 +35,13 @@ pub const DEFAULT_CRITERION_DIR: &str = "target/criterion";
 pub const DEFAULT_FIXED_COST: &str = "target/fixed-cost.tsv";
 
 /// The commands that refresh `BENCHMARKS.md`, from the workspace root, in order.
-pub const REFRESH_COMMANDS: [&str; 3] = [
-    "cargo bench -p agile-wrist",
+pub const REFRESH_COMMANDS: [&str; 6] = [
+    "cargo bench -p agile-wrist --features rayon",
     "scripts/fixed-cost.sh",
+    "scripts/cost-facts.sh",
+    "scripts/casadi-peer.sh",
     "cargo xtask report --out BENCHMARKS.md",
+    "# (fixed-cost needs valgrind, cost-facts installs gcc-arm-none-eabi, casadi-peer PyPI's casadi)",
 ];
 
 /// Target (a): complete inverse dynamics, generated code at least this many times faster than
@@ -785,8 +788,8 @@ fn render_header(md: &mut String, data: &ReportData) {
     );
     md.push_str(
         "Refresh this file from the workspace root, on an otherwise idle machine (the benches \
-         take about 2 minutes; the callgrind step needs valgrind and is optional: without it \
-         the fixed-cost section says how to make it):\n\n```sh\n",
+         take about 6 minutes; the scripts are optional: without their tables the sections \
+         say how to make them):\n\n```sh\n",
     );
     for c in REFRESH_COMMANDS {
         md.push_str(c);
@@ -1069,7 +1072,13 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
             s.entry,
             s.states,
             range(s.code),
-            if s.fixed() { "yes" } else { "**NO**" },
+            if s.entry == PLATFORM_ATAN2_ROW {
+                "(libm, for comparison)"
+            } else if s.fixed() {
+                "yes"
+            } else {
+                "**NO**"
+            },
             range(s.libm)
         );
     }
@@ -1079,13 +1088,19 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
         .filter(|s| s.entry != PLATFORM_ATAN2_ROW && s.libm.1 > 0)
         .map(|s| format!("`{}`", s.entry))
         .collect();
-    if summary.iter().all(FixedCostSummary::fixed) && calls_libm.is_empty() {
+    // The platform's atan2 is measured for comparison: its cost is not the generated code's.
+    let generated: Vec<&FixedCostSummary> = summary
+        .iter()
+        .filter(|s| s.entry != PLATFORM_ATAN2_ROW)
+        .collect();
+    let all_fixed = generated.iter().all(|s| s.fixed());
+    if all_fixed && calls_libm.is_empty() {
         md.push_str(
             "The generated code executes the same number of instructions in every state, for \
              every entry point, and calls nothing in libm: the cost of a call does not depend \
              on its input.\n\n",
         );
-    } else if summary.iter().all(FixedCostSummary::fixed) {
+    } else if all_fixed {
         let _ = writeln!(
             md,
             "The generated code executes the same number of instructions in every state, for \
