@@ -298,6 +298,34 @@ fn render_batch(md: &mut String, data: &ReportData) {
         );
     }
     md.push('\n');
+    // Beside the measured peer: CasADi's complete model, from its own run (peers section).
+    let casadi = data
+        .casadi_peer
+        .as_ref()
+        .ok()
+        .and_then(|p| p.get("casadi", "complete"))
+        .map(|row| row.ns);
+    let complete = |group: &str, id: &str| data.timings.mean(group, id);
+    if let (Some(casadi), Some(f64_batch), Some(f32_batch)) = (
+        casadi,
+        complete("batch_inverse_dynamics_complete_f64", "batch"),
+        complete("batch_inverse_dynamics_complete_f32", "batch"),
+    ) {
+        let par = |group: &str| {
+            complete(group, BATCH_PAR)
+                .map_or_else(String::new, |p| format!(", {:.1}x with rayon", casadi / p))
+        };
+        let _ = writeln!(
+            md,
+            "Beside CasADi's generated C for the same complete inverse dynamics ({casadi:.1} ns \
+             per call, measured in the peers section's own run on this machine): the f64 batch \
+             is {:.1}x faster per state{}, the f32 batch {:.1}x{}.\n",
+            casadi / f64_batch,
+            par("batch_inverse_dynamics_complete_f64"),
+            casadi / f32_batch,
+            par("batch_inverse_dynamics_complete_f32"),
+        );
+    }
 }
 
 /// The bench target of f32 against f64 (`benches/precision.rs`).
