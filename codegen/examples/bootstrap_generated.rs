@@ -9,18 +9,11 @@ use agile_wrist_codegen::{
 
 fn main() {
     let params = RobotParams::agile_wrist();
-    let f64_options = Options {
-        batch: true,
-        ..Options::no_std_crate()
-    };
-    let f32_options = Options {
-        precision: Precision::F32,
-        ..f64_options
-    };
-    for (path, options) in [
-        ("generated/src/agile_wrist.rs", f64_options),
-        ("generated/src/agile_wrist_f32.rs", f32_options),
+    for (path, precision) in [
+        ("generated/src/agile_wrist.rs", Precision::F64),
+        ("generated/src/agile_wrist_f32.rs", Precision::F32),
     ] {
+        let options = Options::generated_crate(precision);
         match ensure_file_contents(
             std::path::Path::new(path),
             &generate(&params, &options),

@@ -55,6 +55,17 @@ impl Options {
             ..Self::default()
         }
     }
+
+    /// The options of the checked-in sources of `agile-wrist-generated` in `precision`: a
+    /// [`Options::no_std_crate`] with batch forms. One definition for the freshness test
+    /// (`xtask`) and for the generator-only bootstrap (`examples/bootstrap_generated.rs`).
+    pub fn generated_crate(precision: Precision) -> Self {
+        Self {
+            precision,
+            batch: true,
+            ..Self::no_std_crate()
+        }
+    }
 }
 
 /// One generated entry point: its name and operation counts.

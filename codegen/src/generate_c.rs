@@ -322,10 +322,7 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
         let _ = writeln!(h, "}} {prefix}{name};", name = s.name);
     }
     if options.atan2() == Atan2::BranchFree {
-        let max_ulp = match options.precision() {
-            Precision::F64 => crate::expr::atan2::MAX_ULP_F64,
-            Precision::F32 => crate::expr::atan2::MAX_ULP_F32,
-        };
+        let max_ulp = crate::expr::atan2::max_ulp(options.precision());
         let doc = format!(
             "Four-quadrant arc tangent of y / x in [-pi, pi], branch-free: the same instructions \
              for every input (docs/model.md section 13), which the angles of every function \

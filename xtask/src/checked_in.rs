@@ -36,21 +36,18 @@ pub fn workspace_root() -> PathBuf {
 
 /// What `generated/src/agile_wrist.rs` must contain: the no_std code of the example robot.
 pub fn generated_source() -> String {
-    let options = Options {
-        batch: true,
-        ..Options::no_std_crate()
-    };
-    generate(&RobotParams::agile_wrist(), &options)
+    generate(
+        &RobotParams::agile_wrist(),
+        &Options::generated_crate(Precision::F64),
+    )
 }
 
 /// What `generated/src/agile_wrist_f32.rs` must contain: the same code in `f32`.
 pub fn generated_f32_source() -> String {
-    let options = Options {
-        precision: Precision::F32,
-        batch: true,
-        ..Options::no_std_crate()
-    };
-    generate(&RobotParams::agile_wrist(), &options)
+    generate(
+        &RobotParams::agile_wrist(),
+        &Options::generated_crate(Precision::F32),
+    )
 }
 
 /// The `f32` C header of `agile-wrist-capi` (feature `f32`), relative to the workspace root.

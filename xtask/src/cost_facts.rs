@@ -70,6 +70,17 @@ pub fn parse_cost_facts(text: &str) -> Result<CostFacts, CostFactsError> {
     Ok(facts)
 }
 
+/// The `code / stack` cells of `entry` on every target (`-` where not measured), ending the row.
+fn push_target_cells(md: &mut String, facts: &CostFacts, entry: &str) {
+    for (target, _) in TARGETS {
+        match facts.rows.get(&(entry.to_string(), target.to_string())) {
+            Some((code, stack)) => md.push_str(&format!(" {code} / {stack} |")),
+            None => md.push_str(" - |"),
+        }
+    }
+    md.push('\n');
+}
+
 /// The "Cost facts" section: per entry point, the generator's operation counts and, per
 /// target, code size and stack; `Err(path)` says how to measure.
 pub fn render_section(
@@ -121,23 +132,11 @@ pub fn render_section(
             e.ops.sqrt,
             e.ops.atan2
         ));
-        for (target, _) in TARGETS {
-            match facts.rows.get(&(e.name.clone(), target.to_string())) {
-                Some((code, stack)) => md.push_str(&format!(" {code} / {stack} |")),
-                None => md.push_str(" - |"),
-            }
-        }
-        md.push('\n');
+        push_target_cells(&mut md, facts, &e.name);
     }
     if facts.rows.keys().any(|(entry, _)| entry == "atan2") {
         md.push_str("| `atan2` (branch-free) | - | - | - |");
-        for (target, _) in TARGETS {
-            match facts.rows.get(&("atan2".to_string(), target.to_string())) {
-                Some((code, stack)) => md.push_str(&format!(" {code} / {stack} |")),
-                None => md.push_str(" - |"),
-            }
-        }
-        md.push('\n');
+        push_target_cells(&mut md, facts, "atan2");
     }
     md.push('\n');
     md

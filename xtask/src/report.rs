@@ -198,21 +198,13 @@ fn render_atan2(md: &mut String, data: &ReportData) {
         let summary = summarize_fixed_cost(&table.rows);
         let find = |entry: &str| summary.iter().find(|s| s.entry == entry);
         if let (Some(ours), Some(platform)) = (find("atan2"), find(PLATFORM_ATAN2_ROW)) {
-            let range = |(lo, hi): (u64, u64)| {
-                if lo == hi {
-                    lo.to_string()
-                } else {
-                    format!("{lo} to {hi}")
-                }
-            };
-            let total = |s: &FixedCostSummary| (s.code.0 + s.libm.0, s.code.1 + s.libm.1);
             let _ = writeln!(
                 md,
                 "\nInstructions per call (callgrind, f64, at the {} plane points of the \
                  fixed-cost states): branch-free {}, platform {}.",
                 ours.states,
-                range(total(ours)),
-                range(total(platform))
+                ir_range(ours.total),
+                ir_range(platform.total)
             );
         }
     }
@@ -622,6 +614,17 @@ pub struct FixedCostSummary {
     pub code: (u64, u64),
     /// Fewest and most instructions in libm.
     pub libm: (u64, u64),
+    /// Fewest and most instructions in all (per state, not the sum of the two ranges).
+    pub total: (u64, u64),
+}
+
+/// `lo` or `lo to hi`: a range of instruction counts.
+fn ir_range((lo, hi): (u64, u64)) -> String {
+    if lo == hi {
+        lo.to_string()
+    } else {
+        format!("{lo} to {hi}")
+    }
 }
 
 impl FixedCostSummary {
@@ -640,12 +643,14 @@ pub fn summarize_fixed_cost(rows: &[FixedCostRow]) -> Vec<FixedCostSummary> {
                 s.states += 1;
                 s.code = (s.code.0.min(r.code_ir), s.code.1.max(r.code_ir));
                 s.libm = (s.libm.0.min(r.libm_ir), s.libm.1.max(r.libm_ir));
+                s.total = (s.total.0.min(r.total_ir), s.total.1.max(r.total_ir));
             }
             None => out.push(FixedCostSummary {
                 entry: r.entry.clone(),
                 states: 1,
                 code: (r.code_ir, r.code_ir),
                 libm: (r.libm_ir, r.libm_ir),
+                total: (r.total_ir, r.total_ir),
             }),
         }
     }
@@ -940,7 +945,11 @@ fn render_main_table(md: &mut String, data: &ReportData) {
         .map(|e| format!("`{}` ({} calls)", e.name, e.ops.atan2))
         .collect();
     if !with_atan2.is_empty() {
-        let which = match agile_wrist_codegen::Options::no_std_crate().atan2 {
+        let which = match agile_wrist_codegen::Options::generated_crate(
+            agile_wrist_codegen::Precision::F64,
+        )
+        .atan2
+        {
             agile_wrist_codegen::Atan2::BranchFree => {
                 "call the generated branch-free `atan2` (docs/model.md section 13: 1 division, \
                  21 multiplications, 21 additions and about 20 integer operations per call, no \
@@ -1087,19 +1096,12 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
     );
     let summary = summarize_fixed_cost(&table.rows);
     for s in &summary {
-        let range = |(lo, hi): (u64, u64)| {
-            if lo == hi {
-                lo.to_string()
-            } else {
-                format!("{lo} to {hi}")
-            }
-        };
         let _ = writeln!(
             md,
             "| `{}` | {} | {} | {} | {} |",
             s.entry,
             s.states,
-            range(s.code),
+            ir_range(s.code),
             if s.entry == PLATFORM_ATAN2_ROW {
                 "(libm, for comparison)"
             } else if s.fixed() {
@@ -1107,7 +1109,7 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
             } else {
                 "**NO**"
             },
-            range(s.libm)
+            ir_range(s.libm)
         );
     }
     md.push('\n');

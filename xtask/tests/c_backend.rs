@@ -199,7 +199,8 @@ fn compile(cc: &str, dir: &Path, opt: &str, exe: &str, source: &str) {
     );
 }
 
-fn run(dir: &Path, exe: &str, input: &str) -> Vec<Vec<f64>> {
+/// Runs harness `exe` with `input` on stdin; its stdout.
+fn run_text(dir: &Path, exe: &str, input: &str) -> String {
     let mut child = Command::new(dir.join(exe))
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -209,10 +210,14 @@ fn run(dir: &Path, exe: &str, input: &str) -> Vec<Vec<f64>> {
     let input = input.to_string();
     let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
     let out = child.wait_with_output().expect("harness output");
-    writer.join().expect("writer").expect("write states");
+    writer.join().expect("writer").expect("write the input");
     assert!(out.status.success(), "harness failed");
-    String::from_utf8(out.stdout)
-        .expect("utf-8")
+    String::from_utf8(out.stdout).expect("utf-8")
+}
+
+/// [`run_text`], each line split into numbers.
+fn run(dir: &Path, exe: &str, input: &str) -> Vec<Vec<f64>> {
+    run_text(dir, exe, input)
         .lines()
         .map(|line| {
             line.split_whitespace()
@@ -512,18 +517,7 @@ fn c_atan2_is_the_rust_atan2_bit_for_bit() {
         std::fs::write(dir.path().join("harness.c"), harness).expect("write harness");
         for opt in ["-O0", "-O2"] {
             compile(&cc, dir.path(), opt, "atan2", &options.source_name());
-            let mut child = Command::new(dir.path().join("atan2"))
-                .stdin(Stdio::piped())
-                .stdout(Stdio::piped())
-                .spawn()
-                .expect("run the harness");
-            let mut stdin = child.stdin.take().expect("stdin");
-            let text = input.clone();
-            let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
-            let out = child.wait_with_output().expect("harness output");
-            writer.join().expect("writer").expect("write points");
-            let lines: Vec<u64> = String::from_utf8(out.stdout)
-                .expect("utf-8")
+            let lines: Vec<u64> = run_text(dir.path(), "atan2", &input)
                 .lines()
                 .map(|l| l.parse().expect("bits"))
                 .collect();

@@ -102,23 +102,81 @@ fn split_pi(precision: Precision) -> (f64, f64) {
     }
 }
 
-/// The bit-level facts of `precision`: unsigned type, sign mask, bits of 1 and of infinity.
-fn bits_of(precision: Precision) -> (TokenStream, TokenStream, TokenStream, TokenStream, u32) {
+/// The bit patterns the function works on, in the unsigned type of `precision`'s width: one
+/// description that both spellings format.
+struct Bits {
+    /// Hexadecimal digits of the type: 16 (`u64`) or 8 (`u32`).
+    digits: usize,
+    /// The sign mask.
+    sign: u64,
+    /// The bits of 1.
+    one: u64,
+    /// The bits of infinity.
+    infinity: u64,
+    /// The shift that brings the sign bit down to bit 0.
+    top: u32,
+    /// pi/2 as (hi, lo).
+    pi_2: (u64, u64),
+    /// pi as (hi, lo).
+    pi: (u64, u64),
+}
+
+impl Bits {
+    fn of(precision: Precision) -> Self {
+        let (pi_hi, pi_lo) = split_pi(precision);
+        let to_bits = |v: f64| match precision {
+            Precision::F64 => v.to_bits(),
+            Precision::F32 => u64::from((v as f32).to_bits()),
+        };
+        let (digits, sign, one, infinity, top) = match precision {
+            Precision::F64 => (
+                16,
+                1 << 63,
+                0x3ff0_0000_0000_0000,
+                0x7ff0_0000_0000_0000,
+                63,
+            ),
+            Precision::F32 => (8, 1 << 31, 0x3f80_0000, 0x7f80_0000, 31),
+        };
+        Self {
+            digits,
+            sign,
+            one,
+            infinity,
+            top,
+            pi_2: (to_bits(pi_hi / 2.0), to_bits(pi_lo / 2.0)),
+            pi: (to_bits(pi_hi), to_bits(pi_lo)),
+        }
+    }
+
+    /// `v` as a Rust hexadecimal literal of the type's width, its digits grouped by four
+    /// when `grouped`.
+    fn rust(&self, v: u64, grouped: bool) -> TokenStream {
+        let hex = format!("{v:0width$x}", width = self.digits);
+        let text = if grouped {
+            let groups: Vec<&str> = (0..hex.len()).step_by(4).map(|i| &hex[i..i + 4]).collect();
+            groups.join("_")
+        } else {
+            hex
+        };
+        format!("0x{text}").parse().expect("a hexadecimal literal")
+    }
+
+    /// `v` as a C constant of `<stdint.h>`: `UINT64_C(0x...)` or `UINT32_C(0x...)`.
+    fn c(&self, v: u64) -> String {
+        format!(
+            "UINT{}_C(0x{v:0width$x})",
+            self.digits * 4,
+            width = self.digits
+        )
+    }
+}
+
+/// [`MAX_ULP_F64`] or [`MAX_ULP_F32`].
+pub fn max_ulp(precision: Precision) -> u64 {
     match precision {
-        Precision::F64 => (
-            quote!(u64),
-            quote!(0x8000_0000_0000_0000),
-            quote!(0x3ff0_0000_0000_0000),
-            quote!(0x7ff0_0000_0000_0000),
-            63,
-        ),
-        Precision::F32 => (
-            quote!(u32),
-            quote!(0x8000_0000),
-            quote!(0x3f80_0000),
-            quote!(0x7f80_0000),
-            31,
-        ),
+        Precision::F64 => MAX_ULP_F64,
+        Precision::F32 => MAX_ULP_F32,
     }
 }
 
@@ -136,8 +194,17 @@ pub fn rust_function(precision: Precision) -> TokenStream {
         Precision::F64 => quote!(f64),
         Precision::F32 => quote!(f32),
     };
-    let (uint, sign, one, inf, top) = bits_of(precision);
-    let top = proc_macro2::Literal::u32_unsuffixed(top);
+    let bits = Bits::of(precision);
+    let uint = match precision {
+        Precision::F64 => quote!(u64),
+        Precision::F32 => quote!(u32),
+    };
+    let (sign, one, inf) = (
+        bits.rust(bits.sign, true),
+        bits.rust(bits.one, true),
+        bits.rust(bits.infinity, true),
+    );
+    let top = proc_macro2::Literal::u32_unsuffixed(bits.top);
     let c = |v: f64| constant_tokens_in(v, precision);
     let coef = coefficients(precision);
     let highest = c(coef[coef.len() - 1]);
@@ -150,21 +217,9 @@ pub fn rust_function(precision: Precision) -> TokenStream {
             quote!(let p = p * s + #magnitude;)
         }
     });
-    let (pi_hi, pi_lo) = split_pi(precision);
-    // The bits of the offsets, as hexadecimal literals.
-    let bits = |v: f64| -> TokenStream {
-        let hex = match precision {
-            Precision::F64 => format!("0x{:016x}", v.to_bits()),
-            Precision::F32 => format!("0x{:08x}", (v as f32).to_bits()),
-        };
-        hex.parse().expect("a hexadecimal literal")
-    };
-    let (pi_2_hi, pi_2_lo) = (bits(pi_hi / 2.0), bits(pi_lo / 2.0));
-    let (pi_hi, pi_lo) = (bits(pi_hi), bits(pi_lo));
-    let max_ulp = match precision {
-        Precision::F64 => MAX_ULP_F64,
-        Precision::F32 => MAX_ULP_F32,
-    };
+    let (pi_2_hi, pi_2_lo) = (bits.rust(bits.pi_2.0, false), bits.rust(bits.pi_2.1, false));
+    let (pi_hi, pi_lo) = (bits.rust(bits.pi.0, false), bits.rust(bits.pi.1, false));
+    let max_ulp = max_ulp(precision);
     let doc = format!(
         " Four-quadrant arc tangent of `y / x` in \\[-pi, pi\\], branch-free: the same \
          instructions for every input (docs/model.md section 13). At most {max_ulp} ulp from \
@@ -212,22 +267,14 @@ pub fn rust_function(precision: Precision) -> TokenStream {
 /// the definition, to follow `<math.h>` and `<stdint.h>`. Type punning through a union is
 /// defined in C99 (TC3, 6.5.2.3).
 pub fn c_function(precision: Precision, prefix: &str, real: &str) -> String {
-    let (uint, sign, one, inf, top) = match precision {
-        Precision::F64 => (
-            "uint64_t",
-            "UINT64_C(0x8000000000000000)",
-            "UINT64_C(0x3ff0000000000000)",
-            "UINT64_C(0x7ff0000000000000)",
-            63,
-        ),
-        Precision::F32 => (
-            "uint32_t",
-            "UINT32_C(0x80000000)",
-            "UINT32_C(0x3f800000)",
-            "UINT32_C(0x7f800000)",
-            31,
-        ),
-    };
+    let bits = Bits::of(precision);
+    let uint = format!("uint{}_t", bits.digits * 4);
+    let (sign, one, inf, top) = (
+        bits.c(bits.sign),
+        bits.c(bits.one),
+        bits.c(bits.infinity),
+        bits.top,
+    );
     let k = |v: f64| {
         let text = c_constant(v, precision);
         if text.starts_with('-') {
@@ -242,13 +289,8 @@ pub fn c_function(precision: Precision, prefix: &str, real: &str) -> String {
         let sign = if v < 0.0 { '-' } else { '+' };
         horner.push_str(&format!("    p = p * s {sign} {};\n", k(v.abs())));
     }
-    let (pi_hi, pi_lo) = split_pi(precision);
-    let bits = |v: f64| match precision {
-        Precision::F64 => format!("UINT64_C(0x{:016x})", v.to_bits()),
-        Precision::F32 => format!("UINT32_C(0x{:08x})", (v as f32).to_bits()),
-    };
-    let (pi_2_hi, pi_2_lo) = (bits(pi_hi / 2.0), bits(pi_lo / 2.0));
-    let (pi_hi, pi_lo) = (bits(pi_hi), bits(pi_lo));
+    let (pi_2_hi, pi_2_lo) = (bits.c(bits.pi_2.0), bits.c(bits.pi_2.1));
+    let (pi_hi, pi_lo) = (bits.c(bits.pi.0), bits.c(bits.pi.1));
     format!(
         "{real} {prefix}atan2({real} y, {real} x)\n{{\n\
          \x20   union {{ {real} f; {uint} u; }} xb, yb, v, w, hi, lo;\n\
