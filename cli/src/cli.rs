@@ -350,8 +350,10 @@ pub struct CodegenArgs {
     /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
-    /// The Rust file to write (rewritten only when its content changes), or `-` for stdout
-    /// (then only the code goes to stdout, the status line to stderr); with `--lang c`, the
+    /// The Rust file to write (rewritten only when its content changes; a link to a file
+    /// replaces the file and keeps the link), or `-` for stdout (then only the code goes to
+    /// stdout, the status line to stderr; likewise for a device, a pipe or a descriptor link
+    /// such as `/dev/stdout`, which are written in place, never replaced); with `--lang c`, the
     /// folder that receives `<prefix>model.h` and `<prefix>model.c` (created if missing).
     #[arg(long, value_name = "FILE.rs|DIR")]
     pub out: PathBuf,
@@ -590,19 +592,31 @@ pub fn run_codegen(
             .and_then(|()| stderr.flush())
             .map_err(CliError::Stderr);
     }
-    let verb = match ensure_file_contents(&args.out, &code, Update::Write)? {
+    let status = ensure_file_contents(&args.out, &code, Update::Write)?;
+    let line = format!(
+        "{} {} ({} lines, robot \"{}\")\n",
+        verb(status),
+        args.out.display(),
+        code.lines().count(),
+        params.name
+    );
+    if status == FileStatus::Streamed {
+        // The stream may be this process's own stdout (`--out /dev/stdout > robot.rs`): the
+        // status line must not land in the code.
+        return stderr
+            .write_all(line.as_bytes())
+            .and_then(|()| stderr.flush())
+            .map_err(CliError::Stderr);
+    }
+    write_stdout(stdout, &line)
+}
+
+/// The verb of a status line.
+fn verb(status: FileStatus) -> &'static str {
+    match status {
         FileStatus::Unchanged => "unchanged",
-        FileStatus::Written => "wrote",
-    };
-    write_stdout(
-        stdout,
-        &format!(
-            "{verb} {} ({} lines, robot \"{}\")\n",
-            args.out.display(),
-            code.lines().count(),
-            params.name
-        ),
-    )
+        FileStatus::Written | FileStatus::Streamed => "wrote",
+    }
 }
 
 /// `agile-wrist codegen --lang c`: writes `<prefix>model.h` and `<prefix>model.c` into the
@@ -637,10 +651,7 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
         (options.source_name(), &source),
     ] {
         let path = args.out.join(name);
-        let verb = match ensure_file_contents(&path, text, Update::Write)? {
-            FileStatus::Unchanged => "unchanged",
-            FileStatus::Written => "wrote",
-        };
+        let verb = verb(ensure_file_contents(&path, text, Update::Write)?);
         report.push_str(&format!(
             "{verb} {} ({} lines, robot \"{}\")\n",
             path.display(),

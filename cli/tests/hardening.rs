@@ -40,6 +40,43 @@ fn utf8(path: &Path) -> &str {
     path.to_str().expect("utf-8 path")
 }
 
+/// `--out` a descriptor link with stdout redirected to a file: the file gets exactly the code,
+/// the status line goes to stderr, and the link stays a link. The link is a private copy of
+/// `/dev/stdout` (`-> /proc/self/fd/1`), so that a regression cannot replace the system's own
+/// (which `codegen --out /dev/stdout` did as root).
+#[cfg(unix)]
+#[test]
+fn codegen_out_a_descriptor_link_writes_the_code_in_place_and_keeps_the_link() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let link = dir.path().join("stdout");
+    std::os::unix::fs::symlink("/proc/self/fd/1", &link).expect("link");
+    let robot_rs = dir.path().join("robot.rs");
+    let output = Command::new(env!("CARGO_BIN_EXE_agile-wrist"))
+        .args(["codegen", "--out", utf8(&link), "--math", "libm"])
+        .stdout(fs::File::create(&robot_rs).expect("create robot.rs"))
+        .output()
+        .expect("run agile-wrist");
+    let stderr = text(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    let expected = generate(
+        &RobotParams::agile_wrist(),
+        &Options {
+            math: MathBackend::Libm,
+            ..Options::default()
+        },
+    );
+    let written = fs::read_to_string(&robot_rs).expect("read robot.rs");
+    assert!(
+        written == expected,
+        "robot.rs is not the generated code; it starts with:\n{}",
+        &written[..written.len().min(300)]
+    );
+    assert!(stderr.contains("wrote"), "{stderr}");
+    let meta = fs::symlink_metadata(&link).expect("link metadata");
+    assert!(meta.file_type().is_symlink(), "the link was replaced");
+    assert_eq!(names(dir.path()), ["robot.rs", "stdout"]);
+}
+
 #[test]
 fn codegen_out_dash_prints_exactly_the_code_on_stdout_and_the_status_on_stderr() {
     let cwd = tempfile::tempdir().expect("temporary folder");

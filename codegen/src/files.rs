@@ -7,11 +7,19 @@
 //! ([`Update::from_env`]) and fail with the command that fixes a stale file, which is the same
 //! test run with `UPDATE_EXPECT=1`.
 //!
+//! The path is resolved first, link by link ([`destination`]):
+//! - a regular file, a new file, or a symbolic link whose target is a regular file is replaced
+//!   through a temporary file beside the *resolved* file and a rename, so a failed write leaves
+//!   the old file intact and a link stays a link;
+//! - a device, a pipe, a socket, or anything reached through a `/proc` descriptor link
+//!   (`/dev/stdout`, `/dev/fd/1`, `/proc/self/fd/3`, whatever they point to) is written in place
+//!   and never renamed over: renaming over `/dev/stdout` would replace the system's link with a
+//!   regular file (it did, as root);
+//! - a link to something missing and a folder are refused, nothing written.
+//!
 //! The old file is read only when it is a regular file of the same length as the new
 //! contents, so a device or a pipe (`/dev/stdout`, `/dev/full`) is never read, and an unchanged
-//! file is never touched (nothing downstream rebuilds needlessly). A regular file is replaced
-//! through a temporary file in the same folder and a rename, so a failed write leaves the old
-//! file intact.
+//! file is never touched (nothing downstream rebuilds needlessly).
 
 use std::io::{self, Write as _};
 use std::path::{Path, PathBuf};
@@ -54,6 +62,10 @@ pub enum FileStatus {
     Unchanged,
     /// The file was missing or different and has been written.
     Written,
+    /// The path is a stream (a device, a pipe, a socket, or a `/proc` descriptor link such as
+    /// `/dev/stdout`): the contents were written to it in place. A caller that prints a status
+    /// line sends it to stderr then, since the stream may be its own stdout.
+    Streamed,
 }
 
 /// Why a file could not be brought up to date.
@@ -96,18 +108,27 @@ pub fn ensure_file_contents(
     contents: &str,
     update: Update,
 ) -> Result<FileStatus, FileError> {
-    let old = read_if_comparable(path, contents.len());
-    if old.as_deref() == Some(contents) {
-        return Ok(FileStatus::Unchanged);
+    let io_error = |source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let target = destination(path).map_err(io_error)?;
+    if let Destination::Replace(file) = &target {
+        if read_if_comparable(file, contents.len()).as_deref() == Some(contents) {
+            return Ok(FileStatus::Unchanged);
+        }
     }
     match update {
-        Update::Write => {
-            write_replacing(path, contents.as_bytes()).map_err(|source| FileError::Io {
-                path: path.to_path_buf(),
-                source,
-            })?;
-            Ok(FileStatus::Written)
-        }
+        Update::Write => match target {
+            Destination::Replace(file) => {
+                replace(&file, contents.as_bytes()).map_err(io_error)?;
+                Ok(FileStatus::Written)
+            }
+            Destination::Stream(stream) => {
+                write_in_place(&stream, contents.as_bytes()).map_err(io_error)?;
+                Ok(FileStatus::Streamed)
+            }
+        },
         Update::Check { fix } => Err(FileError::Stale {
             path: path.to_path_buf(),
             difference: difference(path, contents),
@@ -147,29 +168,101 @@ fn difference(path: &Path, contents: &str) -> String {
     }
 }
 
-/// Writes `bytes` to `path`: a regular file (or a new one) through a temporary sibling and a
-/// rename, anything else (a device, a pipe) directly.
-fn write_replacing(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let is_special = std::fs::metadata(path).is_ok_and(|m| !m.is_file());
-    if is_special {
-        let mut file = std::fs::OpenOptions::new().write(true).open(path)?;
-        file.write_all(bytes)?;
-        return file.flush();
+/// Where the bytes for a path go (see the module documentation).
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Destination {
+    /// A regular file or a new one, at its resolved path (no link left in its last component):
+    /// replaced through a temporary sibling and a rename.
+    Replace(PathBuf),
+    /// A device, pipe, socket or `/proc` descriptor link, at the path given: written in place.
+    Stream(PathBuf),
+}
+
+/// The most links followed before giving up (Linux's own limit for one lookup).
+const MAX_LINKS: usize = 40;
+
+/// Resolves `path` link by link. Each link's folder is canonicalised, so a link that lives
+/// under `/proc` (a descriptor link, reached directly or through `/dev/fd`, `/dev/stdout`) is
+/// recognised however it was named; such links are not followed by their text, which for a
+/// pipe is not even a path.
+fn destination(path: &Path) -> io::Result<Destination> {
+    let mut current = path.to_path_buf();
+    for hop in 0..=MAX_LINKS {
+        let meta = match std::fs::symlink_metadata(&current) {
+            Ok(meta) => meta,
+            Err(e) if e.kind() == io::ErrorKind::NotFound && hop == 0 => {
+                return Ok(Destination::Replace(current));
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                return Err(io::Error::new(
+                    io::ErrorKind::NotFound,
+                    format!(
+                        "it is a symbolic link to {}, which does not exist \
+                         (refusing to create a file through a dangling link)",
+                        current.display()
+                    ),
+                ));
+            }
+            Err(e) => return Err(e),
+        };
+        let kind = meta.file_type();
+        if kind.is_dir() {
+            return Err(io::Error::new(
+                io::ErrorKind::IsADirectory,
+                "it is a folder",
+            ));
+        }
+        if !kind.is_symlink() {
+            return Ok(if kind.is_file() {
+                Destination::Replace(current)
+            } else {
+                Destination::Stream(path.to_path_buf())
+            });
+        }
+        let folder = match current.parent() {
+            Some(p) if !p.as_os_str().is_empty() => std::fs::canonicalize(p)?,
+            _ => std::env::current_dir()?,
+        };
+        if folder.starts_with("/proc") {
+            return Ok(Destination::Stream(path.to_path_buf()));
+        }
+        let link = std::fs::read_link(&current)?;
+        current = folder.join(link);
     }
+    Err(io::Error::other(format!(
+        "more than {MAX_LINKS} symbolic links to follow"
+    )))
+}
+
+/// Writes `bytes` to a stream in place. A regular file reached through a descriptor link is
+/// appended to, so that nothing the descriptor's owner wrote before is overwritten.
+fn write_in_place(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let mut file = std::fs::OpenOptions::new().append(true).open(path)?;
+    file.write_all(bytes)?;
+    file.flush()
+}
+
+/// Replaces the regular (or new) file `path` through a temporary file in its folder and a
+/// rename: the old file stays intact until the new one is complete.
+fn replace(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
     };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&temp, bytes).and_then(|()| std::fs::rename(&temp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
+    // A short name of tempfile's (`.tmpXXXXXX`), whatever the length of the final name.
+    let mut builder = tempfile::Builder::new();
+    // tempfile creates private (0600) files; generated code is an ordinary file, so ask for the
+    // permissions `File::create` uses (0666 less the umask).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
-    result
+    let mut temp = builder.tempfile_in(dir)?;
+    temp.write_all(bytes)?;
+    temp.flush()?;
+    temp.persist(path).map_err(|e| e.error)?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -230,6 +323,131 @@ mod tests {
             std::fs::metadata(&path).expect("meta").modified().ok(),
             before
         );
+    }
+
+    /// The names in `dir`, sorted.
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .expect("list")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_descriptor_link_is_written_in_place_and_stays_a_link() {
+        // What `/dev/stdout` is: a link to `/proc/self/fd/1`; here a private copy of it, so a
+        // regression cannot damage the system's link. Before the fix the target's metadata
+        // (a regular file) sent the write through a temporary file renamed over the link.
+        use std::os::fd::AsRawFd;
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let behind = tempfile::NamedTempFile::new().expect("file behind the descriptor");
+        let fd = behind.as_file().as_raw_fd();
+        let link = dir.path().join("stdout");
+        std::os::unix::fs::symlink(format!("/proc/self/fd/{fd}"), &link).expect("link");
+        let fd_folder = dir.path().join("fd");
+        std::os::unix::fs::symlink("/proc/self/fd", &fd_folder).expect("link");
+        for (path, text) in [
+            (link.clone(), "code\n"),
+            (fd_folder.join(fd.to_string()), "more\n"),
+        ] {
+            let status = ensure_file_contents(&path, text, Update::Write).expect("write");
+            assert_eq!(status, FileStatus::Streamed, "{}", path.display());
+        }
+        assert!(std::fs::symlink_metadata(&link)
+            .expect("meta")
+            .file_type()
+            .is_symlink());
+        assert!(std::fs::symlink_metadata(&fd_folder)
+            .expect("meta")
+            .file_type()
+            .is_symlink());
+        assert_eq!(
+            names(dir.path()),
+            ["fd", "stdout"],
+            "no temporary file is left"
+        );
+        let written = std::fs::read_to_string(behind.path()).expect("read");
+        assert_eq!(written, "code\nmore\n", "appended, nothing overwritten");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_to_a_device_is_written_in_place_and_stays_a_link() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let link = dir.path().join("null");
+        std::os::unix::fs::symlink("/dev/null", &link).expect("link");
+        let status = ensure_file_contents(&link, "x", Update::Write).expect("write");
+        assert_eq!(status, FileStatus::Streamed);
+        assert!(std::fs::symlink_metadata(&link)
+            .expect("meta")
+            .file_type()
+            .is_symlink());
+        assert_eq!(names(dir.path()), ["null"]);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_to_a_regular_file_replaces_the_file_and_keeps_the_link() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let sub = dir.path().join("real");
+        std::fs::create_dir(&sub).expect("folder");
+        std::fs::write(sub.join("robot.rs"), "old").expect("write");
+        let link = dir.path().join("robot.rs");
+        std::os::unix::fs::symlink("real/robot.rs", &link).expect("relative link");
+        let chained = dir.path().join("chained.rs");
+        std::os::unix::fs::symlink(&link, &chained).expect("link to a link");
+        assert_eq!(
+            ensure_file_contents(&chained, "new", Update::Write).expect("write"),
+            FileStatus::Written
+        );
+        assert_eq!(
+            ensure_file_contents(&link, "new", Update::Write).expect("compare"),
+            FileStatus::Unchanged
+        );
+        assert!(std::fs::symlink_metadata(&link)
+            .expect("meta")
+            .file_type()
+            .is_symlink());
+        assert!(std::fs::symlink_metadata(&chained)
+            .expect("meta")
+            .file_type()
+            .is_symlink());
+        assert_eq!(
+            std::fs::read_to_string(sub.join("robot.rs")).expect("read"),
+            "new"
+        );
+        assert_eq!(names(&sub), ["robot.rs"], "no temporary file is left");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_dangling_link_and_a_folder_are_refused_and_nothing_is_written() {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let link = dir.path().join("dangling.rs");
+        std::os::unix::fs::symlink("missing/robot.rs", &link).expect("link");
+        let err = ensure_file_contents(&link, "x", Update::Write).expect_err("dangling");
+        assert!(err.to_string().contains("does not exist"), "{err}");
+        let folder = dir.path().join("folder.rs");
+        std::fs::create_dir(&folder).expect("folder");
+        let err = ensure_file_contents(&folder, "x", Update::Write).expect_err("folder");
+        assert!(err.to_string().contains("folder"), "{err}");
+        assert_eq!(names(dir.path()), ["dangling.rs", "folder.rs"]);
+        assert!(names(&folder).is_empty());
+    }
+
+    #[test]
+    fn a_long_name_gets_a_short_temporary_name() {
+        // 250 bytes: the final name fits a file system's 255, a `.{name}.{pid}.tmp` did not.
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let path = dir.path().join(format!("{}.rs", "a".repeat(247)));
+        assert_eq!(
+            ensure_file_contents(&path, "x", Update::Write).expect("write"),
+            FileStatus::Written
+        );
+        assert_eq!(std::fs::read_to_string(&path).expect("read"), "x");
     }
 
     #[test]

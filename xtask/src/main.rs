@@ -75,7 +75,7 @@ fn regenerate() -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         let verb = match status {
             FileStatus::Unchanged => "unchanged",
-            FileStatus::Written => "wrote",
+            FileStatus::Written | FileStatus::Streamed => "wrote",
         };
         println!("{verb} {}", file.path.display());
     }
