@@ -426,31 +426,32 @@ fn codegen_reports_an_invalid_robot_and_writes_nothing() {
     assert!(!out.exists());
 }
 
+/// `ops` prints one line per entry point with the generator's counts (which
+/// `codegen/tests/op_counts.rs` checks against the emitted source), in the column order of
+/// the header.
 #[test]
 fn ops_prints_the_counts_of_every_entry_point() {
     let output = agile_wrist(&["ops"]);
     assert!(output.status.success());
     let stdout = text(&output.stdout);
-    for name in [
-        "inverse_kinematics",
-        "kinematics",
-        "inverse_dynamics_complete",
-        "inverse_dynamics_simplified",
-    ] {
+    let header = stdout
+        .lines()
+        .find(|l| l.starts_with("entry point"))
+        .unwrap_or_else(|| panic!("no header in\n{stdout}"));
+    let columns: Vec<&str> = header.split_whitespace().skip(2).collect();
+    assert_eq!(columns, agile_wrist_codegen::OpCounts::COLUMN_NAMES);
+    let entry_points = agile_wrist_codegen::entry_points(&RobotParams::agile_wrist());
+    assert_eq!(entry_points.len(), 8);
+    for e in entry_points {
         let line = stdout
             .lines()
-            .find(|l| l.starts_with(&format!("{name} ")))
-            .unwrap_or_else(|| panic!("no line for {name} in\n{stdout}"));
+            .find(|l| l.starts_with(&format!("{} ", e.name)))
+            .unwrap_or_else(|| panic!("no line for {} in\n{stdout}", e.name));
         let numbers: Vec<usize> = line
             .split_whitespace()
             .skip(1)
             .map(|n| n.parse().expect("counts are numbers"))
             .collect();
-        assert_eq!(numbers.len(), 7, "{line}");
-        assert_eq!(
-            numbers[4],
-            numbers[0] + numbers[1] + numbers[2] + numbers[3],
-            "{line}"
-        );
+        assert_eq!(numbers, e.ops.columns(), "{line}");
     }
 }

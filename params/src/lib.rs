@@ -13,17 +13,20 @@
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
+#[cfg(feature = "toml")]
 use serde::{Deserialize, Serialize};
 
 use crate::trig::{cos_exact, sin_exact};
 
 mod body;
 mod error;
+#[cfg(feature = "toml")]
 mod io;
 pub mod trig;
 mod validate;
 
 pub use error::ParamsError;
+#[cfg(feature = "toml")]
 pub use io::MAX_ROBOT_FILE_BYTES;
 pub use validate::limits;
 
@@ -99,27 +102,35 @@ impl core::fmt::Display for DynamicModel {
 /// the body's own frame (T1 for a proximal link, T2 for a distal link, T_P for the platform).
 ///
 /// `inertia` is stored row-major: `inertia[row][column]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "toml",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Body {
     /// Mass m_b \[kg\].
     pub mass: f64,
     /// Centre of mass c_b in the body frame \[m\].
-    #[serde(deserialize_with = "io::three")]
+    #[cfg_attr(feature = "toml", serde(deserialize_with = "io::three"))]
     pub com: [f64; 3],
     /// Inertia tensor J_b about O in the body frame \[kg m^2\], row-major.
-    #[serde(deserialize_with = "io::three_by_three")]
+    #[cfg_attr(feature = "toml", serde(deserialize_with = "io::three_by_three"))]
     pub inertia: [[f64; 3]; 3],
 }
 
 /// Every parameter of the model (docs/model.md sections 3 and 7).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "toml",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct RobotParams {
     /// Human-readable name, written into the header of generated code.
     pub name: String,
     /// Azimuths alpha_A, alpha_B, alpha_C of the legs about z0 \[rad\].
-    #[serde(deserialize_with = "io::three")]
+    #[cfg_attr(feature = "toml", serde(deserialize_with = "io::three"))]
     pub leg_azimuths: [f64; 3],
     /// Angle theta_b between z0 and every actuator axis \[rad\].
     pub theta_b: f64,
@@ -135,10 +146,10 @@ pub struct RobotParams {
     /// Radius r of the links \[m\].
     pub r: f64,
     /// Working mode (elbow branch) of each leg, +1 or -1.
-    #[serde(deserialize_with = "io::three")]
+    #[cfg_attr(feature = "toml", serde(deserialize_with = "io::three"))]
     pub modes: [i8; 3],
     /// Gravitational acceleration in T0 components \[m/s^2\]; (0, 0, -9.81) for the examples.
-    #[serde(deserialize_with = "io::three")]
+    #[cfg_attr(feature = "toml", serde(deserialize_with = "io::three"))]
     pub gravity: [f64; 3],
     /// The proximal link T1 of every leg, in frame T1.
     pub proximal: Body,

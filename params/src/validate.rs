@@ -376,6 +376,7 @@ mod tests {
         assert!(!is_positive_definite(&point.inertia), "{:?}", point.inertia);
     }
 
+    #[cfg(feature = "toml")]
     #[test]
     fn numbers_cover_every_float_field() {
         // The float leaves of the serialized parameters, named by their TOML paths: an

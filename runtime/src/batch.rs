@@ -197,7 +197,8 @@ pub mod f64 {
     batch_entries!("agile_wrist_generated", "f64", f64, agile_wrist_generated);
 }
 
-/// The `f32` batch forms (`agile_wrist_generated::f32`), eight lanes.
+/// The `f32` batch forms (`agile_wrist_generated::f32`), eight lanes (feature `f32`).
+#[cfg(feature = "f32")]
 pub mod f32 {
     batch_entries!(
         "agile_wrist_generated::f32",

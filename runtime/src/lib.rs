@@ -8,8 +8,9 @@
 //! - [`generated`](mod@generated): safe wrappers over the generated straight-line code of the
 //!   example robot (`agile-wrist-generated`), with the same results and errors as the
 //!   reference;
-//! - [`batch`]: the generated code over slices of states, several per instruction (SIMD,
-//!   AVX2 chosen at run time), bit-identical to the scalar functions; `par_*` with `rayon`;
+//! - [`batch`]: the generated code over slices of states, several per instruction (256-bit AVX
+//!   when the CPU has it, chosen at run time, SSE2 otherwise), bit-identical to the scalar
+//!   functions; `batch::f32` with the feature `f32`, `par_*` with the feature `rayon`;
 //! - [`platform`]: the platform motion (orientation, angular velocity and acceleration) and
 //!   its construction from Euler angles, a nalgebra `UnitQuaternion` or `Rotation3`;
 //! - [`simulation`]: forward simulation under motor torques (a Lie-group Runge-Kutta
@@ -19,7 +20,10 @@
 //!   [`ModelError`]s.
 //!
 //! This crate depends on nalgebra, the robot parameters and the generated code only: the
-//! command line, plots, reports and the generator live in crates of their own.
+//! command line, plots, reports and the generator live in crates of their own. Optional
+//! features: `f32` (the single-precision batch forms; about 20,000 more generated lines to
+//! compile), `rayon` (parallel batches), `toml` (robot files: `RobotParams::load`, `save`,
+//! `from_toml_str`, `to_toml_string`).
 //!
 //! ```
 //! use agile_wrist::{generated, reference, DynamicModel, PlatformMotion, RobotParams};

@@ -177,6 +177,25 @@ impl PlatformMotion {
     /// \[rad\] and their first \[rad/s\] and second \[rad/s^2\] time derivatives
     /// (docs/model.md section 3).
     ///
+    /// These are intrinsic x-y'-z'' angles: the attitude is `Rx(alpha1) Ry(alpha2) Rz(alpha3)`
+    /// (active rotations), `R = a_P0` its transpose. nalgebra's
+    /// `UnitQuaternion::from_euler_angles(roll, pitch, yaw)` is another convention
+    /// (`Rz(yaw) Ry(pitch) Rx(roll)`, roll-pitch-yaw): the same three numbers give another
+    /// attitude.
+    ///
+    /// ```
+    /// use agile_wrist::PlatformMotion;
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// let a = [0.3, -0.2, 0.5];
+    /// let q = PlatformMotion::from_euler(a, [0.0; 3], [0.0; 3]).attitude();
+    /// let intrinsic = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a[0])
+    ///     * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), a[1])
+    ///     * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a[2]);
+    /// assert!(q.angle_to(&intrinsic) < 1e-15);
+    /// let roll_pitch_yaw = UnitQuaternion::from_euler_angles(a[0], a[1], a[2]);
+    /// assert!(q.angle_to(&roll_pitch_yaw) > 0.1);
+    /// ```
+    ///
     /// ```
     /// use agile_wrist::PlatformMotion;
     /// use approx::assert_relative_eq;

@@ -1,11 +1,21 @@
 //! The generated code is straight-line: no branches, loops, calls that can panic; and its
-//! header marks it as generated. (That the checked-in copy is up to date is `freshness`.)
+//! header marks it as generated. The census reads the sources with the options of the
+//! checked-in crate, both precisions, batch modules included: what ships. (That the checked-in
+//! copy is these bytes is `freshness`.)
 
-use agile_wrist_codegen::{generate, Options, RobotParams};
+use agile_wrist_codegen::{generate, Options, Precision, RobotParams};
 
-/// The source the generator produces now for the example robot.
+/// The source the generator produces now for the example robot, as checked in.
 fn expected_source() -> String {
-    generate(&RobotParams::agile_wrist(), &Options::no_std_crate())
+    shipped_source(Precision::F64)
+}
+
+/// The checked-in source of `agile-wrist-generated` in `precision`.
+fn shipped_source(precision: Precision) -> String {
+    generate(
+        &RobotParams::agile_wrist(),
+        &Options::generated_crate(precision),
+    )
 }
 
 #[test]
@@ -21,11 +31,6 @@ fn generated_code_starts_with_the_generated_marker() {
         "first line: {first}"
     );
     assert!(first.contains("Agile Wrist"), "first line: {first}");
-}
-
-#[test]
-fn generation_is_deterministic() {
-    assert_eq!(expected_source(), expected_source());
 }
 
 /// What the body of a generated entry point is made of.
@@ -163,14 +168,71 @@ fn expected_calls(name: &str) -> (usize, usize) {
     }
 }
 
+/// The entry points, in the order the generated file defines them.
+const ENTRY_POINTS: [&str; 8] = [
+    "inverse_kinematics",
+    "kinematics",
+    "inverse_dynamics_complete",
+    "inverse_dynamics_simplified",
+    "jacobian",
+    "mass_matrix_complete",
+    "mass_matrix_simplified",
+    "direct_kinematics_track",
+];
+
+/// The batch modules of the shipped sources.
+const BATCH_MODULES: [&str; 3] = ["batch", "batch_sse2", "batch_avx"];
+
 /// Every public function is straight-line code: no loops, branches, heap, panics or unsafe;
 /// trigonometry only as the atan2 of the nine angle outputs and of the closed-form
-/// eigenvalues, and square roots as [`expected_calls`] says.
+/// eigenvalues, and square roots as [`expected_calls`] says. Likewise the lane bodies of every
+/// batch module ([`lanes_census`]), in both precisions.
 #[test]
 fn generated_code_is_straight_line_and_panic_free() {
-    let text = expected_source();
-    let file = syn::parse_file(&text).expect("generated code parses");
+    for precision in [Precision::F64, Precision::F32] {
+        let text = shipped_source(precision);
+        check_scalar_items(&text, precision);
+        // Identifiers of the code (not of its comments: the batch docs tell callers when to
+        // use `unsafe` themselves).
+        let file = syn::parse_file(&text).expect("generated code parses");
+        let mut names = Vec::new();
+        identifiers(quote::quote!(#file), &mut names);
+        assert!(names.len() > 10_000, "{} identifiers", names.len());
+        for banned in [
+            "unsafe",
+            "unwrap",
+            "expect",
+            "panic",
+            "unreachable",
+            "Vec",
+            "Box",
+        ] {
+            assert!(
+                !names.iter().any(|n| n == banned),
+                "generated {precision:?} code contains `{banned}`"
+            );
+        }
+    }
+}
+
+/// Every identifier and keyword of `tokens`, inside groups too; literals (and so the text of
+/// doc comments) are left out.
+fn identifiers(tokens: proc_macro2::TokenStream, out: &mut Vec<String>) {
+    for token in tokens {
+        match token {
+            proc_macro2::TokenTree::Ident(i) => out.push(i.to_string()),
+            proc_macro2::TokenTree::Group(g) => identifiers(g.stream(), out),
+            _ => {}
+        }
+    }
+}
+
+/// The top-level items of a shipped source: scalar entry points, atan2, shims, types, and
+/// the batch modules (each checked by [`check_batch_module`]).
+fn check_scalar_items(text: &str, precision: Precision) {
+    let file = syn::parse_file(text).expect("generated code parses");
     let mut seen = Vec::new();
+    let mut modules = Vec::new();
     for item in &file.items {
         match item {
             // The branch-free atan2 (docs/model.md section 13).
@@ -201,33 +263,142 @@ fn generated_code_is_straight_line_and_panic_free() {
                 let c = census(f);
                 assert!(c.forbidden.is_empty(), "{name} contains {:?}", c.forbidden);
                 let (atan2, sqrt) = expected_calls(&name);
-                assert_eq!(c.atan2, atan2, "atan2 calls in {name}");
-                assert_eq!(c.sqrt, sqrt, "sqrt calls in {name}");
+                assert_eq!(c.atan2, atan2, "atan2 calls in {precision:?} {name}");
+                assert_eq!(c.sqrt, sqrt, "sqrt calls in {precision:?} {name}");
                 seen.push(name);
             }
             // The private sqrt shims and the output types.
             syn::Item::Fn(f) => assert_eq!(f.sig.ident, "sqrt"),
             syn::Item::Struct(_) => {}
+            syn::Item::Mod(m) if BATCH_MODULES.contains(&m.ident.to_string().as_str()) => {
+                check_batch_module(m, precision);
+                modules.push(m.ident.to_string());
+            }
             other => panic!(
                 "unexpected item in generated code: {}",
                 quote::quote!(#other)
             ),
         }
     }
+    assert_eq!(seen, ENTRY_POINTS, "{precision:?} entry points");
+    assert_eq!(modules, BATCH_MODULES, "{precision:?} batch modules");
+}
+
+/// A batch module: for every entry point one `NAME_lanes` body that is straight-line lane
+/// arithmetic with the scalar function's sqrt and atan2 calls ([`lanes_census`]) and one
+/// public `NAME_batch` over slices; besides them only the lane helpers, `LANES`, `Lanes`, the
+/// gather and the `use` of the scalar items and of `core::arch`.
+fn check_batch_module(m: &syn::ItemMod, precision: Precision) {
+    let module = m.ident.to_string();
+    let (_, items) = m.content.as_ref().expect("inline module");
+    let (mut lanes, mut batch) = (Vec::new(), Vec::new());
+    for item in items {
+        match item {
+            syn::Item::Fn(f) => {
+                let name = f.sig.ident.to_string();
+                if let Some(entry) = name.strip_suffix("_lanes") {
+                    let c = lanes_census(f);
+                    let place = format!("{precision:?} {module}::{name}");
+                    assert!(c.forbidden.is_empty(), "{place} contains {:?}", c.forbidden);
+                    let (atan2, sqrt) = expected_calls(entry);
+                    assert_eq!(c.atan2, atan2, "atan2 calls in {place}");
+                    assert_eq!(c.sqrt, sqrt, "sqrt calls in {place}");
+                    lanes.push(entry.to_string());
+                } else if let Some(entry) = name.strip_suffix("_batch") {
+                    assert!(
+                        matches!(f.vis, syn::Visibility::Public(_)),
+                        "{name} is public"
+                    );
+                    batch.push(entry.to_string());
+                } else {
+                    assert!(
+                        name.starts_with("lanes_"),
+                        "unexpected function {module}::{name}"
+                    );
+                    assert!(
+                        !matches!(f.vis, syn::Visibility::Public(_)),
+                        "{module}::{name} is a private helper"
+                    );
+                }
+            }
+            syn::Item::Const(_) | syn::Item::Type(_) | syn::Item::Use(_) => {}
+            other => panic!("unexpected item in {module}: {}", quote::quote!(#other)),
+        }
+    }
+    assert_eq!(lanes, ENTRY_POINTS, "{precision:?} {module} lane bodies");
     assert_eq!(
-        seen,
-        [
-            "inverse_kinematics",
-            "kinematics",
-            "inverse_dynamics_complete",
-            "inverse_dynamics_simplified",
-            "jacobian",
-            "mass_matrix_complete",
-            "mass_matrix_simplified",
-            "direct_kinematics_track"
-        ]
+        batch, ENTRY_POINTS,
+        "{precision:?} {module} batch functions"
     );
-    for banned in ["unsafe", "unwrap", "panic!", "Vec<", "Box<"] {
-        assert!(!text.contains(banned), "generated code contains `{banned}`");
+}
+
+/// What a lane body is made of: `let tN = <lane expression>` (lane helper calls on
+/// temporaries, literal constants and literal indexing of the arguments), `let tN =
+/// lanes_array(tN)` for the outputs, and one final store loop over the lanes whose body
+/// writes the output struct from `tN[i]`. `lanes_sqrt` and `lanes_atan2` count as the scalar
+/// calls.
+fn lanes_census(f: &syn::ItemFn) -> BodyCensus {
+    let mut c = BodyCensus::default();
+    let stmts = &f.block.stmts;
+    let Some((last, body)) = stmts.split_last() else {
+        c.forbidden.push("an empty body".into());
+        return c;
+    };
+    for stmt in body {
+        match stmt {
+            syn::Stmt::Local(local) => {
+                let simple = matches!(&local.pat, syn::Pat::Ident(p) if p.ident.to_string().starts_with('t'));
+                if !simple {
+                    c.forbidden.push("a let that is not `let tN = ...`".into());
+                }
+                match &local.init {
+                    Some(init) if init.diverge.is_none() => lane_expr(&init.expr, &mut c),
+                    _ => c.forbidden.push("a let without a plain initializer".into()),
+                }
+            }
+            other => c.forbidden.push(quote::quote!(#other).to_string()),
+        }
+    }
+    let store = quote::quote!(#last).to_string();
+    let is_store_loop = matches!(last, syn::Stmt::Expr(syn::Expr::ForLoop(l), _)
+        if quote::quote!(#l.expr).to_string().contains("out . iter_mut () . enumerate () . take (LANES)")
+            && l.body.stmts.len() == 1);
+    if !is_store_loop {
+        c.forbidden.push(format!(
+            "a last statement that is not the store loop: {store}"
+        ));
+    }
+    c
+}
+
+/// One lane expression (see [`lanes_census`]).
+fn lane_expr(e: &syn::Expr, c: &mut BodyCensus) {
+    use syn::Expr;
+    match e {
+        Expr::Lit(l) if matches!(l.lit, syn::Lit::Float(_)) => {}
+        Expr::Unary(u) if matches!(u.op, syn::UnOp::Neg(_)) => lane_expr(&u.expr, c),
+        Expr::Path(_) => {}
+        Expr::Index(i) => {
+            let literal_index =
+                matches!(&*i.index, Expr::Lit(l) if matches!(l.lit, syn::Lit::Int(_)));
+            if !(literal_index && matches!(&*i.expr, Expr::Path(_))) {
+                c.forbidden.push(quote::quote!(#e).to_string());
+            }
+        }
+        Expr::Call(call) => {
+            let name = match &*call.func {
+                Expr::Path(p) => quote::quote!(#p).to_string(),
+                _ => String::new(),
+            };
+            match name.as_str() {
+                "lanes_sqrt" => c.sqrt += 1,
+                "lanes_atan2" => c.atan2 += 1,
+                "lanes_splat" | "lanes_add" | "lanes_sub" | "lanes_mul" | "lanes_div"
+                | "lanes_neg" | "lanes_array" => {}
+                _ => c.forbidden.push(quote::quote!(#e).to_string()),
+            }
+            call.args.iter().for_each(|a| lane_expr(a, c));
+        }
+        other => c.forbidden.push(quote::quote!(#other).to_string()),
     }
 }
