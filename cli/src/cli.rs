@@ -492,6 +492,9 @@ pub enum CliError {
     /// The status line could not be written to stderr.
     #[error("cannot write to stderr: {0}")]
     Stderr(#[source] io::Error),
+    /// The generator refused the robot (parameters that did not come from the loader).
+    #[error("cannot generate code: invalid robot parameters: {0}")]
+    Generate(#[source] ParamsError),
     /// Options that do not go together.
     #[error("{0}")]
     Usage(String),
@@ -579,7 +582,8 @@ pub fn run_codegen(
             atan2: args.atan2.into(),
             batch: args.batch,
         },
-    );
+    )
+    .map_err(CliError::Generate)?;
     if args.out.as_os_str() == "-" {
         write_stdout(stdout, &code)?;
         let status = format!(
@@ -640,7 +644,7 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
     let prefix = args.prefix.as_deref().unwrap_or(COptions::DEFAULT_PREFIX);
     let options = COptions::new(args.precision.into(), prefix)?.with_atan2(args.atan2.into());
     let (params, _) = load_robot(args.robot.as_deref())?;
-    let (header, source) = generate_c(&params, &options);
+    let (header, source) = generate_c(&params, &options).map_err(CliError::Generate)?;
     std::fs::create_dir_all(&args.out).map_err(|source| CliError::OutDir {
         path: args.out.clone(),
         source,
@@ -663,7 +667,10 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
 }
 
 /// The operation counts of every entry point as an aligned table.
-pub fn ops_table(params: &RobotParams) -> String {
+///
+/// # Errors
+/// The generator's error when `params` is not valid (it names the field).
+pub fn ops_table(params: &RobotParams) -> Result<String, ParamsError> {
     let mut text = format!(
         "Operation counts of the generated code for \"{}\"\n\n",
         params.name
@@ -685,16 +692,17 @@ pub fn ops_table(params: &RobotParams) -> String {
         "{}\n",
         "-".repeat(28 + widths.iter().map(|w| w + 1).sum::<usize>())
     ));
-    for e in entry_points(params) {
+    for e in entry_points(params)? {
         text.push_str(&row(&e.name, e.ops.columns().map(|n| n.to_string())));
     }
-    text
+    Ok(text)
 }
 
 /// `agile-wrist ops`: prints [`ops_table`].
 pub fn run_ops(args: &OpsArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
     let (params, _) = load_robot(args.robot.as_deref())?;
-    write_stdout(stdout, &ops_table(&params))
+    let table = ops_table(&params).map_err(CliError::Generate)?;
+    write_stdout(stdout, &table)
 }
 
 /// `agile-wrist fk`: prints every assembly mode (see [`FK_HELP`]).

@@ -28,7 +28,7 @@ fn codegen_lang_c_writes_the_header_and_source_of_the_generator() {
     ]);
     assert!(output.status.success(), "{}", text(&output.stderr));
     let options = COptions::new(Precision::F32, "wr_").expect("valid prefix");
-    let (header, source) = generate_c(&RobotParams::agile_wrist(), &options);
+    let (header, source) = generate_c(&RobotParams::agile_wrist(), &options).expect("valid robot");
     assert_eq!(
         fs::read_to_string(out.join("wr_model.h")).expect("header"),
         header
@@ -71,7 +71,8 @@ fn codegen_precision_f32_prints_the_f32_rust_code() {
             precision: Precision::F32,
             ..Options::default()
         },
-    );
+    )
+    .expect("valid robot");
     assert!(output.stdout == expected.as_bytes());
 }
 

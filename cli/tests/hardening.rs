@@ -64,7 +64,8 @@ fn codegen_out_a_descriptor_link_writes_the_code_in_place_and_keeps_the_link() {
             math: MathBackend::Libm,
             ..Options::default()
         },
-    );
+    )
+    .expect("valid robot");
     let written = fs::read_to_string(&robot_rs).expect("read robot.rs");
     assert!(
         written == expected,
@@ -92,7 +93,8 @@ fn codegen_out_dash_prints_exactly_the_code_on_stdout_and_the_status_on_stderr()
             math: MathBackend::Libm,
             ..Options::default()
         },
-    );
+    )
+    .expect("valid robot");
     assert!(
         output.stdout == expected.as_bytes(),
         "stdout is not the generated code; it starts with:\n{}",

@@ -14,11 +14,14 @@ fn main() {
         ("generated/src/agile_wrist_f32.rs", Precision::F32),
     ] {
         let options = Options::generated_crate(precision);
-        match ensure_file_contents(
-            std::path::Path::new(path),
-            &generate(&params, &options),
-            Update::Write,
-        ) {
+        let code = match generate(&params, &options) {
+            Ok(code) => code,
+            Err(err) => {
+                eprintln!("the example robot: {err}");
+                std::process::exit(1);
+            }
+        };
+        match ensure_file_contents(std::path::Path::new(path), &code, Update::Write) {
             Ok(status) => println!("{path}: {status:?}"),
             Err(err) => {
                 eprintln!("{err}");

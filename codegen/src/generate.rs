@@ -16,7 +16,8 @@ use crate::model::mass_matrix::mass_matrix;
 use crate::model::tracker::{direct_kinematics_track, TRACK_STEPS};
 use crate::model::velocity_map::velocity_map;
 use crate::model::{inverse_dynamics, leg_angles, Inputs, Mechanism};
-use crate::{DynamicModel, Leg, RobotParams};
+use crate::validate::checked;
+use crate::{DynamicModel, Leg, ParamsError, RobotParams};
 
 /// How to generate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,8 +90,11 @@ pub struct Model {
 
 /// The model of `params` (graph and entry points), for backends other than [`generate`]
 /// (the C backend, tests that evaluate the graph).
-pub fn model_for(params: &RobotParams) -> Model {
-    build_model(params)
+///
+/// # Errors
+/// The error of [`RobotParams::validate`] (naming the field) when `params` is not valid.
+pub fn model_for(params: &RobotParams) -> Result<Model, ParamsError> {
+    Ok(build_model(checked(params)?))
 }
 
 fn arg_r() -> Arg {
@@ -462,24 +466,31 @@ pub fn output_types() -> TokenStream {
 }
 
 /// Operation counts of every entry point for `params`, in the order of the generated file.
-pub fn entry_points(params: &RobotParams) -> Vec<EntryPoint> {
-    let model = build_model(params);
-    model
+///
+/// # Errors
+/// The error of [`RobotParams::validate`] (naming the field) when `params` is not valid.
+pub fn entry_points(params: &RobotParams) -> Result<Vec<EntryPoint>, ParamsError> {
+    let model = model_for(params)?;
+    Ok(model
         .functions
         .iter()
         .map(|f| EntryPoint {
             name: f.name.clone(),
             ops: emit_function(&model.graph, f).1,
         })
-        .collect()
+        .collect())
 }
 
 /// Rust source of the straight-line functions for `params`: pure, deterministic, no IO.
 ///
 /// The text starts with a `// @generated` line naming the generator version and the robot;
 /// it is a module body (no inner attributes), so it can be `include!`d into a module.
-pub fn generate(params: &RobotParams, options: &Options) -> String {
-    let model = build_model(params);
+///
+/// # Errors
+/// The error of [`RobotParams::validate`] (naming the field) when `params` is not valid:
+/// parameters built in code get the loader's checks too.
+pub fn generate(params: &RobotParams, options: &Options) -> Result<String, ParamsError> {
+    let model = model_for(params)?;
     let types = retype(output_types(), options.precision);
     let emitted: Vec<(TokenStream, OpCounts)> = model
         .functions
@@ -515,7 +526,7 @@ pub fn generate(params: &RobotParams, options: &Options) -> String {
         env!("CARGO_PKG_VERSION"),
         params.name.escape_default()
     );
-    header + &text
+    Ok(header + &text)
 }
 
 #[cfg(test)]
@@ -525,7 +536,7 @@ mod tests {
     #[test]
     fn atan2_option_chooses_the_emitted_function() {
         let params = RobotParams::agile_wrist();
-        let branch_free = generate(&params, &Options::default());
+        let branch_free = generate(&params, &Options::default()).unwrap();
         assert!(branch_free.contains("pub fn atan2(y: f64, x: f64) -> f64 {"));
         assert!(!branch_free.contains("f64::atan2("));
         let platform = generate(
@@ -534,7 +545,8 @@ mod tests {
                 atan2: Atan2::Platform,
                 ..Options::default()
             },
-        );
+        )
+        .unwrap();
         assert!(platform.contains("fn atan2(y: f64, x: f64) -> f64 {\n    f64::atan2(y, x)\n}"));
         assert!(!platform.contains("pub fn atan2"));
         // Only the shim differs: the entry points call `atan2` either way.

@@ -15,7 +15,7 @@ use crate::expr::atan2::{c_function, Atan2};
 use crate::expr::emit::Precision;
 use crate::expr::emit_c::{c_type, emit_c_function};
 use crate::generate::{model_for, output_types};
-use crate::RobotParams;
+use crate::{ParamsError, RobotParams};
 
 /// How to generate C.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -232,8 +232,14 @@ fn comment_lines(text: &str, indent: &str) -> String {
 
 /// The C header and source (`(<prefix>model.h, <prefix>model.c)`) of every entry point of the
 /// model for `params`: pure, deterministic, no IO.
-pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) {
-    let m = model_for(params);
+///
+/// # Errors
+/// The error of [`RobotParams::validate`] (naming the field) when `params` is not valid.
+pub fn generate_c(
+    params: &RobotParams,
+    options: &COptions,
+) -> Result<(String, String), ParamsError> {
+    let m = model_for(params)?;
     let prefix = options.prefix();
     let real = format!("{prefix}real");
     let guard = format!("{}MODEL_H", prefix.to_ascii_uppercase());
@@ -373,7 +379,7 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
         c.push('\n');
         c.push_str(&f.definition);
     }
-    (h, c)
+    Ok((h, c))
 }
 
 #[cfg(test)]
@@ -405,7 +411,7 @@ mod tests {
     #[test]
     fn every_public_name_starts_with_the_prefix() {
         let options = COptions::new(Precision::F32, "rb_").unwrap();
-        let (h, c) = generate_c(&RobotParams::agile_wrist(), &options);
+        let (h, c) = generate_c(&RobotParams::agile_wrist(), &options).unwrap();
         assert!(h.contains("typedef float rb_real;"), "{h}");
         assert!(h.contains("#ifndef RB_MODEL_H"));
         assert!(c.contains("#include \"rb_model.h\""));
@@ -447,7 +453,7 @@ mod tests {
     fn the_atan2_is_branch_free_or_the_platforms() {
         let params = RobotParams::agile_wrist();
         for precision in [Precision::F64, Precision::F32] {
-            let (h, c) = generate_c(&params, &COptions::new(precision, "aw_").unwrap());
+            let (h, c) = generate_c(&params, &COptions::new(precision, "aw_").unwrap()).unwrap();
             let start = c.find("aw_real aw_atan2(").expect("aw_atan2 defined");
             let body = &c[start..start + c[start..].find("\n}\n").expect("end")];
             for branch in ["if", "?", "for", "while", "switch", "&&", "||", "goto"] {
@@ -461,7 +467,7 @@ mod tests {
             let platform = COptions::new(precision, "aw_")
                 .unwrap()
                 .with_atan2(Atan2::Platform);
-            let (h, c) = generate_c(&params, &platform);
+            let (h, c) = generate_c(&params, &platform).unwrap();
             let call = match precision {
                 Precision::F64 => "atan2(t",
                 Precision::F32 => "atan2f(t",

@@ -12,7 +12,7 @@
 //! ```no_run
 //! use agile_wrist_codegen::{ensure_file_contents, generate, Options, RobotParams, Update};
 //! let params = RobotParams::load("robot.toml").expect("valid robot file");
-//! let code = generate(&params, &Options::default());
+//! let code = generate(&params, &Options::default()).expect("the loader validated the robot");
 //! let out = std::path::Path::new(&std::env::var("OUT_DIR").unwrap()).join("robot.rs");
 //! ensure_file_contents(&out, &code, Update::Write).expect("OUT_DIR is writable");
 //! ```
@@ -22,6 +22,7 @@ pub mod files;
 pub mod generate;
 pub mod generate_c;
 pub mod model;
+mod validate;
 
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
 pub use expr::{Atan2, MathBackend, OpCounts, Precision};

@@ -12,11 +12,11 @@ use rand::{rngs::StdRng, RngExt, SeedableRng};
 /// Generates, counts and parses the code of `params`, which must be valid.
 fn generate_and_parse(params: &RobotParams, what: &str) {
     assert_eq!(params.validate(), Ok(()), "{what}: {params:#?}");
-    let code = generate(params, &Options::default());
+    let code = generate(params, &Options::default()).expect("valid robot generates");
     if let Err(error) = syn::parse_file(&code) {
         panic!("{what}: generated code does not parse: {error}\n{params:#?}");
     }
-    assert_eq!(entry_points(params).len(), 8, "{what}");
+    assert_eq!(entry_points(params).map(|e| e.len()), Ok(8), "{what}");
 }
 
 /// The robot the hostile tester edited: the Agile Wrist from its TOML, with one line changed.

@@ -24,7 +24,15 @@ fn main() {
         ..Options::default()
     };
     for (name, options) in [("robot.rs", Options::default()), ("robot_libm.rs", no_std)] {
-        let code = generate(&params, &options);
+        // The loader validated the parameters; generate checks them again for callers that
+        // build them in code, with the same typed error.
+        let code = match generate(&params, &options) {
+            Ok(code) => code,
+            Err(err) => {
+                eprintln!("robot.toml: {err}");
+                std::process::exit(1);
+            }
+        };
         if let Err(err) = ensure_file_contents(&out_dir.join(name), &code, Update::Write) {
             eprintln!("{err}");
             std::process::exit(1);

@@ -40,6 +40,7 @@ pub fn generated_source() -> String {
         &RobotParams::agile_wrist(),
         &Options::generated_crate(Precision::F64),
     )
+    .unwrap_or_else(|e| panic!("the example robot is valid: {e}"))
 }
 
 /// What `generated/src/agile_wrist_f32.rs` must contain: the same code in `f32`.
@@ -48,6 +49,7 @@ pub fn generated_f32_source() -> String {
         &RobotParams::agile_wrist(),
         &Options::generated_crate(Precision::F32),
     )
+    .unwrap_or_else(|e| panic!("the example robot is valid: {e}"))
 }
 
 /// The `f32` C header of `agile-wrist-capi` (feature `f32`), relative to the workspace root.

@@ -1449,7 +1449,8 @@ pub struct Rendered {
 /// the caller writes it (to `--out` or stdout).
 pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
     let params = RobotParams::agile_wrist();
-    let entries = entry_points(&params);
+    let entries =
+        entry_points(&params).unwrap_or_else(|e| panic!("the example robot is valid: {e}"));
     let (mut timings, newest) = load_timings(&args.criterion_dir, &benchmarks(&entries))?;
     load_batch_par(&args.criterion_dir, &mut timings)?;
     let data = ReportData {

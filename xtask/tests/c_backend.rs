@@ -344,8 +344,8 @@ fn check_precision(precision: Precision, atan2: Atan2, random: usize) {
         ),
         Atan2::Platform => (f64::atan2, f32::atan2),
     };
-    let (header, source) = generate_c(&params, &options);
-    let m = model_for(&params);
+    let (header, source) = generate_c(&params, &options).expect("valid robot");
+    let m = model_for(&params).expect("valid robot");
     let dir = tempfile::tempdir().expect("temporary folder");
     std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
     std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");
@@ -499,7 +499,8 @@ fn c_atan2_is_the_rust_atan2_bit_for_bit() {
     }
     for precision in [Precision::F64, Precision::F32] {
         let options = COptions::new(precision, "aw_").expect("valid prefix");
-        let (header, source) = generate_c(&RobotParams::agile_wrist(), &options);
+        let (header, source) =
+            generate_c(&RobotParams::agile_wrist(), &options).expect("valid robot");
         let dir = tempfile::tempdir().expect("temporary folder");
         std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
         std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");

@@ -5,7 +5,7 @@ use agile_wrist_codegen::{generate, Options, RobotParams};
 
 /// The source the generator produces now for the example robot.
 fn expected_source() -> String {
-    generate(&RobotParams::agile_wrist(), &Options::no_std_crate())
+    generate(&RobotParams::agile_wrist(), &Options::no_std_crate()).expect("valid robot")
 }
 
 #[test]

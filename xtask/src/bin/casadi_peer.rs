@@ -166,7 +166,8 @@ fn time(path: &str, runs: &str, reps: &str) -> Result<(), String> {
             l.tau_simplified
         }),
     ];
-    let ops = agile_wrist_codegen::entry_points(&RobotParams::agile_wrist());
+    let ops = agile_wrist_codegen::entry_points(&RobotParams::agile_wrist())
+        .map_err(|e| format!("the example robot: {e}"))?;
     let mut report = Vec::new();
     for (model, f, want) in models {
         let times = time_runs(&lines, f, runs, reps);
