@@ -80,6 +80,7 @@ fn codegen_precision_f32_prints_the_f32_rust_code() {
 fn codegen_refuses_bad_prefixes_and_options_that_do_not_apply() {
     let dir = tempfile::tempdir().expect("temporary folder");
     let out = dir.path().to_str().expect("utf-8 path");
+    let long_prefix = "p".repeat(241);
     for (args, expected) in [
         (
             vec!["codegen", "--lang", "c", "--prefix", "9a", "--out", out],
@@ -88,6 +89,23 @@ fn codegen_refuses_bad_prefixes_and_options_that_do_not_apply() {
         (
             vec!["codegen", "--lang", "c", "--prefix", "__a", "--out", out],
             "reserves",
+        ),
+        // `_Validity` and `_MODEL_H`: a leading underscore is reserved at file scope.
+        (
+            vec!["codegen", "--lang", "c", "--prefix", "_", "--out", out],
+            "makes the C name `_real`, which C reserves",
+        ),
+        (
+            vec![
+                "codegen",
+                "--lang",
+                "c",
+                "--prefix",
+                &long_prefix,
+                "--out",
+                out,
+            ],
+            "prefix of 241 bytes is too long",
         ),
         (
             vec!["codegen", "--lang", "c", "--out", "-"],

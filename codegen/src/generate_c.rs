@@ -34,16 +34,212 @@ pub enum PrefixError {
          starting with a digit, for example `aw_`"
     )]
     NotAnIdentifier(String),
-    /// Starts with `__` or `_` and a capital: names reserved for the C implementation.
-    #[error("prefix `{0}` starts with `__` or `_` and a capital letter, which C reserves")]
-    Reserved(String),
+    /// A public name of the output would be an identifier that C reserves for the
+    /// implementation or its library (C99 and C11 section 7.1.3 and the future library
+    /// directions, 7.26 and 7.31).
+    #[error("prefix `{prefix}` makes the C name `{name}`, which C reserves: {why}")]
+    Reserved {
+        /// The prefix given.
+        prefix: String,
+        /// The first public name that is reserved.
+        name: String,
+        /// Which rule reserves it.
+        why: &'static str,
+    },
+    /// The longest public name would exceed the 63 significant characters that C99
+    /// guarantees for internal identifiers and macro names (5.2.4.1).
+    #[error(
+        "prefix of {len} bytes is too long: the C name `{longest}...` would have more than 63 \
+         characters, the length C99 guarantees to be significant; use at most {max} bytes"
+    )]
+    TooLong {
+        /// Length of the prefix \[bytes\].
+        len: usize,
+        /// The start of the longest public name.
+        longest: String,
+        /// The longest prefix allowed \[bytes\].
+        max: usize,
+    },
+}
+
+/// The entry points of the model in the order of the header (the names after the prefix);
+/// a unit test keeps this list equal to the functions of [`crate::model_for`], so that the
+/// prefix check knows every public name without building the model.
+const ENTRY_POINTS: [&str; 8] = [
+    "inverse_kinematics",
+    "kinematics",
+    "inverse_dynamics_complete",
+    "inverse_dynamics_simplified",
+    "jacobian",
+    "mass_matrix_complete",
+    "mass_matrix_simplified",
+    "direct_kinematics_track",
+];
+
+/// Significant initial characters of an internal identifier or a macro name that every C99
+/// compiler honours (C99 5.2.4.1).
+const MAX_NAME: usize = 63;
+
+/// Every public name of the C output for `prefix`: the number type, the output structs, the
+/// atan2, the entry points (each `prefix` + name) and the include guard (the prefix in
+/// capitals + `MODEL_H`), with whether it is a macro name (`true`) or an identifier with
+/// external linkage or file scope (`false`).
+fn public_names(prefix: &str) -> Vec<(String, bool)> {
+    let mut names = vec![
+        (format!("{prefix}real"), false),
+        (format!("{prefix}atan2"), false),
+    ];
+    names.extend(
+        c_structs()
+            .iter()
+            .map(|s| (format!("{prefix}{}", s.name), false)),
+    );
+    names.extend(ENTRY_POINTS.iter().map(|f| (format!("{prefix}{f}"), false)));
+    names.push((format!("{}MODEL_H", prefix.to_ascii_uppercase()), true));
+    names
+}
+
+/// A reserved start of a macro name, the test of the character after it, and the reason.
+type MacroRule = (&'static str, fn(u8) -> bool, &'static str);
+
+/// Why C reserves `name`, if it does: for any use (`__`, `_` and a capital), at file scope
+/// (`_`: every public name of the output has file scope), as the name of a macro of a
+/// standard header (errno, signal, locale, inttypes, fenv, stdatomic) or of a function of
+/// the library and its future directions (ctype, string, stdlib, wchar, complex, stdatomic,
+/// threads). The patterns are those of C11 7.1.3 and 7.31, which include C99's 7.26.
+fn reserved(name: &str, is_macro: bool) -> Option<&'static str> {
+    let b = name.as_bytes();
+    let after = |start: &str, next: fn(u8) -> bool| {
+        name.strip_prefix(start)
+            .and_then(|rest| rest.bytes().next())
+            .is_some_and(next)
+    };
+    let lower = |c: u8| c.is_ascii_lowercase();
+    let upper = |c: u8| c.is_ascii_uppercase();
+    if b.first() == Some(&b'_') {
+        return Some(
+            if b.get(1)
+                .is_some_and(|&c| c == b'_' || c.is_ascii_uppercase())
+            {
+                "names starting with `__` or `_` and a capital letter are reserved for any use"
+            } else {
+                "names starting with `_` are reserved at file scope"
+            },
+        );
+    }
+    if is_macro {
+        let rules: [MacroRule; 8] = [
+            (
+                "E",
+                |c| c.is_ascii_digit() || c.is_ascii_uppercase(),
+                "macros `E` and a digit or capital belong to <errno.h>",
+            ),
+            (
+                "SIG_",
+                upper,
+                "macros `SIG_` and a capital belong to <signal.h>",
+            ),
+            (
+                "SIG",
+                upper,
+                "macros `SIG` and a capital belong to <signal.h>",
+            ),
+            (
+                "LC_",
+                upper,
+                "macros `LC_` and a capital belong to <locale.h>",
+            ),
+            (
+                "PRI",
+                |c| c == b'X' || c.is_ascii_lowercase(),
+                "macros `PRI` and `X` or a lowercase letter belong to <inttypes.h>",
+            ),
+            (
+                "SCN",
+                |c| c == b'X' || c.is_ascii_lowercase(),
+                "macros `SCN` and `X` or a lowercase letter belong to <inttypes.h>",
+            ),
+            (
+                "FE_",
+                upper,
+                "macros `FE_` and a capital belong to <fenv.h>",
+            ),
+            (
+                "ATOMIC_",
+                upper,
+                "macros `ATOMIC_` and a capital belong to <stdatomic.h>",
+            ),
+        ];
+        return rules
+            .iter()
+            .find(|(start, next, _)| after(start, *next))
+            .map(|(_, _, why)| *why);
+    }
+    let rules: [(&str, &'static str); 11] = [
+        (
+            "is",
+            "names `is` and a lowercase letter belong to <ctype.h>",
+        ),
+        (
+            "to",
+            "names `to` and a lowercase letter belong to <ctype.h>",
+        ),
+        (
+            "str",
+            "names `str` and a lowercase letter belong to <string.h> and <stdlib.h>",
+        ),
+        (
+            "mem",
+            "names `mem` and a lowercase letter belong to <string.h>",
+        ),
+        (
+            "wcs",
+            "names `wcs` and a lowercase letter belong to <wchar.h>",
+        ),
+        (
+            "atomic_",
+            "names `atomic_` and a lowercase letter belong to <stdatomic.h>",
+        ),
+        (
+            "memory_",
+            "names `memory_` and a lowercase letter belong to <stdatomic.h>",
+        ),
+        (
+            "cnd_",
+            "names `cnd_` and a lowercase letter belong to <threads.h>",
+        ),
+        (
+            "mtx_",
+            "names `mtx_` and a lowercase letter belong to <threads.h>",
+        ),
+        (
+            "thrd_",
+            "names `thrd_` and a lowercase letter belong to <threads.h>",
+        ),
+        (
+            "tss_",
+            "names `tss_` and a lowercase letter belong to <threads.h>",
+        ),
+    ];
+    if name == "creal" {
+        // The one library function that a prefix and a suffix of the output can spell.
+        return Some("`creal` is a function of <complex.h>");
+    }
+    rules
+        .iter()
+        .find(|(start, _)| after(start, lower))
+        .map(|(_, why)| *why)
 }
 
 impl COptions {
     /// The default prefix.
     pub const DEFAULT_PREFIX: &'static str = "aw_";
 
-    /// Options with `prefix` (validated as the start of a C identifier).
+    /// Options with `prefix`, validated: the start of a C identifier, such that no public
+    /// name of the output is reserved by C ([`PrefixError::Reserved`]: a leading `_`,
+    /// `is`/`to`/`str`/`mem` and a lowercase letter, a guard `E...` or `SIG...`, ...) and every
+    /// public name fits in the 63 significant characters of C99 ([`PrefixError::TooLong`]),
+    /// which also keeps the file names `<prefix>model.h` short.
     pub fn new(precision: Precision, prefix: &str) -> Result<Self, PrefixError> {
         let mut chars = prefix.chars();
         let first_ok = chars
@@ -56,13 +252,25 @@ impl COptions {
         {
             return Err(PrefixError::NotAnIdentifier(prefix.to_owned()));
         }
-        let bytes = prefix.as_bytes();
-        if bytes[0] == b'_'
-            && bytes
-                .get(1)
-                .is_some_and(|&b| b == b'_' || b.is_ascii_uppercase())
+        let names = public_names(prefix);
+        let longest_suffix = names.iter().map(|(n, _)| n.len() - prefix.len()).max();
+        let max = MAX_NAME.saturating_sub(longest_suffix.unwrap_or(0));
+        if prefix.len() > max {
+            return Err(PrefixError::TooLong {
+                len: prefix.len(),
+                longest: prefix.chars().take(16).collect(),
+                max,
+            });
+        }
+        if let Some((name, why)) = names
+            .iter()
+            .find_map(|(name, is_macro)| reserved(name, *is_macro).map(|why| (name, why)))
         {
-            return Err(PrefixError::Reserved(prefix.to_owned()));
+            return Err(PrefixError::Reserved {
+                prefix: prefix.to_owned(),
+                name: name.clone(),
+                why,
+            });
         }
         Ok(Self {
             precision,
@@ -388,7 +596,7 @@ mod tests {
 
     #[test]
     fn prefixes_must_start_c_identifiers() {
-        for good in ["aw_", "x", "_a", "robot2_", "A_"] {
+        for good in ["aw_", "x", "robot2_", "A_", "e_", "i", "sg", "c_"] {
             assert!(COptions::new(Precision::F64, good).is_ok(), "{good}");
         }
         for bad in ["", "2x", "a-b", "a b", "é_", "aw;"] {
@@ -400,11 +608,34 @@ mod tests {
                 "{bad}"
             );
         }
-        for reserved in ["__x", "_X"] {
-            assert!(matches!(
-                COptions::new(Precision::F64, reserved),
-                Err(PrefixError::Reserved(_))
-            ));
+        for (reserved, name) in [
+            ("__x", "__xreal"),
+            ("_X", "_Xreal"),
+            ("_", "_real"),
+            ("_a", "_areal"),
+            ("e", "EMODEL_H"),
+            ("Error", "ERRORMODEL_H"),
+            ("sig", "SIGMODEL_H"),
+            ("lc_", "LC_MODEL_H"),
+            ("is", "isreal"),
+            ("to", "toreal"),
+            ("str", "strreal"),
+            ("st", "streal"),
+            ("mem", "memreal"),
+            ("sig_", "SIG_MODEL_H"),
+            ("c", "creal"),
+            ("atomic_", "atomic_real"),
+        ] {
+            match COptions::new(Precision::F64, reserved) {
+                Err(PrefixError::Reserved { name: got, .. }) => assert_eq!(got, name, "{reserved}"),
+                other => panic!("{reserved}: {other:?}"),
+            }
+        }
+        let longest = "p".repeat(36);
+        assert!(COptions::new(Precision::F64, &longest).is_ok());
+        for len in [37, 241] {
+            let err = COptions::new(Precision::F64, &"p".repeat(len)).expect_err("too long");
+            assert!(matches!(err, PrefixError::TooLong { max: 36, .. }), "{err}");
         }
     }
 
@@ -474,6 +705,44 @@ mod tests {
             };
             assert!(c.contains(call) && !c.contains("aw_atan2") && !h.contains("aw_atan2"));
         }
+    }
+
+    #[test]
+    fn the_prefix_check_knows_every_public_name_of_the_header() {
+        // Every name the header declares (typedefs, structs, functions, macros), read from
+        // the output, is one of `public_names`, and the entry points are the model's.
+        let options = COptions::new(Precision::F64, "rb_").unwrap();
+        let (h, _) = generate_c(&RobotParams::agile_wrist(), &options).unwrap();
+        let known: Vec<String> = public_names("rb_").into_iter().map(|(n, _)| n).collect();
+        let mut declared = Vec::new();
+        for line in h.lines() {
+            let name = if let Some(rest) = line.strip_prefix("#define ") {
+                rest.split(' ').next()
+            } else if let Some(rest) = line.strip_prefix("typedef ") {
+                rest.trim_end_matches(';')
+                    .split([' ', '{'])
+                    .filter(|w| !w.is_empty())
+                    .nth(1)
+            } else if let Some(rest) = line.strip_prefix("} ") {
+                Some(rest.trim_end_matches(';'))
+            } else if line.starts_with("void ") || line.starts_with("rb_real rb_") {
+                line.split(' ').nth(1).and_then(|w| w.split('(').next())
+            } else {
+                None
+            };
+            declared.extend(name.map(str::to_owned));
+        }
+        assert!(declared.len() > 20, "{declared:?}");
+        for name in &declared {
+            assert!(known.contains(name), "{name} is not in public_names");
+        }
+        let model: Vec<String> = crate::model_for(&RobotParams::agile_wrist())
+            .unwrap()
+            .functions
+            .iter()
+            .map(|f| f.name.clone())
+            .collect();
+        assert_eq!(model, ENTRY_POINTS);
     }
 
     #[test]
