@@ -361,6 +361,43 @@ fn plain(text: &str) -> String {
         .replace("*/", "* /")
 }
 
+/// The robot's name as text for a C comment: any string the loader accepts, made inert and
+/// readable. Printable ASCII stays as it is, except what the C compiler acts on inside a
+/// comment, which is written as a Rust-style escape `\u{hex}` (so the name reads as in the
+/// Rust header's `escape_default`):
+/// - every backslash: a backslash at the end of a line (the name is word-wrapped) splices the
+///   next line (translation phase 2);
+/// - a `/` after a `*` (`*/` ends the comment) and a `*` after a `/` (`/*` fails `-Wcomment`);
+/// - a `?` after a `?`: trigraphs (`??/` is a backslash in C99, phase 1);
+/// - every other character (controls such as a newline, everything outside ASCII, among them
+///   the bidirectional controls that fail `-Wbidi-chars`).
+///
+/// The result is printable ASCII with no `\` before a space or the end, no `*/`, `/*` or `??`,
+/// so it neither ends the comment nor changes the lines around it, wherever it is wrapped.
+/// The text around it in the output never starts or ends with `*` or `/` next to it.
+fn comment_safe(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    let mut previous = None;
+    for c in name.chars() {
+        let escape = match c {
+            '\\' => true,
+            '/' => previous == Some('*'),
+            '*' => previous == Some('/'),
+            '?' => previous == Some('?'),
+            ' '..='~' => false,
+            _ => true,
+        };
+        if escape {
+            let _ = write!(out, "\\u{{{:x}}}", u32::from(c));
+            previous = Some('}');
+        } else {
+            out.push(c);
+            previous = Some(c);
+        }
+    }
+    out
+}
+
 /// The output structs, in the order of the Rust file.
 fn c_structs() -> Vec<CStruct> {
     // The tokens are built by this crate: failing to parse them is a generator bug.
@@ -473,7 +510,7 @@ pub fn generate_c(
          `agile-wrist codegen --lang c --precision {} --prefix {prefix} --out DIR`\n * (or \
          `agile_wrist_codegen::generate_c`). */\n",
         env!("CARGO_PKG_VERSION"),
-        plain(&params.name),
+        comment_safe(&params.name),
         options.precision().rust_type(),
     );
 
@@ -505,7 +542,7 @@ pub fn generate_c(
                  lengths; `out` may not overlap the inputs. Compile without floating-point \
                  contraction or reassociation (the default of -std=c99 in gcc and clang; no \
                  -ffast-math) to get exactly the operations of the Rust code.",
-                name = plain(&params.name),
+                name = comment_safe(&params.name),
             ),
             ""
         )
@@ -743,6 +780,25 @@ mod tests {
             .map(|f| f.name.clone())
             .collect();
         assert_eq!(model, ENTRY_POINTS);
+    }
+
+    #[test]
+    fn robot_names_are_inert_in_comments() {
+        for (name, safe) in [
+            ("Agile Wrist", "Agile Wrist"),
+            ("a*/b", "a*\\u{2f}b"),
+            ("a/*b", "a/\\u{2a}b"),
+            (
+                "*\\\n/ int injected = 42; /*",
+                "*\\u{5c}\\u{a}/ int injected = 42; /\\u{2a}",
+            ),
+            ("x??/", "x?\\u{3f}/"),
+            ("???", "?\\u{3f}?"),
+            ("a\u{202e}b\u{0}", "a\\u{202e}b\\u{0}"),
+            ("M\u{fc}ller\t", "M\\u{fc}ller\\u{9}"),
+        ] {
+            assert_eq!(comment_safe(name), safe, "{name:?}");
+        }
     }
 
     #[test]

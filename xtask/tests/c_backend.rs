@@ -538,3 +538,152 @@ fn c_atan2_is_the_rust_atan2_bit_for_bit() {
         }
     }
 }
+
+/// Pieces of hostile robot names: what ends, opens or splices a C comment (also through a
+/// trigraph), controls, bidirectional overrides and isolates, other non-ASCII text, and code.
+const HOSTILE_PIECES: [&str; 24] = [
+    "*/",
+    "/*",
+    "*",
+    "/",
+    "\\",
+    "\\\n",
+    "??/",
+    "??/\n",
+    "?",
+    "\n",
+    "\r\n",
+    "\t",
+    "\u{0}",
+    "\u{7f}",
+    "\u{202e}",
+    "\u{2066}",
+    "\u{feff}",
+    "é",
+    "😀",
+    "//",
+    "int injected = 42;",
+    "#define aw_real int",
+    "\"",
+    " ",
+];
+
+/// The tester's names, then `random` seeded names of 1 to 8 hostile pieces.
+fn hostile_names(random: usize) -> Vec<String> {
+    let mut names: Vec<String> = [
+        "*\\\n/ int injected = 42; /*",
+        "x /* y",
+        "a\u{202e}b",
+        "tail\\",
+        "ends with a splice ??/",
+        "*",
+        "/",
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(0x7a11_c0de);
+    for _ in 0..random {
+        let n = rng.random_range(1..=8);
+        names.push(
+            (0..n)
+                .map(|_| HOSTILE_PIECES[rng.random_range(0..HOSTILE_PIECES.len())])
+                .collect(),
+        );
+    }
+    names
+}
+
+/// `cc -std=c99 -E -P` of the source in `dir` (with its header): the code without comments,
+/// after line splicing and trigraphs, as the compiler sees it.
+fn preprocessed(cc: &str, dir: &Path, source: &str) -> String {
+    let out = Command::new(cc)
+        .args(["-std=c99", "-E", "-P", source])
+        .current_dir(dir)
+        .output()
+        .expect("run the C preprocessor");
+    assert!(
+        out.status.success(),
+        "{cc} -E failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Seeded property test: for every name the loader accepts (hostile pieces: comment ends and
+/// starts, backslash-newline and trigraph splices, controls, bidirectional characters, code),
+/// the C output is ASCII, compiles under the strict flags (`-Wcomment` in `-Wall`, gcc's
+/// default `-Wbidi-chars`, `-Werror`), and preprocesses to exactly the code of a plain name:
+/// nothing of the name leaves its comments. The Rust output of the same names parses and
+/// differs from the plain name's only in its ASCII header comment.
+#[test]
+fn hostile_robot_names_stay_inside_comments_seeded() {
+    let Some(cc) = compiler() else { return };
+    let options = COptions::default();
+    let with_name = |name: &str| RobotParams {
+        name: name.to_owned(),
+        ..RobotParams::agile_wrist()
+    };
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let write = |params: &RobotParams| {
+        let (header, source) = generate_c(params, &options).expect("valid robot");
+        std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
+        std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");
+        (header, source)
+    };
+    write(&with_name("plain"));
+    let plain_code = preprocessed(&cc, dir.path(), &options.source_name());
+    let rust = |params: &RobotParams| {
+        agile_wrist_codegen::generate(params, &agile_wrist_codegen::Options::default())
+            .expect("valid robot")
+    };
+    let plain_rust = rust(&with_name("plain"));
+    let body = |code: &str| -> String {
+        code.lines()
+            .skip_while(|l| l.starts_with("//"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let mut accepted = 0;
+    for (case, name) in hostile_names(40).iter().enumerate() {
+        // Only names the loader accepts (a TOML round trip of the example robot).
+        let Ok(params) = RobotParams::from_toml_str(&with_name(name).to_toml_string()) else {
+            continue;
+        };
+        assert_eq!(&params.name, name, "the loader keeps the name");
+        accepted += 1;
+        let (header, source) = write(&params);
+        assert!(
+            header.is_ascii() && source.is_ascii(),
+            "case {case} {name:?}: non-ASCII output"
+        );
+        let status = Command::new(&cc)
+            .args(WARNINGS)
+            .args(["-fsyntax-only", &options.source_name()])
+            .current_dir(dir.path())
+            .output()
+            .expect("run the C compiler");
+        assert!(
+            status.status.success(),
+            "case {case} {name:?}: {cc} {} failed:\n{}\nbanner:\n{}",
+            WARNINGS.join(" "),
+            String::from_utf8_lossy(&status.stderr),
+            &header[..header.len().min(600)]
+        );
+        assert!(
+            preprocessed(&cc, dir.path(), &options.source_name()) == plain_code,
+            "case {case} {name:?}: the name changed the code\n{}",
+            &header[..header.len().min(600)]
+        );
+        if case < 12 {
+            let code = rust(&params);
+            let head: String = code.lines().take_while(|l| l.starts_with("//")).collect();
+            assert!(head.is_ascii(), "case {case} {name:?}: {head}");
+            assert!(body(&code) == body(&plain_rust), "case {case} {name:?}");
+            syn::parse_file(&code).unwrap_or_else(|e| panic!("case {case} {name:?}: {e}"));
+        }
+    }
+    assert!(
+        accepted >= 40,
+        "only {accepted} names were accepted by the loader"
+    );
+}
