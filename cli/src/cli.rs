@@ -20,6 +20,7 @@ use agile_wrist_params::ParamsError;
 use crate::args;
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
 use crate::fk::{self, FkError};
+use crate::output::{OutputError, Staging};
 use crate::simulate::{self, SimulateConfig, SimulateError, SimulateOutput};
 use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
 use crate::workspace::{self, WorkspaceConfig, WorkspaceError, WorkspaceOutput};
@@ -501,14 +502,10 @@ pub enum CliError {
     /// `--prefix` is not the start of a C identifier.
     #[error(transparent)]
     Prefix(#[from] PrefixError),
-    /// The folder of `--lang c --out DIR` could not be created.
-    #[error("cannot create the folder {}: {source}", path.display())]
-    OutDir {
-        /// The folder.
-        path: PathBuf,
-        /// What went wrong.
-        source: io::Error,
-    },
+    /// The folder of `--lang c --out DIR` cannot take the header and source (not a folder,
+    /// an output name taken by a folder, not writable, ...); nothing was changed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
 }
 
 fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
@@ -624,7 +621,10 @@ fn verb(status: FileStatus) -> &'static str {
 }
 
 /// `agile-wrist codegen --lang c`: writes `<prefix>model.h` and `<prefix>model.c` into the
-/// `--out` folder (each only when it changed).
+/// `--out` folder (each only when it changed), together: both are staged in temporary files
+/// and replaced at the end ([`Staging`]), so an error (a folder named `aw_model.c`, a full
+/// disk, `--out` not a folder) leaves both files as they were, never a header and a source
+/// of different precisions or prefixes.
 fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
     if args.batch {
         return Err(CliError::Usage(
@@ -645,20 +645,35 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
     let options = COptions::new(args.precision.into(), prefix)?.with_atan2(args.atan2.into());
     let (params, _) = load_robot(args.robot.as_deref())?;
     let (header, source) = generate_c(&params, &options).map_err(CliError::Generate)?;
-    std::fs::create_dir_all(&args.out).map_err(|source| CliError::OutDir {
-        path: args.out.clone(),
-        source,
-    })?;
-    let mut report = String::new();
-    for (name, text) in [
+    let outputs = [
         (options.header_name(), &header),
         (options.source_name(), &source),
-    ] {
-        let path = args.out.join(name);
-        let verb = verb(ensure_file_contents(&path, text, Update::Write)?);
+    ];
+    // A file that already holds its new text is left alone (nothing downstream rebuilds);
+    // anything unreadable counts as changed, and Staging says what is wrong with it.
+    let unchanged = outputs.clone().map(|(name, text)| {
+        std::fs::read(args.out.join(name)).is_ok_and(|old| old == text.as_bytes())
+    });
+    let changed: Vec<&str> = outputs
+        .iter()
+        .zip(unchanged)
+        .filter(|(_, same)| !same)
+        .map(|((name, _), _)| name.as_str())
+        .collect();
+    if !changed.is_empty() {
+        let mut staging = Staging::prepare(&args.out, &changed)?;
+        let texts = outputs.iter().zip(unchanged).filter(|(_, same)| !same);
+        for (index, ((_, text), _)) in texts.enumerate() {
+            staging.write_all(index, text.as_bytes())?;
+        }
+        staging.commit()?;
+    }
+    let mut report = String::new();
+    for ((name, text), same) in outputs.iter().zip(unchanged) {
         report.push_str(&format!(
-            "{verb} {} ({} lines, robot \"{}\")\n",
-            path.display(),
+            "{} {} ({} lines, robot \"{}\")\n",
+            if same { "unchanged" } else { "wrote" },
+            args.out.join(name).display(),
             text.lines().count(),
             params.name
         ));

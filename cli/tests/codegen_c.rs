@@ -128,3 +128,73 @@ fn codegen_refuses_bad_prefixes_and_options_that_do_not_apply() {
         "nothing written"
     );
 }
+
+/// The names in a folder, sorted.
+fn names(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .expect("list")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn codegen_lang_c_replaces_header_and_source_together_or_not_at_all() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let out = dir.path().to_str().expect("utf-8 path");
+    // An f32 header from an earlier run, and a folder where the source must go.
+    fs::write(dir.path().join("aw_model.h"), "old f32 header").expect("write");
+    fs::create_dir(dir.path().join("aw_model.c")).expect("folder");
+    let output = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("aw_model.c") && stderr.contains("not a regular file"),
+        "{stderr}"
+    );
+    assert!(
+        fs::read_to_string(dir.path().join("aw_model.h")).expect("header") == "old f32 header",
+        "the header was replaced although the source could not be"
+    );
+    assert_eq!(
+        names(dir.path()),
+        ["aw_model.c", "aw_model.h"],
+        "no temporary file is left"
+    );
+    // Once the folder is gone, both are written; a run with the same options changes nothing,
+    // and the new source of another precision replaces both.
+    fs::remove_dir(dir.path().join("aw_model.c")).expect("remove");
+    let output = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let (header, source) =
+        generate_c(&RobotParams::agile_wrist(), &COptions::default()).expect("valid robot");
+    assert_eq!(
+        fs::read_to_string(dir.path().join("aw_model.h")).expect("h"),
+        header
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("aw_model.c")).expect("c"),
+        source
+    );
+    let again = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
+    assert_eq!(
+        text(&again.stdout).matches("unchanged").count(),
+        2,
+        "{}",
+        text(&again.stdout)
+    );
+    assert_eq!(names(dir.path()), ["aw_model.c", "aw_model.h"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn codegen_lang_c_into_a_device_says_it_is_not_a_folder() {
+    let output = agile_wrist(&["codegen", "--lang", "c", "--out", "/dev/full"]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("/dev/full is not a folder") && !stderr.contains("File exists"),
+        "{stderr}"
+    );
+}
