@@ -125,11 +125,25 @@ pub struct LegPosition<'g> {
     pub inv_abs_det_z: Expr<'g>,
 }
 
+/// The branch-free clamp of S = sqrt(P - d^2) away from 0 in the shared division of
+/// [`leg_position`]: 2^-100, a power of two exact in `f32` and `f64`.
+///
+/// `S + 2^-100` is exactly S for every S >= 2^-46 in `f64` (2^-75 in `f32`): half an ulp of
+/// S exceeds 2^-100. Below, |det Z| = sin(beta) S < 1.5e-14 is far under the leg-singularity
+/// tolerance, so no accepted kinematics or dynamics result changes; the angles, which only
+/// need the check of the reach figures, use `S_g / (P S_g) = 1 / P` to rounding for any
+/// S_g > 0. At S = 0 exactly (reach margin 0.0, which `validity::check_reach` accepts) the
+/// quotient is finite, where `S / (P S)` was NaN; the reference computes phi10 there as
+/// `atan2(p_y, p_x) + m atan2(0, d)`, the same angle. 1 / S_g stays finite too (2^100 at
+/// S = 0): only the rates, which the leg-singularity check refuses there, use it.
+const S_GUARD: f64 = f64::from_bits(0x39b0_0000_0000_0000); // 2^-100
+
 /// Inverse kinematics of leg `leg` (docs/model.md section 4), trigonometry-free.
 ///
 /// With `d = D / sin(beta)`, `P = p_x^2 + p_y^2` and `S = sqrt(P - d^2)`, the solution
 /// `phi10 = atan2(B, A) + m acos(D / rho)` has
-/// `cos(phi10) = (p_x d - m p_y S) / P` and `sin(phi10) = (p_y d + m p_x S) / P`, hence
+/// `cos(phi10) = (p_x d - m p_y S) / P` and `sin(phi10) = (p_y d + m p_x S) / P` (1 / P from
+/// one division shared with 1 / S, guarded by [`S_GUARD`] at S = 0), hence
 /// `x1 . z3 = d` and `y1 . z3 = -m S`;
 /// `q = ry(beta) a_10 z3 = (cos(beta) x1.z3 - sin(beta) p_z, y1.z3, .)` gives
 /// `cos(phi21) = q_x / sin(gamma)`, `sin(phi21) = q_y / sin(gamma)`, and
@@ -156,9 +170,11 @@ pub fn leg_position<'g>(
         let inv_s = 1.0 / s;
         (inv_s, (-mode) * (py * inv_s), mode * (px * inv_s))
     } else {
-        // One division for both 1/P and 1/S.
-        let q = 1.0 / (big_p * s);
-        let inv_p = s * q;
+        // One division for both 1/P and 1/S, through S + S_GUARD: at the reach boundary
+        // (S = 0, a reachable leg) `S / (P S)` would be 0 * inf = NaN.
+        let s_guarded = s + S_GUARD;
+        let q = 1.0 / (big_p * s_guarded);
+        let inv_p = s_guarded * q;
         (
             big_p * q,
             (px * d - mode * (py * s)) * inv_p,
