@@ -296,7 +296,8 @@ int32_t aw_f32_direct_kinematics_track(const float (*phi10)[3],
  * Four-quadrant arc tangent of `y / x` \[rad\] in \[-pi, pi\]: the generated branch-free
  * `atan2` that the entry points use (docs/model.md section 13), the same instructions for
  * every input, at most 2 ulp from the platform's; zeros, axes, infinities and the -pi/pi seam
- * as in IEEE 754, NaN in, NaN out. Numbers by value: no pointer, no status.
+ * as in IEEE 754, NaN in, NaN out (its sign and payload unspecified:
+ * `aw_f32_atan2(+NaN, 1)` may return -NaN). Numbers by value: no pointer, no status.
  */
 float aw_f32_atan2(float y, float x);
 

@@ -164,7 +164,8 @@ pub extern "C" fn aw_f32_direct_kinematics_track(
 /// Four-quadrant arc tangent of `y / x` \[rad\] in \[-pi, pi\]: the generated branch-free
 /// `atan2` that the entry points use (docs/model.md section 13), the same instructions for
 /// every input, at most 2 ulp from the platform's; zeros, axes, infinities and the -pi/pi seam
-/// as in IEEE 754, NaN in, NaN out. Numbers by value: no pointer, no status.
+/// as in IEEE 754, NaN in, NaN out (its sign and payload unspecified:
+/// `aw_f32_atan2(+NaN, 1)` may return -NaN). Numbers by value: no pointer, no status.
 #[no_mangle]
 pub extern "C" fn aw_f32_atan2(y: f32, x: f32) -> f32 {
     gen::atan2(y, x)

@@ -578,7 +578,8 @@ pub fn generate_c(
             "Four-quadrant arc tangent of y / x in [-pi, pi], branch-free: the same instructions \
              for every input (docs/model.md section 13), which the angles of every function \
              use. At most {max_ulp} ulp from the platform's atan2 over the plane; zeros, axes, \
-             infinities and the -pi/pi seam as in C99 Annex F; NaN in, NaN out."
+             infinities and the -pi/pi seam as in C99 Annex F; NaN in, NaN out (a NaN of \
+             unspecified sign and payload)."
         );
         let _ = write!(
             h,

@@ -1,5 +1,6 @@
 //! Batch evaluation of the generated code over slices of states, several states per
-//! instruction (SIMD lanes), with results bit-identical to the scalar generated functions.
+//! instruction (SIMD lanes), with results bit-identical to the scalar generated functions
+//! except for the sign and payload of a NaN.
 //!
 //! Every entry point of `agile-wrist-generated` has batch forms, `name_batch`, in three
 //! modules of that crate: `batch_avx` (x86-64 AVX, 256-bit vectors: 4 `f64` or 8 `f32` states
@@ -12,7 +13,11 @@
 //! (IEEE 754 `+ - * /` and `sqrt` are correctly rounded per lane; Rust never contracts them into
 //! fused multiply-adds and FMA is not enabled), and `atan2` is the scalar `atan2` called on
 //! every lane. The last chunk of a batch is padded by repeating its last state, so the tail runs
-//! through the same code.
+//! through the same code. This holds for every number that is not NaN; a NaN result is NaN in
+//! both, but IEEE 754, Rust and the hardware leave its sign and payload open (an invalid
+//! operation gives x86-64's negative default NaN, and of two NaN operands either may come out),
+//! so those bits are not part of the promise (docs/model.md section 12, "NaN results"). The
+//! safe wrappers of [`crate::generated`] never return a NaN inside `Ok`.
 //!
 //! The outputs are the raw generated structs with their validity figures; decide on each with
 //! [`crate::validity::check`], as the scalar wrappers of [`crate::generated`] do.

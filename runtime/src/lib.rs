@@ -9,7 +9,8 @@
 //!   example robot (`agile-wrist-generated`), with the same results and errors as the
 //!   reference;
 //! - [`batch`]: the generated code over slices of states, several per instruction (SIMD,
-//!   AVX2 chosen at run time), bit-identical to the scalar functions; `par_*` with `rayon`;
+//!   AVX2 chosen at run time), bit-identical to the scalar functions (NaN signs and payloads
+//!   excepted); `par_*` with `rayon`;
 //! - [`platform`]: the platform motion (orientation, angular velocity and acceleration) and
 //!   its construction from Euler angles, a nalgebra `UnitQuaternion` or `Rotation3`;
 //! - [`simulation`]: forward simulation under motor torques (a Lie-group Runge-Kutta

@@ -71,6 +71,18 @@ fn states() -> States {
                     e: rng.triple(50.0).into(),
                 }
             }
+            // Numbers mixing NaN of both signs, infinities, huge values and zeros: NaN results
+            // whose sign and payload the batch and scalar code may choose differently
+            // (docs/model.md section 12, "NaN results"; 635 of 120,000 torques and powers of
+            // 20,000 such states had different NaN bits when measured, no other difference).
+            7 => {
+                let mut any = || non_finite_mix(&mut rng);
+                PlatformMotion {
+                    r: nalgebra::Matrix3::from_fn(|_, _| any()),
+                    w: nalgebra::Vector3::from_fn(|_, _| any()),
+                    e: nalgebra::Vector3::from_fn(|_, _| any()),
+                }
+            }
             _ => PlatformMotion::from_euler(rng.triple(1.5), rng.triple(2.0), rng.triple(20.0)),
         };
         r.push(row_major(&motion.r));
@@ -80,7 +92,22 @@ fn states() -> States {
     (r, w, e)
 }
 
-/// The numbers of an output as bits, NaN as one value (its sign and payload are not compared).
+/// +NaN, -NaN, +-inf, 1e308, 0 or a number in [-1, 1).
+fn non_finite_mix(rng: &mut Rng) -> f64 {
+    match rng.below(8) {
+        0 => f64::NAN,
+        1 => -f64::NAN,
+        2 => f64::INFINITY,
+        3 => f64::NEG_INFINITY,
+        4 => 0.0,
+        5 => 1e308,
+        _ => rng.uniform(-1.0, 1.0),
+    }
+}
+
+/// The numbers of an output as bits, NaN as one value: the promise is the same bits for every
+/// number that is not NaN and NaN where the scalar code gives NaN; the sign and payload of a
+/// NaN are not part of it (docs/model.md section 12, "NaN results").
 trait Bits {
     fn bits(&self, out: &mut Vec<u64>);
 }

@@ -487,8 +487,8 @@ fn plane_points() -> Vec<(f64, f64)> {
     points
 }
 
-/// `<prefix>atan2` of the C code is the Rust function bit for bit, over the plane, in both
-/// precisions and at -O0 and -O2.
+/// `<prefix>atan2` of the C code is the Rust function bit for bit (a NaN as NaN), over the
+/// plane, in both precisions and at -O0 and -O2.
 #[test]
 fn c_atan2_is_the_rust_atan2_bit_for_bit() {
     let Some(cc) = compiler() else { return };
@@ -530,9 +530,15 @@ fn c_atan2_is_the_rust_atan2_bit_for_bit() {
                         u64::from(agile_wrist_generated::f32::atan2(y as f32, x as f32).to_bits())
                     }
                 };
-                assert_eq!(
-                    c, rust,
-                    "{precision:?} {opt}: C and Rust atan2({y:e}, {x:e})"
+                // The same bits, or NaN on both sides: a NaN's sign and payload are not
+                // promised (docs/model.md section 12, "NaN results").
+                let is_nan = |bits: u64| match precision {
+                    Precision::F64 => f64::from_bits(bits).is_nan(),
+                    Precision::F32 => u32::try_from(bits).is_ok_and(|b| f32::from_bits(b).is_nan()),
+                };
+                assert!(
+                    c == rust || (is_nan(c) && is_nan(rust)),
+                    "{precision:?} {opt}: C {c:#x} and Rust {rust:#x}: atan2({y:e}, {x:e})"
                 );
             }
         }
