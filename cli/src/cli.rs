@@ -20,6 +20,7 @@ use agile_wrist_params::ParamsError;
 use crate::args;
 use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
 use crate::fk::{self, FkError};
+use crate::output::{OutputError, Staging};
 use crate::simulate::{self, SimulateConfig, SimulateError, SimulateOutput};
 use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
 use crate::workspace::{self, WorkspaceConfig, WorkspaceError, WorkspaceOutput};
@@ -369,7 +370,9 @@ pub struct CodegenArgs {
     /// Which `atan2` the angles use.
     #[arg(long, value_enum, default_value_t = Atan2Arg::BranchFree)]
     pub atan2: Atan2Arg,
-    /// Start of every public C name (`--lang c` only; a C identifier, default `aw_`).
+    /// Start of every public C name (`--lang c` only; default `aw_`): the start of a C
+    /// identifier, at most 36 bytes, that makes no name C reserves (no leading `_`, no `is`,
+    /// `to`, `str`, `mem` and a lowercase letter, no include guard `E...` or `SIG...`, ...).
     #[arg(long, value_name = "PREFIX")]
     pub prefix: Option<String>,
     /// Also emit the batch forms of every entry point (modules `batch`, `batch_sse2`,
@@ -492,20 +495,19 @@ pub enum CliError {
     /// The status line could not be written to stderr.
     #[error("cannot write to stderr: {0}")]
     Stderr(#[source] io::Error),
+    /// The generator refused the robot (parameters that did not come from the loader).
+    #[error("cannot generate code: invalid robot parameters: {0}")]
+    Generate(#[source] ParamsError),
     /// Options that do not go together.
     #[error("{0}")]
     Usage(String),
     /// `--prefix` is not the start of a C identifier.
     #[error(transparent)]
     Prefix(#[from] PrefixError),
-    /// The folder of `--lang c --out DIR` could not be created.
-    #[error("cannot create the folder {}: {source}", path.display())]
-    OutDir {
-        /// The folder.
-        path: PathBuf,
-        /// What went wrong.
-        source: io::Error,
-    },
+    /// The folder of `--lang c --out DIR` cannot take the header and source (not a folder,
+    /// an output name taken by a folder, not writable, ...); nothing was changed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
 }
 
 fn robot_message(path: &std::path::Path, source: &ParamsError) -> String {
@@ -579,7 +581,8 @@ pub fn run_codegen(
             atan2: args.atan2.into(),
             batch: args.batch,
         },
-    );
+    )
+    .map_err(CliError::Generate)?;
     if args.out.as_os_str() == "-" {
         write_stdout(stdout, &code)?;
         let status = format!(
@@ -620,7 +623,10 @@ fn verb(status: FileStatus) -> &'static str {
 }
 
 /// `agile-wrist codegen --lang c`: writes `<prefix>model.h` and `<prefix>model.c` into the
-/// `--out` folder (each only when it changed).
+/// `--out` folder (each only when it changed), together: both are staged in temporary files
+/// and replaced at the end ([`Staging`]), so an error (a folder named `aw_model.c`, a full
+/// disk, `--out` not a folder) leaves both files as they were, never a header and a source
+/// of different precisions or prefixes.
 fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
     if args.batch {
         return Err(CliError::Usage(
@@ -640,21 +646,36 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
     let prefix = args.prefix.as_deref().unwrap_or(COptions::DEFAULT_PREFIX);
     let options = COptions::new(args.precision.into(), prefix)?.with_atan2(args.atan2.into());
     let (params, _) = load_robot(args.robot.as_deref())?;
-    let (header, source) = generate_c(&params, &options);
-    std::fs::create_dir_all(&args.out).map_err(|source| CliError::OutDir {
-        path: args.out.clone(),
-        source,
-    })?;
-    let mut report = String::new();
-    for (name, text) in [
+    let (header, source) = generate_c(&params, &options).map_err(CliError::Generate)?;
+    let outputs = [
         (options.header_name(), &header),
         (options.source_name(), &source),
-    ] {
-        let path = args.out.join(name);
-        let verb = verb(ensure_file_contents(&path, text, Update::Write)?);
+    ];
+    // A file that already holds its new text is left alone (nothing downstream rebuilds);
+    // anything unreadable counts as changed, and Staging says what is wrong with it.
+    let unchanged = outputs.clone().map(|(name, text)| {
+        std::fs::read(args.out.join(name)).is_ok_and(|old| old == text.as_bytes())
+    });
+    let changed: Vec<&str> = outputs
+        .iter()
+        .zip(unchanged)
+        .filter(|(_, same)| !same)
+        .map(|((name, _), _)| name.as_str())
+        .collect();
+    if !changed.is_empty() {
+        let mut staging = Staging::prepare(&args.out, &changed)?;
+        let texts = outputs.iter().zip(unchanged).filter(|(_, same)| !same);
+        for (index, ((_, text), _)) in texts.enumerate() {
+            staging.write_all(index, text.as_bytes())?;
+        }
+        staging.commit()?;
+    }
+    let mut report = String::new();
+    for ((name, text), same) in outputs.iter().zip(unchanged) {
         report.push_str(&format!(
-            "{verb} {} ({} lines, robot \"{}\")\n",
-            path.display(),
+            "{} {} ({} lines, robot \"{}\")\n",
+            if same { "unchanged" } else { "wrote" },
+            args.out.join(name).display(),
             text.lines().count(),
             params.name
         ));
@@ -663,7 +684,10 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
 }
 
 /// The operation counts of every entry point as an aligned table.
-pub fn ops_table(params: &RobotParams) -> String {
+///
+/// # Errors
+/// The generator's error when `params` is not valid (it names the field).
+pub fn ops_table(params: &RobotParams) -> Result<String, ParamsError> {
     let mut text = format!(
         "Operation counts of the generated code for \"{}\"\n\n",
         params.name
@@ -685,16 +709,17 @@ pub fn ops_table(params: &RobotParams) -> String {
         "{}\n",
         "-".repeat(28 + widths.iter().map(|w| w + 1).sum::<usize>())
     ));
-    for e in entry_points(params) {
+    for e in entry_points(params)? {
         text.push_str(&row(&e.name, e.ops.columns().map(|n| n.to_string())));
     }
-    text
+    Ok(text)
 }
 
 /// `agile-wrist ops`: prints [`ops_table`].
 pub fn run_ops(args: &OpsArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
     let (params, _) = load_robot(args.robot.as_deref())?;
-    write_stdout(stdout, &ops_table(&params))
+    let table = ops_table(&params).map_err(CliError::Generate)?;
+    write_stdout(stdout, &table)
 }
 
 /// `agile-wrist fk`: prints every assembly mode (see [`FK_HELP`]).

@@ -440,7 +440,8 @@ fn ops_prints_the_counts_of_every_entry_point() {
         .unwrap_or_else(|| panic!("no header in\n{stdout}"));
     let columns: Vec<&str> = header.split_whitespace().skip(2).collect();
     assert_eq!(columns, agile_wrist_codegen::OpCounts::COLUMN_NAMES);
-    let entry_points = agile_wrist_codegen::entry_points(&RobotParams::agile_wrist());
+    let entry_points =
+        agile_wrist_codegen::entry_points(&RobotParams::agile_wrist()).expect("valid robot");
     assert_eq!(entry_points.len(), 8);
     for e in entry_points {
         let line = stdout

@@ -28,7 +28,7 @@ fn codegen_lang_c_writes_the_header_and_source_of_the_generator() {
     ]);
     assert!(output.status.success(), "{}", text(&output.stderr));
     let options = COptions::new(Precision::F32, "wr_").expect("valid prefix");
-    let (header, source) = generate_c(&RobotParams::agile_wrist(), &options);
+    let (header, source) = generate_c(&RobotParams::agile_wrist(), &options).expect("valid robot");
     assert_eq!(
         fs::read_to_string(out.join("wr_model.h")).expect("header"),
         header
@@ -71,7 +71,8 @@ fn codegen_precision_f32_prints_the_f32_rust_code() {
             precision: Precision::F32,
             ..Options::default()
         },
-    );
+    )
+    .expect("valid robot");
     assert!(output.stdout == expected.as_bytes());
 }
 
@@ -79,6 +80,7 @@ fn codegen_precision_f32_prints_the_f32_rust_code() {
 fn codegen_refuses_bad_prefixes_and_options_that_do_not_apply() {
     let dir = tempfile::tempdir().expect("temporary folder");
     let out = dir.path().to_str().expect("utf-8 path");
+    let long_prefix = "p".repeat(241);
     for (args, expected) in [
         (
             vec!["codegen", "--lang", "c", "--prefix", "9a", "--out", out],
@@ -87,6 +89,23 @@ fn codegen_refuses_bad_prefixes_and_options_that_do_not_apply() {
         (
             vec!["codegen", "--lang", "c", "--prefix", "__a", "--out", out],
             "reserves",
+        ),
+        // `_Validity` and `_MODEL_H`: a leading underscore is reserved at file scope.
+        (
+            vec!["codegen", "--lang", "c", "--prefix", "_", "--out", out],
+            "makes the C name `_real`, which C reserves",
+        ),
+        (
+            vec![
+                "codegen",
+                "--lang",
+                "c",
+                "--prefix",
+                &long_prefix,
+                "--out",
+                out,
+            ],
+            "prefix of 241 bytes is too long",
         ),
         (
             vec!["codegen", "--lang", "c", "--out", "-"],
@@ -107,5 +126,75 @@ fn codegen_refuses_bad_prefixes_and_options_that_do_not_apply() {
     assert!(
         fs::read_dir(dir.path()).expect("list").next().is_none(),
         "nothing written"
+    );
+}
+
+/// The names in a folder, sorted.
+fn names(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .expect("list")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn codegen_lang_c_replaces_header_and_source_together_or_not_at_all() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let out = dir.path().to_str().expect("utf-8 path");
+    // An f32 header from an earlier run, and a folder where the source must go.
+    fs::write(dir.path().join("aw_model.h"), "old f32 header").expect("write");
+    fs::create_dir(dir.path().join("aw_model.c")).expect("folder");
+    let output = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("aw_model.c") && stderr.contains("not a regular file"),
+        "{stderr}"
+    );
+    assert!(
+        fs::read_to_string(dir.path().join("aw_model.h")).expect("header") == "old f32 header",
+        "the header was replaced although the source could not be"
+    );
+    assert_eq!(
+        names(dir.path()),
+        ["aw_model.c", "aw_model.h"],
+        "no temporary file is left"
+    );
+    // Once the folder is gone, both are written; a run with the same options changes nothing,
+    // and the new source of another precision replaces both.
+    fs::remove_dir(dir.path().join("aw_model.c")).expect("remove");
+    let output = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let (header, source) =
+        generate_c(&RobotParams::agile_wrist(), &COptions::default()).expect("valid robot");
+    assert_eq!(
+        fs::read_to_string(dir.path().join("aw_model.h")).expect("h"),
+        header
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("aw_model.c")).expect("c"),
+        source
+    );
+    let again = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
+    assert_eq!(
+        text(&again.stdout).matches("unchanged").count(),
+        2,
+        "{}",
+        text(&again.stdout)
+    );
+    assert_eq!(names(dir.path()), ["aw_model.c", "aw_model.h"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn codegen_lang_c_into_a_device_says_it_is_not_a_folder() {
+    let output = agile_wrist(&["codegen", "--lang", "c", "--out", "/dev/full"]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("/dev/full is not a folder") && !stderr.contains("File exists"),
+        "{stderr}"
     );
 }

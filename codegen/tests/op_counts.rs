@@ -82,9 +82,10 @@ fn reported_counts_are_the_operations_of_the_emitted_code() {
         RobotParams::agile_wrist(),
         RobotParams::non_orthogonal_wrist(),
     ] {
-        let source = generate(&params, &Options::default());
+        let source = generate(&params, &Options::default()).expect("valid robot");
         let counted = counts_in_source(&source);
         let reported: Vec<(String, OpCounts)> = entry_points(&params)
+            .expect("valid robot")
             .into_iter()
             .map(|e| (e.name, e.ops))
             .collect();

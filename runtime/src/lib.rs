@@ -10,7 +10,8 @@
 //!   reference;
 //! - [`batch`]: the generated code over slices of states, several per instruction (256-bit AVX
 //!   when the CPU has it, chosen at run time, SSE2 otherwise), bit-identical to the scalar
-//!   functions; `batch::f32` with the feature `f32`, `par_*` with the feature `rayon`;
+//!   functions (NaN signs and payloads excepted); `batch::f32` with the feature `f32`,
+//!   `par_*` with the feature `rayon`;
 //! - [`platform`]: the platform motion (orientation, angular velocity and acceleration) and
 //!   its construction from Euler angles, a nalgebra `UnitQuaternion` or `Rotation3`;
 //! - [`simulation`]: forward simulation under motor torques (a Lie-group Runge-Kutta

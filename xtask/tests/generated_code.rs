@@ -16,6 +16,7 @@ fn shipped_source(precision: Precision) -> String {
         &RobotParams::agile_wrist(),
         &Options::generated_crate(precision),
     )
+    .expect("valid robot")
 }
 
 #[test]
