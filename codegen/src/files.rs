@@ -7,7 +7,7 @@
 //! ([`Update::from_env`]) and fail with the command that fixes a stale file, which is the same
 //! test run with `UPDATE_EXPECT=1`.
 //!
-//! The path is resolved first, link by link ([`destination`]):
+//! The path is resolved first, link by link:
 //! - a regular file, a new file, or a symbolic link whose target is a regular file is replaced
 //!   through a temporary file beside the *resolved* file and a rename, so a failed write leaves
 //!   the old file intact and a link stays a link;
