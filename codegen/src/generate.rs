@@ -3,19 +3,20 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use crate::expr::atan2::Atan2;
-use crate::expr::emit::{
-    emit_function, emit_function_in, format_file, math_shims_in, retype, Arg, Function,
-    MathBackend, OpCounts, Output, Precision,
-};
-use crate::expr::emit_batch::batch_modules;
+use crate::emit::lanes::batch_modules;
+use crate::emit::rust::{emit_function, format_file, struct_items};
+use crate::emit::shims::shims;
 use crate::expr::graph::Graph;
 use crate::expr::sym::Mat3;
 use crate::expr::sym::{Builder, Expr};
+use crate::ir::{
+    Arg, Atan2, Auxiliaries, Function, IrError, MathBackend, OpCounts, Output, Precision, Schedule,
+};
 use crate::model::mass_matrix::mass_matrix;
 use crate::model::tracker::{direct_kinematics_track, TRACK_STEPS};
 use crate::model::velocity_map::velocity_map;
 use crate::model::{inverse_dynamics, leg_angles, Inputs, Mechanism};
+use crate::outputs::OUTPUT_SCHEMA;
 use crate::{DynamicModel, Leg, RobotParams};
 
 /// How to generate.
@@ -29,7 +30,7 @@ pub struct Options {
     /// (docs/model.md section 13).
     pub atan2: Atan2,
     /// Also emit the batch forms of every entry point (`*_batch` over several states at once,
-    /// in the modules `batch`, `batch_sse2` and `batch_avx`; [`crate::expr::emit_batch`]).
+    /// in the modules `batch`, `batch_sse2` and `batch_avx`; [`crate::emit::lanes`]).
     /// Off by default.
     pub batch: bool,
 }
@@ -83,7 +84,7 @@ pub struct Model {
     /// The expression graph of every entry point.
     pub graph: Graph,
     /// The entry points, in the order of the generated file; their outputs are nodes of
-    /// `graph`, their struct types those of [`output_types`].
+    /// `graph`, their struct types those of [`OUTPUT_SCHEMA`].
     pub functions: Vec<Function>,
 }
 
@@ -135,6 +136,23 @@ fn arg_guess() -> Arg {
     }
 }
 
+/// The struct `name` of [`OUTPUT_SCHEMA`] with `values` for its fields, in order.
+fn outputs(name: &str, values: Vec<Output>) -> (String, Output) {
+    (name.to_owned(), OUTPUT_SCHEMA.value(name, values))
+}
+
+/// An entry point returning the struct of `output` (from [`outputs`]).
+fn entry_point(name: &str, doc: String, args: Vec<Arg>, output: (String, Output)) -> Function {
+    let (return_type, output) = output;
+    Function {
+        name: name.to_owned(),
+        doc,
+        args,
+        return_type,
+        output,
+    }
+}
+
 /// A 3x3 matrix as 9 numbers, row-major.
 fn row_major(m: Mat3<'_>) -> Output {
     Output::Array(m.ids().iter().flatten().copied().collect())
@@ -144,21 +162,17 @@ fn ids(v: [Expr<'_>; 3]) -> Output {
     Output::Array(v.iter().map(|x| x.id()).collect())
 }
 
-fn field(name: &str, out: Output) -> (String, Output) {
-    (name.to_string(), out)
-}
-
 /// Validity figures: reach margins, rho^2, det Z per leg and det K.
 fn validity(mech: &Mechanism<'_>, det_k: Expr<'_>) -> Output {
-    Output::Struct {
-        type_name: "Validity".into(),
-        fields: vec![
-            field("reach", ids(mech.pos.map(|p| p.reach))),
-            field("rho_sq", ids(mech.pos.map(|p| p.rho_sq))),
-            field("det_z", ids(mech.pos.map(|p| p.det_z))),
-            field("det_k", Output::Scalar(det_k.id())),
+    OUTPUT_SCHEMA.value(
+        "Validity",
+        vec![
+            ids(mech.pos.map(|p| p.reach)),
+            ids(mech.pos.map(|p| p.rho_sq)),
+            ids(mech.pos.map(|p| p.det_z)),
+            Output::Scalar(det_k.id()),
         ],
-    }
+    )
 }
 
 fn build_model(params: &RobotParams) -> Model {
@@ -170,51 +184,50 @@ fn build_model(params: &RobotParams) -> Model {
     let mech = Mechanism::new(&b, params, &inputs);
     let angles = Leg::ALL.map(|leg| leg_angles(params, &inputs, leg, &mech.pos[leg.index()]));
     let angle = |k: usize| ids(angles.map(|a| a[k]));
-    functions.push(Function {
-        name: "inverse_kinematics".into(),
-        doc: "Inverse kinematics (docs/model.md section 4): the nine joint angles \\[rad\\] in (-pi, pi], \
-              with the reach margins rho^2 - D^2 and rho^2 of every leg."
-            .into(),
-        args: vec![arg_r()],
-        return_type: "InverseKinematics".into(),
-        output: Output::Struct {
-            type_name: "InverseKinematics".into(),
-            fields: vec![
-                field("phi10", angle(0)),
-                field("phi21", angle(1)),
-                field("phi32", angle(2)),
-                field("reach", ids(mech.pos.map(|p| p.reach))),
-                field("rho_sq", ids(mech.pos.map(|p| p.rho_sq))),
+    functions.push(entry_point(
+        "inverse_kinematics",
+        "Inverse kinematics (docs/model.md section 4): the nine joint angles \\[rad\\] in \
+         (-pi, pi], with the reach margins rho^2 - D^2 and rho^2 of every leg."
+            .to_owned(),
+        vec![arg_r()],
+        outputs(
+            "InverseKinematics",
+            vec![
+                angle(0),
+                angle(1),
+                angle(2),
+                ids(mech.pos.map(|p| p.reach)),
+                ids(mech.pos.map(|p| p.rho_sq)),
             ],
-        },
-    });
+        ),
+    ));
 
     let (_, _, det_k) = mech.k_solve();
     let rate = |k: usize| ids(mech.rates.map(|r| r.omega[k]));
     let acc = |k: usize| ids(mech.rates.map(|r| r.epsilon[k]));
-    functions.push(Function {
-        name: "kinematics".into(),
-        doc: "Inverse kinematics of positions, velocities and accelerations (docs/model.md sections 4-5): \
-              angles \\[rad\\], rates \\[rad/s\\] and accelerations \\[rad/s^2\\] of all nine joints."
-            .into(),
-        args: vec![arg_r(), arg_w(), arg_e()],
-        return_type: "Kinematics".into(),
-        output: Output::Struct {
-            type_name: "Kinematics".into(),
-            fields: vec![
-                field("phi10", angle(0)),
-                field("phi21", angle(1)),
-                field("phi32", angle(2)),
-                field("omega10", rate(0)),
-                field("omega21", rate(1)),
-                field("omega32", rate(2)),
-                field("epsilon10", acc(0)),
-                field("epsilon21", acc(1)),
-                field("epsilon32", acc(2)),
-                field("validity", validity(&mech, det_k)),
+    functions.push(entry_point(
+        "kinematics",
+        "Inverse kinematics of positions, velocities and accelerations (docs/model.md sections \
+         4-5): angles \\[rad\\], rates \\[rad/s\\] and accelerations \\[rad/s^2\\] of all nine \
+         joints."
+            .to_owned(),
+        vec![arg_r(), arg_w(), arg_e()],
+        outputs(
+            "Kinematics",
+            vec![
+                angle(0),
+                angle(1),
+                angle(2),
+                rate(0),
+                rate(1),
+                rate(2),
+                acc(0),
+                acc(1),
+                acc(2),
+                validity(&mech, det_k),
             ],
-        },
-    });
+        ),
+    ));
 
     for (name, model, what) in [
         (
@@ -229,48 +242,46 @@ fn build_model(params: &RobotParams) -> Model {
         ),
     ] {
         let dynamics = inverse_dynamics(&b, params, &inputs, model);
-        functions.push(Function {
-            name: name.into(),
-            doc: format!(
-                "Inverse dynamics by virtual work (docs/model.md section 6), {what}: actuator torques \
-                 \\[N m\\], powers \\[W\\] and rates \\[rad/s\\]."
+        functions.push(entry_point(
+            name,
+            format!(
+                "Inverse dynamics by virtual work (docs/model.md section 6), {what}: actuator \
+                 torques \\[N m\\], powers \\[W\\] and rates \\[rad/s\\]."
             ),
-            args: vec![arg_r(), arg_w(), arg_e()],
-            return_type: "Dynamics".into(),
-            output: Output::Struct {
-                type_name: "Dynamics".into(),
-                fields: vec![
-                    field("tau", ids(dynamics.tau)),
-                    field("power", ids(dynamics.power)),
-                    field("omega10", ids(dynamics.omega10)),
-                    field("validity", validity(&mech, dynamics.det_k)),
+            vec![arg_r(), arg_w(), arg_e()],
+            outputs(
+                "Dynamics",
+                vec![
+                    ids(dynamics.tau),
+                    ids(dynamics.power),
+                    ids(dynamics.omega10),
+                    validity(&mech, dynamics.det_k),
                 ],
-            },
-        });
+            ),
+        ));
     }
 
     // The entry points of the closed loop (velocity map, mass matrix, direct kinematics),
     // built after the others so that the code of those is unchanged.
     let map = velocity_map(&mech);
-    functions.push(Function {
-        name: "jacobian".into(),
-        doc: "The velocity map omega10 = K w (docs/model.md sections 5 and 11): K and K^-1 (row-major), \
-              the singular values of K (largest first) and its inverse condition number \
-              sigma_min / sigma_max, with the validity figures."
-            .into(),
-        args: vec![arg_r()],
-        return_type: "VelocityMap".into(),
-        output: Output::Struct {
-            type_name: "VelocityMap".into(),
-            fields: vec![
-                field("k_matrix", row_major(map.k_matrix)),
-                field("k_inverse", row_major(map.k_inverse)),
-                field("singular_values", ids(map.singular_values)),
-                field("inverse_condition", Output::Scalar(map.inverse_condition.id())),
-                field("validity", validity(&mech, map.det_k)),
+    functions.push(entry_point(
+        "jacobian",
+        "The velocity map omega10 = K w (docs/model.md sections 5 and 11): K and K^-1 \
+         (row-major), the singular values of K (largest first) and its inverse condition number \
+         sigma_min / sigma_max, with the validity figures."
+            .to_owned(),
+        vec![arg_r()],
+        outputs(
+            "VelocityMap",
+            vec![
+                row_major(map.k_matrix),
+                row_major(map.k_inverse),
+                ids(map.singular_values),
+                Output::from(map.inverse_condition),
+                validity(&mech, map.det_k),
             ],
-        },
-    });
+        ),
+    ));
 
     for (name, model, what) in [
         (
@@ -285,193 +296,77 @@ fn build_model(params: &RobotParams) -> Model {
         ),
     ] {
         let mm = mass_matrix(&b, params, &inputs, model);
-        functions.push(Function {
-            name: name.into(),
-            doc: format!(
+        functions.push(entry_point(
+            name,
+            format!(
                 "The forward-dynamics form K^T tau = M e + h of the virtual-work equation \
                  (docs/model.md section 11), {what}: M \\[kg m^2\\] (all nine entries, row-major), \
                  h \\[N m\\] and K (row-major), with the validity figures."
             ),
-            args: vec![arg_r(), arg_w()],
-            return_type: "MassMatrix".into(),
-            output: Output::Struct {
-                type_name: "MassMatrix".into(),
-                fields: vec![
-                    field(
-                        "m",
-                        Output::Array(mm.m.iter().flatten().map(|x| x.id()).collect()),
-                    ),
-                    field("h", mm.h.to_output()),
-                    field("k_matrix", row_major(mm.k_matrix)),
-                    field("validity", validity(&mech, mm.det_k)),
+            vec![arg_r(), arg_w()],
+            outputs(
+                "MassMatrix",
+                vec![
+                    Output::Array(mm.m.iter().flatten().map(|x| x.id()).collect()),
+                    Output::from(mm.h),
+                    row_major(mm.k_matrix),
+                    validity(&mech, mm.det_k),
                 ],
-            },
-        });
+            ),
+        ));
     }
 
     let track = direct_kinematics_track(&b, params, TRACK_STEPS);
-    functions.push(Function {
-        name: "direct_kinematics_track".into(),
-        doc: format!(
-            "Direct kinematics by tracking (docs/model.md section 11): {TRACK_STEPS} Newton steps on the \
-             closure equations z2_i . z3_i = cos(gamma) from the guess, on the rotation group. \
-             Returns the final R (row-major), the closure residuals there, the Newton correction \
-             -J^-1 f there (its orientation error to first order, \\[rad\\]) and \
+    functions.push(entry_point(
+        "direct_kinematics_track",
+        format!(
+            "Direct kinematics by tracking (docs/model.md section 11): {TRACK_STEPS} Newton steps \
+             on the closure equations z2_i . z3_i = cos(gamma) from the guess, on the rotation \
+             group. Returns the final R (row-major), the closure residuals there, the Newton \
+             correction -J^-1 f there (its orientation error to first order, \\[rad\\]) and \
              det J = -det K det Z_A det Z_B det Z_C."
         ),
-        args: vec![arg_phi10(), arg_guess()],
-        return_type: "Tracking".into(),
-        output: Output::Struct {
-            type_name: "Tracking".into(),
-            fields: vec![
-                field("r", row_major(track.r)),
-                field("residual", track.residual.to_output()),
-                field("correction", track.correction.to_output()),
-                field("det_j", Output::Scalar(track.det_j.id())),
+        vec![arg_phi10(), arg_guess()],
+        outputs(
+            "Tracking",
+            vec![
+                row_major(track.r),
+                Output::from(track.residual),
+                Output::from(track.correction),
+                Output::from(track.det_j),
             ],
-        },
-    });
+        ),
+    ));
     Model {
         graph: b.into_graph(),
         functions,
     }
 }
 
-/// The output types of the generated functions, as Rust items with `f64` fields (other
-/// precisions and backends derive theirs from these).
-pub fn output_types() -> TokenStream {
-    quote! {
-        /// Figures from which a caller decides whether a result is valid (docs/model.md sections 4-5).
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct Validity {
-            /// Reach margin rho^2 - D^2 per leg: negative when the leg cannot reach.
-            pub reach: [f64; 3],
-            /// rho^2 per leg: zero when the platform axis lies on the actuator axis.
-            pub rho_sq: [f64; 3],
-            /// det Z per leg: zero in a serial (leg) singularity.
-            pub det_z: [f64; 3],
-            /// det K: zero in a parallel singularity.
-            pub det_k: f64,
-        }
-
-        /// Joint angles \[rad\], legs A, B, C, and the reach figures of every leg.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct InverseKinematics {
-            /// Actuated angles phi10 \[rad\].
-            pub phi10: [f64; 3],
-            /// Elbow angles phi21 \[rad\].
-            pub phi21: [f64; 3],
-            /// Platform joint angles phi32 \[rad\].
-            pub phi32: [f64; 3],
-            /// Reach margins rho^2 - D^2.
-            pub reach: [f64; 3],
-            /// rho^2.
-            pub rho_sq: [f64; 3],
-        }
-
-        /// Angles \[rad\], rates \[rad/s\] and accelerations \[rad/s^2\] of all nine joints, legs A, B, C.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct Kinematics {
-            /// phi10 \[rad\].
-            pub phi10: [f64; 3],
-            /// phi21 \[rad\].
-            pub phi21: [f64; 3],
-            /// phi32 \[rad\].
-            pub phi32: [f64; 3],
-            /// omega10 \[rad/s\].
-            pub omega10: [f64; 3],
-            /// omega21 \[rad/s\].
-            pub omega21: [f64; 3],
-            /// omega32 \[rad/s\].
-            pub omega32: [f64; 3],
-            /// epsilon10 \[rad/s^2\].
-            pub epsilon10: [f64; 3],
-            /// epsilon21 \[rad/s^2\].
-            pub epsilon21: [f64; 3],
-            /// epsilon32 \[rad/s^2\].
-            pub epsilon32: [f64; 3],
-            /// Validity figures.
-            pub validity: Validity,
-        }
-
-        /// Actuator torques \[N m\], powers \[W\] and rates \[rad/s\], legs A, B, C.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct Dynamics {
-            /// tau_i: torque of motor i on its proximal link about +z1 \[N m\].
-            pub tau: [f64; 3],
-            /// p_i = tau_i omega10_i \[W\].
-            pub power: [f64; 3],
-            /// omega10_i \[rad/s\].
-            pub omega10: [f64; 3],
-            /// Validity figures.
-            pub validity: Validity,
-        }
-
-        /// The velocity map omega10 = K w at one orientation (docs/model.md sections 5 and 11).
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct VelocityMap {
-            /// K, row-major (`k_matrix[3 i + j] = K[i][j]`): row i is K_i = (z2 x z3)_i / det Z_i.
-            pub k_matrix: [f64; 9],
-            /// K^-1, row-major: maps actuator rates \[rad/s\] to w \[rad/s\] (T0 components).
-            pub k_inverse: [f64; 9],
-            /// Singular values of K, largest first.
-            pub singular_values: [f64; 3],
-            /// sigma_min / sigma_max: 1 at an isotropic pose, 0 at a parallel singularity
-            /// (may exceed 1 by a rounding error).
-            pub inverse_condition: f64,
-            /// Validity figures (det K is the determinant of `k_matrix`).
-            pub validity: Validity,
-        }
-
-        /// K^T tau = M e + h at one state (R, w) (docs/model.md section 11).
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct MassMatrix {
-            /// M \[kg m^2\], all nine entries, row-major (`m[3 i + j] = M[i][j]`), each
-            /// computed on its own: symmetric up to rounding.
-            pub m: [f64; 9],
-            /// h \[N m\]: velocity-product and gravity terms, T0 components.
-            pub h: [f64; 3],
-            /// K, row-major.
-            pub k_matrix: [f64; 9],
-            /// Validity figures.
-            pub validity: Validity,
-        }
-
-        /// The result of the direct-kinematics tracker: the final iterate and the figures
-        /// from which a caller decides whether it converged (docs/model.md section 11).
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct Tracking {
-            /// R = a_P0 after the last step, row-major.
-            pub r: [f64; 9],
-            /// Closure residuals z2_i . z3_i - cos(gamma) at R, legs A, B, C.
-            pub residual: [f64; 3],
-            /// The Newton correction -J^-1 f at R \[rad\], T0 components: the orientation
-            /// error of R to first order (the rotation-angle residual).
-            pub correction: [f64; 3],
-            /// det J = -det K det Z_A det Z_B det Z_C at R: zero in a parallel singularity.
-            pub det_j: f64,
-        }
-    }
-}
-
 /// Operation counts of every entry point for `params`, in the order of the generated file.
 pub fn entry_points(params: &RobotParams) -> Vec<EntryPoint> {
     let model = build_model(params);
-    model
-        .functions
+    let schedules = model
+        .schedules(Precision::F64)
+        .unwrap_or_else(|err| panic!("generator built an invalid function: {err}"));
+    schedules
         .iter()
-        .map(|f| EntryPoint {
-            name: f.name.clone(),
-            ops: emit_function(&model.graph, f).1,
+        .map(|s| EntryPoint {
+            name: s.function().name.clone(),
+            ops: s.counts(),
         })
         .collect()
+}
+
+impl Model {
+    /// The schedule of every entry point in `precision`, in order: each validated once, for
+    /// every printer.
+    pub fn schedules(&self, precision: Precision) -> Result<Vec<Schedule<'_>>, IrError> {
+        self.functions
+            .iter()
+            .map(|f| Schedule::new(&self.graph, f, precision))
+            .collect()
+    }
 }
 
 /// Rust source of the straight-line functions for `params`: pure, deterministic, no IO.
@@ -480,17 +375,17 @@ pub fn entry_points(params: &RobotParams) -> Vec<EntryPoint> {
 /// it is a module body (no inner attributes), so it can be `include!`d into a module.
 pub fn generate(params: &RobotParams, options: &Options) -> String {
     let model = build_model(params);
-    let types = retype(output_types(), options.precision);
-    let emitted: Vec<(TokenStream, OpCounts)> = model
-        .functions
-        .iter()
-        .map(|f| emit_function_in(&model.graph, f, options.precision))
-        .collect();
-    let total: OpCounts = emitted.iter().map(|(_, ops)| *ops).sum();
-    let shims = math_shims_in(options.math, options.atan2, &total, options.precision);
-    let bodies = emitted.iter().map(|(tokens, _)| tokens);
+    // The functions are built by this crate: an invalid one is a generator bug.
+    let schedules = model
+        .schedules(options.precision)
+        .unwrap_or_else(|err| panic!("generator built an invalid function: {err}"));
+    let types = struct_items(&OUTPUT_SCHEMA, options.precision);
+    let bodies = schedules.iter().map(emit_function);
+    let total: OpCounts = schedules.iter().map(Schedule::counts).sum();
+    let auxiliaries = Auxiliaries::of(&total, options.atan2);
+    let shims = shims(options.math, &auxiliaries, options.precision);
     let batch = if options.batch {
-        batch_modules(&model.graph, &model.functions, options.precision, &total)
+        batch_modules(&schedules, options.precision, &auxiliaries)
     } else {
         TokenStream::new()
     };

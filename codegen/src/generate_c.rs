@@ -1,9 +1,10 @@
 //! The C99 backend: robot parameters in, a header and a source file out (pure, no IO).
 //!
 //! The functions are emitted from the same graph as the Rust code ([`crate::model_for`]), with the
-//! same operations in the same order ([`crate::expr::emit_c`]); the output structs are derived
-//! from the Rust output types ([`crate::output_types`]), so they have the same fields in the
-//! same order and the same layout as the `#[repr(C)]` Rust structs of that precision. Every
+//! same operations in the same order ([`crate::emit::c`]); the output structs are those of the
+//! one schema the Rust printer renders too ([`crate::OUTPUT_SCHEMA`]), so they have the same
+//! fields in the same order and the same layout as the `#[repr(C)]` Rust structs of that
+//! precision. Every
 //! public name starts with the prefix: functions `aw_kinematics`, types `aw_real`,
 //! `aw_Kinematics`, `aw_Validity` (the Rust type names, so that `aw_Kinematics` does not
 //! collide with the function `aw_kinematics`), and the include guard `AW_MODEL_H` (the prefix
@@ -11,10 +12,11 @@
 
 use std::fmt::Write as _;
 
-use crate::expr::atan2::{c_function, Atan2};
-use crate::expr::emit::Precision;
-use crate::expr::emit_c::{c_type, emit_c_function};
-use crate::generate::{model_for, output_types};
+use crate::emit::atan2::{c_function, max_ulp};
+use crate::emit::c::{c_type, emit_c_function};
+use crate::generate::model_for;
+use crate::ir::{Atan2, Auxiliaries, OpCounts, Precision, Schedule, Shape};
+use crate::outputs::OUTPUT_SCHEMA;
 use crate::RobotParams;
 
 /// How to generate C.
@@ -113,36 +115,9 @@ impl Default for COptions {
     }
 }
 
-/// One field of an output struct, from the Rust type.
-struct CField {
-    name: String,
-    doc: String,
-    /// `None` for a number, `Some(n)` for an array of n numbers.
-    len: Option<String>,
-    /// The Rust struct type of a nested struct.
-    struct_type: Option<String>,
-}
-
-struct CStruct {
-    name: String,
-    doc: String,
-    fields: Vec<CField>,
-}
-
-fn doc_of(attrs: &[syn::Attribute]) -> String {
-    let lines: Vec<String> = attrs
-        .iter()
-        .filter_map(|a| match &a.meta {
-            syn::Meta::NameValue(nv) if nv.path.is_ident("doc") => match &nv.value {
-                syn::Expr::Lit(syn::ExprLit {
-                    lit: syn::Lit::Str(s),
-                    ..
-                }) => Some(s.value().trim().to_owned()),
-                _ => None,
-            },
-            _ => None,
-        })
-        .collect();
+/// A schema doc as one C comment paragraph: its lines joined by spaces, made [`plain`].
+fn doc_of(doc: &str) -> String {
+    let lines: Vec<&str> = doc.lines().map(str::trim).collect();
     plain(&lines.join(" "))
 }
 
@@ -151,56 +126,6 @@ fn plain(text: &str) -> String {
     text.replace("\\[", "[")
         .replace("\\]", "]")
         .replace("*/", "* /")
-}
-
-/// The output structs, in the order of the Rust file.
-fn c_structs() -> Vec<CStruct> {
-    // The tokens are built by this crate: failing to parse them is a generator bug.
-    let file: syn::File = syn::parse2(output_types())
-        .unwrap_or_else(|e| panic!("generator produced invalid output types: {e}"));
-    let mut structs = Vec::new();
-    for item in file.items {
-        let syn::Item::Struct(s) = item else { continue };
-        let fields = s
-            .fields
-            .iter()
-            .map(|field| {
-                let name = field
-                    .ident
-                    .as_ref()
-                    .map(ToString::to_string)
-                    .unwrap_or_else(|| panic!("output type {} has an unnamed field", s.ident));
-                let (len, struct_type) = match &field.ty {
-                    syn::Type::Array(a) => {
-                        let len = &a.len;
-                        (Some(quote::quote!(#len).to_string()), None)
-                    }
-                    syn::Type::Path(p) if p.path.is_ident("f64") => (None, None),
-                    syn::Type::Path(p) => {
-                        let last = p.path.segments.last().map(|s| s.ident.to_string());
-                        (None, last)
-                    }
-                    other => panic!(
-                        "output type {}: field {name} has a type the C backend does not know: {}",
-                        s.ident,
-                        quote::quote!(#other)
-                    ),
-                };
-                CField {
-                    name,
-                    doc: doc_of(&field.attrs),
-                    len,
-                    struct_type,
-                }
-            })
-            .collect();
-        structs.push(CStruct {
-            name: s.ident.to_string(),
-            doc: doc_of(&s.attrs),
-            fields,
-        });
-    }
-    structs
 }
 
 /// Wraps `text` into ` * ` comment lines of at most about 96 characters.
@@ -238,21 +163,19 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
     let real = format!("{prefix}real");
     let guard = format!("{}MODEL_H", prefix.to_ascii_uppercase());
     let c_real = c_type(options.precision());
-    let functions: Vec<_> = m
-        .functions
+    // The functions are built by this crate: an invalid one is a generator bug.
+    let schedules = m
+        .schedules(options.precision())
+        .unwrap_or_else(|err| panic!("C backend: {err}"));
+    let functions: Vec<_> = schedules
         .iter()
-        .map(|f| {
-            emit_c_function(
-                &m.graph,
-                f,
-                options.precision(),
-                options.atan2(),
-                prefix,
-                &real,
-            )
-            .unwrap_or_else(|e| panic!("C backend: {e}"))
+        .map(|s| {
+            emit_c_function(s, options.atan2(), prefix, &real)
+                .unwrap_or_else(|err| panic!("C backend: {err}"))
         })
         .collect();
+    let total: OpCounts = schedules.iter().map(Schedule::counts).sum();
+    let auxiliaries = Auxiliaries::of(&total, options.atan2());
 
     let banner = format!(
         "/* @generated by agile-wrist-codegen {} from {} ({c_real}); do not edit.\n * Rebuilt by \
@@ -301,28 +224,30 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
         h,
         "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n/** The number type: {c_real}. */\ntypedef {c_real} {real};\n"
     );
-    for s in c_structs() {
+    for s in OUTPUT_SCHEMA.structs {
         let _ = write!(
             h,
             "\n/**\n{} */\ntypedef struct {prefix}{name} {{\n",
-            comment_lines(&s.doc, ""),
+            comment_lines(&doc_of(s.doc), ""),
             name = s.name
         );
-        for field in &s.fields {
-            let ty = match &field.struct_type {
-                Some(t) => format!("{prefix}{t}"),
-                None => real.clone(),
+        for field in s.fields {
+            let (ty, len) = match field.shape {
+                Shape::Scalar => (real.clone(), String::new()),
+                Shape::Array(n) => (real.clone(), format!("[{n}]")),
+                Shape::Struct(t) => (format!("{prefix}{t}"), String::new()),
             };
-            let len = field
-                .len
-                .as_ref()
-                .map_or_else(String::new, |n| format!("[{n}]"));
-            let _ = writeln!(h, "    /** {} */\n    {ty} {}{len};", field.doc, field.name);
+            let _ = writeln!(
+                h,
+                "    /** {} */\n    {ty} {}{len};",
+                doc_of(field.doc),
+                field.name
+            );
         }
         let _ = writeln!(h, "}} {prefix}{name};", name = s.name);
     }
-    if options.atan2() == Atan2::BranchFree {
-        let max_ulp = crate::expr::atan2::max_ulp(options.precision());
+    if auxiliaries.atan2 == Some(Atan2::BranchFree) {
+        let max_ulp = max_ulp(options.precision());
         let doc = format!(
             "Four-quadrant arc tangent of y / x in [-pi, pi], branch-free: the same instructions \
              for every input (docs/model.md section 13), which the angles of every function \
@@ -365,7 +290,7 @@ pub fn generate_c(params: &RobotParams, options: &COptions) -> (String, String) 
         "\n#include <math.h>\n#include <stdint.h>\n\n#include \"{}\"",
         options.header_name()
     );
-    if options.atan2() == Atan2::BranchFree {
+    if auxiliaries.atan2 == Some(Atan2::BranchFree) {
         c.push('\n');
         c.push_str(&c_function(options.precision(), prefix, &real));
     }

@@ -1,7 +1,11 @@
 //! Symbolic generator of flat, allocation-free Rust for the 3-RRR Agile Wrist model.
 //!
-//! - [`expr`]: the symbolic engine (hash-consed DAG, rewrite rules, emission);
+//! - [`expr`]: the symbolic engine (hash-consed DAG, rewrite rules, exact trigonometry);
+//! - [`ir`]: the backend-neutral functions, their validated schedules, the printer interface
+//!   and the output schema;
+//! - [`emit`]: the printers (Rust scalar, Rust lanes, C) and their auxiliaries;
 //! - [`model`]: the model of docs/model.md sections 4-6 as symbolic expressions;
+//! - [`outputs`]: the output structs of the entry points, one schema for every printer;
 //! - [`generate()`]: parameters in, formatted Rust source out (pure, no IO);
 //! - [`generate_c()`]: the same model as a C99 header and source (pure, no IO);
 //! - [`files`]: [`ensure_file_contents`], the one place that writes generated files.
@@ -17,14 +21,18 @@
 //! ensure_file_contents(&out, &code, Update::Write).expect("OUT_DIR is writable");
 //! ```
 
+pub mod emit;
 pub mod expr;
 pub mod files;
 pub mod generate;
 pub mod generate_c;
+pub mod ir;
 pub mod model;
+pub mod outputs;
 
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
-pub use expr::{Atan2, MathBackend, OpCounts, Precision};
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
-pub use generate::{entry_points, generate, model_for, output_types, EntryPoint, Model, Options};
+pub use generate::{entry_points, generate, model_for, EntryPoint, Model, Options};
 pub use generate_c::{generate_c, COptions, PrefixError};
+pub use ir::{Atan2, IrError, MathBackend, OpCounts, Precision};
+pub use outputs::OUTPUT_SCHEMA;

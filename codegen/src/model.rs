@@ -21,6 +21,7 @@ pub mod tracker;
 pub mod velocity_map;
 
 use crate::expr::exact::{cos_exact, matmul, ry, rz, sin_exact};
+use crate::expr::graph::TypeConstant;
 use crate::expr::sym::{Builder, Expr, Mat3, Vec3};
 use crate::{Body, DynamicModel, Leg, RobotParams};
 
@@ -236,12 +237,13 @@ impl<'g> LegPosition<'g> {
 /// `a = -pi`, giving `-pi + 2 pi = pi` exactly, and at most 1.6e-292 otherwise, which leaves
 /// any `a` with `|a| > 1` unchanged when added (and is exactly 0 when X is infinite). NaN
 /// stays NaN. Cost: three additions, one multiplication and one division. In `f32` code the
-/// factor is 2^127 (`emit::SATURATION`, `emit::f32_constant`) and the same holds with f32's
+/// factor is 2^127 (`TypeConstant::Saturation`, named in the graph) and the same holds with f32's
 /// ulp of pi, 2.4e-7.
 fn angle<'g>(y: Expr<'g>, x: Expr<'g>) -> Expr<'g> {
     use core::f64::consts::PI;
     let a = y.atan2(x);
-    a + (2.0 * PI) / (1.0 + crate::expr::emit::SATURATION * (a + PI))
+    let shifted = a + PI;
+    a + (2.0 * PI) / (1.0 + a.type_constant(TypeConstant::Saturation) * shifted)
 }
 
 /// Joint angles \[rad\] in (-pi, pi] of one leg, by atan2 of the algebraic sines and

@@ -6,7 +6,7 @@
 //! The bound is the one the generator states ([`MAX_ULP_F64`], [`MAX_ULP_F32`]); the worst
 //! case found is printed (`cargo test -p xtask --test atan2 -- --nocapture`).
 
-use agile_wrist_codegen::expr::atan2::{MAX_ULP_F32, MAX_ULP_F64};
+use agile_wrist_codegen::emit::atan2::{MAX_ULP_F32, MAX_ULP_F64};
 use agile_wrist_generated::atan2;
 use agile_wrist_generated::f32::atan2 as atan2_f32;
 use rand::rngs::StdRng;

@@ -21,7 +21,8 @@ use std::process::{Command, Stdio};
 
 use agile_wrist::generated::row_major;
 use agile_wrist::{reference, DynamicModel, PlatformMotion, RobotParams};
-use agile_wrist_codegen::expr::{Function, Graph, Node, NodeId, Output};
+use agile_wrist_codegen::expr::{Graph, Node, NodeId};
+use agile_wrist_codegen::ir::{Function, Output, Real};
 use agile_wrist_codegen::{generate_c, model_for, Atan2, COptions, Precision};
 use rand::{RngExt, SeedableRng};
 use xtask::f32_accuracy::{self, ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND};
@@ -144,12 +145,16 @@ fn harness(functions: &[Function], prefix: &str, header: &str) -> String {
     c
 }
 
-/// The graph evaluated in f32: constants rounded once from f64, `f32` operations, `atan2`.
+/// The graph evaluated in f32: constants as the printers write them (rounded once from f64,
+/// the type constants by name), `f32` operations, `atan2`.
 fn eval_f32(graph: &Graph, args: &[&[f32]], atan2: fn(f32, f32) -> f32) -> Vec<f32> {
     let mut v: Vec<f32> = Vec::with_capacity(graph.len());
-    for node in graph.nodes() {
+    for (id, node) in graph.ids().zip(graph.nodes()) {
         let x = match *node {
-            Node::Const(c) => agile_wrist_codegen::expr::emit::f32_constant(c.value()),
+            Node::Const(c) => match Precision::F32.constant(graph, id, c) {
+                Some(Real::F32(v)) => v,
+                other => panic!("constant {id} = {c:?} in f32: {other:?}"),
+            },
             Node::Input { arg, index } => args[usize::from(arg)][usize::from(index)],
             Node::Add(a, b) => v[a.index()] + v[b.index()],
             Node::Sub(a, b) => v[a.index()] - v[b.index()],

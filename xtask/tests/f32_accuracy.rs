@@ -38,7 +38,7 @@ fn f32_code_stays_within_the_documented_bounds_at_random_regular_states() {
 }
 
 /// The f32 code reports angles in (-pi, pi] too: the saturating factor of the -pi mapping is
-/// 2^127 there (`emit::f32_constant`), and atan2f's -pi at the seam comes out as +pi.
+/// 2^127 there (`TypeConstant::Saturation`), and atan2f's -pi at the seam comes out as +pi.
 #[test]
 fn f32_angles_are_in_the_half_open_range_at_the_seam() {
     use agile_wrist_generated::f32 as gen32;

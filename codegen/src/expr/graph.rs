@@ -1,8 +1,9 @@
 //! The expression DAG: a flat, hash-consed arena of [`Node`]s in topological order.
 //!
 //! Every node is created through a smart constructor ([`Graph::add`], [`Graph::mul`], ...) that
-//! first puts the node in canonical form, then applies the rewrite rules of
-//! [`rules`](super::rules) until none fires, and only then interns the result. Interning returns
+//! first puts the node in canonical form, then applies the rewrite rules the graph was created
+//! with (the table of [`rules`](super::rules), handed over by [`Graph::new`]) until none fires,
+//! and only then interns the result. Interning returns
 //! the id of an equal node if one exists (hash-consing), so common subexpressions are shared by
 //! construction. Children are always created before their parents, so the arena order is a
 //! topological order and emission can simply walk it.
@@ -18,7 +19,49 @@
 use std::collections::HashMap;
 use std::fmt;
 
-use super::rules::{Rewrite, RULES};
+/// The replacement proposed by a rule: a small term over existing nodes and new constants,
+/// built bottom-up through the smart constructors (so it is simplified as well).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rewrite {
+    /// An existing node.
+    Id(NodeId),
+    /// A constant (always finite).
+    Const(f64),
+    /// `a + b`.
+    Add(Box<Rewrite>, Box<Rewrite>),
+    /// `a - b`.
+    Sub(Box<Rewrite>, Box<Rewrite>),
+    /// `a * b`.
+    Mul(Box<Rewrite>, Box<Rewrite>),
+    /// `a / b`.
+    Div(Box<Rewrite>, Box<Rewrite>),
+    /// `-a`.
+    Neg(Box<Rewrite>),
+}
+
+impl From<NodeId> for Rewrite {
+    fn from(id: NodeId) -> Self {
+        Rewrite::Id(id)
+    }
+}
+
+/// A named local rewrite rule.
+#[derive(Clone, Copy)]
+pub struct Rule {
+    /// Name of the rule (its unit test has the same name).
+    pub name: &'static str,
+    /// One-line description, for documentation and debugging.
+    pub doc: &'static str,
+    /// Proposes a replacement for a canonical candidate node, or `None` if the rule does not
+    /// apply.
+    pub apply: fn(&Graph, &Node) -> Option<Rewrite>,
+}
+
+impl std::fmt::Debug for Rule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Rule").field("name", &self.name).finish()
+    }
+}
 
 /// Index of a node in a [`Graph`] arena.
 ///
@@ -70,6 +113,34 @@ impl ConstBits {
 impl fmt::Debug for ConstBits {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{:?}", self.value())
+    }
+}
+
+/// A constant whose value depends on the number type of the generated code. The graph records
+/// which of its constants are such (created by [`Graph::type_constant`]) so that every backend
+/// resolves them by name ([`crate::ir::Precision::constant`]), never by recognising a value. In
+/// the arena, and in the graph's own `f64` evaluation, it is its `f64` value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TypeConstant {
+    /// The largest power of two of the type: 2^1023 in `f64`, 2^127 in `f32`. The factor of
+    /// the model's saturating wrap of angles (`model::angle`), whose argument holds in either
+    /// type with that type's ulp of pi.
+    Saturation,
+}
+
+impl TypeConstant {
+    /// The value in `f64` code (and in the arena).
+    pub fn f64_value(self) -> f64 {
+        match self {
+            TypeConstant::Saturation => f64::from_bits(0x7fe0_0000_0000_0000), // 2^1023
+        }
+    }
+
+    /// The value in `f32` code.
+    pub fn f32_value(self) -> f32 {
+        match self {
+            TypeConstant::Saturation => f32::from_bits(0x7f00_0000), // 2^127
+        }
     }
 }
 
@@ -145,10 +216,14 @@ const MAX_REWRITE_DEPTH: u32 = 256;
 ///
 /// The lookup map is used only to find existing nodes, never iterated, so everything derived
 /// from a graph (evaluation order, emitted code) depends only on the order of construction.
-#[derive(Clone, Default)]
+#[derive(Clone)]
 pub struct Graph {
     nodes: Vec<Node>,
     lookup: HashMap<Node, NodeId>,
+    /// The rewrite rules of the smart constructors, tried in order.
+    rules: &'static [Rule],
+    /// Constants whose value depends on the number type of the code (see [`TypeConstant`]).
+    type_constants: Vec<(NodeId, TypeConstant)>,
 }
 
 impl fmt::Debug for Graph {
@@ -161,9 +236,15 @@ impl fmt::Debug for Graph {
 }
 
 impl Graph {
-    /// An empty graph.
-    pub fn new() -> Self {
-        Self::default()
+    /// An empty graph whose smart constructors apply `rules` (in order, the first that fires
+    /// wins): [`super::rules::RULES`] for the model, `&[]` for a graph that only interns.
+    pub fn new(rules: &'static [Rule]) -> Self {
+        Self {
+            nodes: Vec::new(),
+            lookup: HashMap::new(),
+            rules,
+            type_constants: Vec::new(),
+        }
     }
 
     /// Number of nodes in the arena (live or not).
@@ -223,6 +304,25 @@ impl Graph {
                  infinity where a finite number was expected"
             ),
         }
+    }
+
+    /// The constant `kind` (its `f64` value), recorded as depending on the number type: the
+    /// backends write it as [`TypeConstant::f32_value`] in `f32` code. Hash-consing makes it
+    /// one node with any equal constant, which then means `kind` too.
+    pub fn type_constant(&mut self, kind: TypeConstant) -> NodeId {
+        let id = self.constant(kind.f64_value());
+        if self.type_constant_of(id).is_none() {
+            self.type_constants.push((id, kind));
+        }
+        id
+    }
+
+    /// What constant node `id` stands for, if it was created by [`Graph::type_constant`].
+    pub fn type_constant_of(&self, id: NodeId) -> Option<TypeConstant> {
+        self.type_constants
+            .iter()
+            .find(|(c, _)| *c == id)
+            .map(|&(_, kind)| kind)
     }
 
     /// Element `index` of function argument `arg`.
@@ -314,7 +414,7 @@ impl Graph {
     }
 
     /// Like [`Graph::eval`] with `atan2` in place of `f64::atan2`: the values of code emitted
-    /// with another `atan2` (the branch-free one of [`super::atan2`], say).
+    /// with another `atan2` (the branch-free one of [`crate::emit::atan2`], say).
     ///
     /// # Panics
     /// If an input node reads an argument or element that `args` does not provide.
@@ -375,7 +475,7 @@ impl Graph {
         if let Some(&id) = self.lookup.get(&node) {
             return id;
         }
-        for rule in RULES {
+        for rule in self.rules {
             if let Some(rewrite) = (rule.apply)(self, &node) {
                 return self.build_at(rewrite, depth + 1);
             }
@@ -430,10 +530,28 @@ impl Graph {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::expr::rules::RULES;
+
+    #[test]
+    fn the_graph_applies_the_rules_it_was_handed() {
+        let mut plain = Graph::new(&[]);
+        let x = plain.input(0, 0);
+        let one = plain.constant(1.0);
+        let product = plain.mul(one, x);
+        assert_eq!(
+            plain.node(product),
+            Node::Mul(one, x),
+            "no rules, no rewrite"
+        );
+        let mut g = Graph::new(RULES);
+        let x = g.input(0, 0);
+        let one = g.constant(1.0);
+        assert_eq!(g.mul(one, x), x, "mul_one of RULES");
+    }
 
     #[test]
     fn same_node_twice_gives_one_id() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(0, 0);
         let y = g.input(0, 1);
         let a = g.mul(x, y);
@@ -446,7 +564,7 @@ mod tests {
 
     #[test]
     fn commutative_operations_are_one_node() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(0, 0);
         let y = g.input(1, 0);
         assert_eq!(g.add(x, y), g.add(y, x));
@@ -458,8 +576,27 @@ mod tests {
     }
 
     #[test]
+    fn type_constants_are_recorded_and_plain_equal_values_are_not() {
+        let mut g = Graph::new(RULES);
+        let plain = g.constant(0.5);
+        assert_eq!(g.type_constant_of(plain), None);
+        let s = g.type_constant(TypeConstant::Saturation);
+        assert_eq!(g.const_value(s), Some(2f64.powi(1023)));
+        assert_eq!(g.type_constant_of(s), Some(TypeConstant::Saturation));
+        assert_eq!(g.type_constant(TypeConstant::Saturation), s);
+        assert_eq!(TypeConstant::Saturation.f32_value(), 2f32.powi(127));
+        let mut other = Graph::new(RULES);
+        let big = other.constant(2f64.powi(1023));
+        assert_eq!(
+            other.type_constant_of(big),
+            None,
+            "only what the model names"
+        );
+    }
+
+    #[test]
     fn negative_zero_is_normalised_to_positive_zero() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let a = g.constant(-0.0);
         let b = g.constant(0.0);
         assert_eq!(a, b);
@@ -471,12 +608,12 @@ mod tests {
     #[test]
     #[should_panic(expected = "non-finite constant")]
     fn nan_constant_panics() {
-        Graph::new().constant(f64::NAN);
+        Graph::new(RULES).constant(f64::NAN);
     }
 
     #[test]
     fn folding_that_would_be_non_finite_keeps_the_operation() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let one = g.constant(1.0);
         let zero = g.constant(0.0);
         let minus = g.constant(-4.0);
@@ -493,7 +630,7 @@ mod tests {
 
     #[test]
     fn arena_is_topologically_ordered() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(0, 0);
         let y = g.input(0, 1);
         let s = g.add(x, y);
@@ -509,7 +646,7 @@ mod tests {
 
     #[test]
     fn eval_agrees_with_hand_computation() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(0, 0);
         let y = g.input(0, 1);
         let z = g.input(1, 0);
@@ -534,7 +671,7 @@ mod tests {
 
     #[test]
     fn eval_reports_missing_inputs() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(1, 2);
         let err = g.try_eval(&[&[1.0]]).unwrap_err();
         assert_eq!(
@@ -549,7 +686,7 @@ mod tests {
 
     #[test]
     fn live_nodes_follow_operands_only() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(0, 0);
         let y = g.input(0, 1);
         let dead = g.mul(x, y);
@@ -562,7 +699,7 @@ mod tests {
     #[test]
     fn debug_output_is_deterministic() {
         let build = || {
-            let mut g = Graph::new();
+            let mut g = Graph::new(RULES);
             let x = g.input(0, 0);
             let c = g.constant(2.0);
             let _ = g.mul(c, x);

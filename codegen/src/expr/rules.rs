@@ -1,5 +1,7 @@
 //! Simplification: a named table of local rewrite rules, applied by the smart constructors of
-//! [`Graph`] until none fires.
+//! [`Graph`] until none fires. The table is handed to the graph when it is created
+//! (`Graph::new(RULES)`, as [`super::sym::Builder`] does): the graph knows the shape of a rule
+//! ([`Rule`], [`Rewrite`]), not this module.
 //!
 //! A rule looks at one candidate node (already in canonical operand order, operands already
 //! simplified) and the structure of its operands, and proposes a replacement [`Rewrite`]. The
@@ -37,32 +39,7 @@
 //!   constant operand.
 
 use super::graph::{Graph, Node, NodeId};
-
-/// The replacement proposed by a rule: a small term over existing nodes and new constants,
-/// built bottom-up through the smart constructors (so it is simplified as well).
-#[derive(Clone, Debug, PartialEq)]
-pub enum Rewrite {
-    /// An existing node.
-    Id(NodeId),
-    /// A constant (always finite).
-    Const(f64),
-    /// `a + b`.
-    Add(Box<Rewrite>, Box<Rewrite>),
-    /// `a - b`.
-    Sub(Box<Rewrite>, Box<Rewrite>),
-    /// `a * b`.
-    Mul(Box<Rewrite>, Box<Rewrite>),
-    /// `a / b`.
-    Div(Box<Rewrite>, Box<Rewrite>),
-    /// `-a`.
-    Neg(Box<Rewrite>),
-}
-
-impl From<NodeId> for Rewrite {
-    fn from(id: NodeId) -> Self {
-        Rewrite::Id(id)
-    }
-}
+pub use super::graph::{Rewrite, Rule};
 
 fn add(a: impl Into<Rewrite>, b: impl Into<Rewrite>) -> Rewrite {
     Rewrite::Add(Box::new(a.into()), Box::new(b.into()))
@@ -82,24 +59,6 @@ fn div(a: impl Into<Rewrite>, b: impl Into<Rewrite>) -> Rewrite {
 
 fn neg(a: impl Into<Rewrite>) -> Rewrite {
     Rewrite::Neg(Box::new(a.into()))
-}
-
-/// A named local rewrite rule.
-#[derive(Clone, Copy)]
-pub struct Rule {
-    /// Name of the rule (its unit test has the same name).
-    pub name: &'static str,
-    /// One-line description, for documentation and debugging.
-    pub doc: &'static str,
-    /// Proposes a replacement for a canonical candidate node, or `None` if the rule does not
-    /// apply.
-    pub apply: fn(&Graph, &Node) -> Option<Rewrite>,
-}
-
-impl std::fmt::Debug for Rule {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Rule").field("name", &self.name).finish()
-    }
 }
 
 /// All rules, in the order they are tried.
@@ -591,7 +550,7 @@ mod tests {
 
     /// A graph with three inputs `x`, `y`, `z` (argument 0, elements 0..3).
     fn setup() -> (Graph, NodeId, NodeId, NodeId) {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(0, 0);
         let y = g.input(0, 1);
         let z = g.input(0, 2);
@@ -627,7 +586,7 @@ mod tests {
 
     #[test]
     fn constant_fold() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let a = g.constant(3.0);
         let b = g.constant(-4.0);
         let zero = g.constant(0.0);
@@ -1052,7 +1011,7 @@ mod tests {
         let consts = [0.0, 1.0, -1.0, 2.0, -0.5, 0.25, 3.0];
         let mut rng = SeededRng::new(12345);
         for case in 0..300 {
-            let mut g = Graph::new();
+            let mut g = Graph::new(RULES);
             // (node, direct value, magnitude bound for the error estimate)
             let mut pool: Vec<(NodeId, f64, f64)> = Vec::new();
             for (i, &v) in inputs.iter().enumerate() {

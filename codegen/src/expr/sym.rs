@@ -22,14 +22,22 @@ use std::cell::{Ref, RefCell};
 use std::fmt;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-use super::emit::Output;
 use super::exact::{Matrix3, Vector3};
-use super::graph::{Graph, Node, NodeId};
+use super::graph::{Graph, Node, NodeId, TypeConstant};
+use super::rules::RULES;
 
-/// Owner of the graph that [`Expr`] values are built into.
-#[derive(Default)]
+/// Owner of the graph that [`Expr`] values are built into, simplified by the rules of
+/// [`RULES`].
 pub struct Builder {
     graph: RefCell<Graph>,
+}
+
+impl Default for Builder {
+    fn default() -> Self {
+        Self {
+            graph: RefCell::new(Graph::new(RULES)),
+        }
+    }
 }
 
 impl fmt::Debug for Builder {
@@ -52,6 +60,13 @@ impl Builder {
     /// If `value` is not finite (see [`Graph::constant`]).
     pub fn constant(&self, value: f64) -> Expr<'_> {
         let id = self.graph.borrow_mut().constant(value);
+        self.expr(id)
+    }
+
+    /// The constant `kind`, whose value depends on the number type of the generated code
+    /// ([`Graph::type_constant`]).
+    pub fn type_constant(&self, kind: TypeConstant) -> Expr<'_> {
+        let id = self.graph.borrow_mut().type_constant(kind);
         self.expr(id)
     }
 
@@ -174,9 +189,10 @@ impl<'g> Expr<'g> {
         self.b.constant(value)
     }
 
-    /// The expression as a scalar function output.
-    pub fn to_output(self) -> Output {
-        Output::Scalar(self.id)
+    /// A constant of the same builder whose value depends on the number type
+    /// ([`Builder::type_constant`]).
+    pub fn type_constant(self, kind: TypeConstant) -> Expr<'g> {
+        self.b.type_constant(kind)
     }
 
     fn binary(self, rhs: Expr<'g>, op: fn(&mut Graph, NodeId, NodeId) -> NodeId) -> Expr<'g> {
@@ -334,11 +350,6 @@ impl<'g> Vec3<'g> {
     /// Applies `f` to every component.
     pub fn map(self, f: impl FnMut(Expr<'g>) -> Expr<'g>) -> Self {
         Vec3(self.0.map(f))
-    }
-
-    /// The vector as an array output `[x, y, z]`.
-    pub fn to_output(self) -> Output {
-        Output::Array(self.ids().to_vec())
     }
 }
 
@@ -509,11 +520,6 @@ impl<'g> Mat3<'g> {
     pub fn map(self, mut f: impl FnMut(Expr<'g>) -> Expr<'g>) -> Self {
         Mat3(self.0.map(|row| row.map(&mut f)))
     }
-
-    /// The matrix as a nested array output `[[m00, m01, m02], [...], [...]]` (row-major).
-    pub fn to_output(self) -> Output {
-        Output::List((0..3).map(|i| self.row(i).to_output()).collect())
-    }
 }
 
 impl<'g> Mul for Mat3<'g> {
@@ -598,9 +604,9 @@ impl<'g> Neg for Mat3<'g> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::emit::count_ops;
     use super::super::exact::{mat_vec, matmul, ry, rz};
     use super::*;
+    use crate::ir::{count_ops, Output};
     use core::f64::consts::{FRAC_PI_2, PI};
 
     #[test]
@@ -690,7 +696,7 @@ mod tests {
         let [c, s] = b.inputs::<2>(0);
         // rz(pi/2) is [[0, 1, 0], [-1, 0, 0], [0, 0, 1]]: a pure permutation with a sign.
         let m = rz(FRAC_PI_2) * Mat3::rz_cs(c, s);
-        let out = m.to_output();
+        let out = Output::from(m);
         let counts = count_ops(&b.graph(), &out);
         // Row 0 is (-s, c, 0), row 1 is (-c, -s, 0): two live negations, nothing else.
         assert_eq!(counts.add_sub + counts.mul + counts.div, 0, "{counts}");
@@ -713,7 +719,7 @@ mod tests {
         // m = [[c1 c2 - s1 s2, c1 s2 + s1 c2, 0], [-(c1 s2 + s1 c2), c1 c2 - s1 s2, 0], ...]:
         // the negations of rz_cs are absorbed into a subtraction or pushed out of a sum, and
         // hash-consing shares the repeated entries.
-        let counts = count_ops(&b.graph(), &m.to_output());
+        let counts = count_ops(&b.graph(), &Output::from(m));
         assert_eq!(counts.mul, 4, "{counts}");
         assert_eq!(counts.add_sub, 2, "{counts}");
         assert_eq!(counts.neg, 1, "{counts}");

@@ -1,5 +1,5 @@
-//! Emission of the batch forms: every [`Function`] once more over several states at once
-//! (lanes), walking the same live nodes in the same arena order as [`super::emit`], so that
+//! The lanes printer: the batch forms of every function once more over several states at once
+//! (lanes), printing the same [`Schedule`] as the scalar printer ([`super::rust`]), so that
 //! every lane computes exactly what the scalar function computes.
 //!
 //! Each generated module gets three batch modules, one per [`Flavor`], with the same bodies
@@ -34,8 +34,12 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-use super::emit::{constant_tokens_in, retype, Function, OpCounts, Output, Precision};
-use super::graph::{Graph, Node, NodeId};
+use super::rust::{ident, retype};
+use super::rust_constants::constant_tokens;
+use crate::ir::{
+    print, Auxiliaries, Call, Operand, Operation, Position, Precision, Printer, Real, Schedule,
+    Value,
+};
 
 /// The lane type of one batch module.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -103,23 +107,20 @@ impl Flavor {
 }
 
 /// The batch modules of one generated module: for every [`Flavor`], the lane type, its
-/// operations and the batch forms of `functions` (see the module documentation). `used` are
-/// the operation counts of the whole file: the shims the lane operations call exist exactly
-/// when the scalar code uses them.
+/// operations and the batch forms of `schedules` (see the module documentation), all in
+/// `precision`. `auxiliaries` are those of the whole file: the shims the lane operations call
+/// exist exactly when the scalar code uses them.
 pub fn batch_modules(
-    graph: &Graph,
-    functions: &[Function],
+    schedules: &[Schedule<'_>],
     precision: Precision,
-    used: &OpCounts,
+    auxiliaries: &Auxiliaries,
 ) -> TokenStream {
     Flavor::ALL
         .iter()
         .map(|&flavor| {
             let name = format_ident!("{}", flavor.module());
-            let support = batch_support(flavor, precision, used);
-            let forms = functions
-                .iter()
-                .map(|f| emit_batch_function(graph, f, precision, flavor));
+            let support = batch_support(flavor, precision, auxiliaries);
+            let forms = schedules.iter().map(|s| emit_batch_function(s, flavor));
             let n = flavor.lanes(precision);
             let real = precision.rust_type();
             let doc = match flavor {
@@ -163,9 +164,9 @@ pub fn batch_modules(
 }
 
 /// `LANES`, `Lanes`, the lane operations (`lanes_splat`, `lanes_add`, ..., `lanes_sqrt` and
-/// `lanes_atan2` when `used` has them), `lanes_array`, `lanes_from_array` and
+/// `lanes_atan2` when the module calls them), `lanes_array`, `lanes_from_array` and
 /// `lanes_gather` of `flavor` in `precision`.
-fn batch_support(flavor: Flavor, precision: Precision, used: &OpCounts) -> TokenStream {
+fn batch_support(flavor: Flavor, precision: Precision, auxiliaries: &Auxiliaries) -> TokenStream {
     let real = Ident::new(precision.rust_type(), Span::call_site());
     let n = flavor.lanes(precision);
     let count = Literal::usize_unsuffixed(n);
@@ -241,7 +242,7 @@ fn batch_support(flavor: Flavor, precision: Precision, used: &OpCounts) -> Token
             )
         }
     };
-    let sqrt = (used.sqrt > 0).then(|| {
+    let sqrt = auxiliaries.sqrt.then(|| {
         quote! {
             /// The square root of every lane, correctly rounded (as the scalar `sqrt`).
             #attrs
@@ -250,7 +251,7 @@ fn batch_support(flavor: Flavor, precision: Precision, used: &OpCounts) -> Token
             }
         }
     });
-    let atan2 = (used.atan2 > 0).then(|| {
+    let atan2 = auxiliaries.atan2.is_some().then(|| {
         quote! {
             /// The scalar `atan2` on every lane: the same bits as the scalar code.
             #attrs
@@ -358,74 +359,45 @@ fn simd_array(flavor: Flavor, precision: Precision) -> TokenStream {
     }
 }
 
-/// The batch forms of `f` in `precision` and `flavor` (see the module documentation): the
-/// `*_lanes` body and the `*_batch` loop. `f` must be emittable by
-/// [`super::emit::emit_function_in`] (checked there; here an inconsistency panics).
-///
-/// # Panics
-/// If `f`'s types do not parse or it refers to nodes or arguments it does not have (the
-/// scalar emission reports those as errors first).
-pub fn emit_batch_function(
-    graph: &Graph,
-    f: &Function,
-    precision: Precision,
-    flavor: Flavor,
-) -> TokenStream {
+/// The batch forms of `schedule` in `flavor` (see the module documentation): the `*_lanes`
+/// body and the `*_batch` loop.
+pub fn emit_batch_function(schedule: &Schedule<'_>, flavor: Flavor) -> TokenStream {
+    let f = schedule.function();
+    let precision = schedule.precision();
     let real = Ident::new(precision.rust_type(), Span::call_site());
     let lanes_name = format_ident!("{}_lanes", f.name);
     let batch_name = format_ident!("{}_batch", f.name);
-    let return_type: syn::Type = syn::parse_str(&f.return_type)
-        .unwrap_or_else(|e| panic!("emit_batch: return type of {}: {e}", f.name));
-    let return_type = retype(quote!(#return_type), precision);
-    let arg_names: Vec<Ident> = f.args.iter().map(|a| format_ident!("{}", a.name)).collect();
+    // Checked by the schedule: a Rust type.
+    let return_type = retype(
+        f.return_type
+            .parse()
+            .unwrap_or_else(|e| panic!("schedule of `{}`: return type does not lex: {e}", f.name)),
+        precision,
+    );
+    let arg_names: Vec<Ident> = f.args.iter().map(|a| ident(&a.name)).collect();
     let arg_lens: Vec<Literal> = f
         .args
         .iter()
         .map(|a| Literal::usize_unsuffixed(a.len))
         .collect();
 
-    let roots = f.output.roots();
-    let live = graph.live_nodes(roots.iter().copied());
-    let mut arg_used = vec![false; f.args.len()];
-    let mut temps: Vec<Option<Ident>> = vec![None; graph.len()];
-    let mut statements = Vec::new();
-    for id in graph.ids().filter(|id| live[id.index()]) {
-        match graph.node(id) {
-            Node::Const(_) => {}
-            Node::Input { arg, .. } => arg_used[usize::from(arg)] = true,
-            node => {
-                let atom = |id: NodeId| atom(graph, &temps, &arg_names, id, precision);
-                let expr = match node {
-                    Node::Add(a, b) => call("lanes_add", &[atom(a), atom(b)]),
-                    Node::Sub(a, b) => call("lanes_sub", &[atom(a), atom(b)]),
-                    Node::Mul(a, b) => call("lanes_mul", &[atom(a), atom(b)]),
-                    Node::Div(a, b) => call("lanes_div", &[atom(a), atom(b)]),
-                    Node::Neg(a) => call("lanes_neg", &[atom(a)]),
-                    Node::Sqrt(a) => call("lanes_sqrt", &[atom(a)]),
-                    Node::Atan2(y, x) => call("lanes_atan2", &[atom(y), atom(x)]),
-                    Node::Const(_) | Node::Input { .. } => unreachable!("handled above"),
-                };
-                let temp = format_ident!("t{}", statements.len());
-                statements.push(quote!(let #temp = #expr;));
-                temps[id.index()] = Some(temp);
-            }
-        }
-    }
-    // The results as arrays of numbers (each temporary once, in order of first use).
-    let mut converted = vec![false; graph.len()];
-    let conversions: Vec<TokenStream> = roots
-        .iter()
-        .filter_map(|&id| {
-            let t = temps[id.index()].as_ref()?;
-            (!std::mem::replace(&mut converted[id.index()], true))
-                .then(|| quote!(let #t = lanes_array(#t);))
-        })
-        .collect();
-    let value = output_lane(graph, &temps, &arg_names, &f.output, precision);
+    let mut body = Lanes {
+        args: arg_names.clone(),
+        statements: Vec::new(),
+        conversions: Vec::new(),
+        value: TokenStream::new(),
+    };
+    print(schedule, &mut body);
+    let Lanes {
+        statements,
+        conversions,
+        value,
+        ..
+    } = body;
 
     let lane_params = arg_names
         .iter()
-        .zip(&arg_used)
+        .zip(schedule.args_used())
         .zip(&arg_lens)
         .map(|((n, &used), len)| {
             let n = if used {
@@ -467,8 +439,6 @@ pub fn emit_batch_function(
     });
     let inline_attrs = flavor.inline_attrs();
     let batch_attrs = flavor.batch_attrs();
-    let first = &arg_names[0];
-    let rest = &arg_names[1..];
     quote! {
         #[doc = #lane_doc]
         #inline_attrs
@@ -484,7 +454,7 @@ pub fn emit_batch_function(
         #safety
         #batch_attrs
         pub fn #batch_name(#(#batch_params,)* out: &mut [#return_type]) {
-            let n = out.len().min(#first.len())#(.min(#rest.len()))*;
+            let n = out.len()#(.min(#arg_names.len()))*;
             let mut start = 0;
             while start < n {
                 let end = n.min(start + LANES);
@@ -497,97 +467,137 @@ pub fn emit_batch_function(
     }
 }
 
-/// `name(args...)`.
-fn call(name: &str, args: &[TokenStream]) -> TokenStream {
-    let name = format_ident!("{}", name);
-    quote!(#name(#(#args),*))
+/// The lane body being printed: one `let tN = lanes_op(..);` per step, then the conversion of
+/// the temporaries the result reads to arrays of numbers, and the value of lane `i`.
+struct Lanes {
+    /// Argument names, by position.
+    args: Vec<Ident>,
+    statements: Vec<TokenStream>,
+    conversions: Vec<TokenStream>,
+    value: TokenStream,
 }
 
-/// A node as an operand in the lane code: its temporary, `name[index]` or `lanes_splat(c)`.
-fn atom(
-    graph: &Graph,
-    temps: &[Option<Ident>],
-    arg_names: &[Ident],
-    id: NodeId,
-    precision: Precision,
-) -> TokenStream {
-    if let Some(t) = &temps[id.index()] {
-        return quote!(#t);
+impl Lanes {
+    fn push(&mut self, temp: usize, name: &str, operands: Vec<TokenStream>) {
+        let t = format_ident!("t{}", temp);
+        let name = format_ident!("{}", name);
+        self.statements
+            .push(quote!(let #t = #name(#(#operands),*);));
     }
-    match graph.node(id) {
-        Node::Input { arg, index } => {
-            let name = &arg_names[usize::from(arg)];
-            let index = Literal::usize_unsuffixed(usize::from(index));
-            quote!(#name[#index])
+
+    /// Lane `i` of a leaf of the result: a temporary converted to an array before the output
+    /// loop, an input read through `lanes_array`, a constant as the scalar literal.
+    fn lane(&self, o: &Operand) -> TokenStream {
+        match o {
+            Operand::Const(c) => constant_tokens(*c),
+            Operand::Temp(_) => {
+                let a = self.operand(o, Position::Alone);
+                quote!(#a[i])
+            }
+            Operand::Input { .. } => {
+                let a = self.operand(o, Position::Alone);
+                quote!(lanes_array(#a)[i])
+            }
         }
-        Node::Const(c) => {
-            let c = constant_tokens_in(c.value(), precision);
-            quote!(lanes_splat(#c))
+    }
+
+    /// The value of lane `i` of `value` (a literal of the scalar output type).
+    fn lane_value(&self, value: &Value) -> TokenStream {
+        match value {
+            Value::Scalar(o) => self.lane(o),
+            Value::Array(os) => {
+                let items = os.iter().map(|o| self.lane(o));
+                quote!([#(#items),*])
+            }
+            Value::List(items) => {
+                let items = items.iter().map(|v| self.lane_value(v));
+                quote!([#(#items),*])
+            }
+            Value::Tuple(items) => {
+                let items = items.iter().map(|v| self.lane_value(v));
+                quote!((#(#items,)*))
+            }
+            Value::Struct { type_name, fields } => {
+                // Checked by the schedule: a Rust path.
+                let path: TokenStream = type_name.parse().unwrap_or_else(|e| {
+                    panic!("schedule: struct type `{type_name}` does not lex: {e}")
+                });
+                let fields = fields.iter().map(|(name, v)| {
+                    let name = ident(name);
+                    let value = self.lane_value(v);
+                    quote!(#name: #value)
+                });
+                quote!(#path { #(#fields),* })
+            }
         }
-        other => unreachable!("emit_batch: operation {other:?} used before its definition"),
     }
 }
 
-/// The value of lane `i` of `output` (a literal of the scalar output type).
-fn output_lane(
-    graph: &Graph,
-    temps: &[Option<Ident>],
-    arg_names: &[Ident],
-    output: &Output,
-    precision: Precision,
-) -> TokenStream {
-    let lane = |id: NodeId| {
-        if let (None, Some(c)) = (&temps[id.index()], graph.const_value(id)) {
-            return constant_tokens_in(c, precision);
+impl Printer for Lanes {
+    type Code = TokenStream;
+
+    fn constant(&self, value: Real, _: Position) -> TokenStream {
+        let c = constant_tokens(value);
+        quote!(lanes_splat(#c))
+    }
+
+    fn input(&self, arg: usize, index: u16) -> TokenStream {
+        let name = &self.args[arg];
+        let index = Literal::usize_unsuffixed(usize::from(index));
+        quote!(#name[#index])
+    }
+
+    fn temp(&self, temp: usize) -> TokenStream {
+        let t = format_ident!("t{}", temp);
+        quote!(#t)
+    }
+
+    fn operation(&mut self, temp: usize, operation: Operation, operands: Vec<TokenStream>) {
+        let name = match operation {
+            Operation::Add => "lanes_add",
+            Operation::Sub => "lanes_sub",
+            Operation::Mul => "lanes_mul",
+            Operation::Div => "lanes_div",
+            Operation::Neg => "lanes_neg",
+        };
+        self.push(temp, name, operands);
+    }
+
+    fn call(&mut self, temp: usize, call: Call, operands: Vec<TokenStream>) {
+        let name = match call {
+            Call::Sqrt => "lanes_sqrt",
+            Call::Atan2 => "lanes_atan2",
+        };
+        self.push(temp, name, operands);
+    }
+
+    fn store(&mut self, value: &Value) {
+        // The results as arrays of numbers (each temporary once, in order of first use).
+        let mut converted: Vec<usize> = Vec::new();
+        for leaf in value.leaves() {
+            if let Operand::Temp(t) = leaf {
+                if !converted.contains(&t) {
+                    converted.push(t);
+                    let t = format_ident!("t{}", t);
+                    self.conversions.push(quote!(let #t = lanes_array(#t);));
+                }
+            }
         }
-        let a = atom(graph, temps, arg_names, id, precision);
-        if temps[id.index()].is_some() {
-            // Converted to an array of numbers before the output loop.
-            quote!(#a[i])
-        } else {
-            quote!(lanes_array(#a)[i])
-        }
-    };
-    match output {
-        Output::Scalar(id) => lane(*id),
-        Output::Array(ids) => {
-            let items = ids.iter().map(|&id| lane(id));
-            quote!([#(#items),*])
-        }
-        Output::List(items) => {
-            let items = items
-                .iter()
-                .map(|o| output_lane(graph, temps, arg_names, o, precision));
-            quote!([#(#items),*])
-        }
-        Output::Tuple(items) => {
-            let items = items
-                .iter()
-                .map(|o| output_lane(graph, temps, arg_names, o, precision));
-            quote!((#(#items,)*))
-        }
-        Output::Struct { type_name, fields } => {
-            let path: syn::Path = syn::parse_str(type_name)
-                .unwrap_or_else(|e| panic!("emit_batch: struct type {type_name}: {e}"));
-            let fields = fields.iter().map(|(name, o)| {
-                let name = format_ident!("{}", name);
-                let value = output_lane(graph, temps, arg_names, o, precision);
-                quote!(#name: #value)
-            });
-            quote!(#path { #(#fields),* })
-        }
+        self.value = self.lane_value(value);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::emit::{format_file, Arg};
+    use crate::emit::rust::format_file;
     use crate::expr::graph::Graph;
+    use crate::expr::rules::RULES;
+    use crate::ir::{Arg, Function, Output};
 
     #[test]
     fn batch_body_applies_the_scalar_operations_in_arena_order() {
-        let mut g = Graph::new();
+        let mut g = Graph::new(RULES);
         let x = g.input(0, 0);
         let y = g.input(0, 1);
         let p = g.mul(x, y);
@@ -603,11 +613,29 @@ mod tests {
             return_type: "f64".into(),
             output: Output::Scalar(s),
         };
-        let tokens = emit_batch_function(&g, &f, Precision::F64, Flavor::Portable);
+        let schedule = Schedule::new(&g, &f, Precision::F64).expect("valid function");
+        let tokens = emit_batch_function(&schedule, Flavor::Portable);
         let text = format_file(tokens).expect("valid Rust");
         assert!(text.contains("let t0 = lanes_mul(a[0], a[1]);"), "{text}");
         assert!(text.contains("let t1 = lanes_sqrt(t0);"), "{text}");
         assert!(text.contains("let t1 = lanes_array(t1);"), "{text}");
         assert!(text.contains("*o = t1[i];"), "{text}");
+    }
+
+    #[test]
+    fn an_invalid_function_is_an_error_of_the_schedule_not_a_panic() {
+        let mut g = Graph::new(RULES);
+        let x = g.input(1, 0);
+        let f = Function {
+            name: "f".into(),
+            doc: "f".into(),
+            args: vec![],
+            return_type: "f64".into(),
+            output: Output::Scalar(x),
+        };
+        assert!(matches!(
+            Schedule::new(&g, &f, Precision::F64),
+            Err(crate::ir::IrError::UnknownArgument { .. })
+        ));
     }
 }

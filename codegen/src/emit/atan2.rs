@@ -1,4 +1,5 @@
-//! The branch-free `atan2` of generated code (docs/model.md section 13).
+//! The branch-free `atan2` of generated code (docs/model.md section 13): the auxiliary that
+//! [`crate::ir::Atan2::BranchFree`] selects, one description spelled by the Rust and C printers.
 //!
 //! The angle entry points call `atan2` nine times (once per joint angle). The platform's
 //! `atan2` takes a different path per argument (glibc 2.36 on x86-64: 57 to 142 instructions
@@ -27,20 +28,9 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::emit::{constant_tokens_in, Precision};
-use super::emit_c::c_constant;
-
-/// Which `atan2` generated code calls.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Atan2 {
-    /// The branch-free polynomial of this module: the same instruction count for every input
-    /// (the default).
-    #[default]
-    BranchFree,
-    /// The math backend's `atan2` (`f64::atan2`, `libm::atan2`, `<math.h>`): correctly
-    /// rounded on glibc, but its cost depends on the argument.
-    Platform,
-}
+use super::c::c_constant;
+use super::rust_constants::constant_tokens;
+use crate::ir::{Precision, Real};
 
 /// `P(s)` of `atan(t) ≈ t + t s P(s)` on `t` in \[0, 1\], `f64`, lowest degree first: the
 /// Remez minimax of the error relative to `atan(t)` (0.13 eps; 0.31 eps after rounding the
@@ -180,6 +170,14 @@ pub fn max_ulp(precision: Precision) -> u64 {
     }
 }
 
+/// `v` rounded once to `precision` (the coefficients and parts of pi are finite in both).
+fn rounded(v: f64, precision: Precision) -> Real {
+    match precision {
+        Precision::F64 => Real::F64(v),
+        Precision::F32 => Real::F32(v as f32),
+    }
+}
+
 fn coefficients(precision: Precision) -> Vec<f64> {
     match precision {
         Precision::F64 => COEFFICIENTS_F64.to_vec(),
@@ -205,7 +203,7 @@ pub fn rust_function(precision: Precision) -> TokenStream {
         bits.rust(bits.infinity, true),
     );
     let top = proc_macro2::Literal::u32_unsuffixed(bits.top);
-    let c = |v: f64| constant_tokens_in(v, precision);
+    let c = |v: f64| constant_tokens(rounded(v, precision));
     let coef = coefficients(precision);
     let highest = c(coef[coef.len() - 1]);
     // `p * s - k` for a negative coefficient: the same IEEE result as `p * s + (-k)`.
@@ -276,7 +274,7 @@ pub fn c_function(precision: Precision, prefix: &str, real: &str) -> String {
         bits.top,
     );
     let k = |v: f64| {
-        let text = c_constant(v, precision);
+        let text = c_constant(rounded(v, precision));
         if text.starts_with('-') {
             format!("({text})")
         } else {
