@@ -12,7 +12,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use agile_wrist::{DynamicModel, RobotParams};
 use agile_wrist_codegen::{
-    ensure_file_contents, entry_points, generate, generate_c, Atan2, COptions, FileError,
+    ensure_file_contents, entry_points, generate, generate_c, Atan2, COptions, CPrefix, FileError,
     FileStatus, MathBackend, OpCounts, Options, Precision, PrefixError, Update,
 };
 use agile_wrist_params::ParamsError;
@@ -637,8 +637,11 @@ fn run_codegen_c(args: &CodegenArgs, stdout: &mut impl io::Write) -> Result<(), 
             "--lang c writes two files (header and source): give a folder with --out DIR".into(),
         ));
     }
-    let prefix = args.prefix.as_deref().unwrap_or(COptions::DEFAULT_PREFIX);
-    let options = COptions::new(args.precision.into(), prefix)?.with_atan2(args.atan2.into());
+    let options = COptions {
+        precision: args.precision.into(),
+        atan2: args.atan2.into(),
+        prefix: CPrefix::new(args.prefix.as_deref().unwrap_or(CPrefix::DEFAULT))?,
+    };
     let (params, _) = load_robot(args.robot.as_deref())?;
     let (header, source) = generate_c(&params, &options);
     std::fs::create_dir_all(&args.out).map_err(|source| CliError::OutDir {

@@ -4,7 +4,7 @@
 use std::fs;
 
 use agile_wrist::RobotParams;
-use agile_wrist_codegen::{generate, generate_c, COptions, Options, Precision};
+use agile_wrist_codegen::{generate, generate_c, COptions, CPrefix, Options, Precision};
 
 mod support;
 
@@ -27,7 +27,11 @@ fn codegen_lang_c_writes_the_header_and_source_of_the_generator() {
         out_text,
     ]);
     assert!(output.status.success(), "{}", text(&output.stderr));
-    let options = COptions::new(Precision::F32, "wr_").expect("valid prefix");
+    let options = COptions {
+        precision: Precision::F32,
+        prefix: CPrefix::new("wr_").expect("valid prefix"),
+        ..COptions::default()
+    };
     let (header, source) = generate_c(&RobotParams::agile_wrist(), &options);
     assert_eq!(
         fs::read_to_string(out.join("wr_model.h")).expect("header"),

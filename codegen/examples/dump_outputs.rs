@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 
 use agile_wrist_codegen::{
-    generate, generate_c, Atan2, COptions, MathBackend, Options, Precision, RobotParams,
+    generate, generate_c, Atan2, COptions, CPrefix, MathBackend, Options, Precision, RobotParams,
 };
 
 fn main() {
@@ -66,19 +66,25 @@ fn main() {
             }
             for atan2 in [Atan2::BranchFree, Atan2::Platform] {
                 for prefix in ["aw_", "rb_"] {
-                    let options = match COptions::new(precision, prefix) {
-                        Ok(options) => options.with_atan2(atan2),
+                    let prefix = match CPrefix::new(prefix) {
+                        Ok(prefix) => prefix,
                         Err(err) => {
                             eprintln!("{err}");
                             std::process::exit(1);
                         }
                     };
-                    let (h, c) = generate_c(params, &options);
                     let stem = format!(
-                        "{robot}.{}.{}.{prefix}",
+                        "{robot}.{}.{}.{}",
                         precision.rust_type(),
-                        atan2_name(atan2)
+                        atan2_name(atan2),
+                        prefix.as_str()
                     );
+                    let options = COptions {
+                        precision,
+                        atan2,
+                        prefix,
+                    };
+                    let (h, c) = generate_c(params, &options);
                     write(format!("{stem}model.h"), &h);
                     write(format!("{stem}model.c"), &c);
                 }

@@ -33,6 +33,6 @@ pub mod outputs;
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
 pub use generate::{entry_points, generate, model_for, EntryPoint, Model, Options};
-pub use generate_c::{generate_c, COptions, PrefixError};
+pub use generate_c::{generate_c, COptions, CPrefix, PrefixError};
 pub use ir::{Atan2, IrError, MathBackend, OpCounts, Precision};
 pub use outputs::OUTPUT_SCHEMA;

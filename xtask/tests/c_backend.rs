@@ -338,9 +338,11 @@ type Atan2Of<T> = fn(T, T) -> T;
 fn check_precision(precision: Precision, atan2: Atan2, random: usize) {
     let Some(cc) = compiler() else { return };
     let params = RobotParams::agile_wrist();
-    let options = COptions::new(precision, "aw_")
-        .expect("valid prefix")
-        .with_atan2(atan2);
+    let options = COptions {
+        precision,
+        atan2,
+        ..COptions::default()
+    };
     // The graph evaluated with the atan2 the C code calls.
     let (atan2_f64, atan2_f32): (Atan2Of<f64>, Atan2Of<f32>) = match atan2 {
         Atan2::BranchFree => (
@@ -503,7 +505,10 @@ fn c_atan2_is_the_rust_atan2_bit_for_bit() {
         let _ = writeln!(input, "{y:?} {x:?}");
     }
     for precision in [Precision::F64, Precision::F32] {
-        let options = COptions::new(precision, "aw_").expect("valid prefix");
+        let options = COptions {
+            precision,
+            ..COptions::default()
+        };
         let (header, source) = generate_c(&RobotParams::agile_wrist(), &options);
         let dir = tempfile::tempdir().expect("temporary folder");
         std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
