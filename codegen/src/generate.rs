@@ -137,11 +137,11 @@ fn arg_guess() -> Arg {
 }
 
 /// The struct `name` of [`OUTPUT_SCHEMA`] with `values` for its fields, in order.
-fn outputs(name: &str, values: Vec<Output>) -> (String, Output) {
+fn result_struct(name: &str, values: Vec<Output>) -> (String, Output) {
     (name.to_owned(), OUTPUT_SCHEMA.value(name, values))
 }
 
-/// An entry point returning the struct of `output` (from [`outputs`]).
+/// An entry point returning the struct of `output` (from [`result_struct`]).
 fn entry_point(name: &str, doc: String, args: Vec<Arg>, output: (String, Output)) -> Function {
     let (return_type, output) = output;
     Function {
@@ -190,7 +190,7 @@ fn build_model(params: &RobotParams) -> Model {
          (-pi, pi], with the reach margins rho^2 - D^2 and rho^2 of every leg."
             .to_owned(),
         vec![arg_r()],
-        outputs(
+        result_struct(
             "InverseKinematics",
             vec![
                 angle(0),
@@ -212,7 +212,7 @@ fn build_model(params: &RobotParams) -> Model {
          joints."
             .to_owned(),
         vec![arg_r(), arg_w(), arg_e()],
-        outputs(
+        result_struct(
             "Kinematics",
             vec![
                 angle(0),
@@ -249,7 +249,7 @@ fn build_model(params: &RobotParams) -> Model {
                  torques \\[N m\\], powers \\[W\\] and rates \\[rad/s\\]."
             ),
             vec![arg_r(), arg_w(), arg_e()],
-            outputs(
+            result_struct(
                 "Dynamics",
                 vec![
                     ids(dynamics.tau),
@@ -271,7 +271,7 @@ fn build_model(params: &RobotParams) -> Model {
          sigma_min / sigma_max, with the validity figures."
             .to_owned(),
         vec![arg_r()],
-        outputs(
+        result_struct(
             "VelocityMap",
             vec![
                 row_major(map.k_matrix),
@@ -304,7 +304,7 @@ fn build_model(params: &RobotParams) -> Model {
                  h \\[N m\\] and K (row-major), with the validity figures."
             ),
             vec![arg_r(), arg_w()],
-            outputs(
+            result_struct(
                 "MassMatrix",
                 vec![
                     Output::Array(mm.m.iter().flatten().map(|x| x.id()).collect()),
@@ -327,7 +327,7 @@ fn build_model(params: &RobotParams) -> Model {
              det J = -det K det Z_A det Z_B det Z_C."
         ),
         vec![arg_phi10(), arg_guess()],
-        outputs(
+        result_struct(
             "Tracking",
             vec![
                 row_major(track.r),
