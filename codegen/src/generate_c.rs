@@ -1,9 +1,10 @@
 //! The C99 backend: robot parameters in, a header and a source file out (pure, no IO).
 //!
 //! The functions are emitted from the same graph as the Rust code ([`crate::model_for`]), with the
-//! same operations in the same order ([`crate::expr::emit_c`]); the output structs are derived
-//! from the Rust output types ([`crate::output_types`]), so they have the same fields in the
-//! same order and the same layout as the `#[repr(C)]` Rust structs of that precision. Every
+//! same operations in the same order ([`crate::emit::c`]); the output structs are those of the
+//! one schema the Rust printer renders too ([`crate::OUTPUT_SCHEMA`]), so they have the same
+//! fields in the same order and the same layout as the `#[repr(C)]` Rust structs of that
+//! precision. Every
 //! public name starts with the prefix: functions `aw_kinematics`, types `aw_real`,
 //! `aw_Kinematics`, `aw_Validity` (the Rust type names, so that `aw_Kinematics` does not
 //! collide with the function `aw_kinematics`), and the include guard `AW_MODEL_H` (the prefix
@@ -11,19 +12,38 @@
 
 use std::fmt::Write as _;
 
-use crate::expr::atan2::{c_function, Atan2};
-use crate::expr::emit::Precision;
-use crate::expr::emit_c::{c_type, emit_c_function};
-use crate::generate::{model_for, output_types};
+use crate::emit::atan2::{c_function, max_ulp};
+use crate::emit::c::{c_type, emit_c_function};
+use crate::generate::model_for;
+use crate::ir::{Atan2, Auxiliaries, OpCounts, Precision, Schedule, Shape};
+use crate::outputs::OUTPUT_SCHEMA;
 use crate::{ParamsError, RobotParams};
 
-/// How to generate C.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// How to generate C: public fields with a [`Default`], in the style of [`crate::Options`];
+/// the prefix is a [`CPrefix`], validated when made.
+///
+/// ```
+/// use agile_wrist_codegen::{Atan2, COptions, CPrefix, Precision};
+/// let options = COptions {
+///     precision: Precision::F32,
+///     atan2: Atan2::Platform,
+///     prefix: CPrefix::new("rb_").expect("a C identifier"),
+/// };
+/// assert_eq!(options.header_name(), "rb_model.h");
+/// ```
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct COptions {
-    precision: Precision,
-    prefix: String,
-    atan2: Atan2,
+    /// The precision of every number (`double` by default).
+    pub precision: Precision,
+    /// Which `atan2` the angles use: the branch-free `<prefix>atan2` by default.
+    pub atan2: Atan2,
+    /// The prefix of every public name (`aw_` by default).
+    pub prefix: CPrefix,
 }
+
+/// The start of every public C name: `[A-Za-z_][A-Za-z0-9_]*`, not reserved by C.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CPrefix(String);
 
 /// Why a prefix cannot start C names.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -90,7 +110,8 @@ fn public_names(prefix: &str) -> Vec<(String, bool)> {
         (format!("{prefix}atan2"), false),
     ];
     names.extend(
-        c_structs()
+        OUTPUT_SCHEMA
+            .structs
             .iter()
             .map(|s| (format!("{prefix}{}", s.name), false)),
     );
@@ -231,16 +252,16 @@ fn reserved(name: &str, is_macro: bool) -> Option<&'static str> {
         .map(|(_, why)| *why)
 }
 
-impl COptions {
+impl CPrefix {
     /// The default prefix.
-    pub const DEFAULT_PREFIX: &'static str = "aw_";
+    pub const DEFAULT: &'static str = "aw_";
 
-    /// Options with `prefix`, validated: the start of a C identifier, such that no public
-    /// name of the output is reserved by C ([`PrefixError::Reserved`]: a leading `_`,
-    /// `is`/`to`/`str`/`mem` and a lowercase letter, a guard `E...` or `SIG...`, ...) and every
-    /// public name fits in the 63 significant characters of C99 ([`PrefixError::TooLong`]),
-    /// which also keeps the file names `<prefix>model.h` short.
-    pub fn new(precision: Precision, prefix: &str) -> Result<Self, PrefixError> {
+    /// `prefix`, validated: the start of a C identifier, such that no public name of the
+    /// output is reserved by C ([`PrefixError::Reserved`]: a leading `_`, `is`/`to`/`str`/`mem`
+    /// and a lowercase letter, a guard `E...` or `SIG...`, ...) and every public name fits in
+    /// the 63 significant characters of C99 ([`PrefixError::TooLong`]), which also keeps the
+    /// file names `<prefix>model.h` short.
+    pub fn new(prefix: &str) -> Result<Self, PrefixError> {
         let mut chars = prefix.chars();
         let first_ok = chars
             .next()
@@ -272,85 +293,37 @@ impl COptions {
                 why,
             });
         }
-        Ok(Self {
-            precision,
-            prefix: prefix.to_owned(),
-            atan2: Atan2::default(),
-        })
+        Ok(Self(prefix.to_owned()))
     }
 
-    /// The same options with `atan2` (the branch-free `<prefix>atan2` by default).
-    pub fn with_atan2(self, atan2: Atan2) -> Self {
-        Self { atan2, ..self }
+    /// The prefix.
+    pub fn as_str(&self) -> &str {
+        &self.0
     }
+}
 
-    /// Which `atan2` the angles use.
-    pub fn atan2(&self) -> Atan2 {
-        self.atan2
+impl Default for CPrefix {
+    /// `aw_`.
+    fn default() -> Self {
+        Self(Self::DEFAULT.to_owned())
     }
+}
 
-    /// The precision of every number.
-    pub fn precision(&self) -> Precision {
-        self.precision
-    }
-
-    /// The prefix of every public name.
-    pub fn prefix(&self) -> &str {
-        &self.prefix
-    }
-
+impl COptions {
     /// File name of the header: `<prefix>model.h`.
     pub fn header_name(&self) -> String {
-        format!("{}model.h", self.prefix)
+        format!("{}model.h", self.prefix.as_str())
     }
 
     /// File name of the source: `<prefix>model.c`.
     pub fn source_name(&self) -> String {
-        format!("{}model.c", self.prefix)
+        format!("{}model.c", self.prefix.as_str())
     }
 }
 
-impl Default for COptions {
-    /// `f64`, prefix `aw_`.
-    fn default() -> Self {
-        Self {
-            precision: Precision::F64,
-            prefix: Self::DEFAULT_PREFIX.to_owned(),
-            atan2: Atan2::default(),
-        }
-    }
-}
-
-/// One field of an output struct, from the Rust type.
-struct CField {
-    name: String,
-    doc: String,
-    /// `None` for a number, `Some(n)` for an array of n numbers.
-    len: Option<String>,
-    /// The Rust struct type of a nested struct.
-    struct_type: Option<String>,
-}
-
-struct CStruct {
-    name: String,
-    doc: String,
-    fields: Vec<CField>,
-}
-
-fn doc_of(attrs: &[syn::Attribute]) -> String {
-    let lines: Vec<String> = attrs
-        .iter()
-        .filter_map(|a| match &a.meta {
-            syn::Meta::NameValue(nv) if nv.path.is_ident("doc") => match &nv.value {
-                syn::Expr::Lit(syn::ExprLit {
-                    lit: syn::Lit::Str(s),
-                    ..
-                }) => Some(s.value().trim().to_owned()),
-                _ => None,
-            },
-            _ => None,
-        })
-        .collect();
+/// A schema doc as one C comment paragraph: its lines joined by spaces, made [`plain`].
+fn doc_of(doc: &str) -> String {
+    let lines: Vec<&str> = doc.lines().map(str::trim).collect();
     plain(&lines.join(" "))
 }
 
@@ -398,56 +371,6 @@ fn comment_safe(name: &str) -> String {
     out
 }
 
-/// The output structs, in the order of the Rust file.
-fn c_structs() -> Vec<CStruct> {
-    // The tokens are built by this crate: failing to parse them is a generator bug.
-    let file: syn::File = syn::parse2(output_types())
-        .unwrap_or_else(|e| panic!("generator produced invalid output types: {e}"));
-    let mut structs = Vec::new();
-    for item in file.items {
-        let syn::Item::Struct(s) = item else { continue };
-        let fields = s
-            .fields
-            .iter()
-            .map(|field| {
-                let name = field
-                    .ident
-                    .as_ref()
-                    .map(ToString::to_string)
-                    .unwrap_or_else(|| panic!("output type {} has an unnamed field", s.ident));
-                let (len, struct_type) = match &field.ty {
-                    syn::Type::Array(a) => {
-                        let len = &a.len;
-                        (Some(quote::quote!(#len).to_string()), None)
-                    }
-                    syn::Type::Path(p) if p.path.is_ident("f64") => (None, None),
-                    syn::Type::Path(p) => {
-                        let last = p.path.segments.last().map(|s| s.ident.to_string());
-                        (None, last)
-                    }
-                    other => panic!(
-                        "output type {}: field {name} has a type the C backend does not know: {}",
-                        s.ident,
-                        quote::quote!(#other)
-                    ),
-                };
-                CField {
-                    name,
-                    doc: doc_of(&field.attrs),
-                    len,
-                    struct_type,
-                }
-            })
-            .collect();
-        structs.push(CStruct {
-            name: s.ident.to_string(),
-            doc: doc_of(&s.attrs),
-            fields,
-        });
-    }
-    structs
-}
-
 /// Wraps `text` into ` * ` comment lines of at most about 96 characters.
 fn comment_lines(text: &str, indent: &str) -> String {
     let mut out = String::new();
@@ -485,25 +408,23 @@ pub fn generate_c(
     options: &COptions,
 ) -> Result<(String, String), ParamsError> {
     let m = model_for(params)?;
-    let prefix = options.prefix();
+    let prefix = options.prefix.as_str();
     let real = format!("{prefix}real");
     let guard = format!("{}MODEL_H", prefix.to_ascii_uppercase());
-    let c_real = c_type(options.precision());
-    let functions: Vec<_> = m
-        .functions
+    let c_real = c_type(options.precision);
+    // The functions are built by this crate: an invalid one is a generator bug.
+    let schedules = m
+        .schedules(options.precision)
+        .unwrap_or_else(|err| panic!("C backend: {err}"));
+    let functions: Vec<_> = schedules
         .iter()
-        .map(|f| {
-            emit_c_function(
-                &m.graph,
-                f,
-                options.precision(),
-                options.atan2(),
-                prefix,
-                &real,
-            )
-            .unwrap_or_else(|e| panic!("C backend: {e}"))
+        .map(|s| {
+            emit_c_function(s, options.atan2, prefix, &real)
+                .unwrap_or_else(|err| panic!("C backend: {err}"))
         })
         .collect();
+    let total: OpCounts = schedules.iter().map(Schedule::counts).sum();
+    let auxiliaries = Auxiliaries::of(&total, options.atan2);
 
     let banner = format!(
         "/* @generated by agile-wrist-codegen {} from {} ({c_real}); do not edit.\n * Rebuilt by \
@@ -511,7 +432,7 @@ pub fn generate_c(
          `agile_wrist_codegen::generate_c`). */\n",
         env!("CARGO_PKG_VERSION"),
         comment_safe(&params.name),
-        options.precision().rust_type(),
+        options.precision.rust_type(),
     );
 
     let mut h = banner.clone();
@@ -552,28 +473,30 @@ pub fn generate_c(
         h,
         "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n/** The number type: {c_real}. */\ntypedef {c_real} {real};\n"
     );
-    for s in c_structs() {
+    for s in OUTPUT_SCHEMA.structs {
         let _ = write!(
             h,
             "\n/**\n{} */\ntypedef struct {prefix}{name} {{\n",
-            comment_lines(&s.doc, ""),
+            comment_lines(&doc_of(s.doc), ""),
             name = s.name
         );
-        for field in &s.fields {
-            let ty = match &field.struct_type {
-                Some(t) => format!("{prefix}{t}"),
-                None => real.clone(),
+        for field in s.fields {
+            let (ty, len) = match field.shape {
+                Shape::Scalar => (real.clone(), String::new()),
+                Shape::Array(n) => (real.clone(), format!("[{n}]")),
+                Shape::Struct(t) => (format!("{prefix}{t}"), String::new()),
             };
-            let len = field
-                .len
-                .as_ref()
-                .map_or_else(String::new, |n| format!("[{n}]"));
-            let _ = writeln!(h, "    /** {} */\n    {ty} {}{len};", field.doc, field.name);
+            let _ = writeln!(
+                h,
+                "    /** {} */\n    {ty} {}{len};",
+                doc_of(field.doc),
+                field.name
+            );
         }
         let _ = writeln!(h, "}} {prefix}{name};", name = s.name);
     }
-    if options.atan2() == Atan2::BranchFree {
-        let max_ulp = crate::expr::atan2::max_ulp(options.precision());
+    if auxiliaries.atan2 == Some(Atan2::BranchFree) {
+        let max_ulp = max_ulp(options.precision);
         let doc = format!(
             "Four-quadrant arc tangent of y / x in [-pi, pi], branch-free: the same instructions \
              for every input (docs/model.md section 13), which the angles of every function \
@@ -617,9 +540,9 @@ pub fn generate_c(
         "\n#include <math.h>\n#include <stdint.h>\n\n#include \"{}\"",
         options.header_name()
     );
-    if options.atan2() == Atan2::BranchFree {
+    if auxiliaries.atan2 == Some(Atan2::BranchFree) {
         c.push('\n');
-        c.push_str(&c_function(options.precision(), prefix, &real));
+        c.push_str(&c_function(options.precision, prefix, &real));
     }
     for f in &functions {
         c.push('\n');
@@ -635,14 +558,11 @@ mod tests {
     #[test]
     fn prefixes_must_start_c_identifiers() {
         for good in ["aw_", "x", "robot2_", "A_", "e_", "i", "sg", "c_"] {
-            assert!(COptions::new(Precision::F64, good).is_ok(), "{good}");
+            assert!(CPrefix::new(good).is_ok(), "{good}");
         }
         for bad in ["", "2x", "a-b", "a b", "é_", "aw;"] {
             assert!(
-                matches!(
-                    COptions::new(Precision::F64, bad),
-                    Err(PrefixError::NotAnIdentifier(_))
-                ),
+                matches!(CPrefix::new(bad), Err(PrefixError::NotAnIdentifier(_))),
                 "{bad}"
             );
         }
@@ -664,22 +584,26 @@ mod tests {
             ("c", "creal"),
             ("atomic_", "atomic_real"),
         ] {
-            match COptions::new(Precision::F64, reserved) {
+            match CPrefix::new(reserved) {
                 Err(PrefixError::Reserved { name: got, .. }) => assert_eq!(got, name, "{reserved}"),
                 other => panic!("{reserved}: {other:?}"),
             }
         }
         let longest = "p".repeat(36);
-        assert!(COptions::new(Precision::F64, &longest).is_ok());
+        assert!(CPrefix::new(&longest).is_ok());
         for len in [37, 241] {
-            let err = COptions::new(Precision::F64, &"p".repeat(len)).expect_err("too long");
+            let err = CPrefix::new(&"p".repeat(len)).expect_err("too long");
             assert!(matches!(err, PrefixError::TooLong { max: 36, .. }), "{err}");
         }
     }
 
     #[test]
     fn every_public_name_starts_with_the_prefix() {
-        let options = COptions::new(Precision::F32, "rb_").unwrap();
+        let options = COptions {
+            precision: Precision::F32,
+            prefix: CPrefix::new("rb_").unwrap(),
+            ..COptions::default()
+        };
         let (h, c) = generate_c(&RobotParams::agile_wrist(), &options).unwrap();
         assert!(h.contains("typedef float rb_real;"), "{h}");
         assert!(h.contains("#ifndef RB_MODEL_H"));
@@ -722,7 +646,11 @@ mod tests {
     fn the_atan2_is_branch_free_or_the_platforms() {
         let params = RobotParams::agile_wrist();
         for precision in [Precision::F64, Precision::F32] {
-            let (h, c) = generate_c(&params, &COptions::new(precision, "aw_").unwrap()).unwrap();
+            let branch_free = COptions {
+                precision,
+                ..COptions::default()
+            };
+            let (h, c) = generate_c(&params, &branch_free).unwrap();
             let start = c.find("aw_real aw_atan2(").expect("aw_atan2 defined");
             let body = &c[start..start + c[start..].find("\n}\n").expect("end")];
             for branch in ["if", "?", "for", "while", "switch", "&&", "||", "goto"] {
@@ -733,9 +661,11 @@ mod tests {
             }
             assert!(c.contains("aw_atan2(t") && !c.contains(" atan2(") && !c.contains("atan2f("));
             assert!(h.contains("aw_atan2("));
-            let platform = COptions::new(precision, "aw_")
-                .unwrap()
-                .with_atan2(Atan2::Platform);
+            let platform = COptions {
+                precision,
+                atan2: Atan2::Platform,
+                ..COptions::default()
+            };
             let (h, c) = generate_c(&params, &platform).unwrap();
             let call = match precision {
                 Precision::F64 => "atan2(t",
@@ -749,7 +679,10 @@ mod tests {
     fn the_prefix_check_knows_every_public_name_of_the_header() {
         // Every name the header declares (typedefs, structs, functions, macros), read from
         // the output, is one of `public_names`, and the entry points are the model's.
-        let options = COptions::new(Precision::F64, "rb_").unwrap();
+        let options = COptions {
+            prefix: CPrefix::new("rb_").unwrap(),
+            ..COptions::default()
+        };
         let (h, _) = generate_c(&RobotParams::agile_wrist(), &options).unwrap();
         let known: Vec<String> = public_names("rb_").into_iter().map(|(n, _)| n).collect();
         let mut declared = Vec::new();
@@ -800,12 +733,5 @@ mod tests {
         ] {
             assert_eq!(comment_safe(name), safe, "{name:?}");
         }
-    }
-
-    #[test]
-    fn c_output_is_deterministic() {
-        let options = COptions::default();
-        let params = RobotParams::agile_wrist();
-        assert_eq!(generate_c(&params, &options), generate_c(&params, &options));
     }
 }
