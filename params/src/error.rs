@@ -103,6 +103,17 @@ pub enum ParamsError {
         /// The allowed range with its unit, e.g. `"[0.001, pi - 0.001] rad"`.
         allowed: &'static str,
     },
+    /// The geometry is degenerate: every pose would be a parallel singularity (see
+    /// [`limits::DEGENERATE_ANGLE_MARGIN`](crate::limits::DEGENERATE_ANGLE_MARGIN)).
+    #[error("{field} = {value} makes every pose singular: {reason}")]
+    Degenerate {
+        /// The offending parameter, `"theta_p"` or `"leg_azimuths[j]"`.
+        field: String,
+        /// Its value \[rad\].
+        value: f64,
+        /// What coincides, and the allowed range.
+        reason: &'static str,
+    },
     /// A working mode is neither +1 nor -1.
     #[error("modes[{}] (leg {leg}) must be 1 or -1, got {value}", leg.index())]
     InvalidMode {

@@ -32,6 +32,18 @@ pub mod limits {
     /// the exact trigonometry recognises multiples of pi/12.
     pub const MAX_ANGLE: f64 = 2.0 * super::PI + 1e-9;
 
+    /// Smallest distance \[rad\] of theta_p from 0 and from pi (modulo 2 pi), and of two leg
+    /// azimuths from each other (modulo 2 pi): about 0.06 degrees, as
+    /// [`LINK_ANGLE_MARGIN`].
+    ///
+    /// At theta_p = 0 or pi the three platform joint axes coincide with the platform axis, so
+    /// the platform turns freely about it with the motors locked; with two equal azimuths two
+    /// legs share their actuator axis and their platform joint axis (the same leg twice), and
+    /// at equal actuated angles they close on the same condition. Either way every pose is a
+    /// parallel singularity (the direct kinematics is a continuum) and the model has nothing
+    /// to compute; near them the velocity map is as ill-conditioned as `1 / 0.001`.
+    pub const DEGENERATE_ANGLE_MARGIN: f64 = 1e-3;
+
     /// Largest link radius r and largest |component| of a centre of mass \[m\].
     pub const MAX_LENGTH: f64 = 1e3;
 
@@ -47,7 +59,10 @@ pub mod limits {
     pub const MAX_GRAVITY: f64 = 1e3;
 }
 
-use limits::{LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH, MAX_MASS};
+use limits::{
+    DEGENERATE_ANGLE_MARGIN, LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH,
+    MAX_MASS,
+};
 
 /// The ranges as they appear in error messages.
 const LINK_ANGLE_RANGE: &str = "[0.001, pi - 0.001] rad (at least 0.001 rad from 0 and pi)";
@@ -89,7 +104,8 @@ impl RobotParams {
     ///
     /// In this order: every number finite (zero gravity is allowed); `0 < r <= 1000 m`;
     /// beta and gamma in `[0.001, pi - 0.001]`; `leg_azimuths`, `theta_b`, `theta_p`,
-    /// `delta_p` in `[-2 pi, 2 pi]`; every gravity component within 1000 m/s^2; every mode +1
+    /// `delta_p` in `[-2 pi, 2 pi]`; theta_p at least 0.001 rad from 0 and pi and the
+    /// azimuths at least 0.001 rad apart (modulo 2 pi), else every pose is singular; every gravity component within 1000 m/s^2; every mode +1
     /// or -1; for the proximal link, the distal link and the platform: `0 < mass <= 1e6 kg`,
     /// centre of mass components within 1000 m, inertia entries within 1e13 kg m^2, inertia
     /// tensor symmetric (within 1e-12 of its largest entry), positive definite (Sylvester's
@@ -130,6 +146,7 @@ impl RobotParams {
         ] {
             check_range(field, value, -MAX_ANGLE, MAX_ANGLE, ANGLE_RANGE)?;
         }
+        self.check_not_degenerate()?;
         for (index, &value) in self.gravity.iter().enumerate() {
             let field = format!("gravity[{index}]");
             check_range(field, value, -MAX_GRAVITY, MAX_GRAVITY, GRAVITY_RANGE)?;
@@ -142,6 +159,41 @@ impl RobotParams {
         }
         for (name, body) in self.bodies() {
             validate_body(name, body)?;
+        }
+        Ok(())
+    }
+
+    /// `Err(Degenerate)` for a geometry in which every pose is singular
+    /// ([`limits::DEGENERATE_ANGLE_MARGIN`]): theta_p within the margin of 0 or pi, or two
+    /// leg azimuths within it of each other (modulo 2 pi; the later leg is named).
+    fn check_not_degenerate(&self) -> Result<(), ParamsError> {
+        // Distance of an angle from the nearest multiple of `period`.
+        let off = |x: f64, period: f64| (x - period * (x / period).round()).abs();
+        if off(self.theta_p, PI) < DEGENERATE_ANGLE_MARGIN {
+            return Err(ParamsError::Degenerate {
+                field: "theta_p".to_owned(),
+                value: self.theta_p,
+                reason: "the three platform joint axes coincide with the platform axis \
+                         (theta_p must be at least 0.001 rad from 0 and pi)",
+            });
+        }
+        for j in 1..3 {
+            for i in 0..j {
+                let gap = off(self.leg_azimuths[j] - self.leg_azimuths[i], 2.0 * PI);
+                if gap < DEGENERATE_ANGLE_MARGIN {
+                    return Err(ParamsError::Degenerate {
+                        field: format!("leg_azimuths[{j}]"),
+                        value: self.leg_azimuths[j],
+                        reason: if i == 0 {
+                            "it equals leg_azimuths[0]: two legs share their actuator axis and \
+                             platform joint axis (azimuths must differ by at least 0.001 rad)"
+                        } else {
+                            "it equals leg_azimuths[1]: two legs share their actuator axis and \
+                             platform joint axis (azimuths must differ by at least 0.001 rad)"
+                        },
+                    });
+                }
+            }
         }
         Ok(())
     }

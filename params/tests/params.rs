@@ -494,11 +494,17 @@ fn angles_beyond_two_pi_are_rejected_as_probable_degrees() {
             edit(&mut params, value);
             assert_out_of_range(&params, field, "[-2 pi, 2 pi] rad (angles are in radians");
         }
-        // 2 pi itself, and 2 pi written with 11 digits (rounded up), pass.
+        // 2 pi itself, and 2 pi written with 11 digits (rounded up), pass the range check
+        // (theta_p = 2 pi and an azimuth of 2 pi, equal to leg A's, are then degenerate).
         for value in [two_pi, -two_pi, 6.2831853072, -6.2831853072] {
             let mut params = RobotParams::agile_wrist();
             edit(&mut params, value);
-            assert_eq!(params.validate(), Ok(()), "{field} = {value}");
+            match params.validate() {
+                Ok(()) => {}
+                Err(ParamsError::Degenerate { field: f, .. })
+                    if f == field && matches!(field, "theta_p" | "leg_azimuths[2]") => {}
+                other => panic!("{field} = {value}: {other:?}"),
+            }
         }
     }
 }
@@ -1197,4 +1203,78 @@ fn inertia_verdict_is_independent_of_scale_seeded() {
         assert_eq!(at_one.is_ok(), valid, "case {case}: {j:?}: {at_one:?}");
         assert_eq!(verdict(scale), at_one, "case {case}: scale 1e{k}: {j:?}");
     }
+}
+
+/// theta_p at 0 or pi (modulo 2 pi), or two equal azimuths (modulo 2 pi): every pose is a
+/// parallel singularity (the platform turns about its axis with the motors locked, or two
+/// legs are one). The loader refuses them, naming the field; 0.001 rad away they pass.
+#[test]
+fn degenerate_geometries_are_refused_naming_the_field() {
+    let pi = std::f64::consts::PI;
+    type Edit = fn(&mut RobotParams, f64);
+    let cases: [(&str, Edit, &[f64], &[f64]); 3] = [
+        (
+            "theta_p",
+            |p, x| p.theta_p = x,
+            &[0.0, -0.0, 1e-4, -9e-4, pi, -pi, pi - 5e-4, 2.0 * pi],
+            &[1.001e-3, -1.001e-3, pi - 1.001e-3, pi + 1.001e-3],
+        ),
+        (
+            "leg_azimuths[1]",
+            |p, x| p.leg_azimuths[1] = x,
+            &[0.0, 5e-4, 2.0 * pi, -2.0 * pi + 1e-4],
+            &[1.001e-3, 2.0 * pi - 1.001e-3],
+        ),
+        (
+            "leg_azimuths[2]",
+            |p, x| p.leg_azimuths[2] = x,
+            &[2.0 * pi / 3.0, 2.0 * pi / 3.0 + 9e-4, -4.0 * pi / 3.0],
+            &[2.0 * pi / 3.0 + 1.001e-3],
+        ),
+    ];
+    for (field, edit, refused, accepted) in cases {
+        for robot in [
+            RobotParams::agile_wrist(),
+            RobotParams::non_orthogonal_wrist(),
+        ] {
+            for &value in refused {
+                let mut params = robot.clone();
+                edit(&mut params, value);
+                match rejection(&params) {
+                    ParamsError::Degenerate {
+                        field: f, value: v, ..
+                    } => {
+                        assert_eq!(f, field, "{field} = {value}");
+                        assert_eq!(v.to_bits(), value.to_bits());
+                    }
+                    other => panic!("{field} = {value}: {other:?}"),
+                }
+                let message = rejection(&params).to_string();
+                assert!(
+                    message.starts_with(field) && message.contains("every pose singular"),
+                    "{message}"
+                );
+            }
+            for &value in accepted {
+                let mut params = robot.clone();
+                edit(&mut params, value);
+                assert_eq!(params.validate(), Ok(()), "{field} = {value}");
+            }
+        }
+    }
+    // All three azimuths equal: the second leg is named first.
+    let mut params = RobotParams::agile_wrist();
+    params.leg_azimuths = [0.3; 3];
+    assert!(matches!(
+        rejection(&params),
+        ParamsError::Degenerate { field, .. } if field == "leg_azimuths[1]"
+    ));
+    // From a file too.
+    let text = RobotParams::agile_wrist()
+        .to_toml_string()
+        .replace("theta_p = 0.9553166181245092", "theta_p = 0.0");
+    assert!(matches!(
+        toml_rejection(&text),
+        ParamsError::Degenerate { field, .. } if field == "theta_p"
+    ));
 }
