@@ -6,6 +6,13 @@
 //! the sense of the `torques` motion file (platform to T0 components, R = a_P0 = rot(q)^T),
 //! with `qw >= 0`, and the closure residual `max_i |z2_i . z3_i - cos(gamma)|`. The lines
 //! are sorted by the rotation angle to `--near`, or to the home pose R = I without it.
+//! Attitudes closer than `DUPLICATE_ANGLE` (1e-5 rad, the scatter of a multiple root) are one
+//! line; there are never more than 8.
+//!
+//! A continuum of assemblies (a self-motion, or actuated angles within about 1e-8 rad of one)
+//! prints nothing on stdout: it is an error (exit code 1) whose message gives one member
+//! `q = (qw, qx, qy, qz)` with its residual and the axis (T0 components) the platform turns
+//! about along the continuum.
 
 use nalgebra::UnitQuaternion;
 
@@ -17,7 +24,8 @@ use crate::args::format_number;
 /// Why `fk` gave no assembly.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum FkError {
-    /// The direct kinematics failed (self-motion, root finding).
+    /// The direct kinematics failed: a continuum of assemblies (self-motion, with a member and
+    /// its axis in the message), or the root finding.
     #[error("direct kinematics for phi10 = {}: {source}", list(phi10))]
     Direct {
         /// The actuated angles \[rad\].

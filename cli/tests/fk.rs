@@ -172,3 +172,55 @@ fn a_missing_robot_file_is_named() {
     let stderr = fk_fails(&["--phi10", "0,0,0", "--robot", "no/such/robot.toml"], 1);
     assert!(stderr.contains("no/such/robot.toml"), "{stderr}");
 }
+
+/// A self-motion of the Agile Wrist (3,000 Newton starts found 1,804 distinct solutions; the
+/// command said "no assembly mode"): exit code 1, nothing on stdout, and the message names
+/// the continuum with a member that closes the legs and the axis of the motion; the same
+/// 1e-9 rad away.
+#[test]
+fn a_self_motion_is_reported_as_a_continuum_with_a_member() {
+    let params = RobotParams::agile_wrist();
+    for phi10 in [
+        [-2.356194490192345, 2.356194490192345, 0.2617993877991496],
+        [
+            -2.356194490192345 + 1e-9,
+            2.356194490192345,
+            0.2617993877991496 - 1e-9,
+        ],
+    ] {
+        let arg = format!("--phi10={}", list(&phi10));
+        let stderr = fk_fails(&[&arg], 1);
+        assert!(
+            stderr.contains("continuum") && stderr.contains("self-motion"),
+            "{stderr}"
+        );
+        let q: Vec<f64> = stderr
+            .split("q = (")
+            .nth(1)
+            .and_then(|rest| rest.split(')').next())
+            .expect("a member in the message")
+            .split(", ")
+            .map(|x| x.parse().expect("a number"))
+            .collect();
+        let q = UnitQuaternion::new_normalize(Quaternion::new(q[0], q[1], q[2], q[3]));
+        let r = q.to_rotation_matrix().matrix().transpose();
+        let residual = agile_wrist::reference::closure_residuals(&params, phi10, &r).amax();
+        // Printed to 12 digits: the member closes the legs to that precision.
+        assert!(residual < 1e-10, "member residual {residual:e}: {stderr}");
+        assert!(stderr.contains("axis ("), "{stderr}");
+    }
+}
+
+/// Four attitudes, each a multiple root whose polished copies scatter by up to 5.7e-7 rad,
+/// were printed as 11 lines.
+#[test]
+fn a_multiple_root_is_printed_once() {
+    let lines = fk(&["--phi10=-2.3649211364523164,2.3649211364523164,0"]);
+    assert_eq!(lines.len(), 4, "{lines:?}");
+    for (i, a) in lines.iter().enumerate() {
+        for b in &lines[..i] {
+            let angle = quaternion(a).angle_to(&quaternion(b));
+            assert!(angle > 1e-2, "{lines:?}");
+        }
+    }
+}

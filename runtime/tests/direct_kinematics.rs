@@ -17,6 +17,7 @@
 mod common;
 
 use agile_wrist::platform::ry;
+use agile_wrist::reference::direct::{SelfMotion, SELF_MOTION_RESIDUAL};
 use agile_wrist::reference::{direct_kinematics, inverse_kinematics, Assembly, DirectError};
 use agile_wrist::RobotParams;
 use common::{a_10, a_3p, leg_chain, max_abs_diff, robots, wrap, Rng, Worst};
@@ -386,4 +387,228 @@ fn non_finite_inputs_are_reported_by_name() {
         direct_kinematics(&params, [0.0; 3], Some(&bad)),
         Err(DirectError::NonFinite { input: "near" })
     );
+}
+
+/// The distinct solutions of the closure equations found by Levenberg-Marquardt from `starts`
+/// random orientations, clustered: a solution within `GRID_CLUSTER` rad of an earlier one is
+/// the same. More than 8 means a continuum (isolated assemblies are at most 8, the degree of
+/// the elimination polynomial; a continuum gives a different point from almost every start).
+fn multistart_clusters(
+    params: &RobotParams,
+    phi10: [f64; 3],
+    seed: u64,
+    starts: usize,
+) -> Vec<Matrix3<f64>> {
+    let closure = Closure::new(params, phi10);
+    let mut rng = Rng::new(seed);
+    let mut found: Vec<Matrix3<f64>> = Vec::new();
+    for _ in 0..starts {
+        if let Some(r) = closure.solve_from(rng.rotation()) {
+            if found.iter().all(|s| angle_between(s, &r) > GRID_CLUSTER) {
+                found.push(r);
+            }
+        }
+    }
+    found
+}
+
+/// Clustering radius of [`multistart_clusters`] \[rad\]: the solver's copies of a double
+/// root scatter by about sqrt(1e-13) = 3e-7 rad, of a triple root by about 5e-5 rad.
+const GRID_CLUSTER: f64 = 1e-4;
+
+/// Checks the direct kinematics at `phi10` against the multi-start count; returns whether it
+/// is a continuum. Every listed assembly is one of the clusters and every cluster is within
+/// `GRID_CLUSTER` of a listed assembly; a continuum (more than 8 clusters) must be reported
+/// as one, with a member that closes the legs and an axis along which J vanishes.
+fn check_against_multistart(
+    params: &RobotParams,
+    phi10: [f64; 3],
+    seed: u64,
+    starts: usize,
+) -> bool {
+    let clusters = multistart_clusters(params, phi10, seed, starts);
+    let got = direct_kinematics(params, phi10, None);
+    let state = format!("phi10 = {phi10:?} ({} clusters)", clusters.len());
+    if clusters.len() > 8 {
+        match got {
+            Err(DirectError::Continuum {
+                self_motion: Some(m),
+            }) => check_self_motion(params, phi10, &m, &state),
+            other => panic!("continuum expected at {state}, got {other:?}"),
+        }
+        return true;
+    }
+    let list = got.unwrap_or_else(|e| panic!("isolated assemblies expected at {state}: {e}"));
+    assert!(list.len() <= 8, "{} assemblies at {state}", list.len());
+    // An assembly with a small basin (a double root at a parallel singularity, where
+    // Levenberg-Marquardt stalls from 1e-4 rad away) may be missed by the random starts: it
+    // counts when the solver, started 1e-2 to 1e-6 rad from it, converges to it.
+    let closure_eq = Closure::new(params, phi10);
+    let mut rng = Rng::new(seed ^ 0xba51);
+    let mut clusters = clusters;
+    for a in &list {
+        if clusters
+            .iter()
+            .all(|c| angle_between(&a.r, c) >= GRID_CLUSTER)
+        {
+            let confirmed = (0..50).find_map(|k| {
+                let axis = nalgebra::Unit::new_normalize(rng.direction());
+                let angle = 10f64.powi(-2 - (k % 5));
+                let start = a.r * Rotation3::from_axis_angle(&axis, angle).matrix();
+                closure_eq
+                    .solve_from(start)
+                    .filter(|r| angle_between(r, &a.r) < GRID_CLUSTER)
+            });
+            if let Some(r) = confirmed {
+                println!("small basin at {state}: {:?}", a.attitude);
+                clusters.push(r);
+            }
+        }
+    }
+    for c in &clusters {
+        let nearest = list
+            .iter()
+            .map(|a| angle_between(&a.r, c))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < GRID_CLUSTER,
+            "multi-start solution {c:?} missing at {state} (nearest {nearest:.2e})"
+        );
+    }
+    for a in &list {
+        let nearest = clusters
+            .iter()
+            .map(|c| angle_between(&a.r, c))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < GRID_CLUSTER,
+            "assembly {:?} not found by the multi-start solver at {state} ({nearest:.2e})",
+            a.attitude
+        );
+    }
+    assert_eq!(list.len(), clusters.len(), "count differs at {state}");
+    false
+}
+
+/// A reported self-motion: its member closes the legs (to the self-motion residual), its axis
+/// is a unit null vector of the closure Jacobian there (rows z2_i x z3_i, built here), and
+/// turning the member about the axis by 1e-3 rad stays within 1e-7 of closing.
+fn check_self_motion(params: &RobotParams, phi10: [f64; 3], m: &SelfMotion, state: &str) {
+    let r = m.member.to_rotation_matrix().matrix().transpose();
+    let f = closure(params, phi10, &r).amax();
+    assert!(
+        f <= SELF_MOTION_RESIDUAL,
+        "member residual {f:.2e} at {state}"
+    );
+    assert!(
+        (m.residual - f).abs() < 1e-15,
+        "reported residual {:.2e}, recomputed {f:.2e} at {state}",
+        m.residual
+    );
+    assert!(
+        (m.axis.norm() - 1.0).abs() < 1e-12,
+        "axis {:?} at {state}",
+        m.axis
+    );
+    let rows: Vec<_> = (0..3)
+        .map(|i| {
+            let z2 = (ry(params.beta) * a_10(params, i, phi10[i]))
+                .row(2)
+                .transpose();
+            let z3 = (a_3p(params, i) * r).row(2).transpose();
+            z2.cross(&z3).transpose()
+        })
+        .collect();
+    let j_axis = (Matrix3::from_rows(&rows) * m.axis).amax();
+    assert!(j_axis < 1e-6, "|J axis| = {j_axis:.2e} at {state}");
+    let turned = UnitQuaternion::from_scaled_axis(m.axis * 1e-3) * m.member;
+    let r2 = turned.to_rotation_matrix().matrix().transpose();
+    let f2 = closure(params, phi10, &r2).amax();
+    assert!(
+        f2 < 1e-7,
+        "1e-3 rad along the axis the residual is {f2:.2e} at {state}"
+    );
+}
+
+/// The grid of actuated angles in steps of pi/12 (24^3 points), where the Agile Wrist has
+/// self-motions (about 2 % of the points): in release builds every point against the
+/// multi-start count; in debug builds a seeded sample, half of it on the plane phi10_A =
+/// -3 pi/4 where self-motions are frequent. Then, at every self-motion found (by the
+/// multi-start count), the actuated angles perturbed by 1e-9 rad: the documented result is
+/// `Continuum` (within about `SELF_MOTION_RESIDUAL` of a self-motion), never more than 8
+/// assemblies.
+#[test]
+fn grid_of_actuated_angles_agrees_with_multistart_and_self_motions_are_continua() {
+    let step = std::f64::consts::PI / 12.0;
+    let release = !cfg!(debug_assertions);
+    let (starts, sample) = if release { (400, 0) } else { (150, 24) };
+    for (name, params) in robots() {
+        let mut rng = Rng::new(0x6e1d);
+        let points: Vec<[i32; 3]> = if release {
+            (0..24 * 24 * 24)
+                .map(|k| [k / 576 - 12, (k / 24) % 24 - 12, k % 24 - 12])
+                .collect()
+        } else {
+            let mut pick = |fixed: Option<i32>| {
+                let mut k = || (rng.below(24) as i32) - 12;
+                [fixed.unwrap_or_else(&mut k), k(), k()]
+            };
+            (0..sample)
+                .map(|n| pick((n % 2 == 0).then_some(-9)))
+                .collect()
+        };
+        let mut continua = Vec::new();
+        for (n, k) in points.iter().enumerate() {
+            let phi10 = k.map(|k| f64::from(k) * step);
+            if check_against_multistart(&params, phi10, 0x6e1d + n as u64, starts) {
+                continua.push(phi10);
+            }
+        }
+        println!(
+            "{name}: {} grid points, {} self-motions (multi-start count above 8)",
+            points.len(),
+            continua.len()
+        );
+        let mut perturbed = 0;
+        for phi10 in continua.iter().take(if release { 300 } else { 6 }) {
+            for _ in 0..if release { 4 } else { 2 } {
+                let near = phi10.map(|x| x + 1e-9 * rng.uniform(-1.0, 1.0));
+                let state = format!("phi10 = {near:?}, 1e-9 rad from the self-motion {phi10:?}");
+                match direct_kinematics(&params, near, None) {
+                    Err(DirectError::Continuum {
+                        self_motion: Some(m),
+                    }) => check_self_motion(&params, near, &m, &state),
+                    other => panic!("continuum expected at {state}: {other:?}"),
+                }
+                perturbed += 1;
+            }
+        }
+        println!("{name}: {perturbed} perturbations by 1e-9 rad, each a continuum");
+    }
+}
+
+/// The issue's example: 3,000 Newton starts found 1,804 distinct solutions up to pi rad apart,
+/// and the reference said "no assembly mode".
+#[test]
+fn the_self_motion_of_the_issue_is_a_continuum() {
+    let params = RobotParams::agile_wrist();
+    let phi10 = [-2.356194490192345, 2.356194490192345, 0.2617993877991496];
+    assert!(check_against_multistart(&params, phi10, 0x5e1f, 300));
+}
+
+/// `phi10 = (-2.3649211364523164, 2.3649211364523164, 0)`: 4 attitudes, each a multiple root
+/// whose polished copies scattered by up to 5.7e-7 rad, were printed as 11 lines.
+#[test]
+fn copies_of_a_multiple_root_are_reported_once() {
+    let params = RobotParams::agile_wrist();
+    let phi10 = [-2.3649211364523164, 2.3649211364523164, 0.0];
+    let list = direct_kinematics(&params, phi10, None).expect("isolated");
+    assert_eq!(list.len(), 4, "{list:#?}");
+    for (i, a) in list.iter().enumerate() {
+        for b in &list[..i] {
+            let d = angle_between(&a.r, &b.r);
+            assert!(d > 1e-2, "two assemblies {d:.2e} rad apart: {list:#?}");
+        }
+    }
+    assert!(!check_against_multistart(&params, phi10, 0xd0b1e, 300));
 }

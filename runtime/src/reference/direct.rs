@@ -63,14 +63,41 @@
 //! 4. Each candidate is polished by Newton's method on the original equations f_i(R) = 0 and
 //!    kept when its residual is below [`RESIDUAL_TOLERANCE`]; spurious candidates (complex
 //!    roots near the real axis, the wrong intersection point) fail this test. Solutions closer
-//!    than [`DUPLICATE_ANGLE`] are merged.
+//!    than [`DUPLICATE_ANGLE`] (1e-5 rad) are one: the copies of a multiple root scatter by up
+//!    to about 6e-6 rad.
 //!
-//! The only inputs for which this argument fails are those where F vanishes identically or
-//! both equations vanish for every t1: the assembly set is then a continuum (a self-motion,
-//! which is a parallel singularity: the platform moves with the motors locked) or empty, and
-//! [`DirectError::Continuum`] is returned. Near a parallel singularity two assembly modes
-//! merge into a double root; there they may be reported as one, or a pair of complex roots
-//! within about 1e-5 rad of the real axis may be reported as a real solution.
+//! # Continua (self-motions)
+//!
+//! The argument fails where the assemblies are not isolated: a self-motion, where the
+//! platform moves with the motors locked (every member is a parallel singularity). Along a
+//! self-motion the eliminated angle t2 either varies, and F vanishes identically, or stays
+//! fixed, and both equations vanish for every t1 at one root t2; either can happen for any
+//! leg, so detecting it from the polynomial would depend on which elbow angle was eliminated.
+//! Instead a continuum is recognised on the solutions themselves:
+//!
+//! 1. Unless the first order of the legs (t_B eliminated) gives a clean result (a complete
+//!    elimination, some solution, every polished candidate well-conditioned), the elimination
+//!    is repeated for the orders (B, C, A) and (C, A, B), which eliminate t_C and t_A; where
+//!    an eliminant vanishes (to 1e-6 of its scale) or both equations vanish at a t2, members
+//!    are sampled on a grid of the free angle. Along a self-motion at most one elbow angle is
+//!    constant (two fix R), so some order meets it.
+//! 2. Every candidate that polishes to [`SELF_MOTION_RESIDUAL`] (1e-8) where the closure
+//!    Jacobian is ill-conditioned (smallest singular value below 1e-3) is followed along the
+//!    null direction of the Jacobian: 1e-3 and 1e-2 rad on both sides, Gauss-Newton steps
+//!    perpendicular to it must reach the same residual. An isolated root fails (its residual
+//!    grows along the null direction, quadratically at a double root), a continuum passes,
+//!    and [`DirectError::Continuum`] carries the member and the axis.
+//! 3. Near-continuum inputs, within about 1e-8 rad of a self-motion (tested at 1e-9), pass
+//!    the same test: the arc closes to 1e-8, so the isolated assemblies near it cannot be
+//!    told apart at that residual, and the result is `Continuum`, never a list.
+//! 4. More than [`MAX_ASSEMBLIES`] distinct solutions cannot be isolated assemblies (at most
+//!    the 8 roots of the polynomial): also `Continuum`. The list has at most 8 entries.
+//!
+//! On the pi/12 grid of actuated angles (24^3 points) the Agile Wrist has 288 self-motions,
+//! all reported as `Continuum`, and 656 points with 4 assemblies and 12,880 with 8; the
+//! non-orthogonal wrist none. Near a parallel singularity that is not a self-motion two
+//! assembly modes merge into a double root, reported once; a pair of complex roots within
+//! about 1e-5 rad of the real axis may be reported as a real solution.
 //!
 //! The count is checked independently, by multi-start Newton from thousands of random
 //! attitudes, in `runtime/tests/direct_kinematics.rs`.
@@ -108,8 +135,45 @@ mod polynomial;
 /// assembly, after Newton polishing. Regular solutions reach a few 1e-16.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-10;
 
-/// Two solutions whose attitudes differ by less than this rotation angle \[rad\] are the same.
-pub const DUPLICATE_ANGLE: f64 = 1e-7;
+/// Two solutions whose attitudes differ by less than this rotation angle \[rad\] are the same
+/// assembly, reported once (the one with the smaller residual).
+///
+/// Newton's method pins a simple root to about its residual over the parallel-singularity
+/// figure, but at a multiple root (two or more assembly modes merging, a parallel
+/// singularity) the closure equations are flat: the polished copies of a double root scatter
+/// by about sqrt(eps) = 1.5e-8 rad, of a triple root by about eps^(1/3) = 6e-6 rad (measured:
+/// up to 5.7e-7 rad at `phi10 = (-2.3649211364523164, 2.3649211364523164, 0)` of the Agile
+/// Wrist, 4 attitudes that came out as 11). Two distinct assemblies this close exist only
+/// within about 1e-10 rad of a parallel singularity, where they are reported as one.
+pub const DUPLICATE_ANGLE: f64 = 1e-5;
+
+/// The closure residual below which the attitudes along an arc count as a continuum
+/// (dimensionless): a self-motion of the given actuated angles, or of actuated angles within
+/// about this much (in rad) of them. See [`DirectError::Continuum`].
+pub const SELF_MOTION_RESIDUAL: f64 = 1e-8;
+
+/// The arcs tried on each side of an ill-conditioned solution, by their length \[rad\].
+const SELF_MOTION_ARCS: [f64; 2] = [1e-3, 1e-2];
+
+/// A solution is examined for a self-motion when the smallest singular value of the closure
+/// Jacobian (rows `z3_i x z2_i`, each of length at most 1) is below this.
+const SELF_MOTION_CONDITION: f64 = 1e-3;
+
+/// The eliminant counts as vanishing identically when its largest sample is at most this
+/// times its scale `(|M1| |M2|)^2` (a few thousand times its rounding).
+const VANISHING: f64 = 1e-12;
+
+/// Below this (relative, as [`VANISHING`]) the eliminant nearly vanishes, as within about 1e-6
+/// rad of a self-motion: members are also sampled on a grid of t2.
+const NEARLY_VANISHING: f64 = 1e-6;
+
+/// Grid sizes of the sampled elbow angles t2 (when the eliminant nearly vanishes) and t1
+/// (when both equations vanish for a t2).
+const T2_GRID: usize = 64;
+const T1_GRID: usize = 8;
+
+/// Most isolated assemblies there can be: the degree of the elimination polynomial.
+pub const MAX_ASSEMBLIES: usize = 8;
 
 /// One assembly mode: a platform orientation for which the three legs close.
 #[derive(Clone, Debug, PartialEq)]
@@ -154,13 +218,54 @@ pub enum DirectError {
         /// Name of the offending input.
         input: &'static str,
     },
-    /// The elimination polynomial vanishes identically: the assemblies for these actuated
-    /// angles form a continuum (a self-motion, in a parallel singularity) or there are none.
-    #[error("the actuated angles admit a continuum of assemblies (self-motion) or none")]
-    Continuum,
+    /// The assemblies for these actuated angles are not isolated: they form a continuum (a
+    /// self-motion, where the platform moves with the motors locked: a parallel singularity
+    /// at every member).
+    ///
+    /// Reported when a solution lies on an arc of attitudes, at least 1e-2 rad long on both
+    /// sides, each closing the legs to [`SELF_MOTION_RESIDUAL`]: this holds on an exact
+    /// self-motion and also within about 1e-8 rad of one (near-continuum inputs), where the
+    /// isolated assemblies cannot be told apart from the arc at that residual. Also when more
+    /// than [`MAX_ASSEMBLIES`] distinct solutions are found, which isolated assemblies cannot
+    /// give. `self_motion` is `None` only when the elimination degenerates for every order of
+    /// the legs and no member was found on a grid of elbow angles: a continuum or no assembly.
+    #[error("{}", continuum_message(self_motion))]
+    Continuum {
+        /// A member of the continuum and the axis the platform turns about along it.
+        self_motion: Option<SelfMotion>,
+    },
     /// The eigenvalue solver did not converge for any of the shifted polynomials tried.
     #[error("the roots of the elimination polynomial could not be computed")]
     RootFinding,
+}
+
+/// What is known of a continuum of assemblies ([`DirectError::Continuum`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelfMotion {
+    /// One member: an attitude (as [`Assembly::attitude`], `q.w >= 0`) on the continuum.
+    pub member: UnitQuaternion<f64>,
+    /// Its closure residual `max_i |z2_i . z3_i - cos(gamma)|`.
+    pub residual: f64,
+    /// Unit axis (T0 components) about which the platform turns when it moves along the
+    /// continuum from `member`: the null direction of the closure Jacobian there.
+    pub axis: Vector3<f64>,
+}
+
+fn continuum_message(self_motion: &Option<SelfMotion>) -> String {
+    match self_motion {
+        Some(m) => {
+            let q = m.member;
+            format!(
+                "the actuated angles admit a continuum of assemblies (a self-motion, a parallel \
+                 singularity), among them q = ({:.12}, {:.12}, {:.12}, {:.12}) with residual \
+                 {:.1e}, turning about the axis ({:.9}, {:.9}, {:.9}) (T0)",
+                q.w, q.i, q.j, q.k, m.residual, m.axis.x, m.axis.y, m.axis.z
+            )
+        }
+        None => "the elimination degenerates for these actuated angles and no assembly was \
+                 found: a continuum of assemblies (a self-motion) or none"
+            .to_owned(),
+    }
 }
 
 /// Elbow axes z2 of legs A, B, C in T0 for the actuated angles `phi10` \[rad\]: row 3 of
@@ -240,21 +345,56 @@ pub fn direct_kinematics(
             return Err(DirectError::NonFinite { input: "near" });
         }
     }
-    let system = System::new(params, phi10);
-    let mut found: Vec<(UnitQuaternion<f64>, f64)> = Vec::new();
-    for q0 in system.candidates()? {
-        let (q, residual) = system.polish(q0);
-        if residual > RESIDUAL_TOLERANCE {
-            continue;
+    let closure = Closure::new(params, phi10);
+    // Candidates from the elimination, polished. Unless the first order of the legs gives a
+    // clean result (complete, some solution, every solution well-conditioned), also those of
+    // the other orders (other eliminated elbow angles) and, where an eliminant (nearly)
+    // vanishes, members sampled on a grid of the eliminated angle.
+    let mut polished: Vec<(UnitQuaternion<f64>, f64)> = Vec::new();
+    let mut eliminated = false;
+    for (k, order) in LEG_ORDERS.into_iter().enumerate() {
+        let elimination = System::new(params, phi10, order).candidates()?;
+        eliminated |= elimination.complete;
+        polished.extend(
+            elimination
+                .candidates
+                .into_iter()
+                .map(|q0| closure.polish(q0))
+                .filter(|(_, residual)| *residual <= SELF_MOTION_RESIDUAL),
+        );
+        let clean = elimination.complete
+            && polished.iter().any(|(_, r)| *r <= RESIDUAL_TOLERANCE)
+            && polished
+                .iter()
+                .all(|(q, _)| closure.null_direction(q).0 >= SELF_MOTION_CONDITION);
+        if k == 0 && clean {
+            break;
         }
-        match found
-            .iter_mut()
-            .find(|(p, _)| p.angle_to(&q) < DUPLICATE_ANGLE)
-        {
-            Some(same) if residual < same.1 => *same = (q, residual),
-            Some(_) => {}
-            None => found.push((q, residual)),
+    }
+    polished.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let distinct = merge(polished);
+    // A continuum (or a near one) shows as an arc of solutions through an ill-conditioned one.
+    for (q, _) in &distinct {
+        if let Some(axis) = closure.self_motion_axis(q) {
+            return Err(DirectError::Continuum {
+                self_motion: Some(self_motion(params, phi10, *q, axis)),
+            });
         }
+    }
+    if !eliminated {
+        return Err(DirectError::Continuum { self_motion: None });
+    }
+    let found: Vec<(UnitQuaternion<f64>, f64)> = distinct
+        .into_iter()
+        .filter(|(_, residual)| *residual <= RESIDUAL_TOLERANCE)
+        .collect();
+    if found.len() > MAX_ASSEMBLIES {
+        // Isolated assemblies are roots of a polynomial of degree 8: so many distinct
+        // solutions are points of a continuum that the arc test did not follow.
+        let q = found[0].0;
+        return Err(DirectError::Continuum {
+            self_motion: Some(self_motion(params, phi10, q, closure.null_direction(&q).1)),
+        });
     }
     let reference = near.copied().unwrap_or_else(UnitQuaternion::identity);
     let mut out: Vec<Assembly> = found
@@ -269,6 +409,35 @@ pub fn direct_kinematics(
     Ok(out)
 }
 
+/// The orders of the legs for the elimination: the elbow angle of the second leg is
+/// eliminated, so each order eliminates another one.
+const LEG_ORDERS: [[Leg; 3]; 3] = [
+    [Leg::A, Leg::B, Leg::C],
+    [Leg::B, Leg::C, Leg::A],
+    [Leg::C, Leg::A, Leg::B],
+];
+
+/// The rotation angle \[rad\] between two attitudes, `2 asin |vec(p^-1 q)|`: accurate near
+/// zero, where `2 acos |w|` loses half the digits.
+fn angle_between(p: &UnitQuaternion<f64>, q: &UnitQuaternion<f64>) -> f64 {
+    2.0 * (p.inverse() * q).imag().norm().min(1.0).asin()
+}
+
+/// The solutions (sorted by residual) without duplicates: each is dropped when one with a
+/// smaller residual lies within [`DUPLICATE_ANGLE`].
+fn merge(sorted: Vec<(UnitQuaternion<f64>, f64)>) -> Vec<(UnitQuaternion<f64>, f64)> {
+    let mut kept: Vec<(UnitQuaternion<f64>, f64)> = Vec::with_capacity(sorted.len());
+    for (q, residual) in sorted {
+        if kept
+            .iter()
+            .all(|(p, _)| angle_between(p, &q) >= DUPLICATE_ANGLE)
+        {
+            kept.push((q, residual));
+        }
+    }
+    kept
+}
+
 /// `ry(beta) a_10` of leg `leg`: rows e1, e2, z2 (T0 components).
 fn elbow_frame(params: &RobotParams, leg: Leg, phi10: f64) -> Matrix3<f64> {
     ry(params.beta) * rz(phi10) * actuator_base(params, leg)
@@ -280,6 +449,22 @@ fn canonical(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
         UnitQuaternion::new_unchecked(-q.into_inner())
     } else {
         q
+    }
+}
+
+/// The record of a continuum through `q` with `axis`; the residual as [`Assembly::residual`].
+fn self_motion(
+    params: &RobotParams,
+    phi10: [f64; 3],
+    q: UnitQuaternion<f64>,
+    axis: Vector3<f64>,
+) -> SelfMotion {
+    let member = canonical(q);
+    let r = member.to_rotation_matrix().matrix().transpose();
+    SelfMotion {
+        member,
+        residual: closure_residuals(params, phi10, &r).amax(),
+        axis,
     }
 }
 
@@ -335,13 +520,142 @@ fn joints(
     })
 }
 
-/// The closure equations for fixed actuated angles, and the eliminated system of legs A, B.
-struct System {
-    /// Rows e1, e2, z2 of `ry(beta) a_10` for each leg (T0 components).
-    frames: [Matrix3<f64>; 3],
-    /// Elbow axes z2 (row 3 of each frame).
+/// The closure equations `f_i = z2_i . (q v_i) - cos(gamma)` for fixed actuated angles, legs
+/// A, B, C, with Newton's method and the test for a self-motion.
+struct Closure {
+    /// Elbow axes z2 (T0 components).
     z2: [Vector3<f64>; 3],
     /// Platform joint axes v_i (platform components): row 3 of a_3P.
+    v: [Vector3<f64>; 3],
+    cos_gamma: f64,
+}
+
+impl Closure {
+    fn new(params: &RobotParams, phi10: [f64; 3]) -> Self {
+        Self {
+            z2: elbow_axes(params, phi10),
+            v: Leg::ALL.map(|leg| a_3p(params, leg).row(2).transpose()),
+            cos_gamma: params.gamma.cos(),
+        }
+    }
+
+    /// Closure residuals f_i = z2_i . (q v_i) - cos(gamma).
+    fn residuals(&self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| self.z2[i].dot(&(q * self.v[i])) - self.cos_gamma)
+    }
+
+    /// The Jacobian of f for left increments `q <- exp(d) q` (T0 components): rows
+    /// `z3_i x z2_i`, since `df_i = z2_i . (d x z3_i) = d . (z3_i x z2_i)`.
+    fn jacobian(&self, q: &UnitQuaternion<f64>) -> Matrix3<f64> {
+        let rows = [0, 1, 2].map(|i| (q * self.v[i]).cross(&self.z2[i]).transpose());
+        Matrix3::from_rows(&rows)
+    }
+
+    /// Newton's method on f(q) = 0 with left increments. Returns the best iterate and its
+    /// residual `max |f_i|`.
+    fn polish(&self, q0: UnitQuaternion<f64>) -> (UnitQuaternion<f64>, f64) {
+        let mut q = q0;
+        let mut best = (q, self.residuals(&q).amax());
+        for _ in 0..30 {
+            let f = self.residuals(&q);
+            let Some(step) = self.jacobian(&q).lu().solve(&(-f)) else {
+                break;
+            };
+            if !step.iter().all(|x| x.is_finite()) || step.norm() > 1.0 {
+                break;
+            }
+            // Renormalised: products of unit quaternions drift from unit length.
+            q = UnitQuaternion::new_normalize(
+                (UnitQuaternion::from_scaled_axis(step) * q).into_inner(),
+            );
+            let res = self.residuals(&q).amax();
+            if res < best.1 {
+                best = (q, res);
+            }
+            if step.norm() < 1e-15 || res < 1e-16 {
+                break;
+            }
+        }
+        best
+    }
+
+    /// The smallest singular value of the Jacobian at q and its right singular vector (unit,
+    /// T0 components): the direction in which f changes least.
+    fn null_direction(&self, q: &UnitQuaternion<f64>) -> (f64, Vector3<f64>) {
+        let svd = self.jacobian(q).svd(false, true);
+        let k = svd.singular_values.imin();
+        let axis = svd
+            .v_t
+            .map(|v_t| v_t.row(k).transpose())
+            .unwrap_or_else(Vector3::z);
+        (svd.singular_values[k], axis)
+    }
+
+    /// The axis of a self-motion through `q` (a solution with residual at most
+    /// [`SELF_MOTION_RESIDUAL`]), if there is one: the Jacobian is ill-conditioned at q and
+    /// solutions to that residual continue along its null direction for every arc of
+    /// [`SELF_MOTION_ARCS`] on both sides. An isolated root, even a multiple one, fails: its
+    /// residual grows along the null direction (quadratically at a double root), and two
+    /// roots that happen to lie one arc length apart do not lie at the other.
+    fn self_motion_axis(&self, q: &UnitQuaternion<f64>) -> Option<Vector3<f64>> {
+        let (sigma, axis) = self.null_direction(q);
+        if sigma.is_nan() || sigma >= SELF_MOTION_CONDITION {
+            return None;
+        }
+        let continues = SELF_MOTION_ARCS
+            .iter()
+            .flat_map(|&h| [h, -h])
+            .all(|h| self.on_arc(q, &axis, h));
+        continues.then_some(axis)
+    }
+
+    /// Whether a solution to [`SELF_MOTION_RESIDUAL`] lies about `h` rad from q along `axis`:
+    /// from `exp(h axis) q`, Gauss-Newton steps restricted to the plane perpendicular to the
+    /// axis (so that they cannot slide back to q) must bring the residual down to it.
+    fn on_arc(&self, q: &UnitQuaternion<f64>, axis: &Vector3<f64>, h: f64) -> bool {
+        let helper = if axis.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let b1 = axis.cross(&helper).normalize();
+        let b2 = axis.cross(&b1);
+        let basis = nalgebra::Matrix3x2::from_columns(&[b1, b2]);
+        let mut p = UnitQuaternion::from_scaled_axis(axis * h) * q;
+        for _ in 0..30 {
+            let f = self.residuals(&p);
+            if f.amax() <= 1e-16 {
+                break;
+            }
+            let a = self.jacobian(&p) * basis;
+            let Some(c) = (a.transpose() * a).lu().solve(&(-(a.transpose() * f))) else {
+                return false;
+            };
+            if !c.iter().all(|x| x.is_finite()) || c.norm() > h.abs() {
+                return false;
+            }
+            p = UnitQuaternion::from_scaled_axis(basis * c) * p;
+        }
+        let distance = angle_between(q, &p);
+        self.residuals(&p).amax() <= SELF_MOTION_RESIDUAL
+            && (distance - h.abs()).abs() <= 0.5 * h.abs()
+    }
+}
+
+/// The candidates of one elimination.
+struct Elimination {
+    /// Candidate attitudes, unpolished.
+    candidates: Vec<UnitQuaternion<f64>>,
+    /// Whether the elimination is complete (every assembly is among the candidates): false
+    /// when the eliminant vanishes identically, and the candidates are only samples.
+    complete: bool,
+}
+
+/// The eliminated system of the first two legs of an order (module documentation).
+struct System {
+    /// Rows e1, e2, z2 of `ry(beta) a_10` for each leg of the order (T0 components).
+    frames: [Matrix3<f64>; 3],
+    /// Platform joint axes v_i (platform components) of the legs of the order.
     v: [Vector3<f64>; 3],
     cos_gamma: f64,
     sin_gamma: f64,
@@ -351,9 +665,9 @@ struct System {
 }
 
 impl System {
-    fn new(params: &RobotParams, phi10: [f64; 3]) -> Self {
-        let frames = Leg::ALL.map(|leg| elbow_frame(params, leg, phi10[leg.index()]));
-        let v = Leg::ALL.map(|leg| a_3p(params, leg).row(2).transpose());
+    fn new(params: &RobotParams, phi10: [f64; 3], order: [Leg; 3]) -> Self {
+        let frames = order.map(|leg| elbow_frame(params, leg, phi10[leg.index()]));
+        let v = order.map(|leg| a_3p(params, leg).row(2).transpose());
         let (sin_gamma, cos_gamma) = params.gamma.sin_cos();
         // z3_A = a_0 + cos t1 a_1 + sin t1 a_2, z3_B likewise with b_k and t2.
         let cone = |f: &Matrix3<f64>| -> [Vector3<f64>; 3] {
@@ -380,7 +694,6 @@ impl System {
         }
         m2[(0, 0)] -= cos_gamma;
         Self {
-            z2: frames.map(|f| f.row(2).transpose()),
             frames,
             v,
             cos_gamma,
@@ -397,8 +710,9 @@ impl System {
         n.y * n.y + n.z * n.z - n.x * n.x
     }
 
-    /// Candidate attitudes (unpolished) for every near-real root of the eliminant.
-    fn candidates(&self) -> Result<Vec<UnitQuaternion<f64>>, DirectError> {
+    /// Candidate attitudes (unpolished) for every near-real root of the eliminant; when the
+    /// eliminant (nearly) vanishes, also those at a grid of elbow angles t2.
+    fn candidates(&self) -> Result<Elimination, DirectError> {
         const SAMPLES: usize = 16;
         let mut samples: Vec<(f64, f64)> = (0..SAMPLES)
             .map(|k| {
@@ -408,8 +722,20 @@ impl System {
             .collect();
         let scale = (self.m1.norm() * self.m2.norm()).powi(2);
         samples.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
-        if samples[0].1.abs() <= 1e-12 * scale {
-            return Err(DirectError::Continuum);
+        let mut out = Vec::new();
+        if samples[0].1.abs() <= NEARLY_VANISHING * scale {
+            // At (or near) a continuum in which t2 varies, every t2 of an interval has
+            // solutions: sample it.
+            for k in 0..T2_GRID {
+                let t2 = std::f64::consts::TAU * k as f64 / T2_GRID as f64;
+                out.extend(self.back_substitute(t2));
+            }
+        }
+        if samples[0].1.abs() <= VANISHING * scale {
+            return Ok(Elimination {
+                candidates: out,
+                complete: false,
+            });
         }
         // Try shifts at the largest samples until the eigenvalue solver converges.
         let roots = samples
@@ -421,12 +747,14 @@ impl System {
             })
             .ok_or(DirectError::RootFinding)?;
         let (t0, us) = roots;
-        let mut out = Vec::new();
         for u in us {
             let t2 = t0 + 2.0 * u.atan();
-            out.extend(self.back_substitute(t2)?);
+            out.extend(self.back_substitute(t2));
         }
-        Ok(out)
+        Ok(Elimination {
+            candidates: out,
+            complete: true,
+        })
     }
 
     /// Coefficients (ascending powers of u) of `(1 + u^2)^4 F(t0 + 2 atan u)`.
@@ -465,12 +793,16 @@ impl System {
 
     /// Candidate attitudes with elbow angle t2 of leg B: every t1 on the circle that solves E1
     /// or E2, if it nearly solves the other too.
-    fn back_substitute(&self, t2: f64) -> Result<Vec<UnitQuaternion<f64>>, DirectError> {
+    fn back_substitute(&self, t2: f64) -> Vec<UnitQuaternion<f64>> {
         let y = Vector3::new(1.0, t2.cos(), t2.sin());
         let (p1, p2) = (self.m1 * y, self.m2 * y);
         let tiny = 1e-12 * (self.m1.norm() + self.m2.norm());
         if p1.amax() < tiny && p2.amax() < tiny {
-            return Err(DirectError::Continuum);
+            // Both equations hold for every t1: a continuum in which t2 stays fixed. Sample
+            // it; the self-motion test recognises it.
+            return (0..T1_GRID)
+                .map(|k| self.attitude(std::f64::consts::TAU * k as f64 / T1_GRID as f64, t2))
+                .collect();
         }
         let mut t1s: Vec<f64> = Vec::with_capacity(4);
         for p in [p1, p2] {
@@ -491,7 +823,7 @@ impl System {
                 }
             }
         }
-        Ok(t1s.into_iter().map(|t1| self.attitude(t1, t2)).collect())
+        t1s.into_iter().map(|t1| self.attitude(t1, t2)).collect()
     }
 
     /// The attitude that maps v_A to z3_A(t1) and (as nearly as possible) v_B to z3_B(t2).
@@ -508,37 +840,5 @@ impl System {
         };
         let q = triad(&za, &zb) * triad(&self.v[0], &self.v[1]).transpose();
         UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(q))
-    }
-
-    /// Closure residuals f_i = z2_i . (q v_i) - cos(gamma).
-    fn residuals(&self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
-        Vector3::from_fn(|i, _| self.z2[i].dot(&(q * self.v[i])) - self.cos_gamma)
-    }
-
-    /// Newton's method on f(q) = 0 with left increments q <- exp(d) q (T0 components):
-    /// `df_i = d . (z3_i x z2_i)`. Returns the best iterate and its residual `max |f_i|`.
-    fn polish(&self, q0: UnitQuaternion<f64>) -> (UnitQuaternion<f64>, f64) {
-        let mut q = q0;
-        let mut best = (q, self.residuals(&q).amax());
-        for _ in 0..30 {
-            let f = self.residuals(&q);
-            let rows = [0, 1, 2].map(|i| (q * self.v[i]).cross(&self.z2[i]).transpose());
-            let jac = Matrix3::from_rows(&rows);
-            let Some(step) = jac.lu().solve(&(-f)) else {
-                break;
-            };
-            if !step.iter().all(|x| x.is_finite()) || step.norm() > 1.0 {
-                break;
-            }
-            q = UnitQuaternion::from_scaled_axis(step) * q;
-            let res = self.residuals(&q).amax();
-            if res < best.1 {
-                best = (q, res);
-            }
-            if step.norm() < 1e-15 || res < 1e-16 {
-                break;
-            }
-        }
-        best
     }
 }

@@ -18,6 +18,7 @@ pub mod positions;
 pub use crate::DynamicModel;
 pub use direct::{
     closure_residuals, direct_kinematics, elbow_axes, Assembly, AssemblyJoints, DirectError,
+    SelfMotion,
 };
 pub use dynamics::{bodies, inverse_dynamics, BodyKind, BodyState, Dynamics};
 pub use forward::{forward_dynamics, mass_matrix, MassMatrix};
