@@ -204,6 +204,13 @@ typedef struct aw_f32_Tracking {
    * det J = -det K det Z_A det Z_B det Z_C at R: zero in a parallel singularity.
    */
   float det_j;
+  /**
+   * |phi10|^2 / 1e16 (the squared norm of the actuated angles over the squared
+   * bound 1e8 rad): at most 1 when they are reduced to one turn exactly. Larger:
+   * the result is meaningless. (In f32 the angles are not reduced: keep them
+   * within 2 pi.)
+   */
+  float phi10_range;
 } aw_f32_Tracking;
 
 #ifdef __cplusplus

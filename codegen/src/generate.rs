@@ -121,7 +121,7 @@ fn arg_phi10() -> Arg {
     Arg {
         name: "phi10".into(),
         len: 3,
-        doc: "actuated angles phi10 of legs A, B, C \\[rad\\], accurate for |phi10| <= 2 pi".into(),
+        doc: "actuated angles phi10 of legs A, B, C \\[rad\\], reduced to one turn exactly for a norm up to 1e8 (f64; see `phi10_range`), to be kept within 2 pi in f32".into(),
     }
 }
 
@@ -316,8 +316,9 @@ fn build_model(params: &RobotParams) -> Model {
             "Direct kinematics by tracking (docs/model.md section 11): {TRACK_STEPS} Newton steps on the \
              closure equations z2_i . z3_i = cos(gamma) from the guess, on the rotation group. \
              Returns the final R (row-major), the closure residuals there, the Newton correction \
-             -J^-1 f there (its orientation error to first order, \\[rad\\]) and \
-             det J = -det K det Z_A det Z_B det Z_C."
+             -J^-1 f there (its orientation error to first order, \\[rad\\]), \
+             det J = -det K det Z_A det Z_B det Z_C and the validity figure of the reduction \
+             of phi10 to one turn (at most 1: exact)."
         ),
         args: vec![arg_phi10(), arg_guess()],
         return_type: "Tracking".into(),
@@ -328,6 +329,7 @@ fn build_model(params: &RobotParams) -> Model {
                 field("residual", track.residual.to_output()),
                 field("correction", track.correction.to_output()),
                 field("det_j", Output::Scalar(track.det_j.id())),
+                field("phi10_range", Output::Scalar(track.phi10_range.id())),
             ],
         },
     });
@@ -457,6 +459,11 @@ pub fn output_types() -> TokenStream {
             pub correction: [f64; 3],
             /// det J = -det K det Z_A det Z_B det Z_C at R: zero in a parallel singularity.
             pub det_j: f64,
+            /// |phi10|^2 / 1e16 (the squared norm of the actuated angles over the squared
+            /// bound 1e8 rad): at most 1 when they are reduced to one turn exactly. Larger:
+            /// the result is meaningless. (In f32 the angles are not reduced: keep them
+            /// within 2 pi.)
+            pub phi10_range: f64,
         }
     }
 }

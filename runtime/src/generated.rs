@@ -302,25 +302,43 @@ pub enum TrackError {
         /// The orientation error estimate reached \[rad\] (NaN if the iteration broke down).
         error: f64,
     },
-    /// The result is at a parallel singularity: `|det J| < PARALLEL_SINGULARITY_TOLERANCE`,
-    /// where the assemblies merge and the orientation is ill-determined.
-    #[error("the tracked orientation is at a parallel singularity (det J = {det_j:e})")]
+    /// The result closes the legs but is at a parallel singularity: `|det J| <
+    /// PARALLEL_SINGULARITY_TOLERANCE` (or NaN), where the assemblies merge or form a
+    /// continuum (a self-motion) and the orientation is ill-determined. Reported whenever the
+    /// closure residual is within [`TRACK_RESIDUAL_TOLERANCE`], whatever the error estimate
+    /// (which is meaningless there: the correction divides by det J).
+    #[error("the tracked orientation is at a parallel singularity (det J = {det_j:e}): the assemblies merge or form a self-motion there, so the orientation is ill-determined")]
     ParallelSingular {
         /// det J at the result.
         det_j: f64,
     },
+    /// The actuated angles are too large to be reduced to one turn exactly: their Euclidean
+    /// norm exceeds [`TRACK_PHI10_BOUND`] (the reduction would lose up to 1e-2 rad at 1e15).
+    #[error("the actuated angles are too large to reduce exactly: |phi10| = {norm:e} rad exceeds {TRACK_PHI10_BOUND:e} rad (reduce them to one turn first)")]
+    AngleOutOfRange {
+        /// The Euclidean norm of phi10 \[rad\] (infinite when its square overflows).
+        norm: f64,
+    },
 }
+
+/// Largest Euclidean norm of the actuated angles \[rad\] that [`direct_kinematics_track`]
+/// accepts: the generated code reduces them to one turn exactly (a two-constant Cody-Waite
+/// reduction, to about an ulp of pi) up to this bound.
+pub const TRACK_PHI10_BOUND: f64 = 1e8;
 
 /// Direct kinematics by tracking (generated code): the platform orientation for the actuated
 /// angles `phi10` \[rad\] (legs A, B, C) nearest to `guess` (R = a_P0, typically the result
 /// for the previous sample), by a fixed number of Newton steps on the closure equations.
 ///
-/// `phi10` is first reduced to [-pi, pi]. Decision, in this order: `NonFinite` (`"phi10"`,
-/// then `"guess"`), `NotARotation` for the guess (the tolerance of model section 12),
-/// `NotConverged` when the closure residual at the result exceeds
-/// [`TRACK_RESIDUAL_TOLERANCE`] or the error estimate exceeds [`TRACK_ANGLE_TOLERANCE`] (or
-/// either is NaN), `ParallelSingular` when `|det J|` is below
-/// `PARALLEL_SINGULARITY_TOLERANCE`.
+/// The generated code reduces `phi10` to [-pi, pi] exactly (to about an ulp of pi, for a
+/// norm up to [`TRACK_PHI10_BOUND`]), so the residual is that of the given angles. Decision,
+/// in this order: `NonFinite` (`"phi10"`, then `"guess"`), `NotARotation` for the guess (the
+/// tolerance of model section 12), `AngleOutOfRange` when the generated validity figure says
+/// the reduction is not exact (`|phi10| > TRACK_PHI10_BOUND`), `ParallelSingular` when the
+/// closure residual is within [`TRACK_RESIDUAL_TOLERANCE`] and `|det J|` is below
+/// `PARALLEL_SINGULARITY_TOLERANCE` (or NaN), `NotConverged` when the closure residual
+/// exceeds [`TRACK_RESIDUAL_TOLERANCE`] or the error estimate exceeds
+/// [`TRACK_ANGLE_TOLERANCE`] (or either is NaN).
 ///
 /// The steps converge quadratically from a guess within a few hundredths of a radian; from a
 /// far guess they may converge to another assembly mode or not at all. When the reference
@@ -361,9 +379,12 @@ pub fn direct_kinematics_track(
         }
         Err(_) => return Err(TrackError::NonFinite { input: "guess" }),
     }
-    let tau = 2.0 * std::f64::consts::PI;
-    let reduced = phi10.map(|x| x - tau * (x / tau).round());
-    let out = gen::direct_kinematics_track(&reduced, &row_major(guess));
+    let out = gen::direct_kinematics_track(&phi10, &row_major(guess));
+    // NaN is refused too.
+    if out.phi10_range.is_nan() || out.phi10_range > 1.0 {
+        let norm = phi10.iter().map(|x| x * x).sum::<f64>().sqrt();
+        return Err(TrackError::AngleOutOfRange { norm });
+    }
     // A NaN or infinity anywhere in R or the residuals makes the residual NaN.
     let residual = if out.r.iter().all(|x| x.is_finite()) {
         out.residual.iter().fold(0.0_f64, |m, x| {
@@ -377,12 +398,18 @@ pub fn direct_kinematics_track(
         f64::NAN
     };
     let error = out.correction.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // The legs close at a parallel singularity (a self-motion, merging assemblies): the error
+    // estimate divides by det J there, so name the singularity, not the convergence.
+    let singular = out.det_j.is_nan() || out.det_j.abs() < PARALLEL_SINGULARITY_TOLERANCE;
+    if residual <= TRACK_RESIDUAL_TOLERANCE && singular {
+        return Err(TrackError::ParallelSingular { det_j: out.det_j });
+    }
     // NaN compares false: not converged.
     let converged = residual <= TRACK_RESIDUAL_TOLERANCE && error <= TRACK_ANGLE_TOLERANCE;
     if !converged {
         return Err(TrackError::NotConverged { residual, error });
     }
-    if out.det_j.is_nan() || out.det_j.abs() < PARALLEL_SINGULARITY_TOLERANCE {
+    if singular {
         return Err(TrackError::ParallelSingular { det_j: out.det_j });
     }
     Ok(Tracked {

@@ -200,3 +200,143 @@ fn tracker_rejects_bad_inputs() {
     assert!(angle_between(&a.r, &b.r) < 1e-13);
     assert!(angle_between(&a.r, &id) < 1e-15);
 }
+
+/// Closure residual `max_i |z2_i . z3_i - cos(gamma)|` at `r`, from the chain of model
+/// section 3 with the standard library's cosines and sines (which reduce any angle exactly):
+/// independent of the tracker's reduction.
+fn true_residual(params: &RobotParams, phi10: [f64; 3], r: &Matrix3<f64>) -> f64 {
+    (0..3)
+        .map(|i| {
+            let z2 = (agile_wrist::platform::ry(params.beta) * common::a_10(params, i, phi10[i]))
+                .row(2)
+                .transpose();
+            let z3 = (common::a_3p(params, i) * r).row(2).transpose();
+            (z2.dot(&z3) - params.gamma.cos()).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Actuated angles of any size up to the bound are reduced exactly: from a guess 0.01 rad
+/// from one of the reference's assemblies (the reference's cosines reduce exactly), the
+/// tracker returns that assembly, and the residual it reports is the true one. Before the
+/// reduction moved into the generated code, `[1e7, -0.7, -0.8]` was Ok with a reported
+/// residual of 5.6e-17 and a true one of 1.3e-9.
+#[test]
+fn huge_actuated_angles_are_reduced_exactly_and_the_residual_is_honest() {
+    let params = RobotParams::agile_wrist();
+    let mut rng = Rng::new(0x7AC4_B16A);
+    let mut cases = vec![
+        [1e7, -0.7, -0.8],
+        [-5.7e7, 3.0e7, 1e3],
+        [5.0e7, 5.0e7, -5.0e7],
+    ];
+    for _ in 0..60 {
+        // Magnitudes 1 to 5.7e7 rad on a logarithmic scale, random signs.
+        let t = rng.triple(1.0);
+        cases.push(t.map(|u| u.signum() * 10f64.powf(7.75 * u.abs())));
+    }
+    let (mut worst_err, mut worst_res, mut tracked_count) = (0.0_f64, 0.0_f64, 0);
+    for phi10 in cases {
+        let assemblies = reference::direct_kinematics(&params, phi10, None)
+            .unwrap_or_else(|e| panic!("phi10 {phi10:?}: {e}"));
+        for a in &assemblies {
+            let guess = perturbed(&mut rng, &a.r, 0.01);
+            let t = match generated::direct_kinematics_track(phi10, &guess) {
+                Ok(t) => t,
+                Err(TrackError::ParallelSingular { .. } | TrackError::NotConverged { .. })
+                    if closure_det(&params, phi10, &a.r).abs() < 0.2 =>
+                {
+                    continue
+                }
+                Err(e) => panic!("phi10 {phi10:?}, 0.01 rad from {}: {e}", a.r),
+            };
+            let err = angle_between(&t.r, &a.r);
+            let truth = true_residual(&params, phi10, &t.r);
+            // Both engines pin the attitude to about their residual over |det J|.
+            let det_j = closure_det(&params, phi10, &a.r).abs();
+            assert!(
+                err < 1e-12_f64.max(2.0 * t.error).max(1e-15 / det_j),
+                "phi10 {phi10:?}: tracked {} is {err:e} rad from the reference's {}",
+                t.r,
+                a.r
+            );
+            assert!(
+                truth <= generated::TRACK_RESIDUAL_TOLERANCE && (truth - t.residual).abs() < 1e-15,
+                "phi10 {phi10:?}: reported residual {:e}, true residual {truth:e}",
+                t.residual
+            );
+            worst_err = worst_err.max(err);
+            worst_res = worst_res.max(truth);
+            tracked_count += 1;
+        }
+    }
+    println!(
+        "huge angles: {tracked_count} assemblies tracked, worst {worst_err:.1e} rad from the \
+         reference, worst true residual {worst_res:.1e}"
+    );
+    assert!(
+        tracked_count > 100,
+        "only {tracked_count} assemblies tracked"
+    );
+}
+
+/// Beyond the bound of the exact reduction the tracker refuses, naming the angles' size;
+/// before, 1e15 and f64::MAX gave Ok results 1.5e-2 to 3.6e-2 rad off.
+#[test]
+fn actuated_angles_beyond_the_reduction_bound_are_refused() {
+    use generated::TRACK_PHI10_BOUND;
+    let id = Matrix3::identity();
+    for phi10 in [
+        [1e15, -0.7, -0.8],
+        [f64::MAX, 0.0, 0.0],
+        [0.0, -f64::MAX, 1.0],
+        [TRACK_PHI10_BOUND * 1.000_001, 0.0, 0.0],
+        [0.8 * TRACK_PHI10_BOUND, 0.8 * TRACK_PHI10_BOUND, 0.0],
+    ] {
+        match generated::direct_kinematics_track(phi10, &id) {
+            Err(TrackError::AngleOutOfRange { norm }) => {
+                assert!(norm > TRACK_PHI10_BOUND, "{phi10:?}: norm {norm:e}");
+                let message = TrackError::AngleOutOfRange { norm }.to_string();
+                assert!(message.contains("too large"), "{message}");
+            }
+            other => panic!("phi10 {phi10:?}: {other:?}"),
+        }
+    }
+    // At the bound the angles are accepted (and the result is that of the reference).
+    let phi10 = [TRACK_PHI10_BOUND, -0.7, 0.0].map(|x: f64| x / 1.000_000_1);
+    let r = match reference::direct_kinematics(&RobotParams::agile_wrist(), phi10, None) {
+        Ok(list) => list[0].r,
+        Err(e) => panic!("{e}"),
+    };
+    let t = generated::direct_kinematics_track(phi10, &r).expect("within the bound");
+    assert!(angle_between(&t.r, &r) < 1e-12);
+}
+
+/// At a self-motion of the Agile Wrist (the continuum the reference reports for these
+/// actuated angles), tracking from a member closes the legs but the Jacobian is singular:
+/// the error names the parallel singularity, not a failure to converge.
+#[test]
+fn at_a_self_motion_the_tracker_names_the_parallel_singularity() {
+    let params = RobotParams::agile_wrist();
+    let phi10 = [-2.356194490192345, 2.356194490192345, 0.2617993877991496];
+    let member = match reference::direct_kinematics(&params, phi10, None) {
+        Err(reference::DirectError::Continuum {
+            self_motion: Some(m),
+        }) => m,
+        other => panic!("expected a continuum: {other:?}"),
+    };
+    let r = member.member.to_rotation_matrix().matrix().transpose();
+    let mut rng = Rng::new(0x5e1f);
+    for guess in [
+        r,
+        perturbed(&mut rng, &r, 1e-9),
+        perturbed(&mut rng, &r, 1e-6),
+    ] {
+        match generated::direct_kinematics_track(phi10, &guess) {
+            Err(TrackError::ParallelSingular { det_j }) => {
+                assert!(det_j.is_nan() || det_j.abs() < 1e-7, "det J {det_j:e}");
+            }
+            other => panic!("guess {guess}: {other:?}"),
+        }
+    }
+}

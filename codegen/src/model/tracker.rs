@@ -25,6 +25,32 @@
 //! order, so the steps converge quadratically and keep R orthogonal. The guess is first made
 //! orthonormal by one Newton-Schulz step `R <- R (3 I - R^T R) / 2`, which takes a deviation
 //! `max |R^T R - I| = eps` to about `1.5 eps^2`.
+//!
+//! # Reduction of the actuated angles
+//!
+//! The polynomial cosines and sines hold for `|x| <= 2 pi`, so each phi10 is first reduced to
+//! `[-pi, pi]` by a two-constant Cody-Waite reduction, branch-free (near a half turn the
+//! rounding of `x / 2 pi` may leave the result beyond pi by up to 2e-8 rad at the bound,
+//! which the polynomials do not mind):
+//!
+//! ```text
+//! k = (x / (2 pi) + 1.5 2^52) - 1.5 2^52          (round to nearest, exact for |k| < 2^51)
+//! x' = (x - k C1) - k C2,        C1 + C2 = 2 pi to 2^-85 (C1 with 27 significant bits)
+//! ```
+//!
+//! For `|x| <= PHI10_BOUND = 1e8` rad, `|k| < 2^24`, so `k C1` is exact (24 + 27 bits), `x -
+//! k C1` is exact (a difference of nearby multiples of ulp(x)), and the rest adds at most
+//! `|k| (2^-85 + ulp(k C2) / 2) < 2e-17` to the rounding of the result: x' is the exact
+//! reduced angle to about 1.1 ulp of pi (2.4e-16 rad). The residual and the correction are
+//! computed from these cosines and sines, so they are those of the given angles. Beyond the
+//! bound `k C1` rounds and the reduction loses the angle (at 1e15 rad by about 1e-2 rad), so
+//! the tracker returns the validity figure `phi10_range = |phi10|^2 / PHI10_BOUND^2`
+//! (Euclidean norm of the three angles), at most 1 when every angle is reduced exactly; the
+//! safe wrapper refuses larger ones.
+//!
+//! In `f32` the constants round to single precision: `1.5 2^52` makes k = 0, so the `f32`
+//! tracker reduces nothing below 2^28 turns and its angles must already lie in
+//! `[-2 pi, 2 pi]` (where its cosines and sines hold), as before this reduction existed.
 
 use super::series::sin_cos;
 use super::{leg_constants, LinkTrig};
@@ -45,6 +71,23 @@ pub const ARG_GUESS: u16 = 1;
 /// up to rates of about 50 rad/s at 1 kHz, for a quarter more operations.
 pub const TRACK_STEPS: usize = 3;
 
+/// Largest Euclidean norm of the actuated angles \[rad\] for which the tracker reduces them
+/// exactly (module documentation): `|phi10_i| <= 1e8` gives `|k| < 2^24` turns, far inside
+/// the 2^26 for which `k C1` is exact.
+pub const PHI10_BOUND: f64 = 1e8;
+
+/// The high part of 2 pi for the reduction: 2 pi rounded to 27 significant bits
+/// (`0x1.921fb54p+2`), so that `k C1` is exact for `|k| < 2^26`.
+const TWO_PI_HI: f64 = 6.283_185_303_211_212;
+
+/// The low part: `2 pi - TWO_PI_HI` rounded to `f64` (`0x1.10b4611a62633p-28`); `C1 + C2`
+/// differs from 2 pi by 6.6e-26.
+const TWO_PI_LO: f64 = 3.968_374_318_722_162e-9;
+
+/// `1.5 2^52`: adding and subtracting it rounds a double of magnitude below 2^51 to the
+/// nearest integer (ties to even), without a branch or a rounding instruction.
+const ROUND_TO_INTEGER: f64 = 6_755_399_441_055_744.0;
+
 /// The tracker's results.
 pub struct TrackerExprs<'g> {
     /// The final R = a_P0.
@@ -57,6 +100,16 @@ pub struct TrackerExprs<'g> {
     pub correction: Vec3<'g>,
     /// det J at the final R: `-det K det Z_A det Z_B det Z_C`.
     pub det_j: Expr<'g>,
+    /// `|phi10|^2 / PHI10_BOUND^2`: at most 1 when the reduction of the actuated angles is
+    /// exact (module documentation).
+    pub phi10_range: Expr<'g>,
+}
+
+/// `x` reduced to about `[-pi, pi]` by the two-constant Cody-Waite reduction of the module
+/// documentation: `x - 2 pi k` for an integer k, to 1.1 ulp of pi for `|x| <= PHI10_BOUND`.
+pub fn reduce_angle(x: Expr<'_>) -> Expr<'_> {
+    let turns = (x * (0.5 / core::f64::consts::PI) + ROUND_TO_INTEGER) - ROUND_TO_INTEGER;
+    (x - turns * TWO_PI_HI) - turns * TWO_PI_LO
 }
 
 /// Elbow axes z2 of legs A, B, C (T0 components) for the actuated angles `phi10`: row 3 of
@@ -131,7 +184,9 @@ pub fn direct_kinematics_track<'g>(
         ])
     };
     let t = LinkTrig::new(params);
-    let z2 = elbow_axes(b, params, phi10);
+    let phi10_range = (phi10[0].square() + phi10[1].square() + phi10[2].square())
+        * (1.0 / (PHI10_BOUND * PHI10_BOUND));
+    let z2 = elbow_axes(b, params, phi10.map(reduce_angle));
     let v = Leg::ALL.map(|leg| leg_constants(params, leg).1[2]);
     // One Newton-Schulz step towards the nearest rotation.
     let gtg = g.transpose() * g;
@@ -148,6 +203,7 @@ pub fn direct_kinematics_track<'g>(
         residual: Vec3::from_array(last.f),
         correction,
         det_j,
+        phi10_range,
     }
 }
 
@@ -173,6 +229,50 @@ mod tests {
         let e = matmul(a, &transpose(b));
         let v = [e[2][1] - e[1][2], e[0][2] - e[2][0], e[1][0] - e[0][1]];
         0.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+    }
+
+    /// The reduction and the polynomial cosines and sines against the standard library's
+    /// (which reduces exactly) for angles of every size up to the bound: log-uniform in
+    /// [1e-3, 1e8] with both signs, and the multiples of pi up to the bound (where `x / 2 pi`
+    /// is a tie or an integer). The naive `x - 2 pi round(x / 2 pi)` is 2e-8 off at 1e8.
+    #[test]
+    fn reduction_is_exact_up_to_the_bound() {
+        let b = Builder::new();
+        let [x] = b.inputs::<1>(0);
+        let reduced = reduce_angle(x);
+        let (c, s) = sin_cos(reduced);
+        let g = b.graph();
+        let mut state = 0x7AC4_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut angles: Vec<f64> = (0..20_000)
+            .map(|k| {
+                let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+                sign * 10f64.powf(-3.0 + 11.0 * next())
+            })
+            .collect();
+        let turns = (PHI10_BOUND / PI) as u64;
+        angles.extend((0..2_000).map(|k| PI * (turns - k * 7919) as f64));
+        angles.extend([PHI10_BOUND, -PHI10_BOUND, PI, -PI, 3.0 * PI]);
+        let (mut worst, mut worst_at) = (0.0_f64, 0.0);
+        for &t in &angles {
+            let v = g.eval(&[&[t]]);
+            let r = v[reduced.id().index()];
+            // Beyond pi only by the rounding of x / 2 pi near a half turn (1e-8 rad at 1e8).
+            assert!(r.abs() <= PI + 2e-8, "reduce({t}) = {r}");
+            let err = (v[s.id().index()] - t.sin())
+                .abs()
+                .max((v[c.id().index()] - t.cos()).abs());
+            if err > worst {
+                (worst, worst_at) = (err, t);
+            }
+        }
+        // The polynomials alone reach 1.3e-15 (at small angles, unreduced).
+        assert!(worst < 2e-15, "worst error {worst:e} at {worst_at}");
     }
 
     /// Chooses the number of steps: the worst orientation error along the example motion
