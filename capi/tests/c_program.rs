@@ -178,7 +178,7 @@ macro_rules! fields {
         flat!($x; m, h, k_matrix, validity.reach, validity.rho_sq, validity.det_z,
             validity.det_k)
     };
-    (Tracking, $x:expr) => { flat!($x; r, residual, correction, det_j) };
+    (Tracking, $x:expr) => { flat!($x; r, residual, correction, det_j, phi10_range) };
 }
 
 /// One call of the C program: the entry point, the names of its input arrays, its output

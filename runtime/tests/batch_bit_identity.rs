@@ -130,14 +130,14 @@ bits! {
     gen::Dynamics => [tau, power, omega10, validity];
     gen::VelocityMap => [k_matrix, k_inverse, singular_values, inverse_condition, validity];
     gen::MassMatrix => [m, h, k_matrix, validity];
-    gen::Tracking => [r, residual, correction, det_j];
+    gen::Tracking => [r, residual, correction, det_j, phi10_range];
     gen::f32::Validity => [reach, rho_sq, det_z, det_k];
     gen::f32::InverseKinematics => [phi10, phi21, phi32, reach, rho_sq];
     gen::f32::Kinematics => [phi10, phi21, phi32, omega10, omega21, omega32, epsilon10, epsilon21, epsilon32, validity];
     gen::f32::Dynamics => [tau, power, omega10, validity];
     gen::f32::VelocityMap => [k_matrix, k_inverse, singular_values, inverse_condition, validity];
     gen::f32::MassMatrix => [m, h, k_matrix, validity];
-    gen::f32::Tracking => [r, residual, correction, det_j];
+    gen::f32::Tracking => [r, residual, correction, det_j, phi10_range];
 }
 
 /// Same bits, or both NaN.
