@@ -313,9 +313,11 @@ pub fn closure_residuals(params: &RobotParams, phi10: [f64; 3], r: &Matrix3<f64>
 /// [`Assembly::attitude`]), or to the home pose R = I when `near` is `None`; equal distances
 /// are ordered by residual.
 ///
-/// The method, and why it is complete, are in the module documentation. An empty list means
-/// no real assembly. Errors: `NonFinite` for a NaN or infinite phi10 or `near`; `Continuum`
-/// when the assemblies are not isolated; `RootFinding` if the eigenvalue solver fails.
+/// The method, and why it is complete, are in the module documentation. The list has at most
+/// [`MAX_ASSEMBLIES`] entries, no two within [`DUPLICATE_ANGLE`]; an empty list means no real
+/// assembly. Errors: `NonFinite` for a NaN or infinite phi10 or `near`; `Continuum` (with a
+/// member and the axis of the motion) when the assemblies are not isolated, also within
+/// about 1e-8 rad of such actuated angles; `RootFinding` if the eigenvalue solver fails.
 ///
 /// ```
 /// use agile_wrist::reference::{direct_kinematics, inverse_kinematics};
@@ -364,9 +366,7 @@ pub fn direct_kinematics(
         );
         let clean = elimination.complete
             && polished.iter().any(|(_, r)| *r <= RESIDUAL_TOLERANCE)
-            && polished
-                .iter()
-                .all(|(q, _)| closure.null_direction(q).0 >= SELF_MOTION_CONDITION);
+            && polished.iter().all(|(q, _)| closure.well_conditioned(q));
         if k == 0 && clean {
             break;
         }
@@ -577,6 +577,15 @@ impl Closure {
             }
         }
         best
+    }
+
+    /// Whether the smallest singular value of the Jacobian at q is at least
+    /// [`SELF_MOTION_CONDITION`]. The rows have length at most 1, so `sigma_1 sigma_2 <=
+    /// |J|_F^2 / 2 <= 3/2` and `sigma_min >= |det J| / 1.5`: the determinant settles most
+    /// cases without a singular value decomposition.
+    fn well_conditioned(&self, q: &UnitQuaternion<f64>) -> bool {
+        self.jacobian(q).determinant().abs() >= 1.5 * SELF_MOTION_CONDITION
+            || self.null_direction(q).0 >= SELF_MOTION_CONDITION
     }
 
     /// The smallest singular value of the Jacobian at q and its right singular vector (unit,
