@@ -126,7 +126,7 @@ fn arg_phi10() -> Arg {
     Arg {
         name: "phi10".into(),
         len: 3,
-        doc: "actuated angles phi10 of legs A, B, C \\[rad\\], accurate for |phi10| <= 2 pi".into(),
+        doc: "actuated angles phi10 of legs A, B, C \\[rad\\], reduced to one turn exactly for a norm up to 1e8 (f64; see `phi10_range`), to be kept within 2 pi in f32".into(),
     }
 }
 
@@ -327,8 +327,9 @@ fn build_model(params: &RobotParams) -> Model {
             "Direct kinematics by tracking (docs/model.md section 11): {TRACK_STEPS} Newton steps \
              on the closure equations z2_i . z3_i = cos(gamma) from the guess, on the rotation \
              group. Returns the final R (row-major), the closure residuals there, the Newton \
-             correction -J^-1 f there (its orientation error to first order, \\[rad\\]) and \
-             det J = -det K det Z_A det Z_B det Z_C."
+             correction -J^-1 f there (its orientation error to first order, \\[rad\\]), \
+             det J = -det K det Z_A det Z_B det Z_C and the validity figure of the reduction of \
+             phi10 to one turn (at most 1: exact)."
         ),
         vec![arg_phi10(), arg_guess()],
         result_struct(
@@ -338,6 +339,7 @@ fn build_model(params: &RobotParams) -> Model {
                 Output::from(track.residual),
                 Output::from(track.correction),
                 Output::from(track.det_j),
+                Output::from(track.phi10_range),
             ],
         ),
     ));

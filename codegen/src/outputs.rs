@@ -229,6 +229,11 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "det J = -det K det Z_A det Z_B det Z_C at R: zero in a parallel singularity.",
                     shape: Shape::Scalar,
                 },
+                FieldSchema {
+                    name: "phi10_range",
+                    doc: "|phi10|^2 / 1e16 (the squared norm of the actuated angles over the squared\nbound 1e8 rad): at most 1 when they are reduced to one turn exactly. Larger:\nthe result is meaningless. (In f32 the angles are not reduced: keep them\nwithin 2 pi.)",
+                    shape: Shape::Scalar,
+                },
             ],
         },
     ],

@@ -20,7 +20,8 @@ fn field_of(error: &ParamsError) -> String {
         | ParamsError::InertiaNotPositiveDefinite { field }
         | ParamsError::InertiaTriangleInequality { field }
         | ParamsError::InertiaInconsistentWithCentreOfMass { field }
-        | ParamsError::OutOfRange { field, .. } => field.clone(),
+        | ParamsError::OutOfRange { field, .. }
+        | ParamsError::Degenerate { field, .. } => field.clone(),
         ParamsError::InvalidMode { leg, .. } => format!("modes[{}]", leg.index()),
         other => panic!("not an error of a parameter: {other}"),
     }
