@@ -144,7 +144,7 @@ const S_GUARD: f64 = f64::from_bits(0x39b0_0000_0000_0000); // 2^-100
 /// With `d = D / sin(beta)`, `P = p_x^2 + p_y^2` and `S = sqrt(P - d^2)`, the solution
 /// `phi10 = atan2(B, A) + m acos(D / rho)` has
 /// `cos(phi10) = (p_x d - m p_y S) / P` and `sin(phi10) = (p_y d + m p_x S) / P` (1 / P from
-/// one division shared with 1 / S, guarded by [`S_GUARD`] at S = 0), hence
+/// one division shared with 1 / S, guarded by `S_GUARD` = 2^-100 at S = 0), hence
 /// `x1 . z3 = d` and `y1 . z3 = -m S`;
 /// `q = ry(beta) a_10 z3 = (cos(beta) x1.z3 - sin(beta) p_z, y1.z3, .)` gives
 /// `cos(phi21) = q_x / sin(gamma)`, `sin(phi21) = q_y / sin(gamma)`, and
