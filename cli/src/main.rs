@@ -10,6 +10,10 @@ use agile_wrist_cli::cli::{self, Cli};
 fn main() -> ExitCode {
     // Usage errors, --help and --version are handled by clap (exit codes 2, 0, 0).
     let cli = Cli::parse();
+    // Ctrl-C or a kill removes the half-written temporary files of the results.
+    if let Err(error) = agile_wrist_cli::output::remove_staged_on_signals() {
+        eprintln!("agile-wrist: warning: cannot watch for SIGINT and SIGTERM: {error}");
+    }
     let result = cli::run(&cli, &mut io::stdout().lock(), &mut io::stderr().lock());
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,10 +10,17 @@
 //! folder holds either all the new results or all the old ones. Dropping a [`Staging`] without
 //! committing (any error on the way) removes the temporary files, and the folders that
 //! [`Staging::prepare`] created: a failed run leaves the file system as it found it.
+//!
+//! An interrupted run too: every temporary file and created folder is listed in a registry
+//! while it exists, and [`remove_staged_on_signals`] (called once by the program) removes them
+//! all on SIGINT or SIGTERM before the process exits with `128 + signal`. A commit holds the
+//! registry while it renames, so a signal waits until the folder holds either all new or all
+//! old results.
 
 use std::fs::File;
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
 
 use tempfile::{NamedTempFile, TempPath};
 
@@ -66,6 +73,69 @@ pub enum OutputError {
     },
 }
 
+/// The temporary files and created folders of every live [`Staging`], removed on a signal.
+#[derive(Debug, Default)]
+struct Registry {
+    files: Vec<PathBuf>,
+    folders: Vec<PathBuf>,
+}
+
+static REGISTRY: Mutex<Registry> = Mutex::new(Registry {
+    files: Vec::new(),
+    folders: Vec::new(),
+});
+
+/// The registry, even after a thread panicked while holding it (its lists stay usable).
+fn registry() -> MutexGuard<'static, Registry> {
+    REGISTRY
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+impl Registry {
+    fn forget(&mut self, path: &Path) {
+        self.files.retain(|p| p != path);
+    }
+
+    /// Removes every listed file, then the listed folders (deepest first, if empty).
+    fn remove_all(&mut self) {
+        for file in self.files.drain(..) {
+            let _ = std::fs::remove_file(file);
+        }
+        for folder in self.folders.drain(..) {
+            let _ = std::fs::remove_dir(folder);
+        }
+    }
+}
+
+/// Starts a thread that, on SIGINT or SIGTERM, removes the temporary files and the folders
+/// of every unfinished [`Staging`] and ends the process with exit code `128 + signal` (130
+/// for Ctrl-C), as the default action would, but leaving nothing behind. Call it once, at the
+/// start of the program.
+#[cfg(unix)]
+pub fn remove_staged_on_signals() -> io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    std::thread::Builder::new()
+        .name("staged-cleanup".into())
+        .spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                // Held until the exit: no staging starts or commits after the cleanup.
+                let mut staged = registry();
+                staged.remove_all();
+                std::process::exit(128 + signal);
+            }
+        })?;
+    Ok(())
+}
+
+/// Elsewhere nothing is installed (the temporary files are removed on every error, not on a
+/// console interruption).
+#[cfg(not(unix))]
+pub fn remove_staged_on_signals() -> io::Result<()> {
+    Ok(())
+}
+
 /// One output on its way: its final path and the temporary file holding its contents.
 #[derive(Debug)]
 struct Pending {
@@ -102,6 +172,10 @@ impl Staging {
             files: Vec::with_capacity(names.len()),
             created,
         };
+        // Created and listed under the registry's lock, so that a signal finds them listed
+        // (the guard is declared after `staging`, so it is released before an error drops it).
+        let mut staged = registry();
+        staged.folders.extend(staging.created.iter().cloned());
         std::fs::create_dir_all(dir).map_err(|source| OutputError::CreateDir {
             path: dir.to_path_buf(),
             source,
@@ -113,6 +187,7 @@ impl Staging {
                 path: dir.to_path_buf(),
                 source,
             })?;
+            staged.files.push(temp.path().to_path_buf());
             staging.files.push(Pending { path, temp });
         }
         Ok(staging)
@@ -153,30 +228,43 @@ impl Staging {
                 })?;
             check_replaceable(&pending.path)?;
         }
+        // A signal waits until every output is replaced (or restored) and the backups removed.
+        let mut staged = registry();
         let files = std::mem::take(&mut self.files);
+        for pending in &files {
+            staged.forget(pending.temp.path());
+        }
         let mut replaced: Vec<(PathBuf, Option<TempPath>)> = Vec::with_capacity(files.len());
         for pending in files {
             match replace(&self.dir, pending) {
                 Ok(done) => replaced.push(done),
                 Err(error) => {
                     restore(replaced);
+                    drop(staged);
                     return Err(error);
                 }
             }
         }
         // The folders now hold the results; dropping the backups removes them.
+        staged.folders.retain(|f| !self.created.contains(f));
         self.created.clear();
-        Ok(replaced.into_iter().map(|(path, _)| path).collect())
+        let paths = replaced.into_iter().map(|(path, _)| path).collect();
+        drop(staged);
+        Ok(paths)
     }
 }
 
 impl Drop for Staging {
     /// Removes the temporary files, then the folders `prepare` created (if still empty).
     fn drop(&mut self) {
-        self.files.clear();
+        let mut staged = registry();
+        for pending in self.files.drain(..) {
+            staged.forget(pending.temp.path());
+        }
         for dir in &self.created {
             let _ = std::fs::remove_dir(dir);
         }
+        staged.folders.retain(|f| !self.created.contains(f));
     }
 }
 
