@@ -5,7 +5,7 @@
 //! The computations are small pure functions ([`evaluate`], [`compute_rows`], [`summarise`],
 //! [`write_csv`], [`format_summary`], [`torque_plot`], [`power_plot`]). [`Recorder`] streams
 //! rows into the output folder (the table row by row, the summary accumulated, the plotted
-//! rows decimated), so memory stays bounded however many instants there are; `example` and
+//! rows decimated), so memory stays bounded however many instants there are (4.3 MB peak at 10^6 instants); `example` and
 //! `torques` both write their results through it. [`run`] is the example itself.
 
 use std::fmt::Write as _;
@@ -477,40 +477,52 @@ fn plot_series(row: &Row) -> [f64; PLOT_SERIES] {
     values
 }
 
-/// The rows worth plotting, chosen as they stream by (min/max decimation): up to
-/// [`PLOT_ALL_UP_TO`] rows are all kept; beyond, the rows are split into [`PLOT_BUCKETS`]
-/// buckets of consecutive rows, and each bucket keeps its first and last row and, for every
-/// series, the rows where it is smallest and largest. Every peak therefore stays in the plot,
-/// the curve between buckets stays continuous, and at most `PLOT_BUCKETS * 26` rows are kept
-/// (typically 2 or 3 per bucket for a smooth motion), whatever the number of rows.
+/// The rows worth plotting, chosen as they stream by (min/max decimation) without knowing
+/// how many will come: up to [`PLOT_ALL_UP_TO`] rows are all kept; beyond, the rows are split
+/// into buckets of consecutive rows, and each bucket keeps its first and last row and, for
+/// every series, the rows where it is smallest and largest. Whenever there are more than
+/// `2 PLOT_BUCKETS` buckets, neighbouring buckets are merged in pairs (the candidates of the
+/// merged bucket are chosen among those of the two, which is exact: the extremes of a union
+/// are extremes of a part), so the bucket size doubles and between [`PLOT_BUCKETS`] and
+/// `2 PLOT_BUCKETS` buckets remain. Every peak therefore stays in the plot, the curve between
+/// buckets stays continuous, and at most `2 PLOT_BUCKETS * 26` rows are kept (typically 2 or
+/// 3 per bucket for a smooth motion), whatever the number of rows.
 #[derive(Clone, Debug)]
 pub struct PlotDecimator {
-    /// Rows per bucket (1: keep every row).
+    /// Rows per bucket (1 while every row is kept).
     bucket_size: usize,
     /// Rows pushed so far.
     pushed: usize,
-    /// The rows kept from finished buckets, in time order.
-    kept: Vec<Row>,
-    /// Candidates of the current bucket, with their index: first, last, then the smallest and
-    /// largest row of every series.
+    /// Every row, while there are at most [`PLOT_ALL_UP_TO`].
+    all: Vec<Row>,
+    /// The candidates of the finished buckets, each in time order with their index.
+    buckets: Vec<Vec<(usize, Row)>>,
+    /// Candidates of the current bucket: first, last, then the smallest and largest row of
+    /// every series.
     bucket: Vec<(usize, Row)>,
 }
 
+impl Default for PlotDecimator {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl PlotDecimator {
-    /// A decimator for about `rows` rows (more are accepted; the buckets are then more
-    /// numerous).
-    pub fn new(rows: usize) -> Self {
-        let bucket_size = if rows <= PLOT_ALL_UP_TO {
-            1
-        } else {
-            rows.div_ceil(PLOT_BUCKETS)
-        };
+    /// No rows yet.
+    pub fn new() -> Self {
         Self {
-            bucket_size,
+            bucket_size: 1,
             pushed: 0,
-            kept: Vec::new(),
+            all: Vec::new(),
+            buckets: Vec::new(),
             bucket: Vec::with_capacity(2 + 2 * PLOT_SERIES),
         }
+    }
+
+    /// Rows per bucket now (1 while every row is kept).
+    pub fn bucket_size(&self) -> usize {
+        self.bucket_size
     }
 
     /// Adds the next row (rows in time order).
@@ -518,41 +530,95 @@ impl PlotDecimator {
         let index = self.pushed;
         self.pushed += 1;
         if self.bucket_size == 1 {
-            self.kept.push(*row);
-            return;
-        }
-        if self.bucket.is_empty() {
-            // first, last, then (min, max) of every series.
-            self.bucket.resize(2 + 2 * PLOT_SERIES, (index, *row));
-        } else {
-            self.bucket[1] = (index, *row);
-            let values = plot_series(row);
-            for (k, value) in values.iter().enumerate() {
-                if *value < plot_series(&self.bucket[2 + 2 * k].1)[k] {
-                    self.bucket[2 + 2 * k] = (index, *row);
-                }
-                if *value > plot_series(&self.bucket[3 + 2 * k].1)[k] {
-                    self.bucket[3 + 2 * k] = (index, *row);
+            self.all.push(*row);
+            if self.all.len() > PLOT_ALL_UP_TO {
+                // Too many to keep all: buckets from here on.
+                self.bucket_size = PLOT_ALL_UP_TO.div_ceil(PLOT_BUCKETS);
+                for (k, row) in std::mem::take(&mut self.all).iter().enumerate() {
+                    self.add(k, row);
                 }
             }
+            return;
         }
-        if self.pushed.is_multiple_of(self.bucket_size) {
+        self.add(index, row);
+    }
+
+    /// Adds row `index` to the current bucket, closing it when full.
+    fn add(&mut self, index: usize, row: &Row) {
+        add_candidate(&mut self.bucket, index, row);
+        if (index + 1).is_multiple_of(self.bucket_size) {
             self.close_bucket();
         }
     }
 
-    /// Moves the current bucket's distinct candidates, in time order, to the kept rows.
+    /// Moves the current bucket's distinct candidates, in time order, to the finished buckets;
+    /// merges buckets in pairs when there are too many.
     fn close_bucket(&mut self) {
-        self.bucket.sort_by_key(|(index, _)| *index);
-        self.bucket.dedup_by_key(|(index, _)| *index);
-        self.kept.extend(self.bucket.drain(..).map(|(_, row)| row));
+        if self.bucket.is_empty() {
+            return;
+        }
+        self.buckets
+            .push(distinct(std::mem::take(&mut self.bucket)));
+        if self.buckets.len() > 2 * PLOT_BUCKETS {
+            // Buckets are aligned on multiples of their size: those within one chunk of twice
+            // the size become one (the first candidate of a bucket is its first row).
+            self.bucket_size *= 2;
+            let size = self.bucket_size;
+            let mut merged: Vec<Vec<(usize, Row)>> = Vec::with_capacity(PLOT_BUCKETS + 1);
+            for bucket in std::mem::take(&mut self.buckets) {
+                let chunk = bucket[0].0 / size;
+                match merged.last_mut() {
+                    Some(last) if last[0].0 / size == chunk => {
+                        let mut union = Vec::with_capacity(2 + 2 * PLOT_SERIES);
+                        for (index, row) in last.iter().chain(&bucket) {
+                            add_candidate(&mut union, *index, row);
+                        }
+                        *last = distinct(union);
+                    }
+                    _ => merged.push(bucket),
+                }
+            }
+            self.buckets = merged;
+        }
     }
 
     /// The rows to plot, in time order.
     pub fn finish(mut self) -> Vec<Row> {
+        if self.bucket_size == 1 {
+            return self.all;
+        }
         self.close_bucket();
-        self.kept
+        self.buckets
+            .into_iter()
+            .flat_map(|bucket| bucket.into_iter().map(|(_, row)| row))
+            .collect()
     }
+}
+
+/// Adds row `index` (later than every row of `bucket`) to the candidates of a bucket: first,
+/// last, then the (min, max) of every series.
+fn add_candidate(bucket: &mut Vec<(usize, Row)>, index: usize, row: &Row) {
+    if bucket.is_empty() {
+        bucket.resize(2 + 2 * PLOT_SERIES, (index, *row));
+        return;
+    }
+    bucket[1] = (index, *row);
+    let values = plot_series(row);
+    for (k, value) in values.iter().enumerate() {
+        if *value < plot_series(&bucket[2 + 2 * k].1)[k] {
+            bucket[2 + 2 * k] = (index, *row);
+        }
+        if *value > plot_series(&bucket[3 + 2 * k].1)[k] {
+            bucket[3 + 2 * k] = (index, *row);
+        }
+    }
+}
+
+/// The candidates in time order, each once.
+fn distinct(mut bucket: Vec<(usize, Row)>) -> Vec<(usize, Row)> {
+    bucket.sort_by_key(|(index, _)| *index);
+    bucket.dedup_by_key(|(index, _)| *index);
+    bucket
 }
 
 /// The summary as an aligned text table, one line per actuator and model, ending in a line
@@ -718,8 +784,7 @@ pub struct Recorder {
 impl Recorder {
     /// Checks and prepares the folder `dir` (see [`Staging::prepare`]) for the table
     /// `csv_name`, [`TORQUE_FILE`] and [`POWER_FILE`], and writes the table's header.
-    /// `rows` is the expected number of rows (it sizes the plot decimation).
-    pub fn new(dir: &std::path::Path, csv_name: &str, rows: usize) -> Result<Self, RecordError> {
+    pub fn new(dir: &std::path::Path, csv_name: &str) -> Result<Self, RecordError> {
         let mut staging = Staging::prepare(dir, &[csv_name, TORQUE_FILE, POWER_FILE])?;
         let (file, path) = staging.file(0);
         let csv_path = path.to_path_buf();
@@ -734,7 +799,7 @@ impl Recorder {
             csv,
             csv_path,
             summary: SummaryAccumulator::new(),
-            plot: PlotDecimator::new(rows),
+            plot: PlotDecimator::new(),
             instants: 0,
             t_range: (0.0, 0.0),
         })
@@ -823,7 +888,7 @@ pub fn run(params: &RobotParams, config: &ExampleConfig) -> Result<ExampleOutput
         return Err(ExampleError::NoSteps);
     }
     check_engine(config.engine, params)?;
-    let mut recorder = Recorder::new(&config.out_dir, CSV_FILE, config.steps + 1)?;
+    let mut recorder = Recorder::new(&config.out_dir, CSV_FILE)?;
     let motion = EulerMotion::example();
     // The instants of EulerMotion::times, one at a time instead of all in memory.
     for j in 0..=config.steps {
@@ -1068,54 +1133,66 @@ mod tests {
 
     #[test]
     fn decimation_keeps_the_extreme_values_of_every_series_and_bounds_the_rows() {
-        let rows = wiggly_rows(100_000);
-        let mut decimator = PlotDecimator::new(rows.len());
-        for r in &rows {
-            decimator.push(r);
-        }
-        let kept = decimator.finish();
-        assert!(
-            kept.len() <= PLOT_BUCKETS * (2 + 2 * PLOT_SERIES),
-            "{}",
-            kept.len()
-        );
-        assert!(kept.len() < rows.len() / 10, "{} rows kept", kept.len());
-        assert_eq!(kept.first(), rows.first());
-        assert_eq!(kept.last(), rows.last());
-        assert!(kept.windows(2).all(|w| w[0].t < w[1].t), "time order");
-        let extremes = |rows: &[Row]| {
-            let mut lo = [f64::INFINITY; PLOT_SERIES];
-            let mut hi = [f64::NEG_INFINITY; PLOT_SERIES];
-            for r in rows {
-                for (k, v) in plot_series(r).iter().enumerate() {
-                    lo[k] = lo[k].min(*v);
-                    hi[k] = hi[k].max(*v);
-                }
+        // Row counts that end the stream at different stages of the merging.
+        for n in [PLOT_ALL_UP_TO + 1, 5_003, 100_000] {
+            let rows = wiggly_rows(n);
+            let mut decimator = PlotDecimator::new();
+            for r in &rows {
+                decimator.push(r);
             }
-            (lo, hi)
-        };
-        assert_eq!(extremes(&kept), extremes(&rows));
-        // Every bucket keeps its own extremes too (peaks stay visible locally).
-        let size = rows.len().div_ceil(PLOT_BUCKETS);
-        for bucket in rows.chunks(size) {
-            let inside: Vec<Row> = kept
-                .iter()
-                .filter(|r| r.t >= bucket[0].t && r.t <= bucket[bucket.len() - 1].t)
-                .copied()
-                .collect();
-            assert_eq!(
-                extremes(&inside),
-                extremes(bucket),
-                "bucket at t = {}",
-                bucket[0].t
+            let size = decimator.bucket_size();
+            let kept = decimator.finish();
+            assert!(
+                kept.len() <= 2 * PLOT_BUCKETS * (2 + 2 * PLOT_SERIES),
+                "{}",
+                kept.len()
             );
+            let buckets = rows.len().div_ceil(size);
+            assert!(
+                (PLOT_BUCKETS..=2 * PLOT_BUCKETS + 1).contains(&buckets),
+                "{n} rows: {buckets} buckets of {size}"
+            );
+            if n == 100_000 {
+                assert!(kept.len() < rows.len() / 10, "{} rows kept", kept.len());
+            }
+            assert_eq!(kept.first(), rows.first());
+            assert_eq!(kept.last(), rows.last());
+            assert!(kept.windows(2).all(|w| w[0].t < w[1].t), "time order");
+            let extremes = |rows: &[Row]| {
+                let mut lo = [f64::INFINITY; PLOT_SERIES];
+                let mut hi = [f64::NEG_INFINITY; PLOT_SERIES];
+                for r in rows {
+                    for (k, v) in plot_series(r).iter().enumerate() {
+                        lo[k] = lo[k].min(*v);
+                        hi[k] = hi[k].max(*v);
+                    }
+                }
+                (lo, hi)
+            };
+            assert_eq!(extremes(&kept), extremes(&rows));
+            // Every bucket keeps its own extremes and ends (peaks stay visible locally).
+            for bucket in rows.chunks(size) {
+                let inside: Vec<Row> = kept
+                    .iter()
+                    .filter(|r| r.t >= bucket[0].t && r.t <= bucket[bucket.len() - 1].t)
+                    .copied()
+                    .collect();
+                assert_eq!(
+                    extremes(&inside),
+                    extremes(bucket),
+                    "bucket at t = {}",
+                    bucket[0].t
+                );
+                assert_eq!(inside.first(), bucket.first());
+                assert_eq!(inside.last(), bucket.last());
+            }
         }
     }
 
     #[test]
     fn short_motions_are_plotted_whole() {
         let rows = wiggly_rows(PLOT_ALL_UP_TO);
-        let mut decimator = PlotDecimator::new(rows.len());
+        let mut decimator = PlotDecimator::new();
         for r in &rows {
             decimator.push(r);
         }

@@ -39,10 +39,7 @@ pub fn read_capped(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
         .take(MAX_FILE_BYTES + 1)
         .read_to_end(&mut bytes)?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("the file is larger than {MAX_FILE_BYTES} bytes (1 GiB), the limit"),
-        ));
+        return Err(too_large());
     }
     Ok(bytes)
 }
@@ -305,21 +302,173 @@ fn layout(header: &str) -> Result<Layout, ParseError> {
 
 /// Parses the text of a motion file (see the module documentation).
 pub fn parse(text: &str) -> Result<Vec<Sample>, ParseError> {
-    let (header, rows) = table(text, &REQUIRED)?;
-    let layout = layout(header)?;
-    let names: Vec<&str> = layout.names.iter().map(String::as_str).collect();
-    let mut samples: Vec<Sample> = Vec::new();
-    for (line_number, line) in rows {
+    let mut reader = MotionReader::new(text.as_bytes()).map_err(ReadError::into_parse)?;
+    let mut samples = Vec::new();
+    while let Some(sample) = reader.next_sample().map_err(ReadError::into_parse)? {
+        samples.push(sample);
+    }
+    Ok(samples)
+}
+
+/// Longest line of a motion file \[bytes\]: far more than 13 numbers in any notation, so
+/// that a file without line breaks (such as `/dev/zero`) is refused at its first line instead
+/// of being held in memory.
+pub const MAX_LINE_BYTES: usize = 1 << 16;
+
+/// Why a motion file cannot be read as it streams by.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    /// Reading failed (or the file is larger than [`MAX_FILE_BYTES`]).
+    #[error(transparent)]
+    Io(std::io::Error),
+    /// The text is malformed.
+    #[error(transparent)]
+    Parse(ParseError),
+}
+
+impl ReadError {
+    /// The parse error of text held in memory, where reading cannot fail.
+    fn into_parse(self) -> ParseError {
+        match self {
+            ReadError::Parse(e) => e,
+            ReadError::Io(e) => error(1, None, e.to_string()),
+        }
+    }
+}
+
+/// A motion file read sample by sample (the module documentation tells the format): memory
+/// does not grow with the file, which may be up to [`MAX_FILE_BYTES`] long.
+pub struct MotionReader<R> {
+    reader: std::io::Take<R>,
+    layout: Layout,
+    /// The last line number read.
+    line: usize,
+    previous: Option<(usize, f64)>,
+    buffer: Vec<u8>,
+}
+
+impl<R: std::io::BufRead> MotionReader<R> {
+    /// Reads and checks the header.
+    pub fn new(reader: R) -> Result<Self, ReadError> {
+        let mut this = Self {
+            reader: reader.take(MAX_FILE_BYTES + 1),
+            layout: Layout {
+                index: [0; 5],
+                rates: None,
+                accelerations: None,
+                names: Vec::new(),
+            },
+            line: 0,
+            previous: None,
+            buffer: Vec::new(),
+        };
+        let header = this.read_line()?.filter(|h| !h.trim().is_empty());
+        let header = header.ok_or_else(|| {
+            ReadError::Parse(error(
+                1,
+                None,
+                format!(
+                    "the file must start with a header naming the columns, e.g. `{}`",
+                    REQUIRED.join(",")
+                ),
+            ))
+        })?;
+        let header = header
+            .strip_prefix('\u{feff}')
+            .unwrap_or(&header)
+            .to_string();
+        this.layout = layout(&header).map_err(ReadError::Parse)?;
+        Ok(this)
+    }
+
+    /// Whether the file gives the angular velocity (`wx, wy, wz`).
+    pub fn rates_given(&self) -> bool {
+        self.layout.rates.is_some()
+    }
+
+    /// Whether the file gives the angular acceleration (`ex, ey, ez`).
+    pub fn accelerations_given(&self) -> bool {
+        self.layout.accelerations.is_some()
+    }
+
+    /// The next line without its line break (and final `\r`), or `None` at the end.
+    fn read_line(&mut self) -> Result<Option<String>, ReadError> {
+        use std::io::{BufRead as _, Read as _};
+        self.buffer.clear();
+        let limit = MAX_LINE_BYTES as u64 + 2;
+        let read = (&mut self.reader)
+            .take(limit)
+            .read_until(b'\n', &mut self.buffer)
+            .map_err(ReadError::Io)?;
+        if read == 0 {
+            if self.reader.limit() == 0 {
+                return Err(ReadError::Io(too_large()));
+            }
+            return Ok(None);
+        }
+        self.line += 1;
+        if self.reader.limit() == 0 {
+            return Err(ReadError::Io(too_large()));
+        }
+        if self.buffer.last() == Some(&b'\n') {
+            self.buffer.pop();
+        }
+        if self.buffer.last() == Some(&b'\r') {
+            self.buffer.pop();
+        }
+        if self.buffer.len() > MAX_LINE_BYTES {
+            return Err(ReadError::Parse(error(
+                self.line,
+                None,
+                format!("the line is longer than {MAX_LINE_BYTES} bytes"),
+            )));
+        }
+        let text = std::str::from_utf8(&self.buffer).map_err(|e| {
+            let column = 1 + String::from_utf8_lossy(&self.buffer[..e.valid_up_to()])
+                .chars()
+                .count();
+            ReadError::Parse(error(
+                self.line,
+                Some(column),
+                "the file is not UTF-8 text".to_string(),
+            ))
+        })?;
+        Ok(Some(text.to_string()))
+    }
+
+    /// The next sample, `None` after the last one; the error "no samples" for a file with a
+    /// header only.
+    pub fn next_sample(&mut self) -> Result<Option<Sample>, ReadError> {
+        loop {
+            let Some(line) = self.read_line()? else {
+                if self.previous.is_none() {
+                    return Err(ReadError::Parse(error(
+                        self.line.max(1),
+                        None,
+                        "the file has a header but no samples".to_string(),
+                    )));
+                }
+                return Ok(None);
+            };
+            if line.trim().is_empty() {
+                continue;
+            }
+            return self
+                .sample(self.line, &line)
+                .map(Some)
+                .map_err(ReadError::Parse);
+        }
+    }
+
+    /// The sample of data line `line_number`.
+    fn sample(&mut self, line_number: usize, line: &str) -> Result<Sample, ParseError> {
+        let layout = &self.layout;
+        let names: Vec<&str> = layout.names.iter().map(String::as_str).collect();
         let row = numeric_row(line_number, line, &names)?;
         let values: Vec<f64> = row.iter().map(|&(_, value)| value).collect();
         let [it, iw, ix, iy, iz] = layout.index;
         let t = values[it];
-        check_increasing(
-            line_number,
-            row[it].0,
-            t,
-            samples.last().map(|p| (p.line, p.t)),
-        )?;
+        check_increasing(line_number, row[it].0, t, self.previous)?;
         let raw = Quaternion::new(values[iw], values[ix], values[iy], values[iz]);
         let norm = raw.norm();
         if (norm - 1.0).abs() > NORM_TOLERANCE {
@@ -335,22 +484,23 @@ pub fn parse(text: &str) -> Result<Vec<Sample>, ParseError> {
         let vector = |group: Option<[usize; 3]>| {
             group.map(|[x, y, z]| Vector3::new(values[x], values[y], values[z]))
         };
-        samples.push(Sample {
+        self.previous = Some((line_number, t));
+        Ok(Sample {
             line: line_number,
             t,
             q: UnitQuaternion::new_normalize(raw),
             w: vector(layout.rates),
             e: vector(layout.accelerations),
-        });
+        })
     }
-    if samples.is_empty() {
-        return Err(error(
-            text.lines().count().max(1),
-            None,
-            "the file has a header but no samples".to_string(),
-        ));
-    }
-    Ok(samples)
+}
+
+/// The error of a file longer than [`MAX_FILE_BYTES`] (as [`read_capped`] reports it).
+fn too_large() -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidData,
+        format!("the file is larger than {MAX_FILE_BYTES} bytes (1 GiB), the limit"),
+    )
 }
 
 /// The text of a motion file's bytes, or the line where it stops being UTF-8.
@@ -441,6 +591,24 @@ mod tests {
         assert_eq!(problem("").line, 1);
         let e = problem("t,qw,qx,qy,qz\n\n");
         assert!(e.problem.contains("no samples"), "{e}");
+    }
+
+    #[test]
+    fn a_line_longer_than_the_limit_is_refused_with_its_number() {
+        let long = format!("0,1,0,0,0{}", " ".repeat(MAX_LINE_BYTES));
+        let e = problem(&format!("t,qw,qx,qy,qz\n0,1,0,0,0\n{long}\n"));
+        assert_eq!(e.line, 3);
+        assert!(e.problem.contains("longer than 65536 bytes"), "{e}");
+        // Exactly at the limit (a final \r\n does not count) it is read.
+        let at_limit = format!("1,1,0,0,0{}", " ".repeat(MAX_LINE_BYTES - 9));
+        let samples = parse(&format!("\u{feff}t,qw,qx,qy,qz\n{at_limit}\r\n")).expect("valid");
+        assert_eq!(samples[0].t, 1.0);
+        let e = MotionReader::new(&b"t,qw,qx,qy,qz\n0,1,0,\xff0,0\n"[..])
+            .and_then(|mut r| r.next_sample())
+            .err()
+            .map(ReadError::into_parse)
+            .expect("not UTF-8");
+        assert_eq!((e.line, e.column), (2, Some(7)));
     }
 
     #[test]

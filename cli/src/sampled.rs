@@ -149,11 +149,60 @@ fn check(t: &[f64], needed: usize, what: &'static str) -> Result<(), SampledErro
         });
     }
     // NaN times count as not increasing.
-    let increases = |w: &[f64]| w[1].partial_cmp(&w[0]) == Some(std::cmp::Ordering::Greater);
-    match t.windows(2).position(|w| !increases(w)) {
+    match t.windows(2).position(|w| !increases(w[0], w[1])) {
         Some(i) => Err(SampledError::NotIncreasing { index: i + 1 }),
         None => Ok(()),
     }
+}
+
+/// `after > before` (NaN counts as not increasing).
+fn increases(before: f64, after: f64) -> bool {
+    after.partial_cmp(&before) == Some(std::cmp::Ordering::Greater)
+}
+
+/// Derivative of order `order` (1 or 2) of the attitude at sample `j` from the samples of
+/// `nodes`, given by `t(k)` and `q(k)` (see the module documentation).
+fn attitude_derivative_at<'a>(
+    j: usize,
+    nodes: std::ops::Range<usize>,
+    t: impl Fn(usize) -> f64,
+    q: impl Fn(usize) -> &'a UnitQuaternion<f64>,
+    order: usize,
+) -> Result<Vector3<f64>, SampledError> {
+    let s: Vec<f64> = nodes.clone().map(|k| t(k) - t(j)).collect();
+    let weights = fd_weights(0.0, &s);
+    let inverse = q(j).inverse();
+    let mut sum = Vector3::zeros();
+    for (k, weight) in nodes.zip(&weights) {
+        if k == j {
+            continue; // theta_j = 0
+        }
+        let theta = log_map(&(q(k) * inverse));
+        let angle = theta.norm();
+        if angle > MAX_STENCIL_ANGLE {
+            return Err(SampledError::Undersampled {
+                first: j,
+                second: k,
+                angle,
+            });
+        }
+        sum += theta * weight[order];
+    }
+    Ok(sum)
+}
+
+/// Time derivative at sample `j` of the vectors `v(k)` of `nodes` (three-point formulas).
+fn vector_derivative_at<'a>(
+    j: usize,
+    nodes: std::ops::Range<usize>,
+    t: impl Fn(usize) -> f64,
+    v: impl Fn(usize) -> &'a Vector3<f64>,
+) -> Vector3<f64> {
+    let s: Vec<f64> = nodes.clone().map(|k| t(k) - t(j)).collect();
+    nodes
+        .zip(fd_weights(0.0, &s))
+        .map(|(k, weight)| v(k) * weight[1])
+        .sum()
 }
 
 /// Derivative of order `order` (1 or 2) of the attitude at every sample, from `len`-point
@@ -166,29 +215,7 @@ fn attitude_derivative(
 ) -> Result<Vec<Vector3<f64>>, SampledError> {
     let n = t.len().min(q.len());
     (0..n)
-        .map(|j| {
-            let nodes = stencil(j, n, len);
-            let s: Vec<f64> = nodes.clone().map(|k| t[k] - t[j]).collect();
-            let weights = fd_weights(0.0, &s);
-            let inverse = q[j].inverse();
-            let mut sum = Vector3::zeros();
-            for (k, weight) in nodes.zip(&weights) {
-                if k == j {
-                    continue; // theta_j = 0
-                }
-                let theta = log_map(&(q[k] * inverse));
-                let angle = theta.norm();
-                if angle > MAX_STENCIL_ANGLE {
-                    return Err(SampledError::Undersampled {
-                        first: j,
-                        second: k,
-                        angle,
-                    });
-                }
-                sum += theta * weight[order];
-            }
-            Ok(sum)
-        })
+        .map(|j| attitude_derivative_at(j, stencil(j, n, len), |k| t[k], |k| &q[k], order))
         .collect()
 }
 
@@ -218,16 +245,178 @@ pub fn derivative(t: &[f64], v: &[Vector3<f64>]) -> Result<Vec<Vector3<f64>>, Sa
     check(t, SAMPLES_FOR_RATES, "angular acceleration")?;
     let n = t.len().min(v.len());
     Ok((0..n)
-        .map(|j| {
-            let nodes = stencil(j, n, SAMPLES_FOR_RATES);
-            let s: Vec<f64> = nodes.clone().map(|k| t[k] - t[j]).collect();
-            nodes
-                .zip(fd_weights(0.0, &s))
-                .map(|(k, weight)| v[k] * weight[1])
-                .sum()
-        })
+        .map(|j| vector_derivative_at(j, stencil(j, n, SAMPLES_FOR_RATES), |k| t[k], |k| &v[k]))
         .collect())
 }
+
+/// One sample as the streaming derivation takes it: time `[s]`, attitude, and the angular
+/// velocity and acceleration when they are given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Given {
+    /// Time `[s]`.
+    pub t: f64,
+    /// Attitude (platform to T0 components).
+    pub q: UnitQuaternion<f64>,
+    /// Angular velocity `[rad/s]` (T0), when given.
+    pub w: Option<Vector3<f64>>,
+    /// Angular acceleration `[rad/s^2]` (T0), when given.
+    pub e: Option<Vector3<f64>>,
+}
+
+/// A sample whose rates are known: its index (from 0), the sample, and its angular velocity
+/// `[rad/s]` and acceleration `[rad/s^2]` (T0), given or derived.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Completed {
+    /// Index of the sample in the stream (from 0).
+    pub index: usize,
+    /// The sample as pushed.
+    pub sample: Given,
+    /// Angular velocity w `[rad/s]`.
+    pub w: Vector3<f64>,
+    /// Angular acceleration e `[rad/s^2]`.
+    pub e: Vector3<f64>,
+}
+
+/// The derivation of [`angular_velocities`], [`angular_accelerations`] and [`derivative`]
+/// over a stream of samples, with the same stencils and the same numbers, but holding only a
+/// few samples at a time: sample j is complete as soon as the samples its stencils need have
+/// arrived (two more at most), or at [`Differentiator::finish`] for the last ones. So a motion
+/// of any length is derived in constant memory.
+#[derive(Clone, Debug)]
+pub struct Differentiator {
+    derive_w: bool,
+    derive_e: bool,
+    /// Samples from index `first` on.
+    window: std::collections::VecDeque<Given>,
+    first: usize,
+    /// Samples pushed.
+    count: usize,
+    /// The next sample to complete.
+    next: usize,
+}
+
+impl Differentiator {
+    /// A derivation of w when `w_given` is false, of e when `e_given` is false (from the
+    /// attitudes when w is derived too, from the given w otherwise).
+    pub fn new(w_given: bool, e_given: bool) -> Self {
+        Self {
+            derive_w: !w_given,
+            derive_e: !e_given,
+            window: std::collections::VecDeque::new(),
+            first: 0,
+            count: 0,
+            next: 0,
+        }
+    }
+
+    /// The longest stencil in use (0 when nothing is derived).
+    fn longest(&self) -> usize {
+        match (self.derive_w, self.derive_e) {
+            (_, true) if self.derive_w => SAMPLES_FOR_ACCELERATIONS,
+            (true, _) | (_, true) => SAMPLES_FOR_RATES,
+            (false, false) => 0,
+        }
+    }
+
+    fn at(&self, k: usize) -> &Given {
+        &self.window[k - self.first]
+    }
+
+    /// w and e of sample `j` of the `n` known so far.
+    fn complete(&self, j: usize, n: usize) -> Result<(Vector3<f64>, Vector3<f64>), SampledError> {
+        let t = |k: usize| self.at(k).t;
+        let q = |k: usize| &self.at(k).q;
+        let given = self.at(j);
+        let w = match given.w {
+            Some(w) if !self.derive_w => w,
+            _ => attitude_derivative_at(j, stencil(j, n, SAMPLES_FOR_RATES), t, q, 1)?,
+        };
+        let e = match given.e {
+            Some(e) if !self.derive_e => e,
+            _ if self.derive_w => {
+                attitude_derivative_at(j, stencil(j, n, SAMPLES_FOR_ACCELERATIONS), t, q, 2)?
+            }
+            _ => vector_derivative_at(j, stencil(j, n, SAMPLES_FOR_RATES), t, |k| {
+                self.at(k).w.as_ref().unwrap_or(&ZERO)
+            }),
+        };
+        Ok((w, e))
+    }
+
+    /// Samples `self.next ..= last` completed.
+    fn drain(&mut self, last: usize, n: usize) -> Result<Vec<Completed>, SampledError> {
+        let mut done = Vec::new();
+        while self.next <= last && self.next < n {
+            let j = self.next;
+            let (w, e) = self.complete(j, n)?;
+            done.push(Completed {
+                index: j,
+                sample: *self.at(j),
+                w,
+                e,
+            });
+            self.next += 1;
+        }
+        // Keep what later stencils can still reach (they start at next - 3 at the earliest).
+        while self.first + 4 < self.next {
+            self.window.pop_front();
+            self.first += 1;
+        }
+        Ok(done)
+    }
+
+    /// Adds the next sample; returns the samples completed by it, in order.
+    pub fn push(&mut self, sample: Given) -> Result<Vec<Completed>, SampledError> {
+        if let Some(previous) = self.window.back() {
+            if !increases(previous.t, sample.t) {
+                return Err(SampledError::NotIncreasing { index: self.count });
+            }
+        }
+        self.window.push_back(sample);
+        self.count += 1;
+        let len = self.longest();
+        if self.count < len {
+            return Ok(Vec::new());
+        }
+        // Sample j >= 1 needs j - 1 + len samples, sample 0 needs len.
+        let last = if len == 0 {
+            self.count - 1
+        } else {
+            self.count + 1 - len
+        };
+        let n = self.count;
+        self.drain(last, n)
+    }
+
+    /// The samples not completed yet, now that every sample has been pushed; the error when
+    /// there are too few samples to derive what is derived.
+    pub fn finish(mut self) -> Result<Vec<Completed>, SampledError> {
+        let (needed, what) = if self.derive_w {
+            (SAMPLES_FOR_RATES, "angular velocity")
+        } else {
+            (SAMPLES_FOR_RATES, "angular acceleration")
+        };
+        if (self.derive_w || self.derive_e) && self.count < needed {
+            return Err(SampledError::TooFewSamples {
+                given: self.count,
+                needed,
+                what,
+            });
+        }
+        if self.derive_w && self.derive_e && self.count < SAMPLES_FOR_ACCELERATIONS {
+            return Err(SampledError::TooFewSamples {
+                given: self.count,
+                needed: SAMPLES_FOR_ACCELERATIONS,
+                what: "angular acceleration",
+            });
+        }
+        let n = self.count;
+        self.drain(n.saturating_sub(1), n)
+    }
+}
+
+/// Stands in for a missing given w (never read: e is derived from w only when w is given).
+const ZERO: Vector3<f64> = Vector3::new(0.0, 0.0, 0.0);
 
 #[cfg(test)]
 mod tests {
@@ -361,6 +550,115 @@ mod tests {
             let p = order(coarse, fine);
             assert!((1.8..2.6).contains(&p), "order {p:.2}: {report}");
         }
+    }
+
+    /// Every sample of the stream, completed by `push` or `finish`.
+    type Rates = Vec<(Vector3<f64>, Vector3<f64>)>;
+
+    fn streamed(given: &[Given], w_given: bool, e_given: bool) -> Result<Rates, SampledError> {
+        let mut differentiator = Differentiator::new(w_given, e_given);
+        let mut out = Vec::new();
+        for g in given {
+            for c in differentiator.push(*g)? {
+                assert_eq!(c.index, out.len(), "samples complete in order");
+                out.push((c.w, c.e));
+            }
+            // Only a few samples are held, however long the stream.
+            assert!(
+                differentiator.window.len() <= 8,
+                "{}",
+                differentiator.window.len()
+            );
+        }
+        for c in differentiator.finish()? {
+            assert_eq!(c.index, out.len(), "samples complete in order");
+            out.push((c.w, c.e));
+        }
+        Ok(out)
+    }
+
+    #[test]
+    fn the_streamed_derivation_gives_the_numbers_of_the_whole_arrays() {
+        for n in [3, 4, 5, 6, 41] {
+            let t = jittered_times(n - 1, 1.0);
+            let motions: Vec<PlatformMotion> = t.iter().map(|t| varying_motion(*t)).collect();
+            let q: Vec<UnitQuaternion<f64>> = motions.iter().map(|m| m.attitude()).collect();
+            let given_w: Vec<Vector3<f64>> = motions.iter().map(|m| m.w).collect();
+            let stream = |w: bool, e: bool| -> Vec<Given> {
+                motions
+                    .iter()
+                    .zip(&t)
+                    .map(|(m, t)| Given {
+                        t: *t,
+                        q: m.attitude(),
+                        w: w.then_some(m.w),
+                        e: e.then_some(m.e),
+                    })
+                    .collect()
+            };
+            // Both derived from the attitudes.
+            let both = streamed(&stream(false, false), false, false);
+            if n < SAMPLES_FOR_ACCELERATIONS {
+                assert!(matches!(
+                    both,
+                    Err(SampledError::TooFewSamples { needed: 4, .. })
+                ));
+            } else {
+                let w = angular_velocities(&t, &q).expect("w");
+                let e = angular_accelerations(&t, &q).expect("e");
+                let both = both.expect("streamed");
+                assert_eq!(both.len(), n);
+                for (j, (sw, se)) in both.iter().enumerate() {
+                    assert_eq!((*sw, *se), (w[j], e[j]), "sample {j} of {n}");
+                }
+            }
+            // e from the given w.
+            let from_w = streamed(&stream(true, false), true, false).expect("e from w");
+            let e = derivative(&t, &given_w).expect("e");
+            for (j, (sw, se)) in from_w.iter().enumerate() {
+                assert_eq!((*sw, *se), (given_w[j], e[j]), "sample {j} of {n}");
+            }
+            // w derived, e given; nothing derived.
+            let w = angular_velocities(&t, &q).expect("w");
+            let only_w = streamed(&stream(false, true), false, true).expect("w only");
+            let none = streamed(&stream(true, true), true, true).expect("nothing derived");
+            for j in 0..n {
+                assert_eq!(only_w[j], (w[j], motions[j].e), "sample {j} of {n}");
+                assert_eq!(none[j], (motions[j].w, motions[j].e), "sample {j} of {n}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_streamed_derivation_refuses_what_the_arrays_refuse() {
+        let t: Vec<f64> = (0..6).map(|j| j as f64).collect();
+        let q = uniform_rotation(&t, Vector3::new(0.0, 0.0, 1.2));
+        let given: Vec<Given> = t
+            .iter()
+            .zip(&q)
+            .map(|(t, q)| Given {
+                t: *t,
+                q: *q,
+                w: None,
+                e: None,
+            })
+            .collect();
+        let err = streamed(&given, false, false).expect_err("1.2 rad per sample");
+        assert!(matches!(err, SampledError::Undersampled { .. }), "{err}");
+        let mut repeated = given.clone();
+        repeated[2].t = 1.0;
+        assert_eq!(
+            streamed(&repeated, false, false).expect_err("repeated t"),
+            SampledError::NotIncreasing { index: 2 }
+        );
+        assert_eq!(
+            streamed(&given[..2], false, true).expect_err("two samples"),
+            SampledError::TooFewSamples {
+                given: 2,
+                needed: 3,
+                what: "angular velocity"
+            }
+        );
     }
 
     #[test]

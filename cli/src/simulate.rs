@@ -13,11 +13,13 @@
 //! When not even the initial state can be evaluated, nothing is written.
 
 use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use agile_wrist::simulation::{simulate, Sample, State, TorqueTable};
+use agile_wrist::simulation::{simulate_each, Sample, State, TorqueTable};
 use agile_wrist::{DynamicModel, RobotParams};
 
 use crate::motion_file::{self, ParseError};
@@ -31,8 +33,8 @@ pub const CSV_FILE: &str = "motion.csv";
 pub const PLOT_FILE: &str = "motion.svg";
 /// The header of [`CSV_FILE`] (without the line break).
 pub const CSV_HEADER: &str = "t,qw,qx,qy,qz,wx,wy,wz,phi10_A,phi10_B,phi10_C";
-/// At most this many states are plotted; longer simulations are thinned evenly (the curves
-/// are smooth at the integrator's step).
+/// At least this many and at most about twice as many states are plotted; longer simulations
+/// are thinned evenly ([`Thinning`]; the curves are smooth at the integrator's step).
 pub const PLOT_POINTS: usize = 2000;
 
 /// What [`run`] does.
@@ -171,23 +173,21 @@ pub fn csv_row(sample: &Sample) -> String {
 
 /// The plot of the simulated states: actuated angles and angular velocity over time.
 pub fn motion_plot(samples: &[Sample], title: &str) -> TimeSeriesPlot {
-    let stride = samples.len().div_ceil(PLOT_POINTS).max(1);
-    let mut kept: Vec<&Sample> = samples.iter().step_by(stride).collect();
-    if let Some(last) = samples.last() {
-        if kept.last().map(|s| s.state.t) != Some(last.state.t) {
-            kept.push(last);
-        }
-    }
     let series = |name: &str, f: &dyn Fn(&Sample) -> [f64; 3], suffixes: [&str; 3]| {
         suffixes
             .iter()
             .enumerate()
-            .map(|(k, s)| (format!("{name}{s}"), kept.iter().map(|x| f(x)[k]).collect()))
+            .map(|(k, s)| {
+                (
+                    format!("{name}{s}"),
+                    samples.iter().map(|x| f(x)[k]).collect(),
+                )
+            })
             .collect::<Vec<(String, Vec<f64>)>>()
     };
     TimeSeriesPlot {
         title: title.to_string(),
-        t: kept.iter().map(|s| s.state.t).collect(),
+        t: samples.iter().map(|s| s.state.t).collect(),
         panels: vec![
             Panel {
                 caption: "Actuated angles".into(),
@@ -203,27 +203,121 @@ pub fn motion_plot(samples: &[Sample], title: &str) -> TimeSeriesPlot {
     }
 }
 
-/// Writes the samples into the staged outputs and moves them into place.
-fn write_results(
-    mut staging: Staging,
-    samples: &[Sample],
-    title: &str,
-) -> Result<Vec<PathBuf>, SimulateError> {
-    let mut csv = String::with_capacity((samples.len() + 1) * 280);
-    csv.push_str(CSV_HEADER);
-    csv.push('\n');
-    for s in samples {
-        csv.push_str(&csv_row(s));
+/// The states worth plotting, chosen as they stream by without knowing how many will come:
+/// every `stride`-th state, the stride doubling (and every other kept state dropped) whenever
+/// more than `2 PLOT_POINTS` are kept, and the last state. So between [`PLOT_POINTS`] and
+/// `2 PLOT_POINTS + 1` evenly spaced states are kept (all of them for shorter simulations),
+/// whatever the number of steps.
+#[derive(Clone, Debug, Default)]
+pub struct Thinning {
+    stride: usize,
+    seen: usize,
+    kept: Vec<Sample>,
+    last: Option<Sample>,
+}
+
+impl Thinning {
+    /// No state yet.
+    pub fn new() -> Self {
+        Self {
+            stride: 1,
+            ..Self::default()
+        }
     }
-    staging.write_all(0, csv.as_bytes())?;
-    let svg = if samples.len() >= 2 {
-        plot::time_series_svg(&motion_plot(samples, title)).map_err(SimulateError::Plot)?
-    } else {
-        // A single state (stopped at the first step): an empty figure says so.
-        empty_plot(title)
-    };
-    staging.write_all(1, svg.as_bytes())?;
-    Ok(staging.commit()?)
+
+    /// Adds the next state (in time order).
+    pub fn push(&mut self, sample: &Sample) {
+        if self.seen.is_multiple_of(self.stride) {
+            self.kept.push(*sample);
+            if self.kept.len() > 2 * PLOT_POINTS {
+                let mut index = 0;
+                self.kept.retain(|_| {
+                    index += 1;
+                    index % 2 == 1
+                });
+                self.stride *= 2;
+            }
+        }
+        self.seen += 1;
+        self.last = Some(*sample);
+    }
+
+    /// The kept states, in time order, the last state included.
+    pub fn finish(mut self) -> Vec<Sample> {
+        if let Some(last) = self.last {
+            if self.kept.last().map(|s| s.state.t) != Some(last.state.t) {
+                self.kept.push(last);
+            }
+        }
+        self.kept
+    }
+}
+
+/// Streams the states of a simulation into the staged [`CSV_FILE`] (row by row, through a
+/// buffer) and keeps the few that are plotted: memory stays bounded whatever the number of
+/// steps.
+struct MotionWriter {
+    csv: BufWriter<File>,
+    csv_path: PathBuf,
+    plot: Thinning,
+    states: usize,
+    t_range: (f64, f64),
+}
+
+impl MotionWriter {
+    fn new(staging: &mut Staging) -> Result<Self, OutputError> {
+        let (file, path) = staging.file(0);
+        let csv_path = path.to_path_buf();
+        let write_error = |source| OutputError::Write {
+            path: csv_path.clone(),
+            source,
+        };
+        let mut csv = BufWriter::new(file.try_clone().map_err(write_error)?);
+        writeln!(csv, "{CSV_HEADER}").map_err(write_error)?;
+        Ok(Self {
+            csv,
+            csv_path,
+            plot: Thinning::new(),
+            states: 0,
+            t_range: (0.0, 0.0),
+        })
+    }
+
+    fn push(&mut self, sample: &Sample) -> Result<(), OutputError> {
+        self.csv
+            .write_all(csv_row(sample).as_bytes())
+            .map_err(|source| OutputError::Write {
+                path: self.csv_path.clone(),
+                source,
+            })?;
+        self.plot.push(sample);
+        if self.states == 0 {
+            self.t_range.0 = sample.state.t;
+        }
+        self.t_range.1 = sample.state.t;
+        self.states += 1;
+        Ok(())
+    }
+
+    /// Flushes the table, draws the plot and moves both into place.
+    fn finish(self, mut staging: Staging, title: &str) -> Result<Vec<PathBuf>, SimulateError> {
+        self.csv
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .map_err(|source| OutputError::Write {
+                path: self.csv_path,
+                source,
+            })?;
+        let samples = self.plot.finish();
+        let svg = if samples.len() >= 2 {
+            plot::time_series_svg(&motion_plot(&samples, title)).map_err(SimulateError::Plot)?
+        } else {
+            // A single state (stopped at the first step): an empty figure says so.
+            empty_plot(title)
+        };
+        staging.write_all(1, svg.as_bytes())?;
+        Ok(staging.commit()?)
+    }
 }
 
 /// A minimal SVG document saying that there is nothing to plot.
@@ -256,27 +350,40 @@ pub fn run(params: &RobotParams, config: &SimulateConfig) -> Result<SimulateOutp
         "Simulated motion under {name} ({} model)",
         model_name(config.model)
     );
-    match simulate(params, config.model, initial, t1, config.dt, &mut table) {
-        Ok(samples) => {
-            let files = write_results(staging, &samples, &title)?;
+    let mut staging = staging;
+    let mut writer = MotionWriter::new(&mut staging)?;
+    let outcome = simulate_each(
+        params,
+        config.model,
+        initial,
+        t1,
+        config.dt,
+        &mut table,
+        |sample| writer.push(sample),
+    )?;
+    match outcome {
+        Ok(()) => {
+            let states = writer.states;
+            let files = writer.finish(staging, &title)?;
             Ok(SimulateOutput {
-                states: samples.len(),
+                states,
                 torque_samples,
                 t_range: (t0, t1),
-                step: (t1 - t0) / (samples.len() - 1) as f64,
+                step: (t1 - t0) / (states - 1) as f64,
                 files,
             })
         }
-        Err(stopped) if stopped.samples.is_empty() => Err(SimulateError::NotStarted {
-            message: stopped.error.to_string(),
+        // Dropping the staging removes the table's header: nothing is written.
+        Err(error) if writer.states == 0 => Err(SimulateError::NotStarted {
+            message: error.to_string(),
         }),
-        Err(stopped) => {
-            let samples = &stopped.samples;
-            let files = write_results(staging, samples, &title)?;
+        Err(error) => {
+            let (states, t_range) = (writer.states, writer.t_range);
+            let files = writer.finish(staging, &title)?;
             Err(SimulateError::Stopped {
-                message: stopped.error.to_string(),
-                states: samples.len(),
-                t_range: (samples[0].state.t, samples[samples.len() - 1].state.t),
+                message: error.to_string(),
+                states,
+                t_range,
                 files,
             })
         }
@@ -294,6 +401,50 @@ pub fn model_name(model: DynamicModel) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn sample_at(t: f64) -> Sample {
+        Sample {
+            state: State::home(t),
+            phi10: [t; 3],
+            omega10: Vector3::zeros(),
+            work: 0.0,
+        }
+    }
+
+    #[test]
+    fn thinning_keeps_evenly_spaced_states_and_the_last_whatever_their_number() {
+        for n in [
+            1,
+            2,
+            PLOT_POINTS,
+            2 * PLOT_POINTS + 1,
+            2 * PLOT_POINTS + 2,
+            1_000_003,
+        ] {
+            let mut thinning = Thinning::new();
+            for j in 0..n {
+                thinning.push(&sample_at(j as f64));
+            }
+            let kept = thinning.finish();
+            let t: Vec<f64> = kept.iter().map(|s| s.state.t).collect();
+            if n <= 2 * PLOT_POINTS {
+                assert_eq!(t.len(), n, "all {n} kept");
+            } else {
+                assert!(
+                    (PLOT_POINTS..=2 * PLOT_POINTS + 2).contains(&t.len()),
+                    "{n}: {} kept",
+                    t.len()
+                );
+            }
+            assert_eq!(t[0], 0.0);
+            assert_eq!(t[t.len() - 1], (n - 1) as f64, "the last state is kept");
+            // Evenly spaced but for the last.
+            let stride = if t.len() > 2 { t[1] - t[0] } else { 1.0 };
+            for pair in t[..t.len() - 1].windows(2) {
+                assert_eq!(pair[1] - pair[0], stride, "{n} states");
+            }
+        }
+    }
 
     #[test]
     fn rows_have_the_header_s_columns_and_qw_non_negative() {

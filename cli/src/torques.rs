@@ -5,10 +5,12 @@
 //! columns of `example.csv`, the plots and the summary are the same. Missing angular
 //! velocities and accelerations are derived from the samples ([`crate::sampled`]).
 //!
-//! Order of the work: the engine is checked against the robot, the whole motion file is read,
-//! checked and the missing rates derived (nothing is written for a bad file), then the output
-//! folder is checked and the instants are evaluated and streamed into it ([`Recorder`]); a
-//! model error at some instant leaves the previous results intact.
+//! Order of the work: the engine is checked against the robot and the output folder prepared,
+//! then the motion file is read sample by sample, the missing rates derived, the instants
+//! evaluated and streamed into the folder ([`Recorder`]): memory stays bounded however long
+//! the file is (a few MB). The results replace the previous ones only at the end; a bad line,
+//! a derivation or a model error at some instant leaves the previous results intact and no
+//! new file behind.
 
 use std::path::{Path, PathBuf};
 
@@ -17,8 +19,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 use agile_wrist::{ModelError, PlatformMotion, RobotParams};
 
 use crate::example::{self, Engine, ExampleError, ExampleOutput, RecordError, Recorder};
-use crate::motion_file::{self, ParseError, Sample};
-use crate::sampled::{self, SampledError};
+#[cfg(test)]
+use crate::motion_file;
+use crate::motion_file::{MotionReader, ParseError, ReadError, Sample};
+use crate::sampled::{self, Completed, Differentiator, Given, SampledError};
 
 /// File name of the table of results (the columns of `example.csv`).
 pub const CSV_FILE: &str = "torques.csv";
@@ -102,8 +106,7 @@ pub enum TorquesError {
 }
 
 /// The message of a derivation error, with sample indices turned into file lines.
-fn derive_message(error: SampledError, samples: &[Sample]) -> String {
-    let line = |index: usize| samples.get(index).map_or(0, |s| s.line);
+fn derive_message(error: SampledError, line: impl Fn(usize) -> usize) -> String {
     match error {
         SampledError::TooFewSamples {
             given,
@@ -172,41 +175,130 @@ pub fn platform_motions(
     ))
 }
 
-/// Reads and checks the motion file and derives what it lacks.
+/// Reads and checks the motion file and derives what it lacks, all in memory (the command
+/// itself streams the file, see [`run`]).
 pub fn load_motion(
     path: &Path,
 ) -> Result<(Vec<Sample>, Vec<PlatformMotion>, Derived), TorquesError> {
-    let bytes = motion_file::read_capped(path).map_err(|source| TorquesError::Read {
+    let mut samples = Vec::new();
+    let mut motions = Vec::new();
+    let derived = stream_motion(path, |sample, motion| {
+        samples.push(*sample);
+        motions.push(*motion);
+        Ok(())
+    })?;
+    Ok((samples, motions, derived))
+}
+
+/// The last lines of the motion file by sample index, enough to name the lines of a
+/// derivation error (the stencils reach at most four samples back).
+#[derive(Default)]
+struct RecentLines(std::collections::VecDeque<(usize, usize)>);
+
+impl RecentLines {
+    fn push(&mut self, index: usize, line: usize) {
+        self.0.push_back((index, line));
+        if self.0.len() > 8 {
+            self.0.pop_front();
+        }
+    }
+
+    fn line(&self, index: usize) -> usize {
+        self.0
+            .iter()
+            .find(|(i, _)| *i == index)
+            .map_or(0, |(_, line)| *line)
+    }
+}
+
+/// Reads the motion file sample by sample, derives what it lacks and hands every sample with
+/// its platform motion to `each`, in order, holding only a few samples at a time: memory does
+/// not grow with the file. Errors name the file and the line.
+pub fn stream_motion(
+    path: &Path,
+    mut each: impl FnMut(&Sample, &PlatformMotion) -> Result<(), TorquesError>,
+) -> Result<Derived, TorquesError> {
+    let read_error = |error| match error {
+        ReadError::Io(source) => TorquesError::Read {
+            path: path.to_path_buf(),
+            source,
+        },
+        ReadError::Parse(source) => TorquesError::Parse {
+            path: path.to_path_buf(),
+            source,
+        },
+    };
+    let file = std::fs::File::open(path).map_err(|source| TorquesError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    let parse_error = |source| TorquesError::Parse {
-        path: path.to_path_buf(),
-        source,
+    let mut reader = MotionReader::new(std::io::BufReader::new(file)).map_err(read_error)?;
+    let derived = Derived {
+        w: !reader.rates_given(),
+        e: !reader.accelerations_given(),
     };
-    let samples =
-        motion_file::parse(motion_file::text(&bytes).map_err(parse_error)?).map_err(parse_error)?;
-    if samples.len() < 2 {
+    let mut differentiator = Differentiator::new(!derived.w, !derived.e);
+    let mut lines = RecentLines::default();
+    let mut pending: std::collections::VecDeque<Sample> = std::collections::VecDeque::new();
+    let mut count = 0;
+    let derive_error = |error, lines: &RecentLines| TorquesError::Derive {
+        path: path.to_path_buf(),
+        message: derive_message(error, |index| lines.line(index)),
+    };
+    let mut emit = |done: Vec<Completed>,
+                    pending: &mut std::collections::VecDeque<Sample>|
+     -> Result<(), TorquesError> {
+        for Completed {
+            sample: given,
+            w,
+            e,
+            ..
+        } in done
+        {
+            // Samples complete in order: the oldest pending one is this one.
+            let Some(sample) = pending.pop_front() else {
+                continue;
+            };
+            each(&sample, &PlatformMotion::from_attitude(&given.q, w, e))?;
+        }
+        Ok(())
+    };
+    while let Some(sample) = reader.next_sample().map_err(read_error)? {
+        lines.push(count, sample.line);
+        count += 1;
+        pending.push_back(sample);
+        let done = differentiator
+            .push(Given {
+                t: sample.t,
+                q: sample.q,
+                w: sample.w,
+                e: sample.e,
+            })
+            .map_err(|error| derive_error(error, &lines))?;
+        emit(done, &mut pending)?;
+    }
+    if count < 2 {
         return Err(TorquesError::Derive {
             path: path.to_path_buf(),
             message: "1 sample is too few: the plots and the work integrals need at least 2"
                 .to_string(),
         });
     }
-    let (motions, derived) = platform_motions(&samples).map_err(|error| TorquesError::Derive {
-        path: path.to_path_buf(),
-        message: derive_message(error, &samples),
-    })?;
-    Ok((samples, motions, derived))
+    let done = differentiator
+        .finish()
+        .map_err(|error| derive_error(error, &lines))?;
+    emit(done, &mut pending)?;
+    Ok(derived)
 }
 
 /// Evaluates the motion of `config.motion` for `params` and writes [`CSV_FILE`] and the two
-/// plots into `config.out_dir`.
+/// plots into `config.out_dir`. The file is read, derived, evaluated and written sample by
+/// sample (memory does not grow with its length); any error drops the staged results, so the
+/// previous ones stay intact.
 pub fn run(params: &RobotParams, config: &TorquesConfig) -> Result<TorquesOutput, TorquesError> {
     example::check_engine(config.engine, params).map_err(TorquesError::Engine)?;
-    let (samples, motions, derived) = load_motion(&config.motion)?;
-    let mut recorder = Recorder::new(&config.out_dir, CSV_FILE, samples.len())?;
-    for (sample, motion) in samples.iter().zip(&motions) {
+    let mut recorder = Recorder::new(&config.out_dir, CSV_FILE)?;
+    let derived = stream_motion(&config.motion, |sample, motion| {
         let row = example::evaluate(config.engine, params, sample.t, motion).map_err(|source| {
             TorquesError::Model {
                 engine: config.engine.name(),
@@ -217,7 +309,8 @@ pub fn run(params: &RobotParams, config: &TorquesConfig) -> Result<TorquesOutput
             }
         })?;
         recorder.push(&row)?;
-    }
+        Ok(())
+    })?;
     let name = config
         .motion
         .file_name()
@@ -267,7 +360,7 @@ mod tests {
     fn too_few_samples_to_derive_say_how_many_are_needed() {
         let s = samples("t,qw,qx,qy,qz\n0,1,0,0,0\n1,1,0,0,0\n2,1,0,0,0\n");
         let error = platform_motions(&s).expect_err("three samples cannot give e");
-        let message = derive_message(error, &s);
+        let message = derive_message(error, |index| s[index].line);
         assert!(message.contains("at least 4"), "{message}");
         assert!(message.contains("ex,ey,ez"), "{message}");
     }

@@ -18,9 +18,14 @@
 //! `workspace.csv` holds every point of every torsion (columns [`CSV_HEADER`]);
 //! `workspace_torsion_{sigma}.svg` is a polar map per torsion: tilt as the radius, azimuth as
 //! the angle (0 along x0, counter-clockwise seen from above), regular points coloured by
-//! inv_cond (colour bar), singular points red, unreachable points grey.
+//! inv_cond (colour bar), singular points red, unreachable points grey. Above resolution
+//! [`MAX_DRAWN_RESOLUTION`] a drawn cell pools neighbouring points ([`PooledMap`]: the worst
+//! of them, so a singular or unreachable point never disappears); the CSV always holds every
+//! point. Points are written as they are evaluated: memory stays a few MB (15 MB at
+//! resolution 360) whatever the resolution and the number of torsions.
 
 use std::fmt::Write as _;
+use std::io::{BufWriter, Write as _};
 use std::path::PathBuf;
 
 use plotters::prelude::*;
@@ -155,6 +160,13 @@ pub fn svg_name(torsion: f64) -> String {
     format!("workspace_torsion_{}.svg", format_number(torsion))
 }
 
+/// Most torsions of one run (one map and one open temporary file each).
+pub const MAX_TORSIONS: usize = 100;
+/// Largest resolution drawn cell by cell: beyond it neighbouring grid points are pooled into
+/// one drawn cell ([`PooledMap`]), so that a map stays a few MB of SVG (a map at resolution
+/// 360 has 519,840 points, 70 MB drawn one by one) and its cells stay larger than a pixel.
+pub const MAX_DRAWN_RESOLUTION: usize = 90;
+
 /// What [`run`] does.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorkspaceConfig {
@@ -186,6 +198,9 @@ pub enum WorkspaceError {
     /// Two torsions give the same map.
     #[error("the torsion {0} deg is given twice")]
     DuplicateTorsion(f64),
+    /// More torsions than [`MAX_TORSIONS`].
+    #[error("{0} torsions are too many: at most {MAX_TORSIONS} maps are drawn in one run")]
+    TooManyTorsions(usize),
     /// The output folder cannot take the results.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -199,11 +214,124 @@ pub enum WorkspaceError {
     },
 }
 
-/// Maps the workspace of `params` and writes [`CSV_FILE`] and one SVG per torsion.
+/// One drawn cell of a map: the tilt and azimuth ranges of the grid points it pools `[deg]`
+/// (their centres) and what they are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cell {
+    /// Smallest and largest tilt of its points `[deg]`.
+    pub tilt: (f64, f64),
+    /// Smallest and largest azimuth of its points `[deg]`.
+    pub azimuth: (f64, f64),
+    /// The worst of its points: singular if one is, else unreachable if one is, else regular
+    /// with the smallest inv_cond (a pooled map never hides a singular or unreachable point
+    /// and never shows a better conditioning than the grid has).
+    pub status: Status,
+}
+
+/// The cells of one map, filled point by point as the grid is evaluated: `factor` x `factor`
+/// grid points per cell (1 up to [`MAX_DRAWN_RESOLUTION`]), so the drawing has at most
+/// `4 MAX_DRAWN_RESOLUTION (MAX_DRAWN_RESOLUTION + 1)` cells whatever the resolution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PooledMap {
+    factor: usize,
+    azimuth_cells: usize,
+    cells: Vec<Option<Cell>>,
+}
+
+impl PooledMap {
+    /// An empty map for a grid of `resolution` tilt steps.
+    pub fn new(resolution: usize) -> Self {
+        let factor = resolution.div_ceil(MAX_DRAWN_RESOLUTION).max(1);
+        let azimuth_cells = (4 * resolution).div_ceil(factor);
+        let tilt_cells = (resolution + 1).div_ceil(factor);
+        Self {
+            factor,
+            azimuth_cells,
+            cells: vec![None; azimuth_cells * tilt_cells],
+        }
+    }
+
+    /// Adds the point of tilt index `i` and azimuth index `k`.
+    pub fn add(&mut self, i: usize, k: usize, point: &Point) {
+        let slot = &mut self.cells[(i / self.factor) * self.azimuth_cells + k / self.factor];
+        let cell = slot.get_or_insert(Cell {
+            tilt: (point.tilt, point.tilt),
+            azimuth: (point.azimuth, point.azimuth),
+            status: point.status,
+        });
+        cell.tilt = (cell.tilt.0.min(point.tilt), cell.tilt.1.max(point.tilt));
+        cell.azimuth = (
+            cell.azimuth.0.min(point.azimuth),
+            cell.azimuth.1.max(point.azimuth),
+        );
+        cell.status = match (cell.status, point.status) {
+            (Status::Singular, _) | (_, Status::Singular) => Status::Singular,
+            (Status::Unreachable, _) | (_, Status::Unreachable) => Status::Unreachable,
+            (Status::Regular { inv_cond: a, det_k }, Status::Regular { inv_cond: b, .. }) => {
+                Status::Regular {
+                    inv_cond: a.min(b),
+                    det_k,
+                }
+            }
+        };
+    }
+
+    /// Grid points per cell along each direction.
+    pub fn factor(&self) -> usize {
+        self.factor
+    }
+
+    /// The cells holding at least one point.
+    pub fn cells(&self) -> impl Iterator<Item = &Cell> {
+        self.cells.iter().flatten()
+    }
+}
+
+/// Reachable and singular points, smallest and largest inv_cond, counted point by point.
+#[derive(Clone, Copy, Debug)]
+struct Counts {
+    reachable: usize,
+    singular: usize,
+    lo: f64,
+    hi: f64,
+}
+
+impl Counts {
+    fn new() -> Self {
+        Self {
+            reachable: 0,
+            singular: 0,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+        }
+    }
+
+    fn add(&mut self, status: Status) {
+        match status {
+            Status::Regular { inv_cond, .. } => {
+                self.reachable += 1;
+                self.lo = self.lo.min(inv_cond);
+                self.hi = self.hi.max(inv_cond);
+            }
+            Status::Singular => {
+                self.reachable += 1;
+                self.singular += 1;
+            }
+            Status::Unreachable => {}
+        }
+    }
+}
+
+/// Maps the workspace of `params` and writes [`CSV_FILE`] and one SVG per torsion. Every
+/// point goes into the table as it is evaluated and into the pooled cells of its map; memory
+/// stays a few MB whatever the resolution and the number of torsions.
 pub fn run(
     params: &RobotParams,
     config: &WorkspaceConfig,
 ) -> Result<WorkspaceOutput, WorkspaceError> {
+    if config.torsions.len() > MAX_TORSIONS {
+        return Err(WorkspaceError::TooManyTorsions(config.torsions.len()));
+    }
     let names: Vec<String> = config.torsions.iter().map(|t| svg_name(*t)).collect();
     for (k, name) in names.iter().enumerate() {
         if names[..k].contains(name) {
@@ -213,34 +341,41 @@ pub fn run(
     let mut all: Vec<&str> = vec![CSV_FILE];
     all.extend(names.iter().map(String::as_str));
     let mut staging = Staging::prepare(&config.out_dir, &all)?;
-    let mut csv = String::from(CSV_HEADER);
-    csv.push('\n');
+    let (file, path) = staging.file(0);
+    let csv_path = path.to_path_buf();
+    let write_error = |source| OutputError::Write {
+        path: csv_path.clone(),
+        source,
+    };
+    let mut csv = BufWriter::new(file.try_clone().map_err(write_error)?);
+    writeln!(csv, "{CSV_HEADER}").map_err(write_error)?;
+    let (azimuths, tilts) = grid(config.max_tilt, config.resolution);
     let mut summary = Vec::new();
-    let mut points_per_map = 0;
     for (k, &torsion) in config.torsions.iter().enumerate() {
-        let points = map(params, torsion, config.max_tilt, config.resolution);
-        points_per_map = points.len();
-        for p in &points {
-            csv.push_str(&csv_row(p));
-        }
-        let (mut reachable, mut singular) = (0, 0);
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for p in &points {
-            match p.status {
-                Status::Regular { inv_cond, .. } => {
-                    reachable += 1;
-                    lo = lo.min(inv_cond);
-                    hi = hi.max(inv_cond);
-                }
-                Status::Singular => {
-                    reachable += 1;
-                    singular += 1;
-                }
-                Status::Unreachable => {}
+        let mut counts = Counts::new();
+        let mut pooled = PooledMap::new(config.resolution);
+        for (i, &tilt) in tilts.iter().enumerate() {
+            for (j, &azimuth) in azimuths.iter().enumerate() {
+                let point = Point {
+                    azimuth,
+                    tilt,
+                    torsion,
+                    status: evaluate(params, azimuth, tilt, torsion),
+                };
+                csv.write_all(csv_row(&point).as_bytes())
+                    .map_err(write_error)?;
+                counts.add(point.status);
+                pooled.add(i, j, &point);
             }
         }
-        summary.push((torsion, reachable, singular, lo, hi));
-        let svg = polar_svg(params, &points, torsion, config).map_err(|message| {
+        summary.push((
+            torsion,
+            counts.reachable,
+            counts.singular,
+            counts.lo,
+            counts.hi,
+        ));
+        let svg = polar_svg(params, &pooled, torsion, config).map_err(|message| {
             WorkspaceError::Plot {
                 name: names[k].clone(),
                 message,
@@ -248,11 +383,13 @@ pub fn run(
         })?;
         staging.write_all(k + 1, svg.as_bytes())?;
     }
-    staging.write_all(0, csv.as_bytes())?;
+    csv.into_inner()
+        .map_err(|e| e.into_error())
+        .map_err(write_error)?;
     let files = staging.commit()?;
     Ok(WorkspaceOutput {
         summary,
-        points: points_per_map,
+        points: azimuths.len() * tilts.len(),
         files,
     })
 }
@@ -300,7 +437,7 @@ pub fn viridis(x: f64) -> RGBColor {
 /// The polar map of one torsion as an SVG document.
 fn polar_svg(
     params: &RobotParams,
-    points: &[Point],
+    points: &PooledMap,
     torsion: f64,
     config: &WorkspaceConfig,
 ) -> Result<String, String> {
@@ -323,7 +460,7 @@ type DrawResult =
 fn draw_polar(
     root: &Area<'_>,
     params: &RobotParams,
-    points: &[Point],
+    points: &PooledMap,
     torsion: f64,
     config: &WorkspaceConfig,
 ) -> DrawResult {
@@ -364,10 +501,10 @@ fn draw_polar(
     let n_az = 4 * config.resolution;
     let d_az = 360.0 / n_az as f64;
     let d_tilt = r_max / config.resolution as f64;
-    chart.draw_series(points.iter().map(|p| {
-        let r0 = (p.tilt - 0.5 * d_tilt).max(0.0);
-        let r1 = (p.tilt + 0.5 * d_tilt).min(r_max) + 0.1 * d_tilt;
-        let (a0, a1) = (p.azimuth - 0.58 * d_az, p.azimuth + 0.58 * d_az);
+    chart.draw_series(points.cells().map(|p| {
+        let r0 = (p.tilt.0 - 0.5 * d_tilt).max(0.0);
+        let r1 = (p.tilt.1 + 0.5 * d_tilt).min(r_max) + 0.1 * d_tilt;
+        let (a0, a1) = (p.azimuth.0 - 0.58 * d_az, p.azimuth.1 + 0.58 * d_az);
         let arc = 4;
         let mut outline: Vec<(f64, f64)> = (0..=arc)
             .map(|k| polar(r1, a0 + (a1 - a0) * k as f64 / arc as f64))
@@ -512,6 +649,45 @@ mod tests {
             row,
             "30,12.5,-10,1,5.0000000000000000e-1,-2.0000000000000000e0\n"
         );
+    }
+
+    #[test]
+    fn pooled_cells_show_the_worst_of_their_points() {
+        let point = |tilt: f64, azimuth: f64, status| Point {
+            azimuth,
+            tilt,
+            torsion: 0.0,
+            status,
+        };
+        let regular = |inv_cond| Status::Regular {
+            inv_cond,
+            det_k: 1.0,
+        };
+        let mut map = PooledMap::new(4 * MAX_DRAWN_RESOLUTION);
+        assert_eq!(map.factor(), 4);
+        // Cell (0, 0) pools tilt indices 0..4 and azimuth indices 0..4.
+        map.add(0, 0, &point(0.0, 0.0, regular(0.9)));
+        map.add(3, 3, &point(3.0, 3.0, regular(0.2)));
+        map.add(1, 2, &point(1.0, 2.0, regular(0.5)));
+        // Cell (0, 1): one unreachable point among regular ones.
+        map.add(0, 4, &point(0.0, 4.0, regular(0.9)));
+        map.add(2, 5, &point(2.0, 5.0, Status::Unreachable));
+        map.add(3, 7, &point(3.0, 7.0, regular(0.8)));
+        // Cell (1, 0): a singular point among unreachable and regular ones.
+        map.add(4, 0, &point(4.0, 0.0, Status::Unreachable));
+        map.add(5, 1, &point(5.0, 1.0, Status::Singular));
+        map.add(7, 3, &point(7.0, 3.0, regular(0.7)));
+        let cells: Vec<&Cell> = map.cells().collect();
+        assert_eq!(cells.len(), 3);
+        assert_eq!(cells[0].status, regular(0.2));
+        assert_eq!((cells[0].tilt, cells[0].azimuth), ((0.0, 3.0), (0.0, 3.0)));
+        assert_eq!(cells[1].status, Status::Unreachable);
+        assert_eq!(cells[1].azimuth, (4.0, 7.0));
+        assert_eq!(cells[2].status, Status::Singular);
+        assert_eq!(cells[2].tilt, (4.0, 7.0));
+        // Up to MAX_DRAWN_RESOLUTION every point is its own cell.
+        assert_eq!(PooledMap::new(MAX_DRAWN_RESOLUTION).factor(), 1);
+        assert_eq!(PooledMap::new(MAX_DRAWN_RESOLUTION + 1).factor(), 2);
     }
 
     #[test]

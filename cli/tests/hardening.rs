@@ -291,14 +291,15 @@ fn generated_engine_accepts_the_example_robot_under_another_name() {
 }
 
 /// Motion and torque files are read up to 1 GiB: an endless file (`/dev/zero`) or a huge
-/// sparse one is refused with the limit named, without exhausting memory and without output.
+/// sparse one is refused with the limit named (the motion file, read line by line, at its
+/// first line of 64 KiB), without exhausting memory and without output.
 #[test]
 fn endless_or_huge_motion_and_torque_files_are_refused_at_the_limit() {
     let dir = tempfile::tempdir().expect("temporary folder");
     let out = dir.path().join("out");
     let stderr = run_failing(&["torques", "--motion", "/dev/zero", "--out", utf8(&out)]);
     assert!(
-        stderr.contains("/dev/zero") && stderr.contains("larger than 1073741824 bytes"),
+        stderr.contains("/dev/zero: line 1: the line is longer than 65536 bytes"),
         "{stderr}"
     );
     let huge = dir.path().join("huge.csv");

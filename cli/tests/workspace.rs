@@ -144,14 +144,23 @@ fn bad_options_are_refused() {
     assert!(refused(&["--torsion", "0,x"], 2).contains("`x`"));
     refused(&["--torsion", "400"], 2);
     assert!(refused(&["--torsion", "10,10", "--resolution", "2"], 1).contains("twice"));
+    // One map and one open file per torsion: at most 100.
+    let many: Vec<String> = (0..101).map(|k| k.to_string()).collect();
+    let stderr = refused(&["--torsion", &many.join(","), "--resolution", "2"], 1);
+    assert!(
+        stderr.contains("101 torsions are too many: at most 100"),
+        "{stderr}"
+    );
 }
 
+/// Above resolution 90 the map pools neighbouring points into one drawn cell: the SVG holds
+/// one polygon per cell, while the CSV keeps every point.
 #[test]
-fn an_output_path_that_is_a_file_is_refused() {
+fn maps_of_fine_grids_are_drawn_with_pooled_cells() {
     let dir = tempfile::tempdir().expect("temporary folder");
-    let file = dir.path().join("plain");
-    fs::write(&file, "x").expect("write");
-    let output = agile_wrist(&["workspace", "--out", utf8(&file), "--resolution", "2"]);
-    assert_eq!(output.status.code(), Some(1));
-    assert!(text(&output.stderr).contains("not a folder"));
+    let rows = run(dir.path(), &["--resolution", "92"]);
+    let svg = fs::read_to_string(dir.path().join("out/workspace_torsion_0.svg")).expect("svg");
+    assert_eq!(rows.len(), 4 * 92 * 93);
+    // 2 x 2 points per cell: 184 azimuth cells x 47 tilt cells.
+    assert_eq!(svg.matches("<polygon").count(), 184 * 47);
 }

@@ -454,30 +454,69 @@ pub fn simulate<C: Controller>(
     dt: f64,
     controller: &mut C,
 ) -> Result<Vec<Sample>, Stopped<C::Error>> {
-    let stop = |samples, error| Stopped { samples, error };
+    let mut samples = Vec::new();
+    let keep = |sample: &Sample| {
+        samples.push(*sample);
+        Ok::<(), std::convert::Infallible>(())
+    };
+    match simulate_each(params, model, initial, end, dt, controller, keep) {
+        Ok(Ok(())) => Ok(samples),
+        Ok(Err(error)) => Err(Stopped { samples, error }),
+        Err(never) => match never {},
+    }
+}
+
+/// [`simulate`] without keeping the states: each sample is handed to `sink` as soon as it is
+/// computed, so memory does not grow with the number of steps (the command line streams a
+/// simulation of [`MAX_STEPS`] steps into a file this way). The samples, their times and the
+/// errors are those of [`simulate`]: the outer `Err` is the sink's own error (the simulation
+/// stops at once), the inner one why the simulation stopped, after every sample before it
+/// was given to `sink`.
+///
+/// ```
+/// use agile_wrist::simulation::{simulate_each, State};
+/// use agile_wrist::{DynamicModel, RobotParams};
+/// use std::convert::Infallible;
+/// let params = RobotParams::agile_wrist();
+/// let mut hold = |_: &State| Ok::<_, Infallible>(nalgebra::Vector3::new(0.0, 0.0, 0.0));
+/// let mut count = 0;
+/// let outcome = simulate_each(&params, DynamicModel::Complete, State::home(0.0), 0.01, 1e-3,
+///     &mut hold, |_| { count += 1; Ok::<(), Infallible>(()) });
+/// assert_eq!(outcome, Ok(Ok(())));
+/// assert_eq!(count, 11);
+/// ```
+pub fn simulate_each<C: Controller, S>(
+    params: &RobotParams,
+    model: DynamicModel,
+    initial: State,
+    end: f64,
+    dt: f64,
+    controller: &mut C,
+    mut sink: impl FnMut(&Sample) -> Result<(), S>,
+) -> Result<Result<(), SimulationError<C::Error>>, S> {
     if !(dt.is_finite() && dt > 0.0) {
-        return Err(stop(Vec::new(), SimulationError::BadStep { dt }));
+        return Ok(Err(SimulationError::BadStep { dt }));
     }
     let start = initial.t;
     if !(start.is_finite() && end.is_finite() && end > start) {
-        return Err(stop(Vec::new(), SimulationError::BadTimes { start, end }));
+        return Ok(Err(SimulationError::BadTimes { start, end }));
     }
     let span = end - start;
-    let n = step_count(span, dt).map_err(|e| stop(Vec::new(), e))?;
-    let mut samples = Vec::with_capacity(n + 1);
+    let n = match step_count(span, dt) {
+        Ok(n) => n,
+        Err(error) => return Ok(Err(error)),
+    };
     let mut state = initial;
     let mut work = 0.0;
     for j in 0..=n {
         match actuator_rates(params, &state) {
-            Ok((phi10, omega10)) => samples.push(Sample {
+            Ok((phi10, omega10)) => sink(&Sample {
                 state,
                 phi10,
                 omega10,
                 work,
-            }),
-            Err(source) => {
-                return Err(stop(samples, SimulationError::Model { t: state.t, source }));
-            }
+            })?,
+            Err(source) => return Ok(Err(SimulationError::Model { t: state.t, source })),
         }
         if j == n {
             break;
@@ -492,10 +531,10 @@ pub fn simulate<C: Controller>(
                 state = next;
                 work += dw;
             }
-            Err(error) => return Err(stop(samples, error)),
+            Err(error) => return Ok(Err(error)),
         }
     }
-    Ok(samples)
+    Ok(Ok(()))
 }
 
 /// Motor torques sampled over time and interpolated linearly between the samples: a

@@ -9,7 +9,7 @@ mod common;
 use std::convert::Infallible;
 
 use agile_wrist::reference::{bodies, inverse_dynamics, kinematics, mass_matrix};
-use agile_wrist::simulation::{simulate, Sample, SimulationError, State};
+use agile_wrist::simulation::{simulate, simulate_each, Sample, SimulationError, State};
 use agile_wrist::trajectory::EulerMotion;
 use agile_wrist::{DynamicModel, ModelError, PlatformMotion, RobotParams};
 use nalgebra::Vector3;
@@ -282,4 +282,54 @@ fn bad_steps_and_times_are_refused_before_anything_is_computed() {
         "{e}"
     );
     assert_eq!(e.samples.len(), 1, "the initial state is kept");
+}
+
+#[test]
+fn the_streamed_simulation_hands_over_the_states_of_simulate_and_stops_when_asked() {
+    let params = RobotParams::non_orthogonal_wrist();
+    let mut push = |_: &State| Ok::<_, Infallible>(Vector3::new(1.5, 0.0, 0.0));
+    let stopped = simulate(
+        &params,
+        DynamicModel::Complete,
+        State::home(0.0),
+        5.0,
+        1e-3,
+        &mut push,
+    )
+    .expect_err("the motion must leave the workspace");
+    let mut streamed = Vec::new();
+    let outcome = simulate_each(
+        &params,
+        DynamicModel::Complete,
+        State::home(0.0),
+        5.0,
+        1e-3,
+        &mut push,
+        |s| {
+            streamed.push(*s);
+            Ok::<(), Infallible>(())
+        },
+    );
+    assert_eq!(outcome, Ok(Err(stopped.error.clone())));
+    assert_eq!(streamed, stopped.samples);
+    // The sink's error stops the simulation at once and is returned as it is.
+    let mut count = 0;
+    let outcome = simulate_each(
+        &params,
+        DynamicModel::Complete,
+        State::home(0.0),
+        5.0,
+        1e-3,
+        &mut push,
+        |_| {
+            count += 1;
+            if count == 7 {
+                Err("full disk")
+            } else {
+                Ok(())
+            }
+        },
+    );
+    assert_eq!(outcome, Err("full disk"));
+    assert_eq!(count, 7);
 }
