@@ -73,9 +73,20 @@ pub struct CasadiPeerError {
     pub message: String,
 }
 
-/// Parses and validates the table of `scripts/casadi-peer.sh`: times must be finite and
-/// positive, errors finite and not negative, counts whole numbers, each implementation and
-/// model known and listed once.
+/// Shortest time per call accepted \[ns\]: a tenth of a cycle at 1 GHz (an entry point of
+/// hundreds of operations takes tens of ns); anything shorter is not a measurement.
+pub const MIN_NS: f64 = 0.1;
+/// Longest time per call accepted \[ns\]: one second.
+pub const MAX_NS: f64 = 1e9;
+/// Largest relative torque error accepted: the tolerance `scripts/casadi_peer.py` checks
+/// before it writes the table (`TOLERANCE`); a larger error means that the two programs do
+/// not compute the same model, and their times cannot be compared.
+pub const MAX_REL_ERROR: f64 = 1e-10;
+
+/// Parses and validates the table of `scripts/casadi-peer.sh`: the header before the rows;
+/// times within [`MIN_NS`, `MAX_NS`] ns, errors within [0, [`MAX_REL_ERROR`]], counts whole
+/// numbers, instructions given for CasADi and `-` for Rust; each implementation and model
+/// known and listed once, and every pair of them present (the report compares them).
 pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
     let split = crate::tsv::split::<8>(text, "implementation")
         .map_err(|(line, message)| CasadiPeerError { line, message })?;
@@ -102,7 +113,13 @@ pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
                 .map_err(|_| err(format!("{what} `{s}` is not a whole number")))
         };
         let ns = match ns.parse::<f64>() {
-            Ok(t) if t.is_finite() && t > 0.0 => t,
+            Ok(t) if (MIN_NS..=MAX_NS).contains(&t) => t,
+            Ok(t) if t.is_finite() && t > 0.0 => {
+                return Err(err(format!(
+                    "time per call {ns} ns is outside [{MIN_NS}, {MAX_NS:e}] ns, not a \
+                     measurement of one call"
+                )))
+            }
             _ => {
                 return Err(err(format!(
                     "time per call `{ns}` is not a finite positive number of ns"
@@ -110,22 +127,36 @@ pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
             }
         };
         let max_rel_error = match error.parse::<f64>() {
-            Ok(e) if e.is_finite() && e >= 0.0 => e,
+            Ok(e) if (0.0..=MAX_REL_ERROR).contains(&e) => e,
+            Ok(e) if e.is_finite() && e > 0.0 => {
+                return Err(err(format!(
+                    "max relative error {error} exceeds {MAX_REL_ERROR:e} (the tolerance of \
+                     scripts/casadi_peer.py): this {implementation} {model} does not compute \
+                     the model's torques"
+                )))
+            }
             _ => {
                 return Err(err(format!(
                     "max relative error `{error}` is not a finite number >= 0"
                 )))
             }
         };
+        let instructions = match (implementation, instructions) {
+            ("rust", "-") => None,
+            ("rust", s) => {
+                return Err(err(format!(
+                    "instructions `{s}` on a rust row: CasADi's n_instructions() exists for \
+                     CasADi only, write `-`"
+                )))
+            }
+            (_, s) => Some(count(s, "instructions")?),
+        };
         let row = PeerRow {
             implementation: implementation.to_string(),
             model: model.to_string(),
             ns,
             arithmetic: count(arithmetic, "arithmetic")?,
-            instructions: match instructions {
-                "-" => None,
-                s => Some(count(s, "instructions")?),
-            },
+            instructions,
             trig: count(trig, "trig")?,
             sqrt: count(sqrt, "sqrt")?,
             max_rel_error,
@@ -135,11 +166,25 @@ pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
         }
         table.rows.push(row);
     }
+    let last_line = text.lines().count().max(1);
     if table.rows.is_empty() {
         return Err(CasadiPeerError {
-            line: text.lines().count(),
+            line: last_line,
             message: "no rows".into(),
         });
+    }
+    for (implementation, _) in IMPLEMENTATIONS {
+        for model in MODELS {
+            if table.get(implementation, model).is_none() {
+                return Err(CasadiPeerError {
+                    line: last_line,
+                    message: format!(
+                        "the table has no {implementation} {model} row; the report compares \
+                         every implementation for both models"
+                    ),
+                });
+            }
+        }
     }
     Ok(table)
 }
@@ -333,12 +378,68 @@ rust\tsimplified\t67.10\t351\t-\t0\t3\t3.46e-15
                 "unknown implementation `sympy`",
             ),
             ("rust\tfull\t5\t1\t-\t3\t0\t1e-15", "unknown model `full`"),
+            (
+                "rust\tcomplete\t1e-320\t1\t-\t3\t0\t1e-15",
+                "time per call 1e-320 ns is outside [0.1, 1e9] ns",
+            ),
+            (
+                "rust\tcomplete\t2e9\t1\t-\t3\t0\t1e-15",
+                "time per call 2e9 ns is outside",
+            ),
+            (
+                "casadi\tcomplete\t5\t1\t2\t3\t0\t0.9",
+                "max relative error 0.9 exceeds 1e-10",
+            ),
+            (
+                "casadi\tcomplete\t5\t1\t2\t3\t0\t1e300",
+                "max relative error 1e300 exceeds 1e-10",
+            ),
+            (
+                "rust\tcomplete\t5\t1\t1608\t3\t0\t1e-15",
+                "instructions `1608` on a rust row",
+            ),
+            (
+                "casadi\tcomplete\t5\t1\t-\t3\t0\t1e-15",
+                "instructions `-` is not a whole number",
+            ),
         ] {
             let text = format!("# casadi: 3.8.2\n{header}{row}\n");
             let e = parse_casadi_peer(&text).expect_err(row);
             assert_eq!(e.line, 3, "{row}: {e}");
             assert!(e.message.contains(message), "{row}: {e}");
+            // Every refusal names the file's line through the error's display.
+            assert!(
+                e.to_string().starts_with("casadi-peer table, line 3: "),
+                "{e}"
+            );
         }
+        // Rows without the header line.
+        let rows = FIXTURE
+            .lines()
+            .filter(|l| !l.starts_with("implementation"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let e = parse_casadi_peer(&rows).expect_err("no header");
+        assert_eq!(e.line, 4, "{e}");
+        assert!(e.message.contains("a row before the header line"), "{e}");
+        // A table of Rust rows only, or without one of the four rows.
+        let rust_only: String = FIXTURE
+            .lines()
+            .filter(|l| !l.starts_with("casadi\t"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let e = parse_casadi_peer(&rust_only).expect_err("rust only");
+        assert!(
+            e.message.contains("the table has no casadi complete row"),
+            "{e}"
+        );
+        // CRLF line breaks read as LF ones; a CR alone is named.
+        let crlf = FIXTURE.replace('\n', "\r\n");
+        assert_eq!(parse_casadi_peer(&crlf), parse_casadi_peer(FIXTURE));
+        let cr = FIXTURE.replace('\n', "\r");
+        let e = parse_casadi_peer(&cr).expect_err("CR line breaks");
+        assert_eq!(e.line, 1, "{e}");
+        assert!(e.message.contains("carriage return"), "{e}");
         let twice =
             format!("{header}rust\tcomplete\t5\t1\t-\t0\t3\t0\nrust\tcomplete\t6\t1\t-\t0\t3\t0\n");
         let e = parse_casadi_peer(&twice).expect_err("listed twice");

@@ -1306,7 +1306,7 @@ pub fn load_timings(
 
 /// Reads the cost-facts table; `Err(path)` inside `Ok` when the file does not exist.
 pub fn load_cost_facts(path: &Path) -> Result<Result<CostFacts, PathBuf>, ReportError> {
-    match std::fs::read_to_string(path) {
+    match crate::tsv::read_table(path) {
         Ok(text) => parse_cost_facts(&text)
             .map(Ok)
             .map_err(|e| ReportError::CostFacts(e.to_string())),
@@ -1320,7 +1320,7 @@ pub fn load_cost_facts(path: &Path) -> Result<Result<CostFacts, PathBuf>, Report
 
 /// Reads the CasADi peer table; `Err(path)` inside `Ok` when the file does not exist.
 pub fn load_casadi_peer(path: &Path) -> Result<Result<CasadiPeer, PathBuf>, ReportError> {
-    match std::fs::read_to_string(path) {
+    match crate::tsv::read_table(path) {
         Ok(text) => parse_casadi_peer(&text)
             .map(Ok)
             .map_err(|e| ReportError::CasadiPeer(format!("{}: {e}", path.display()))),
@@ -1334,7 +1334,7 @@ pub fn load_casadi_peer(path: &Path) -> Result<Result<CasadiPeer, PathBuf>, Repo
 
 /// Reads the fixed-cost table; `Err(path)` inside `Ok` when the file does not exist.
 pub fn load_fixed_cost(path: &Path) -> Result<Result<FixedCost, PathBuf>, ReportError> {
-    match std::fs::read_to_string(path) {
+    match crate::tsv::read_table(path) {
         Ok(text) => parse_fixed_cost(&text)
             .map(Ok)
             .map_err(|source| ReportError::FixedCost {

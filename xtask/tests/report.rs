@@ -219,3 +219,33 @@ fn report_without_fixed_cost_table_says_how_to_make_it() {
     let md = text(&output.stdout);
     assert!(md.contains("Run `scripts/fixed-cost.sh`"), "{md}");
 }
+
+/// The peer table is read up to 1 MiB: an endless file is refused, not read into memory, and
+/// a table that is valid apart from one line is refused naming that line.
+#[test]
+fn peers_refuse_an_endless_or_invalid_table_naming_the_problem() {
+    let output = xtask(&["peers", "--casadi-peer", "/dev/zero"]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("cannot read /dev/zero: the file is larger than 1048576 bytes"),
+        "{stderr}"
+    );
+    let dir = temp_dir("peers");
+    let table = dir.path().join("peer.tsv");
+    fs::write(
+        &table,
+        "# casadi: 3.8.2\n\
+         implementation\tmodel\tns_per_call\tarithmetic\tinstructions\ttrig\tsqrt\tmax_rel_error\n\
+         casadi\tcomplete\t378.92\t1518\t1608\t18\t0\t3.73e-15\n\
+         rust\tcomplete\t1e-320\t616\t-\t0\t3\t4.69e-15\n",
+    )
+    .expect("write table");
+    let output = xtask(&["peers", "--casadi-peer", table.to_str().expect("utf-8")]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("peer.tsv: casadi-peer table, line 4: time per call 1e-320 ns"),
+        "{stderr}"
+    );
+}
