@@ -64,6 +64,23 @@ pub enum SampledError {
         /// The sample whose time is not larger than the one before.
         index: usize,
     },
+    /// A derived rate or acceleration is not finite or beyond what the model evaluates
+    /// (`agile_wrist::error::MAX_RATE`, `MAX_ACCELERATION`): the samples are too close in
+    /// time for the rotation between them to be divided by their time step.
+    #[error(
+        "the {what} derived at sample {index} is {magnitude:e}, not a number the model \
+         evaluates: the samples around it are only {step:e} s apart"
+    )]
+    TooClose {
+        /// The sample.
+        index: usize,
+        /// `"angular velocity"` or `"angular acceleration"`.
+        what: &'static str,
+        /// The largest component of the derived vector (infinite or NaN, or beyond the limit).
+        magnitude: f64,
+        /// The smallest time step between the sample and its neighbours `[s]`.
+        step: f64,
+    },
     /// Two attitudes of one stencil are too far apart.
     #[error(
         "the attitude turns by {angle:.3} rad between samples {first} and {second}, more than \
@@ -340,6 +357,36 @@ impl Differentiator {
                 self.at(k).w.as_ref().unwrap_or(&ZERO)
             }),
         };
+        let step = [j.wrapping_sub(1), j + 1]
+            .iter()
+            .filter(|k| (self.first..self.first + self.window.len()).contains(k))
+            .map(|k| (t(*k) - t(j)).abs())
+            .fold(f64::INFINITY, f64::min);
+        for (value, limit, what, derived) in [
+            (
+                w,
+                agile_wrist::error::MAX_RATE,
+                "angular velocity",
+                self.derive_w,
+            ),
+            (
+                e,
+                agile_wrist::error::MAX_ACCELERATION,
+                "angular acceleration",
+                self.derive_e,
+            ),
+        ] {
+            let nan = value.iter().any(|x| x.is_nan());
+            let magnitude = if nan { f64::NAN } else { value.amax() };
+            if derived && (nan || magnitude > limit) {
+                return Err(SampledError::TooClose {
+                    index: j,
+                    what,
+                    magnitude,
+                    step,
+                });
+            }
+        }
         Ok((w, e))
     }
 

@@ -127,6 +127,23 @@ fn derive_message(error: SampledError, line: impl Fn(usize) -> usize) -> String 
         SampledError::NotIncreasing { index } => {
             format!("line {}: the time does not increase", line(index))
         }
+        SampledError::TooClose {
+            index,
+            what,
+            magnitude,
+            step,
+        } => format!(
+            "line {}: the {what} derived there from the samples is {magnitude:e}, not a \
+             number the model evaluates: the samples around it are only {step:e} s apart, too \
+             close in time to divide the rotation between them by the time step; space them \
+             further apart or give the columns {}",
+            line(index),
+            if what == "angular velocity" {
+                "wx,wy,wz and ex,ey,ez"
+            } else {
+                "ex,ey,ez"
+            }
+        ),
         SampledError::Undersampled {
             first,
             second,

@@ -230,3 +230,54 @@ fn an_initial_state_is_taken_from_the_option() {
     assert!(first.angle_to(&q) < 1e-15);
     assert_eq!(rows[0][5..8], [0.1, 0.0, 0.0]);
 }
+
+/// What overflowed is named, not a singularity: torques far beyond the robot's, an initial
+/// rate beyond the model's limit; times whose f64 spacing is coarser than the step are refused
+/// before anything is computed, without advising a smaller step.
+#[test]
+fn overflows_and_unrepresentable_times_are_named_for_what_they_are() {
+    // Exit code 1, no panic, no singularity blamed; stderr.
+    let fails = |torques: &str, extra: &[&str]| {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let output = run(dir.path(), torques, extra);
+        let stderr = text(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(!stderr.contains("singularity"), "{stderr}");
+        stderr
+    };
+    let stderr = fails("t,tau_A,tau_B,tau_C\n0,1e300,0,0\n1,1e300,0,0\n", &[]);
+    assert!(
+        stderr.contains("the angular velocity of the platform reached 7.6"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("beyond the 1e50 rad/s"), "{stderr}");
+    let stderr = fails("t,tau_A,tau_B,tau_C\n0,1e308,0,0\n1,1e308,0,0\n", &[]);
+    assert!(
+        stderr.contains(
+            "the angular acceleration overflows at t = 0 s under the torques (1e308, 0, 0) N m"
+        ),
+        "{stderr}"
+    );
+    for initial in ["1,0,0,0,1e50,0,0", "1,0,0,0,1e150,0,0"] {
+        let stderr = fails(GOOD, &["--initial", initial]);
+        assert!(
+            stderr.contains("the angular velocity of the platform reached"),
+            "{stderr}"
+        );
+    }
+    let stderr = refused(
+        "t,tau_A,tau_B,tau_C\n1e15,0,0,0\n1.000000000000001e15,0,0,0\n",
+        &[],
+        1,
+    );
+    assert!(
+        stderr.contains("are 1.25e-1 s apart as f64 numbers, too coarse for steps of 1e-3 s"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("a smaller time step cannot help"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("nothing was written"), "{stderr}");
+}

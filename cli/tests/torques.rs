@@ -415,3 +415,28 @@ fn help_explains_the_file_and_how_rates_are_derived() {
         );
     }
 }
+
+/// Samples 1e-300 s apart: the rates derived from them overflow. The message names the time
+/// step and the line, not the model's input e or w (which the file does not give).
+#[test]
+fn samples_too_close_in_time_are_named_with_their_time_step() {
+    for q1 in ["1,0,0,0", "0.99,0.141067359796659,0,0"] {
+        let motion = format!("{HEADER}0,1,0,0,0\n1e-300,{q1}\n2e-300,1,0,0,0\n3e-300,1,0,0,0\n");
+        let stderr = refused(&motion, &[]);
+        assert!(
+            stderr.contains("line 2: the angular velocity derived there from the samples is"),
+            "{stderr}"
+        );
+        assert!(stderr.contains("only 1e-300 s apart"), "{stderr}");
+        assert!(!stderr.contains("input"), "{stderr}");
+    }
+    // With the rates given, the accelerations derived from them are named.
+    let motion =
+        "t,qw,qx,qy,qz,wx,wy,wz\n0,1,0,0,0,0,0,0\n1e-300,1,0,0,0,1,0,0\n2e-300,1,0,0,0,0,0,0\n";
+    let stderr = refused(motion, &[]);
+    assert!(
+        stderr.contains("line 2: the angular acceleration derived there"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("give the columns ex,ey,ez"), "{stderr}");
+}

@@ -180,6 +180,32 @@ pub enum SimulationError<E> {
         /// `max(angle(q0, q1), |w1 - w0| h)` of the step \[rad\].
         rotation: f64,
     },
+    /// The numbers of a stage state overflow the model: its angular velocity exceeds
+    /// [`MAX_RATE`](crate::error::MAX_RATE) or overflows in the kinematics (`tau` is `None`),
+    /// or the torques give an angular acceleration that overflows (`tau` holds them). Not a
+    /// singularity (those are `Model` errors): the torques or the initial state are far beyond
+    /// what the robot's bodies can follow at the time step.
+    Overflow {
+        /// Time of the stage state \[s\].
+        t: f64,
+        /// Its largest angular velocity component `max_i |w_i|` \[rad/s\].
+        rate: f64,
+        /// The torques \[N m\] when the dynamics overflowed, `None` for the kinematics.
+        tau: Option<Vector3<f64>>,
+    },
+    /// The step times cannot be represented: near `max(|start|, |end|)` consecutive `f64`
+    /// times are `resolution` apart, more than a thousandth of the step, so the steps would be
+    /// unequal (or zero) whatever `dt`.
+    UnrepresentableSteps {
+        /// Start \[s\].
+        start: f64,
+        /// End \[s\].
+        end: f64,
+        /// The step `(end - start) / n` \[s\].
+        step: f64,
+        /// The spacing of `f64` numbers at the larger time \[s\].
+        resolution: f64,
+    },
     /// The controller gave no torques.
     Controller {
         /// Time of the state \[s\].
@@ -217,13 +243,45 @@ impl<E: fmt::Display> fmt::Display for SimulationError<E> {
                     ModelError::LegSingular { .. } | ModelError::ParallelSingular => {
                         "the motion reached a singularity"
                     }
-                    // The link rates grow like 1 / det Z: a step that jumps close to a leg
-                    // singularity overflows before it is detected as one.
-                    ModelError::Overflow => "the motion became too fast (as near a singularity)",
                     _ => "the model cannot be evaluated",
                 };
                 write!(f, "{what} at t = {t} s: {source}")
             }
+            Self::Overflow { t, rate, tau: None } => write!(
+                f,
+                "the angular velocity of the platform reached {} rad/s at t = {t} s, \
+                 beyond the {max:e} rad/s the model evaluates (its rates and forces \
+                 overflow): the torques or the initial state are far beyond what the robot's \
+                 bodies can follow",
+                sci(*rate),
+                max = crate::error::MAX_RATE
+            ),
+            Self::Overflow {
+                t,
+                rate,
+                tau: Some(tau),
+            } => write!(
+                f,
+                "the angular acceleration overflows at t = {t} s under the torques ({}, {}, {}) \
+                 N m at an angular velocity of {} rad/s: the torques (or the rate) are far too \
+                 large for the inertia of the robot's bodies",
+                sci(tau.x),
+                sci(tau.y),
+                sci(tau.z),
+                sci(*rate)
+            ),
+            Self::UnrepresentableSteps {
+                start,
+                end,
+                step,
+                resolution,
+            } => write!(
+                f,
+                "the times from t = {start} s to t = {end} s are {resolution:e} s apart as \
+                 f64 numbers, too coarse for steps of {step:e} s (consecutive step times \
+                 would be unequal, or equal): a smaller time step cannot help; shift the \
+                 times to start near 0"
+            ),
             Self::Controller { t, source } => {
                 write!(f, "the controller failed at t = {t} s: {source}")
             }
@@ -297,16 +355,49 @@ fn derivatives<C: Controller>(
     controller: &mut C,
 ) -> Result<(Vector3<f64>, f64), SimulationError<C::Error>> {
     let t = state.t;
-    let model_error = |source| SimulationError::Model { t, source };
-    let (_, omega10) = actuator_rates(params, state).map_err(model_error)?;
+    let (_, omega10) = actuator_rates(params, state).map_err(|e| model_error(state, None, e))?;
     let tau = controller
         .torques(state)
         .map_err(|source| SimulationError::Controller { t, source })?;
     if !tau.iter().all(|x| x.is_finite()) {
         return Err(SimulationError::NonFiniteTorques { t, tau });
     }
-    let e = forward_dynamics(params, &state.r(), &state.w, &tau, model).map_err(model_error)?;
+    let e = forward_dynamics(params, &state.r(), &state.w, &tau, model)
+        .map_err(|e| model_error(state, Some(tau), e))?;
     Ok((e, tau.dot(&omega10)))
+}
+
+/// The error of the model at `state`: `Overflow` (with the rate and, in the dynamics, the
+/// torques) for the model's `Overflow`, `Model` otherwise.
+fn model_error<E>(
+    state: &State,
+    tau: Option<Vector3<f64>>,
+    source: ModelError,
+) -> SimulationError<E> {
+    match source {
+        ModelError::Overflow => SimulationError::Overflow {
+            t: state.t,
+            rate: state.w.amax(),
+            tau,
+        },
+        source => SimulationError::Model { t: state.t, source },
+    }
+}
+
+/// `x` in scientific notation (`1e308`, `-2.5e-3`), `0` for zero: the huge and tiny numbers
+/// of the overflow messages, which `{}` would print with hundreds of digits.
+fn sci(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The distance from `x` to the next larger `f64` in magnitude (0 for 0, NaN for non-finite).
+fn spacing(x: f64) -> f64 {
+    let x = x.abs();
+    f64::from_bits(x.to_bits() + 1) - x
 }
 
 /// `dexp^-1_Omega(v)` on so(3) (rotation vectors, right trivialisation), truncated after the
@@ -506,6 +597,16 @@ pub fn simulate_each<C: Controller, S>(
         Ok(n) => n,
         Err(error) => return Ok(Err(error)),
     };
+    let h = span / n as f64;
+    let resolution = spacing(start.abs().max(end.abs()));
+    if resolution > 1e-3 * h {
+        return Ok(Err(SimulationError::UnrepresentableSteps {
+            start,
+            end,
+            step: h,
+            resolution,
+        }));
+    }
     let mut state = initial;
     let mut work = 0.0;
     for j in 0..=n {
@@ -516,7 +617,7 @@ pub fn simulate_each<C: Controller, S>(
                 omega10,
                 work,
             })?,
-            Err(source) => return Ok(Err(SimulationError::Model { t: state.t, source })),
+            Err(source) => return Ok(Err(model_error(&state, None, source))),
         }
         if j == n {
             break;

@@ -333,3 +333,65 @@ fn the_streamed_simulation_hands_over_the_states_of_simulate_and_stops_when_aske
     assert_eq!(outcome, Err("full disk"));
     assert_eq!(count, 7);
 }
+
+#[test]
+fn overflows_and_times_too_coarse_for_the_step_are_named_for_what_they_are() {
+    let params = RobotParams::agile_wrist();
+    let model = DynamicModel::Complete;
+    let mut none = |_: &State| Ok::<_, Infallible>(Vector3::zeros());
+    // Near 1e15 s consecutive f64 times are 0.125 s apart: 1 ms steps cannot be represented.
+    let e = simulate(
+        &params,
+        model,
+        State::home(1e15),
+        1e15 + 1.0,
+        1e-3,
+        &mut none,
+    )
+    .expect_err("steps finer than the f64 spacing");
+    assert!(
+        matches!(
+            e.error,
+            SimulationError::UnrepresentableSteps { resolution, step, .. }
+                if resolution == 0.125 && step == 1e-3
+        ),
+        "{e}"
+    );
+    assert!(e.samples.is_empty());
+    // At 1e6 s the spacing is 1.2e-10 s: 1 ms steps are fine.
+    let late = simulate(
+        &params,
+        model,
+        State::home(1e6),
+        1e6 + 0.01,
+        1e-3,
+        &mut none,
+    )
+    .expect("representable steps");
+    assert_eq!(late.len(), 11);
+    // A rate beyond MAX_RATE is an overflow of the kinematics, not a singularity.
+    let fast = State {
+        w: Vector3::new(0.0, 1e150, 0.0),
+        ..State::home(0.0)
+    };
+    let e = simulate(&params, model, fast, 1.0, 1e-3, &mut none).expect_err("too fast");
+    assert_eq!(
+        e.error,
+        SimulationError::Overflow {
+            t: 0.0,
+            rate: 1e150,
+            tau: None
+        }
+    );
+    assert!(e.to_string().contains("reached 1e150 rad/s"), "{e}");
+    // Torques whose acceleration overflows are named.
+    let tau = Vector3::new(1e308, 0.0, 0.0);
+    let mut huge = |_: &State| Ok::<_, Infallible>(tau);
+    let e = simulate(&params, model, State::home(0.0), 1.0, 1e-3, &mut huge)
+        .expect_err("overflowing torques");
+    assert!(
+        matches!(e.error, SimulationError::Overflow { tau: Some(t), .. } if t == tau),
+        "{e}"
+    );
+    assert!(!e.to_string().contains("singularity"), "{e}");
+}
