@@ -27,6 +27,10 @@ pub const EXAMPLE_INSTANTS: usize = 1000;
 pub const RANDOM_STATES: usize = 10_000;
 /// Seed of the random states.
 pub const RANDOM_SEED: u64 = 0x00f3_2acc;
+/// States of the tail measurement behind the bounds ([`tail`]).
+pub const TAIL_STATES: usize = 10_000_000;
+/// Its seed (another sequence than the report's [`RANDOM_SEED`]).
+pub const TAIL_SEED: u64 = 0x7a11_f32e;
 
 /// The largest errors over a set of states.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -74,21 +78,81 @@ pub fn example_states() -> Vec<PlatformMotion> {
 /// regular for the reference (a candidate with an error is drawn again), from the project's one
 /// seeded generator (`rand`'s `StdRng`).
 pub fn random_states(n: usize, seed: u64) -> Vec<PlatformMotion> {
-    use rand::{RngExt, SeedableRng};
-    let params = RobotParams::agile_wrist();
-    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
-    let mut triple = |half: f64| [(); 3].map(|()| rng.random_range(-half..half));
     let mut states = Vec::with_capacity(n);
+    let mut source = RandomStates::new(seed);
     while states.len() < n {
-        let m = PlatformMotion::from_euler(triple(0.5), triple(2.0), triple(20.0));
-        let regular = reference::kinematics(&params, &m).is_ok()
-            && reference::inverse_dynamics(&params, &m, DynamicModel::Complete).is_ok()
-            && reference::inverse_dynamics(&params, &m, DynamicModel::Simplified).is_ok();
-        if regular {
-            states.push(m);
-        }
+        states.push(source.next_state());
     }
     states
+}
+
+/// The random regular states of [`random_states`], drawn one at a time (the same sequence
+/// for the same seed), so that millions can be measured without holding them.
+pub struct RandomStates {
+    rng: rand::rngs::StdRng,
+    params: RobotParams,
+}
+
+impl RandomStates {
+    /// The generator of seed `seed`.
+    pub fn new(seed: u64) -> Self {
+        use rand::SeedableRng;
+        Self {
+            rng: rand::rngs::StdRng::seed_from_u64(seed),
+            params: RobotParams::agile_wrist(),
+        }
+    }
+
+    /// The next regular state.
+    pub fn next_state(&mut self) -> PlatformMotion {
+        use rand::RngExt;
+        loop {
+            let mut triple = |half: f64| [(); 3].map(|()| self.rng.random_range(-half..half));
+            let m = PlatformMotion::from_euler(triple(0.5), triple(2.0), triple(20.0));
+            let params = &self.params;
+            let regular = reference::kinematics(params, &m).is_ok()
+                && reference::inverse_dynamics(params, &m, DynamicModel::Complete).is_ok()
+                && reference::inverse_dynamics(params, &m, DynamicModel::Simplified).is_ok();
+            if regular {
+                return m;
+            }
+        }
+    }
+}
+
+/// The largest errors over the first `n` states of [`RandomStates`] of `seed`, evaluated in
+/// batches of 10^4 (memory independent of `n`), with the state where each figure of
+/// [`F32Errors::figures`] is largest: the tail measurement behind the bounds below.
+pub fn tail(n: usize, seed: u64) -> (F32Errors, [Option<PlatformMotion>; 4]) {
+    let mut source = RandomStates::new(seed);
+    let mut worst = F32Errors::default();
+    let mut at: [Option<PlatformMotion>; 4] = [None; 4];
+    let mut done = 0;
+    while done < n {
+        let batch: Vec<PlatformMotion> = (0..(n - done).min(10_000))
+            .map(|_| source.next_state())
+            .collect();
+        for m in &batch {
+            let e = errors(std::slice::from_ref(m));
+            let mut figures = worst.figures();
+            for (k, (figure, new)) in figures.iter_mut().zip(e.figures()).enumerate() {
+                if new > *figure {
+                    *figure = new;
+                    at[k] = Some(*m);
+                }
+            }
+            worst = F32Errors {
+                states: 0,
+                angle_abs: figures[0],
+                rate_rel: figures[1],
+                tau_complete_rel: figures[2],
+                tau_simplified_rel: figures[3],
+            };
+        }
+        done += batch.len();
+    }
+    worst.states = done;
+    (worst, at)
 }
 
 /// The state as the `f32` code takes it: R row-major, w, e, each rounded to `f32`.
@@ -175,16 +239,32 @@ pub fn errors(states: &[PlatformMotion]) -> F32Errors {
     out
 }
 
-/// Bound on the absolute error of an angle \[rad\]: measured 3.4e-7 (random states) and 3.1e-7
-/// (example motion), about 3 units in the last place of an `f32` near pi; the bound leaves a
-/// margin of 4.
+/// The tail measurement behind the bounds, recorded: the largest errors over the
+/// [`TAIL_STATES`] = 10^7 random regular states of [`TAIL_SEED`] (the order of
+/// [`F32Errors::figures`]: angle, rates, complete torques, simplified torques), measured on
+/// 2026-12-20 in a release build with
+/// `cargo test --release -p xtask --test f32_accuracy -- --ignored --nocapture`, which
+/// measures them again and checks them against the bounds.
+///
+/// The relative torque errors have a long tail: 5.6e-6 (complete) over the first 10^5 of
+/// these states, 2.9e-5 over 10^7; a seed of another tester found 1.17e-5 over 10^6. The
+/// largest come from states where the three torques nearly cancel: at the worst complete
+/// state max |tau| is 6.1e-3 N m against about 1 N m along a smooth motion, so the absolute
+/// error there is 1.8e-7 N m. The angles (3.7e-7 rad, a few ulps of `f32` near pi) have no
+/// such tail.
+pub const TAIL: [f64; 4] = [3.66e-7, 4.89e-6, 2.93e-5, 1.99e-5];
+
+/// Bound on the absolute error of an angle \[rad\]: about 4x the largest over 10^7 states
+/// (3.7e-7, [`TAIL`]); 10^4 random states give 3.0e-7 and the example motion 2.4e-7.
 pub const ANGLE_BOUND: f64 = 1.5e-6;
-/// Bound on the relative error of a joint rate or acceleration: measured 1.2e-6 (example
-/// motion) and 5.8e-7 (random states); margin 4.
-pub const RATE_BOUND: f64 = 5e-6;
-/// Bound on a torque's error relative to max |tau| of its state: measured 2.5e-6 (simplified,
-/// random states), 1.7e-6 (complete, random states) and 5.5e-7 (example motion); margin 4.
-pub const TORQUE_BOUND: f64 = 1e-5;
+/// Bound on the relative error of a joint rate or acceleration: about 2x the largest over
+/// 10^7 states (4.9e-6, [`TAIL`]); 10^4 random states give 5.7e-7 and the example motion
+/// 1.2e-6.
+pub const RATE_BOUND: f64 = 1e-5;
+/// Bound on a torque's error relative to max |tau| of its state, both models: about 2x the
+/// largest over 10^7 states (2.9e-5, complete model, [`TAIL`]); 10^4 random states give
+/// 2.5e-6 and the example motion 5.5e-7.
+pub const TORQUE_BOUND: f64 = 6e-5;
 
 /// The bounds in the order of [`F32Errors`]' figures: angle, rates, torques (both models).
 pub fn bounds() -> [f64; 4] {
@@ -231,15 +311,23 @@ pub fn render_section(a: &F32Accuracy) -> String {
         "random regular states (Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within +-20 rad/s^2)",
         &a.random,
     );
+    let tail: Vec<String> = TAIL.iter().map(|x| format!("{x:.1e}")).collect();
+    md.push_str(&format!(
+        "| the same kind of states, another seed, recorded tail measurement (`cargo test --release -p xtask --test f32_accuracy -- --ignored`) | {TAIL_STATES} | {} |\n",
+        tail.join(" | ")
+    ));
     let b: Vec<String> = bounds().iter().map(|x| format!("{x:.1e}")).collect();
     md.push_str(&format!(
-        "| bound of the test `xtask/tests/f32_accuracy.rs` (about 4x the largest measured) | - | {} |\n\n",
+        "| bound of the test `xtask/tests/f32_accuracy.rs` (about 2x the tail, 4x for angles) | - | {} |\n\n",
         b.join(" | ")
     ));
     md.push_str(
         "Relative errors of rates and accelerations are taken against the largest magnitude of \
          the same quantity over the three legs, torque errors against the largest torque of the \
-         state. The C backend in `f32` (`agile-wrist codegen --lang c --precision f32`) computes \
+         state. The relative torque errors have a long tail (5.6e-6 over 10^5 states, 2.9e-5 \
+         over 10^7): the largest come from states where the three torques nearly cancel (max \
+         abs(tau) = 6.1e-3 N m at the worst one, about 1 N m along a smooth motion), where the \
+         absolute error is 1.8e-7 N m. The C backend in `f32` (`agile-wrist codegen --lang c --precision f32`) computes \
          the same operations in the same order and is tested against the same bounds.\n\n",
     );
     md

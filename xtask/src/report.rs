@@ -1507,7 +1507,13 @@ mod tests {
             "{section}"
         );
         assert!(
-            section.contains("| - | 1.5e-6 | 5.0e-6 | 1.0e-5 | 1.0e-5 |"),
+            section.contains("| 10000000 | 3.7e-7 | 4.9e-6 | 2.9e-5 | 2.0e-5 |"),
+            "{section}"
+        );
+        assert!(
+            section.contains(
+                "(about 2x the tail, 4x for angles) | - | 1.5e-6 | 1.0e-5 | 6.0e-5 | 6.0e-5 |"
+            ),
             "{section}"
         );
     }

@@ -1,5 +1,8 @@
 //! The f32 generated code stays within the documented bounds of the f64 reference
-//! (BENCHMARKS.md, "f32 accuracy"): over the example motion and 10^4 random regular states.
+//! (BENCHMARKS.md, "f32 accuracy"): over the example motion and 10^4 random regular states,
+//! fast enough for CI. The bounds come from the tail over 10^7 states
+//! (`f32_accuracy::TAIL`), which the ignored test below measures again in a few minutes
+//! (`cargo test --release -p xtask --test f32_accuracy -- --ignored --nocapture`).
 
 use xtask::f32_accuracy::{self, bounds, F32Errors};
 
@@ -35,6 +38,46 @@ fn f32_code_stays_within_the_documented_bounds_at_random_regular_states() {
     check("random states", &e);
     // The bounds are tight enough to mean something: f32 code is not f64 code.
     assert!(e.tau_complete_rel > 1e-8, "{e:?}");
+}
+
+/// The bounds come from the recorded tail over 10^7 states: above it, and within a few times
+/// of it, so that they still mean something.
+#[test]
+fn the_bounds_are_set_from_the_recorded_tail_over_ten_million_states() {
+    assert_eq!(f32_accuracy::TAIL_STATES, 10_000_000);
+    for ((name, tail), bound) in NAMES.iter().zip(f32_accuracy::TAIL).zip(bounds()) {
+        assert!(
+            tail < bound && bound <= 4.5 * tail,
+            "{name}: tail {tail:e}, bound {bound:e}"
+        );
+    }
+}
+
+/// The streaming generator of the tail measurement draws the states of `random_states`.
+#[test]
+fn the_tail_measurement_draws_the_states_of_random_states() {
+    let (e, _) = f32_accuracy::tail(300, f32_accuracy::RANDOM_SEED);
+    let states = f32_accuracy::random_states(300, f32_accuracy::RANDOM_SEED);
+    assert_eq!(e, f32_accuracy::errors(&states));
+}
+
+/// The measurement behind the bounds (not run in CI, it takes minutes): the tail over 10^7
+/// random regular states, in release mode:
+/// `cargo test --release -p xtask --test f32_accuracy -- --ignored --nocapture`
+/// (`F32_TAIL_STATES` sets another count). Prints the largest errors and where they occur,
+/// and checks them against the bounds.
+#[test]
+#[ignore = "minutes in release mode; the measurement behind the bounds"]
+fn f32_error_tail_over_ten_million_random_states() {
+    let n = std::env::var("F32_TAIL_STATES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f32_accuracy::TAIL_STATES);
+    let (e, at) = f32_accuracy::tail(n, f32_accuracy::TAIL_SEED);
+    for (name, state) in NAMES.iter().zip(at) {
+        println!("largest {name} at {state:?}");
+    }
+    check(&format!("{n} random states"), &e);
 }
 
 /// The f32 code reports angles in (-pi, pi] too: the saturating factor of the -pi mapping is
