@@ -11,6 +11,10 @@
 //! workspace or reaches a singularity, the states computed up to there are written (the
 //! folder then holds that shorter motion) and the command fails with a message that says so.
 //! When not even the initial state can be evaluated, nothing is written.
+//!
+//! The states are streamed into the staged table as they are computed
+//! (`agile_wrist::simulation::simulate_each`) and the plotted ones thinned ([`Thinning`]):
+//! memory stays a few MB (5.5 MB at 10^6 steps) whatever the number of steps.
 
 use std::fmt::Write as _;
 use std::fs::File;

@@ -164,3 +164,13 @@ fn maps_of_fine_grids_are_drawn_with_pooled_cells() {
     // 2 x 2 points per cell: 184 azimuth cells x 47 tilt cells.
     assert_eq!(svg.matches("<polygon").count(), 184 * 47);
 }
+
+#[test]
+fn an_output_path_that_is_a_file_is_refused() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let file = dir.path().join("plain");
+    fs::write(&file, "x").expect("write");
+    let output = agile_wrist(&["workspace", "--out", utf8(&file), "--resolution", "2"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(text(&output.stderr).contains("not a folder"));
+}

@@ -58,7 +58,8 @@ pub const DEFAULT_DT: f64 = 1e-3;
 /// before a diverging state is kept.
 pub const MAX_STEP_ROTATION: f64 = 0.1;
 
-/// Largest number of steps [`simulate`] accepts (each kept state takes about 120 bytes).
+/// Largest number of steps [`simulate`] accepts (each kept state takes about 120 bytes;
+/// [`simulate_each`] keeps none).
 pub const MAX_STEPS: usize = 10_000_000;
 
 /// The state of the wrist at one instant.
