@@ -5,7 +5,7 @@
 //! The computations are small pure functions ([`evaluate`], [`compute_rows`], [`summarise`],
 //! [`write_csv`], [`format_summary`], [`torque_plot`], [`power_plot`]). [`Recorder`] streams
 //! rows into the output folder (the table row by row, the summary accumulated, the plotted
-//! rows decimated), so memory stays bounded however many instants there are (4.3 MB peak at 10^6 instants); `example` and
+//! rows decimated), so memory stays bounded however many instants there are (7 MB peak at 10^6 instants); `example` and
 //! `torques` both write their results through it. [`run`] is the example itself.
 
 use std::fmt::Write as _;
@@ -767,7 +767,7 @@ pub const POWER_FILE: &str = "powers.svg";
 
 /// Writes the results of a motion into an output folder as they are computed: the table
 /// (streamed into a temporary file), the summary (accumulated) and the two plots (from the
-/// decimated rows). Memory stays bounded (about 1.5 MB of plotted rows at most) whatever the
+/// decimated rows). Memory stays bounded (about 3 MB of plotted rows at most) whatever the
 /// number of rows. Nothing replaces the previous results before [`Recorder::finish`]; dropping
 /// a recorder (an error on the way) leaves them intact and removes the temporary files.
 #[derive(Debug)]
