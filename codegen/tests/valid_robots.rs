@@ -84,10 +84,17 @@ fn robots_at_the_limits_generate() {
                 beta,
                 gamma,
                 r,
-                leg_azimuths: [MAX_ANGLE, -MAX_ANGLE, MAX_ANGLE],
+                // At the limit of the range, yet distinct legs (0, 2 pi/3, -2 pi/3 modulo
+                // 2 pi) and platform joint axes off the platform axis: equal azimuths or
+                // theta_p = 0 modulo pi are degenerate robots, which the loader refuses.
+                leg_azimuths: [
+                    MAX_ANGLE,
+                    -MAX_ANGLE + 2.0 * PI / 3.0,
+                    MAX_ANGLE - 2.0 * PI / 3.0,
+                ],
                 delta_p: MAX_ANGLE,
                 theta_b: -MAX_ANGLE,
-                theta_p: MAX_ANGLE,
+                theta_p: MAX_ANGLE - PI / 2.0,
                 gravity: [MAX_GRAVITY, -MAX_GRAVITY, MAX_GRAVITY],
                 modes: [1, -1, 1],
                 proximal: body.clone(),
@@ -191,11 +198,19 @@ fn random_valid_robots_generate_code_that_parses_seeded() {
         let r = magnitude(&mut rng, MAX_LENGTH);
         let mut params = RobotParams {
             name: format!("random robot {case}"),
-            leg_azimuths: std::array::from_fn(|_| angle(&mut rng)),
+            // Legs about a third of a turn apart (equal azimuths modulo 2 pi are refused as
+            // degenerate, which the edges of the angle range would give most of the time),
+            // now and then wild.
+            leg_azimuths: std::array::from_fn(|i| {
+                let spread = 2.0 * PI / 3.0 * (i as f64 - 1.0);
+                let value = spread + edgy(&mut rng, -1.0, 1.0);
+                wild(&mut rng, value, &huge)
+            }),
             theta_b: angle(&mut rng),
             beta: link(&mut rng),
             gamma: link(&mut rng),
-            theta_p: angle(&mut rng),
+            // Like the link angles: 0 and pi (modulo 2 pi) are degenerate.
+            theta_p: link(&mut rng),
             delta_p: angle(&mut rng),
             r: wild(&mut rng, r, &huge[..3]),
             modes: std::array::from_fn(|_| if rng.random_bool(0.5) { 1 } else { -1 }),
