@@ -259,6 +259,15 @@ fn replace(path: &Path, bytes: &[u8]) -> io::Result<()> {
         builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
     let mut temp = builder.tempfile_in(dir)?;
+    // An existing file keeps its permission bits, as `File::create` would keep them: a private
+    // (0600) file must not become readable by everyone when it is regenerated.
+    #[cfg(unix)]
+    if let Ok(old) = std::fs::metadata(path) {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = old.permissions().mode() & 0o777;
+        temp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(mode))?;
+    }
     temp.write_all(bytes)?;
     temp.flush()?;
     temp.persist(path).map_err(|e| e.error)?;
@@ -323,6 +332,27 @@ mod tests {
             std::fs::metadata(&path).expect("meta").modified().ok(),
             before
         );
+    }
+
+    /// Regenerating a file keeps its permission bits (0o604 and 0o750 differ from 0666 less
+    /// every usual umask), as `File::create` would.
+    #[cfg(unix)]
+    #[test]
+    fn a_replaced_file_keeps_its_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("temporary folder");
+        for mode in [0o604, 0o750] {
+            let path = dir.path().join(format!("m{mode:o}.rs"));
+            std::fs::write(&path, "old").expect("write");
+            std::fs::set_permissions(&path, std::fs::Permissions::from_mode(mode)).expect("chmod");
+            assert_eq!(
+                ensure_file_contents(&path, "new", Update::Write).expect("write"),
+                FileStatus::Written
+            );
+            assert_eq!(std::fs::read_to_string(&path).expect("read"), "new");
+            let got = std::fs::metadata(&path).expect("meta").permissions().mode() & 0o777;
+            assert_eq!(got, mode, "mode {mode:o} became {got:o}");
+        }
     }
 
     /// The names in `dir`, sorted.
