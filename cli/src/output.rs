@@ -302,6 +302,16 @@ fn replace(dir: &Path, pending: Pending) -> Result<(PathBuf, Option<TempPath>), 
         path: path.clone(),
         source,
     };
+    // An existing output keeps its permission bits, as `File::create` would keep them: a
+    // private (0600) result must not become readable by everyone when it is rewritten.
+    #[cfg(unix)]
+    if let Ok(old) = std::fs::metadata(&path) {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = old.permissions().mode() & 0o777;
+        temp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(mode))
+            .map_err(fail)?;
+    }
     let backup = if path.exists() {
         let name = path
             .file_name()
@@ -387,6 +397,27 @@ mod tests {
             "{:o}",
             mode(&dir.path().join("a.txt"))
         );
+    }
+
+    /// A replaced output keeps its permission bits (0o604 and 0o750 differ from 0666 less
+    /// every usual umask).
+    #[cfg(unix)]
+    #[test]
+    fn a_replaced_output_keeps_its_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("temporary folder");
+        for mode in [0o604, 0o750] {
+            let name = format!("m{mode:o}.txt");
+            let path = dir.path().join(&name);
+            std::fs::write(&path, "old").expect("write");
+            std::fs::set_permissions(&path, std::fs::Permissions::from_mode(mode)).expect("chmod");
+            let mut staging = Staging::prepare(dir.path(), &[name.as_str()]).expect("prepare");
+            staging.write_all(0, b"new").expect("write");
+            staging.commit().expect("commit");
+            assert_eq!(std::fs::read_to_string(&path).expect("read"), "new");
+            let got = std::fs::metadata(&path).expect("meta").permissions().mode() & 0o777;
+            assert_eq!(got, mode, "mode {mode:o} became {got:o}");
+        }
     }
 
     #[test]
