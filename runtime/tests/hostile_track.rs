@@ -152,3 +152,36 @@ fn f32_tracker_flags_angles_it_cannot_reduce() {
         );
     }
 }
+
+/// At a self-motion and 1e-9 .. 1e-5 rad from it, started at the reference's member, the
+/// tracker never returns Ok with a well-conditioned claim: it names the parallel singularity
+/// (or, off the continuum, converges to an assembly with |det J| reported).
+#[test]
+fn tracker_at_and_near_a_self_motion() {
+    use agile_wrist::reference::{direct_kinematics, DirectError};
+    let phi = [-2.356194490192345, 2.356194490192345, 0.2617993877991496];
+    let Err(DirectError::Continuum {
+        self_motion: Some(m),
+    }) = direct_kinematics(&RobotParams::agile_wrist(), phi, None)
+    else {
+        panic!("the issue's self-motion is a continuum");
+    };
+    let guess = m.member.to_rotation_matrix().matrix().transpose();
+    for eps in [0.0, 1e-12, 1e-9, 1e-7, 1e-5] {
+        let p = [phi[0] + eps, phi[1] - eps, phi[2] + eps];
+        let res = direct_kinematics_track(p, &guess);
+        println!("eps {eps:e}: {res:?}");
+        if eps == 0.0 {
+            assert!(
+                matches!(res, Err(TrackError::ParallelSingular { .. })),
+                "at the self-motion: {res:?}"
+            );
+        }
+        if let Ok(t) = res {
+            assert!(
+                t.det_j.abs() >= 1e-12 && t.residual <= 1e-10,
+                "eps {eps:e}: {t:?}"
+            );
+        }
+    }
+}
