@@ -54,7 +54,6 @@ fn c_output_keeps_links_in_the_folder() {
 /// with `wrote /dev/stdout (4975 lines, robot "Agile Wrist")` followed by `e Wrist; do not
 /// edit.`. Expected: the code intact (the status line after it, or not in that file).
 #[test]
-#[ignore = "issue 16 follow-up: codegen --out /dev/stdout > f 2>&1 (or --out /dev/fd/2 2> f) overwrites the start of the code with the status line"]
 fn streamed_code_is_not_overwritten_by_the_status_line() {
     for (out, both) in [("/dev/stdout", true), ("/dev/fd/2", false)] {
         let dir = tempfile::tempdir().expect("temporary folder");
@@ -87,7 +86,6 @@ fn streamed_code_is_not_overwritten_by_the_status_line() {
 /// through its own open file description, so the offset of the shell's descriptor stays at 0
 /// and the next command's output overwrites the start of the code (`--out -` does not).
 #[test]
-#[ignore = "issue 16 follow-up: after codegen --out /dev/stdout the caller's stdout offset is still 0, the next write overwrites the code"]
 fn the_next_write_to_stdout_follows_the_streamed_code() {
     use std::io::Write as _;
     let dir = tempfile::tempdir().expect("temporary folder");

@@ -128,6 +128,10 @@ pub fn ensure_file_contents(
                 write_in_place(&stream, contents.as_bytes()).map_err(io_error)?;
                 Ok(FileStatus::Streamed)
             }
+            Destination::Own(descriptor) => {
+                write_own(descriptor, contents.as_bytes()).map_err(io_error)?;
+                Ok(FileStatus::Streamed)
+            }
         },
         Update::Check { fix } => Err(FileError::Stale {
             path: path.to_path_buf(),
@@ -176,6 +180,13 @@ enum Destination {
     Replace(PathBuf),
     /// A device, pipe, socket or `/proc` descriptor link, at the path given: written in place.
     Stream(PathBuf),
+    /// This process's own stdout (1) or stderr (2), named by a descriptor link (`/dev/stdout`,
+    /// `/dev/fd/2`, `/proc/self/fd/1`): written through the process's handle, so that the
+    /// descriptor's offset moves past the code. Reopening the link would write through a new
+    /// open file description, and whatever the process (its status line on stderr with
+    /// `2>&1`) or the shell (`{ ...; echo; } > f`) writes next through the old one would start
+    /// again at the start of the code and overwrite it.
+    Own(u8),
 }
 
 /// The most links followed before giving up (Linux's own limit for one lookup).
@@ -224,7 +235,8 @@ fn destination(path: &Path) -> io::Result<Destination> {
             _ => std::env::current_dir()?,
         };
         if folder.starts_with("/proc") {
-            return Ok(Destination::Stream(path.to_path_buf()));
+            return Ok(own_descriptor(&folder, &current)
+                .map_or_else(|| Destination::Stream(path.to_path_buf()), Destination::Own));
         }
         let link = std::fs::read_link(&current)?;
         current = folder.join(link);
@@ -232,6 +244,35 @@ fn destination(path: &Path) -> io::Result<Destination> {
     Err(io::Error::other(format!(
         "more than {MAX_LINKS} symbolic links to follow"
     )))
+}
+
+/// 1 or 2 when `link` (in the canonical folder `folder`) is this process's stdout or stderr
+/// descriptor link, `/proc/<pid>/fd/1` or `/proc/<pid>/fd/2`.
+fn own_descriptor(folder: &Path, link: &Path) -> Option<u8> {
+    let own = Path::new("/proc")
+        .join(std::process::id().to_string())
+        .join("fd");
+    if folder != own {
+        return None;
+    }
+    match link.file_name()?.to_str()? {
+        "1" => Some(1),
+        "2" => Some(2),
+        _ => None,
+    }
+}
+
+/// Writes `bytes` to this process's stdout (1) or stderr (2) through its own handle.
+fn write_own(descriptor: u8, bytes: &[u8]) -> io::Result<()> {
+    if descriptor == 1 {
+        let mut out = io::stdout().lock();
+        out.write_all(bytes)?;
+        out.flush()
+    } else {
+        let mut err = io::stderr().lock();
+        err.write_all(bytes)?;
+        err.flush()
+    }
 }
 
 /// Writes `bytes` to a stream in place. A regular file reached through a descriptor link is
