@@ -12,7 +12,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     // Ctrl-C or a kill removes the half-written temporary files of the results.
     if let Err(error) = agile_wrist_cli::output::remove_staged_on_signals() {
-        eprintln!("agile-wrist: warning: cannot watch for SIGINT and SIGTERM: {error}");
+        eprintln!("agile-wrist: warning: cannot watch for SIGINT, SIGTERM and SIGHUP: {error}");
     }
     let result = cli::run(&cli, &mut io::stdout().lock(), &mut io::stderr().lock());
     match result {

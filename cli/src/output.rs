@@ -13,7 +13,7 @@
 //!
 //! An interrupted run too: every temporary file and created folder is listed in a registry
 //! while it exists, and [`remove_staged_on_signals`] (called once by the program) removes them
-//! all on SIGINT or SIGTERM before the process exits with `128 + signal`. A commit holds the
+//! all on SIGINT, SIGTERM or SIGHUP before the process exits with `128 + signal`. A commit holds the
 //! registry while it renames, so a signal waits until the folder holds either all new or all
 //! old results.
 
@@ -44,6 +44,16 @@ pub enum OutputError {
     /// An output name is taken by a folder, device or other non-regular file.
     #[error("cannot replace {}: it is not a regular file", path.display())]
     NotAFile {
+        /// The final path of the output.
+        path: PathBuf,
+    },
+    /// An output name is a symbolic link, which the results would replace.
+    #[error(
+        "cannot replace {}: it is a symbolic link (the results would replace the link, not its \
+         target); remove it or choose another folder",
+        path.display()
+    )]
+    Link {
         /// The final path of the output.
         path: PathBuf,
     },
@@ -108,14 +118,15 @@ impl Registry {
     }
 }
 
-/// Starts a thread that, on SIGINT or SIGTERM, removes the temporary files and the folders
-/// of every unfinished [`Staging`] and ends the process with exit code `128 + signal` (130
-/// for Ctrl-C), as the default action would, but leaving nothing behind. Call it once, at the
+/// Starts a thread that, on SIGINT, SIGTERM or SIGHUP (a closed terminal), removes the
+/// temporary files and the folders of every unfinished [`Staging`] and ends the process with
+/// exit code `128 + signal` (130 for Ctrl-C), as the default action would, but leaving
+/// nothing behind. Call it once, at the
 /// start of the program.
 #[cfg(unix)]
 pub fn remove_staged_on_signals() -> io::Result<()> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
-    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])?;
     std::thread::Builder::new()
         .name("staged-cleanup".into())
         .spawn(move || {
@@ -284,9 +295,16 @@ fn temp_file(dir: &Path, name: &str) -> io::Result<NamedTempFile> {
     builder.tempfile_in(dir)
 }
 
-/// `path` may be created (missing) or replaced (a regular file, or a link to one).
+/// `path` may be created (missing) or replaced (a regular file).
+///
+/// A symbolic link is refused, whatever it points to: renaming the result over it would
+/// replace the link itself (a link to `/proc/self/fd/1` or to a file elsewhere would become a
+/// regular file here, and its target keep the old contents).
 fn check_replaceable(path: &Path) -> Result<(), OutputError> {
-    match std::fs::metadata(path) {
+    match std::fs::symlink_metadata(path) {
+        Ok(meta) if meta.file_type().is_symlink() => Err(OutputError::Link {
+            path: path.to_path_buf(),
+        }),
         Ok(meta) if !meta.is_file() => Err(OutputError::NotAFile {
             path: path.to_path_buf(),
         }),

@@ -10,40 +10,59 @@ fn agile_wrist() -> Command {
 }
 
 /// `codegen --lang c --out DIR` where `DIR/aw_model.h` is a private link to this process's
-/// stdout descriptor (`/proc/self/fd/1`) and stdout is redirected to a regular file: the
-/// Rust backend writes such a link in place and keeps it (`files.rs`), the C backend renames
-/// a regular file over the link (exit 0, the link is gone, stdout gets no header). Likewise
-/// a link to a regular file elsewhere is replaced by a copy (the target keeps its old text),
-/// and a dangling link is replaced where the Rust backend refuses it.
+/// stdout descriptor (`/proc/self/fd/1`) and `DIR/aw_model.c` a link to a file elsewhere: the
+/// staged outputs would be renamed over the links (before: exit 0, both links replaced by
+/// regular files, the target kept its old text). Now the run is refused, naming the link,
+/// and nothing changes: both links stay, the target and stdout are untouched. A dangling link
+/// is refused the same way.
 #[test]
-#[ignore = "issue 16 follow-up: codegen --lang c renames over links in the output folder (descriptor links, links to files, dangling links)"]
-fn c_output_keeps_links_in_the_folder() {
+fn c_output_refuses_links_in_the_folder_and_changes_nothing() {
     let dir = tempfile::tempdir().expect("temporary folder");
     let out = dir.path().join("c");
     std::fs::create_dir(&out).expect("folder");
     std::fs::write(dir.path().join("target.c"), "old").expect("target");
     symlink("/proc/self/fd/1", out.join("aw_model.h")).expect("link");
     symlink("../target.c", out.join("aw_model.c")).expect("link");
-    let stdout = std::fs::File::create(dir.path().join("stdout.txt")).expect("stdout file");
-    let status = agile_wrist()
+    let stdout_path = dir.path().join("stdout.txt");
+    let stdout = std::fs::File::create(&stdout_path).expect("stdout file");
+    let output = agile_wrist()
         .args(["codegen", "--lang", "c", "--out"])
         .arg(&out)
         .stdout(Stdio::from(stdout))
-        .status()
+        .output()
         .expect("run");
-    let header_is_link = std::fs::symlink_metadata(out.join("aw_model.h"))
-        .expect("header")
-        .file_type()
-        .is_symlink();
-    let source_is_link = std::fs::symlink_metadata(out.join("aw_model.c"))
-        .expect("source")
-        .file_type()
-        .is_symlink();
-    assert!(
-        header_is_link && source_is_link,
-        "exit {status}: aw_model.h still a link: {header_is_link}, aw_model.c still a link: \
-         {source_is_link} (target.c holds {:?})",
-        std::fs::read_to_string(dir.path().join("target.c")).expect("read")
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("symbolic link"), "{stderr}");
+    for name in ["aw_model.h", "aw_model.c"] {
+        let meta = std::fs::symlink_metadata(out.join(name)).expect("output");
+        assert!(meta.file_type().is_symlink(), "{name} was replaced");
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("target.c")).expect("read"),
+        "old"
+    );
+    assert_eq!(std::fs::read_to_string(&stdout_path).expect("read"), "");
+    let dangling = dir.path().join("d");
+    std::fs::create_dir(&dangling).expect("folder");
+    symlink("missing.h", dangling.join("aw_model.h")).expect("link");
+    let output = agile_wrist()
+        .args(["codegen", "--lang", "c", "--out"])
+        .arg(&dangling)
+        .output()
+        .expect("run");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("symbolic link"), "{stderr}");
+    let mut names: Vec<_> = std::fs::read_dir(&dangling)
+        .expect("list")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["aw_model.h"],
+        "nothing written beside the dangling link"
     );
 }
 
@@ -110,7 +129,6 @@ fn the_next_write_to_stdout_follows_the_streamed_code() {
 /// SIGHUP (a closed terminal or ssh session) leaves the staged temporary files of `example`
 /// behind: only SIGINT and SIGTERM are handled.
 #[test]
-#[ignore = "issue 16 follow-up: SIGHUP leaves the hidden temporary files of example/torques/simulate behind"]
 fn sighup_removes_staged_files() {
     let dir = tempfile::tempdir().expect("temporary folder");
     let mut child = agile_wrist()
