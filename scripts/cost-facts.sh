@@ -40,8 +40,8 @@ mkdir -p "$work" "$(dirname "$out")"
 
 cargo build -q -p agile-wrist-cli
 cli=$target_dir/debug/agile-wrist
-"$cli" codegen --lang c --precision f64 --out "$work/f64" >/dev/null
-"$cli" codegen --lang c --precision f32 --out "$work/f32" >/dev/null
+"$cli" codegen --lang c --precision f64 --prefix aw_ --out "$work/f64" >/dev/null
+"$cli" codegen --lang c --precision f32 --prefix aw_ --out "$work/f32" >/dev/null
 entries=$(grep -o '^void aw_[a-z_0-9]*' "$work/f64/aw_model.c" | sed 's/^void //')
 # The branch-free atan2 (its own row; in C the entry points call it unless gcc inlines it,
 # in Rust it is inlined and aw_atan2 is the C ABI's export of it).

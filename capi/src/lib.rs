@@ -15,6 +15,15 @@
 //!   `aw_f32_Dynamics`, ... (module [`mod@f32`], feature `f32`, on by default). The two headers
 //!   can be included together.
 //!
+//! - The validity decision as code: [`aw_validity_status`] (and `aw_f32_validity_status` for
+//!   `float` figures) turns the validity figures of a result into `aw_STATUS_OK` or a status
+//!   naming the failing check and leg, exactly as `agile_wrist::validity::check` decides; its
+//!   tolerances and codes are the generated crate's constants, rendered from the one
+//!   definition in `agile_wrist_params::validity` (docs/model.md section 12).
+//! - The C backend (`agile-wrist codegen --lang c`) names its code `awm_` by default, not
+//!   `aw_`: a program can include its `awm_model.h` beside these headers and link both
+//!   (`tests/coexistence.rs`).
+//!
 //! The precisions are separate modules and headers because cbindgen resolves types by name,
 //! and the generated output types have the same Rust names in both precisions: each header is
 //! generated from the files of its own precision only, with its own type prefix.
@@ -63,6 +72,13 @@ pub use self::f64::*;
 
 #[cfg(feature = "f32")]
 pub mod f32;
+
+mod decision;
+pub use decision::aw_validity_status;
+#[cfg(feature = "f32")]
+mod decision_f32;
+#[cfg(feature = "f32")]
+pub use decision_f32::aw_f32_validity_status;
 
 /// The panic handler of a `no_std` static library (feature `panic-handler`): the generated
 /// code has no panic path, so this is never reached; it only satisfies the linker.

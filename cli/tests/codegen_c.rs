@@ -148,37 +148,37 @@ fn codegen_lang_c_replaces_header_and_source_together_or_not_at_all() {
     let dir = tempfile::tempdir().expect("temporary folder");
     let out = dir.path().to_str().expect("utf-8 path");
     // An f32 header from an earlier run, and a folder where the source must go.
-    fs::write(dir.path().join("aw_model.h"), "old f32 header").expect("write");
-    fs::create_dir(dir.path().join("aw_model.c")).expect("folder");
+    fs::write(dir.path().join("awm_model.h"), "old f32 header").expect("write");
+    fs::create_dir(dir.path().join("awm_model.c")).expect("folder");
     let output = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
     let stderr = text(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(
-        stderr.contains("aw_model.c") && stderr.contains("not a regular file"),
+        stderr.contains("awm_model.c") && stderr.contains("not a regular file"),
         "{stderr}"
     );
     assert!(
-        fs::read_to_string(dir.path().join("aw_model.h")).expect("header") == "old f32 header",
+        fs::read_to_string(dir.path().join("awm_model.h")).expect("header") == "old f32 header",
         "the header was replaced although the source could not be"
     );
     assert_eq!(
         names(dir.path()),
-        ["aw_model.c", "aw_model.h"],
+        ["awm_model.c", "awm_model.h"],
         "no temporary file is left"
     );
     // Once the folder is gone, both are written; a run with the same options changes nothing,
     // and the new source of another precision replaces both.
-    fs::remove_dir(dir.path().join("aw_model.c")).expect("remove");
+    fs::remove_dir(dir.path().join("awm_model.c")).expect("remove");
     let output = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
     assert!(output.status.success(), "{}", text(&output.stderr));
     let (header, source) =
         generate_c(&RobotParams::agile_wrist(), &COptions::default()).expect("valid robot");
     assert_eq!(
-        fs::read_to_string(dir.path().join("aw_model.h")).expect("h"),
+        fs::read_to_string(dir.path().join("awm_model.h")).expect("h"),
         header
     );
     assert_eq!(
-        fs::read_to_string(dir.path().join("aw_model.c")).expect("c"),
+        fs::read_to_string(dir.path().join("awm_model.c")).expect("c"),
         source
     );
     let again = agile_wrist(&["codegen", "--lang", "c", "--out", out]);
@@ -188,7 +188,7 @@ fn codegen_lang_c_replaces_header_and_source_together_or_not_at_all() {
         "{}",
         text(&again.stdout)
     );
-    assert_eq!(names(dir.path()), ["aw_model.c", "aw_model.h"]);
+    assert_eq!(names(dir.path()), ["awm_model.c", "awm_model.h"]);
 }
 
 #[cfg(unix)]

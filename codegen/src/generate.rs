@@ -403,8 +403,10 @@ pub fn generate(params: &RobotParams, options: &Options) -> Result<String, Param
     } else {
         TokenStream::new()
     };
+    let decision = crate::decision::rust_constants();
     let file = quote! {
         #types
+        #decision
         #(#bodies)*
         #batch
         #shims

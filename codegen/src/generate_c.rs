@@ -5,9 +5,10 @@
 //! one schema the Rust printer renders too ([`crate::OUTPUT_SCHEMA`]), so they have the same
 //! fields in the same order and the same layout as the `#[repr(C)]` Rust structs of that
 //! precision. Every
-//! public name starts with the prefix: functions `aw_kinematics`, types `aw_real`,
-//! `aw_Kinematics`, `aw_Validity` (the Rust type names, so that `aw_Kinematics` does not
-//! collide with the function `aw_kinematics`), and the include guard `AW_MODEL_H` (the prefix
+//! public name starts with the prefix (`awm_` by default, [`CPrefix::DEFAULT`]): functions
+//! `awm_kinematics`, types `awm_real`, `awm_Kinematics`, `awm_Validity` (the Rust type names,
+//! so that `awm_Kinematics` does not collide with the function `awm_kinematics`), the validity
+//! decision `awm_validity_status` with its status macros, and the include guard `AWM_MODEL_H` (the prefix
 //! in capitals).
 
 use std::fmt::Write as _;
@@ -37,7 +38,7 @@ pub struct COptions {
     pub precision: Precision,
     /// Which `atan2` the angles use: the branch-free `<prefix>atan2` by default.
     pub atan2: Atan2,
-    /// The prefix of every public name (`aw_` by default).
+    /// The prefix of every public name (`awm_` by default, [`CPrefix::DEFAULT`]).
     pub prefix: CPrefix,
 }
 
@@ -116,6 +117,11 @@ fn public_names(prefix: &str) -> Vec<(String, bool)> {
             .map(|s| (format!("{prefix}{}", s.name), false)),
     );
     names.extend(ENTRY_POINTS.iter().map(|f| (format!("{prefix}{f}"), false)));
+    names.extend(
+        crate::decision::c_public_suffixes()
+            .into_iter()
+            .map(|(name, is_macro)| (format!("{prefix}{name}"), is_macro)),
+    );
     names.push((format!("{}MODEL_H", prefix.to_ascii_uppercase()), true));
     names
 }
@@ -253,8 +259,10 @@ fn reserved(name: &str, is_macro: bool) -> Option<&'static str> {
 }
 
 impl CPrefix {
-    /// The default prefix.
-    pub const DEFAULT: &'static str = "aw_";
+    /// The default prefix: `awm_` ("agile-wrist model"), not the `aw_` of the C ABI of the
+    /// Rust library (`agile-wrist-capi`), so that a program can include `awm_model.h` and
+    /// `agile_wrist.h` and link both (`capi/tests/coexistence.rs`).
+    pub const DEFAULT: &'static str = "awm_";
 
     /// `prefix`, validated: the start of a C identifier, such that no public name of the
     /// output is reserved by C ([`PrefixError::Reserved`]: a leading `_`, `is`/`to`/`str`/`mem`
@@ -303,7 +311,7 @@ impl CPrefix {
 }
 
 impl Default for CPrefix {
-    /// `aw_`.
+    /// `awm_` ([`CPrefix::DEFAULT`]).
     fn default() -> Self {
         Self(Self::DEFAULT.to_owned())
     }
@@ -451,19 +459,22 @@ pub fn generate_c(
                  rad within (-pi, pi], rates in rad/s, accelerations in rad/s^2, torques in N m, \
                  powers in W. Per-leg arrays are in the order A, B, C.\n\n\
                  The functions never fail: every result comes with the validity figures \
-                 (`{prefix}Validity`, or reach and rho_sq for inverse kinematics), from which the \
-                 caller decides whether it means anything (docs/model.md section 12): a leg \
-                 cannot reach when reach = rho^2 - D^2 < 0, is singular when rho^2 and D^2 = \
-                 rho^2 - reach are both below 1e-14 or when |det_z| < 1e-7; the mechanism is in a \
-                 parallel singularity when |det_k det_z[0] det_z[1] det_z[2]| < 1e-7. Inputs \
-                 must be finite and R a rotation (orthonormal within 1e-9, det +1); outside \
-                 these the numbers are meaningless (possibly NaN or infinite), never undefined \
-                 behaviour.\n\n\
+                 (`{prefix}Validity`, or reach and rho_sq for inverse kinematics), from which \
+                 `{prefix}validity_status` decides whether it means anything, as the Rust \
+                 runtime does (docs/model.md section 12; the tolerances are those of \
+                 agile_wrist_params::validity). Inputs must be finite and R a rotation \
+                 (orthonormal within {rotation:e}, det +1); outside these the numbers are \
+                 meaningless (possibly NaN or infinite), never undefined behaviour.\n\n\
+                 Names: the default prefix `{default}` differs from the `aw_` of the C ABI of \
+                 the Rust library (agile-wrist-capi, agile_wrist.h), so that one program can \
+                 include and link both.\n\n\
                  Contract: every pointer must be valid and non-null, the arrays of the stated \
                  lengths; `out` may not overlap the inputs. Compile without floating-point \
                  contraction or reassociation (the default of -std=c99 in gcc and clang; no \
                  -ffast-math) to get exactly the operations of the Rust code.",
                 name = comment_safe(&params.name),
+                rotation = agile_wrist_params::validity::ROTATION_TOLERANCE,
+                default = CPrefix::DEFAULT,
             ),
             ""
         )
@@ -495,6 +506,7 @@ pub fn generate_c(
         }
         let _ = writeln!(h, "}} {prefix}{name};", name = s.name);
     }
+    h.push_str(&crate::decision::c_declarations(prefix));
     if auxiliaries.atan2 == Some(Atan2::BranchFree) {
         let max_ulp = max_ulp(options.precision);
         let doc = format!(
@@ -548,6 +560,8 @@ pub fn generate_c(
         c.push('\n');
         c.push_str(&f.definition);
     }
+    c.push('\n');
+    c.push_str(&crate::decision::c_definition(prefix));
     Ok((h, c))
 }
 
@@ -638,7 +652,9 @@ mod tests {
                 }
             }
         }
-        assert!(!c.contains("double") && !h.contains("double"));
+        // Only the validity decision widens to double, to decide exactly as the Rust runtime.
+        let model_code = &c[..c.find("int rb_validity_status(").expect("decision")];
+        assert!(!model_code.contains("double") && !h.contains("double "));
         assert!(h.contains("rb_real rb_atan2(rb_real y, rb_real x);"), "{h}");
     }
 
@@ -651,7 +667,7 @@ mod tests {
                 ..COptions::default()
             };
             let (h, c) = generate_c(&params, &branch_free).unwrap();
-            let start = c.find("aw_real aw_atan2(").expect("aw_atan2 defined");
+            let start = c.find("awm_real awm_atan2(").expect("awm_atan2 defined");
             let body = &c[start..start + c[start..].find("\n}\n").expect("end")];
             for branch in ["if", "?", "for", "while", "switch", "&&", "||", "goto"] {
                 let found = body
@@ -659,8 +675,8 @@ mod tests {
                     .any(|token| token == branch);
                 assert!(!found, "`{branch}` in\n{body}");
             }
-            assert!(c.contains("aw_atan2(t") && !c.contains(" atan2(") && !c.contains("atan2f("));
-            assert!(h.contains("aw_atan2("));
+            assert!(c.contains("awm_atan2(t") && !c.contains(" atan2(") && !c.contains("atan2f("));
+            assert!(h.contains("awm_atan2("));
             let platform = COptions {
                 precision,
                 atan2: Atan2::Platform,
@@ -671,7 +687,7 @@ mod tests {
                 Precision::F64 => "atan2(t",
                 Precision::F32 => "atan2f(t",
             };
-            assert!(c.contains(call) && !c.contains("aw_atan2") && !h.contains("aw_atan2"));
+            assert!(c.contains(call) && !c.contains("awm_atan2") && !h.contains("awm_atan2"));
         }
     }
 

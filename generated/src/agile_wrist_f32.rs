@@ -126,6 +126,36 @@ pub struct Tracking {
     pub phi10_range: f32,
 }
 
+/// A leg is singular when `|det Z|`, or rho and |D|, are below this tolerance
+/// (docs/model.md section 12; `agile_wrist_params::validity::LEG_SINGULARITY_TOLERANCE`).
+pub const LEG_SINGULARITY_TOLERANCE: f64 = 1e-7f64;
+
+/// The mechanism is in a parallel singularity when
+/// `|det K det Z_A det Z_B det Z_C|` is below this tolerance (docs/model.md section 12;
+/// `agile_wrist_params::validity::PARALLEL_SINGULARITY_TOLERANCE`).
+pub const PARALLEL_SINGULARITY_TOLERANCE: f64 = 1e-7f64;
+
+/// Validity status (docs/model.md section 12): leg A cannot reach (rho^2 - D^2 < 0).
+pub const STATUS_UNREACHABLE_A: i32 = 2;
+
+/// Validity status (docs/model.md section 12): leg B cannot reach (rho^2 - D^2 < 0).
+pub const STATUS_UNREACHABLE_B: i32 = 3;
+
+/// Validity status (docs/model.md section 12): leg C cannot reach (rho^2 - D^2 < 0).
+pub const STATUS_UNREACHABLE_C: i32 = 4;
+
+/// Validity status (docs/model.md section 12): leg A is singular (rho and |D|, or |det Z|, below the leg tolerance, or NaN).
+pub const STATUS_LEG_SINGULAR_A: i32 = 5;
+
+/// Validity status (docs/model.md section 12): leg B is singular (rho and |D|, or |det Z|, below the leg tolerance, or NaN).
+pub const STATUS_LEG_SINGULAR_B: i32 = 6;
+
+/// Validity status (docs/model.md section 12): leg C is singular (rho and |D|, or |det Z|, below the leg tolerance, or NaN).
+pub const STATUS_LEG_SINGULAR_C: i32 = 7;
+
+/// Validity status (docs/model.md section 12): parallel singularity (|det K det Z_A det Z_B det Z_C| below its tolerance, or NaN).
+pub const STATUS_PARALLEL_SINGULAR: i32 = 8;
+
 /// Inverse kinematics (docs/model.md section 4): the nine joint angles \[rad\] in (-pi, pi], with the reach margins rho^2 - D^2 and rho^2 of every leg.
 ///
 /// # Arguments

@@ -24,6 +24,7 @@ mod error;
 mod io;
 pub mod trig;
 mod validate;
+pub mod validity;
 
 pub use error::ParamsError;
 #[cfg(feature = "toml")]

@@ -2,31 +2,12 @@
 
 use crate::Leg;
 
-/// Largest deviation `max |R^T R - I|` (entry-wise) for a matrix to count as a rotation.
-pub const ROTATION_TOLERANCE: f64 = 1e-9;
-
-/// A leg is singular when `|det Z| < LEG_SINGULARITY_TOLERANCE` (det Z of unit axes lies in
-/// [-1, 1]; the rates scale like `1 / det Z`), or when `rho < LEG_SINGULARITY_TOLERANCE`
-/// (platform axis on the actuator axis, phi10 undetermined).
-pub const LEG_SINGULARITY_TOLERANCE: f64 = 1e-7;
-
-/// The mechanism is in a parallel (type-2) singularity when
-/// `|det K * det Z_A * det Z_B * det Z_C| < PARALLEL_SINGULARITY_TOLERANCE`.
-///
-/// The product is `det [z2_i x z3_i]` (rows), the determinant of the unnormalised actuator
-/// directions, which stays bounded near leg singularities where det K itself blows up.
-pub const PARALLEL_SINGULARITY_TOLERANCE: f64 = 1e-7;
-
-/// Largest angular velocity component `|w_i|` \[rad/s\] the engines accept; beyond it they
-/// report `Overflow`, decided on the input so that both engines agree. Within it and the
-/// singularity tolerances no intermediate result of either engine overflows for robots with
-/// masses and inertias of everyday size (powers grow at most like `1e42 |w|^3` near the
-/// thresholds, 1e192 at the bound).
-pub const MAX_RATE: f64 = 1e50;
-
-/// Largest angular acceleration component `|e_i|` \[rad/s^2\] the engines accept (see
-/// [`MAX_RATE`]; torques grow at most like `1e21 |e|`, powers like `1e28 |e| |w|`).
-pub const MAX_ACCELERATION: f64 = 1e100;
+// The thresholds of the validity decision are defined once, in `agile_wrist_params::validity`,
+// which the generator renders into the generated Rust and C (docs/model.md section 12).
+pub use agile_wrist_params::validity::{
+    LEG_SINGULARITY_TOLERANCE, MAX_ACCELERATION, MAX_RATE, PARALLEL_SINGULARITY_TOLERANCE,
+    ROTATION_TOLERANCE,
+};
 
 /// Why the model could not be evaluated for an input.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]

@@ -65,21 +65,32 @@ pub const CAPI_F32_HEADER: &str = "capi/include/agile_wrist_f32.h";
 pub fn capi_header() -> String {
     let config = capi_config(
         "AGILE_WRIST_H",
-        &format!("capi/src/status.rs, capi/src/f64.rs and {GENERATED_SOURCE}"),
+        &format!(
+            "capi/src/status.rs, capi/src/f64.rs, capi/src/decision.rs and {GENERATED_SOURCE}"
+        ),
         "/* agile-wrist-capi: C ABI over the generated code of the Agile Wrist example robot.\n \
          * R = a_P0 row-major (r[3 i + j] = R[i][j]); w [rad/s], e [rad/s^2] in T0 components;\n \
          * results in SI units, legs A, B, C, with the validity figures of docs/model.md\n \
          * section 12. Arrays are passed by address: double r[9]; aw_kinematics(&r, &w, &e,\n \
          * &out). Every function returns aw_STATUS_OK, or aw_STATUS_NULL_POINTER (writing\n \
          * nothing) when a pointer is null; non-null pointers must be valid and aligned.\n \
+         * aw_validity_status(&out.validity) decides as the Rust runtime whether a result is\n \
+         * valid, naming the leg (tolerances from agile_wrist_params::validity).\n \
          * The float functions are in agile_wrist_f32.h (feature f32, on by default).\n \
+         * The C backend (agile-wrist codegen --lang c) names its code awm_ by default, so a\n \
+         * program can include awm_model.h and this header and link both.\n \
          * Link libagile_wrist_capi.a (std build: also -lm -lpthread -ldl). */",
         "aw_",
         Vec::new(),
     );
     capi_bindings(
         config,
-        &["capi/src/status.rs", "capi/src/f64.rs", GENERATED_SOURCE],
+        &[
+            "capi/src/status.rs",
+            "capi/src/f64.rs",
+            "capi/src/decision.rs",
+            GENERATED_SOURCE,
+        ],
     )
 }
 
@@ -93,7 +104,7 @@ pub fn capi_header() -> String {
 pub fn capi_f32_header() -> String {
     let config = capi_config(
         "AGILE_WRIST_F32_H",
-        &format!("capi/src/f32.rs and {GENERATED_F32_SOURCE}"),
+        &format!("capi/src/f32.rs, capi/src/decision_f32.rs and {GENERATED_F32_SOURCE}"),
         "/* agile-wrist-capi, float functions (feature f32, on by default): the functions of\n \
          * agile_wrist.h over float, named aw_f32_<entry point>, with the output types\n \
          * aw_f32_Dynamics, ... (same fields as the double ones). Same conventions: R = a_P0\n \
@@ -105,7 +116,31 @@ pub fn capi_f32_header() -> String {
         "aw_f32_",
         vec!["agile_wrist.h".into()],
     );
-    capi_bindings(config, &["capi/src/f32.rs", GENERATED_F32_SOURCE])
+    let mut config = config;
+    // The tolerances and status codes of the validity decision are the same in both
+    // precisions: defined once, in agile_wrist.h, which this header includes.
+    config.export.exclude.extend(
+        [
+            "LEG_SINGULARITY_TOLERANCE",
+            "PARALLEL_SINGULARITY_TOLERANCE",
+            "STATUS_UNREACHABLE_A",
+            "STATUS_UNREACHABLE_B",
+            "STATUS_UNREACHABLE_C",
+            "STATUS_LEG_SINGULAR_A",
+            "STATUS_LEG_SINGULAR_B",
+            "STATUS_LEG_SINGULAR_C",
+            "STATUS_PARALLEL_SINGULAR",
+        ]
+        .map(String::from),
+    );
+    capi_bindings(
+        config,
+        &[
+            "capi/src/f32.rs",
+            "capi/src/decision_f32.rs",
+            GENERATED_F32_SOURCE,
+        ],
+    )
 }
 
 /// The cbindgen configuration shared by both C headers: C with C++ guards, documentation

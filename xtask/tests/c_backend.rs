@@ -356,7 +356,7 @@ fn check_precision(precision: Precision, atan2: Atan2, random: usize) {
     let dir = tempfile::tempdir().expect("temporary folder");
     std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
     std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");
-    let harness_text = harness(&m.functions, "aw_", &options.header_name());
+    let harness_text = harness(&m.functions, "awm_", &options.header_name());
     std::fs::write(dir.path().join("harness.c"), &harness_text).expect("write harness");
     let source_name = options.source_name();
     compile(&cc, dir.path(), "-O0", "harness-O0", &source_name);
@@ -515,12 +515,12 @@ fn c_atan2_is_the_rust_atan2_bit_for_bit() {
         std::fs::write(dir.path().join(options.header_name()), &header).expect("write header");
         std::fs::write(dir.path().join(options.source_name()), &source).expect("write source");
         let (uint, bits) = match precision {
-            Precision::F64 => ("uint64_t", "u.f = aw_atan2(y, x);"),
-            Precision::F32 => ("uint32_t", "u.f = aw_atan2((float)y, (float)x);"),
+            Precision::F64 => ("uint64_t", "u.f = awm_atan2(y, x);"),
+            Precision::F32 => ("uint32_t", "u.f = awm_atan2((float)y, (float)x);"),
         };
         let harness = format!(
             "#include <stdint.h>\n#include <stdio.h>\n#include \"{}\"\n\nint main(void)\n{{\n    double y, x;\n    \
-             union {{ aw_real f; {uint} u; }} u;\n    while (scanf(\"%lf %lf\", &y, &x) == 2) {{\n        \
+             union {{ awm_real f; {uint} u; }} u;\n    while (scanf(\"%lf %lf\", &y, &x) == 2) {{\n        \
              {bits}\n        printf(\"%llu\\n\", (unsigned long long)u.u);\n    }}\n    \
              return 0;\n}}\n",
             options.header_name()
@@ -579,7 +579,7 @@ const HOSTILE_PIECES: [&str; 24] = [
     "😀",
     "//",
     "int injected = 42;",
-    "#define aw_real int",
+    "#define awm_real int",
     "\"",
     " ",
 ];
