@@ -271,6 +271,8 @@ fn check_scalar_items(text: &str, precision: Precision) {
             // The private sqrt shims and the output types.
             syn::Item::Fn(f) => assert_eq!(f.sig.ident, "sqrt"),
             syn::Item::Struct(_) => {}
+            // The validity decision's tolerances and status codes: literals, nothing computed.
+            syn::Item::Const(c) if matches!(*c.expr, syn::Expr::Lit(_)) => {}
             syn::Item::Mod(m) if BATCH_MODULES.contains(&m.ident.to_string().as_str()) => {
                 check_batch_module(m, precision);
                 modules.push(m.ident.to_string());
