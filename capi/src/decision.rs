@@ -67,7 +67,7 @@ pub(crate) fn status(reach: [f64; 3], rho_sq: [f64; 3], det_z: [f64; 3], det_k: 
 /// check that fails (leg by leg A, B, C: `aw_STATUS_LEG_SINGULAR_<leg>` when rho and |D| are
 /// below `aw_LEG_SINGULARITY_TOLERANCE`, `aw_STATUS_UNREACHABLE_<leg>` when reach < 0; then
 /// `aw_STATUS_LEG_SINGULAR_<leg>` when |det_z| is below it; then `aw_STATUS_PARALLEL_SINGULAR`
-/// when |det_k det_z[0] det_z[1] det_z[2]| is below `aw_PARALLEL_SINGULARITY_TOLERANCE`); a
+/// when `|det_k det_z[0] det_z[1] det_z[2]|` is below `aw_PARALLEL_SINGULARITY_TOLERANCE`); a
 /// NaN figure counts as below. [`STATUS_NULL_POINTER`] when `v` is null. For the mass matrix,
 /// which stays finite at a parallel singularity, `aw_STATUS_PARALLEL_SINGULAR` leaves M and h
 /// meaningful.
