@@ -370,7 +370,8 @@ pub struct CodegenArgs {
     /// Which `atan2` the angles use.
     #[arg(long, value_enum, default_value_t = Atan2Arg::BranchFree)]
     pub atan2: Atan2Arg,
-    /// Start of every public C name (`--lang c` only; default `aw_`): the start of a C
+    /// Start of every public C name (`--lang c` only; default `awm_`, so that the code
+    /// coexists with the C ABI of `capi/`, whose names start with `aw_`): the start of a C
     /// identifier, at most 36 bytes, that makes no name C reserves (no leading `_`, no `is`,
     /// `to`, `str`, `mem` and a lowercase letter, no include guard `E...` or `SIG...`, ...).
     #[arg(long, value_name = "PREFIX")]

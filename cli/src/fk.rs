@@ -9,7 +9,8 @@
 //! Attitudes closer than `DUPLICATE_ANGLE` (1e-5 rad, the scatter of a multiple root) are one
 //! line; there are never more than 8.
 //!
-//! A continuum of assemblies (a self-motion, or actuated angles within about 1e-8 rad of one)
+//! A continuum of assemblies (a self-motion, or actuated angles near one: always within 1e-6
+//! rad, at times up to 3e-5 rad, docs/model.md section 11)
 //! prints nothing on stdout: it is an error (exit code 1) whose message gives one member
 //! `q = (qw, qx, qy, qz)` with its residual and the axis (T0 components) the platform turns
 //! about along the continuum.

@@ -87,9 +87,10 @@
 //!    perpendicular to it must reach the same residual. An isolated root fails (its residual
 //!    grows along the null direction, quadratically at a double root), a continuum passes,
 //!    and [`DirectError::Continuum`] carries the member and the axis.
-//! 3. Near-continuum inputs, within about 1e-8 rad of a self-motion (tested at 1e-9), pass
-//!    the same test: the arc closes to 1e-8, so the isolated assemblies near it cannot be
-//!    told apart at that residual, and the result is `Continuum`, never a list.
+//! 3. Near-continuum inputs pass the same test: the arc closes to 1e-8, so the isolated
+//!    assemblies near it cannot be told apart at that residual, and the result is
+//!    `Continuum`, never a list. Measured on 29 self-motions: always within 1e-6 rad (tested
+//!    at 1e-9), about half of them at 3e-6 rad, 3 of 29 at 3e-5 rad, none from 1e-4 rad on.
 //! 4. More than [`MAX_ASSEMBLIES`] distinct solutions cannot be isolated assemblies (at most
 //!    the 8 roots of the polynomial): also `Continuum`. The list has at most 8 entries.
 //!
@@ -224,7 +225,8 @@ pub enum DirectError {
     ///
     /// Reported when a solution lies on an arc of attitudes, at least 1e-2 rad long on both
     /// sides, each closing the legs to [`SELF_MOTION_RESIDUAL`]: this holds on an exact
-    /// self-motion and also within about 1e-8 rad of one (near-continuum inputs), where the
+    /// self-motion and also near one (always within 1e-6 rad, at times up to 3e-5 rad: the
+    /// near-continuum inputs of the module documentation), where the
     /// isolated assemblies cannot be told apart from the arc at that residual. Also when more
     /// than [`MAX_ASSEMBLIES`] distinct solutions are found, which isolated assemblies cannot
     /// give. `self_motion` is `None` only when the elimination degenerates for every order of
@@ -316,8 +318,8 @@ pub fn closure_residuals(params: &RobotParams, phi10: [f64; 3], r: &Matrix3<f64>
 /// The method, and why it is complete, are in the module documentation. The list has at most
 /// [`MAX_ASSEMBLIES`] entries, no two within [`DUPLICATE_ANGLE`]; an empty list means no real
 /// assembly. Errors: `NonFinite` for a NaN or infinite phi10 or `near`; `Continuum` (with a
-/// member and the axis of the motion) when the assemblies are not isolated, also within
-/// about 1e-8 rad of such actuated angles; `RootFinding` if the eigenvalue solver fails.
+/// member and the axis of the motion) when the assemblies are not isolated, also near such
+/// actuated angles (always within 1e-6 rad, at times up to 3e-5 rad); `RootFinding` if the eigenvalue solver fails.
 ///
 /// ```
 /// use agile_wrist::reference::{direct_kinematics, inverse_kinematics};
