@@ -83,12 +83,24 @@ pub const MAX_NS: f64 = 1e9;
 /// not compute the same model, and their times cannot be compared.
 pub const MAX_REL_ERROR: f64 = 1e-10;
 
+/// The columns of the table, as `scripts/casadi_peer.py` writes them.
+pub const COLUMNS: [&str; 8] = [
+    "implementation",
+    "model",
+    "ns_per_call",
+    "arithmetic",
+    "instructions",
+    "trig",
+    "sqrt",
+    "max_rel_error",
+];
+
 /// Parses and validates the table of `scripts/casadi-peer.sh`: the header before the rows;
 /// times within [`MIN_NS`, `MAX_NS`] ns, errors within [0, [`MAX_REL_ERROR`]], counts whole
 /// numbers, instructions given for CasADi and `-` for Rust; each implementation and model
 /// known and listed once, and every pair of them present (the report compares them).
 pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
-    let split = crate::tsv::split::<8>(text, "implementation")
+    let split = crate::tsv::split(text, &COLUMNS)
         .map_err(|(line, message)| CasadiPeerError { line, message })?;
     let mut table = CasadiPeer {
         meta: split.meta,

@@ -50,7 +50,7 @@ pub struct CostFactsError {
 
 /// Parses the table of `scripts/cost-facts.sh`.
 pub fn parse_cost_facts(text: &str) -> Result<CostFacts, CostFactsError> {
-    let table = crate::tsv::split::<4>(text, "entry")
+    let table = crate::tsv::split(text, &["entry", "target", "code_bytes", "stack_bytes"])
         .map_err(|(line, message)| CostFactsError { line, message })?;
     let mut facts = CostFacts {
         meta: table.meta,

@@ -42,26 +42,31 @@ pub struct Table<'a, const N: usize> {
 }
 
 /// Splits `text` into metadata and rows of exactly `N` cells; the header is the line whose
-/// first cell is `first_column`, and it must come before the rows, with `N` cells. An error
-/// is `(line, message)`, for the caller's error type: a row before the header, a line of the
+/// first cell is `columns[0]`, and it must come before the rows and name exactly `columns`,
+/// in that order (a table whose columns are swapped or renamed would otherwise be read by
+/// position, its numbers in the wrong fields). An error is `(line, message)`, for the
+/// caller's error type: a row before the header, a header with other columns, a line of the
 /// wrong width, a carriage return other than in a CRLF line break, a metadata line that is
 /// not `# key: value`.
 ///
 /// ```
-/// let t = xtask::tsv::split::<2>("# cc: gcc\nentry\tsize\n\na\t1\n", "entry").unwrap();
+/// let columns = ["entry", "size"];
+/// let t = xtask::tsv::split("# cc: gcc\nentry\tsize\n\na\t1\n", &columns).unwrap();
 /// assert_eq!(t.meta, vec![("cc".to_string(), "gcc".to_string())]);
 /// assert_eq!(t.rows, vec![(4, ["a", "1"])]);
-/// assert!(xtask::tsv::split::<2>("entry\tsize\na\t1\t2\n", "entry").is_err());
-/// assert!(xtask::tsv::split::<2>("a\t1\n", "entry").is_err());
+/// assert!(xtask::tsv::split("entry\tsize\na\t1\t2\n", &columns).is_err());
+/// assert!(xtask::tsv::split("a\t1\n", &columns).is_err());
+/// assert!(xtask::tsv::split("entry\tbytes\na\t1\n", &columns).is_err());
 /// ```
 pub fn split<'a, const N: usize>(
     text: &'a str,
-    first_column: &str,
+    columns: &[&str; N],
 ) -> Result<Table<'a, N>, (usize, String)> {
     let mut table = Table {
         meta: Vec::new(),
         rows: Vec::new(),
     };
+    let first_column = columns[0];
     let header = format!("{first_column}\t");
     let mut seen_header = false;
     // `lines` takes CRLF line breaks as well as LF.
@@ -94,6 +99,22 @@ pub fn split<'a, const N: usize>(
                 return Err((
                     line_no,
                     format!("the header has {} columns, expected {N}", cells.len()),
+                ));
+            }
+            if let Some((i, (got, want))) = cells
+                .iter()
+                .zip(columns)
+                .enumerate()
+                .find(|(_, (got, want))| got != want)
+            {
+                return Err((
+                    line_no,
+                    format!(
+                        "column {} of the header is `{got}`, expected `{want}` (the columns are \
+                         {})",
+                        i + 1,
+                        columns.join(", ")
+                    ),
                 ));
             }
             seen_header = true;

@@ -5,7 +5,7 @@
 use xtask::casadi_peer::parse_casadi_peer;
 
 const HEADER: &str =
-    "implementation\tmodel\tns\tarithmetic\tinstructions\ttrig\tsqrt\tmax_rel_error\n";
+    "implementation\tmodel\tns_per_call\tarithmetic\tinstructions\ttrig\tsqrt\tmax_rel_error\n";
 
 /// A complete table under `header`; the rows are written in the order of [`HEADER`].
 fn table(header: &str) -> String {
@@ -25,12 +25,11 @@ fn the_table_of_the_documented_header_is_read() {
 }
 
 /// A header with `ns` and `arithmetic` swapped describes rows whose time is 500 ns and
-/// whose count is 100; the parser takes them by position and reports 100 ns and 500
-/// operations. Expected: refused, naming line 1 and the column.
+/// whose count is 100; the parser took them by position and reported 100 ns and 500
+/// operations. Now refused, naming line 1 and the column.
 #[test]
-#[ignore = "issue 16 follow-up: casadi-peer header cells after the first are not checked (swapped or renamed columns are read by position)"]
 fn a_header_with_other_columns_is_refused() {
-    let swapped = HEADER.replace("ns\tarithmetic", "arithmetic\tns");
+    let swapped = HEADER.replace("ns_per_call\tarithmetic", "arithmetic\tns_per_call");
     let renamed = HEADER.replace("max_rel_error", "speed_up");
     for header in [swapped, renamed] {
         match parse_casadi_peer(&table(&header)) {
