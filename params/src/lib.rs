@@ -32,7 +32,8 @@ pub use io::MAX_ROBOT_FILE_BYTES;
 pub use validate::limits;
 
 /// One of the three legs of the wrist, in the order A, B, C used by every array in the project.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[cfg_attr(feature = "toml", derive(Serialize, Deserialize))]
 pub enum Leg {
     /// Leg A (index 0).
     A,
@@ -65,7 +66,8 @@ impl core::fmt::Display for Leg {
 
 /// Which dynamic model to evaluate (docs/model.md section 6); every part of the project (the
 /// generator, the engines, the command line) names the models through this one type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[cfg_attr(feature = "toml", derive(Serialize, Deserialize))]
 pub enum DynamicModel {
     /// All seven bodies (three proximal links, three distal links, the platform) as rigid
     /// bodies with full inertia tensors.
