@@ -4,6 +4,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::emit::lanes::batch_modules;
+use crate::emit::manifest::manifest;
 use crate::emit::rust::{emit_function, format_file, struct_items};
 use crate::emit::shims::shims;
 use crate::expr::graph::Graph;
@@ -424,7 +425,8 @@ pub fn generate(params: &RobotParams, options: &Options) -> Result<String, Param
         env!("CARGO_PKG_VERSION"),
         params.name.escape_default()
     );
-    Ok(header + &text)
+    let manifest = manifest(&model.functions, options.precision, options.math);
+    Ok(header + &text + &manifest)
 }
 
 #[cfg(test)]

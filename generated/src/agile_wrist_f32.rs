@@ -20889,3 +20889,40 @@ pub fn atan2(y: f32, x: f32) -> f32 {
         + f32::from_bits(hi);
     f32::from_bits(a.to_bits() | (yb & SIGN))
 }
+
+/// The manifest of the entry points of this module, in the order of this file: `for_each_entry_point!(callback)` or
+/// `for_each_entry_point!(callback { extra tokens })` expands to
+///
+/// ```text
+/// callback! {
+///     { extra tokens } f32; [OutputStruct, ...];
+///     (name, name_batch, OutputStruct, [arg: length, ...]) ...
+/// }
+/// ```
+///
+/// with the number type, every output struct, and per entry point its name, the name of
+/// its batch form (in the modules `batch*` when the code has batch forms), its output
+/// struct and its arguments (`&[f32; length]` each). Written from the generator's list
+/// of entry points, so that the code around this module is written once over the list.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __for_each_entry_point_f32 {
+    ($callback:ident) => {
+        $crate::__for_each_entry_point_f32! { $callback {} }
+    };
+    ($callback:ident { $($extra:tt)* }) => {
+        $callback! {
+            { $($extra)* } f32; [Validity, InverseKinematics, Kinematics, Dynamics, VelocityMap, MassMatrix, Tracking];
+            (inverse_kinematics, inverse_kinematics_batch, InverseKinematics, [r: 9])
+            (kinematics, kinematics_batch, Kinematics, [r: 9, w: 3, e: 3])
+            (inverse_dynamics_complete, inverse_dynamics_complete_batch, Dynamics, [r: 9, w: 3, e: 3])
+            (inverse_dynamics_simplified, inverse_dynamics_simplified_batch, Dynamics, [r: 9, w: 3, e: 3])
+            (jacobian, jacobian_batch, VelocityMap, [r: 9])
+            (mass_matrix_complete, mass_matrix_complete_batch, MassMatrix, [r: 9, w: 3])
+            (mass_matrix_simplified, mass_matrix_simplified_batch, MassMatrix, [r: 9, w: 3])
+            (direct_kinematics_track, direct_kinematics_track_batch, Tracking, [phi10: 3, r_guess: 9])
+        }
+    };
+}
+#[doc(inline)]
+pub use crate::__for_each_entry_point_f32 as for_each_entry_point;

@@ -31,7 +31,12 @@
 extern crate std;
 
 // The generated file is formatted by prettyplease and compared byte for byte: rustfmt keeps off.
-#[rustfmt::skip]
+// As `cfg_attr(rustfmt, ..)`, which only rustfmt sees: rustc counts a module under an attribute
+// such as `#[rustfmt::skip]` as macro-expanded, and its exported manifest
+// (`for_each_entry_point`) could then not be re-exported by path (hence the allowance of
+// clippy's advice to write the tool attribute).
+#[allow(clippy::deprecated_cfg_attr)]
+#[cfg_attr(rustfmt, rustfmt::skip)]
 mod agile_wrist;
 
 pub use agile_wrist::*;
@@ -41,6 +46,7 @@ pub use agile_wrist::*;
 /// `f32::sqrt` with `std`, `libm::sqrtf` without, and the f32 branch-free `atan2`. Accuracy against
 /// the `f64` reference: BENCHMARKS.md, "f32 accuracy".
 #[cfg(feature = "f32")]
-#[rustfmt::skip]
+#[allow(clippy::deprecated_cfg_attr)]
+#[cfg_attr(rustfmt, rustfmt::skip)]
 #[path = "agile_wrist_f32.rs"]
 pub mod f32;

@@ -83,11 +83,12 @@ pub fn lane_kind() -> &'static str {
 }
 
 /// The safe batch wrapper `$name` (and `par_$name` with rayon) of the generated `$batch` of
-/// module `$gen`, arguments `$arg` of `$len` numbers of type `$real`, output `$out`.
+/// module `$gen`, arguments `$arg` of `$len` numbers of type `$real`, output `$out`; the doc
+/// example refuses a batch whose first argument `$first` is one state short.
 macro_rules! batch_entry {
     (
-        $gen:literal, $module:literal, $real:ident, $name:ident, $par:ident, $batch:ident, $out:ident,
-        ($($arg:ident: $len:literal),+), $example:literal
+        $gen:literal, $module:literal, $real:ident, $name:ident, $batch:ident, $out:ident,
+        $first:ident, ($($arg:ident: $len:literal),+)
     ) => {
         #[doc = concat!(
             "[`", $gen, "::", stringify!($name),
@@ -109,7 +110,11 @@ macro_rules! batch_entry {
             "    let scalar = gen::", stringify!($name), "(", $("&", stringify!($arg), "[k], ",)+ ");\n",
             "    assert_eq!(format!(\"{:?}\", out[k]), format!(\"{scalar:?}\"));\n",
             "}\n",
-            $example,
+            "let ", stringify!($first), " = &", stringify!($first), "[1..];\n",
+            "let bad = batch::", stringify!($name), "(", $("&", stringify!($arg), ", ",)+ "&mut out);\n",
+            "let expected = agile_wrist::batch::BatchError::LengthMismatch { input: \"",
+            stringify!($first), "\", len: 10, expected: 11 };\n",
+            "assert_eq!(bad, Err(expected));\n",
             "# Ok::<(), agile_wrist::batch::BatchError>(())\n",
             "```"
         )]
@@ -133,73 +138,69 @@ macro_rules! batch_entry {
         }
 
         #[cfg(feature = "rayon")]
-        #[doc = concat!(
-            "[`", stringify!($name), "`] split across threads (rayon) in chunks of \
-             [`PAR_CHUNK`](crate::batch::PAR_CHUNK) states; the same results, bit for bit.\n\n",
-            "# Errors\n",
-            "As [`", stringify!($name), "`].\n\n",
-            "```\n",
-            "use agile_wrist::batch::", $module, " as batch;\n",
-            "let n = 2000;\n",
-            $("let ", stringify!($arg), ": Vec<[", stringify!($real), "; ", stringify!($len),
-              "]> = (0..n).map(|k| ::core::array::from_fn(|j| (0.01 * (k + j) as ",
-              stringify!($real), ").cos())).collect();\n",)+
-            "let mut par = vec![Default::default(); n];\n",
-            "let mut one = vec![Default::default(); n];\n",
-            "batch::", stringify!($par), "(", $("&", stringify!($arg), ", ",)+ "&mut par)?;\n",
-            "batch::", stringify!($name), "(", $("&", stringify!($arg), ", ",)+ "&mut one)?;\n",
-            "assert_eq!(format!(\"{par:?}\"), format!(\"{one:?}\"));\n",
-            "# Ok::<(), agile_wrist::batch::BatchError>(())\n",
-            "```"
-        )]
-        pub fn $par($($arg: &[[$real; $len]],)+ out: &mut [gen::$out]) -> Result<(), BatchError> {
-            use rayon::prelude::*;
-            $(check(stringify!($arg), $arg.len(), out.len())?;)+
-            out.par_chunks_mut($crate::batch::PAR_CHUNK)
-                .enumerate()
-                .try_for_each(|(k, chunk)| {
-                    let start = k * $crate::batch::PAR_CHUNK;
-                    let end = start + chunk.len();
-                    $name($(&$arg[start..end],)+ chunk)
-                })
+        paste::paste! {
+            #[doc = concat!(
+                "[`", stringify!($name), "`] split across threads (rayon) in chunks of \
+                 [`PAR_CHUNK`](crate::batch::PAR_CHUNK) states; the same results, bit for bit.\n\n",
+                "# Errors\n",
+                "As [`", stringify!($name), "`].\n\n",
+                "```\n",
+                "use agile_wrist::batch::", $module, " as batch;\n",
+                "let n = 2000;\n",
+                $("let ", stringify!($arg), ": Vec<[", stringify!($real), "; ", stringify!($len),
+                  "]> = (0..n).map(|k| ::core::array::from_fn(|j| (0.01 * (k + j) as ",
+                  stringify!($real), ").cos())).collect();\n",)+
+                "let mut par = vec![Default::default(); n];\n",
+                "let mut one = vec![Default::default(); n];\n",
+                "batch::par_", stringify!($name), "(", $("&", stringify!($arg), ", ",)+ "&mut par)?;\n",
+                "batch::", stringify!($name), "(", $("&", stringify!($arg), ", ",)+ "&mut one)?;\n",
+                "assert_eq!(format!(\"{par:?}\"), format!(\"{one:?}\"));\n",
+                "# Ok::<(), agile_wrist::batch::BatchError>(())\n",
+                "```"
+            )]
+            pub fn [<par_ $name>]($($arg: &[[$real; $len]],)+ out: &mut [gen::$out]) -> Result<(), BatchError> {
+                use rayon::prelude::*;
+                $(check(stringify!($arg), $arg.len(), out.len())?;)+
+                out.par_chunks_mut($crate::batch::PAR_CHUNK)
+                    .enumerate()
+                    .try_for_each(|(k, chunk)| {
+                        let start = k * $crate::batch::PAR_CHUNK;
+                        let end = start + chunk.len();
+                        $name($(&$arg[start..end],)+ chunk)
+                    })
+            }
         }
     };
 }
 
-/// Every entry point of module `$gen` (`f64` or `f32`), numbers of type `$real`.
+/// The callback of the generated manifest (`for_each_entry_point!`): the output types and a
+/// [`batch_entry!`] per entry point.
+macro_rules! batch_module {
+    (
+        { $gen:literal, $module:literal } $real:ident; [$($type:ident),+];
+        $(($name:ident, $batch:ident, $out:ident, [$first:ident: $first_len:literal $(, $arg:ident: $len:literal)*]))+
+    ) => {
+        pub use gen::{$($type),+};
+
+        $(batch_entry!($gen, $module, $real, $name, $batch, $out, $first,
+            ($first: $first_len $(, $arg: $len)*));)+
+    };
+}
+
+/// Every entry point of module `$gen` (`f64` or `f32`), from its manifest.
 macro_rules! batch_entries {
-    ($gen:literal, $module:literal, $real:ident, $($path:tt)+) => {
+    ($gen:literal, $module:literal, $($path:tt)+) => {
         use $($path)+ as gen;
 
         use super::{check, BatchError};
 
-        pub use gen::{Dynamics, InverseKinematics, Kinematics, MassMatrix, Tracking, VelocityMap};
-
-        batch_entry!($gen, $module, $real, inverse_kinematics, par_inverse_kinematics,
-            inverse_kinematics_batch, InverseKinematics, (r: 9),
-            "let bad = batch::inverse_kinematics(&r[1..], &mut out);\n\
-             assert_eq!(bad, Err(agile_wrist::batch::BatchError::LengthMismatch { input: \"r\", len: 10, expected: 11 }));\n");
-        batch_entry!($gen, $module, $real, kinematics, par_kinematics, kinematics_batch, Kinematics,
-            (r: 9, w: 3, e: 3), "");
-        batch_entry!($gen, $module, $real, inverse_dynamics_complete, par_inverse_dynamics_complete,
-            inverse_dynamics_complete_batch, Dynamics, (r: 9, w: 3, e: 3),
-            "let bad = batch::inverse_dynamics_complete(&r, &w[..3], &e, &mut out);\n\
-             assert_eq!(bad, Err(agile_wrist::batch::BatchError::LengthMismatch { input: \"w\", len: 3, expected: 11 }));\n");
-        batch_entry!($gen, $module, $real, inverse_dynamics_simplified, par_inverse_dynamics_simplified,
-            inverse_dynamics_simplified_batch, Dynamics, (r: 9, w: 3, e: 3), "");
-        batch_entry!($gen, $module, $real, jacobian, par_jacobian, jacobian_batch, VelocityMap, (r: 9), "");
-        batch_entry!($gen, $module, $real, mass_matrix_complete, par_mass_matrix_complete,
-            mass_matrix_complete_batch, MassMatrix, (r: 9, w: 3), "");
-        batch_entry!($gen, $module, $real, mass_matrix_simplified, par_mass_matrix_simplified,
-            mass_matrix_simplified_batch, MassMatrix, (r: 9, w: 3), "");
-        batch_entry!($gen, $module, $real, direct_kinematics_track, par_direct_kinematics_track,
-            direct_kinematics_track_batch, Tracking, (phi10: 3, r_guess: 9), "");
+        $($path)+::for_each_entry_point!(batch_module { $gen, $module });
     };
 }
 
 /// The `f64` batch forms (`agile_wrist_generated`), four lanes.
 pub mod f64 {
-    batch_entries!("agile_wrist_generated", "f64", f64, agile_wrist_generated);
+    batch_entries!("agile_wrist_generated", "f64", agile_wrist_generated);
 }
 
 /// The `f32` batch forms (`agile_wrist_generated::f32`), eight lanes (feature `f32`).
@@ -208,7 +209,6 @@ pub mod f32 {
     batch_entries!(
         "agile_wrist_generated::f32",
         "f32",
-        f32,
         agile_wrist_generated::f32
     );
 }

@@ -249,23 +249,68 @@ macro_rules! out_len {
     };
 }
 
-/// Every entry point of one precision over the pieces of the states.
+/// The inputs of every entry point, one field per argument name of the generated manifest
+/// (`for_each_entry_point!`).
+struct Inputs<T> {
+    r: Vec<[T; 9]>,
+    w: Vec<[T; 3]>,
+    e: Vec<[T; 3]>,
+    phi10: Vec<[T; 3]>,
+    r_guess: Vec<[T; 9]>,
+}
+
+impl Inputs<f64> {
+    fn new() -> Self {
+        let (r, w, e) = states();
+        let (phi10, r_guess) = tracker_inputs(&r);
+        Self {
+            r,
+            w,
+            e,
+            phi10,
+            r_guess,
+        }
+    }
+
+    /// Every input rounded to `f32`.
+    fn single(&self) -> Inputs<f32> {
+        Inputs {
+            r: single(&self.r),
+            w: single(&self.w),
+            e: single(&self.e),
+            phi10: single(&self.phi10),
+            r_guess: single(&self.r_guess),
+        }
+    }
+}
+
+/// The callback of the manifest: [`compare!`] for every entry point over the pieces
+/// `$range` (starting at state `$start`) of `$inputs`.
+macro_rules! compare_every {
+    (
+        { $gen:path, $wrap:path, $inputs:ident, $start:ident, $range:ident } $real:ident;
+        [$($type:ident),+];
+        $(($name:ident, $batch:ident, $out:ident, [$($arg:ident: $len:literal),+]))+
+    ) => {
+        $({
+            $(let $arg = &$inputs.$arg[$range.clone()];)+
+            compare!($gen, $wrap, $out, $name, $batch, $start, $($arg),+);
+        })+
+    };
+}
+
+/// Every entry point of one precision (from the manifest of module `$gen`) over the pieces of
+/// the states.
 macro_rules! every_entry_point {
-    ($gen:path, $wrap:path, $r:expr, $w:expr, $e:expr, $phi10:expr, $guess:expr) => {{
+    ($($gen:ident)::+, $wrap:path, $inputs:expr) => {{
+        let inputs = &$inputs;
         let mut pieces: Vec<(usize, usize)> = PIECES.to_vec();
         pieces.push((0, STATES));
         for (start, len) in pieces {
             let range = start..start + len;
-            let (r, w, e) = (&$r[range.clone()], &$w[range.clone()], &$e[range.clone()]);
-            let (phi10, r_guess) = (&$phi10[range.clone()], &$guess[range]);
-            compare!($gen, $wrap, InverseKinematics, inverse_kinematics, inverse_kinematics_batch, start, r);
-            compare!($gen, $wrap, Kinematics, kinematics, kinematics_batch, start, r, w, e);
-            compare!($gen, $wrap, Dynamics, inverse_dynamics_complete, inverse_dynamics_complete_batch, start, r, w, e);
-            compare!($gen, $wrap, Dynamics, inverse_dynamics_simplified, inverse_dynamics_simplified_batch, start, r, w, e);
-            compare!($gen, $wrap, VelocityMap, jacobian, jacobian_batch, start, r);
-            compare!($gen, $wrap, MassMatrix, mass_matrix_complete, mass_matrix_complete_batch, start, r, w);
-            compare!($gen, $wrap, MassMatrix, mass_matrix_simplified, mass_matrix_simplified_batch, start, r, w);
-            compare!($gen, $wrap, Tracking, direct_kinematics_track, direct_kinematics_track_batch, start, phi10, r_guess);
+            $($gen)::+::for_each_entry_point!(compare_every {
+                $($gen)::+, $wrap, inputs, start, range
+            });
         }
     }};
 }
@@ -290,30 +335,15 @@ fn the_states_reach_the_error_decisions() {
 
 #[test]
 fn f64_batch_forms_give_the_scalar_bits_for_every_state_and_length() {
-    let (r, w, e) = states();
-    let (phi10, guess) = tracker_inputs(&r);
-    every_entry_point!(agile_wrist_generated, batch::f64, r, w, e, phi10, guess);
+    every_entry_point!(agile_wrist_generated, batch::f64, Inputs::new());
 }
 
 #[test]
 fn f32_batch_forms_give_the_scalar_bits_for_every_state_and_length() {
-    let (r, w, e) = states();
-    let (phi10, guess) = tracker_inputs(&r);
-    let (r, w, e, phi10, guess) = (
-        single(&r),
-        single(&w),
-        single(&e),
-        single(&phi10),
-        single(&guess),
-    );
     every_entry_point!(
         agile_wrist_generated::f32,
         batch::f32,
-        r,
-        w,
-        e,
-        phi10,
-        guess
+        Inputs::new().single()
     );
 }
 

@@ -169,17 +169,42 @@ fn expected_calls(name: &str) -> (usize, usize) {
     }
 }
 
-/// The entry points, in the order the generated file defines them.
-const ENTRY_POINTS: [&str; 8] = [
-    "inverse_kinematics",
-    "kinematics",
-    "inverse_dynamics_complete",
-    "inverse_dynamics_simplified",
-    "jacobian",
-    "mass_matrix_complete",
-    "mass_matrix_simplified",
-    "direct_kinematics_track",
-];
+/// The entry points of the generator's model, in the order the generated file defines them
+/// (the list from which the generator writes the functions and the manifest).
+fn entry_points() -> Vec<String> {
+    agile_wrist_codegen::entry_points(&RobotParams::agile_wrist())
+        .expect("valid robot")
+        .into_iter()
+        .map(|e| e.name)
+        .collect()
+}
+
+/// The manifest `__for_each_entry_point_{f64,f32}` names every entry point, in order, each
+/// with its batch form.
+fn check_manifest(m: &syn::ItemMacro, precision: Precision) {
+    let name = format!("__for_each_entry_point_{}", precision.rust_type());
+    assert!(m.mac.path.is_ident("macro_rules"), "macro_rules");
+    assert_eq!(
+        m.ident.as_ref().map(ToString::to_string),
+        Some(name.clone())
+    );
+    let body = m.mac.tokens.to_string();
+    let mut at = 0;
+    for entry in entry_points() {
+        let row = format!("({entry} , {entry}_batch ,");
+        let found = body[at..].find(&row);
+        assert!(
+            found.is_some(),
+            "{name} lacks {row} after byte {at}: {body}"
+        );
+        at += found.unwrap_or_default() + row.len();
+    }
+    assert_eq!(
+        body.matches("_batch ,").count(),
+        entry_points().len(),
+        "{name} has other rows: {body}"
+    );
+}
 
 /// The batch modules of the shipped sources.
 const BATCH_MODULES: [&str; 3] = ["batch", "batch_sse2", "batch_avx"];
@@ -234,6 +259,7 @@ fn check_scalar_items(text: &str, precision: Precision) {
     let file = syn::parse_file(text).expect("generated code parses");
     let mut seen = Vec::new();
     let mut modules = Vec::new();
+    let mut manifests = 0;
     for item in &file.items {
         match item {
             // The branch-free atan2 (docs/model.md section 13).
@@ -275,13 +301,26 @@ fn check_scalar_items(text: &str, precision: Precision) {
                 check_batch_module(m, precision);
                 modules.push(m.ident.to_string());
             }
+            // The manifest and its public name.
+            syn::Item::Macro(m) => {
+                check_manifest(m, precision);
+                manifests += 1;
+            }
+            syn::Item::Use(u) => assert_eq!(
+                quote::quote!(#u).to_string(),
+                format!(
+                    "# [doc (inline)] pub use crate :: __for_each_entry_point_{} as for_each_entry_point ;",
+                    precision.rust_type()
+                )
+            ),
             other => panic!(
                 "unexpected item in generated code: {}",
                 quote::quote!(#other)
             ),
         }
     }
-    assert_eq!(seen, ENTRY_POINTS, "{precision:?} entry points");
+    assert_eq!(seen, entry_points(), "{precision:?} entry points");
+    assert_eq!(manifests, 1, "{precision:?} manifests");
     assert_eq!(modules, BATCH_MODULES, "{precision:?} batch modules");
 }
 
@@ -326,9 +365,10 @@ fn check_batch_module(m: &syn::ItemMod, precision: Precision) {
             other => panic!("unexpected item in {module}: {}", quote::quote!(#other)),
         }
     }
-    assert_eq!(lanes, ENTRY_POINTS, "{precision:?} {module} lane bodies");
+    assert_eq!(lanes, entry_points(), "{precision:?} {module} lane bodies");
     assert_eq!(
-        batch, ENTRY_POINTS,
+        batch,
+        entry_points(),
         "{precision:?} {module} batch functions"
     );
 }

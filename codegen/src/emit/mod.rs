@@ -6,12 +6,14 @@
 //! - [`rust_constants`]: constants as Rust literals and `core::*::consts` paths;
 //! - [`shims`]: the Rust math shims (`sqrt`, `atan2`) over the math backend;
 //! - [`lanes`]: the batch forms over lanes of several states (portable, SSE2, AVX);
+//! - [`manifest`]: the list of entry points as a macro, for the code around the generated code;
 //! - [`c`]: C99 functions;
 //! - [`atan2`]: the branch-free `atan2`, one description spelled in Rust and in C.
 
 pub mod atan2;
 pub mod c;
 pub mod lanes;
+pub mod manifest;
 pub mod rust;
 pub mod rust_constants;
 pub mod shims;
