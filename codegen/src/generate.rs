@@ -8,8 +8,8 @@ use crate::emit::manifest::manifest;
 use crate::emit::rust::{emit_function, format_file, struct_items};
 use crate::emit::shims::shims;
 use crate::expr::graph::Graph;
-use crate::expr::sym::Mat3;
 use crate::expr::sym::{Builder, Expr};
+use crate::expr::sym::{Mat3, Vec3};
 use crate::ir::{
     Arg, Atan2, Auxiliaries, Function, IrError, MathBackend, OpCounts, Output, Precision, Schedule,
 };
@@ -180,6 +180,21 @@ fn validity(mech: &Mechanism<'_>, det_k: Expr<'_>) -> Output {
     )
 }
 
+/// The names of the entry points of [`build_model`], in order: for checks that need every
+/// public name without building the model (the C prefix check of
+/// [`crate::generate_c`]); a unit test there keeps it equal to the model's list.
+pub(crate) const ENTRY_POINT_NAMES: [&str; 9] = [
+    "inverse_kinematics",
+    "kinematics",
+    "inverse_dynamics_complete",
+    "inverse_dynamics_simplified",
+    "jacobian",
+    "mass_matrix_complete",
+    "mass_matrix_simplified",
+    "direct_kinematics_track",
+    "gravity_torques",
+];
+
 fn build_model(params: &RobotParams) -> Model {
     let b = Builder::new();
     let inputs = Inputs::new(&b);
@@ -341,6 +356,35 @@ fn build_model(params: &RobotParams) -> Model {
                 Output::from(track.correction),
                 Output::from(track.det_j),
                 Output::from(track.phi10_range),
+            ],
+        ),
+    ));
+    // Gravity compensation: the complete inverse dynamics at rest (w = e = 0 as constants, so
+    // that every velocity and acceleration term folds away), built last so that the code of
+    // the others is unchanged.
+    let zero = Vec3::from_const(&b, [0.0; 3]);
+    let at_rest = Inputs {
+        w: zero,
+        e: zero,
+        ..inputs
+    };
+    let holding = inverse_dynamics(&b, params, &at_rest, DynamicModel::Complete);
+    functions.push(entry_point(
+        "gravity_torques",
+        "The actuator torques \\[N m\\] that hold the platform still at orientation R against \
+         gravity (docs/model.md section 6, \"At rest\"): the complete model's inverse dynamics \
+         at w = e = 0, with every velocity and acceleration term folded away at generation, so \
+         cheaper than `inverse_dynamics_complete`. Powers and rates are exactly 0; with the \
+         validity figures."
+            .to_owned(),
+        vec![arg_r()],
+        result_struct(
+            "Dynamics",
+            vec![
+                ids(holding.tau),
+                ids(holding.power),
+                ids(holding.omega10),
+                validity(&mech, holding.det_k),
             ],
         ),
     ));

@@ -82,19 +82,7 @@ pub enum PrefixError {
     },
 }
 
-/// The entry points of the model in the order of the header (the names after the prefix);
-/// a unit test keeps this list equal to the functions of [`crate::model_for`], so that the
-/// prefix check knows every public name without building the model.
-const ENTRY_POINTS: [&str; 8] = [
-    "inverse_kinematics",
-    "kinematics",
-    "inverse_dynamics_complete",
-    "inverse_dynamics_simplified",
-    "jacobian",
-    "mass_matrix_complete",
-    "mass_matrix_simplified",
-    "direct_kinematics_track",
-];
+use crate::generate::ENTRY_POINT_NAMES as ENTRY_POINTS;
 
 /// Significant initial characters of an internal identifier or a macro name that every C99
 /// compiler honours (C99 5.2.4.1).

@@ -16,7 +16,11 @@ fn generate_and_parse(params: &RobotParams, what: &str) {
     if let Err(error) = syn::parse_file(&code) {
         panic!("{what}: generated code does not parse: {error}\n{params:#?}");
     }
-    assert_eq!(entry_points(params).map(|e| e.len()), Ok(8), "{what}");
+    // Every robot has the example robot's entry points.
+    let names = |p: &RobotParams| {
+        entry_points(p).map(|e| e.into_iter().map(|e| e.name).collect::<Vec<_>>())
+    };
+    assert_eq!(names(params), names(&RobotParams::agile_wrist()), "{what}");
 }
 
 /// The robot the hostile tester edited: the Agile Wrist from its TOML, with one line changed.
