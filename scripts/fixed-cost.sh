@@ -9,7 +9,7 @@
 # `cargo build --release -p xtask --bin fixed-cost`. It prints the table and whether the generated
 # code ran the same number of instructions in every state.
 #
-# How: collection is on only inside `measured_<entry point>` (an #[inline(never)] wrapper
+# How: collection is on only inside `measured::<entry point>` (an #[inline(never)] wrapper
 # around the generated function), so the count is that call and everything it calls.
 # "libm" = what callgrind_annotate attributes to libm's object; "code" = the rest (the
 # generated straight-line code with its branch-free atan2; f64::sqrt is the sqrtsd
@@ -29,11 +29,10 @@ done
 out=${1:-target/fixed-cost.tsv}
 target_dir=${CARGO_TARGET_DIR:-target}
 bin=$target_dir/release/fixed-cost
-entries=(inverse_kinematics kinematics inverse_dynamics_complete inverse_dynamics_simplified
-    jacobian mass_matrix_complete mass_matrix_simplified direct_kinematics_track
-    atan2 atan2_platform)
 
 cargo build --release -p xtask --bin fixed-cost >&2
+# The generated manifest's entry points, then atan2 and atan2_platform.
+mapfile -t entries < <("$bin" --entries)
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -50,7 +49,7 @@ cpu=$(awk -F': *' '/^model name/ { print $2; exit }' /proc/cpuinfo 2>/dev/null |
         for entry in "${entries[@]}"; do
             LD_BIND_NOW=1 valgrind --tool=callgrind \
                 --callgrind-out-file="$work/callgrind.out" \
-                "--toggle-collect=*measured_${entry}*" \
+                "--toggle-collect=*measured::${entry}*" \
                 "$bin" "$state" "$entry" </dev/null >"$work/stdout" 2>"$work/valgrind.log" || {
                 cat "$work/valgrind.log" >&2
                 exit 1

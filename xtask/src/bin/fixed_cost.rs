@@ -5,13 +5,15 @@
 //! ```text
 //! cargo build --release -p xtask --bin fixed-cost
 //! target/release/fixed-cost --list            # the states, one a line
+//! target/release/fixed-cost --entries         # the entry points, one a line
 //! target/release/fixed-cost --fingerprint     # of the generated code built in
 //! target/release/fixed-cost STATE [ENTRY]     # ENTRY: one entry point, or all
 //! ```
 //!
-//! Every entry point is called through an `#[inline(never)]` function named
-//! `measured_<entry point>`, with inputs and outputs through `black_box`, so that callgrind can
-//! count the instructions of that call alone (`--toggle-collect=*measured_<entry point>*`).
+//! Every entry point of the generated manifest (`for_each_entry_point!`) is called through an
+//! `#[inline(never)]` function `measured::<entry point>`, with inputs and outputs through
+//! `black_box`, so that callgrind can count the instructions of that call alone
+//! (`--toggle-collect=*measured::<entry point>*`).
 //! `scripts/fixed-cost.sh` runs the whole measurement.
 
 use std::f64::consts::PI;
@@ -85,74 +87,68 @@ const STATES: [NamedState; 6] = [
     },
 ];
 
-/// The entry points, in the order of the generated file, then the generated `atan2` and, for
-/// comparison, the platform's (`f64::atan2`, libm).
-const ENTRY_POINTS: [&str; 10] = [
-    "inverse_kinematics",
-    "kinematics",
-    "inverse_dynamics_complete",
-    "inverse_dynamics_simplified",
-    "jacobian",
-    "mass_matrix_complete",
-    "mass_matrix_simplified",
-    "direct_kinematics_track",
-    "atan2",
-    "atan2_platform",
-];
-
-#[inline(never)]
-fn measured_inverse_kinematics(r: &[f64; 9]) -> gen::InverseKinematics {
-    gen::inverse_kinematics(r)
+/// The inputs of the entry points at one state, one field per argument name of the generated
+/// manifest (`for_each_entry_point!`): the tracker gets the state's actuated angles (from the
+/// generated inverse kinematics) and R itself as its guess.
+struct Inputs {
+    r: [f64; 9],
+    w: [f64; 3],
+    e: [f64; 3],
+    phi10: [f64; 3],
+    r_guess: [f64; 9],
 }
 
-#[inline(never)]
-fn measured_kinematics(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> gen::Kinematics {
-    gen::kinematics(r, w, e)
+/// The callback of the manifest: the module [`measured`] (one `#[inline(never)]` function per
+/// entry point, then the generated `atan2` and, for comparison, the platform's: `f64::atan2`,
+/// libm), [`ENTRY_POINTS`] (their names) and [`evaluate_entry`].
+macro_rules! probe {
+    (
+        {} $real:ident; [$($type:ident),+];
+        $(($name:ident, $batch:ident, $out:ident, [$($arg:ident: $len:literal),+]))+
+    ) => {
+        /// The measured calls: callgrind collects inside `measured::<entry point>` only.
+        mod measured {
+            use super::gen;
+
+            $(
+                #[inline(never)]
+                pub fn $name($($arg: &[$real; $len]),+) -> gen::$out {
+                    gen::$name($($arg),+)
+                }
+            )+
+
+            #[inline(never)]
+            pub fn atan2(y: f64, x: f64) -> f64 {
+                gen::atan2(y, x)
+            }
+
+            #[inline(never)]
+            pub fn atan2_platform(y: f64, x: f64) -> f64 {
+                y.atan2(x)
+            }
+        }
+
+        /// The entry points, in the order of the generated file, then `atan2` and
+        /// `atan2_platform`.
+        const ENTRY_POINTS: &[&str] = &[$(stringify!($name),)+ "atan2", "atan2_platform"];
+
+        /// Evaluates entry point `entry` once at `inputs` (inputs and output through
+        /// `black_box`) and returns its output; `None` for an unknown name.
+        fn evaluate_entry(entry: &str, inputs: &Inputs) -> Option<String> {
+            $(
+                if entry == stringify!($name) {
+                    let out = black_box(measured::$name($(black_box(&inputs.$arg)),+));
+                    return Some(format!("{out:?}"));
+                }
+            )+
+            None
+        }
+    };
 }
 
-#[inline(never)]
-fn measured_inverse_dynamics_complete(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> gen::Dynamics {
-    gen::inverse_dynamics_complete(r, w, e)
-}
+gen::for_each_entry_point!(probe);
 
-#[inline(never)]
-fn measured_inverse_dynamics_simplified(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> gen::Dynamics {
-    gen::inverse_dynamics_simplified(r, w, e)
-}
-
-#[inline(never)]
-fn measured_jacobian(r: &[f64; 9]) -> gen::VelocityMap {
-    gen::jacobian(r)
-}
-
-#[inline(never)]
-fn measured_mass_matrix_complete(r: &[f64; 9], w: &[f64; 3]) -> gen::MassMatrix {
-    gen::mass_matrix_complete(r, w)
-}
-
-#[inline(never)]
-fn measured_mass_matrix_simplified(r: &[f64; 9], w: &[f64; 3]) -> gen::MassMatrix {
-    gen::mass_matrix_simplified(r, w)
-}
-
-#[inline(never)]
-fn measured_direct_kinematics_track(phi10: &[f64; 3], r_guess: &[f64; 9]) -> gen::Tracking {
-    gen::direct_kinematics_track(phi10, r_guess)
-}
-
-#[inline(never)]
-fn measured_atan2(y: f64, x: f64) -> f64 {
-    gen::atan2(y, x)
-}
-
-#[inline(never)]
-fn measured_atan2_platform(y: f64, x: f64) -> f64 {
-    y.atan2(x)
-}
-
-/// Evaluates `entry` at `(r, w, e)` once and returns a line describing the result. The
-/// tracker gets the state's actuated angles (from the generated inverse kinematics) and R
-/// itself as its guess.
+/// Evaluates `entry` at `(r, w, e)` once and returns a line describing the result.
 fn evaluate(
     entry: &str,
     r: &[f64; 9],
@@ -160,53 +156,30 @@ fn evaluate(
     e: &[f64; 3],
     (y, x): (f64, f64),
 ) -> Option<String> {
-    let (r, w, e) = (black_box(r), black_box(w), black_box(e));
     let (y, x) = (black_box(y), black_box(x));
-    let line = match entry {
-        "atan2" => format!("atan2 {:e}", black_box(measured_atan2(y, x))),
-        "atan2_platform" => format!("atan2 {:e}", black_box(measured_atan2_platform(y, x))),
-        "inverse_kinematics" => {
-            let out = black_box(measured_inverse_kinematics(r));
-            format!("phi10 {:?}, reach {:?}", out.phi10, out.reach)
+    match entry {
+        "atan2" => Some(format!("atan2 {:e}", black_box(measured::atan2(y, x)))),
+        "atan2_platform" => Some(format!(
+            "atan2 {:e}",
+            black_box(measured::atan2_platform(y, x))
+        )),
+        _ => {
+            let inputs = Inputs {
+                r: *r,
+                w: *w,
+                e: *e,
+                phi10: gen::inverse_kinematics(r).phi10,
+                r_guess: *r,
+            };
+            evaluate_entry(entry, &inputs)
         }
-        "kinematics" => {
-            let out = black_box(measured_kinematics(r, w, e));
-            format!("omega10 {:?}, det Z {:?}", out.omega10, out.validity.det_z)
-        }
-        "inverse_dynamics_complete" => {
-            let out = black_box(measured_inverse_dynamics_complete(r, w, e));
-            format!("tau {:?}, det K {:e}", out.tau, out.validity.det_k)
-        }
-        "jacobian" => {
-            let out = black_box(measured_jacobian(r));
-            format!("inverse condition {:e}", out.inverse_condition)
-        }
-        "mass_matrix_complete" => {
-            let out = black_box(measured_mass_matrix_complete(r, w));
-            format!("M {:?}", out.m)
-        }
-        "mass_matrix_simplified" => {
-            let out = black_box(measured_mass_matrix_simplified(r, w));
-            format!("M {:?}", out.m)
-        }
-        "direct_kinematics_track" => {
-            let phi10 = black_box(gen::inverse_kinematics(r).phi10);
-            let out = black_box(measured_direct_kinematics_track(&phi10, r));
-            format!("residual {:?}", out.residual)
-        }
-        "inverse_dynamics_simplified" => {
-            let out = black_box(measured_inverse_dynamics_simplified(r, w, e));
-            format!("tau {:?}, det K {:e}", out.tau, out.validity.det_k)
-        }
-        _ => return None,
-    };
-    Some(line)
+    }
 }
 
 fn usage() -> String {
     let states: Vec<&str> = STATES.iter().map(|s| s.name).collect();
     format!(
-        "usage: fixed_cost --list | --fingerprint | STATE [ENTRY]\n  STATE: {}\n  ENTRY: {} or all (default)",
+        "usage: fixed_cost --list | --entries | --fingerprint | STATE [ENTRY]\n  STATE: {}\n  ENTRY: {} or all (default)",
         states.join(", "),
         ENTRY_POINTS.join(", ")
     )
@@ -220,6 +193,12 @@ fn main() -> ExitCode {
             for s in &STATES {
                 let (y, x) = s.atan2_at;
                 println!("{}\t{}; atan2 at ({y:e}, {x:e})", s.name, s.description);
+            }
+            return ExitCode::SUCCESS;
+        }
+        ["--entries"] => {
+            for entry in ENTRY_POINTS {
+                println!("{entry}");
             }
             return ExitCode::SUCCESS;
         }
