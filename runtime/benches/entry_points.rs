@@ -2,7 +2,8 @@
 //! implementation, on the same batch of 1,024 random reachable states, one criterion group per
 //! entry point (`inverse_kinematics`, `kinematics`, `inverse_dynamics_complete`,
 //! `inverse_dynamics_simplified`, `jacobian`, `mass_matrix_complete`,
-//! `mass_matrix_simplified`, `direct_kinematics_track`), ids `generated` and `reference`.
+//! `mass_matrix_simplified`, `gravity_torques`, `direct_kinematics_track`), ids `generated`
+//! and `reference`.
 //!
 //! For `direct_kinematics_track` the actuated angles are those of each state and the guess is
 //! the state's orientation turned by 1e-3 rad (a 1 kHz control loop at 1 rad/s); the
@@ -16,10 +17,10 @@ mod common;
 use agile_wrist::generated::row_major;
 use agile_wrist::platform::euler_to_rotation;
 use agile_wrist::reference::{self, DynamicModel};
-use agile_wrist::RobotParams;
+use agile_wrist::{PlatformMotion, RobotParams};
 use agile_wrist_generated as gen;
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::UnitQuaternion;
+use nalgebra::{UnitQuaternion, Vector3};
 
 use common::{batch, group, per_call};
 
@@ -84,6 +85,27 @@ fn entry_points(c: &mut Criterion) {
         });
         g.finish();
     }
+
+    // Holding torques at rest: the reference is its complete inverse dynamics at w = e = 0.
+    let at_rest: Vec<(PlatformMotion, [f64; 9])> = states
+        .iter()
+        .map(|s| {
+            let m = PlatformMotion {
+                w: Vector3::zeros(),
+                e: Vector3::zeros(),
+                ..s.motion
+            };
+            (m, s.r)
+        })
+        .collect();
+    let mut g = group(c, "gravity_torques");
+    per_call(&mut g, "generated", &at_rest, |(_, r)| {
+        gen::gravity_torques(r)
+    });
+    per_call(&mut g, "reference", &at_rest, |(m, _)| {
+        reference::inverse_dynamics(&params, m, DynamicModel::Complete)
+    });
+    g.finish();
 
     // (phi10, guess row-major, guess as the reference's `near` attitude).
     let tracks: Vec<([f64; 3], [f64; 9], UnitQuaternion<f64>)> = states

@@ -47,6 +47,7 @@ fn write_fixture(dir: &Path) {
         ("mass_matrix_complete", 93.0, 1560.0),
         ("mass_matrix_simplified", 56.0, 1510.0),
         ("direct_kinematics_track", 154.0, 55800.0),
+        ("gravity_torques", 45.0, 1700.0),
         ("example_motion", 88.0, 1800.0),
     ] {
         write_estimates(dir, group, "generated", generated);
