@@ -4951,6 +4951,318 @@ pub fn direct_kinematics_track(phi10: &[f32; 3], r_guess: &[f32; 9]) -> Tracking
     }
 }
 
+/// The actuator torques \[N m\] that hold the platform still at orientation R against gravity (docs/model.md section 6, "At rest"): the complete model's inverse dynamics at w = e = 0, with every velocity and acceleration term folded away at generation, so cheaper than `inverse_dynamics_complete`. Powers and rates are exactly 0; with the validity figures.
+///
+/// # Arguments
+///
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+///
+/// Operation count: 96 add/sub, 184 mul, 4 div, 3 neg, 3 sqrt, 0 atan2 (287 arithmetic).
+#[inline]
+pub fn gravity_torques(r: &[f32; 9]) -> Dynamics {
+    let t0 = (-0.4082483f32) * r[0];
+    let t1 = ::core::f32::consts::FRAC_1_SQRT_2 * r[3];
+    let t2 = t0 - t1;
+    let t3 = 0.57735026f32 * r[6];
+    let t4 = t2 + t3;
+    let t5 = (-0.4082483f32) * r[1];
+    let t6 = ::core::f32::consts::FRAC_1_SQRT_2 * r[4];
+    let t7 = t5 - t6;
+    let t8 = 0.57735026f32 * r[7];
+    let t9 = t7 + t8;
+    let t10 = (-0.4082483f32) * r[2];
+    let t11 = ::core::f32::consts::FRAC_1_SQRT_2 * r[5];
+    let t12 = t10 - t11;
+    let t13 = 0.57735026f32 * r[8];
+    let t14 = t12 + t13;
+    let t15 = 0.57735026f32 * t4;
+    let t16 = 0.8164966f32 * t14;
+    let t17 = t15 - t16;
+    let t18 = 0.8164966f32 * t4;
+    let t19 = 0.57735026f32 * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = sqrt(t23);
+    let t25 = 1.0f32 / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = (-0.57735026f32) * t26;
+    let t29 = 0.8164966f32 * t26;
+    let t30 = 0.8164966f32 * t27;
+    let t31 = -t24;
+    let t32 = 0.8164966f32 * r[0];
+    let t33 = t3 + t32;
+    let t34 = 0.8164966f32 * r[1];
+    let t35 = t8 + t34;
+    let t36 = 0.8164966f32 * r[2];
+    let t37 = t13 + t36;
+    let t38 = 0.5f32 * t35;
+    let t39 = 0.28867513f32 * t33;
+    let t40 = t38 - t39;
+    let t41 = 0.8164966f32 * t37;
+    let t42 = t40 - t41;
+    let t43 = (-0.8660254f32) * t33;
+    let t44 = t43 - t38;
+    let t45 = ::core::f32::consts::FRAC_1_SQRT_2 * t35;
+    let t46 = 0.4082483f32 * t33;
+    let t47 = t45 - t46;
+    let t48 = 0.57735026f32 * t37;
+    let t49 = t47 + t48;
+    let t50 = t42 * t42;
+    let t51 = t44 * t44;
+    let t52 = t50 + t51;
+    let t53 = sqrt(t52);
+    let t54 = 1.0f32 / t53;
+    let t55 = t44 * t54;
+    let t56 = t42 * t54;
+    let t57 = 0.28867513f32 * t55;
+    let t58 = (-0.5f32) * t55;
+    let t59 = 0.8164966f32 * t55;
+    let t60 = 0.8660254f32 * t56;
+    let t61 = t57 - t60;
+    let t62 = 0.5f32 * t56;
+    let t63 = t58 - t62;
+    let t64 = 0.8164966f32 * t56;
+    let t65 = -t53;
+    let t66 = 0.4082483f32 * r[0];
+    let t67 = t1 - t66;
+    let t68 = t3 + t67;
+    let t69 = 0.4082483f32 * r[1];
+    let t70 = t6 - t69;
+    let t71 = t8 + t70;
+    let t72 = 0.4082483f32 * r[2];
+    let t73 = t11 - t72;
+    let t74 = t13 + t73;
+    let t75 = (-0.28867513f32) * t68;
+    let t76 = 0.5f32 * t71;
+    let t77 = t75 - t76;
+    let t78 = 0.8164966f32 * t74;
+    let t79 = t77 - t78;
+    let t80 = 0.8660254f32 * t68;
+    let t81 = t80 - t76;
+    let t82 = (-0.4082483f32) * t68;
+    let t83 = ::core::f32::consts::FRAC_1_SQRT_2 * t71;
+    let t84 = t82 - t83;
+    let t85 = 0.57735026f32 * t74;
+    let t86 = t84 + t85;
+    let t87 = t79 * t79;
+    let t88 = t81 * t81;
+    let t89 = t87 + t88;
+    let t90 = sqrt(t89);
+    let t91 = 1.0f32 / t90;
+    let t92 = t81 * t91;
+    let t93 = t79 * t91;
+    let t94 = 0.28867513f32 * t92;
+    let t95 = 0.5f32 * t92;
+    let t96 = 0.8164966f32 * t92;
+    let t97 = 0.8660254f32 * t93;
+    let t98 = t94 + t97;
+    let t99 = 0.5f32 * t93;
+    let t100 = t95 - t99;
+    let t101 = 0.8164966f32 * t93;
+    let t102 = -t90;
+    let t103 = t9 * t29;
+    let t104 = t14 * t27;
+    let t105 = t103 - t104;
+    let t106 = t14 * t28;
+    let t107 = t4 * t29;
+    let t108 = t106 - t107;
+    let t109 = t4 * t27;
+    let t110 = t9 * t28;
+    let t111 = t109 - t110;
+    let t112 = (-0.57735026f32) * t9;
+    let t113 = 0.8164966f32 * t9;
+    let t114 = t35 * t59;
+    let t115 = t37 * t63;
+    let t116 = t114 - t115;
+    let t117 = t37 * t61;
+    let t118 = t33 * t59;
+    let t119 = t117 - t118;
+    let t120 = t33 * t63;
+    let t121 = t35 * t61;
+    let t122 = t120 - t121;
+    let t123 = ::core::f32::consts::FRAC_1_SQRT_2 * t37;
+    let t124 = 0.57735026f32 * t35;
+    let t125 = t123 - t124;
+    let t126 = 0.57735026f32 * t33;
+    let t127 = 0.4082483f32 * t37;
+    let t128 = t126 + t127;
+    let t129 = (-0.4082483f32) * t35;
+    let t130 = ::core::f32::consts::FRAC_1_SQRT_2 * t33;
+    let t131 = t129 - t130;
+    let t132 = t71 * t96;
+    let t133 = t74 * t100;
+    let t134 = t132 - t133;
+    let t135 = t74 * t98;
+    let t136 = t68 * t96;
+    let t137 = t135 - t136;
+    let t138 = t68 * t100;
+    let t139 = t71 * t98;
+    let t140 = t138 - t139;
+    let t141 = (-::core::f32::consts::FRAC_1_SQRT_2) * t74;
+    let t142 = 0.57735026f32 * t71;
+    let t143 = t141 - t142;
+    let t144 = 0.57735026f32 * t68;
+    let t145 = 0.4082483f32 * t74;
+    let t146 = t144 + t145;
+    let t147 = ::core::f32::consts::FRAC_1_SQRT_2 * t68;
+    let t148 = 0.4082483f32 * t71;
+    let t149 = t147 - t148;
+    let t150 = t20 * t30;
+    let t151 = 0.57735026f32 * t24;
+    let t152 = t150 + t151;
+    let t153 = t49 * t64;
+    let t154 = 0.57735026f32 * t53;
+    let t155 = t153 + t154;
+    let t156 = t86 * t101;
+    let t157 = 0.57735026f32 * t90;
+    let t158 = t156 + t157;
+    let t159 = t119 * t140;
+    let t160 = t122 * t137;
+    let t161 = t159 - t160;
+    let t162 = t122 * t134;
+    let t163 = t116 * t140;
+    let t164 = t162 - t163;
+    let t165 = t116 * t137;
+    let t166 = t119 * t134;
+    let t167 = t165 - t166;
+    let t168 = t111 * t137;
+    let t169 = t108 * t140;
+    let t170 = t168 - t169;
+    let t171 = t105 * t140;
+    let t172 = t111 * t134;
+    let t173 = t171 - t172;
+    let t174 = t108 * t134;
+    let t175 = t105 * t137;
+    let t176 = t174 - t175;
+    let t177 = t108 * t122;
+    let t178 = t111 * t119;
+    let t179 = t177 - t178;
+    let t180 = t111 * t116;
+    let t181 = t105 * t122;
+    let t182 = t180 - t181;
+    let t183 = t105 * t119;
+    let t184 = t108 * t116;
+    let t185 = t183 - t184;
+    let t186 = t105 * t161;
+    let t187 = t108 * t164;
+    let t188 = t186 + t187;
+    let t189 = t111 * t167;
+    let t190 = t188 + t189;
+    let t191 = t25 * t190;
+    let t192 = t54 * t191;
+    let t193 = t91 * t192;
+    let t194 = 0.9178591f32 * t27;
+    let t195 = 0.57735026f32 * t20;
+    let t196 = t24 * t30;
+    let t197 = t195 - t196;
+    let t198 = 0.8431074f32 * t152;
+    let t199 = (-0.8431074f32) * t152;
+    let t200 = 0.6883943f32 * t26;
+    let t201 = 0.8431074f32 * t197;
+    let t202 = 0.9178591f32 * t56;
+    let t203 = 0.57735026f32 * t49;
+    let t204 = t53 * t64;
+    let t205 = t203 - t204;
+    let t206 = 0.8431074f32 * t155;
+    let t207 = (-0.8431074f32) * t155;
+    let t208 = 0.6883943f32 * t55;
+    let t209 = 0.8431074f32 * t205;
+    let t210 = 0.9178591f32 * t93;
+    let t211 = 0.57735026f32 * t86;
+    let t212 = t90 * t101;
+    let t213 = t211 - t212;
+    let t214 = 0.8431074f32 * t158;
+    let t215 = (-0.8431074f32) * t158;
+    let t216 = 0.6883943f32 * t92;
+    let t217 = 0.8431074f32 * t213;
+    let t218 = (-0.44145f32) * r[5];
+    let t219 = 0.44145f32 * r[2];
+    let t220 = 1.0f32 / t190;
+    let t221 = t201 - t200;
+    let t222 = t20 * t198;
+    let t223 = t24 * t221;
+    let t224 = t222 - t223;
+    let t225 = t194 + t224;
+    let t226 = t25 * t199;
+    let t227 = t209 - t208;
+    let t228 = t49 * t206;
+    let t229 = t53 * t227;
+    let t230 = t228 - t229;
+    let t231 = t202 + t230;
+    let t232 = t54 * t207;
+    let t233 = t217 - t216;
+    let t234 = t86 * t214;
+    let t235 = t90 * t233;
+    let t236 = t234 - t235;
+    let t237 = t210 + t236;
+    let t238 = t91 * t215;
+    let t239 = r[0] * t218;
+    let t240 = r[3] * t219;
+    let t241 = t239 + t240;
+    let t242 = r[1] * t218;
+    let t243 = r[4] * t219;
+    let t244 = t242 + t243;
+    let t245 = r[2] * t218;
+    let t246 = r[5] * t219;
+    let t247 = t245 + t246;
+    let t248 = t112 * t226;
+    let t249 = t17 * t226;
+    let t250 = t113 * t226;
+    let t251 = t241 + t248;
+    let t252 = t244 + t249;
+    let t253 = t247 + t250;
+    let t254 = t125 * t232;
+    let t255 = t128 * t232;
+    let t256 = t131 * t232;
+    let t257 = t251 + t254;
+    let t258 = t252 + t255;
+    let t259 = t253 + t256;
+    let t260 = t143 * t238;
+    let t261 = t146 * t238;
+    let t262 = t149 * t238;
+    let t263 = t257 + t260;
+    let t264 = t258 + t261;
+    let t265 = t259 + t262;
+    let t266 = t161 * t263;
+    let t267 = t164 * t264;
+    let t268 = t266 + t267;
+    let t269 = t167 * t265;
+    let t270 = t268 + t269;
+    let t271 = t24 * t270;
+    let t272 = t220 * t271;
+    let t273 = t225 + t272;
+    let t274 = t170 * t263;
+    let t275 = t173 * t264;
+    let t276 = t274 + t275;
+    let t277 = t176 * t265;
+    let t278 = t276 + t277;
+    let t279 = t53 * t278;
+    let t280 = t220 * t279;
+    let t281 = t231 + t280;
+    let t282 = t179 * t263;
+    let t283 = t182 * t264;
+    let t284 = t282 + t283;
+    let t285 = t185 * t265;
+    let t286 = t284 + t285;
+    let t287 = t90 * t286;
+    let t288 = t220 * t287;
+    let t289 = t237 + t288;
+    Dynamics {
+        tau: [t273, t281, t289],
+        power: [0.0f32, 0.0f32, 0.0f32],
+        omega10: [0.0f32, 0.0f32, 0.0f32],
+        validity: Validity {
+            reach: [t23, t52, t89],
+            rho_sq: [t23, t52, t89],
+            det_z: [t31, t65, t102],
+            det_k: t193,
+        },
+    }
+}
+
 /// Batch forms over 8 `f32` lanes in arrays: portable safe Rust (see the crate documentation).
 pub mod batch {
     use super::*;
@@ -10255,6 +10567,336 @@ pub mod batch {
             start = end;
         }
     }
+    /// The batch body of [`gravity_torques`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline(always)]
+    fn gravity_torques_lanes(r: &[Lanes; 9], out: &mut [Dynamics]) {
+        let t0 = lanes_mul(lanes_splat(-0.4082483f32), r[0]);
+        let t1 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.57735026f32), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.4082483f32), r[1]);
+        let t6 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.57735026f32), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.4082483f32), r[2]);
+        let t11 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.57735026f32), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.57735026f32), t4);
+        let t16 = lanes_mul(lanes_splat(0.8164966f32), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.8164966f32), t4);
+        let t19 = lanes_mul(lanes_splat(0.57735026f32), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f32), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.57735026f32), t26);
+        let t29 = lanes_mul(lanes_splat(0.8164966f32), t26);
+        let t30 = lanes_mul(lanes_splat(0.8164966f32), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.8164966f32), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.8164966f32), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.8164966f32), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f32), t35);
+        let t39 = lanes_mul(lanes_splat(0.28867513f32), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.8164966f32), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254f32), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t35);
+        let t46 = lanes_mul(lanes_splat(0.4082483f32), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.57735026f32), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f32), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.28867513f32), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f32), t55);
+        let t59 = lanes_mul(lanes_splat(0.8164966f32), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254f32), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f32), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.8164966f32), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.4082483f32), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.4082483f32), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.4082483f32), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.28867513f32), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f32), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.8164966f32), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254f32), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.4082483f32), t68);
+        let t83 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.57735026f32), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f32), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.28867513f32), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f32), t92);
+        let t96 = lanes_mul(lanes_splat(0.8164966f32), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254f32), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f32), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.8164966f32), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.57735026f32), t9);
+        let t113 = lanes_mul(lanes_splat(0.8164966f32), t9);
+        let t114 = lanes_mul(t35, t59);
+        let t115 = lanes_mul(t37, t63);
+        let t116 = lanes_sub(t114, t115);
+        let t117 = lanes_mul(t37, t61);
+        let t118 = lanes_mul(t33, t59);
+        let t119 = lanes_sub(t117, t118);
+        let t120 = lanes_mul(t33, t63);
+        let t121 = lanes_mul(t35, t61);
+        let t122 = lanes_sub(t120, t121);
+        let t123 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t37);
+        let t124 = lanes_mul(lanes_splat(0.57735026f32), t35);
+        let t125 = lanes_sub(t123, t124);
+        let t126 = lanes_mul(lanes_splat(0.57735026f32), t33);
+        let t127 = lanes_mul(lanes_splat(0.4082483f32), t37);
+        let t128 = lanes_add(t126, t127);
+        let t129 = lanes_mul(lanes_splat(-0.4082483f32), t35);
+        let t130 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t33);
+        let t131 = lanes_sub(t129, t130);
+        let t132 = lanes_mul(t71, t96);
+        let t133 = lanes_mul(t74, t100);
+        let t134 = lanes_sub(t132, t133);
+        let t135 = lanes_mul(t74, t98);
+        let t136 = lanes_mul(t68, t96);
+        let t137 = lanes_sub(t135, t136);
+        let t138 = lanes_mul(t68, t100);
+        let t139 = lanes_mul(t71, t98);
+        let t140 = lanes_sub(t138, t139);
+        let t141 = lanes_mul(lanes_splat(-::core::f32::consts::FRAC_1_SQRT_2), t74);
+        let t142 = lanes_mul(lanes_splat(0.57735026f32), t71);
+        let t143 = lanes_sub(t141, t142);
+        let t144 = lanes_mul(lanes_splat(0.57735026f32), t68);
+        let t145 = lanes_mul(lanes_splat(0.4082483f32), t74);
+        let t146 = lanes_add(t144, t145);
+        let t147 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t68);
+        let t148 = lanes_mul(lanes_splat(0.4082483f32), t71);
+        let t149 = lanes_sub(t147, t148);
+        let t150 = lanes_mul(t20, t30);
+        let t151 = lanes_mul(lanes_splat(0.57735026f32), t24);
+        let t152 = lanes_add(t150, t151);
+        let t153 = lanes_mul(t49, t64);
+        let t154 = lanes_mul(lanes_splat(0.57735026f32), t53);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_mul(t86, t101);
+        let t157 = lanes_mul(lanes_splat(0.57735026f32), t90);
+        let t158 = lanes_add(t156, t157);
+        let t159 = lanes_mul(t119, t140);
+        let t160 = lanes_mul(t122, t137);
+        let t161 = lanes_sub(t159, t160);
+        let t162 = lanes_mul(t122, t134);
+        let t163 = lanes_mul(t116, t140);
+        let t164 = lanes_sub(t162, t163);
+        let t165 = lanes_mul(t116, t137);
+        let t166 = lanes_mul(t119, t134);
+        let t167 = lanes_sub(t165, t166);
+        let t168 = lanes_mul(t111, t137);
+        let t169 = lanes_mul(t108, t140);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t105, t140);
+        let t172 = lanes_mul(t111, t134);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t108, t134);
+        let t175 = lanes_mul(t105, t137);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(t108, t122);
+        let t178 = lanes_mul(t111, t119);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(t111, t116);
+        let t181 = lanes_mul(t105, t122);
+        let t182 = lanes_sub(t180, t181);
+        let t183 = lanes_mul(t105, t119);
+        let t184 = lanes_mul(t108, t116);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(t105, t161);
+        let t187 = lanes_mul(t108, t164);
+        let t188 = lanes_add(t186, t187);
+        let t189 = lanes_mul(t111, t167);
+        let t190 = lanes_add(t188, t189);
+        let t191 = lanes_mul(t25, t190);
+        let t192 = lanes_mul(t54, t191);
+        let t193 = lanes_mul(t91, t192);
+        let t194 = lanes_mul(lanes_splat(0.9178591f32), t27);
+        let t195 = lanes_mul(lanes_splat(0.57735026f32), t20);
+        let t196 = lanes_mul(t24, t30);
+        let t197 = lanes_sub(t195, t196);
+        let t198 = lanes_mul(lanes_splat(0.8431074f32), t152);
+        let t199 = lanes_mul(lanes_splat(-0.8431074f32), t152);
+        let t200 = lanes_mul(lanes_splat(0.6883943f32), t26);
+        let t201 = lanes_mul(lanes_splat(0.8431074f32), t197);
+        let t202 = lanes_mul(lanes_splat(0.9178591f32), t56);
+        let t203 = lanes_mul(lanes_splat(0.57735026f32), t49);
+        let t204 = lanes_mul(t53, t64);
+        let t205 = lanes_sub(t203, t204);
+        let t206 = lanes_mul(lanes_splat(0.8431074f32), t155);
+        let t207 = lanes_mul(lanes_splat(-0.8431074f32), t155);
+        let t208 = lanes_mul(lanes_splat(0.6883943f32), t55);
+        let t209 = lanes_mul(lanes_splat(0.8431074f32), t205);
+        let t210 = lanes_mul(lanes_splat(0.9178591f32), t93);
+        let t211 = lanes_mul(lanes_splat(0.57735026f32), t86);
+        let t212 = lanes_mul(t90, t101);
+        let t213 = lanes_sub(t211, t212);
+        let t214 = lanes_mul(lanes_splat(0.8431074f32), t158);
+        let t215 = lanes_mul(lanes_splat(-0.8431074f32), t158);
+        let t216 = lanes_mul(lanes_splat(0.6883943f32), t92);
+        let t217 = lanes_mul(lanes_splat(0.8431074f32), t213);
+        let t218 = lanes_mul(lanes_splat(-0.44145f32), r[5]);
+        let t219 = lanes_mul(lanes_splat(0.44145f32), r[2]);
+        let t220 = lanes_div(lanes_splat(1.0f32), t190);
+        let t221 = lanes_sub(t201, t200);
+        let t222 = lanes_mul(t20, t198);
+        let t223 = lanes_mul(t24, t221);
+        let t224 = lanes_sub(t222, t223);
+        let t225 = lanes_add(t194, t224);
+        let t226 = lanes_mul(t25, t199);
+        let t227 = lanes_sub(t209, t208);
+        let t228 = lanes_mul(t49, t206);
+        let t229 = lanes_mul(t53, t227);
+        let t230 = lanes_sub(t228, t229);
+        let t231 = lanes_add(t202, t230);
+        let t232 = lanes_mul(t54, t207);
+        let t233 = lanes_sub(t217, t216);
+        let t234 = lanes_mul(t86, t214);
+        let t235 = lanes_mul(t90, t233);
+        let t236 = lanes_sub(t234, t235);
+        let t237 = lanes_add(t210, t236);
+        let t238 = lanes_mul(t91, t215);
+        let t239 = lanes_mul(r[0], t218);
+        let t240 = lanes_mul(r[3], t219);
+        let t241 = lanes_add(t239, t240);
+        let t242 = lanes_mul(r[1], t218);
+        let t243 = lanes_mul(r[4], t219);
+        let t244 = lanes_add(t242, t243);
+        let t245 = lanes_mul(r[2], t218);
+        let t246 = lanes_mul(r[5], t219);
+        let t247 = lanes_add(t245, t246);
+        let t248 = lanes_mul(t112, t226);
+        let t249 = lanes_mul(t17, t226);
+        let t250 = lanes_mul(t113, t226);
+        let t251 = lanes_add(t241, t248);
+        let t252 = lanes_add(t244, t249);
+        let t253 = lanes_add(t247, t250);
+        let t254 = lanes_mul(t125, t232);
+        let t255 = lanes_mul(t128, t232);
+        let t256 = lanes_mul(t131, t232);
+        let t257 = lanes_add(t251, t254);
+        let t258 = lanes_add(t252, t255);
+        let t259 = lanes_add(t253, t256);
+        let t260 = lanes_mul(t143, t238);
+        let t261 = lanes_mul(t146, t238);
+        let t262 = lanes_mul(t149, t238);
+        let t263 = lanes_add(t257, t260);
+        let t264 = lanes_add(t258, t261);
+        let t265 = lanes_add(t259, t262);
+        let t266 = lanes_mul(t161, t263);
+        let t267 = lanes_mul(t164, t264);
+        let t268 = lanes_add(t266, t267);
+        let t269 = lanes_mul(t167, t265);
+        let t270 = lanes_add(t268, t269);
+        let t271 = lanes_mul(t24, t270);
+        let t272 = lanes_mul(t220, t271);
+        let t273 = lanes_add(t225, t272);
+        let t274 = lanes_mul(t170, t263);
+        let t275 = lanes_mul(t173, t264);
+        let t276 = lanes_add(t274, t275);
+        let t277 = lanes_mul(t176, t265);
+        let t278 = lanes_add(t276, t277);
+        let t279 = lanes_mul(t53, t278);
+        let t280 = lanes_mul(t220, t279);
+        let t281 = lanes_add(t231, t280);
+        let t282 = lanes_mul(t179, t263);
+        let t283 = lanes_mul(t182, t264);
+        let t284 = lanes_add(t282, t283);
+        let t285 = lanes_mul(t185, t265);
+        let t286 = lanes_add(t284, t285);
+        let t287 = lanes_mul(t90, t286);
+        let t288 = lanes_mul(t220, t287);
+        let t289 = lanes_add(t237, t288);
+        let t273 = lanes_array(t273);
+        let t281 = lanes_array(t281);
+        let t289 = lanes_array(t289);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t193 = lanes_array(t193);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Dynamics {
+                tau: [t273[i], t281[i], t289[i]],
+                power: [0.0f32, 0.0f32, 0.0f32],
+                omega10: [0.0f32, 0.0f32, 0.0f32],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t193[i],
+                },
+            };
+        }
+    }
+    /// [`gravity_torques`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    #[inline]
+    pub fn gravity_torques_batch(r: &[[f32; 9]], out: &mut [Dynamics]) {
+        let n = out.len().min(r.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            gravity_torques_lanes(&r, &mut out[start..end]);
+            start = end;
+        }
+    }
 }
 
 /// Batch forms over 4 `f32` lanes in SSE2 vectors (x86-64, 128 bits); the functions need the `sse2` target feature, which every x86-64 CPU has.
@@ -15546,6 +16188,340 @@ pub mod batch_sse2 {
             let phi10 = lanes_gather(phi10, start, last);
             let r_guess = lanes_gather(r_guess, start, last);
             direct_kinematics_track_lanes(&phi10, &r_guess, &mut out[start..end]);
+            start = end;
+        }
+    }
+    /// The batch body of [`gravity_torques`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn gravity_torques_lanes(r: &[Lanes; 9], out: &mut [Dynamics]) {
+        let t0 = lanes_mul(lanes_splat(-0.4082483f32), r[0]);
+        let t1 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.57735026f32), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.4082483f32), r[1]);
+        let t6 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.57735026f32), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.4082483f32), r[2]);
+        let t11 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.57735026f32), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.57735026f32), t4);
+        let t16 = lanes_mul(lanes_splat(0.8164966f32), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.8164966f32), t4);
+        let t19 = lanes_mul(lanes_splat(0.57735026f32), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f32), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.57735026f32), t26);
+        let t29 = lanes_mul(lanes_splat(0.8164966f32), t26);
+        let t30 = lanes_mul(lanes_splat(0.8164966f32), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.8164966f32), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.8164966f32), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.8164966f32), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f32), t35);
+        let t39 = lanes_mul(lanes_splat(0.28867513f32), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.8164966f32), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254f32), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t35);
+        let t46 = lanes_mul(lanes_splat(0.4082483f32), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.57735026f32), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f32), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.28867513f32), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f32), t55);
+        let t59 = lanes_mul(lanes_splat(0.8164966f32), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254f32), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f32), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.8164966f32), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.4082483f32), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.4082483f32), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.4082483f32), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.28867513f32), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f32), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.8164966f32), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254f32), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.4082483f32), t68);
+        let t83 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.57735026f32), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f32), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.28867513f32), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f32), t92);
+        let t96 = lanes_mul(lanes_splat(0.8164966f32), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254f32), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f32), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.8164966f32), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.57735026f32), t9);
+        let t113 = lanes_mul(lanes_splat(0.8164966f32), t9);
+        let t114 = lanes_mul(t35, t59);
+        let t115 = lanes_mul(t37, t63);
+        let t116 = lanes_sub(t114, t115);
+        let t117 = lanes_mul(t37, t61);
+        let t118 = lanes_mul(t33, t59);
+        let t119 = lanes_sub(t117, t118);
+        let t120 = lanes_mul(t33, t63);
+        let t121 = lanes_mul(t35, t61);
+        let t122 = lanes_sub(t120, t121);
+        let t123 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t37);
+        let t124 = lanes_mul(lanes_splat(0.57735026f32), t35);
+        let t125 = lanes_sub(t123, t124);
+        let t126 = lanes_mul(lanes_splat(0.57735026f32), t33);
+        let t127 = lanes_mul(lanes_splat(0.4082483f32), t37);
+        let t128 = lanes_add(t126, t127);
+        let t129 = lanes_mul(lanes_splat(-0.4082483f32), t35);
+        let t130 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t33);
+        let t131 = lanes_sub(t129, t130);
+        let t132 = lanes_mul(t71, t96);
+        let t133 = lanes_mul(t74, t100);
+        let t134 = lanes_sub(t132, t133);
+        let t135 = lanes_mul(t74, t98);
+        let t136 = lanes_mul(t68, t96);
+        let t137 = lanes_sub(t135, t136);
+        let t138 = lanes_mul(t68, t100);
+        let t139 = lanes_mul(t71, t98);
+        let t140 = lanes_sub(t138, t139);
+        let t141 = lanes_mul(lanes_splat(-::core::f32::consts::FRAC_1_SQRT_2), t74);
+        let t142 = lanes_mul(lanes_splat(0.57735026f32), t71);
+        let t143 = lanes_sub(t141, t142);
+        let t144 = lanes_mul(lanes_splat(0.57735026f32), t68);
+        let t145 = lanes_mul(lanes_splat(0.4082483f32), t74);
+        let t146 = lanes_add(t144, t145);
+        let t147 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t68);
+        let t148 = lanes_mul(lanes_splat(0.4082483f32), t71);
+        let t149 = lanes_sub(t147, t148);
+        let t150 = lanes_mul(t20, t30);
+        let t151 = lanes_mul(lanes_splat(0.57735026f32), t24);
+        let t152 = lanes_add(t150, t151);
+        let t153 = lanes_mul(t49, t64);
+        let t154 = lanes_mul(lanes_splat(0.57735026f32), t53);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_mul(t86, t101);
+        let t157 = lanes_mul(lanes_splat(0.57735026f32), t90);
+        let t158 = lanes_add(t156, t157);
+        let t159 = lanes_mul(t119, t140);
+        let t160 = lanes_mul(t122, t137);
+        let t161 = lanes_sub(t159, t160);
+        let t162 = lanes_mul(t122, t134);
+        let t163 = lanes_mul(t116, t140);
+        let t164 = lanes_sub(t162, t163);
+        let t165 = lanes_mul(t116, t137);
+        let t166 = lanes_mul(t119, t134);
+        let t167 = lanes_sub(t165, t166);
+        let t168 = lanes_mul(t111, t137);
+        let t169 = lanes_mul(t108, t140);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t105, t140);
+        let t172 = lanes_mul(t111, t134);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t108, t134);
+        let t175 = lanes_mul(t105, t137);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(t108, t122);
+        let t178 = lanes_mul(t111, t119);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(t111, t116);
+        let t181 = lanes_mul(t105, t122);
+        let t182 = lanes_sub(t180, t181);
+        let t183 = lanes_mul(t105, t119);
+        let t184 = lanes_mul(t108, t116);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(t105, t161);
+        let t187 = lanes_mul(t108, t164);
+        let t188 = lanes_add(t186, t187);
+        let t189 = lanes_mul(t111, t167);
+        let t190 = lanes_add(t188, t189);
+        let t191 = lanes_mul(t25, t190);
+        let t192 = lanes_mul(t54, t191);
+        let t193 = lanes_mul(t91, t192);
+        let t194 = lanes_mul(lanes_splat(0.9178591f32), t27);
+        let t195 = lanes_mul(lanes_splat(0.57735026f32), t20);
+        let t196 = lanes_mul(t24, t30);
+        let t197 = lanes_sub(t195, t196);
+        let t198 = lanes_mul(lanes_splat(0.8431074f32), t152);
+        let t199 = lanes_mul(lanes_splat(-0.8431074f32), t152);
+        let t200 = lanes_mul(lanes_splat(0.6883943f32), t26);
+        let t201 = lanes_mul(lanes_splat(0.8431074f32), t197);
+        let t202 = lanes_mul(lanes_splat(0.9178591f32), t56);
+        let t203 = lanes_mul(lanes_splat(0.57735026f32), t49);
+        let t204 = lanes_mul(t53, t64);
+        let t205 = lanes_sub(t203, t204);
+        let t206 = lanes_mul(lanes_splat(0.8431074f32), t155);
+        let t207 = lanes_mul(lanes_splat(-0.8431074f32), t155);
+        let t208 = lanes_mul(lanes_splat(0.6883943f32), t55);
+        let t209 = lanes_mul(lanes_splat(0.8431074f32), t205);
+        let t210 = lanes_mul(lanes_splat(0.9178591f32), t93);
+        let t211 = lanes_mul(lanes_splat(0.57735026f32), t86);
+        let t212 = lanes_mul(t90, t101);
+        let t213 = lanes_sub(t211, t212);
+        let t214 = lanes_mul(lanes_splat(0.8431074f32), t158);
+        let t215 = lanes_mul(lanes_splat(-0.8431074f32), t158);
+        let t216 = lanes_mul(lanes_splat(0.6883943f32), t92);
+        let t217 = lanes_mul(lanes_splat(0.8431074f32), t213);
+        let t218 = lanes_mul(lanes_splat(-0.44145f32), r[5]);
+        let t219 = lanes_mul(lanes_splat(0.44145f32), r[2]);
+        let t220 = lanes_div(lanes_splat(1.0f32), t190);
+        let t221 = lanes_sub(t201, t200);
+        let t222 = lanes_mul(t20, t198);
+        let t223 = lanes_mul(t24, t221);
+        let t224 = lanes_sub(t222, t223);
+        let t225 = lanes_add(t194, t224);
+        let t226 = lanes_mul(t25, t199);
+        let t227 = lanes_sub(t209, t208);
+        let t228 = lanes_mul(t49, t206);
+        let t229 = lanes_mul(t53, t227);
+        let t230 = lanes_sub(t228, t229);
+        let t231 = lanes_add(t202, t230);
+        let t232 = lanes_mul(t54, t207);
+        let t233 = lanes_sub(t217, t216);
+        let t234 = lanes_mul(t86, t214);
+        let t235 = lanes_mul(t90, t233);
+        let t236 = lanes_sub(t234, t235);
+        let t237 = lanes_add(t210, t236);
+        let t238 = lanes_mul(t91, t215);
+        let t239 = lanes_mul(r[0], t218);
+        let t240 = lanes_mul(r[3], t219);
+        let t241 = lanes_add(t239, t240);
+        let t242 = lanes_mul(r[1], t218);
+        let t243 = lanes_mul(r[4], t219);
+        let t244 = lanes_add(t242, t243);
+        let t245 = lanes_mul(r[2], t218);
+        let t246 = lanes_mul(r[5], t219);
+        let t247 = lanes_add(t245, t246);
+        let t248 = lanes_mul(t112, t226);
+        let t249 = lanes_mul(t17, t226);
+        let t250 = lanes_mul(t113, t226);
+        let t251 = lanes_add(t241, t248);
+        let t252 = lanes_add(t244, t249);
+        let t253 = lanes_add(t247, t250);
+        let t254 = lanes_mul(t125, t232);
+        let t255 = lanes_mul(t128, t232);
+        let t256 = lanes_mul(t131, t232);
+        let t257 = lanes_add(t251, t254);
+        let t258 = lanes_add(t252, t255);
+        let t259 = lanes_add(t253, t256);
+        let t260 = lanes_mul(t143, t238);
+        let t261 = lanes_mul(t146, t238);
+        let t262 = lanes_mul(t149, t238);
+        let t263 = lanes_add(t257, t260);
+        let t264 = lanes_add(t258, t261);
+        let t265 = lanes_add(t259, t262);
+        let t266 = lanes_mul(t161, t263);
+        let t267 = lanes_mul(t164, t264);
+        let t268 = lanes_add(t266, t267);
+        let t269 = lanes_mul(t167, t265);
+        let t270 = lanes_add(t268, t269);
+        let t271 = lanes_mul(t24, t270);
+        let t272 = lanes_mul(t220, t271);
+        let t273 = lanes_add(t225, t272);
+        let t274 = lanes_mul(t170, t263);
+        let t275 = lanes_mul(t173, t264);
+        let t276 = lanes_add(t274, t275);
+        let t277 = lanes_mul(t176, t265);
+        let t278 = lanes_add(t276, t277);
+        let t279 = lanes_mul(t53, t278);
+        let t280 = lanes_mul(t220, t279);
+        let t281 = lanes_add(t231, t280);
+        let t282 = lanes_mul(t179, t263);
+        let t283 = lanes_mul(t182, t264);
+        let t284 = lanes_add(t282, t283);
+        let t285 = lanes_mul(t185, t265);
+        let t286 = lanes_add(t284, t285);
+        let t287 = lanes_mul(t90, t286);
+        let t288 = lanes_mul(t220, t287);
+        let t289 = lanes_add(t237, t288);
+        let t273 = lanes_array(t273);
+        let t281 = lanes_array(t281);
+        let t289 = lanes_array(t289);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t193 = lanes_array(t193);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Dynamics {
+                tau: [t273[i], t281[i], t289[i]],
+                power: [0.0f32, 0.0f32, 0.0f32],
+                omega10: [0.0f32, 0.0f32, 0.0f32],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t193[i],
+                },
+            };
+        }
+    }
+    /// [`gravity_torques`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `sse2` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("sse2")`).
+    #[target_feature(enable = "sse2")]
+    pub fn gravity_torques_batch(r: &[[f32; 9]], out: &mut [Dynamics]) {
+        let n = out.len().min(r.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            gravity_torques_lanes(&r, &mut out[start..end]);
             start = end;
         }
     }
@@ -20868,6 +21844,340 @@ pub mod batch_avx {
             start = end;
         }
     }
+    /// The batch body of [`gravity_torques`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    fn gravity_torques_lanes(r: &[Lanes; 9], out: &mut [Dynamics]) {
+        let t0 = lanes_mul(lanes_splat(-0.4082483f32), r[0]);
+        let t1 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.57735026f32), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.4082483f32), r[1]);
+        let t6 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.57735026f32), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.4082483f32), r[2]);
+        let t11 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.57735026f32), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.57735026f32), t4);
+        let t16 = lanes_mul(lanes_splat(0.8164966f32), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.8164966f32), t4);
+        let t19 = lanes_mul(lanes_splat(0.57735026f32), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f32), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.57735026f32), t26);
+        let t29 = lanes_mul(lanes_splat(0.8164966f32), t26);
+        let t30 = lanes_mul(lanes_splat(0.8164966f32), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.8164966f32), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.8164966f32), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.8164966f32), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f32), t35);
+        let t39 = lanes_mul(lanes_splat(0.28867513f32), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.8164966f32), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254f32), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t35);
+        let t46 = lanes_mul(lanes_splat(0.4082483f32), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.57735026f32), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f32), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.28867513f32), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f32), t55);
+        let t59 = lanes_mul(lanes_splat(0.8164966f32), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254f32), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f32), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.8164966f32), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.4082483f32), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.4082483f32), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.4082483f32), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.28867513f32), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f32), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.8164966f32), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254f32), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.4082483f32), t68);
+        let t83 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.57735026f32), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f32), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.28867513f32), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f32), t92);
+        let t96 = lanes_mul(lanes_splat(0.8164966f32), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254f32), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f32), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.8164966f32), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.57735026f32), t9);
+        let t113 = lanes_mul(lanes_splat(0.8164966f32), t9);
+        let t114 = lanes_mul(t35, t59);
+        let t115 = lanes_mul(t37, t63);
+        let t116 = lanes_sub(t114, t115);
+        let t117 = lanes_mul(t37, t61);
+        let t118 = lanes_mul(t33, t59);
+        let t119 = lanes_sub(t117, t118);
+        let t120 = lanes_mul(t33, t63);
+        let t121 = lanes_mul(t35, t61);
+        let t122 = lanes_sub(t120, t121);
+        let t123 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t37);
+        let t124 = lanes_mul(lanes_splat(0.57735026f32), t35);
+        let t125 = lanes_sub(t123, t124);
+        let t126 = lanes_mul(lanes_splat(0.57735026f32), t33);
+        let t127 = lanes_mul(lanes_splat(0.4082483f32), t37);
+        let t128 = lanes_add(t126, t127);
+        let t129 = lanes_mul(lanes_splat(-0.4082483f32), t35);
+        let t130 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t33);
+        let t131 = lanes_sub(t129, t130);
+        let t132 = lanes_mul(t71, t96);
+        let t133 = lanes_mul(t74, t100);
+        let t134 = lanes_sub(t132, t133);
+        let t135 = lanes_mul(t74, t98);
+        let t136 = lanes_mul(t68, t96);
+        let t137 = lanes_sub(t135, t136);
+        let t138 = lanes_mul(t68, t100);
+        let t139 = lanes_mul(t71, t98);
+        let t140 = lanes_sub(t138, t139);
+        let t141 = lanes_mul(lanes_splat(-::core::f32::consts::FRAC_1_SQRT_2), t74);
+        let t142 = lanes_mul(lanes_splat(0.57735026f32), t71);
+        let t143 = lanes_sub(t141, t142);
+        let t144 = lanes_mul(lanes_splat(0.57735026f32), t68);
+        let t145 = lanes_mul(lanes_splat(0.4082483f32), t74);
+        let t146 = lanes_add(t144, t145);
+        let t147 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), t68);
+        let t148 = lanes_mul(lanes_splat(0.4082483f32), t71);
+        let t149 = lanes_sub(t147, t148);
+        let t150 = lanes_mul(t20, t30);
+        let t151 = lanes_mul(lanes_splat(0.57735026f32), t24);
+        let t152 = lanes_add(t150, t151);
+        let t153 = lanes_mul(t49, t64);
+        let t154 = lanes_mul(lanes_splat(0.57735026f32), t53);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_mul(t86, t101);
+        let t157 = lanes_mul(lanes_splat(0.57735026f32), t90);
+        let t158 = lanes_add(t156, t157);
+        let t159 = lanes_mul(t119, t140);
+        let t160 = lanes_mul(t122, t137);
+        let t161 = lanes_sub(t159, t160);
+        let t162 = lanes_mul(t122, t134);
+        let t163 = lanes_mul(t116, t140);
+        let t164 = lanes_sub(t162, t163);
+        let t165 = lanes_mul(t116, t137);
+        let t166 = lanes_mul(t119, t134);
+        let t167 = lanes_sub(t165, t166);
+        let t168 = lanes_mul(t111, t137);
+        let t169 = lanes_mul(t108, t140);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t105, t140);
+        let t172 = lanes_mul(t111, t134);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t108, t134);
+        let t175 = lanes_mul(t105, t137);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(t108, t122);
+        let t178 = lanes_mul(t111, t119);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(t111, t116);
+        let t181 = lanes_mul(t105, t122);
+        let t182 = lanes_sub(t180, t181);
+        let t183 = lanes_mul(t105, t119);
+        let t184 = lanes_mul(t108, t116);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(t105, t161);
+        let t187 = lanes_mul(t108, t164);
+        let t188 = lanes_add(t186, t187);
+        let t189 = lanes_mul(t111, t167);
+        let t190 = lanes_add(t188, t189);
+        let t191 = lanes_mul(t25, t190);
+        let t192 = lanes_mul(t54, t191);
+        let t193 = lanes_mul(t91, t192);
+        let t194 = lanes_mul(lanes_splat(0.9178591f32), t27);
+        let t195 = lanes_mul(lanes_splat(0.57735026f32), t20);
+        let t196 = lanes_mul(t24, t30);
+        let t197 = lanes_sub(t195, t196);
+        let t198 = lanes_mul(lanes_splat(0.8431074f32), t152);
+        let t199 = lanes_mul(lanes_splat(-0.8431074f32), t152);
+        let t200 = lanes_mul(lanes_splat(0.6883943f32), t26);
+        let t201 = lanes_mul(lanes_splat(0.8431074f32), t197);
+        let t202 = lanes_mul(lanes_splat(0.9178591f32), t56);
+        let t203 = lanes_mul(lanes_splat(0.57735026f32), t49);
+        let t204 = lanes_mul(t53, t64);
+        let t205 = lanes_sub(t203, t204);
+        let t206 = lanes_mul(lanes_splat(0.8431074f32), t155);
+        let t207 = lanes_mul(lanes_splat(-0.8431074f32), t155);
+        let t208 = lanes_mul(lanes_splat(0.6883943f32), t55);
+        let t209 = lanes_mul(lanes_splat(0.8431074f32), t205);
+        let t210 = lanes_mul(lanes_splat(0.9178591f32), t93);
+        let t211 = lanes_mul(lanes_splat(0.57735026f32), t86);
+        let t212 = lanes_mul(t90, t101);
+        let t213 = lanes_sub(t211, t212);
+        let t214 = lanes_mul(lanes_splat(0.8431074f32), t158);
+        let t215 = lanes_mul(lanes_splat(-0.8431074f32), t158);
+        let t216 = lanes_mul(lanes_splat(0.6883943f32), t92);
+        let t217 = lanes_mul(lanes_splat(0.8431074f32), t213);
+        let t218 = lanes_mul(lanes_splat(-0.44145f32), r[5]);
+        let t219 = lanes_mul(lanes_splat(0.44145f32), r[2]);
+        let t220 = lanes_div(lanes_splat(1.0f32), t190);
+        let t221 = lanes_sub(t201, t200);
+        let t222 = lanes_mul(t20, t198);
+        let t223 = lanes_mul(t24, t221);
+        let t224 = lanes_sub(t222, t223);
+        let t225 = lanes_add(t194, t224);
+        let t226 = lanes_mul(t25, t199);
+        let t227 = lanes_sub(t209, t208);
+        let t228 = lanes_mul(t49, t206);
+        let t229 = lanes_mul(t53, t227);
+        let t230 = lanes_sub(t228, t229);
+        let t231 = lanes_add(t202, t230);
+        let t232 = lanes_mul(t54, t207);
+        let t233 = lanes_sub(t217, t216);
+        let t234 = lanes_mul(t86, t214);
+        let t235 = lanes_mul(t90, t233);
+        let t236 = lanes_sub(t234, t235);
+        let t237 = lanes_add(t210, t236);
+        let t238 = lanes_mul(t91, t215);
+        let t239 = lanes_mul(r[0], t218);
+        let t240 = lanes_mul(r[3], t219);
+        let t241 = lanes_add(t239, t240);
+        let t242 = lanes_mul(r[1], t218);
+        let t243 = lanes_mul(r[4], t219);
+        let t244 = lanes_add(t242, t243);
+        let t245 = lanes_mul(r[2], t218);
+        let t246 = lanes_mul(r[5], t219);
+        let t247 = lanes_add(t245, t246);
+        let t248 = lanes_mul(t112, t226);
+        let t249 = lanes_mul(t17, t226);
+        let t250 = lanes_mul(t113, t226);
+        let t251 = lanes_add(t241, t248);
+        let t252 = lanes_add(t244, t249);
+        let t253 = lanes_add(t247, t250);
+        let t254 = lanes_mul(t125, t232);
+        let t255 = lanes_mul(t128, t232);
+        let t256 = lanes_mul(t131, t232);
+        let t257 = lanes_add(t251, t254);
+        let t258 = lanes_add(t252, t255);
+        let t259 = lanes_add(t253, t256);
+        let t260 = lanes_mul(t143, t238);
+        let t261 = lanes_mul(t146, t238);
+        let t262 = lanes_mul(t149, t238);
+        let t263 = lanes_add(t257, t260);
+        let t264 = lanes_add(t258, t261);
+        let t265 = lanes_add(t259, t262);
+        let t266 = lanes_mul(t161, t263);
+        let t267 = lanes_mul(t164, t264);
+        let t268 = lanes_add(t266, t267);
+        let t269 = lanes_mul(t167, t265);
+        let t270 = lanes_add(t268, t269);
+        let t271 = lanes_mul(t24, t270);
+        let t272 = lanes_mul(t220, t271);
+        let t273 = lanes_add(t225, t272);
+        let t274 = lanes_mul(t170, t263);
+        let t275 = lanes_mul(t173, t264);
+        let t276 = lanes_add(t274, t275);
+        let t277 = lanes_mul(t176, t265);
+        let t278 = lanes_add(t276, t277);
+        let t279 = lanes_mul(t53, t278);
+        let t280 = lanes_mul(t220, t279);
+        let t281 = lanes_add(t231, t280);
+        let t282 = lanes_mul(t179, t263);
+        let t283 = lanes_mul(t182, t264);
+        let t284 = lanes_add(t282, t283);
+        let t285 = lanes_mul(t185, t265);
+        let t286 = lanes_add(t284, t285);
+        let t287 = lanes_mul(t90, t286);
+        let t288 = lanes_mul(t220, t287);
+        let t289 = lanes_add(t237, t288);
+        let t273 = lanes_array(t273);
+        let t281 = lanes_array(t281);
+        let t289 = lanes_array(t289);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t193 = lanes_array(t193);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Dynamics {
+                tau: [t273[i], t281[i], t289[i]],
+                power: [0.0f32, 0.0f32, 0.0f32],
+                omega10: [0.0f32, 0.0f32, 0.0f32],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t193[i],
+                },
+            };
+        }
+    }
+    /// [`gravity_torques`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `avx` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("avx")`).
+    #[target_feature(enable = "avx")]
+    pub fn gravity_torques_batch(r: &[[f32; 9]], out: &mut [Dynamics]) {
+        let n = out.len().min(r.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            gravity_torques_lanes(&r, &mut out[start..end]);
+            start = end;
+        }
+    }
 }
 
 /// Square root through the selected math backend.
@@ -20919,3 +22229,41 @@ pub fn atan2(y: f32, x: f32) -> f32 {
         + f32::from_bits(hi);
     f32::from_bits(a.to_bits() | (yb & SIGN))
 }
+
+/// The manifest of the entry points of this module, in the order of this file: `for_each_entry_point!(callback)` or
+/// `for_each_entry_point!(callback { extra tokens })` expands to
+///
+/// ```text
+/// callback! {
+///     { extra tokens } f32; [OutputStruct, ...];
+///     (name, name_batch, OutputStruct, [arg: length, ...]) ...
+/// }
+/// ```
+///
+/// with the number type, every output struct, and per entry point its name, the name of
+/// its batch form (in the modules `batch*` when the code has batch forms), its output
+/// struct and its arguments (`&[f32; length]` each). Written from the generator's list
+/// of entry points, so that the code around this module is written once over the list.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __for_each_entry_point_f32 {
+    ($callback:ident) => {
+        $crate::__for_each_entry_point_f32! { $callback {} }
+    };
+    ($callback:ident { $($extra:tt)* }) => {
+        $callback! {
+            { $($extra)* } f32; [Validity, InverseKinematics, Kinematics, Dynamics, VelocityMap, MassMatrix, Tracking];
+            (inverse_kinematics, inverse_kinematics_batch, InverseKinematics, [r: 9])
+            (kinematics, kinematics_batch, Kinematics, [r: 9, w: 3, e: 3])
+            (inverse_dynamics_complete, inverse_dynamics_complete_batch, Dynamics, [r: 9, w: 3, e: 3])
+            (inverse_dynamics_simplified, inverse_dynamics_simplified_batch, Dynamics, [r: 9, w: 3, e: 3])
+            (jacobian, jacobian_batch, VelocityMap, [r: 9])
+            (mass_matrix_complete, mass_matrix_complete_batch, MassMatrix, [r: 9, w: 3])
+            (mass_matrix_simplified, mass_matrix_simplified_batch, MassMatrix, [r: 9, w: 3])
+            (direct_kinematics_track, direct_kinematics_track_batch, Tracking, [phi10: 3, r_guess: 9])
+            (gravity_torques, gravity_torques_batch, Dynamics, [r: 9])
+        }
+    };
+}
+#[doc(inline)]
+pub use crate::__for_each_entry_point_f32 as for_each_entry_point;
