@@ -442,7 +442,12 @@ fn ops_prints_the_counts_of_every_entry_point() {
     assert_eq!(columns, agile_wrist_codegen::OpCounts::COLUMN_NAMES);
     let entry_points =
         agile_wrist_codegen::entry_points(&RobotParams::agile_wrist()).expect("valid robot");
-    assert_eq!(entry_points.len(), 8);
+    let rows = stdout.lines().skip_while(|l| !l.starts_with("---")).skip(1);
+    assert_eq!(
+        rows.count(),
+        entry_points.len(),
+        "one line per entry point:\n{stdout}"
+    );
     for e in entry_points {
         let line = stdout
             .lines()
