@@ -26,7 +26,7 @@ fn c_output_refuses_links_in_the_folder_and_changes_nothing() {
     let stdout_path = dir.path().join("stdout.txt");
     let stdout = std::fs::File::create(&stdout_path).expect("stdout file");
     let output = agile_wrist()
-        .args(["codegen", "--lang", "c", "--out"])
+        .args(["codegen", "--lang", "c", "--prefix", "aw_", "--out"])
         .arg(&out)
         .stdout(Stdio::from(stdout))
         .output()
@@ -47,7 +47,7 @@ fn c_output_refuses_links_in_the_folder_and_changes_nothing() {
     std::fs::create_dir(&dangling).expect("folder");
     symlink("missing.h", dangling.join("aw_model.h")).expect("link");
     let output = agile_wrist()
-        .args(["codegen", "--lang", "c", "--out"])
+        .args(["codegen", "--lang", "c", "--prefix", "aw_", "--out"])
         .arg(&dangling)
         .output()
         .expect("run");
