@@ -12,62 +12,13 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use agile_wrist_generated as gen;
 use agile_wrist_generated::f32 as gen32;
 
-fn compiler() -> Option<String> {
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
-    if Command::new(&cc)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-    {
-        return Some(cc);
-    }
-    let in_ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
-    assert!(
-        !in_ci,
-        "no C compiler: `{cc} --version` failed; CI needs one (.ci/run installs gcc)"
-    );
-    eprintln!("SKIPPED: no C compiler (`{cc} --version` failed); set CC or install gcc");
-    None
-}
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// Builds the static library into a target folder of this test's own (a nested cargo must not
-/// wait for the lock of the outer one) and returns its path.
-fn build_staticlib() -> PathBuf {
-    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("capi-target");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let out = Command::new(cargo)
-        .args([
-            "build",
-            "--profile",
-            "capi",
-            "-p",
-            "agile-wrist-capi",
-            "--no-default-features",
-            "--features",
-            "panic-handler,f32",
-            "--target-dir",
-        ])
-        .arg(&target)
-        .current_dir(workspace_root())
-        .output()
-        .expect("run cargo");
-    assert!(
-        out.status.success(),
-        "cargo build of the static library failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    target.join("capi").join("libagile_wrist_capi.a")
-}
+mod common;
+use common::{build_staticlib, compiler, workspace_root};
 
 /// One state: R (row-major), w \[rad/s\], e \[rad/s^2\], and the tracker's inputs (the actuated
 /// angles at R and a guess near R).

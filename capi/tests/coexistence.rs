@@ -16,7 +16,6 @@
 //! message otherwise.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use agile_wrist::params::validity::{
@@ -26,6 +25,9 @@ use agile_wrist::params::validity::{
 use agile_wrist::validity::{check, Validity};
 use agile_wrist::ModelError;
 use agile_wrist_codegen::{generate_c, COptions, CPrefix, Precision, RobotParams};
+
+mod common;
+use common::{build_staticlib, compiler, workspace_root};
 
 const WARNINGS: [&str; 8] = [
     "-std=c99",
@@ -37,57 +39,6 @@ const WARNINGS: [&str; 8] = [
     "-Wconversion",
     "-Wshadow",
 ];
-
-fn compiler() -> Option<String> {
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
-    if Command::new(&cc)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-    {
-        return Some(cc);
-    }
-    let in_ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
-    assert!(
-        !in_ci,
-        "no C compiler: `{cc} --version` failed; CI needs one (.ci/run installs gcc)"
-    );
-    eprintln!("SKIPPED: no C compiler (`{cc} --version` failed); set CC or install gcc");
-    None
-}
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// Builds the no_std static library into the target folder that `c_program.rs` uses too (a
-/// nested cargo must not wait for the lock of the outer one; the two tests share the build).
-fn build_staticlib() -> PathBuf {
-    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("capi-target");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let out = Command::new(cargo)
-        .args([
-            "build",
-            "--profile",
-            "capi",
-            "-p",
-            "agile-wrist-capi",
-            "--no-default-features",
-            "--features",
-            "panic-handler,f32",
-            "--target-dir",
-        ])
-        .arg(&target)
-        .current_dir(workspace_root())
-        .output()
-        .expect("run cargo");
-    assert!(
-        out.status.success(),
-        "cargo build of the static library failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    target.join("capi").join("libagile_wrist_capi.a")
-}
 
 /// splitmix64: a seeded stream of numbers, the same on every machine.
 struct Seeded(u64);
