@@ -34,7 +34,7 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-use super::rust::{ident, retype};
+use super::rust::{ident, retype, value_tokens};
 use super::rust_constants::constant_tokens;
 use crate::ir::{
     print, Auxiliaries, Call, Operand, Operation, Position, Precision, Printer, Real, Schedule,
@@ -503,33 +503,7 @@ impl Lanes {
 
     /// The value of lane `i` of `value` (a literal of the scalar output type).
     fn lane_value(&self, value: &Value) -> TokenStream {
-        match value {
-            Value::Scalar(o) => self.lane(o),
-            Value::Array(os) => {
-                let items = os.iter().map(|o| self.lane(o));
-                quote!([#(#items),*])
-            }
-            Value::List(items) => {
-                let items = items.iter().map(|v| self.lane_value(v));
-                quote!([#(#items),*])
-            }
-            Value::Tuple(items) => {
-                let items = items.iter().map(|v| self.lane_value(v));
-                quote!((#(#items,)*))
-            }
-            Value::Struct { type_name, fields } => {
-                // Checked by the schedule: a Rust path.
-                let path: TokenStream = type_name.parse().unwrap_or_else(|e| {
-                    panic!("schedule: struct type `{type_name}` does not lex: {e}")
-                });
-                let fields = fields.iter().map(|(name, v)| {
-                    let name = ident(name);
-                    let value = self.lane_value(v);
-                    quote!(#name: #value)
-                });
-                quote!(#path { #(#fields),* })
-            }
-        }
+        value_tokens(value, &|o| self.lane(o))
     }
 }
 

@@ -16,7 +16,8 @@ use quote::{format_ident, quote};
 
 use super::rust_constants::constant_tokens;
 use crate::ir::{
-    print, Call, Operation, Position, Precision, Printer, Real, Schedule, Schema, Shape, Value,
+    print, Call, Operand, Operation, Position, Precision, Printer, Real, Schedule, Schema, Shape,
+    Value,
 };
 
 /// `#[inline] pub fn name(args...) -> ReturnType { ... }` of `schedule`, with the doc of the
@@ -203,33 +204,39 @@ impl Body {
 
     /// A value as a literal of the return type.
     fn literal(&self, value: &Value) -> TokenStream {
-        let leaf = |o| self.operand(o, Position::Alone);
-        match value {
-            Value::Scalar(o) => leaf(o),
-            Value::Array(os) => {
-                let items = os.iter().map(leaf);
-                quote!([#(#items),*])
-            }
-            Value::List(items) => {
-                let items = items.iter().map(|v| self.literal(v));
-                quote!([#(#items),*])
-            }
-            Value::Tuple(items) => {
-                let items = items.iter().map(|v| self.literal(v));
-                quote!((#(#items,)*))
-            }
-            Value::Struct { type_name, fields } => {
-                // Checked by the schedule: a Rust path.
-                let path: TokenStream = type_name.parse().unwrap_or_else(|e| {
-                    panic!("schedule: struct type `{type_name}` does not lex: {e}")
-                });
-                let fields = fields.iter().map(|(name, v)| {
-                    let name = ident(name);
-                    let value = self.literal(v);
-                    quote!(#name: #value)
-                });
-                quote!(#path { #(#fields),* })
-            }
+        value_tokens(value, &|o| self.operand(o, Position::Alone))
+    }
+}
+
+/// The Rust literal of a scheduled value (arrays, tuples, structs), each number spelt by
+/// `leaf`: the one walk of the scalar and the lanes printers, which differ only in how an
+/// operand is written.
+pub(super) fn value_tokens(value: &Value, leaf: &dyn Fn(&Operand) -> TokenStream) -> TokenStream {
+    match value {
+        Value::Scalar(o) => leaf(o),
+        Value::Array(os) => {
+            let items = os.iter().map(leaf);
+            quote!([#(#items),*])
+        }
+        Value::List(items) => {
+            let items = items.iter().map(|v| value_tokens(v, leaf));
+            quote!([#(#items),*])
+        }
+        Value::Tuple(items) => {
+            let items = items.iter().map(|v| value_tokens(v, leaf));
+            quote!((#(#items,)*))
+        }
+        Value::Struct { type_name, fields } => {
+            // Checked by the schedule: a Rust path.
+            let path: TokenStream = type_name.parse().unwrap_or_else(|e| {
+                panic!("schedule: struct type `{type_name}` does not lex: {e}")
+            });
+            let fields = fields.iter().map(|(name, v)| {
+                let name = ident(name);
+                let value = value_tokens(v, leaf);
+                quote!(#name: #value)
+            });
+            quote!(#path { #(#fields),* })
         }
     }
 }
