@@ -32,7 +32,7 @@ pub mod model;
 pub mod outputs;
 mod validate;
 
-pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
+pub use agile_wrist_params::{Actuator, Body, DynamicModel, Leg, ParamsError, RobotParams};
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
 pub use generate::{entry_points, generate, model_for, EntryPoint, Model, Options};
 pub use generate_c::{generate_c, COptions, CPrefix, PrefixError};

@@ -23,7 +23,7 @@ pub mod velocity_map;
 use crate::expr::exact::{cos_exact, matmul, ry, rz, sin_exact};
 use crate::expr::graph::TypeConstant;
 use crate::expr::sym::{Builder, Expr, Mat3, Vec3};
-use crate::{Body, DynamicModel, Leg, RobotParams};
+use crate::{Actuator, Body, DynamicModel, Leg, RobotParams};
 
 /// Argument number of the platform orientation R (9 numbers, row-major) in the generated
 /// functions.
@@ -367,6 +367,56 @@ fn proximal_axial_moment<'g>(body: &Body, epsilon10: Expr<'g>, g1: Vec3<'g>) -> 
     body.inertia[2][2] * epsilon10 - (mcx * g1.y() - mcy * g1.x())
 }
 
+/// `I_a epsilon10 + f_v omega10 + f_c s(omega10)` with `s(x) = x / sqrt(x^2 + v_s^2)`
+/// (docs/model.md section 6, "Actuator terms"); `None` for an ideal actuator, so that a robot
+/// without actuator terms gets the same code as before they existed.
+fn actuator_torque<'g>(a: &Actuator, omega10: Expr<'g>, epsilon10: Expr<'g>) -> Option<Expr<'g>> {
+    if a.is_ideal() {
+        return None;
+    }
+    let v_s_sq = a.sign_rate * a.sign_rate;
+    let sign = omega10 / (omega10.square() + v_s_sq).sqrt();
+    Some(a.inertia * epsilon10 + a.viscous * omega10 + a.coulomb * sign)
+}
+
+/// The bodies and actuators a dynamic model is built from: per leg its proximal link (the
+/// augmented one in the simplified model) and its distal link (none in the simplified model),
+/// the platform (augmented in the simplified model), and the actuators.
+///
+/// Kept apart from [`RobotParams`] so that the regressor can build the model from bodies
+/// that carry one unit inertial parameter each ([`ModelBodies::unit`]).
+#[derive(Clone, Debug)]
+pub struct ModelBodies {
+    /// Proximal links, legs A, B, C.
+    pub proximal: [Body; 3],
+    /// Distal links, legs A, B, C (`None` in the simplified model).
+    pub distal: [Option<Body>; 3],
+    /// The platform.
+    pub platform: Body,
+    /// Actuators A, B, C.
+    pub actuators: [Actuator; 3],
+}
+
+impl ModelBodies {
+    /// The bodies of `model` for the robot `params`.
+    pub fn of(params: &RobotParams, model: DynamicModel) -> Self {
+        match model {
+            DynamicModel::Complete => ModelBodies {
+                proximal: Leg::ALL.map(|leg| params.proximal_of(leg).clone()),
+                distal: Leg::ALL.map(|leg| Some(params.distal_of(leg).clone())),
+                platform: params.platform.clone(),
+                actuators: params.actuators,
+            },
+            DynamicModel::Simplified => ModelBodies {
+                proximal: Leg::ALL.map(|leg| params.simplified_proximal(leg)),
+                distal: [None, None, None],
+                platform: params.simplified_platform(),
+                actuators: params.actuators,
+            },
+        }
+    }
+}
+
 /// Gravity in the frame whose axes (T0 components) are the rows given.
 fn gravity_in<'g>(b: &'g Builder, params: &RobotParams, axes: [Vec3<'g>; 3]) -> Vec3<'g> {
     let g = Vec3::from_const(b, params.gravity);
@@ -433,22 +483,30 @@ pub fn virtual_work<'g>(
     inputs: &Inputs<'g>,
     model: DynamicModel,
 ) -> VirtualWork<'g> {
+    virtual_work_of(b, params, inputs, &ModelBodies::of(params, model))
+}
+
+/// [`VirtualWork`] of the mechanism `params` carrying `bodies` (the geometry and gravity from
+/// `params`, every inertial parameter from `bodies`).
+pub fn virtual_work_of<'g>(
+    b: &'g Builder,
+    params: &RobotParams,
+    inputs: &Inputs<'g>,
+    bodies: &ModelBodies,
+) -> VirtualWork<'g> {
     let t = LinkTrig::new(params);
     let mech = Mechanism::new(b, params, inputs);
-    let (proximal, platform) = match model {
-        DynamicModel::Complete => (params.proximal.clone(), params.platform.clone()),
-        DynamicModel::Simplified => (params.simplified_proximal(), params.simplified_platform()),
-    };
 
     let mut s = [b.constant(0.0); 3];
     let mut t_over_det = [b.constant(0.0); 3];
     for leg in Leg::ALL {
-        let (pos, rates) = (&mech.pos[leg.index()], &mech.rates[leg.index()]);
+        let i = leg.index();
+        let (pos, rates) = (&mech.pos[i], &mech.rates[i]);
         let [w10, w21, _] = rates.omega;
         let [e10, e21, _] = rates.epsilon;
         let g1 = gravity_in(b, params, [pos.x1, pos.y1, pos.z1]);
-        s[leg.index()] = proximal_axial_moment(&proximal, e10, g1);
-        if model == DynamicModel::Complete {
+        s[i] = proximal_axial_moment(&bodies.proximal[i], e10, g1);
+        if let Some(distal) = &bodies.distal[i] {
             // Distal link in frame 2: zeta = a_21 u3 is z1 in frame 2.
             let (c21, s21) = pos.cs21;
             let zeta = Vec3::new((-t.sb) * c21, t.sb * s21, b.constant(t.cb));
@@ -456,9 +514,13 @@ pub fn virtual_work<'g>(
             let w10_w21 = w10 * w21;
             let e2 = zeta * e10 + Vec3::new(zeta.y() * w10_w21, -(zeta.x() * w10_w21), e21);
             let g2 = gravity_in(b, params, [pos.x2(&t), pos.y2(&t), pos.z2]);
-            let m2 = body_moment(b, &params.distal, w2, e2, g2);
-            s[leg.index()] = s[leg.index()] + zeta.dot(m2);
-            t_over_det[leg.index()] = m2.z() * pos.inv_abs_det_z;
+            let m2 = body_moment(b, distal, w2, e2, g2);
+            s[i] = s[i] + zeta.dot(m2);
+            t_over_det[i] = m2.z() * pos.inv_abs_det_z;
+        }
+        // The actuator's own torque adds to tau_i directly: it acts on omega10_i alone.
+        if let Some(extra) = actuator_torque(&bodies.actuators[i], w10, e10) {
+            s[i] = s[i] + extra;
         }
     }
 
@@ -466,12 +528,11 @@ pub fn virtual_work<'g>(
     let w_p = inputs.r * inputs.w;
     let e_p = inputs.r * inputs.e;
     let g_p = inputs.r * Vec3::from_const(b, params.gravity);
-    let m_p = inputs.r.transpose() * body_moment(b, &platform, w_p, e_p, g_p);
+    let m_p = inputs.r.transpose() * body_moment(b, &bodies.platform, w_p, e_p, g_p);
 
-    let u = match model {
-        DynamicModel::Complete => (0..3).fold(m_p, |u, i| u + mech.rates[i].n2 * t_over_det[i]),
-        DynamicModel::Simplified => m_p,
-    };
+    let u = (0..3)
+        .filter(|&i| bodies.distal[i].is_some())
+        .fold(m_p, |u, i| u + mech.rates[i].n2 * t_over_det[i]);
     VirtualWork { mech, s, u }
 }
 

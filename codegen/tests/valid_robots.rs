@@ -3,10 +3,12 @@
 
 use std::f64::consts::PI;
 
-use agile_wrist_codegen::{entry_points, generate, Body, Options, RobotParams};
+use agile_wrist_codegen::{entry_points, generate, Actuator, Body, Options, RobotParams};
 use agile_wrist_params::limits::{
-    LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH, MAX_MASS,
+    LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_FRICTION, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH, MAX_MASS,
+    MAX_SIGN_RATE,
 };
+use agile_wrist_params::LegBodies;
 use rand::{rngs::StdRng, RngExt, SeedableRng};
 
 /// Generates, counts and parses the code of `params`, which must be valid.
@@ -225,6 +227,23 @@ fn random_valid_robots_generate_code_that_parses_seeded() {
             proximal: random_body(&mut rng),
             distal: random_body(&mut rng),
             platform: random_body(&mut rng),
+            // Now and then a leg with links of its own, and actuators with friction.
+            legs: std::array::from_fn(|_| LegBodies {
+                proximal: rng.random_bool(0.2).then(|| random_body(&mut rng)),
+                distal: rng.random_bool(0.2).then(|| random_body(&mut rng)),
+            }),
+            actuators: std::array::from_fn(|_| {
+                if rng.random_bool(0.5) {
+                    Actuator::NONE
+                } else {
+                    Actuator {
+                        inertia: magnitude(&mut rng, MAX_INERTIA),
+                        viscous: magnitude(&mut rng, MAX_FRICTION),
+                        coulomb: magnitude(&mut rng, MAX_FRICTION),
+                        sign_rate: magnitude(&mut rng, MAX_SIGN_RATE),
+                    }
+                }
+            }),
         };
         if rng.random_bool(0.125) {
             params.distal.mass = 1e300;

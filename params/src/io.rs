@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::de::{self, Deserialize, Deserializer, IgnoredAny, SeqAccess, Visitor};
 
-use crate::{Body, ParamsError, RobotParams};
+use crate::{Actuator, Body, LegBodies, ParamsError, RobotParams};
 
 /// Largest robot file (or text) accepted \[bytes\]: 1 MiB. A robot file is about 2 KB; the
 /// limit keeps a wrong path (`/dev/zero`, a data file) from exhausting memory or time.
@@ -123,6 +123,66 @@ impl RobotParams {
             "Moving platform, in frame T_P.",
             &self.platform,
         );
+        if self.legs.iter().any(|leg| *leg != LegBodies::SHARED) {
+            let _ = writeln!(
+                out,
+                "\n# Links of their own of legs A, B, C, in that order (an empty [[legs]]: the \
+                 shared ones)."
+            );
+            for leg in &self.legs {
+                let _ = writeln!(out, "[[legs]]");
+                if let Some(proximal) = &leg.proximal {
+                    body(
+                        &mut out,
+                        "legs.proximal",
+                        "This leg's proximal link, in its frame T1.",
+                        proximal,
+                    );
+                }
+                if let Some(distal) = &leg.distal {
+                    body(
+                        &mut out,
+                        "legs.distal",
+                        "This leg's distal link, in its frame T2.",
+                        distal,
+                    );
+                }
+            }
+        }
+        if self.actuators.iter().any(|a| *a != Actuator::NONE) {
+            let _ = writeln!(
+                out,
+                "\n# Actuators A, B, C, in that order: tau += I_a epsilon10 + f_v omega10 + f_c s(omega10),\n\
+                 # s(x) = x / sqrt(x^2 + v_s^2) (docs/model.md section 6)."
+            );
+            for a in &self.actuators {
+                let _ = writeln!(out, "[[actuators]]");
+                entry(
+                    &mut out,
+                    "Rotor and gearbox inertia I_a [kg m^2].",
+                    "inertia",
+                    &float(a.inertia),
+                );
+                entry(
+                    &mut out,
+                    "Viscous friction f_v [N m s/rad].",
+                    "viscous",
+                    &float(a.viscous),
+                );
+                entry(
+                    &mut out,
+                    "Coulomb friction f_c [N m].",
+                    "coulomb",
+                    &float(a.coulomb),
+                );
+                entry(
+                    &mut out,
+                    "Rate v_s of the smooth sign [rad/s].",
+                    "sign_rate",
+                    &float(a.sign_rate),
+                );
+            }
+        }
         out
     }
 

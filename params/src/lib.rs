@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::trig::{cos_exact, sin_exact};
 
+mod actuator;
 mod body;
 mod error;
 #[cfg(feature = "toml")]
@@ -26,6 +27,7 @@ pub mod trig;
 mod validate;
 pub mod validity;
 
+pub use actuator::{Actuator, DEFAULT_SIGN_RATE};
 pub use error::ParamsError;
 #[cfg(feature = "toml")]
 pub use io::MAX_ROBOT_FILE_BYTES;
@@ -154,12 +156,81 @@ pub struct RobotParams {
     /// Gravitational acceleration in T0 components \[m/s^2\]; (0, 0, -9.81) for the examples.
     #[cfg_attr(feature = "toml", serde(deserialize_with = "io::three"))]
     pub gravity: [f64; 3],
-    /// The proximal link T1 of every leg, in frame T1.
+    /// The proximal link T1 of every leg without one of its own ([`RobotParams::legs`]), in
+    /// frame T1.
     pub proximal: Body,
-    /// The distal link T2 of every leg, in frame T2.
+    /// The distal link T2 of every leg without one of its own, in frame T2.
     pub distal: Body,
     /// The moving platform, in frame T_P.
     pub platform: Body,
+    /// Per leg A, B, C, links that differ from the shared [`proximal`](RobotParams::proximal)
+    /// and [`distal`](RobotParams::distal) (default: none, every leg uses the shared ones).
+    /// Read the link of a leg through [`RobotParams::proximal_of`] and
+    /// [`RobotParams::distal_of`].
+    #[cfg_attr(
+        feature = "toml",
+        serde(
+            default,
+            skip_serializing_if = "all_shared",
+            deserialize_with = "io::three"
+        )
+    )]
+    pub legs: [LegBodies; 3],
+    /// Rotor inertia and friction of the actuators A, B, C (default: [`Actuator::NONE`]).
+    #[cfg_attr(
+        feature = "toml",
+        serde(
+            default = "ideal_actuators",
+            skip_serializing_if = "all_ideal",
+            deserialize_with = "io::three"
+        )
+    )]
+    pub actuators: [Actuator; 3],
+}
+
+/// The links of one leg where they differ from the shared ones (`None`: the shared link).
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(
+    feature = "toml",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
+pub struct LegBodies {
+    /// This leg's proximal link, in its frame T1.
+    #[cfg_attr(
+        feature = "toml",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub proximal: Option<Body>,
+    /// This leg's distal link, in its frame T2.
+    #[cfg_attr(
+        feature = "toml",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub distal: Option<Body>,
+}
+
+impl LegBodies {
+    /// Both links shared.
+    pub const SHARED: LegBodies = LegBodies {
+        proximal: None,
+        distal: None,
+    };
+}
+
+#[cfg(feature = "toml")]
+fn all_shared(legs: &[LegBodies; 3]) -> bool {
+    legs.iter().all(|l| *l == LegBodies::SHARED)
+}
+
+#[cfg(feature = "toml")]
+fn ideal_actuators() -> [Actuator; 3] {
+    [Actuator::NONE; 3]
+}
+
+#[cfg(feature = "toml")]
+fn all_ideal(actuators: &[Actuator; 3]) -> bool {
+    actuators.iter().all(|a| *a == Actuator::NONE)
 }
 
 impl RobotParams {
@@ -185,6 +256,8 @@ impl RobotParams {
             proximal: Body::thin_arc(1.2, r, beta),
             distal: Body::thin_arc(0.9, r, gamma),
             platform: Body::disc_platform(1.5, r, [0.0, 0.0, 0.03]),
+            legs: [LegBodies::SHARED; 3],
+            actuators: [Actuator::NONE; 3],
         }
     }
 
@@ -209,24 +282,51 @@ impl RobotParams {
             proximal: Body::thin_arc(0.8, r, beta),
             distal: Body::thin_arc(0.6, r, gamma),
             platform: Body::disc_platform(2.0, r, [0.01, -0.005, 0.04]),
+            legs: [LegBodies::SHARED; 3],
+            actuators: [Actuator::NONE; 3],
         }
     }
 
-    /// Proximal link augmented with the point mass m2/2 at the elbow A2 (simplified model,
-    /// docs/model.md section 6), in frame T1.
+    /// The proximal link of `leg`: its own ([`RobotParams::legs`]) or the shared one.
+    pub fn proximal_of(&self, leg: Leg) -> &Body {
+        self.legs[leg.index()]
+            .proximal
+            .as_ref()
+            .unwrap_or(&self.proximal)
+    }
+
+    /// The distal link of `leg`: its own ([`RobotParams::legs`]) or the shared one.
+    pub fn distal_of(&self, leg: Leg) -> &Body {
+        self.legs[leg.index()]
+            .distal
+            .as_ref()
+            .unwrap_or(&self.distal)
+    }
+
+    /// Whether every leg has the same links (no leg has one of its own that differs).
+    pub fn legs_alike(&self) -> bool {
+        Leg::ALL.iter().all(|&leg| {
+            self.proximal_of(leg) == &self.proximal && self.distal_of(leg) == &self.distal
+        })
+    }
+
+    /// Proximal link of `leg` augmented with the point mass m2/2 of its distal link at the
+    /// elbow A2 (simplified model, docs/model.md section 6), in frame T1.
     ///
-    /// A2 = r (sin beta, 0, cos beta) in T1 \[m\]; m2 is `self.distal.mass`.
-    pub fn simplified_proximal(&self) -> Body {
+    /// A2 = r (sin beta, 0, cos beta) in T1 \[m\]; m2 is the mass of [`RobotParams::distal_of`].
+    pub fn simplified_proximal(&self, leg: Leg) -> Body {
         let elbow = [
             self.r * sin_exact(self.beta),
             0.0,
             self.r * cos_exact(self.beta),
         ];
-        self.proximal.with_point_mass(0.5 * self.distal.mass, elbow)
+        self.proximal_of(leg)
+            .with_point_mass(0.5 * self.distal_of(leg).mass, elbow)
     }
 
     /// Platform augmented with the three point masses m2/2 at the platform joints A3 of the
-    /// legs (simplified model, docs/model.md section 6), in frame T_P.
+    /// legs (simplified model, docs/model.md section 6), in frame T_P, m2 the mass of each
+    /// leg's distal link.
     ///
     /// A3 of leg i is r z3_i with z3_i = (sin theta_p cos psi_i, sin theta_p sin psi_i,
     /// cos theta_p) in T_P \[m\], psi_i = alpha_i + delta_p: row 3 of
@@ -243,7 +343,7 @@ impl RobotParams {
                 self.r * sin_p * sin_psi,
                 self.r * cos_p,
             ];
-            body.with_point_mass(0.5 * self.distal.mass, joint)
+            body.with_point_mass(0.5 * self.distal_of(leg).mass, joint)
         })
     }
 }

@@ -3,7 +3,7 @@
 
 use core::f64::consts::PI;
 
-use crate::{Body, Leg, ParamsError, RobotParams};
+use crate::{Actuator, Body, Leg, ParamsError, RobotParams};
 
 /// The ranges [`RobotParams::validate`] enforces beyond finiteness, and why.
 ///
@@ -57,11 +57,20 @@ pub mod limits {
     /// Largest |component| of the gravity vector \[m/s^2\]: about 100 g, ten times Jupiter's
     /// surface gravity, enough for any test rig or centrifuge a wrist would see.
     pub const MAX_GRAVITY: f64 = 1e3;
+
+    /// Largest viscous coefficient \[N m s/rad\] and Coulomb torque \[N m\] of an actuator:
+    /// far above any real drive, small enough that the torques stay within the range of the
+    /// other constants.
+    pub const MAX_FRICTION: f64 = 1e6;
+
+    /// Largest rate v_s of the smooth sign \[rad/s\]: 10 rad/s already makes the Coulomb
+    /// term a viscous one over the whole speed range of a wrist.
+    pub const MAX_SIGN_RATE: f64 = 1e3;
 }
 
 use limits::{
-    DEGENERATE_ANGLE_MARGIN, LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_GRAVITY, MAX_INERTIA, MAX_LENGTH,
-    MAX_MASS,
+    DEGENERATE_ANGLE_MARGIN, LINK_ANGLE_MARGIN, MAX_ANGLE, MAX_FRICTION, MAX_GRAVITY, MAX_INERTIA,
+    MAX_LENGTH, MAX_MASS, MAX_SIGN_RATE,
 };
 
 /// The ranges as they appear in error messages.
@@ -72,6 +81,9 @@ const COM_RANGE: &str = "[-1000, 1000] m";
 const MASS_RANGE: &str = "(0, 1e6] kg";
 const INERTIA_RANGE: &str = "[-1e13, 1e13] kg m^2";
 const GRAVITY_RANGE: &str = "[-1000, 1000] m/s^2";
+const ACTUATOR_INERTIA_RANGE: &str = "[0, 1e13] kg m^2";
+const FRICTION_RANGE: &str = "[0, 1e6] (N m s/rad for viscous, N m for Coulomb friction)";
+const SIGN_RATE_RANGE: &str = "(0, 1000] rad/s";
 
 /// Relative tolerance of the symmetry check, times the largest entry of the tensor.
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
@@ -110,7 +122,9 @@ impl RobotParams {
     /// centre of mass components within 1000 m, inertia entries within 1e13 kg m^2, inertia
     /// tensor symmetric (within 1e-12 of its largest entry), positive definite (Sylvester's
     /// criterion) and satisfying the triangle inequality of the principal moments, and
-    /// consistent with the mass and centre of mass. The ranges, and why the model needs them,
+    /// consistent with the mass and centre of mass (the same for every link a leg has of its
+    /// own, named `legs[i].proximal`); per actuator, inertia and friction non-negative and the
+    /// sign rate positive. The ranges, and why the model needs them,
     /// are in [`limits`]: within them the generator cannot meet a non-finite constant.
     ///
     /// The tensor tests divide the tensor by its largest entry first, so that they do not
@@ -158,7 +172,10 @@ impl RobotParams {
             }
         }
         for (name, body) in self.bodies() {
-            validate_body(name, body)?;
+            validate_body(&name, body)?;
+        }
+        for (index, actuator) in self.actuators.iter().enumerate() {
+            validate_actuator(index, actuator)?;
         }
         Ok(())
     }
@@ -198,13 +215,23 @@ impl RobotParams {
         Ok(())
     }
 
-    /// The three bodies with their field names, in declaration order.
-    fn bodies(&self) -> [(&'static str, &Body); 3] {
-        [
-            ("proximal", &self.proximal),
-            ("distal", &self.distal),
-            ("platform", &self.platform),
-        ]
+    /// The bodies with their field names, in declaration order: the shared links, the
+    /// platform, then the links of their own of legs A, B, C.
+    fn bodies(&self) -> Vec<(String, &Body)> {
+        let mut bodies = vec![
+            ("proximal".to_owned(), &self.proximal),
+            ("distal".to_owned(), &self.distal),
+            ("platform".to_owned(), &self.platform),
+        ];
+        for (index, leg) in self.legs.iter().enumerate() {
+            if let Some(body) = &leg.proximal {
+                bodies.push((format!("legs[{index}].proximal"), body));
+            }
+            if let Some(body) = &leg.distal {
+                bodies.push((format!("legs[{index}].distal"), body));
+            }
+        }
+        bodies
     }
 
     /// Every floating-point parameter with its dotted path, in declaration order.
@@ -229,6 +256,11 @@ impl RobotParams {
                 push_array(&mut numbers, &format!("{name}.inertia[{row}]"), values);
             }
         }
+        for (index, a) in self.actuators.iter().enumerate() {
+            for (key, value) in actuator_numbers(a) {
+                numbers.push((format!("actuators[{index}].{key}"), value));
+            }
+        }
         numbers
     }
 }
@@ -238,6 +270,57 @@ fn push_array(numbers: &mut Vec<(String, f64)>, name: &str, values: &[f64]) {
     for (index, &value) in values.iter().enumerate() {
         numbers.push((format!("{name}[{index}]"), value));
     }
+}
+
+/// The numbers of an actuator with their field names, in declaration order.
+fn actuator_numbers(a: &Actuator) -> [(&'static str, f64); 4] {
+    [
+        ("inertia", a.inertia),
+        ("viscous", a.viscous),
+        ("coulomb", a.coulomb),
+        ("sign_rate", a.sign_rate),
+    ]
+}
+
+/// Checks an actuator whose numbers are all finite: inertia and friction in
+/// `[0, MAX_INERTIA]` and `[0, MAX_FRICTION]` (negative friction would feed energy in), the
+/// sign rate in `(0, MAX_SIGN_RATE]` (zero would make `s(0) = 0 / 0`).
+fn validate_actuator(index: usize, a: &Actuator) -> Result<(), ParamsError> {
+    let field = |key: &str| format!("actuators[{index}].{key}");
+    check_range(
+        field("inertia"),
+        a.inertia,
+        0.0,
+        MAX_INERTIA,
+        ACTUATOR_INERTIA_RANGE,
+    )?;
+    check_range(
+        field("viscous"),
+        a.viscous,
+        0.0,
+        MAX_FRICTION,
+        FRICTION_RANGE,
+    )?;
+    check_range(
+        field("coulomb"),
+        a.coulomb,
+        0.0,
+        MAX_FRICTION,
+        FRICTION_RANGE,
+    )?;
+    if a.sign_rate <= 0.0 {
+        return Err(ParamsError::NonPositive {
+            field: field("sign_rate"),
+            value: a.sign_rate,
+        });
+    }
+    check_range(
+        field("sign_rate"),
+        a.sign_rate,
+        0.0,
+        MAX_SIGN_RATE,
+        SIGN_RATE_RANGE,
+    )
 }
 
 /// Checks the mass, centre of mass and inertia tensor of a body whose numbers are all finite.
@@ -382,7 +465,7 @@ mod tests {
         ] {
             assert_eq!(params.validate(), Ok(()), "{}", params.name);
             for (name, body) in [
-                ("simplified proximal", params.simplified_proximal()),
+                ("simplified proximal", params.simplified_proximal(Leg::A)),
                 ("simplified platform", params.simplified_platform()),
             ] {
                 assert_eq!(
@@ -454,22 +537,35 @@ mod tests {
                 _ => {}
             }
         }
-        for params in [
-            RobotParams::agile_wrist(),
-            RobotParams::non_orthogonal_wrist(),
-        ] {
-            let value: toml::Value =
-                toml::from_str(&params.to_toml_string()).expect("serialized parameters parse");
-            let mut expected = Vec::new();
-            leaves("", &value, &mut expected);
-            let mut got: Vec<(String, u64)> = params
-                .numbers()
-                .into_iter()
-                .map(|(name, x)| (name, x.to_bits()))
-                .collect();
-            expected.sort();
-            got.sort();
-            assert_eq!(got, expected);
+        // Every optional field given, so that the file has every number the parameters hold.
+        let mut full = RobotParams::non_orthogonal_wrist();
+        for (i, leg) in full.legs.iter_mut().enumerate() {
+            let scale = 1.0 + 0.1 * i as f64;
+            leg.proximal = Some(Body::thin_arc(0.8 * scale, full.r, full.beta));
+            leg.distal = Some(Body::thin_arc(0.6 * scale, full.r, full.gamma));
         }
+        for (i, a) in full.actuators.iter_mut().enumerate() {
+            let k = 1.0 + i as f64;
+            *a = crate::Actuator {
+                inertia: 1e-3 * k,
+                viscous: 0.02 * k,
+                coulomb: 0.05 * k,
+                sign_rate: 0.02 * k,
+            };
+        }
+        full.validate().expect("the fully specified robot is valid");
+        let params = full;
+        let value: toml::Value =
+            toml::from_str(&params.to_toml_string()).expect("serialized parameters parse");
+        let mut expected = Vec::new();
+        leaves("", &value, &mut expected);
+        let mut got: Vec<(String, u64)> = params
+            .numbers()
+            .into_iter()
+            .map(|(name, x)| (name, x.to_bits()))
+            .collect();
+        expected.sort();
+        got.sort();
+        assert_eq!(got, expected);
     }
 }

@@ -128,7 +128,7 @@ fn simplified_proximal_carries_half_the_distal_mass_at_the_elbow() {
     ] {
         let elbow = [p.r * p.beta.sin(), 0.0, p.r * p.beta.cos()];
         let half = p.distal.mass / 2.0;
-        let body = p.simplified_proximal();
+        let body = p.simplified_proximal(Leg::A);
         assert_eq!(body.mass, p.proximal.mass + half);
         for ((c, c_proximal), a2) in body.com.iter().zip(p.proximal.com).zip(elbow) {
             let first_moment = p.proximal.mass * c_proximal + half * a2;
@@ -194,7 +194,7 @@ fn example_robots_and_their_simplified_bodies_are_valid() {
     ] {
         assert_eq!(params.validate(), Ok(()), "{}", params.name);
         let simplified = RobotParams {
-            proximal: params.simplified_proximal(),
+            proximal: params.simplified_proximal(Leg::A),
             platform: params.simplified_platform(),
             ..params.clone()
         };
@@ -833,7 +833,7 @@ fn inertia_consistent_with_an_off_centre_mass_is_accepted() {
         RobotParams::non_orthogonal_wrist(),
     ] {
         let mut augmented = robot.clone();
-        augmented.proximal = robot.simplified_proximal();
+        augmented.proximal = robot.simplified_proximal(Leg::A);
         augmented.platform = robot.simplified_platform();
         assert_eq!(augmented.validate(), Ok(()), "{}", robot.name);
     }

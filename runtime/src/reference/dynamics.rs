@@ -126,16 +126,19 @@ impl BodyState {
 /// # Ok::<(), agile_wrist::ModelError>(())
 /// ```
 pub fn bodies(params: &RobotParams, kin: &Kinematics, model: DynamicModel) -> Vec<BodyState> {
-    let (proximal, platform) = match model {
-        DynamicModel::Complete => (params.proximal.clone(), params.platform.clone()),
-        DynamicModel::Simplified => (params.simplified_proximal(), params.simplified_platform()),
+    let platform = match model {
+        DynamicModel::Complete => params.platform.clone(),
+        DynamicModel::Simplified => params.simplified_platform(),
     };
     let mut out = Vec::with_capacity(7);
     for leg in Leg::ALL {
         let (pos, mot) = (&kin.positions.legs[leg.index()], &kin.legs[leg.index()]);
         out.push(BodyState {
             kind: BodyKind::Proximal(leg),
-            body: proximal.clone(),
+            body: match model {
+                DynamicModel::Complete => params.proximal_of(leg).clone(),
+                DynamicModel::Simplified => params.simplified_proximal(leg),
+            },
             rotation: pos.a_10,
             w: mot.w_world[0],
             e: mot.e_world[0],
@@ -143,7 +146,7 @@ pub fn bodies(params: &RobotParams, kin: &Kinematics, model: DynamicModel) -> Ve
         if model == DynamicModel::Complete {
             out.push(BodyState {
                 kind: BodyKind::Distal(leg),
-                body: params.distal.clone(),
+                body: params.distal_of(leg).clone(),
                 rotation: pos.a_20,
                 w: mot.w_world[1],
                 e: mot.e_world[1],
@@ -225,8 +228,14 @@ pub fn inverse_dynamics(
         n1[0].cross(&n1[1]),
     ];
     let det_n = n1[0].dot(&c[0]);
-    let tau = Vector3::from_fn(|i, _| sigma[i] + kin.legs[i].det_z * c[i].dot(&v) / det_n);
     let omega10 = Vector3::from_fn(|i, _| kin.legs[i].omega.x);
+    // The actuators' own torques (docs/model.md section 6, "Actuator terms") act on
+    // omega10_i alone, so they add to tau_i directly.
+    let actuators = Vector3::from_fn(|i, _| {
+        params.actuators[i].torque(kin.legs[i].omega.x, kin.legs[i].epsilon.x)
+    });
+    let tau =
+        Vector3::from_fn(|i, _| sigma[i] + kin.legs[i].det_z * c[i].dot(&v) / det_n + actuators[i]);
     let power = tau.component_mul(&omega10);
     all_finite(tau.as_slice())?;
     all_finite(power.as_slice())?;

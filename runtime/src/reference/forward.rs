@@ -143,11 +143,20 @@ pub fn mass_matrix(
     }
     .validate()?;
     let positions = inverse_kinematics(params, r)?;
-    let (proximal, platform) = match model {
-        DynamicModel::Complete => (params.proximal.clone(), params.platform.clone()),
-        DynamicModel::Simplified => (params.simplified_proximal(), params.simplified_platform()),
+    let proximal = Leg::ALL.map(|leg| match model {
+        DynamicModel::Complete => params.proximal_of(leg).clone(),
+        DynamicModel::Simplified => params.simplified_proximal(leg),
+    });
+    let platform = match model {
+        DynamicModel::Complete => params.platform.clone(),
+        DynamicModel::Simplified => params.simplified_platform(),
     };
     let mut terms = Vec::with_capacity(7);
+    // The actuators' own terms: each acts on omega10_i = K_i . w alone, so it adds
+    // K_i I_a K_i^T to M and K_i (I_a epsilon10_i(e = 0) + f_v omega10_i + f_c s(omega10_i))
+    // to h (docs/model.md section 6, "Actuator terms").
+    let mut m_actuators = Matrix3::zeros();
+    let mut h_actuators = Vector3::zeros();
     let mut k_matrix = Matrix3::zeros();
     for leg in Leg::ALL {
         let pos = &positions.legs[leg.index()];
@@ -171,10 +180,13 @@ pub fn mass_matrix(
         let epsilon10 = k_dot.dot(w);
         let g_1 = z1 * k_i.transpose();
         k_matrix.set_row(leg.index(), &k_i.transpose());
+        let actuator = &params.actuators[leg.index()];
+        m_actuators += k_i * k_i.transpose() * actuator.inertia;
+        h_actuators += k_i * actuator.torque(omega10, epsilon10);
         terms.push(Term {
             g: g_1,
             rotation: pos.a_10,
-            body: &proximal,
+            body: &proximal[leg.index()],
             w: w_1,
             accel: z1 * epsilon10,
         });
@@ -182,7 +194,7 @@ pub fn mass_matrix(
             terms.push(Term {
                 g: g_1 + z2 * l_i.transpose(),
                 rotation: pos.a_20,
-                body: &params.distal,
+                body: params.distal_of(leg),
                 w: w_1 + z2 * omega21,
                 accel: z1 * epsilon10 + z2 * l_dot.dot(w) + w_1.cross(&z2) * omega21,
             });
@@ -206,6 +218,8 @@ pub fn mass_matrix(
         h += t.g.transpose()
             * (j * t.accel + t.w.cross(&(j * t.w)) - c.cross(&(gravity * t.body.mass)));
     }
+    m += m_actuators;
+    h += h_actuators;
     if !m.iter().all(|x| x.is_finite()) {
         return Err(ModelError::Overflow);
     }

@@ -14,7 +14,7 @@ use std::ops::{Add, Mul, Sub};
 
 use agile_wrist::platform::{ry, rz};
 use agile_wrist::reference::{inverse_kinematics, DynamicModel, Positions};
-use agile_wrist::{Body, ModelError, RobotParams};
+use agile_wrist::{Body, Leg, ModelError, RobotParams};
 use nalgebra::{Matrix3, Vector3};
 
 pub mod random;
@@ -169,13 +169,19 @@ pub fn potential_energy(b: &Body, a: &Matrix3<f64>, gravity: &Vector3<f64>) -> f
 pub fn model_bodies(params: &RobotParams, model: DynamicModel) -> Vec<Body> {
     match model {
         DynamicModel::Complete => {
-            let mut v = vec![params.proximal.clone(); 3];
-            v.extend(vec![params.distal.clone(); 3]);
+            let mut v: Vec<Body> = Leg::ALL
+                .iter()
+                .map(|&l| params.proximal_of(l).clone())
+                .collect();
+            v.extend(Leg::ALL.iter().map(|&l| params.distal_of(l).clone()));
             v.push(params.platform.clone());
             v
         }
         DynamicModel::Simplified => {
-            let mut v = vec![params.simplified_proximal(); 3];
+            let mut v: Vec<Body> = Leg::ALL
+                .iter()
+                .map(|&l| params.simplified_proximal(l))
+                .collect();
             v.push(params.simplified_platform());
             v
         }

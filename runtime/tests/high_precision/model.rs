@@ -11,7 +11,7 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use agile_wrist::params::trig::{cos_exact, sin_exact};
-use agile_wrist::{Body, DynamicModel, RobotParams};
+use agile_wrist::{Body, DynamicModel, Leg, RobotParams};
 use twofloat::TwoFloat;
 
 /// The arithmetic the formulas need.
@@ -258,18 +258,37 @@ pub fn inverse_dynamics<T: Real>(
     let legs = [0, 1, 2].map(|i| leg_state(params, &r, w, e, i));
     let k = legs.map(|l| scale(cross(l.z[1], l.z[2]), T::of(1.0) / l.det_z));
     let gravity = v_of(params.gravity);
-    let (proximal, platform) = match model {
-        DynamicModel::Complete => (params.proximal.clone(), params.platform.clone()),
-        DynamicModel::Simplified => (params.simplified_proximal(), params.simplified_platform()),
+    let platform = match model {
+        DynamicModel::Complete => params.platform.clone(),
+        DynamicModel::Simplified => params.simplified_platform(),
     };
     let mut rhs = required_moment(&platform, &r, w, e, gravity);
     for (i, l) in legs.iter().enumerate() {
+        let leg = Leg::ALL[i];
+        let proximal = match model {
+            DynamicModel::Complete => params.proximal_of(leg).clone(),
+            DynamicModel::Simplified => params.simplified_proximal(leg),
+        };
         let [z1, z2, z3] = l.z;
         // G1^T M = K_i^T (z1 . M); G2^T M = G1^T M + (z3 x z1) (z2 . M) / det Z.
         let m1 = required_moment(&proximal, &l.a_10, l.w_body[0], l.e_body[0], gravity);
         rhs = add(rhs, scale(k[i], dot(z1, m1)));
+        // The actuator's torque I_a eps10 + f_v omega10 + f_c s(omega10) acts on omega10
+        // alone: K^T picks it up through K_i, like the proximal link's axial moment.
+        let a = &params.actuators[i];
+        let (omega10, eps10) = (l.omega[0], dot(z1, l.e_body[0]));
+        let sign = omega10 / (omega10 * omega10 + T::of(a.sign_rate * a.sign_rate)).sqrt();
+        let actuator =
+            T::of(a.inertia) * eps10 + T::of(a.viscous) * omega10 + T::of(a.coulomb) * sign;
+        rhs = add(rhs, scale(k[i], actuator));
         if model == DynamicModel::Complete {
-            let m2 = required_moment(&params.distal, &l.a_20, l.w_body[1], l.e_body[1], gravity);
+            let m2 = required_moment(
+                params.distal_of(leg),
+                &l.a_20,
+                l.w_body[1],
+                l.e_body[1],
+                gravity,
+            );
             rhs = add(rhs, scale(k[i], dot(z1, m2)));
             rhs = add(rhs, scale(cross(z3, z1), dot(z2, m2) / l.det_z));
         }
