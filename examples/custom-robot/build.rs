@@ -7,15 +7,6 @@ use agile_wrist_codegen::{
 };
 
 fn main() {
-    println!("cargo:rerun-if-changed=robot.toml");
-    let params = match RobotParams::load("robot.toml") {
-        Ok(params) => params,
-        Err(err) => {
-            // A build script reports through the build log; a clear message beats a panic trace.
-            eprintln!("robot.toml: {err}");
-            std::process::exit(1);
-        }
-    };
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     // The code an application with std uses, and the same for a no_std target (libm), which
     // the tests compare. Written only when changed, so nothing downstream rebuilds needlessly.
@@ -23,13 +14,38 @@ fn main() {
         math: MathBackend::Libm,
         ..Options::default()
     };
-    for (name, options) in [("robot.rs", Options::default()), ("robot_libm.rs", no_std)] {
+    generate_into(
+        "robot.toml",
+        &[("robot.rs", Options::default()), ("robot_libm.rs", no_std)],
+        &out_dir,
+    );
+    // A second robot whose legs differ and whose actuators have rotor inertia and friction.
+    generate_into(
+        "robot_varied.toml",
+        &[("robot_varied.rs", Options::default())],
+        &out_dir,
+    );
+}
+
+/// Generates the code of the robot file `file` with each of `outputs` into `out_dir`; on an
+/// error, reports it and exits (a build script reports through the build log: a clear
+/// message beats a panic trace).
+fn generate_into(file: &str, outputs: &[(&str, Options)], out_dir: &std::path::Path) {
+    println!("cargo:rerun-if-changed={file}");
+    let params = match RobotParams::load(file) {
+        Ok(params) => params,
+        Err(err) => {
+            eprintln!("{file}: {err}");
+            std::process::exit(1);
+        }
+    };
+    for (name, options) in outputs {
         // The loader validated the parameters; generate checks them again for callers that
         // build them in code, with the same typed error.
-        let code = match generate(&params, &options) {
+        let code = match generate(&params, options) {
             Ok(code) => code,
             Err(err) => {
-                eprintln!("robot.toml: {err}");
+                eprintln!("{file}: {err}");
                 std::process::exit(1);
             }
         };

@@ -19,8 +19,8 @@ use agile_wrist::reference::{
 };
 use agile_wrist::{DynamicModel, Leg, ModelError, PlatformMotion, RobotParams};
 use common::{
-    angular_velocity, d1, inertia, kinetic_energy, model_bodies, model_rotations, potential_energy,
-    robots, Rng, Worst,
+    angular_velocity, d1, dynamic_robots, inertia, kinetic_energy, model_bodies, model_rotations,
+    potential_energy, robots, Rng, Worst,
 };
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
@@ -39,7 +39,7 @@ fn random_motion(rng: &mut Rng) -> PlatformMotion {
 
 #[test]
 fn mass_matrix_and_h_reproduce_inverse_dynamics() {
-    for (name, params) in robots() {
+    for (name, params) in dynamic_robots() {
         for model in DynamicModel::ALL {
             let mut rng = Rng::new(0xf012_a2d0);
             let mut worst = Worst::new(format!(
@@ -210,7 +210,7 @@ fn h_at_rest_is_the_gradient_of_the_potential_energy() {
 
 #[test]
 fn forward_dynamics_inverts_inverse_dynamics() {
-    for (name, params) in robots() {
+    for (name, params) in dynamic_robots() {
         for model in DynamicModel::ALL {
             let mut rng = Rng::new(0x1ea5e);
             let mut worst = Worst::new(format!("{name}, {}: |e - e(tau(e))| / |e|", model.name()));

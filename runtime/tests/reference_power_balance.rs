@@ -245,3 +245,65 @@ fn bodies_are_the_model_bodies_in_their_rebuilt_rotations() {
     }
     worst.report();
 }
+
+/// The actuators' share of the power balance at `t`, by finite differences of the actuated
+/// angles of the inverse kinematics alone: `d/dt (I_a omega10^2 / 2)` (the rotors' kinetic
+/// energy) plus the friction's dissipation `f_v omega10^2 + f_c s(omega10) omega10`.
+fn actuator_power(params: &RobotParams, motion: &dyn Fn(f64) -> EulerState, t: f64) -> f64 {
+    let phi10 = |s: f64| -> Vector3<f64> {
+        let r = euler_to_rotation(motion(s).alpha);
+        let positions = agile_wrist::reference::inverse_kinematics(params, &r)
+            .unwrap_or_else(|e| panic!("inverse kinematics failed at t = {s}: {e}"));
+        Vector3::from_fn(|i, _| positions.legs[i].phi10)
+    };
+    // omega10 at t + k h, k = -2..=2, from the 4th-order stencil over phi10 at t + m h.
+    let samples: Vec<Vector3<f64>> = (-4..=4).map(|m| phi10(t + f64::from(m) * H)).collect();
+    let omega = |k: usize| d1_samples([0, 1, 2, 3, 4].map(|n| samples[k - 2 + n]), H);
+    let omegas = [2, 3, 4, 5, 6].map(omega);
+    (0..3)
+        .map(|i| {
+            let a = &params.actuators[i];
+            let rotor = d1_samples(omegas.map(|w| 0.5 * a.inertia * w[i] * w[i]), H);
+            let w = omegas[2][i];
+            rotor + a.viscous * w * w + a.coulomb * a.smooth_sign(w) * w
+        })
+        .sum()
+}
+
+#[test]
+fn power_balance_holds_with_per_leg_links_rotor_inertia_and_friction() {
+    // sum p_i = d/dt (T + V + rotors' energy) + friction losses: an energy account that shares
+    // nothing with the virtual-work projection or with how the actuator terms enter it.
+    let params = common::varied_wrist();
+    for model in MODELS {
+        let mut worst = Worst::new(format!("varied wrist, {model:?}, random states"));
+        let mut rng = Rng::new(0xf1c7);
+        let mut dissipated = 0.0_f64;
+        for n in 0..30 {
+            let (xi0, v, a) = (rng.triple(0.4), rng.triple(1.5), rng.triple(3.0));
+            let motion = quadratic_motion(xi0, v, a);
+            let state = format!(
+                "varied wrist, {model:?}, random state {n}: xi = {xi0:?}, xi' = {v:?}, xi'' = {a:?}"
+            );
+            let (p, p_abs) = total_power(&params, model, &motion(0.0), &state);
+            let bodies = energy_rate(&params, model, &motion, 0.0);
+            let actuators = actuator_power(&params, &motion, 0.0);
+            dissipated = dissipated.max(actuators.abs());
+            let scale = p_abs.max(1e-2);
+            let err = (p - bodies - actuators).abs() / scale;
+            assert!(
+                err <= TOL,
+                "power balance fails at {state}: sum p_i = {p:.12e} W, d/dt (T + V) = \
+                 {bodies:.12e} W, actuators {actuators:.12e} W, relative error {err:.3e} \
+                 (scale {scale:.3e} W)"
+            );
+            worst.record(err, state);
+        }
+        // The actuator terms matter: without them the balance would be off by this much.
+        assert!(
+            dissipated > 1e-3,
+            "actuator power {dissipated:e} W is negligible"
+        );
+        worst.report();
+    }
+}

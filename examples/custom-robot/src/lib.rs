@@ -13,3 +13,12 @@ pub mod robot_libm {
 
 /// The parameter file this crate's code was generated from.
 pub const ROBOT_TOML: &str = include_str!("../robot.toml");
+
+/// The generated functions and types for `robot_varied.toml`: the same wrist with legs that
+/// differ and actuators with rotor inertia and friction (docs/model.md section 6).
+pub mod robot_varied {
+    include!(concat!(env!("OUT_DIR"), "/robot_varied.rs"));
+}
+
+/// The parameter file of [`robot_varied`].
+pub const ROBOT_VARIED_TOML: &str = include_str!("../robot_varied.toml");

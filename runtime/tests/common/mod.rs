@@ -30,6 +30,31 @@ pub fn robots() -> [(&'static str, RobotParams); 2] {
     ]
 }
 
+/// The non-orthogonal wrist with legs that differ (a heavier proximal link on leg B, a distal
+/// link with an extra mass on leg C) and actuators with rotor inertia, viscous and Coulomb
+/// friction that differ per actuator: the model beyond the paper's (docs/model.md section 6).
+pub fn varied_wrist() -> RobotParams {
+    let mut p = RobotParams::non_orthogonal_wrist();
+    p.name = "Varied wrist".to_owned();
+    p.legs[1].proximal = Some(Body::thin_arc(0.95, p.r, p.beta));
+    p.legs[2].distal =
+        Some(Body::thin_arc(0.55, p.r, p.gamma).with_point_mass(0.05, [0.0, 0.01, 0.1]));
+    p.actuators = [0.0, 1.0, 2.0].map(|k| agile_wrist::params::Actuator {
+        inertia: 2e-3 + 1e-3 * k,
+        viscous: 0.03 + 0.01 * k,
+        coulomb: 0.08 - 0.02 * k,
+        sign_rate: 0.05,
+    });
+    p.validate().expect("the varied wrist is valid");
+    p
+}
+
+/// [`robots`] and the [`varied_wrist`]: for the checks that hold with actuator terms too.
+pub fn dynamic_robots() -> [(&'static str, RobotParams); 3] {
+    let [a, b] = robots();
+    [a, b, ("varied_wrist", varied_wrist())]
+}
+
 /// `a_10 = rz(phi10) ry(theta_b) rz(alpha_i)` (docs/model.md section 3).
 pub fn a_10(params: &RobotParams, leg: usize, phi10: f64) -> Matrix3<f64> {
     rz(phi10) * ry(params.theta_b) * rz(params.leg_azimuths[leg])
