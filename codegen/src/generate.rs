@@ -7,13 +7,14 @@ use crate::emit::lanes::batch_modules;
 use crate::emit::manifest::manifest;
 use crate::emit::rust::{emit_function, format_file, struct_items};
 use crate::emit::shims::shims;
-use crate::expr::graph::Graph;
+use crate::expr::graph::{Graph, NodeId};
 use crate::expr::sym::{Builder, Expr};
 use crate::expr::sym::{Mat3, Vec3};
 use crate::ir::{
     Arg, Atan2, Auxiliaries, Function, IrError, MathBackend, OpCounts, Output, Precision, Schedule,
 };
 use crate::model::mass_matrix::mass_matrix;
+use crate::model::regressor::regressor;
 use crate::model::tracker::{direct_kinematics_track, TRACK_STEPS};
 use crate::model::velocity_map::velocity_map;
 use crate::model::{inverse_dynamics, leg_angles, Inputs, Mechanism};
@@ -183,7 +184,7 @@ fn validity(mech: &Mechanism<'_>, det_k: Expr<'_>) -> Output {
 /// The names of the entry points of [`build_model`], in order: for checks that need every
 /// public name without building the model (the C prefix check of
 /// [`crate::generate_c`]); a unit test there keeps it equal to the model's list.
-pub(crate) const ENTRY_POINT_NAMES: [&str; 9] = [
+pub(crate) const ENTRY_POINT_NAMES: [&str; 10] = [
     "inverse_kinematics",
     "kinematics",
     "inverse_dynamics_complete",
@@ -193,6 +194,7 @@ pub(crate) const ENTRY_POINT_NAMES: [&str; 9] = [
     "mass_matrix_simplified",
     "direct_kinematics_track",
     "gravity_torques",
+    "regressor",
 ];
 
 fn build_model(params: &RobotParams) -> Model {
@@ -386,6 +388,24 @@ fn build_model(params: &RobotParams) -> Model {
                 ids(holding.omega10),
                 validity(&mech, holding.det_k),
             ],
+        ),
+    ));
+    // The regressor of the complete model, built after the others (their code unchanged).
+    let reg = regressor(&b, params, &inputs);
+    let y: Vec<NodeId> = reg.y.iter().flatten().map(|x| x.id()).collect();
+    functions.push(entry_point(
+        "regressor",
+        "The regressor Y of the complete inverse dynamics (docs/model.md section 6, \"Linear in \
+         the parameters\"): tau = Y theta for the standard parameter vector theta (9 inertial \
+         parameters per body, m c and J about O in the body's frame, for the proximal links A, \
+         B, C, the distal links A, B, C and the platform, then I_a, f_v, f_c per actuator), so \
+         that the parameters can be identified from measured torques by least squares. With \
+         the validity figures."
+            .to_owned(),
+        vec![arg_r(), arg_w(), arg_e()],
+        result_struct(
+            "Regressor",
+            vec![Output::Array(y), validity(&reg.mech, reg.det_k)],
         ),
     ));
     Model {

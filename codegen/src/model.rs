@@ -16,6 +16,7 @@
 
 pub mod linear;
 pub mod mass_matrix;
+pub mod regressor;
 pub mod series;
 pub mod tracker;
 pub mod velocity_map;
@@ -63,7 +64,7 @@ impl<'g> Inputs<'g> {
 
 /// Constant trigonometric values of the link angles, exact where the angle allows.
 #[derive(Clone, Copy, Debug)]
-struct LinkTrig {
+pub(crate) struct LinkTrig {
     sb: f64,
     cb: f64,
     sg: f64,
@@ -71,7 +72,7 @@ struct LinkTrig {
 }
 
 impl LinkTrig {
-    fn new(params: &RobotParams) -> Self {
+    pub(crate) fn new(params: &RobotParams) -> Self {
         Self {
             sb: sin_exact(params.beta),
             cb: cos_exact(params.beta),
@@ -352,9 +353,49 @@ pub fn leg_rates<'g>(
     }
 }
 
+/// The motion of a leg's distal link in its own frame T2, where its inertia is constant.
+pub(crate) struct DistalFrame<'g> {
+    /// z1 in frame 2 (`zeta = a_21 u3`).
+    pub zeta: Vec3<'g>,
+    /// Angular velocity, frame 2.
+    pub w2: Vec3<'g>,
+    /// Angular acceleration, frame 2.
+    pub e2: Vec3<'g>,
+    /// Gravity, frame 2.
+    pub g2: Vec3<'g>,
+}
+
+impl<'g> DistalFrame<'g> {
+    /// `w_2 = omega10 zeta + omega21 u3`, `e_2 = epsilon10 zeta + omega10 omega21 (zeta x u3)
+    /// + epsilon21 u3`, gravity by the rows x2, y2, z2.
+    pub(crate) fn new(
+        b: &'g Builder,
+        params: &RobotParams,
+        t: &LinkTrig,
+        pos: &LegPosition<'g>,
+        rates: &LegRates<'g>,
+    ) -> Self {
+        let [w10, w21, _] = rates.omega;
+        let [e10, e21, _] = rates.epsilon;
+        let (c21, s21) = pos.cs21;
+        let zeta = Vec3::new((-t.sb) * c21, t.sb * s21, b.constant(t.cb));
+        let w2 = zeta * w10 + Vec3::new(b.constant(0.0), b.constant(0.0), w21);
+        let w10_w21 = w10 * w21;
+        let e2 = zeta * e10 + Vec3::new(zeta.y() * w10_w21, -(zeta.x() * w10_w21), e21);
+        let g2 = gravity_in(b, params, [pos.x2(t), pos.y2(t), pos.z2]);
+        DistalFrame { zeta, w2, e2, g2 }
+    }
+}
+
 /// `M_b = J_b e + w x (J_b w) - m_b c_b x g` in the body frame, for a body whose angular
 /// velocity, acceleration and gravity are given in its own frame.
-fn body_moment<'g>(b: &'g Builder, body: &Body, w: Vec3<'g>, e: Vec3<'g>, g: Vec3<'g>) -> Vec3<'g> {
+pub(crate) fn body_moment<'g>(
+    b: &'g Builder,
+    body: &Body,
+    w: Vec3<'g>,
+    e: Vec3<'g>,
+    g: Vec3<'g>,
+) -> Vec3<'g> {
     let j = Mat3::from_const(b, body.inertia);
     let c = Vec3::from_const(b, body.com.map(|x| x * body.mass));
     j * e + w.cross(j * w) - c.cross(g)
@@ -362,7 +403,11 @@ fn body_moment<'g>(b: &'g Builder, body: &Body, w: Vec3<'g>, e: Vec3<'g>, g: Vec
 
 /// z1 . M_1 for a proximal link: in frame 1, w_1 = omega10 u3 and e_1 = epsilon10 u3, so the
 /// gyroscopic term has no z component and `M_1z = J_zz epsilon10 - m (c_x g_y - c_y g_x)`.
-fn proximal_axial_moment<'g>(body: &Body, epsilon10: Expr<'g>, g1: Vec3<'g>) -> Expr<'g> {
+pub(crate) fn proximal_axial_moment<'g>(
+    body: &Body,
+    epsilon10: Expr<'g>,
+    g1: Vec3<'g>,
+) -> Expr<'g> {
     let (mcx, mcy) = (body.mass * body.com[0], body.mass * body.com[1]);
     body.inertia[2][2] * epsilon10 - (mcx * g1.y() - mcy * g1.x())
 }
@@ -418,7 +463,11 @@ impl ModelBodies {
 }
 
 /// Gravity in the frame whose axes (T0 components) are the rows given.
-fn gravity_in<'g>(b: &'g Builder, params: &RobotParams, axes: [Vec3<'g>; 3]) -> Vec3<'g> {
+pub(crate) fn gravity_in<'g>(
+    b: &'g Builder,
+    params: &RobotParams,
+    axes: [Vec3<'g>; 3],
+) -> Vec3<'g> {
     let g = Vec3::from_const(b, params.gravity);
     Vec3::new(axes[0].dot(g), axes[1].dot(g), axes[2].dot(g))
 }
@@ -502,20 +551,14 @@ pub fn virtual_work_of<'g>(
     for leg in Leg::ALL {
         let i = leg.index();
         let (pos, rates) = (&mech.pos[i], &mech.rates[i]);
-        let [w10, w21, _] = rates.omega;
-        let [e10, e21, _] = rates.epsilon;
+        let [w10, _, _] = rates.omega;
+        let [e10, _, _] = rates.epsilon;
         let g1 = gravity_in(b, params, [pos.x1, pos.y1, pos.z1]);
         s[i] = proximal_axial_moment(&bodies.proximal[i], e10, g1);
         if let Some(distal) = &bodies.distal[i] {
-            // Distal link in frame 2: zeta = a_21 u3 is z1 in frame 2.
-            let (c21, s21) = pos.cs21;
-            let zeta = Vec3::new((-t.sb) * c21, t.sb * s21, b.constant(t.cb));
-            let w2 = zeta * w10 + Vec3::new(b.constant(0.0), b.constant(0.0), w21);
-            let w10_w21 = w10 * w21;
-            let e2 = zeta * e10 + Vec3::new(zeta.y() * w10_w21, -(zeta.x() * w10_w21), e21);
-            let g2 = gravity_in(b, params, [pos.x2(&t), pos.y2(&t), pos.z2]);
-            let m2 = body_moment(b, distal, w2, e2, g2);
-            s[i] = s[i] + zeta.dot(m2);
+            let f = DistalFrame::new(b, params, &t, pos, rates);
+            let m2 = body_moment(b, distal, f.w2, f.e2, f.g2);
+            s[i] = s[i] + f.zeta.dot(m2);
             t_over_det[i] = m2.z() * pos.inv_abs_det_z;
         }
         // The actuator's own torque adds to tau_i directly: it acts on omega10_i alone.

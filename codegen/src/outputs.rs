@@ -236,6 +236,22 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                 },
             ],
         },
+        StructSchema {
+            name: "Regressor",
+            doc: "The regressor Y of the complete inverse dynamics, tau = Y theta, with the validity\nfigures (docs/model.md section 6, \"Linear in the parameters\").",
+            fields: &[
+                FieldSchema {
+                    name: "y",
+                    doc: "Y, row-major: `y[72 i + k]` = d tau_i / d theta_k for actuator i (A, B, C) and\nstandard parameter k (`agile_wrist_params::standard`: 9 per body, proximal A-C,\ndistal A-C, platform, then I_a, f_v, f_c per actuator A-C).",
+                    shape: Shape::Array(216),
+                },
+                FieldSchema {
+                    name: "validity",
+                    doc: "Validity figures.",
+                    shape: Shape::Struct("Validity"),
+                },
+            ],
+        },
     ],
 };
 

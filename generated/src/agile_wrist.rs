@@ -126,6 +126,28 @@ pub struct Tracking {
     pub phi10_range: f64,
 }
 
+/// The regressor Y of the complete inverse dynamics, tau = Y theta, with the validity
+/// figures (docs/model.md section 6, "Linear in the parameters").
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Regressor {
+    /// Y, row-major: `y[72 i + k]` = d tau_i / d theta_k for actuator i (A, B, C) and
+    /// standard parameter k (`agile_wrist_params::standard`: 9 per body, proximal A-C,
+    /// distal A-C, platform, then I_a, f_v, f_c per actuator A-C).
+    pub y: [f64; 216],
+    /// Validity figures.
+    pub validity: Validity,
+}
+
+impl Default for Regressor {
+    fn default() -> Self {
+        Self {
+            y: [0.0; 216],
+            validity: Validity::default(),
+        }
+    }
+}
+
 /// A leg is singular when `|det Z|`, or rho and |D|, are below this tolerance
 /// (docs/model.md section 12; `agile_wrist_params::validity::LEG_SINGULARITY_TOLERANCE`).
 pub const LEG_SINGULARITY_TOLERANCE: f64 = 1e-7f64;
@@ -5259,6 +5281,1133 @@ pub fn gravity_torques(r: &[f64; 9]) -> Dynamics {
             rho_sq: [t23, t52, t89],
             det_z: [t31, t65, t102],
             det_k: t193,
+        },
+    }
+}
+
+/// The regressor Y of the complete inverse dynamics (docs/model.md section 6, "Linear in the parameters"): tau = Y theta for the standard parameter vector theta (9 inertial parameters per body, m c and J about O in the body's frame, for the proximal links A, B, C, the distal links A, B, C and the platform, then I_a, f_v, f_c per actuator), so that the parameters can be identified from measured torques by least squares. With the validity figures.
+///
+/// # Arguments
+///
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+/// - `w`: platform angular velocity, T0 components \[rad/s\]
+/// - `e`: platform angular acceleration, T0 components \[rad/s^2\]
+///
+/// Operation count: 310 add/sub, 556 mul, 7 div, 9 neg, 6 sqrt, 0 atan2 (882 arithmetic).
+#[inline]
+pub fn regressor(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Regressor {
+    let t0 = (-0.408248290463863f64) * r[0];
+    let t1 = 0.7071067811865475f64 * r[3];
+    let t2 = t0 - t1;
+    let t3 = 0.5773502691896258f64 * r[6];
+    let t4 = t2 + t3;
+    let t5 = (-0.408248290463863f64) * r[1];
+    let t6 = 0.7071067811865475f64 * r[4];
+    let t7 = t5 - t6;
+    let t8 = 0.5773502691896258f64 * r[7];
+    let t9 = t7 + t8;
+    let t10 = (-0.408248290463863f64) * r[2];
+    let t11 = 0.7071067811865475f64 * r[5];
+    let t12 = t10 - t11;
+    let t13 = 0.5773502691896258f64 * r[8];
+    let t14 = t12 + t13;
+    let t15 = 0.5773502691896258f64 * t4;
+    let t16 = 0.816496580927726f64 * t14;
+    let t17 = t15 - t16;
+    let t18 = 0.816496580927726f64 * t4;
+    let t19 = 0.5773502691896258f64 * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = sqrt(t23);
+    let t25 = 1.0f64 / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = (-0.5773502691896258f64) * t26;
+    let t29 = 0.816496580927726f64 * t26;
+    let t30 = 0.816496580927726f64 * t27;
+    let t31 = -t24;
+    let t32 = 0.816496580927726f64 * r[0];
+    let t33 = t3 + t32;
+    let t34 = 0.816496580927726f64 * r[1];
+    let t35 = t8 + t34;
+    let t36 = 0.816496580927726f64 * r[2];
+    let t37 = t13 + t36;
+    let t38 = 0.5f64 * t35;
+    let t39 = 0.2886751345948129f64 * t33;
+    let t40 = t38 - t39;
+    let t41 = 0.816496580927726f64 * t37;
+    let t42 = t40 - t41;
+    let t43 = (-0.8660254037844386f64) * t33;
+    let t44 = t43 - t38;
+    let t45 = 0.7071067811865475f64 * t35;
+    let t46 = 0.408248290463863f64 * t33;
+    let t47 = t45 - t46;
+    let t48 = 0.5773502691896258f64 * t37;
+    let t49 = t47 + t48;
+    let t50 = t42 * t42;
+    let t51 = t44 * t44;
+    let t52 = t50 + t51;
+    let t53 = sqrt(t52);
+    let t54 = 1.0f64 / t53;
+    let t55 = t44 * t54;
+    let t56 = t42 * t54;
+    let t57 = 0.2886751345948129f64 * t55;
+    let t58 = (-0.5f64) * t55;
+    let t59 = 0.816496580927726f64 * t55;
+    let t60 = 0.8660254037844386f64 * t56;
+    let t61 = t57 - t60;
+    let t62 = 0.5f64 * t56;
+    let t63 = t58 - t62;
+    let t64 = 0.816496580927726f64 * t56;
+    let t65 = -t53;
+    let t66 = 0.408248290463863f64 * r[0];
+    let t67 = t1 - t66;
+    let t68 = t3 + t67;
+    let t69 = 0.408248290463863f64 * r[1];
+    let t70 = t6 - t69;
+    let t71 = t8 + t70;
+    let t72 = 0.408248290463863f64 * r[2];
+    let t73 = t11 - t72;
+    let t74 = t13 + t73;
+    let t75 = (-0.2886751345948129f64) * t68;
+    let t76 = 0.5f64 * t71;
+    let t77 = t75 - t76;
+    let t78 = 0.816496580927726f64 * t74;
+    let t79 = t77 - t78;
+    let t80 = 0.8660254037844386f64 * t68;
+    let t81 = t80 - t76;
+    let t82 = (-0.408248290463863f64) * t68;
+    let t83 = 0.7071067811865475f64 * t71;
+    let t84 = t82 - t83;
+    let t85 = 0.5773502691896258f64 * t74;
+    let t86 = t84 + t85;
+    let t87 = t79 * t79;
+    let t88 = t81 * t81;
+    let t89 = t87 + t88;
+    let t90 = sqrt(t89);
+    let t91 = 1.0f64 / t90;
+    let t92 = t81 * t91;
+    let t93 = t79 * t91;
+    let t94 = 0.2886751345948129f64 * t92;
+    let t95 = 0.5f64 * t92;
+    let t96 = 0.816496580927726f64 * t92;
+    let t97 = 0.8660254037844386f64 * t93;
+    let t98 = t94 + t97;
+    let t99 = 0.5f64 * t93;
+    let t100 = t95 - t99;
+    let t101 = 0.816496580927726f64 * t93;
+    let t102 = -t90;
+    let t103 = t9 * t29;
+    let t104 = t14 * t27;
+    let t105 = t103 - t104;
+    let t106 = t14 * t28;
+    let t107 = t4 * t29;
+    let t108 = t106 - t107;
+    let t109 = t4 * t27;
+    let t110 = t9 * t28;
+    let t111 = t109 - t110;
+    let t112 = (-0.5773502691896258f64) * t9;
+    let t113 = 0.816496580927726f64 * t9;
+    let t114 = 0.816496580927726f64 * w[0];
+    let t115 = 0.5773502691896258f64 * w[2];
+    let t116 = t114 + t115;
+    let t117 = w[0] * t28;
+    let t118 = w[1] * t27;
+    let t119 = t117 + t118;
+    let t120 = w[2] * t29;
+    let t121 = t119 + t120;
+    let t122 = w[0] * t4;
+    let t123 = w[1] * t9;
+    let t124 = t122 + t123;
+    let t125 = w[2] * t14;
+    let t126 = t124 + t125;
+    let t127 = w[0] * w[0];
+    let t128 = w[1] * w[1];
+    let t129 = t127 + t128;
+    let t130 = w[2] * w[2];
+    let t131 = t129 + t130;
+    let t132 = w[0] * t105;
+    let t133 = w[1] * t108;
+    let t134 = t132 + t133;
+    let t135 = w[2] * t111;
+    let t136 = t134 + t135;
+    let t137 = t25 * t136;
+    let t138 = w[0] * t112;
+    let t139 = w[1] * t17;
+    let t140 = t138 + t139;
+    let t141 = w[2] * t113;
+    let t142 = t140 + t141;
+    let t143 = t25 * t142;
+    let t144 = t20 * t121;
+    let t145 = t137 * t144;
+    let t146 = t121 * t126;
+    let t147 = t146 - t145;
+    let t148 = t116 * t126;
+    let t149 = t20 * t131;
+    let t150 = t149 - t148;
+    let t151 = e[0] * t105;
+    let t152 = e[1] * t108;
+    let t153 = t151 + t152;
+    let t154 = e[2] * t111;
+    let t155 = t153 + t154;
+    let t156 = t147 + t155;
+    let t157 = t156 - t145;
+    let t158 = t25 * t157;
+    let t159 = e[0] * t112;
+    let t160 = e[1] * t17;
+    let t161 = t159 + t160;
+    let t162 = e[2] * t113;
+    let t163 = t161 + t162;
+    let t164 = t150 + t163;
+    let t165 = t143 * t144;
+    let t166 = t164 - t165;
+    let t167 = t25 * t166;
+    let t168 = t35 * t59;
+    let t169 = t37 * t63;
+    let t170 = t168 - t169;
+    let t171 = t37 * t61;
+    let t172 = t33 * t59;
+    let t173 = t171 - t172;
+    let t174 = t33 * t63;
+    let t175 = t35 * t61;
+    let t176 = t174 - t175;
+    let t177 = 0.7071067811865475f64 * t37;
+    let t178 = 0.5773502691896258f64 * t35;
+    let t179 = t177 - t178;
+    let t180 = 0.5773502691896258f64 * t33;
+    let t181 = 0.408248290463863f64 * t37;
+    let t182 = t180 + t181;
+    let t183 = (-0.408248290463863f64) * t35;
+    let t184 = 0.7071067811865475f64 * t33;
+    let t185 = t183 - t184;
+    let t186 = (-0.408248290463863f64) * w[0];
+    let t187 = 0.7071067811865475f64 * w[1];
+    let t188 = 0.408248290463863f64 * w[0];
+    let t189 = t187 - t188;
+    let t190 = t115 + t189;
+    let t191 = w[0] * t61;
+    let t192 = w[1] * t63;
+    let t193 = t191 + t192;
+    let t194 = w[2] * t59;
+    let t195 = t193 + t194;
+    let t196 = w[0] * t33;
+    let t197 = w[1] * t35;
+    let t198 = t196 + t197;
+    let t199 = w[2] * t37;
+    let t200 = t198 + t199;
+    let t201 = w[0] * t170;
+    let t202 = w[1] * t173;
+    let t203 = t201 + t202;
+    let t204 = w[2] * t176;
+    let t205 = t203 + t204;
+    let t206 = t54 * t205;
+    let t207 = w[0] * t179;
+    let t208 = w[1] * t182;
+    let t209 = t207 + t208;
+    let t210 = w[2] * t185;
+    let t211 = t209 + t210;
+    let t212 = t54 * t211;
+    let t213 = t49 * t195;
+    let t214 = t206 * t213;
+    let t215 = t195 * t200;
+    let t216 = t215 - t214;
+    let t217 = t190 * t200;
+    let t218 = t49 * t131;
+    let t219 = t218 - t217;
+    let t220 = e[0] * t170;
+    let t221 = e[1] * t173;
+    let t222 = t220 + t221;
+    let t223 = e[2] * t176;
+    let t224 = t222 + t223;
+    let t225 = t216 + t224;
+    let t226 = t225 - t214;
+    let t227 = t54 * t226;
+    let t228 = e[0] * t179;
+    let t229 = e[1] * t182;
+    let t230 = t228 + t229;
+    let t231 = e[2] * t185;
+    let t232 = t230 + t231;
+    let t233 = t219 + t232;
+    let t234 = t212 * t213;
+    let t235 = t233 - t234;
+    let t236 = t54 * t235;
+    let t237 = t71 * t96;
+    let t238 = t74 * t100;
+    let t239 = t237 - t238;
+    let t240 = t74 * t98;
+    let t241 = t68 * t96;
+    let t242 = t240 - t241;
+    let t243 = t68 * t100;
+    let t244 = t71 * t98;
+    let t245 = t243 - t244;
+    let t246 = (-0.7071067811865475f64) * t74;
+    let t247 = 0.5773502691896258f64 * t71;
+    let t248 = t246 - t247;
+    let t249 = 0.5773502691896258f64 * t68;
+    let t250 = 0.408248290463863f64 * t74;
+    let t251 = t249 + t250;
+    let t252 = 0.7071067811865475f64 * t68;
+    let t253 = 0.408248290463863f64 * t71;
+    let t254 = t252 - t253;
+    let t255 = t186 - t187;
+    let t256 = t115 + t255;
+    let t257 = w[0] * t98;
+    let t258 = w[1] * t100;
+    let t259 = t257 + t258;
+    let t260 = w[2] * t96;
+    let t261 = t259 + t260;
+    let t262 = w[0] * t68;
+    let t263 = w[1] * t71;
+    let t264 = t262 + t263;
+    let t265 = w[2] * t74;
+    let t266 = t264 + t265;
+    let t267 = w[0] * t239;
+    let t268 = w[1] * t242;
+    let t269 = t267 + t268;
+    let t270 = w[2] * t245;
+    let t271 = t269 + t270;
+    let t272 = t91 * t271;
+    let t273 = w[0] * t248;
+    let t274 = w[1] * t251;
+    let t275 = t273 + t274;
+    let t276 = w[2] * t254;
+    let t277 = t275 + t276;
+    let t278 = t91 * t277;
+    let t279 = t86 * t261;
+    let t280 = t272 * t279;
+    let t281 = t261 * t266;
+    let t282 = t281 - t280;
+    let t283 = t256 * t266;
+    let t284 = t86 * t131;
+    let t285 = t284 - t283;
+    let t286 = e[0] * t239;
+    let t287 = e[1] * t242;
+    let t288 = t286 + t287;
+    let t289 = e[2] * t245;
+    let t290 = t288 + t289;
+    let t291 = t282 + t290;
+    let t292 = t291 - t280;
+    let t293 = t91 * t292;
+    let t294 = e[0] * t248;
+    let t295 = e[1] * t251;
+    let t296 = t294 + t295;
+    let t297 = e[2] * t254;
+    let t298 = t296 + t297;
+    let t299 = t285 + t298;
+    let t300 = t278 * t279;
+    let t301 = t299 - t300;
+    let t302 = t91 * t301;
+    let t303 = t20 * t30;
+    let t304 = 0.5773502691896258f64 * t24;
+    let t305 = t303 + t304;
+    let t306 = t49 * t64;
+    let t307 = 0.5773502691896258f64 * t53;
+    let t308 = t306 + t307;
+    let t309 = t86 * t101;
+    let t310 = 0.5773502691896258f64 * t90;
+    let t311 = t309 + t310;
+    let t312 = t173 * t245;
+    let t313 = t176 * t242;
+    let t314 = t312 - t313;
+    let t315 = t176 * t239;
+    let t316 = t170 * t245;
+    let t317 = t315 - t316;
+    let t318 = t170 * t242;
+    let t319 = t173 * t239;
+    let t320 = t318 - t319;
+    let t321 = t111 * t242;
+    let t322 = t108 * t245;
+    let t323 = t321 - t322;
+    let t324 = t105 * t245;
+    let t325 = t111 * t239;
+    let t326 = t324 - t325;
+    let t327 = t108 * t239;
+    let t328 = t105 * t242;
+    let t329 = t327 - t328;
+    let t330 = t108 * t176;
+    let t331 = t111 * t173;
+    let t332 = t330 - t331;
+    let t333 = t111 * t170;
+    let t334 = t105 * t176;
+    let t335 = t333 - t334;
+    let t336 = t105 * t173;
+    let t337 = t108 * t170;
+    let t338 = t336 - t337;
+    let t339 = t105 * t314;
+    let t340 = t108 * t317;
+    let t341 = t339 + t340;
+    let t342 = t111 * t320;
+    let t343 = t341 + t342;
+    let t344 = t25 * t343;
+    let t345 = t54 * t344;
+    let t346 = t91 * t345;
+    let t347 = (-8.009831458900992f64) * t26;
+    let t348 = t20 * t137;
+    let t349 = t24 * t137;
+    let t350 = t137 * t143;
+    let t351 = t20 * t158;
+    let t352 = t24 * t158;
+    let t353 = t24 * t350;
+    let t354 = t20 * t350;
+    let t355 = t351 - t353;
+    let t356 = t352 + t354;
+    let t357 = 0.5773502691896258f64 * t20;
+    let t358 = t24 * t30;
+    let t359 = t357 - t358;
+    let t360 = (-9.81f64) * t359;
+    let t361 = 9.81f64 * t305;
+    let t362 = (-8.009831458900992f64) * t55;
+    let t363 = t49 * t206;
+    let t364 = t53 * t206;
+    let t365 = t206 * t212;
+    let t366 = t49 * t227;
+    let t367 = t53 * t227;
+    let t368 = t53 * t365;
+    let t369 = t49 * t365;
+    let t370 = t366 - t368;
+    let t371 = t367 + t369;
+    let t372 = 0.5773502691896258f64 * t49;
+    let t373 = t53 * t64;
+    let t374 = t372 - t373;
+    let t375 = (-9.81f64) * t374;
+    let t376 = 9.81f64 * t308;
+    let t377 = (-8.009831458900992f64) * t92;
+    let t378 = t86 * t272;
+    let t379 = t90 * t272;
+    let t380 = t272 * t278;
+    let t381 = t86 * t293;
+    let t382 = t90 * t293;
+    let t383 = t90 * t380;
+    let t384 = t86 * t380;
+    let t385 = t381 - t383;
+    let t386 = t382 + t384;
+    let t387 = 0.5773502691896258f64 * t86;
+    let t388 = t90 * t101;
+    let t389 = t387 - t388;
+    let t390 = (-9.81f64) * t389;
+    let t391 = 9.81f64 * t311;
+    let t392 = r[0] * w[0];
+    let t393 = r[1] * w[1];
+    let t394 = t392 + t393;
+    let t395 = r[2] * w[2];
+    let t396 = t394 + t395;
+    let t397 = r[3] * w[0];
+    let t398 = r[4] * w[1];
+    let t399 = t397 + t398;
+    let t400 = r[5] * w[2];
+    let t401 = t399 + t400;
+    let t402 = r[6] * w[0];
+    let t403 = r[7] * w[1];
+    let t404 = t402 + t403;
+    let t405 = r[8] * w[2];
+    let t406 = t404 + t405;
+    let t407 = r[0] * e[0];
+    let t408 = r[1] * e[1];
+    let t409 = t407 + t408;
+    let t410 = r[2] * e[2];
+    let t411 = t409 + t410;
+    let t412 = r[3] * e[0];
+    let t413 = r[4] * e[1];
+    let t414 = t412 + t413;
+    let t415 = r[5] * e[2];
+    let t416 = t414 + t415;
+    let t417 = r[6] * e[0];
+    let t418 = r[7] * e[1];
+    let t419 = t417 + t418;
+    let t420 = r[8] * e[2];
+    let t421 = t419 + t420;
+    let t422 = (-9.81f64) * r[2];
+    let t423 = (-9.81f64) * r[5];
+    let t424 = (-9.81f64) * r[8];
+    let t425 = 1.0f64 / t343;
+    let t426 = t24 * t425;
+    let t427 = t314 * t426;
+    let t428 = t317 * t426;
+    let t429 = t320 * t426;
+    let t430 = t53 * t425;
+    let t431 = t323 * t430;
+    let t432 = t326 * t430;
+    let t433 = t329 * t430;
+    let t434 = t90 * t425;
+    let t435 = t332 * t434;
+    let t436 = t335 * t434;
+    let t437 = t338 * t434;
+    let t438 = 8.009831458900992f64 * t27;
+    let t439 = 8.009831458900992f64 * t26;
+    let t440 = 8.009831458900992f64 * t56;
+    let t441 = 8.009831458900992f64 * t55;
+    let t442 = 8.009831458900992f64 * t93;
+    let t443 = 8.009831458900992f64 * t92;
+    let t444 = t112 * t427;
+    let t445 = t17 * t428;
+    let t446 = t444 + t445;
+    let t447 = t113 * t429;
+    let t448 = t446 + t447;
+    let t449 = t25 * t448;
+    let t450 = t112 * t431;
+    let t451 = t17 * t432;
+    let t452 = t450 + t451;
+    let t453 = t113 * t433;
+    let t454 = t452 + t453;
+    let t455 = t25 * t454;
+    let t456 = t112 * t435;
+    let t457 = t17 * t436;
+    let t458 = t456 + t457;
+    let t459 = t113 * t437;
+    let t460 = t458 + t459;
+    let t461 = t25 * t460;
+    let t462 = (-9.81f64) * t305;
+    let t463 = t24 * t347;
+    let t464 = t449 * t462;
+    let t465 = t464 - t463;
+    let t466 = t455 * t462;
+    let t467 = t461 * t462;
+    let t468 = 9.81f64 * t359;
+    let t469 = t20 * t439;
+    let t470 = t360 * t449;
+    let t471 = t469 + t470;
+    let t472 = t360 * t455;
+    let t473 = t360 * t461;
+    let t474 = t20 * t361;
+    let t475 = t24 * t468;
+    let t476 = t474 - t475;
+    let t477 = t143 * t348;
+    let t478 = t348 * t349;
+    let t479 = t20 * t355;
+    let t480 = t24 * t477;
+    let t481 = t479 - t480;
+    let t482 = t449 * t478;
+    let t483 = t481 + t482;
+    let t484 = t455 * t478;
+    let t485 = t461 * t478;
+    let t486 = t143 * t349;
+    let t487 = t348 * t348;
+    let t488 = t349 * t349;
+    let t489 = t487 - t488;
+    let t490 = t356 + t477;
+    let t491 = t355 - t486;
+    let t492 = t20 * t490;
+    let t493 = t24 * t491;
+    let t494 = t492 + t493;
+    let t495 = t449 * t489;
+    let t496 = t495 - t494;
+    let t497 = t455 * t489;
+    let t498 = t461 * t489;
+    let t499 = t143 * t143;
+    let t500 = t499 - t487;
+    let t501 = t167 - t478;
+    let t502 = t355 + t486;
+    let t503 = t20 * t501;
+    let t504 = t24 * t500;
+    let t505 = t503 - t504;
+    let t506 = t449 * t502;
+    let t507 = t505 + t506;
+    let t508 = t455 * t502;
+    let t509 = t461 * t502;
+    let t510 = t20 * t486;
+    let t511 = t24 * t356;
+    let t512 = t510 + t511;
+    let t513 = t512 - t482;
+    let t514 = -t484;
+    let t515 = -t485;
+    let t516 = t488 - t499;
+    let t517 = t167 + t478;
+    let t518 = t477 - t356;
+    let t519 = t20 * t516;
+    let t520 = t24 * t517;
+    let t521 = t519 - t520;
+    let t522 = t449 * t518;
+    let t523 = t521 + t522;
+    let t524 = t455 * t518;
+    let t525 = t461 * t518;
+    let t526 = t480 - t510;
+    let t527 = t167 * t449;
+    let t528 = t526 + t527;
+    let t529 = t167 * t455;
+    let t530 = t167 * t461;
+    let t531 = t179 * t427;
+    let t532 = t182 * t428;
+    let t533 = t531 + t532;
+    let t534 = t185 * t429;
+    let t535 = t533 + t534;
+    let t536 = t54 * t535;
+    let t537 = t179 * t431;
+    let t538 = t182 * t432;
+    let t539 = t537 + t538;
+    let t540 = t185 * t433;
+    let t541 = t539 + t540;
+    let t542 = t54 * t541;
+    let t543 = t179 * t435;
+    let t544 = t182 * t436;
+    let t545 = t543 + t544;
+    let t546 = t185 * t437;
+    let t547 = t545 + t546;
+    let t548 = t54 * t547;
+    let t549 = (-9.81f64) * t308;
+    let t550 = t53 * t362;
+    let t551 = t536 * t549;
+    let t552 = t542 * t549;
+    let t553 = t552 - t550;
+    let t554 = t548 * t549;
+    let t555 = 9.81f64 * t374;
+    let t556 = t49 * t441;
+    let t557 = t375 * t536;
+    let t558 = t375 * t542;
+    let t559 = t556 + t558;
+    let t560 = t375 * t548;
+    let t561 = t49 * t376;
+    let t562 = t53 * t555;
+    let t563 = t561 - t562;
+    let t564 = t212 * t363;
+    let t565 = t363 * t364;
+    let t566 = t49 * t370;
+    let t567 = t53 * t564;
+    let t568 = t566 - t567;
+    let t569 = t536 * t565;
+    let t570 = t542 * t565;
+    let t571 = t568 + t570;
+    let t572 = t548 * t565;
+    let t573 = t212 * t364;
+    let t574 = t363 * t363;
+    let t575 = t364 * t364;
+    let t576 = t574 - t575;
+    let t577 = t371 + t564;
+    let t578 = t370 - t573;
+    let t579 = t49 * t577;
+    let t580 = t53 * t578;
+    let t581 = t579 + t580;
+    let t582 = t536 * t576;
+    let t583 = t542 * t576;
+    let t584 = t583 - t581;
+    let t585 = t548 * t576;
+    let t586 = t212 * t212;
+    let t587 = t586 - t574;
+    let t588 = t236 - t565;
+    let t589 = t370 + t573;
+    let t590 = t49 * t588;
+    let t591 = t53 * t587;
+    let t592 = t590 - t591;
+    let t593 = t536 * t589;
+    let t594 = t542 * t589;
+    let t595 = t592 + t594;
+    let t596 = t548 * t589;
+    let t597 = t49 * t573;
+    let t598 = t53 * t371;
+    let t599 = t597 + t598;
+    let t600 = -t569;
+    let t601 = t599 - t570;
+    let t602 = -t572;
+    let t603 = t575 - t586;
+    let t604 = t236 + t565;
+    let t605 = t564 - t371;
+    let t606 = t49 * t603;
+    let t607 = t53 * t604;
+    let t608 = t606 - t607;
+    let t609 = t536 * t605;
+    let t610 = t542 * t605;
+    let t611 = t608 + t610;
+    let t612 = t548 * t605;
+    let t613 = t567 - t597;
+    let t614 = t236 * t536;
+    let t615 = t236 * t542;
+    let t616 = t613 + t615;
+    let t617 = t236 * t548;
+    let t618 = t248 * t427;
+    let t619 = t251 * t428;
+    let t620 = t618 + t619;
+    let t621 = t254 * t429;
+    let t622 = t620 + t621;
+    let t623 = t91 * t622;
+    let t624 = t248 * t431;
+    let t625 = t251 * t432;
+    let t626 = t624 + t625;
+    let t627 = t254 * t433;
+    let t628 = t626 + t627;
+    let t629 = t91 * t628;
+    let t630 = t248 * t435;
+    let t631 = t251 * t436;
+    let t632 = t630 + t631;
+    let t633 = t254 * t437;
+    let t634 = t632 + t633;
+    let t635 = t91 * t634;
+    let t636 = (-9.81f64) * t311;
+    let t637 = t90 * t377;
+    let t638 = t623 * t636;
+    let t639 = t629 * t636;
+    let t640 = t635 * t636;
+    let t641 = t640 - t637;
+    let t642 = 9.81f64 * t389;
+    let t643 = t86 * t443;
+    let t644 = t390 * t623;
+    let t645 = t390 * t629;
+    let t646 = t390 * t635;
+    let t647 = t643 + t646;
+    let t648 = t86 * t391;
+    let t649 = t90 * t642;
+    let t650 = t648 - t649;
+    let t651 = t278 * t378;
+    let t652 = t378 * t379;
+    let t653 = t86 * t385;
+    let t654 = t90 * t651;
+    let t655 = t653 - t654;
+    let t656 = t623 * t652;
+    let t657 = t629 * t652;
+    let t658 = t635 * t652;
+    let t659 = t655 + t658;
+    let t660 = t278 * t379;
+    let t661 = t378 * t378;
+    let t662 = t379 * t379;
+    let t663 = t661 - t662;
+    let t664 = t386 + t651;
+    let t665 = t385 - t660;
+    let t666 = t86 * t664;
+    let t667 = t90 * t665;
+    let t668 = t666 + t667;
+    let t669 = t623 * t663;
+    let t670 = t629 * t663;
+    let t671 = t635 * t663;
+    let t672 = t671 - t668;
+    let t673 = t278 * t278;
+    let t674 = t673 - t661;
+    let t675 = t302 - t652;
+    let t676 = t385 + t660;
+    let t677 = t86 * t675;
+    let t678 = t90 * t674;
+    let t679 = t677 - t678;
+    let t680 = t623 * t676;
+    let t681 = t629 * t676;
+    let t682 = t635 * t676;
+    let t683 = t679 + t682;
+    let t684 = t86 * t660;
+    let t685 = t90 * t386;
+    let t686 = t684 + t685;
+    let t687 = -t656;
+    let t688 = -t657;
+    let t689 = t686 - t658;
+    let t690 = t662 - t673;
+    let t691 = t302 + t652;
+    let t692 = t651 - t386;
+    let t693 = t86 * t690;
+    let t694 = t90 * t691;
+    let t695 = t693 - t694;
+    let t696 = t623 * t692;
+    let t697 = t629 * t692;
+    let t698 = t635 * t692;
+    let t699 = t695 + t698;
+    let t700 = t654 - t684;
+    let t701 = t302 * t623;
+    let t702 = t302 * t629;
+    let t703 = t302 * t635;
+    let t704 = t700 + t703;
+    let t705 = r[0] * t427;
+    let t706 = r[1] * t428;
+    let t707 = t705 + t706;
+    let t708 = r[2] * t429;
+    let t709 = t707 + t708;
+    let t710 = r[3] * t427;
+    let t711 = r[4] * t428;
+    let t712 = t710 + t711;
+    let t713 = r[5] * t429;
+    let t714 = t712 + t713;
+    let t715 = r[6] * t427;
+    let t716 = r[7] * t428;
+    let t717 = t715 + t716;
+    let t718 = r[8] * t429;
+    let t719 = t717 + t718;
+    let t720 = r[0] * t431;
+    let t721 = r[1] * t432;
+    let t722 = t720 + t721;
+    let t723 = r[2] * t433;
+    let t724 = t722 + t723;
+    let t725 = r[3] * t431;
+    let t726 = r[4] * t432;
+    let t727 = t725 + t726;
+    let t728 = r[5] * t433;
+    let t729 = t727 + t728;
+    let t730 = r[6] * t431;
+    let t731 = r[7] * t432;
+    let t732 = t730 + t731;
+    let t733 = r[8] * t433;
+    let t734 = t732 + t733;
+    let t735 = r[0] * t435;
+    let t736 = r[1] * t436;
+    let t737 = t735 + t736;
+    let t738 = r[2] * t437;
+    let t739 = t737 + t738;
+    let t740 = r[3] * t435;
+    let t741 = r[4] * t436;
+    let t742 = t740 + t741;
+    let t743 = r[5] * t437;
+    let t744 = t742 + t743;
+    let t745 = r[6] * t435;
+    let t746 = r[7] * t436;
+    let t747 = t745 + t746;
+    let t748 = r[8] * t437;
+    let t749 = t747 + t748;
+    let t750 = 9.81f64 * r[8];
+    let t751 = 9.81f64 * r[5];
+    let t752 = t424 * t714;
+    let t753 = t719 * t751;
+    let t754 = t752 + t753;
+    let t755 = t424 * t729;
+    let t756 = t734 * t751;
+    let t757 = t755 + t756;
+    let t758 = t424 * t744;
+    let t759 = t749 * t751;
+    let t760 = t758 + t759;
+    let t761 = 9.81f64 * r[2];
+    let t762 = t709 * t750;
+    let t763 = t422 * t719;
+    let t764 = t762 + t763;
+    let t765 = t724 * t750;
+    let t766 = t422 * t734;
+    let t767 = t765 + t766;
+    let t768 = t739 * t750;
+    let t769 = t422 * t749;
+    let t770 = t768 + t769;
+    let t771 = t423 * t709;
+    let t772 = t714 * t761;
+    let t773 = t771 + t772;
+    let t774 = t423 * t724;
+    let t775 = t729 * t761;
+    let t776 = t774 + t775;
+    let t777 = t423 * t739;
+    let t778 = t744 * t761;
+    let t779 = t777 + t778;
+    let t780 = t396 * t406;
+    let t781 = t396 * t401;
+    let t782 = t411 * t709;
+    let t783 = t714 * t780;
+    let t784 = t782 + t783;
+    let t785 = t719 * t781;
+    let t786 = t784 - t785;
+    let t787 = t411 * t724;
+    let t788 = t729 * t780;
+    let t789 = t787 + t788;
+    let t790 = t734 * t781;
+    let t791 = t789 - t790;
+    let t792 = t411 * t739;
+    let t793 = t744 * t780;
+    let t794 = t792 + t793;
+    let t795 = t749 * t781;
+    let t796 = t794 - t795;
+    let t797 = t401 * t406;
+    let t798 = t396 * t396;
+    let t799 = t401 * t401;
+    let t800 = t798 - t799;
+    let t801 = t416 - t780;
+    let t802 = t411 + t797;
+    let t803 = t709 * t801;
+    let t804 = t714 * t802;
+    let t805 = t803 + t804;
+    let t806 = t719 * t800;
+    let t807 = t805 + t806;
+    let t808 = t724 * t801;
+    let t809 = t729 * t802;
+    let t810 = t808 + t809;
+    let t811 = t734 * t800;
+    let t812 = t810 + t811;
+    let t813 = t739 * t801;
+    let t814 = t744 * t802;
+    let t815 = t813 + t814;
+    let t816 = t749 * t800;
+    let t817 = t815 + t816;
+    let t818 = t406 * t406;
+    let t819 = t818 - t798;
+    let t820 = t421 + t781;
+    let t821 = t411 - t797;
+    let t822 = t709 * t820;
+    let t823 = t714 * t819;
+    let t824 = t822 + t823;
+    let t825 = t719 * t821;
+    let t826 = t824 + t825;
+    let t827 = t724 * t820;
+    let t828 = t729 * t819;
+    let t829 = t827 + t828;
+    let t830 = t734 * t821;
+    let t831 = t829 + t830;
+    let t832 = t739 * t820;
+    let t833 = t744 * t819;
+    let t834 = t832 + t833;
+    let t835 = t749 * t821;
+    let t836 = t834 + t835;
+    let t837 = t709 * t797;
+    let t838 = t416 * t714;
+    let t839 = t838 - t837;
+    let t840 = t785 + t839;
+    let t841 = t724 * t797;
+    let t842 = t416 * t729;
+    let t843 = t842 - t841;
+    let t844 = t790 + t843;
+    let t845 = t739 * t797;
+    let t846 = t416 * t744;
+    let t847 = t846 - t845;
+    let t848 = t795 + t847;
+    let t849 = t799 - t818;
+    let t850 = t421 - t781;
+    let t851 = t416 + t780;
+    let t852 = t709 * t849;
+    let t853 = t714 * t850;
+    let t854 = t852 + t853;
+    let t855 = t719 * t851;
+    let t856 = t854 + t855;
+    let t857 = t724 * t849;
+    let t858 = t729 * t850;
+    let t859 = t857 + t858;
+    let t860 = t734 * t851;
+    let t861 = t859 + t860;
+    let t862 = t739 * t849;
+    let t863 = t744 * t850;
+    let t864 = t862 + t863;
+    let t865 = t749 * t851;
+    let t866 = t864 + t865;
+    let t867 = t837 - t783;
+    let t868 = t421 * t719;
+    let t869 = t867 + t868;
+    let t870 = t841 - t788;
+    let t871 = t421 * t734;
+    let t872 = t870 + t871;
+    let t873 = t845 - t793;
+    let t874 = t421 * t749;
+    let t875 = t873 + t874;
+    let t876 = t137 * t137;
+    let t877 = 0.0001f64 + t876;
+    let t878 = sqrt(t877);
+    let t879 = t137 / t878;
+    let t880 = t206 * t206;
+    let t881 = 0.0001f64 + t880;
+    let t882 = sqrt(t881);
+    let t883 = t206 / t882;
+    let t884 = t272 * t272;
+    let t885 = 0.0001f64 + t884;
+    let t886 = sqrt(t885);
+    let t887 = t272 / t886;
+    Regressor {
+        y: [
+            t438,
+            t347,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t158,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t465,
+            t471,
+            t476,
+            t483,
+            t496,
+            t507,
+            t513,
+            t523,
+            t528,
+            t551,
+            t557,
+            0.0f64,
+            t569,
+            t582,
+            t593,
+            t600,
+            t609,
+            t614,
+            t638,
+            t644,
+            0.0f64,
+            t656,
+            t669,
+            t680,
+            t687,
+            t696,
+            t701,
+            t754,
+            t764,
+            t773,
+            t786,
+            t807,
+            t826,
+            t840,
+            t856,
+            t869,
+            t158,
+            t137,
+            t879,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t440,
+            t362,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t227,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t466,
+            t472,
+            0.0f64,
+            t484,
+            t497,
+            t508,
+            t514,
+            t524,
+            t529,
+            t553,
+            t559,
+            t563,
+            t571,
+            t584,
+            t595,
+            t601,
+            t611,
+            t616,
+            t639,
+            t645,
+            0.0f64,
+            t657,
+            t670,
+            t681,
+            t688,
+            t697,
+            t702,
+            t757,
+            t767,
+            t776,
+            t791,
+            t812,
+            t831,
+            t844,
+            t861,
+            t872,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t227,
+            t206,
+            t883,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t442,
+            t377,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t293,
+            t467,
+            t473,
+            0.0f64,
+            t485,
+            t498,
+            t509,
+            t515,
+            t525,
+            t530,
+            t554,
+            t560,
+            0.0f64,
+            t572,
+            t585,
+            t596,
+            t602,
+            t612,
+            t617,
+            t641,
+            t647,
+            t650,
+            t659,
+            t672,
+            t683,
+            t689,
+            t699,
+            t704,
+            t760,
+            t770,
+            t779,
+            t796,
+            t817,
+            t836,
+            t848,
+            t866,
+            t875,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t293,
+            t272,
+            t887,
+        ],
+        validity: Validity {
+            reach: [t23, t52, t89],
+            rho_sq: [t23, t52, t89],
+            det_z: [t31, t65, t102],
+            det_k: t346,
         },
     }
 }
@@ -10832,6 +11981,1275 @@ pub mod batch {
             let last = end - 1;
             let r = lanes_gather(r, start, last);
             gravity_torques_lanes(&r, &mut out[start..end]);
+            start = end;
+        }
+    }
+    /// The batch body of [`regressor`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline(always)]
+    fn regressor_lanes(
+        r: &[Lanes; 9],
+        w: &[Lanes; 3],
+        e: &[Lanes; 3],
+        out: &mut [Regressor],
+    ) {
+        let t0 = lanes_mul(lanes_splat(-0.408248290463863f64), r[0]);
+        let t1 = lanes_mul(lanes_splat(0.7071067811865475f64), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.5773502691896258f64), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.408248290463863f64), r[1]);
+        let t6 = lanes_mul(lanes_splat(0.7071067811865475f64), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.5773502691896258f64), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.408248290463863f64), r[2]);
+        let t11 = lanes_mul(lanes_splat(0.7071067811865475f64), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.5773502691896258f64), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.5773502691896258f64), t4);
+        let t16 = lanes_mul(lanes_splat(0.816496580927726f64), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.816496580927726f64), t4);
+        let t19 = lanes_mul(lanes_splat(0.5773502691896258f64), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f64), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.5773502691896258f64), t26);
+        let t29 = lanes_mul(lanes_splat(0.816496580927726f64), t26);
+        let t30 = lanes_mul(lanes_splat(0.816496580927726f64), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.816496580927726f64), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.816496580927726f64), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.816496580927726f64), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f64), t35);
+        let t39 = lanes_mul(lanes_splat(0.2886751345948129f64), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.816496580927726f64), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254037844386f64), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(0.7071067811865475f64), t35);
+        let t46 = lanes_mul(lanes_splat(0.408248290463863f64), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.5773502691896258f64), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f64), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.2886751345948129f64), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f64), t55);
+        let t59 = lanes_mul(lanes_splat(0.816496580927726f64), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254037844386f64), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f64), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.816496580927726f64), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.408248290463863f64), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.408248290463863f64), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.408248290463863f64), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.2886751345948129f64), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f64), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.816496580927726f64), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254037844386f64), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.408248290463863f64), t68);
+        let t83 = lanes_mul(lanes_splat(0.7071067811865475f64), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.5773502691896258f64), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f64), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.2886751345948129f64), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f64), t92);
+        let t96 = lanes_mul(lanes_splat(0.816496580927726f64), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254037844386f64), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f64), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.816496580927726f64), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.5773502691896258f64), t9);
+        let t113 = lanes_mul(lanes_splat(0.816496580927726f64), t9);
+        let t114 = lanes_mul(lanes_splat(0.816496580927726f64), w[0]);
+        let t115 = lanes_mul(lanes_splat(0.5773502691896258f64), w[2]);
+        let t116 = lanes_add(t114, t115);
+        let t117 = lanes_mul(w[0], t28);
+        let t118 = lanes_mul(w[1], t27);
+        let t119 = lanes_add(t117, t118);
+        let t120 = lanes_mul(w[2], t29);
+        let t121 = lanes_add(t119, t120);
+        let t122 = lanes_mul(w[0], t4);
+        let t123 = lanes_mul(w[1], t9);
+        let t124 = lanes_add(t122, t123);
+        let t125 = lanes_mul(w[2], t14);
+        let t126 = lanes_add(t124, t125);
+        let t127 = lanes_mul(w[0], w[0]);
+        let t128 = lanes_mul(w[1], w[1]);
+        let t129 = lanes_add(t127, t128);
+        let t130 = lanes_mul(w[2], w[2]);
+        let t131 = lanes_add(t129, t130);
+        let t132 = lanes_mul(w[0], t105);
+        let t133 = lanes_mul(w[1], t108);
+        let t134 = lanes_add(t132, t133);
+        let t135 = lanes_mul(w[2], t111);
+        let t136 = lanes_add(t134, t135);
+        let t137 = lanes_mul(t25, t136);
+        let t138 = lanes_mul(w[0], t112);
+        let t139 = lanes_mul(w[1], t17);
+        let t140 = lanes_add(t138, t139);
+        let t141 = lanes_mul(w[2], t113);
+        let t142 = lanes_add(t140, t141);
+        let t143 = lanes_mul(t25, t142);
+        let t144 = lanes_mul(t20, t121);
+        let t145 = lanes_mul(t137, t144);
+        let t146 = lanes_mul(t121, t126);
+        let t147 = lanes_sub(t146, t145);
+        let t148 = lanes_mul(t116, t126);
+        let t149 = lanes_mul(t20, t131);
+        let t150 = lanes_sub(t149, t148);
+        let t151 = lanes_mul(e[0], t105);
+        let t152 = lanes_mul(e[1], t108);
+        let t153 = lanes_add(t151, t152);
+        let t154 = lanes_mul(e[2], t111);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_add(t147, t155);
+        let t157 = lanes_sub(t156, t145);
+        let t158 = lanes_mul(t25, t157);
+        let t159 = lanes_mul(e[0], t112);
+        let t160 = lanes_mul(e[1], t17);
+        let t161 = lanes_add(t159, t160);
+        let t162 = lanes_mul(e[2], t113);
+        let t163 = lanes_add(t161, t162);
+        let t164 = lanes_add(t150, t163);
+        let t165 = lanes_mul(t143, t144);
+        let t166 = lanes_sub(t164, t165);
+        let t167 = lanes_mul(t25, t166);
+        let t168 = lanes_mul(t35, t59);
+        let t169 = lanes_mul(t37, t63);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t37, t61);
+        let t172 = lanes_mul(t33, t59);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t33, t63);
+        let t175 = lanes_mul(t35, t61);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(lanes_splat(0.7071067811865475f64), t37);
+        let t178 = lanes_mul(lanes_splat(0.5773502691896258f64), t35);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(lanes_splat(0.5773502691896258f64), t33);
+        let t181 = lanes_mul(lanes_splat(0.408248290463863f64), t37);
+        let t182 = lanes_add(t180, t181);
+        let t183 = lanes_mul(lanes_splat(-0.408248290463863f64), t35);
+        let t184 = lanes_mul(lanes_splat(0.7071067811865475f64), t33);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(lanes_splat(-0.408248290463863f64), w[0]);
+        let t187 = lanes_mul(lanes_splat(0.7071067811865475f64), w[1]);
+        let t188 = lanes_mul(lanes_splat(0.408248290463863f64), w[0]);
+        let t189 = lanes_sub(t187, t188);
+        let t190 = lanes_add(t115, t189);
+        let t191 = lanes_mul(w[0], t61);
+        let t192 = lanes_mul(w[1], t63);
+        let t193 = lanes_add(t191, t192);
+        let t194 = lanes_mul(w[2], t59);
+        let t195 = lanes_add(t193, t194);
+        let t196 = lanes_mul(w[0], t33);
+        let t197 = lanes_mul(w[1], t35);
+        let t198 = lanes_add(t196, t197);
+        let t199 = lanes_mul(w[2], t37);
+        let t200 = lanes_add(t198, t199);
+        let t201 = lanes_mul(w[0], t170);
+        let t202 = lanes_mul(w[1], t173);
+        let t203 = lanes_add(t201, t202);
+        let t204 = lanes_mul(w[2], t176);
+        let t205 = lanes_add(t203, t204);
+        let t206 = lanes_mul(t54, t205);
+        let t207 = lanes_mul(w[0], t179);
+        let t208 = lanes_mul(w[1], t182);
+        let t209 = lanes_add(t207, t208);
+        let t210 = lanes_mul(w[2], t185);
+        let t211 = lanes_add(t209, t210);
+        let t212 = lanes_mul(t54, t211);
+        let t213 = lanes_mul(t49, t195);
+        let t214 = lanes_mul(t206, t213);
+        let t215 = lanes_mul(t195, t200);
+        let t216 = lanes_sub(t215, t214);
+        let t217 = lanes_mul(t190, t200);
+        let t218 = lanes_mul(t49, t131);
+        let t219 = lanes_sub(t218, t217);
+        let t220 = lanes_mul(e[0], t170);
+        let t221 = lanes_mul(e[1], t173);
+        let t222 = lanes_add(t220, t221);
+        let t223 = lanes_mul(e[2], t176);
+        let t224 = lanes_add(t222, t223);
+        let t225 = lanes_add(t216, t224);
+        let t226 = lanes_sub(t225, t214);
+        let t227 = lanes_mul(t54, t226);
+        let t228 = lanes_mul(e[0], t179);
+        let t229 = lanes_mul(e[1], t182);
+        let t230 = lanes_add(t228, t229);
+        let t231 = lanes_mul(e[2], t185);
+        let t232 = lanes_add(t230, t231);
+        let t233 = lanes_add(t219, t232);
+        let t234 = lanes_mul(t212, t213);
+        let t235 = lanes_sub(t233, t234);
+        let t236 = lanes_mul(t54, t235);
+        let t237 = lanes_mul(t71, t96);
+        let t238 = lanes_mul(t74, t100);
+        let t239 = lanes_sub(t237, t238);
+        let t240 = lanes_mul(t74, t98);
+        let t241 = lanes_mul(t68, t96);
+        let t242 = lanes_sub(t240, t241);
+        let t243 = lanes_mul(t68, t100);
+        let t244 = lanes_mul(t71, t98);
+        let t245 = lanes_sub(t243, t244);
+        let t246 = lanes_mul(lanes_splat(-0.7071067811865475f64), t74);
+        let t247 = lanes_mul(lanes_splat(0.5773502691896258f64), t71);
+        let t248 = lanes_sub(t246, t247);
+        let t249 = lanes_mul(lanes_splat(0.5773502691896258f64), t68);
+        let t250 = lanes_mul(lanes_splat(0.408248290463863f64), t74);
+        let t251 = lanes_add(t249, t250);
+        let t252 = lanes_mul(lanes_splat(0.7071067811865475f64), t68);
+        let t253 = lanes_mul(lanes_splat(0.408248290463863f64), t71);
+        let t254 = lanes_sub(t252, t253);
+        let t255 = lanes_sub(t186, t187);
+        let t256 = lanes_add(t115, t255);
+        let t257 = lanes_mul(w[0], t98);
+        let t258 = lanes_mul(w[1], t100);
+        let t259 = lanes_add(t257, t258);
+        let t260 = lanes_mul(w[2], t96);
+        let t261 = lanes_add(t259, t260);
+        let t262 = lanes_mul(w[0], t68);
+        let t263 = lanes_mul(w[1], t71);
+        let t264 = lanes_add(t262, t263);
+        let t265 = lanes_mul(w[2], t74);
+        let t266 = lanes_add(t264, t265);
+        let t267 = lanes_mul(w[0], t239);
+        let t268 = lanes_mul(w[1], t242);
+        let t269 = lanes_add(t267, t268);
+        let t270 = lanes_mul(w[2], t245);
+        let t271 = lanes_add(t269, t270);
+        let t272 = lanes_mul(t91, t271);
+        let t273 = lanes_mul(w[0], t248);
+        let t274 = lanes_mul(w[1], t251);
+        let t275 = lanes_add(t273, t274);
+        let t276 = lanes_mul(w[2], t254);
+        let t277 = lanes_add(t275, t276);
+        let t278 = lanes_mul(t91, t277);
+        let t279 = lanes_mul(t86, t261);
+        let t280 = lanes_mul(t272, t279);
+        let t281 = lanes_mul(t261, t266);
+        let t282 = lanes_sub(t281, t280);
+        let t283 = lanes_mul(t256, t266);
+        let t284 = lanes_mul(t86, t131);
+        let t285 = lanes_sub(t284, t283);
+        let t286 = lanes_mul(e[0], t239);
+        let t287 = lanes_mul(e[1], t242);
+        let t288 = lanes_add(t286, t287);
+        let t289 = lanes_mul(e[2], t245);
+        let t290 = lanes_add(t288, t289);
+        let t291 = lanes_add(t282, t290);
+        let t292 = lanes_sub(t291, t280);
+        let t293 = lanes_mul(t91, t292);
+        let t294 = lanes_mul(e[0], t248);
+        let t295 = lanes_mul(e[1], t251);
+        let t296 = lanes_add(t294, t295);
+        let t297 = lanes_mul(e[2], t254);
+        let t298 = lanes_add(t296, t297);
+        let t299 = lanes_add(t285, t298);
+        let t300 = lanes_mul(t278, t279);
+        let t301 = lanes_sub(t299, t300);
+        let t302 = lanes_mul(t91, t301);
+        let t303 = lanes_mul(t20, t30);
+        let t304 = lanes_mul(lanes_splat(0.5773502691896258f64), t24);
+        let t305 = lanes_add(t303, t304);
+        let t306 = lanes_mul(t49, t64);
+        let t307 = lanes_mul(lanes_splat(0.5773502691896258f64), t53);
+        let t308 = lanes_add(t306, t307);
+        let t309 = lanes_mul(t86, t101);
+        let t310 = lanes_mul(lanes_splat(0.5773502691896258f64), t90);
+        let t311 = lanes_add(t309, t310);
+        let t312 = lanes_mul(t173, t245);
+        let t313 = lanes_mul(t176, t242);
+        let t314 = lanes_sub(t312, t313);
+        let t315 = lanes_mul(t176, t239);
+        let t316 = lanes_mul(t170, t245);
+        let t317 = lanes_sub(t315, t316);
+        let t318 = lanes_mul(t170, t242);
+        let t319 = lanes_mul(t173, t239);
+        let t320 = lanes_sub(t318, t319);
+        let t321 = lanes_mul(t111, t242);
+        let t322 = lanes_mul(t108, t245);
+        let t323 = lanes_sub(t321, t322);
+        let t324 = lanes_mul(t105, t245);
+        let t325 = lanes_mul(t111, t239);
+        let t326 = lanes_sub(t324, t325);
+        let t327 = lanes_mul(t108, t239);
+        let t328 = lanes_mul(t105, t242);
+        let t329 = lanes_sub(t327, t328);
+        let t330 = lanes_mul(t108, t176);
+        let t331 = lanes_mul(t111, t173);
+        let t332 = lanes_sub(t330, t331);
+        let t333 = lanes_mul(t111, t170);
+        let t334 = lanes_mul(t105, t176);
+        let t335 = lanes_sub(t333, t334);
+        let t336 = lanes_mul(t105, t173);
+        let t337 = lanes_mul(t108, t170);
+        let t338 = lanes_sub(t336, t337);
+        let t339 = lanes_mul(t105, t314);
+        let t340 = lanes_mul(t108, t317);
+        let t341 = lanes_add(t339, t340);
+        let t342 = lanes_mul(t111, t320);
+        let t343 = lanes_add(t341, t342);
+        let t344 = lanes_mul(t25, t343);
+        let t345 = lanes_mul(t54, t344);
+        let t346 = lanes_mul(t91, t345);
+        let t347 = lanes_mul(lanes_splat(-8.009831458900992f64), t26);
+        let t348 = lanes_mul(t20, t137);
+        let t349 = lanes_mul(t24, t137);
+        let t350 = lanes_mul(t137, t143);
+        let t351 = lanes_mul(t20, t158);
+        let t352 = lanes_mul(t24, t158);
+        let t353 = lanes_mul(t24, t350);
+        let t354 = lanes_mul(t20, t350);
+        let t355 = lanes_sub(t351, t353);
+        let t356 = lanes_add(t352, t354);
+        let t357 = lanes_mul(lanes_splat(0.5773502691896258f64), t20);
+        let t358 = lanes_mul(t24, t30);
+        let t359 = lanes_sub(t357, t358);
+        let t360 = lanes_mul(lanes_splat(-9.81f64), t359);
+        let t361 = lanes_mul(lanes_splat(9.81f64), t305);
+        let t362 = lanes_mul(lanes_splat(-8.009831458900992f64), t55);
+        let t363 = lanes_mul(t49, t206);
+        let t364 = lanes_mul(t53, t206);
+        let t365 = lanes_mul(t206, t212);
+        let t366 = lanes_mul(t49, t227);
+        let t367 = lanes_mul(t53, t227);
+        let t368 = lanes_mul(t53, t365);
+        let t369 = lanes_mul(t49, t365);
+        let t370 = lanes_sub(t366, t368);
+        let t371 = lanes_add(t367, t369);
+        let t372 = lanes_mul(lanes_splat(0.5773502691896258f64), t49);
+        let t373 = lanes_mul(t53, t64);
+        let t374 = lanes_sub(t372, t373);
+        let t375 = lanes_mul(lanes_splat(-9.81f64), t374);
+        let t376 = lanes_mul(lanes_splat(9.81f64), t308);
+        let t377 = lanes_mul(lanes_splat(-8.009831458900992f64), t92);
+        let t378 = lanes_mul(t86, t272);
+        let t379 = lanes_mul(t90, t272);
+        let t380 = lanes_mul(t272, t278);
+        let t381 = lanes_mul(t86, t293);
+        let t382 = lanes_mul(t90, t293);
+        let t383 = lanes_mul(t90, t380);
+        let t384 = lanes_mul(t86, t380);
+        let t385 = lanes_sub(t381, t383);
+        let t386 = lanes_add(t382, t384);
+        let t387 = lanes_mul(lanes_splat(0.5773502691896258f64), t86);
+        let t388 = lanes_mul(t90, t101);
+        let t389 = lanes_sub(t387, t388);
+        let t390 = lanes_mul(lanes_splat(-9.81f64), t389);
+        let t391 = lanes_mul(lanes_splat(9.81f64), t311);
+        let t392 = lanes_mul(r[0], w[0]);
+        let t393 = lanes_mul(r[1], w[1]);
+        let t394 = lanes_add(t392, t393);
+        let t395 = lanes_mul(r[2], w[2]);
+        let t396 = lanes_add(t394, t395);
+        let t397 = lanes_mul(r[3], w[0]);
+        let t398 = lanes_mul(r[4], w[1]);
+        let t399 = lanes_add(t397, t398);
+        let t400 = lanes_mul(r[5], w[2]);
+        let t401 = lanes_add(t399, t400);
+        let t402 = lanes_mul(r[6], w[0]);
+        let t403 = lanes_mul(r[7], w[1]);
+        let t404 = lanes_add(t402, t403);
+        let t405 = lanes_mul(r[8], w[2]);
+        let t406 = lanes_add(t404, t405);
+        let t407 = lanes_mul(r[0], e[0]);
+        let t408 = lanes_mul(r[1], e[1]);
+        let t409 = lanes_add(t407, t408);
+        let t410 = lanes_mul(r[2], e[2]);
+        let t411 = lanes_add(t409, t410);
+        let t412 = lanes_mul(r[3], e[0]);
+        let t413 = lanes_mul(r[4], e[1]);
+        let t414 = lanes_add(t412, t413);
+        let t415 = lanes_mul(r[5], e[2]);
+        let t416 = lanes_add(t414, t415);
+        let t417 = lanes_mul(r[6], e[0]);
+        let t418 = lanes_mul(r[7], e[1]);
+        let t419 = lanes_add(t417, t418);
+        let t420 = lanes_mul(r[8], e[2]);
+        let t421 = lanes_add(t419, t420);
+        let t422 = lanes_mul(lanes_splat(-9.81f64), r[2]);
+        let t423 = lanes_mul(lanes_splat(-9.81f64), r[5]);
+        let t424 = lanes_mul(lanes_splat(-9.81f64), r[8]);
+        let t425 = lanes_div(lanes_splat(1.0f64), t343);
+        let t426 = lanes_mul(t24, t425);
+        let t427 = lanes_mul(t314, t426);
+        let t428 = lanes_mul(t317, t426);
+        let t429 = lanes_mul(t320, t426);
+        let t430 = lanes_mul(t53, t425);
+        let t431 = lanes_mul(t323, t430);
+        let t432 = lanes_mul(t326, t430);
+        let t433 = lanes_mul(t329, t430);
+        let t434 = lanes_mul(t90, t425);
+        let t435 = lanes_mul(t332, t434);
+        let t436 = lanes_mul(t335, t434);
+        let t437 = lanes_mul(t338, t434);
+        let t438 = lanes_mul(lanes_splat(8.009831458900992f64), t27);
+        let t439 = lanes_mul(lanes_splat(8.009831458900992f64), t26);
+        let t440 = lanes_mul(lanes_splat(8.009831458900992f64), t56);
+        let t441 = lanes_mul(lanes_splat(8.009831458900992f64), t55);
+        let t442 = lanes_mul(lanes_splat(8.009831458900992f64), t93);
+        let t443 = lanes_mul(lanes_splat(8.009831458900992f64), t92);
+        let t444 = lanes_mul(t112, t427);
+        let t445 = lanes_mul(t17, t428);
+        let t446 = lanes_add(t444, t445);
+        let t447 = lanes_mul(t113, t429);
+        let t448 = lanes_add(t446, t447);
+        let t449 = lanes_mul(t25, t448);
+        let t450 = lanes_mul(t112, t431);
+        let t451 = lanes_mul(t17, t432);
+        let t452 = lanes_add(t450, t451);
+        let t453 = lanes_mul(t113, t433);
+        let t454 = lanes_add(t452, t453);
+        let t455 = lanes_mul(t25, t454);
+        let t456 = lanes_mul(t112, t435);
+        let t457 = lanes_mul(t17, t436);
+        let t458 = lanes_add(t456, t457);
+        let t459 = lanes_mul(t113, t437);
+        let t460 = lanes_add(t458, t459);
+        let t461 = lanes_mul(t25, t460);
+        let t462 = lanes_mul(lanes_splat(-9.81f64), t305);
+        let t463 = lanes_mul(t24, t347);
+        let t464 = lanes_mul(t449, t462);
+        let t465 = lanes_sub(t464, t463);
+        let t466 = lanes_mul(t455, t462);
+        let t467 = lanes_mul(t461, t462);
+        let t468 = lanes_mul(lanes_splat(9.81f64), t359);
+        let t469 = lanes_mul(t20, t439);
+        let t470 = lanes_mul(t360, t449);
+        let t471 = lanes_add(t469, t470);
+        let t472 = lanes_mul(t360, t455);
+        let t473 = lanes_mul(t360, t461);
+        let t474 = lanes_mul(t20, t361);
+        let t475 = lanes_mul(t24, t468);
+        let t476 = lanes_sub(t474, t475);
+        let t477 = lanes_mul(t143, t348);
+        let t478 = lanes_mul(t348, t349);
+        let t479 = lanes_mul(t20, t355);
+        let t480 = lanes_mul(t24, t477);
+        let t481 = lanes_sub(t479, t480);
+        let t482 = lanes_mul(t449, t478);
+        let t483 = lanes_add(t481, t482);
+        let t484 = lanes_mul(t455, t478);
+        let t485 = lanes_mul(t461, t478);
+        let t486 = lanes_mul(t143, t349);
+        let t487 = lanes_mul(t348, t348);
+        let t488 = lanes_mul(t349, t349);
+        let t489 = lanes_sub(t487, t488);
+        let t490 = lanes_add(t356, t477);
+        let t491 = lanes_sub(t355, t486);
+        let t492 = lanes_mul(t20, t490);
+        let t493 = lanes_mul(t24, t491);
+        let t494 = lanes_add(t492, t493);
+        let t495 = lanes_mul(t449, t489);
+        let t496 = lanes_sub(t495, t494);
+        let t497 = lanes_mul(t455, t489);
+        let t498 = lanes_mul(t461, t489);
+        let t499 = lanes_mul(t143, t143);
+        let t500 = lanes_sub(t499, t487);
+        let t501 = lanes_sub(t167, t478);
+        let t502 = lanes_add(t355, t486);
+        let t503 = lanes_mul(t20, t501);
+        let t504 = lanes_mul(t24, t500);
+        let t505 = lanes_sub(t503, t504);
+        let t506 = lanes_mul(t449, t502);
+        let t507 = lanes_add(t505, t506);
+        let t508 = lanes_mul(t455, t502);
+        let t509 = lanes_mul(t461, t502);
+        let t510 = lanes_mul(t20, t486);
+        let t511 = lanes_mul(t24, t356);
+        let t512 = lanes_add(t510, t511);
+        let t513 = lanes_sub(t512, t482);
+        let t514 = lanes_neg(t484);
+        let t515 = lanes_neg(t485);
+        let t516 = lanes_sub(t488, t499);
+        let t517 = lanes_add(t167, t478);
+        let t518 = lanes_sub(t477, t356);
+        let t519 = lanes_mul(t20, t516);
+        let t520 = lanes_mul(t24, t517);
+        let t521 = lanes_sub(t519, t520);
+        let t522 = lanes_mul(t449, t518);
+        let t523 = lanes_add(t521, t522);
+        let t524 = lanes_mul(t455, t518);
+        let t525 = lanes_mul(t461, t518);
+        let t526 = lanes_sub(t480, t510);
+        let t527 = lanes_mul(t167, t449);
+        let t528 = lanes_add(t526, t527);
+        let t529 = lanes_mul(t167, t455);
+        let t530 = lanes_mul(t167, t461);
+        let t531 = lanes_mul(t179, t427);
+        let t532 = lanes_mul(t182, t428);
+        let t533 = lanes_add(t531, t532);
+        let t534 = lanes_mul(t185, t429);
+        let t535 = lanes_add(t533, t534);
+        let t536 = lanes_mul(t54, t535);
+        let t537 = lanes_mul(t179, t431);
+        let t538 = lanes_mul(t182, t432);
+        let t539 = lanes_add(t537, t538);
+        let t540 = lanes_mul(t185, t433);
+        let t541 = lanes_add(t539, t540);
+        let t542 = lanes_mul(t54, t541);
+        let t543 = lanes_mul(t179, t435);
+        let t544 = lanes_mul(t182, t436);
+        let t545 = lanes_add(t543, t544);
+        let t546 = lanes_mul(t185, t437);
+        let t547 = lanes_add(t545, t546);
+        let t548 = lanes_mul(t54, t547);
+        let t549 = lanes_mul(lanes_splat(-9.81f64), t308);
+        let t550 = lanes_mul(t53, t362);
+        let t551 = lanes_mul(t536, t549);
+        let t552 = lanes_mul(t542, t549);
+        let t553 = lanes_sub(t552, t550);
+        let t554 = lanes_mul(t548, t549);
+        let t555 = lanes_mul(lanes_splat(9.81f64), t374);
+        let t556 = lanes_mul(t49, t441);
+        let t557 = lanes_mul(t375, t536);
+        let t558 = lanes_mul(t375, t542);
+        let t559 = lanes_add(t556, t558);
+        let t560 = lanes_mul(t375, t548);
+        let t561 = lanes_mul(t49, t376);
+        let t562 = lanes_mul(t53, t555);
+        let t563 = lanes_sub(t561, t562);
+        let t564 = lanes_mul(t212, t363);
+        let t565 = lanes_mul(t363, t364);
+        let t566 = lanes_mul(t49, t370);
+        let t567 = lanes_mul(t53, t564);
+        let t568 = lanes_sub(t566, t567);
+        let t569 = lanes_mul(t536, t565);
+        let t570 = lanes_mul(t542, t565);
+        let t571 = lanes_add(t568, t570);
+        let t572 = lanes_mul(t548, t565);
+        let t573 = lanes_mul(t212, t364);
+        let t574 = lanes_mul(t363, t363);
+        let t575 = lanes_mul(t364, t364);
+        let t576 = lanes_sub(t574, t575);
+        let t577 = lanes_add(t371, t564);
+        let t578 = lanes_sub(t370, t573);
+        let t579 = lanes_mul(t49, t577);
+        let t580 = lanes_mul(t53, t578);
+        let t581 = lanes_add(t579, t580);
+        let t582 = lanes_mul(t536, t576);
+        let t583 = lanes_mul(t542, t576);
+        let t584 = lanes_sub(t583, t581);
+        let t585 = lanes_mul(t548, t576);
+        let t586 = lanes_mul(t212, t212);
+        let t587 = lanes_sub(t586, t574);
+        let t588 = lanes_sub(t236, t565);
+        let t589 = lanes_add(t370, t573);
+        let t590 = lanes_mul(t49, t588);
+        let t591 = lanes_mul(t53, t587);
+        let t592 = lanes_sub(t590, t591);
+        let t593 = lanes_mul(t536, t589);
+        let t594 = lanes_mul(t542, t589);
+        let t595 = lanes_add(t592, t594);
+        let t596 = lanes_mul(t548, t589);
+        let t597 = lanes_mul(t49, t573);
+        let t598 = lanes_mul(t53, t371);
+        let t599 = lanes_add(t597, t598);
+        let t600 = lanes_neg(t569);
+        let t601 = lanes_sub(t599, t570);
+        let t602 = lanes_neg(t572);
+        let t603 = lanes_sub(t575, t586);
+        let t604 = lanes_add(t236, t565);
+        let t605 = lanes_sub(t564, t371);
+        let t606 = lanes_mul(t49, t603);
+        let t607 = lanes_mul(t53, t604);
+        let t608 = lanes_sub(t606, t607);
+        let t609 = lanes_mul(t536, t605);
+        let t610 = lanes_mul(t542, t605);
+        let t611 = lanes_add(t608, t610);
+        let t612 = lanes_mul(t548, t605);
+        let t613 = lanes_sub(t567, t597);
+        let t614 = lanes_mul(t236, t536);
+        let t615 = lanes_mul(t236, t542);
+        let t616 = lanes_add(t613, t615);
+        let t617 = lanes_mul(t236, t548);
+        let t618 = lanes_mul(t248, t427);
+        let t619 = lanes_mul(t251, t428);
+        let t620 = lanes_add(t618, t619);
+        let t621 = lanes_mul(t254, t429);
+        let t622 = lanes_add(t620, t621);
+        let t623 = lanes_mul(t91, t622);
+        let t624 = lanes_mul(t248, t431);
+        let t625 = lanes_mul(t251, t432);
+        let t626 = lanes_add(t624, t625);
+        let t627 = lanes_mul(t254, t433);
+        let t628 = lanes_add(t626, t627);
+        let t629 = lanes_mul(t91, t628);
+        let t630 = lanes_mul(t248, t435);
+        let t631 = lanes_mul(t251, t436);
+        let t632 = lanes_add(t630, t631);
+        let t633 = lanes_mul(t254, t437);
+        let t634 = lanes_add(t632, t633);
+        let t635 = lanes_mul(t91, t634);
+        let t636 = lanes_mul(lanes_splat(-9.81f64), t311);
+        let t637 = lanes_mul(t90, t377);
+        let t638 = lanes_mul(t623, t636);
+        let t639 = lanes_mul(t629, t636);
+        let t640 = lanes_mul(t635, t636);
+        let t641 = lanes_sub(t640, t637);
+        let t642 = lanes_mul(lanes_splat(9.81f64), t389);
+        let t643 = lanes_mul(t86, t443);
+        let t644 = lanes_mul(t390, t623);
+        let t645 = lanes_mul(t390, t629);
+        let t646 = lanes_mul(t390, t635);
+        let t647 = lanes_add(t643, t646);
+        let t648 = lanes_mul(t86, t391);
+        let t649 = lanes_mul(t90, t642);
+        let t650 = lanes_sub(t648, t649);
+        let t651 = lanes_mul(t278, t378);
+        let t652 = lanes_mul(t378, t379);
+        let t653 = lanes_mul(t86, t385);
+        let t654 = lanes_mul(t90, t651);
+        let t655 = lanes_sub(t653, t654);
+        let t656 = lanes_mul(t623, t652);
+        let t657 = lanes_mul(t629, t652);
+        let t658 = lanes_mul(t635, t652);
+        let t659 = lanes_add(t655, t658);
+        let t660 = lanes_mul(t278, t379);
+        let t661 = lanes_mul(t378, t378);
+        let t662 = lanes_mul(t379, t379);
+        let t663 = lanes_sub(t661, t662);
+        let t664 = lanes_add(t386, t651);
+        let t665 = lanes_sub(t385, t660);
+        let t666 = lanes_mul(t86, t664);
+        let t667 = lanes_mul(t90, t665);
+        let t668 = lanes_add(t666, t667);
+        let t669 = lanes_mul(t623, t663);
+        let t670 = lanes_mul(t629, t663);
+        let t671 = lanes_mul(t635, t663);
+        let t672 = lanes_sub(t671, t668);
+        let t673 = lanes_mul(t278, t278);
+        let t674 = lanes_sub(t673, t661);
+        let t675 = lanes_sub(t302, t652);
+        let t676 = lanes_add(t385, t660);
+        let t677 = lanes_mul(t86, t675);
+        let t678 = lanes_mul(t90, t674);
+        let t679 = lanes_sub(t677, t678);
+        let t680 = lanes_mul(t623, t676);
+        let t681 = lanes_mul(t629, t676);
+        let t682 = lanes_mul(t635, t676);
+        let t683 = lanes_add(t679, t682);
+        let t684 = lanes_mul(t86, t660);
+        let t685 = lanes_mul(t90, t386);
+        let t686 = lanes_add(t684, t685);
+        let t687 = lanes_neg(t656);
+        let t688 = lanes_neg(t657);
+        let t689 = lanes_sub(t686, t658);
+        let t690 = lanes_sub(t662, t673);
+        let t691 = lanes_add(t302, t652);
+        let t692 = lanes_sub(t651, t386);
+        let t693 = lanes_mul(t86, t690);
+        let t694 = lanes_mul(t90, t691);
+        let t695 = lanes_sub(t693, t694);
+        let t696 = lanes_mul(t623, t692);
+        let t697 = lanes_mul(t629, t692);
+        let t698 = lanes_mul(t635, t692);
+        let t699 = lanes_add(t695, t698);
+        let t700 = lanes_sub(t654, t684);
+        let t701 = lanes_mul(t302, t623);
+        let t702 = lanes_mul(t302, t629);
+        let t703 = lanes_mul(t302, t635);
+        let t704 = lanes_add(t700, t703);
+        let t705 = lanes_mul(r[0], t427);
+        let t706 = lanes_mul(r[1], t428);
+        let t707 = lanes_add(t705, t706);
+        let t708 = lanes_mul(r[2], t429);
+        let t709 = lanes_add(t707, t708);
+        let t710 = lanes_mul(r[3], t427);
+        let t711 = lanes_mul(r[4], t428);
+        let t712 = lanes_add(t710, t711);
+        let t713 = lanes_mul(r[5], t429);
+        let t714 = lanes_add(t712, t713);
+        let t715 = lanes_mul(r[6], t427);
+        let t716 = lanes_mul(r[7], t428);
+        let t717 = lanes_add(t715, t716);
+        let t718 = lanes_mul(r[8], t429);
+        let t719 = lanes_add(t717, t718);
+        let t720 = lanes_mul(r[0], t431);
+        let t721 = lanes_mul(r[1], t432);
+        let t722 = lanes_add(t720, t721);
+        let t723 = lanes_mul(r[2], t433);
+        let t724 = lanes_add(t722, t723);
+        let t725 = lanes_mul(r[3], t431);
+        let t726 = lanes_mul(r[4], t432);
+        let t727 = lanes_add(t725, t726);
+        let t728 = lanes_mul(r[5], t433);
+        let t729 = lanes_add(t727, t728);
+        let t730 = lanes_mul(r[6], t431);
+        let t731 = lanes_mul(r[7], t432);
+        let t732 = lanes_add(t730, t731);
+        let t733 = lanes_mul(r[8], t433);
+        let t734 = lanes_add(t732, t733);
+        let t735 = lanes_mul(r[0], t435);
+        let t736 = lanes_mul(r[1], t436);
+        let t737 = lanes_add(t735, t736);
+        let t738 = lanes_mul(r[2], t437);
+        let t739 = lanes_add(t737, t738);
+        let t740 = lanes_mul(r[3], t435);
+        let t741 = lanes_mul(r[4], t436);
+        let t742 = lanes_add(t740, t741);
+        let t743 = lanes_mul(r[5], t437);
+        let t744 = lanes_add(t742, t743);
+        let t745 = lanes_mul(r[6], t435);
+        let t746 = lanes_mul(r[7], t436);
+        let t747 = lanes_add(t745, t746);
+        let t748 = lanes_mul(r[8], t437);
+        let t749 = lanes_add(t747, t748);
+        let t750 = lanes_mul(lanes_splat(9.81f64), r[8]);
+        let t751 = lanes_mul(lanes_splat(9.81f64), r[5]);
+        let t752 = lanes_mul(t424, t714);
+        let t753 = lanes_mul(t719, t751);
+        let t754 = lanes_add(t752, t753);
+        let t755 = lanes_mul(t424, t729);
+        let t756 = lanes_mul(t734, t751);
+        let t757 = lanes_add(t755, t756);
+        let t758 = lanes_mul(t424, t744);
+        let t759 = lanes_mul(t749, t751);
+        let t760 = lanes_add(t758, t759);
+        let t761 = lanes_mul(lanes_splat(9.81f64), r[2]);
+        let t762 = lanes_mul(t709, t750);
+        let t763 = lanes_mul(t422, t719);
+        let t764 = lanes_add(t762, t763);
+        let t765 = lanes_mul(t724, t750);
+        let t766 = lanes_mul(t422, t734);
+        let t767 = lanes_add(t765, t766);
+        let t768 = lanes_mul(t739, t750);
+        let t769 = lanes_mul(t422, t749);
+        let t770 = lanes_add(t768, t769);
+        let t771 = lanes_mul(t423, t709);
+        let t772 = lanes_mul(t714, t761);
+        let t773 = lanes_add(t771, t772);
+        let t774 = lanes_mul(t423, t724);
+        let t775 = lanes_mul(t729, t761);
+        let t776 = lanes_add(t774, t775);
+        let t777 = lanes_mul(t423, t739);
+        let t778 = lanes_mul(t744, t761);
+        let t779 = lanes_add(t777, t778);
+        let t780 = lanes_mul(t396, t406);
+        let t781 = lanes_mul(t396, t401);
+        let t782 = lanes_mul(t411, t709);
+        let t783 = lanes_mul(t714, t780);
+        let t784 = lanes_add(t782, t783);
+        let t785 = lanes_mul(t719, t781);
+        let t786 = lanes_sub(t784, t785);
+        let t787 = lanes_mul(t411, t724);
+        let t788 = lanes_mul(t729, t780);
+        let t789 = lanes_add(t787, t788);
+        let t790 = lanes_mul(t734, t781);
+        let t791 = lanes_sub(t789, t790);
+        let t792 = lanes_mul(t411, t739);
+        let t793 = lanes_mul(t744, t780);
+        let t794 = lanes_add(t792, t793);
+        let t795 = lanes_mul(t749, t781);
+        let t796 = lanes_sub(t794, t795);
+        let t797 = lanes_mul(t401, t406);
+        let t798 = lanes_mul(t396, t396);
+        let t799 = lanes_mul(t401, t401);
+        let t800 = lanes_sub(t798, t799);
+        let t801 = lanes_sub(t416, t780);
+        let t802 = lanes_add(t411, t797);
+        let t803 = lanes_mul(t709, t801);
+        let t804 = lanes_mul(t714, t802);
+        let t805 = lanes_add(t803, t804);
+        let t806 = lanes_mul(t719, t800);
+        let t807 = lanes_add(t805, t806);
+        let t808 = lanes_mul(t724, t801);
+        let t809 = lanes_mul(t729, t802);
+        let t810 = lanes_add(t808, t809);
+        let t811 = lanes_mul(t734, t800);
+        let t812 = lanes_add(t810, t811);
+        let t813 = lanes_mul(t739, t801);
+        let t814 = lanes_mul(t744, t802);
+        let t815 = lanes_add(t813, t814);
+        let t816 = lanes_mul(t749, t800);
+        let t817 = lanes_add(t815, t816);
+        let t818 = lanes_mul(t406, t406);
+        let t819 = lanes_sub(t818, t798);
+        let t820 = lanes_add(t421, t781);
+        let t821 = lanes_sub(t411, t797);
+        let t822 = lanes_mul(t709, t820);
+        let t823 = lanes_mul(t714, t819);
+        let t824 = lanes_add(t822, t823);
+        let t825 = lanes_mul(t719, t821);
+        let t826 = lanes_add(t824, t825);
+        let t827 = lanes_mul(t724, t820);
+        let t828 = lanes_mul(t729, t819);
+        let t829 = lanes_add(t827, t828);
+        let t830 = lanes_mul(t734, t821);
+        let t831 = lanes_add(t829, t830);
+        let t832 = lanes_mul(t739, t820);
+        let t833 = lanes_mul(t744, t819);
+        let t834 = lanes_add(t832, t833);
+        let t835 = lanes_mul(t749, t821);
+        let t836 = lanes_add(t834, t835);
+        let t837 = lanes_mul(t709, t797);
+        let t838 = lanes_mul(t416, t714);
+        let t839 = lanes_sub(t838, t837);
+        let t840 = lanes_add(t785, t839);
+        let t841 = lanes_mul(t724, t797);
+        let t842 = lanes_mul(t416, t729);
+        let t843 = lanes_sub(t842, t841);
+        let t844 = lanes_add(t790, t843);
+        let t845 = lanes_mul(t739, t797);
+        let t846 = lanes_mul(t416, t744);
+        let t847 = lanes_sub(t846, t845);
+        let t848 = lanes_add(t795, t847);
+        let t849 = lanes_sub(t799, t818);
+        let t850 = lanes_sub(t421, t781);
+        let t851 = lanes_add(t416, t780);
+        let t852 = lanes_mul(t709, t849);
+        let t853 = lanes_mul(t714, t850);
+        let t854 = lanes_add(t852, t853);
+        let t855 = lanes_mul(t719, t851);
+        let t856 = lanes_add(t854, t855);
+        let t857 = lanes_mul(t724, t849);
+        let t858 = lanes_mul(t729, t850);
+        let t859 = lanes_add(t857, t858);
+        let t860 = lanes_mul(t734, t851);
+        let t861 = lanes_add(t859, t860);
+        let t862 = lanes_mul(t739, t849);
+        let t863 = lanes_mul(t744, t850);
+        let t864 = lanes_add(t862, t863);
+        let t865 = lanes_mul(t749, t851);
+        let t866 = lanes_add(t864, t865);
+        let t867 = lanes_sub(t837, t783);
+        let t868 = lanes_mul(t421, t719);
+        let t869 = lanes_add(t867, t868);
+        let t870 = lanes_sub(t841, t788);
+        let t871 = lanes_mul(t421, t734);
+        let t872 = lanes_add(t870, t871);
+        let t873 = lanes_sub(t845, t793);
+        let t874 = lanes_mul(t421, t749);
+        let t875 = lanes_add(t873, t874);
+        let t876 = lanes_mul(t137, t137);
+        let t877 = lanes_add(lanes_splat(0.0001f64), t876);
+        let t878 = lanes_sqrt(t877);
+        let t879 = lanes_div(t137, t878);
+        let t880 = lanes_mul(t206, t206);
+        let t881 = lanes_add(lanes_splat(0.0001f64), t880);
+        let t882 = lanes_sqrt(t881);
+        let t883 = lanes_div(t206, t882);
+        let t884 = lanes_mul(t272, t272);
+        let t885 = lanes_add(lanes_splat(0.0001f64), t884);
+        let t886 = lanes_sqrt(t885);
+        let t887 = lanes_div(t272, t886);
+        let t438 = lanes_array(t438);
+        let t347 = lanes_array(t347);
+        let t158 = lanes_array(t158);
+        let t465 = lanes_array(t465);
+        let t471 = lanes_array(t471);
+        let t476 = lanes_array(t476);
+        let t483 = lanes_array(t483);
+        let t496 = lanes_array(t496);
+        let t507 = lanes_array(t507);
+        let t513 = lanes_array(t513);
+        let t523 = lanes_array(t523);
+        let t528 = lanes_array(t528);
+        let t551 = lanes_array(t551);
+        let t557 = lanes_array(t557);
+        let t569 = lanes_array(t569);
+        let t582 = lanes_array(t582);
+        let t593 = lanes_array(t593);
+        let t600 = lanes_array(t600);
+        let t609 = lanes_array(t609);
+        let t614 = lanes_array(t614);
+        let t638 = lanes_array(t638);
+        let t644 = lanes_array(t644);
+        let t656 = lanes_array(t656);
+        let t669 = lanes_array(t669);
+        let t680 = lanes_array(t680);
+        let t687 = lanes_array(t687);
+        let t696 = lanes_array(t696);
+        let t701 = lanes_array(t701);
+        let t754 = lanes_array(t754);
+        let t764 = lanes_array(t764);
+        let t773 = lanes_array(t773);
+        let t786 = lanes_array(t786);
+        let t807 = lanes_array(t807);
+        let t826 = lanes_array(t826);
+        let t840 = lanes_array(t840);
+        let t856 = lanes_array(t856);
+        let t869 = lanes_array(t869);
+        let t137 = lanes_array(t137);
+        let t879 = lanes_array(t879);
+        let t440 = lanes_array(t440);
+        let t362 = lanes_array(t362);
+        let t227 = lanes_array(t227);
+        let t466 = lanes_array(t466);
+        let t472 = lanes_array(t472);
+        let t484 = lanes_array(t484);
+        let t497 = lanes_array(t497);
+        let t508 = lanes_array(t508);
+        let t514 = lanes_array(t514);
+        let t524 = lanes_array(t524);
+        let t529 = lanes_array(t529);
+        let t553 = lanes_array(t553);
+        let t559 = lanes_array(t559);
+        let t563 = lanes_array(t563);
+        let t571 = lanes_array(t571);
+        let t584 = lanes_array(t584);
+        let t595 = lanes_array(t595);
+        let t601 = lanes_array(t601);
+        let t611 = lanes_array(t611);
+        let t616 = lanes_array(t616);
+        let t639 = lanes_array(t639);
+        let t645 = lanes_array(t645);
+        let t657 = lanes_array(t657);
+        let t670 = lanes_array(t670);
+        let t681 = lanes_array(t681);
+        let t688 = lanes_array(t688);
+        let t697 = lanes_array(t697);
+        let t702 = lanes_array(t702);
+        let t757 = lanes_array(t757);
+        let t767 = lanes_array(t767);
+        let t776 = lanes_array(t776);
+        let t791 = lanes_array(t791);
+        let t812 = lanes_array(t812);
+        let t831 = lanes_array(t831);
+        let t844 = lanes_array(t844);
+        let t861 = lanes_array(t861);
+        let t872 = lanes_array(t872);
+        let t206 = lanes_array(t206);
+        let t883 = lanes_array(t883);
+        let t442 = lanes_array(t442);
+        let t377 = lanes_array(t377);
+        let t293 = lanes_array(t293);
+        let t467 = lanes_array(t467);
+        let t473 = lanes_array(t473);
+        let t485 = lanes_array(t485);
+        let t498 = lanes_array(t498);
+        let t509 = lanes_array(t509);
+        let t515 = lanes_array(t515);
+        let t525 = lanes_array(t525);
+        let t530 = lanes_array(t530);
+        let t554 = lanes_array(t554);
+        let t560 = lanes_array(t560);
+        let t572 = lanes_array(t572);
+        let t585 = lanes_array(t585);
+        let t596 = lanes_array(t596);
+        let t602 = lanes_array(t602);
+        let t612 = lanes_array(t612);
+        let t617 = lanes_array(t617);
+        let t641 = lanes_array(t641);
+        let t647 = lanes_array(t647);
+        let t650 = lanes_array(t650);
+        let t659 = lanes_array(t659);
+        let t672 = lanes_array(t672);
+        let t683 = lanes_array(t683);
+        let t689 = lanes_array(t689);
+        let t699 = lanes_array(t699);
+        let t704 = lanes_array(t704);
+        let t760 = lanes_array(t760);
+        let t770 = lanes_array(t770);
+        let t779 = lanes_array(t779);
+        let t796 = lanes_array(t796);
+        let t817 = lanes_array(t817);
+        let t836 = lanes_array(t836);
+        let t848 = lanes_array(t848);
+        let t866 = lanes_array(t866);
+        let t875 = lanes_array(t875);
+        let t272 = lanes_array(t272);
+        let t887 = lanes_array(t887);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t346 = lanes_array(t346);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Regressor {
+                y: [
+                    t438[i],
+                    t347[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t158[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t465[i],
+                    t471[i],
+                    t476[i],
+                    t483[i],
+                    t496[i],
+                    t507[i],
+                    t513[i],
+                    t523[i],
+                    t528[i],
+                    t551[i],
+                    t557[i],
+                    0.0f64,
+                    t569[i],
+                    t582[i],
+                    t593[i],
+                    t600[i],
+                    t609[i],
+                    t614[i],
+                    t638[i],
+                    t644[i],
+                    0.0f64,
+                    t656[i],
+                    t669[i],
+                    t680[i],
+                    t687[i],
+                    t696[i],
+                    t701[i],
+                    t754[i],
+                    t764[i],
+                    t773[i],
+                    t786[i],
+                    t807[i],
+                    t826[i],
+                    t840[i],
+                    t856[i],
+                    t869[i],
+                    t158[i],
+                    t137[i],
+                    t879[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t440[i],
+                    t362[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t227[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t466[i],
+                    t472[i],
+                    0.0f64,
+                    t484[i],
+                    t497[i],
+                    t508[i],
+                    t514[i],
+                    t524[i],
+                    t529[i],
+                    t553[i],
+                    t559[i],
+                    t563[i],
+                    t571[i],
+                    t584[i],
+                    t595[i],
+                    t601[i],
+                    t611[i],
+                    t616[i],
+                    t639[i],
+                    t645[i],
+                    0.0f64,
+                    t657[i],
+                    t670[i],
+                    t681[i],
+                    t688[i],
+                    t697[i],
+                    t702[i],
+                    t757[i],
+                    t767[i],
+                    t776[i],
+                    t791[i],
+                    t812[i],
+                    t831[i],
+                    t844[i],
+                    t861[i],
+                    t872[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t227[i],
+                    t206[i],
+                    t883[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t442[i],
+                    t377[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t293[i],
+                    t467[i],
+                    t473[i],
+                    0.0f64,
+                    t485[i],
+                    t498[i],
+                    t509[i],
+                    t515[i],
+                    t525[i],
+                    t530[i],
+                    t554[i],
+                    t560[i],
+                    0.0f64,
+                    t572[i],
+                    t585[i],
+                    t596[i],
+                    t602[i],
+                    t612[i],
+                    t617[i],
+                    t641[i],
+                    t647[i],
+                    t650[i],
+                    t659[i],
+                    t672[i],
+                    t683[i],
+                    t689[i],
+                    t699[i],
+                    t704[i],
+                    t760[i],
+                    t770[i],
+                    t779[i],
+                    t796[i],
+                    t817[i],
+                    t836[i],
+                    t848[i],
+                    t866[i],
+                    t875[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t293[i],
+                    t272[i],
+                    t887[i],
+                ],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t346[i],
+                },
+            };
+        }
+    }
+    /// [`regressor`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    #[inline]
+    pub fn regressor_batch(
+        r: &[[f64; 9]],
+        w: &[[f64; 3]],
+        e: &[[f64; 3]],
+        out: &mut [Regressor],
+    ) {
+        let n = out.len().min(r.len()).min(w.len()).min(e.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            let w = lanes_gather(w, start, last);
+            let e = lanes_gather(e, start, last);
+            regressor_lanes(&r, &w, &e, &mut out[start..end]);
             start = end;
         }
     }
@@ -16445,6 +18863,1279 @@ pub mod batch_sse2 {
             let last = end - 1;
             let r = lanes_gather(r, start, last);
             gravity_torques_lanes(&r, &mut out[start..end]);
+            start = end;
+        }
+    }
+    /// The batch body of [`regressor`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn regressor_lanes(
+        r: &[Lanes; 9],
+        w: &[Lanes; 3],
+        e: &[Lanes; 3],
+        out: &mut [Regressor],
+    ) {
+        let t0 = lanes_mul(lanes_splat(-0.408248290463863f64), r[0]);
+        let t1 = lanes_mul(lanes_splat(0.7071067811865475f64), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.5773502691896258f64), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.408248290463863f64), r[1]);
+        let t6 = lanes_mul(lanes_splat(0.7071067811865475f64), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.5773502691896258f64), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.408248290463863f64), r[2]);
+        let t11 = lanes_mul(lanes_splat(0.7071067811865475f64), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.5773502691896258f64), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.5773502691896258f64), t4);
+        let t16 = lanes_mul(lanes_splat(0.816496580927726f64), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.816496580927726f64), t4);
+        let t19 = lanes_mul(lanes_splat(0.5773502691896258f64), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f64), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.5773502691896258f64), t26);
+        let t29 = lanes_mul(lanes_splat(0.816496580927726f64), t26);
+        let t30 = lanes_mul(lanes_splat(0.816496580927726f64), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.816496580927726f64), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.816496580927726f64), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.816496580927726f64), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f64), t35);
+        let t39 = lanes_mul(lanes_splat(0.2886751345948129f64), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.816496580927726f64), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254037844386f64), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(0.7071067811865475f64), t35);
+        let t46 = lanes_mul(lanes_splat(0.408248290463863f64), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.5773502691896258f64), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f64), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.2886751345948129f64), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f64), t55);
+        let t59 = lanes_mul(lanes_splat(0.816496580927726f64), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254037844386f64), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f64), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.816496580927726f64), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.408248290463863f64), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.408248290463863f64), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.408248290463863f64), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.2886751345948129f64), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f64), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.816496580927726f64), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254037844386f64), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.408248290463863f64), t68);
+        let t83 = lanes_mul(lanes_splat(0.7071067811865475f64), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.5773502691896258f64), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f64), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.2886751345948129f64), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f64), t92);
+        let t96 = lanes_mul(lanes_splat(0.816496580927726f64), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254037844386f64), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f64), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.816496580927726f64), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.5773502691896258f64), t9);
+        let t113 = lanes_mul(lanes_splat(0.816496580927726f64), t9);
+        let t114 = lanes_mul(lanes_splat(0.816496580927726f64), w[0]);
+        let t115 = lanes_mul(lanes_splat(0.5773502691896258f64), w[2]);
+        let t116 = lanes_add(t114, t115);
+        let t117 = lanes_mul(w[0], t28);
+        let t118 = lanes_mul(w[1], t27);
+        let t119 = lanes_add(t117, t118);
+        let t120 = lanes_mul(w[2], t29);
+        let t121 = lanes_add(t119, t120);
+        let t122 = lanes_mul(w[0], t4);
+        let t123 = lanes_mul(w[1], t9);
+        let t124 = lanes_add(t122, t123);
+        let t125 = lanes_mul(w[2], t14);
+        let t126 = lanes_add(t124, t125);
+        let t127 = lanes_mul(w[0], w[0]);
+        let t128 = lanes_mul(w[1], w[1]);
+        let t129 = lanes_add(t127, t128);
+        let t130 = lanes_mul(w[2], w[2]);
+        let t131 = lanes_add(t129, t130);
+        let t132 = lanes_mul(w[0], t105);
+        let t133 = lanes_mul(w[1], t108);
+        let t134 = lanes_add(t132, t133);
+        let t135 = lanes_mul(w[2], t111);
+        let t136 = lanes_add(t134, t135);
+        let t137 = lanes_mul(t25, t136);
+        let t138 = lanes_mul(w[0], t112);
+        let t139 = lanes_mul(w[1], t17);
+        let t140 = lanes_add(t138, t139);
+        let t141 = lanes_mul(w[2], t113);
+        let t142 = lanes_add(t140, t141);
+        let t143 = lanes_mul(t25, t142);
+        let t144 = lanes_mul(t20, t121);
+        let t145 = lanes_mul(t137, t144);
+        let t146 = lanes_mul(t121, t126);
+        let t147 = lanes_sub(t146, t145);
+        let t148 = lanes_mul(t116, t126);
+        let t149 = lanes_mul(t20, t131);
+        let t150 = lanes_sub(t149, t148);
+        let t151 = lanes_mul(e[0], t105);
+        let t152 = lanes_mul(e[1], t108);
+        let t153 = lanes_add(t151, t152);
+        let t154 = lanes_mul(e[2], t111);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_add(t147, t155);
+        let t157 = lanes_sub(t156, t145);
+        let t158 = lanes_mul(t25, t157);
+        let t159 = lanes_mul(e[0], t112);
+        let t160 = lanes_mul(e[1], t17);
+        let t161 = lanes_add(t159, t160);
+        let t162 = lanes_mul(e[2], t113);
+        let t163 = lanes_add(t161, t162);
+        let t164 = lanes_add(t150, t163);
+        let t165 = lanes_mul(t143, t144);
+        let t166 = lanes_sub(t164, t165);
+        let t167 = lanes_mul(t25, t166);
+        let t168 = lanes_mul(t35, t59);
+        let t169 = lanes_mul(t37, t63);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t37, t61);
+        let t172 = lanes_mul(t33, t59);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t33, t63);
+        let t175 = lanes_mul(t35, t61);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(lanes_splat(0.7071067811865475f64), t37);
+        let t178 = lanes_mul(lanes_splat(0.5773502691896258f64), t35);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(lanes_splat(0.5773502691896258f64), t33);
+        let t181 = lanes_mul(lanes_splat(0.408248290463863f64), t37);
+        let t182 = lanes_add(t180, t181);
+        let t183 = lanes_mul(lanes_splat(-0.408248290463863f64), t35);
+        let t184 = lanes_mul(lanes_splat(0.7071067811865475f64), t33);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(lanes_splat(-0.408248290463863f64), w[0]);
+        let t187 = lanes_mul(lanes_splat(0.7071067811865475f64), w[1]);
+        let t188 = lanes_mul(lanes_splat(0.408248290463863f64), w[0]);
+        let t189 = lanes_sub(t187, t188);
+        let t190 = lanes_add(t115, t189);
+        let t191 = lanes_mul(w[0], t61);
+        let t192 = lanes_mul(w[1], t63);
+        let t193 = lanes_add(t191, t192);
+        let t194 = lanes_mul(w[2], t59);
+        let t195 = lanes_add(t193, t194);
+        let t196 = lanes_mul(w[0], t33);
+        let t197 = lanes_mul(w[1], t35);
+        let t198 = lanes_add(t196, t197);
+        let t199 = lanes_mul(w[2], t37);
+        let t200 = lanes_add(t198, t199);
+        let t201 = lanes_mul(w[0], t170);
+        let t202 = lanes_mul(w[1], t173);
+        let t203 = lanes_add(t201, t202);
+        let t204 = lanes_mul(w[2], t176);
+        let t205 = lanes_add(t203, t204);
+        let t206 = lanes_mul(t54, t205);
+        let t207 = lanes_mul(w[0], t179);
+        let t208 = lanes_mul(w[1], t182);
+        let t209 = lanes_add(t207, t208);
+        let t210 = lanes_mul(w[2], t185);
+        let t211 = lanes_add(t209, t210);
+        let t212 = lanes_mul(t54, t211);
+        let t213 = lanes_mul(t49, t195);
+        let t214 = lanes_mul(t206, t213);
+        let t215 = lanes_mul(t195, t200);
+        let t216 = lanes_sub(t215, t214);
+        let t217 = lanes_mul(t190, t200);
+        let t218 = lanes_mul(t49, t131);
+        let t219 = lanes_sub(t218, t217);
+        let t220 = lanes_mul(e[0], t170);
+        let t221 = lanes_mul(e[1], t173);
+        let t222 = lanes_add(t220, t221);
+        let t223 = lanes_mul(e[2], t176);
+        let t224 = lanes_add(t222, t223);
+        let t225 = lanes_add(t216, t224);
+        let t226 = lanes_sub(t225, t214);
+        let t227 = lanes_mul(t54, t226);
+        let t228 = lanes_mul(e[0], t179);
+        let t229 = lanes_mul(e[1], t182);
+        let t230 = lanes_add(t228, t229);
+        let t231 = lanes_mul(e[2], t185);
+        let t232 = lanes_add(t230, t231);
+        let t233 = lanes_add(t219, t232);
+        let t234 = lanes_mul(t212, t213);
+        let t235 = lanes_sub(t233, t234);
+        let t236 = lanes_mul(t54, t235);
+        let t237 = lanes_mul(t71, t96);
+        let t238 = lanes_mul(t74, t100);
+        let t239 = lanes_sub(t237, t238);
+        let t240 = lanes_mul(t74, t98);
+        let t241 = lanes_mul(t68, t96);
+        let t242 = lanes_sub(t240, t241);
+        let t243 = lanes_mul(t68, t100);
+        let t244 = lanes_mul(t71, t98);
+        let t245 = lanes_sub(t243, t244);
+        let t246 = lanes_mul(lanes_splat(-0.7071067811865475f64), t74);
+        let t247 = lanes_mul(lanes_splat(0.5773502691896258f64), t71);
+        let t248 = lanes_sub(t246, t247);
+        let t249 = lanes_mul(lanes_splat(0.5773502691896258f64), t68);
+        let t250 = lanes_mul(lanes_splat(0.408248290463863f64), t74);
+        let t251 = lanes_add(t249, t250);
+        let t252 = lanes_mul(lanes_splat(0.7071067811865475f64), t68);
+        let t253 = lanes_mul(lanes_splat(0.408248290463863f64), t71);
+        let t254 = lanes_sub(t252, t253);
+        let t255 = lanes_sub(t186, t187);
+        let t256 = lanes_add(t115, t255);
+        let t257 = lanes_mul(w[0], t98);
+        let t258 = lanes_mul(w[1], t100);
+        let t259 = lanes_add(t257, t258);
+        let t260 = lanes_mul(w[2], t96);
+        let t261 = lanes_add(t259, t260);
+        let t262 = lanes_mul(w[0], t68);
+        let t263 = lanes_mul(w[1], t71);
+        let t264 = lanes_add(t262, t263);
+        let t265 = lanes_mul(w[2], t74);
+        let t266 = lanes_add(t264, t265);
+        let t267 = lanes_mul(w[0], t239);
+        let t268 = lanes_mul(w[1], t242);
+        let t269 = lanes_add(t267, t268);
+        let t270 = lanes_mul(w[2], t245);
+        let t271 = lanes_add(t269, t270);
+        let t272 = lanes_mul(t91, t271);
+        let t273 = lanes_mul(w[0], t248);
+        let t274 = lanes_mul(w[1], t251);
+        let t275 = lanes_add(t273, t274);
+        let t276 = lanes_mul(w[2], t254);
+        let t277 = lanes_add(t275, t276);
+        let t278 = lanes_mul(t91, t277);
+        let t279 = lanes_mul(t86, t261);
+        let t280 = lanes_mul(t272, t279);
+        let t281 = lanes_mul(t261, t266);
+        let t282 = lanes_sub(t281, t280);
+        let t283 = lanes_mul(t256, t266);
+        let t284 = lanes_mul(t86, t131);
+        let t285 = lanes_sub(t284, t283);
+        let t286 = lanes_mul(e[0], t239);
+        let t287 = lanes_mul(e[1], t242);
+        let t288 = lanes_add(t286, t287);
+        let t289 = lanes_mul(e[2], t245);
+        let t290 = lanes_add(t288, t289);
+        let t291 = lanes_add(t282, t290);
+        let t292 = lanes_sub(t291, t280);
+        let t293 = lanes_mul(t91, t292);
+        let t294 = lanes_mul(e[0], t248);
+        let t295 = lanes_mul(e[1], t251);
+        let t296 = lanes_add(t294, t295);
+        let t297 = lanes_mul(e[2], t254);
+        let t298 = lanes_add(t296, t297);
+        let t299 = lanes_add(t285, t298);
+        let t300 = lanes_mul(t278, t279);
+        let t301 = lanes_sub(t299, t300);
+        let t302 = lanes_mul(t91, t301);
+        let t303 = lanes_mul(t20, t30);
+        let t304 = lanes_mul(lanes_splat(0.5773502691896258f64), t24);
+        let t305 = lanes_add(t303, t304);
+        let t306 = lanes_mul(t49, t64);
+        let t307 = lanes_mul(lanes_splat(0.5773502691896258f64), t53);
+        let t308 = lanes_add(t306, t307);
+        let t309 = lanes_mul(t86, t101);
+        let t310 = lanes_mul(lanes_splat(0.5773502691896258f64), t90);
+        let t311 = lanes_add(t309, t310);
+        let t312 = lanes_mul(t173, t245);
+        let t313 = lanes_mul(t176, t242);
+        let t314 = lanes_sub(t312, t313);
+        let t315 = lanes_mul(t176, t239);
+        let t316 = lanes_mul(t170, t245);
+        let t317 = lanes_sub(t315, t316);
+        let t318 = lanes_mul(t170, t242);
+        let t319 = lanes_mul(t173, t239);
+        let t320 = lanes_sub(t318, t319);
+        let t321 = lanes_mul(t111, t242);
+        let t322 = lanes_mul(t108, t245);
+        let t323 = lanes_sub(t321, t322);
+        let t324 = lanes_mul(t105, t245);
+        let t325 = lanes_mul(t111, t239);
+        let t326 = lanes_sub(t324, t325);
+        let t327 = lanes_mul(t108, t239);
+        let t328 = lanes_mul(t105, t242);
+        let t329 = lanes_sub(t327, t328);
+        let t330 = lanes_mul(t108, t176);
+        let t331 = lanes_mul(t111, t173);
+        let t332 = lanes_sub(t330, t331);
+        let t333 = lanes_mul(t111, t170);
+        let t334 = lanes_mul(t105, t176);
+        let t335 = lanes_sub(t333, t334);
+        let t336 = lanes_mul(t105, t173);
+        let t337 = lanes_mul(t108, t170);
+        let t338 = lanes_sub(t336, t337);
+        let t339 = lanes_mul(t105, t314);
+        let t340 = lanes_mul(t108, t317);
+        let t341 = lanes_add(t339, t340);
+        let t342 = lanes_mul(t111, t320);
+        let t343 = lanes_add(t341, t342);
+        let t344 = lanes_mul(t25, t343);
+        let t345 = lanes_mul(t54, t344);
+        let t346 = lanes_mul(t91, t345);
+        let t347 = lanes_mul(lanes_splat(-8.009831458900992f64), t26);
+        let t348 = lanes_mul(t20, t137);
+        let t349 = lanes_mul(t24, t137);
+        let t350 = lanes_mul(t137, t143);
+        let t351 = lanes_mul(t20, t158);
+        let t352 = lanes_mul(t24, t158);
+        let t353 = lanes_mul(t24, t350);
+        let t354 = lanes_mul(t20, t350);
+        let t355 = lanes_sub(t351, t353);
+        let t356 = lanes_add(t352, t354);
+        let t357 = lanes_mul(lanes_splat(0.5773502691896258f64), t20);
+        let t358 = lanes_mul(t24, t30);
+        let t359 = lanes_sub(t357, t358);
+        let t360 = lanes_mul(lanes_splat(-9.81f64), t359);
+        let t361 = lanes_mul(lanes_splat(9.81f64), t305);
+        let t362 = lanes_mul(lanes_splat(-8.009831458900992f64), t55);
+        let t363 = lanes_mul(t49, t206);
+        let t364 = lanes_mul(t53, t206);
+        let t365 = lanes_mul(t206, t212);
+        let t366 = lanes_mul(t49, t227);
+        let t367 = lanes_mul(t53, t227);
+        let t368 = lanes_mul(t53, t365);
+        let t369 = lanes_mul(t49, t365);
+        let t370 = lanes_sub(t366, t368);
+        let t371 = lanes_add(t367, t369);
+        let t372 = lanes_mul(lanes_splat(0.5773502691896258f64), t49);
+        let t373 = lanes_mul(t53, t64);
+        let t374 = lanes_sub(t372, t373);
+        let t375 = lanes_mul(lanes_splat(-9.81f64), t374);
+        let t376 = lanes_mul(lanes_splat(9.81f64), t308);
+        let t377 = lanes_mul(lanes_splat(-8.009831458900992f64), t92);
+        let t378 = lanes_mul(t86, t272);
+        let t379 = lanes_mul(t90, t272);
+        let t380 = lanes_mul(t272, t278);
+        let t381 = lanes_mul(t86, t293);
+        let t382 = lanes_mul(t90, t293);
+        let t383 = lanes_mul(t90, t380);
+        let t384 = lanes_mul(t86, t380);
+        let t385 = lanes_sub(t381, t383);
+        let t386 = lanes_add(t382, t384);
+        let t387 = lanes_mul(lanes_splat(0.5773502691896258f64), t86);
+        let t388 = lanes_mul(t90, t101);
+        let t389 = lanes_sub(t387, t388);
+        let t390 = lanes_mul(lanes_splat(-9.81f64), t389);
+        let t391 = lanes_mul(lanes_splat(9.81f64), t311);
+        let t392 = lanes_mul(r[0], w[0]);
+        let t393 = lanes_mul(r[1], w[1]);
+        let t394 = lanes_add(t392, t393);
+        let t395 = lanes_mul(r[2], w[2]);
+        let t396 = lanes_add(t394, t395);
+        let t397 = lanes_mul(r[3], w[0]);
+        let t398 = lanes_mul(r[4], w[1]);
+        let t399 = lanes_add(t397, t398);
+        let t400 = lanes_mul(r[5], w[2]);
+        let t401 = lanes_add(t399, t400);
+        let t402 = lanes_mul(r[6], w[0]);
+        let t403 = lanes_mul(r[7], w[1]);
+        let t404 = lanes_add(t402, t403);
+        let t405 = lanes_mul(r[8], w[2]);
+        let t406 = lanes_add(t404, t405);
+        let t407 = lanes_mul(r[0], e[0]);
+        let t408 = lanes_mul(r[1], e[1]);
+        let t409 = lanes_add(t407, t408);
+        let t410 = lanes_mul(r[2], e[2]);
+        let t411 = lanes_add(t409, t410);
+        let t412 = lanes_mul(r[3], e[0]);
+        let t413 = lanes_mul(r[4], e[1]);
+        let t414 = lanes_add(t412, t413);
+        let t415 = lanes_mul(r[5], e[2]);
+        let t416 = lanes_add(t414, t415);
+        let t417 = lanes_mul(r[6], e[0]);
+        let t418 = lanes_mul(r[7], e[1]);
+        let t419 = lanes_add(t417, t418);
+        let t420 = lanes_mul(r[8], e[2]);
+        let t421 = lanes_add(t419, t420);
+        let t422 = lanes_mul(lanes_splat(-9.81f64), r[2]);
+        let t423 = lanes_mul(lanes_splat(-9.81f64), r[5]);
+        let t424 = lanes_mul(lanes_splat(-9.81f64), r[8]);
+        let t425 = lanes_div(lanes_splat(1.0f64), t343);
+        let t426 = lanes_mul(t24, t425);
+        let t427 = lanes_mul(t314, t426);
+        let t428 = lanes_mul(t317, t426);
+        let t429 = lanes_mul(t320, t426);
+        let t430 = lanes_mul(t53, t425);
+        let t431 = lanes_mul(t323, t430);
+        let t432 = lanes_mul(t326, t430);
+        let t433 = lanes_mul(t329, t430);
+        let t434 = lanes_mul(t90, t425);
+        let t435 = lanes_mul(t332, t434);
+        let t436 = lanes_mul(t335, t434);
+        let t437 = lanes_mul(t338, t434);
+        let t438 = lanes_mul(lanes_splat(8.009831458900992f64), t27);
+        let t439 = lanes_mul(lanes_splat(8.009831458900992f64), t26);
+        let t440 = lanes_mul(lanes_splat(8.009831458900992f64), t56);
+        let t441 = lanes_mul(lanes_splat(8.009831458900992f64), t55);
+        let t442 = lanes_mul(lanes_splat(8.009831458900992f64), t93);
+        let t443 = lanes_mul(lanes_splat(8.009831458900992f64), t92);
+        let t444 = lanes_mul(t112, t427);
+        let t445 = lanes_mul(t17, t428);
+        let t446 = lanes_add(t444, t445);
+        let t447 = lanes_mul(t113, t429);
+        let t448 = lanes_add(t446, t447);
+        let t449 = lanes_mul(t25, t448);
+        let t450 = lanes_mul(t112, t431);
+        let t451 = lanes_mul(t17, t432);
+        let t452 = lanes_add(t450, t451);
+        let t453 = lanes_mul(t113, t433);
+        let t454 = lanes_add(t452, t453);
+        let t455 = lanes_mul(t25, t454);
+        let t456 = lanes_mul(t112, t435);
+        let t457 = lanes_mul(t17, t436);
+        let t458 = lanes_add(t456, t457);
+        let t459 = lanes_mul(t113, t437);
+        let t460 = lanes_add(t458, t459);
+        let t461 = lanes_mul(t25, t460);
+        let t462 = lanes_mul(lanes_splat(-9.81f64), t305);
+        let t463 = lanes_mul(t24, t347);
+        let t464 = lanes_mul(t449, t462);
+        let t465 = lanes_sub(t464, t463);
+        let t466 = lanes_mul(t455, t462);
+        let t467 = lanes_mul(t461, t462);
+        let t468 = lanes_mul(lanes_splat(9.81f64), t359);
+        let t469 = lanes_mul(t20, t439);
+        let t470 = lanes_mul(t360, t449);
+        let t471 = lanes_add(t469, t470);
+        let t472 = lanes_mul(t360, t455);
+        let t473 = lanes_mul(t360, t461);
+        let t474 = lanes_mul(t20, t361);
+        let t475 = lanes_mul(t24, t468);
+        let t476 = lanes_sub(t474, t475);
+        let t477 = lanes_mul(t143, t348);
+        let t478 = lanes_mul(t348, t349);
+        let t479 = lanes_mul(t20, t355);
+        let t480 = lanes_mul(t24, t477);
+        let t481 = lanes_sub(t479, t480);
+        let t482 = lanes_mul(t449, t478);
+        let t483 = lanes_add(t481, t482);
+        let t484 = lanes_mul(t455, t478);
+        let t485 = lanes_mul(t461, t478);
+        let t486 = lanes_mul(t143, t349);
+        let t487 = lanes_mul(t348, t348);
+        let t488 = lanes_mul(t349, t349);
+        let t489 = lanes_sub(t487, t488);
+        let t490 = lanes_add(t356, t477);
+        let t491 = lanes_sub(t355, t486);
+        let t492 = lanes_mul(t20, t490);
+        let t493 = lanes_mul(t24, t491);
+        let t494 = lanes_add(t492, t493);
+        let t495 = lanes_mul(t449, t489);
+        let t496 = lanes_sub(t495, t494);
+        let t497 = lanes_mul(t455, t489);
+        let t498 = lanes_mul(t461, t489);
+        let t499 = lanes_mul(t143, t143);
+        let t500 = lanes_sub(t499, t487);
+        let t501 = lanes_sub(t167, t478);
+        let t502 = lanes_add(t355, t486);
+        let t503 = lanes_mul(t20, t501);
+        let t504 = lanes_mul(t24, t500);
+        let t505 = lanes_sub(t503, t504);
+        let t506 = lanes_mul(t449, t502);
+        let t507 = lanes_add(t505, t506);
+        let t508 = lanes_mul(t455, t502);
+        let t509 = lanes_mul(t461, t502);
+        let t510 = lanes_mul(t20, t486);
+        let t511 = lanes_mul(t24, t356);
+        let t512 = lanes_add(t510, t511);
+        let t513 = lanes_sub(t512, t482);
+        let t514 = lanes_neg(t484);
+        let t515 = lanes_neg(t485);
+        let t516 = lanes_sub(t488, t499);
+        let t517 = lanes_add(t167, t478);
+        let t518 = lanes_sub(t477, t356);
+        let t519 = lanes_mul(t20, t516);
+        let t520 = lanes_mul(t24, t517);
+        let t521 = lanes_sub(t519, t520);
+        let t522 = lanes_mul(t449, t518);
+        let t523 = lanes_add(t521, t522);
+        let t524 = lanes_mul(t455, t518);
+        let t525 = lanes_mul(t461, t518);
+        let t526 = lanes_sub(t480, t510);
+        let t527 = lanes_mul(t167, t449);
+        let t528 = lanes_add(t526, t527);
+        let t529 = lanes_mul(t167, t455);
+        let t530 = lanes_mul(t167, t461);
+        let t531 = lanes_mul(t179, t427);
+        let t532 = lanes_mul(t182, t428);
+        let t533 = lanes_add(t531, t532);
+        let t534 = lanes_mul(t185, t429);
+        let t535 = lanes_add(t533, t534);
+        let t536 = lanes_mul(t54, t535);
+        let t537 = lanes_mul(t179, t431);
+        let t538 = lanes_mul(t182, t432);
+        let t539 = lanes_add(t537, t538);
+        let t540 = lanes_mul(t185, t433);
+        let t541 = lanes_add(t539, t540);
+        let t542 = lanes_mul(t54, t541);
+        let t543 = lanes_mul(t179, t435);
+        let t544 = lanes_mul(t182, t436);
+        let t545 = lanes_add(t543, t544);
+        let t546 = lanes_mul(t185, t437);
+        let t547 = lanes_add(t545, t546);
+        let t548 = lanes_mul(t54, t547);
+        let t549 = lanes_mul(lanes_splat(-9.81f64), t308);
+        let t550 = lanes_mul(t53, t362);
+        let t551 = lanes_mul(t536, t549);
+        let t552 = lanes_mul(t542, t549);
+        let t553 = lanes_sub(t552, t550);
+        let t554 = lanes_mul(t548, t549);
+        let t555 = lanes_mul(lanes_splat(9.81f64), t374);
+        let t556 = lanes_mul(t49, t441);
+        let t557 = lanes_mul(t375, t536);
+        let t558 = lanes_mul(t375, t542);
+        let t559 = lanes_add(t556, t558);
+        let t560 = lanes_mul(t375, t548);
+        let t561 = lanes_mul(t49, t376);
+        let t562 = lanes_mul(t53, t555);
+        let t563 = lanes_sub(t561, t562);
+        let t564 = lanes_mul(t212, t363);
+        let t565 = lanes_mul(t363, t364);
+        let t566 = lanes_mul(t49, t370);
+        let t567 = lanes_mul(t53, t564);
+        let t568 = lanes_sub(t566, t567);
+        let t569 = lanes_mul(t536, t565);
+        let t570 = lanes_mul(t542, t565);
+        let t571 = lanes_add(t568, t570);
+        let t572 = lanes_mul(t548, t565);
+        let t573 = lanes_mul(t212, t364);
+        let t574 = lanes_mul(t363, t363);
+        let t575 = lanes_mul(t364, t364);
+        let t576 = lanes_sub(t574, t575);
+        let t577 = lanes_add(t371, t564);
+        let t578 = lanes_sub(t370, t573);
+        let t579 = lanes_mul(t49, t577);
+        let t580 = lanes_mul(t53, t578);
+        let t581 = lanes_add(t579, t580);
+        let t582 = lanes_mul(t536, t576);
+        let t583 = lanes_mul(t542, t576);
+        let t584 = lanes_sub(t583, t581);
+        let t585 = lanes_mul(t548, t576);
+        let t586 = lanes_mul(t212, t212);
+        let t587 = lanes_sub(t586, t574);
+        let t588 = lanes_sub(t236, t565);
+        let t589 = lanes_add(t370, t573);
+        let t590 = lanes_mul(t49, t588);
+        let t591 = lanes_mul(t53, t587);
+        let t592 = lanes_sub(t590, t591);
+        let t593 = lanes_mul(t536, t589);
+        let t594 = lanes_mul(t542, t589);
+        let t595 = lanes_add(t592, t594);
+        let t596 = lanes_mul(t548, t589);
+        let t597 = lanes_mul(t49, t573);
+        let t598 = lanes_mul(t53, t371);
+        let t599 = lanes_add(t597, t598);
+        let t600 = lanes_neg(t569);
+        let t601 = lanes_sub(t599, t570);
+        let t602 = lanes_neg(t572);
+        let t603 = lanes_sub(t575, t586);
+        let t604 = lanes_add(t236, t565);
+        let t605 = lanes_sub(t564, t371);
+        let t606 = lanes_mul(t49, t603);
+        let t607 = lanes_mul(t53, t604);
+        let t608 = lanes_sub(t606, t607);
+        let t609 = lanes_mul(t536, t605);
+        let t610 = lanes_mul(t542, t605);
+        let t611 = lanes_add(t608, t610);
+        let t612 = lanes_mul(t548, t605);
+        let t613 = lanes_sub(t567, t597);
+        let t614 = lanes_mul(t236, t536);
+        let t615 = lanes_mul(t236, t542);
+        let t616 = lanes_add(t613, t615);
+        let t617 = lanes_mul(t236, t548);
+        let t618 = lanes_mul(t248, t427);
+        let t619 = lanes_mul(t251, t428);
+        let t620 = lanes_add(t618, t619);
+        let t621 = lanes_mul(t254, t429);
+        let t622 = lanes_add(t620, t621);
+        let t623 = lanes_mul(t91, t622);
+        let t624 = lanes_mul(t248, t431);
+        let t625 = lanes_mul(t251, t432);
+        let t626 = lanes_add(t624, t625);
+        let t627 = lanes_mul(t254, t433);
+        let t628 = lanes_add(t626, t627);
+        let t629 = lanes_mul(t91, t628);
+        let t630 = lanes_mul(t248, t435);
+        let t631 = lanes_mul(t251, t436);
+        let t632 = lanes_add(t630, t631);
+        let t633 = lanes_mul(t254, t437);
+        let t634 = lanes_add(t632, t633);
+        let t635 = lanes_mul(t91, t634);
+        let t636 = lanes_mul(lanes_splat(-9.81f64), t311);
+        let t637 = lanes_mul(t90, t377);
+        let t638 = lanes_mul(t623, t636);
+        let t639 = lanes_mul(t629, t636);
+        let t640 = lanes_mul(t635, t636);
+        let t641 = lanes_sub(t640, t637);
+        let t642 = lanes_mul(lanes_splat(9.81f64), t389);
+        let t643 = lanes_mul(t86, t443);
+        let t644 = lanes_mul(t390, t623);
+        let t645 = lanes_mul(t390, t629);
+        let t646 = lanes_mul(t390, t635);
+        let t647 = lanes_add(t643, t646);
+        let t648 = lanes_mul(t86, t391);
+        let t649 = lanes_mul(t90, t642);
+        let t650 = lanes_sub(t648, t649);
+        let t651 = lanes_mul(t278, t378);
+        let t652 = lanes_mul(t378, t379);
+        let t653 = lanes_mul(t86, t385);
+        let t654 = lanes_mul(t90, t651);
+        let t655 = lanes_sub(t653, t654);
+        let t656 = lanes_mul(t623, t652);
+        let t657 = lanes_mul(t629, t652);
+        let t658 = lanes_mul(t635, t652);
+        let t659 = lanes_add(t655, t658);
+        let t660 = lanes_mul(t278, t379);
+        let t661 = lanes_mul(t378, t378);
+        let t662 = lanes_mul(t379, t379);
+        let t663 = lanes_sub(t661, t662);
+        let t664 = lanes_add(t386, t651);
+        let t665 = lanes_sub(t385, t660);
+        let t666 = lanes_mul(t86, t664);
+        let t667 = lanes_mul(t90, t665);
+        let t668 = lanes_add(t666, t667);
+        let t669 = lanes_mul(t623, t663);
+        let t670 = lanes_mul(t629, t663);
+        let t671 = lanes_mul(t635, t663);
+        let t672 = lanes_sub(t671, t668);
+        let t673 = lanes_mul(t278, t278);
+        let t674 = lanes_sub(t673, t661);
+        let t675 = lanes_sub(t302, t652);
+        let t676 = lanes_add(t385, t660);
+        let t677 = lanes_mul(t86, t675);
+        let t678 = lanes_mul(t90, t674);
+        let t679 = lanes_sub(t677, t678);
+        let t680 = lanes_mul(t623, t676);
+        let t681 = lanes_mul(t629, t676);
+        let t682 = lanes_mul(t635, t676);
+        let t683 = lanes_add(t679, t682);
+        let t684 = lanes_mul(t86, t660);
+        let t685 = lanes_mul(t90, t386);
+        let t686 = lanes_add(t684, t685);
+        let t687 = lanes_neg(t656);
+        let t688 = lanes_neg(t657);
+        let t689 = lanes_sub(t686, t658);
+        let t690 = lanes_sub(t662, t673);
+        let t691 = lanes_add(t302, t652);
+        let t692 = lanes_sub(t651, t386);
+        let t693 = lanes_mul(t86, t690);
+        let t694 = lanes_mul(t90, t691);
+        let t695 = lanes_sub(t693, t694);
+        let t696 = lanes_mul(t623, t692);
+        let t697 = lanes_mul(t629, t692);
+        let t698 = lanes_mul(t635, t692);
+        let t699 = lanes_add(t695, t698);
+        let t700 = lanes_sub(t654, t684);
+        let t701 = lanes_mul(t302, t623);
+        let t702 = lanes_mul(t302, t629);
+        let t703 = lanes_mul(t302, t635);
+        let t704 = lanes_add(t700, t703);
+        let t705 = lanes_mul(r[0], t427);
+        let t706 = lanes_mul(r[1], t428);
+        let t707 = lanes_add(t705, t706);
+        let t708 = lanes_mul(r[2], t429);
+        let t709 = lanes_add(t707, t708);
+        let t710 = lanes_mul(r[3], t427);
+        let t711 = lanes_mul(r[4], t428);
+        let t712 = lanes_add(t710, t711);
+        let t713 = lanes_mul(r[5], t429);
+        let t714 = lanes_add(t712, t713);
+        let t715 = lanes_mul(r[6], t427);
+        let t716 = lanes_mul(r[7], t428);
+        let t717 = lanes_add(t715, t716);
+        let t718 = lanes_mul(r[8], t429);
+        let t719 = lanes_add(t717, t718);
+        let t720 = lanes_mul(r[0], t431);
+        let t721 = lanes_mul(r[1], t432);
+        let t722 = lanes_add(t720, t721);
+        let t723 = lanes_mul(r[2], t433);
+        let t724 = lanes_add(t722, t723);
+        let t725 = lanes_mul(r[3], t431);
+        let t726 = lanes_mul(r[4], t432);
+        let t727 = lanes_add(t725, t726);
+        let t728 = lanes_mul(r[5], t433);
+        let t729 = lanes_add(t727, t728);
+        let t730 = lanes_mul(r[6], t431);
+        let t731 = lanes_mul(r[7], t432);
+        let t732 = lanes_add(t730, t731);
+        let t733 = lanes_mul(r[8], t433);
+        let t734 = lanes_add(t732, t733);
+        let t735 = lanes_mul(r[0], t435);
+        let t736 = lanes_mul(r[1], t436);
+        let t737 = lanes_add(t735, t736);
+        let t738 = lanes_mul(r[2], t437);
+        let t739 = lanes_add(t737, t738);
+        let t740 = lanes_mul(r[3], t435);
+        let t741 = lanes_mul(r[4], t436);
+        let t742 = lanes_add(t740, t741);
+        let t743 = lanes_mul(r[5], t437);
+        let t744 = lanes_add(t742, t743);
+        let t745 = lanes_mul(r[6], t435);
+        let t746 = lanes_mul(r[7], t436);
+        let t747 = lanes_add(t745, t746);
+        let t748 = lanes_mul(r[8], t437);
+        let t749 = lanes_add(t747, t748);
+        let t750 = lanes_mul(lanes_splat(9.81f64), r[8]);
+        let t751 = lanes_mul(lanes_splat(9.81f64), r[5]);
+        let t752 = lanes_mul(t424, t714);
+        let t753 = lanes_mul(t719, t751);
+        let t754 = lanes_add(t752, t753);
+        let t755 = lanes_mul(t424, t729);
+        let t756 = lanes_mul(t734, t751);
+        let t757 = lanes_add(t755, t756);
+        let t758 = lanes_mul(t424, t744);
+        let t759 = lanes_mul(t749, t751);
+        let t760 = lanes_add(t758, t759);
+        let t761 = lanes_mul(lanes_splat(9.81f64), r[2]);
+        let t762 = lanes_mul(t709, t750);
+        let t763 = lanes_mul(t422, t719);
+        let t764 = lanes_add(t762, t763);
+        let t765 = lanes_mul(t724, t750);
+        let t766 = lanes_mul(t422, t734);
+        let t767 = lanes_add(t765, t766);
+        let t768 = lanes_mul(t739, t750);
+        let t769 = lanes_mul(t422, t749);
+        let t770 = lanes_add(t768, t769);
+        let t771 = lanes_mul(t423, t709);
+        let t772 = lanes_mul(t714, t761);
+        let t773 = lanes_add(t771, t772);
+        let t774 = lanes_mul(t423, t724);
+        let t775 = lanes_mul(t729, t761);
+        let t776 = lanes_add(t774, t775);
+        let t777 = lanes_mul(t423, t739);
+        let t778 = lanes_mul(t744, t761);
+        let t779 = lanes_add(t777, t778);
+        let t780 = lanes_mul(t396, t406);
+        let t781 = lanes_mul(t396, t401);
+        let t782 = lanes_mul(t411, t709);
+        let t783 = lanes_mul(t714, t780);
+        let t784 = lanes_add(t782, t783);
+        let t785 = lanes_mul(t719, t781);
+        let t786 = lanes_sub(t784, t785);
+        let t787 = lanes_mul(t411, t724);
+        let t788 = lanes_mul(t729, t780);
+        let t789 = lanes_add(t787, t788);
+        let t790 = lanes_mul(t734, t781);
+        let t791 = lanes_sub(t789, t790);
+        let t792 = lanes_mul(t411, t739);
+        let t793 = lanes_mul(t744, t780);
+        let t794 = lanes_add(t792, t793);
+        let t795 = lanes_mul(t749, t781);
+        let t796 = lanes_sub(t794, t795);
+        let t797 = lanes_mul(t401, t406);
+        let t798 = lanes_mul(t396, t396);
+        let t799 = lanes_mul(t401, t401);
+        let t800 = lanes_sub(t798, t799);
+        let t801 = lanes_sub(t416, t780);
+        let t802 = lanes_add(t411, t797);
+        let t803 = lanes_mul(t709, t801);
+        let t804 = lanes_mul(t714, t802);
+        let t805 = lanes_add(t803, t804);
+        let t806 = lanes_mul(t719, t800);
+        let t807 = lanes_add(t805, t806);
+        let t808 = lanes_mul(t724, t801);
+        let t809 = lanes_mul(t729, t802);
+        let t810 = lanes_add(t808, t809);
+        let t811 = lanes_mul(t734, t800);
+        let t812 = lanes_add(t810, t811);
+        let t813 = lanes_mul(t739, t801);
+        let t814 = lanes_mul(t744, t802);
+        let t815 = lanes_add(t813, t814);
+        let t816 = lanes_mul(t749, t800);
+        let t817 = lanes_add(t815, t816);
+        let t818 = lanes_mul(t406, t406);
+        let t819 = lanes_sub(t818, t798);
+        let t820 = lanes_add(t421, t781);
+        let t821 = lanes_sub(t411, t797);
+        let t822 = lanes_mul(t709, t820);
+        let t823 = lanes_mul(t714, t819);
+        let t824 = lanes_add(t822, t823);
+        let t825 = lanes_mul(t719, t821);
+        let t826 = lanes_add(t824, t825);
+        let t827 = lanes_mul(t724, t820);
+        let t828 = lanes_mul(t729, t819);
+        let t829 = lanes_add(t827, t828);
+        let t830 = lanes_mul(t734, t821);
+        let t831 = lanes_add(t829, t830);
+        let t832 = lanes_mul(t739, t820);
+        let t833 = lanes_mul(t744, t819);
+        let t834 = lanes_add(t832, t833);
+        let t835 = lanes_mul(t749, t821);
+        let t836 = lanes_add(t834, t835);
+        let t837 = lanes_mul(t709, t797);
+        let t838 = lanes_mul(t416, t714);
+        let t839 = lanes_sub(t838, t837);
+        let t840 = lanes_add(t785, t839);
+        let t841 = lanes_mul(t724, t797);
+        let t842 = lanes_mul(t416, t729);
+        let t843 = lanes_sub(t842, t841);
+        let t844 = lanes_add(t790, t843);
+        let t845 = lanes_mul(t739, t797);
+        let t846 = lanes_mul(t416, t744);
+        let t847 = lanes_sub(t846, t845);
+        let t848 = lanes_add(t795, t847);
+        let t849 = lanes_sub(t799, t818);
+        let t850 = lanes_sub(t421, t781);
+        let t851 = lanes_add(t416, t780);
+        let t852 = lanes_mul(t709, t849);
+        let t853 = lanes_mul(t714, t850);
+        let t854 = lanes_add(t852, t853);
+        let t855 = lanes_mul(t719, t851);
+        let t856 = lanes_add(t854, t855);
+        let t857 = lanes_mul(t724, t849);
+        let t858 = lanes_mul(t729, t850);
+        let t859 = lanes_add(t857, t858);
+        let t860 = lanes_mul(t734, t851);
+        let t861 = lanes_add(t859, t860);
+        let t862 = lanes_mul(t739, t849);
+        let t863 = lanes_mul(t744, t850);
+        let t864 = lanes_add(t862, t863);
+        let t865 = lanes_mul(t749, t851);
+        let t866 = lanes_add(t864, t865);
+        let t867 = lanes_sub(t837, t783);
+        let t868 = lanes_mul(t421, t719);
+        let t869 = lanes_add(t867, t868);
+        let t870 = lanes_sub(t841, t788);
+        let t871 = lanes_mul(t421, t734);
+        let t872 = lanes_add(t870, t871);
+        let t873 = lanes_sub(t845, t793);
+        let t874 = lanes_mul(t421, t749);
+        let t875 = lanes_add(t873, t874);
+        let t876 = lanes_mul(t137, t137);
+        let t877 = lanes_add(lanes_splat(0.0001f64), t876);
+        let t878 = lanes_sqrt(t877);
+        let t879 = lanes_div(t137, t878);
+        let t880 = lanes_mul(t206, t206);
+        let t881 = lanes_add(lanes_splat(0.0001f64), t880);
+        let t882 = lanes_sqrt(t881);
+        let t883 = lanes_div(t206, t882);
+        let t884 = lanes_mul(t272, t272);
+        let t885 = lanes_add(lanes_splat(0.0001f64), t884);
+        let t886 = lanes_sqrt(t885);
+        let t887 = lanes_div(t272, t886);
+        let t438 = lanes_array(t438);
+        let t347 = lanes_array(t347);
+        let t158 = lanes_array(t158);
+        let t465 = lanes_array(t465);
+        let t471 = lanes_array(t471);
+        let t476 = lanes_array(t476);
+        let t483 = lanes_array(t483);
+        let t496 = lanes_array(t496);
+        let t507 = lanes_array(t507);
+        let t513 = lanes_array(t513);
+        let t523 = lanes_array(t523);
+        let t528 = lanes_array(t528);
+        let t551 = lanes_array(t551);
+        let t557 = lanes_array(t557);
+        let t569 = lanes_array(t569);
+        let t582 = lanes_array(t582);
+        let t593 = lanes_array(t593);
+        let t600 = lanes_array(t600);
+        let t609 = lanes_array(t609);
+        let t614 = lanes_array(t614);
+        let t638 = lanes_array(t638);
+        let t644 = lanes_array(t644);
+        let t656 = lanes_array(t656);
+        let t669 = lanes_array(t669);
+        let t680 = lanes_array(t680);
+        let t687 = lanes_array(t687);
+        let t696 = lanes_array(t696);
+        let t701 = lanes_array(t701);
+        let t754 = lanes_array(t754);
+        let t764 = lanes_array(t764);
+        let t773 = lanes_array(t773);
+        let t786 = lanes_array(t786);
+        let t807 = lanes_array(t807);
+        let t826 = lanes_array(t826);
+        let t840 = lanes_array(t840);
+        let t856 = lanes_array(t856);
+        let t869 = lanes_array(t869);
+        let t137 = lanes_array(t137);
+        let t879 = lanes_array(t879);
+        let t440 = lanes_array(t440);
+        let t362 = lanes_array(t362);
+        let t227 = lanes_array(t227);
+        let t466 = lanes_array(t466);
+        let t472 = lanes_array(t472);
+        let t484 = lanes_array(t484);
+        let t497 = lanes_array(t497);
+        let t508 = lanes_array(t508);
+        let t514 = lanes_array(t514);
+        let t524 = lanes_array(t524);
+        let t529 = lanes_array(t529);
+        let t553 = lanes_array(t553);
+        let t559 = lanes_array(t559);
+        let t563 = lanes_array(t563);
+        let t571 = lanes_array(t571);
+        let t584 = lanes_array(t584);
+        let t595 = lanes_array(t595);
+        let t601 = lanes_array(t601);
+        let t611 = lanes_array(t611);
+        let t616 = lanes_array(t616);
+        let t639 = lanes_array(t639);
+        let t645 = lanes_array(t645);
+        let t657 = lanes_array(t657);
+        let t670 = lanes_array(t670);
+        let t681 = lanes_array(t681);
+        let t688 = lanes_array(t688);
+        let t697 = lanes_array(t697);
+        let t702 = lanes_array(t702);
+        let t757 = lanes_array(t757);
+        let t767 = lanes_array(t767);
+        let t776 = lanes_array(t776);
+        let t791 = lanes_array(t791);
+        let t812 = lanes_array(t812);
+        let t831 = lanes_array(t831);
+        let t844 = lanes_array(t844);
+        let t861 = lanes_array(t861);
+        let t872 = lanes_array(t872);
+        let t206 = lanes_array(t206);
+        let t883 = lanes_array(t883);
+        let t442 = lanes_array(t442);
+        let t377 = lanes_array(t377);
+        let t293 = lanes_array(t293);
+        let t467 = lanes_array(t467);
+        let t473 = lanes_array(t473);
+        let t485 = lanes_array(t485);
+        let t498 = lanes_array(t498);
+        let t509 = lanes_array(t509);
+        let t515 = lanes_array(t515);
+        let t525 = lanes_array(t525);
+        let t530 = lanes_array(t530);
+        let t554 = lanes_array(t554);
+        let t560 = lanes_array(t560);
+        let t572 = lanes_array(t572);
+        let t585 = lanes_array(t585);
+        let t596 = lanes_array(t596);
+        let t602 = lanes_array(t602);
+        let t612 = lanes_array(t612);
+        let t617 = lanes_array(t617);
+        let t641 = lanes_array(t641);
+        let t647 = lanes_array(t647);
+        let t650 = lanes_array(t650);
+        let t659 = lanes_array(t659);
+        let t672 = lanes_array(t672);
+        let t683 = lanes_array(t683);
+        let t689 = lanes_array(t689);
+        let t699 = lanes_array(t699);
+        let t704 = lanes_array(t704);
+        let t760 = lanes_array(t760);
+        let t770 = lanes_array(t770);
+        let t779 = lanes_array(t779);
+        let t796 = lanes_array(t796);
+        let t817 = lanes_array(t817);
+        let t836 = lanes_array(t836);
+        let t848 = lanes_array(t848);
+        let t866 = lanes_array(t866);
+        let t875 = lanes_array(t875);
+        let t272 = lanes_array(t272);
+        let t887 = lanes_array(t887);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t346 = lanes_array(t346);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Regressor {
+                y: [
+                    t438[i],
+                    t347[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t158[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t465[i],
+                    t471[i],
+                    t476[i],
+                    t483[i],
+                    t496[i],
+                    t507[i],
+                    t513[i],
+                    t523[i],
+                    t528[i],
+                    t551[i],
+                    t557[i],
+                    0.0f64,
+                    t569[i],
+                    t582[i],
+                    t593[i],
+                    t600[i],
+                    t609[i],
+                    t614[i],
+                    t638[i],
+                    t644[i],
+                    0.0f64,
+                    t656[i],
+                    t669[i],
+                    t680[i],
+                    t687[i],
+                    t696[i],
+                    t701[i],
+                    t754[i],
+                    t764[i],
+                    t773[i],
+                    t786[i],
+                    t807[i],
+                    t826[i],
+                    t840[i],
+                    t856[i],
+                    t869[i],
+                    t158[i],
+                    t137[i],
+                    t879[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t440[i],
+                    t362[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t227[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t466[i],
+                    t472[i],
+                    0.0f64,
+                    t484[i],
+                    t497[i],
+                    t508[i],
+                    t514[i],
+                    t524[i],
+                    t529[i],
+                    t553[i],
+                    t559[i],
+                    t563[i],
+                    t571[i],
+                    t584[i],
+                    t595[i],
+                    t601[i],
+                    t611[i],
+                    t616[i],
+                    t639[i],
+                    t645[i],
+                    0.0f64,
+                    t657[i],
+                    t670[i],
+                    t681[i],
+                    t688[i],
+                    t697[i],
+                    t702[i],
+                    t757[i],
+                    t767[i],
+                    t776[i],
+                    t791[i],
+                    t812[i],
+                    t831[i],
+                    t844[i],
+                    t861[i],
+                    t872[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t227[i],
+                    t206[i],
+                    t883[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t442[i],
+                    t377[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t293[i],
+                    t467[i],
+                    t473[i],
+                    0.0f64,
+                    t485[i],
+                    t498[i],
+                    t509[i],
+                    t515[i],
+                    t525[i],
+                    t530[i],
+                    t554[i],
+                    t560[i],
+                    0.0f64,
+                    t572[i],
+                    t585[i],
+                    t596[i],
+                    t602[i],
+                    t612[i],
+                    t617[i],
+                    t641[i],
+                    t647[i],
+                    t650[i],
+                    t659[i],
+                    t672[i],
+                    t683[i],
+                    t689[i],
+                    t699[i],
+                    t704[i],
+                    t760[i],
+                    t770[i],
+                    t779[i],
+                    t796[i],
+                    t817[i],
+                    t836[i],
+                    t848[i],
+                    t866[i],
+                    t875[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t293[i],
+                    t272[i],
+                    t887[i],
+                ],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t346[i],
+                },
+            };
+        }
+    }
+    /// [`regressor`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `sse2` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("sse2")`).
+    #[target_feature(enable = "sse2")]
+    pub fn regressor_batch(
+        r: &[[f64; 9]],
+        w: &[[f64; 3]],
+        e: &[[f64; 3]],
+        out: &mut [Regressor],
+    ) {
+        let n = out.len().min(r.len()).min(w.len()).min(e.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            let w = lanes_gather(w, start, last);
+            let e = lanes_gather(e, start, last);
+            regressor_lanes(&r, &w, &e, &mut out[start..end]);
             start = end;
         }
     }
@@ -22080,6 +25771,1279 @@ pub mod batch_avx {
             start = end;
         }
     }
+    /// The batch body of [`regressor`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    fn regressor_lanes(
+        r: &[Lanes; 9],
+        w: &[Lanes; 3],
+        e: &[Lanes; 3],
+        out: &mut [Regressor],
+    ) {
+        let t0 = lanes_mul(lanes_splat(-0.408248290463863f64), r[0]);
+        let t1 = lanes_mul(lanes_splat(0.7071067811865475f64), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.5773502691896258f64), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.408248290463863f64), r[1]);
+        let t6 = lanes_mul(lanes_splat(0.7071067811865475f64), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.5773502691896258f64), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.408248290463863f64), r[2]);
+        let t11 = lanes_mul(lanes_splat(0.7071067811865475f64), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.5773502691896258f64), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.5773502691896258f64), t4);
+        let t16 = lanes_mul(lanes_splat(0.816496580927726f64), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.816496580927726f64), t4);
+        let t19 = lanes_mul(lanes_splat(0.5773502691896258f64), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f64), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.5773502691896258f64), t26);
+        let t29 = lanes_mul(lanes_splat(0.816496580927726f64), t26);
+        let t30 = lanes_mul(lanes_splat(0.816496580927726f64), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.816496580927726f64), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.816496580927726f64), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.816496580927726f64), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f64), t35);
+        let t39 = lanes_mul(lanes_splat(0.2886751345948129f64), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.816496580927726f64), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254037844386f64), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(0.7071067811865475f64), t35);
+        let t46 = lanes_mul(lanes_splat(0.408248290463863f64), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.5773502691896258f64), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f64), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.2886751345948129f64), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f64), t55);
+        let t59 = lanes_mul(lanes_splat(0.816496580927726f64), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254037844386f64), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f64), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.816496580927726f64), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.408248290463863f64), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.408248290463863f64), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.408248290463863f64), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.2886751345948129f64), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f64), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.816496580927726f64), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254037844386f64), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.408248290463863f64), t68);
+        let t83 = lanes_mul(lanes_splat(0.7071067811865475f64), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.5773502691896258f64), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f64), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.2886751345948129f64), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f64), t92);
+        let t96 = lanes_mul(lanes_splat(0.816496580927726f64), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254037844386f64), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f64), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.816496580927726f64), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.5773502691896258f64), t9);
+        let t113 = lanes_mul(lanes_splat(0.816496580927726f64), t9);
+        let t114 = lanes_mul(lanes_splat(0.816496580927726f64), w[0]);
+        let t115 = lanes_mul(lanes_splat(0.5773502691896258f64), w[2]);
+        let t116 = lanes_add(t114, t115);
+        let t117 = lanes_mul(w[0], t28);
+        let t118 = lanes_mul(w[1], t27);
+        let t119 = lanes_add(t117, t118);
+        let t120 = lanes_mul(w[2], t29);
+        let t121 = lanes_add(t119, t120);
+        let t122 = lanes_mul(w[0], t4);
+        let t123 = lanes_mul(w[1], t9);
+        let t124 = lanes_add(t122, t123);
+        let t125 = lanes_mul(w[2], t14);
+        let t126 = lanes_add(t124, t125);
+        let t127 = lanes_mul(w[0], w[0]);
+        let t128 = lanes_mul(w[1], w[1]);
+        let t129 = lanes_add(t127, t128);
+        let t130 = lanes_mul(w[2], w[2]);
+        let t131 = lanes_add(t129, t130);
+        let t132 = lanes_mul(w[0], t105);
+        let t133 = lanes_mul(w[1], t108);
+        let t134 = lanes_add(t132, t133);
+        let t135 = lanes_mul(w[2], t111);
+        let t136 = lanes_add(t134, t135);
+        let t137 = lanes_mul(t25, t136);
+        let t138 = lanes_mul(w[0], t112);
+        let t139 = lanes_mul(w[1], t17);
+        let t140 = lanes_add(t138, t139);
+        let t141 = lanes_mul(w[2], t113);
+        let t142 = lanes_add(t140, t141);
+        let t143 = lanes_mul(t25, t142);
+        let t144 = lanes_mul(t20, t121);
+        let t145 = lanes_mul(t137, t144);
+        let t146 = lanes_mul(t121, t126);
+        let t147 = lanes_sub(t146, t145);
+        let t148 = lanes_mul(t116, t126);
+        let t149 = lanes_mul(t20, t131);
+        let t150 = lanes_sub(t149, t148);
+        let t151 = lanes_mul(e[0], t105);
+        let t152 = lanes_mul(e[1], t108);
+        let t153 = lanes_add(t151, t152);
+        let t154 = lanes_mul(e[2], t111);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_add(t147, t155);
+        let t157 = lanes_sub(t156, t145);
+        let t158 = lanes_mul(t25, t157);
+        let t159 = lanes_mul(e[0], t112);
+        let t160 = lanes_mul(e[1], t17);
+        let t161 = lanes_add(t159, t160);
+        let t162 = lanes_mul(e[2], t113);
+        let t163 = lanes_add(t161, t162);
+        let t164 = lanes_add(t150, t163);
+        let t165 = lanes_mul(t143, t144);
+        let t166 = lanes_sub(t164, t165);
+        let t167 = lanes_mul(t25, t166);
+        let t168 = lanes_mul(t35, t59);
+        let t169 = lanes_mul(t37, t63);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t37, t61);
+        let t172 = lanes_mul(t33, t59);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t33, t63);
+        let t175 = lanes_mul(t35, t61);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(lanes_splat(0.7071067811865475f64), t37);
+        let t178 = lanes_mul(lanes_splat(0.5773502691896258f64), t35);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(lanes_splat(0.5773502691896258f64), t33);
+        let t181 = lanes_mul(lanes_splat(0.408248290463863f64), t37);
+        let t182 = lanes_add(t180, t181);
+        let t183 = lanes_mul(lanes_splat(-0.408248290463863f64), t35);
+        let t184 = lanes_mul(lanes_splat(0.7071067811865475f64), t33);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(lanes_splat(-0.408248290463863f64), w[0]);
+        let t187 = lanes_mul(lanes_splat(0.7071067811865475f64), w[1]);
+        let t188 = lanes_mul(lanes_splat(0.408248290463863f64), w[0]);
+        let t189 = lanes_sub(t187, t188);
+        let t190 = lanes_add(t115, t189);
+        let t191 = lanes_mul(w[0], t61);
+        let t192 = lanes_mul(w[1], t63);
+        let t193 = lanes_add(t191, t192);
+        let t194 = lanes_mul(w[2], t59);
+        let t195 = lanes_add(t193, t194);
+        let t196 = lanes_mul(w[0], t33);
+        let t197 = lanes_mul(w[1], t35);
+        let t198 = lanes_add(t196, t197);
+        let t199 = lanes_mul(w[2], t37);
+        let t200 = lanes_add(t198, t199);
+        let t201 = lanes_mul(w[0], t170);
+        let t202 = lanes_mul(w[1], t173);
+        let t203 = lanes_add(t201, t202);
+        let t204 = lanes_mul(w[2], t176);
+        let t205 = lanes_add(t203, t204);
+        let t206 = lanes_mul(t54, t205);
+        let t207 = lanes_mul(w[0], t179);
+        let t208 = lanes_mul(w[1], t182);
+        let t209 = lanes_add(t207, t208);
+        let t210 = lanes_mul(w[2], t185);
+        let t211 = lanes_add(t209, t210);
+        let t212 = lanes_mul(t54, t211);
+        let t213 = lanes_mul(t49, t195);
+        let t214 = lanes_mul(t206, t213);
+        let t215 = lanes_mul(t195, t200);
+        let t216 = lanes_sub(t215, t214);
+        let t217 = lanes_mul(t190, t200);
+        let t218 = lanes_mul(t49, t131);
+        let t219 = lanes_sub(t218, t217);
+        let t220 = lanes_mul(e[0], t170);
+        let t221 = lanes_mul(e[1], t173);
+        let t222 = lanes_add(t220, t221);
+        let t223 = lanes_mul(e[2], t176);
+        let t224 = lanes_add(t222, t223);
+        let t225 = lanes_add(t216, t224);
+        let t226 = lanes_sub(t225, t214);
+        let t227 = lanes_mul(t54, t226);
+        let t228 = lanes_mul(e[0], t179);
+        let t229 = lanes_mul(e[1], t182);
+        let t230 = lanes_add(t228, t229);
+        let t231 = lanes_mul(e[2], t185);
+        let t232 = lanes_add(t230, t231);
+        let t233 = lanes_add(t219, t232);
+        let t234 = lanes_mul(t212, t213);
+        let t235 = lanes_sub(t233, t234);
+        let t236 = lanes_mul(t54, t235);
+        let t237 = lanes_mul(t71, t96);
+        let t238 = lanes_mul(t74, t100);
+        let t239 = lanes_sub(t237, t238);
+        let t240 = lanes_mul(t74, t98);
+        let t241 = lanes_mul(t68, t96);
+        let t242 = lanes_sub(t240, t241);
+        let t243 = lanes_mul(t68, t100);
+        let t244 = lanes_mul(t71, t98);
+        let t245 = lanes_sub(t243, t244);
+        let t246 = lanes_mul(lanes_splat(-0.7071067811865475f64), t74);
+        let t247 = lanes_mul(lanes_splat(0.5773502691896258f64), t71);
+        let t248 = lanes_sub(t246, t247);
+        let t249 = lanes_mul(lanes_splat(0.5773502691896258f64), t68);
+        let t250 = lanes_mul(lanes_splat(0.408248290463863f64), t74);
+        let t251 = lanes_add(t249, t250);
+        let t252 = lanes_mul(lanes_splat(0.7071067811865475f64), t68);
+        let t253 = lanes_mul(lanes_splat(0.408248290463863f64), t71);
+        let t254 = lanes_sub(t252, t253);
+        let t255 = lanes_sub(t186, t187);
+        let t256 = lanes_add(t115, t255);
+        let t257 = lanes_mul(w[0], t98);
+        let t258 = lanes_mul(w[1], t100);
+        let t259 = lanes_add(t257, t258);
+        let t260 = lanes_mul(w[2], t96);
+        let t261 = lanes_add(t259, t260);
+        let t262 = lanes_mul(w[0], t68);
+        let t263 = lanes_mul(w[1], t71);
+        let t264 = lanes_add(t262, t263);
+        let t265 = lanes_mul(w[2], t74);
+        let t266 = lanes_add(t264, t265);
+        let t267 = lanes_mul(w[0], t239);
+        let t268 = lanes_mul(w[1], t242);
+        let t269 = lanes_add(t267, t268);
+        let t270 = lanes_mul(w[2], t245);
+        let t271 = lanes_add(t269, t270);
+        let t272 = lanes_mul(t91, t271);
+        let t273 = lanes_mul(w[0], t248);
+        let t274 = lanes_mul(w[1], t251);
+        let t275 = lanes_add(t273, t274);
+        let t276 = lanes_mul(w[2], t254);
+        let t277 = lanes_add(t275, t276);
+        let t278 = lanes_mul(t91, t277);
+        let t279 = lanes_mul(t86, t261);
+        let t280 = lanes_mul(t272, t279);
+        let t281 = lanes_mul(t261, t266);
+        let t282 = lanes_sub(t281, t280);
+        let t283 = lanes_mul(t256, t266);
+        let t284 = lanes_mul(t86, t131);
+        let t285 = lanes_sub(t284, t283);
+        let t286 = lanes_mul(e[0], t239);
+        let t287 = lanes_mul(e[1], t242);
+        let t288 = lanes_add(t286, t287);
+        let t289 = lanes_mul(e[2], t245);
+        let t290 = lanes_add(t288, t289);
+        let t291 = lanes_add(t282, t290);
+        let t292 = lanes_sub(t291, t280);
+        let t293 = lanes_mul(t91, t292);
+        let t294 = lanes_mul(e[0], t248);
+        let t295 = lanes_mul(e[1], t251);
+        let t296 = lanes_add(t294, t295);
+        let t297 = lanes_mul(e[2], t254);
+        let t298 = lanes_add(t296, t297);
+        let t299 = lanes_add(t285, t298);
+        let t300 = lanes_mul(t278, t279);
+        let t301 = lanes_sub(t299, t300);
+        let t302 = lanes_mul(t91, t301);
+        let t303 = lanes_mul(t20, t30);
+        let t304 = lanes_mul(lanes_splat(0.5773502691896258f64), t24);
+        let t305 = lanes_add(t303, t304);
+        let t306 = lanes_mul(t49, t64);
+        let t307 = lanes_mul(lanes_splat(0.5773502691896258f64), t53);
+        let t308 = lanes_add(t306, t307);
+        let t309 = lanes_mul(t86, t101);
+        let t310 = lanes_mul(lanes_splat(0.5773502691896258f64), t90);
+        let t311 = lanes_add(t309, t310);
+        let t312 = lanes_mul(t173, t245);
+        let t313 = lanes_mul(t176, t242);
+        let t314 = lanes_sub(t312, t313);
+        let t315 = lanes_mul(t176, t239);
+        let t316 = lanes_mul(t170, t245);
+        let t317 = lanes_sub(t315, t316);
+        let t318 = lanes_mul(t170, t242);
+        let t319 = lanes_mul(t173, t239);
+        let t320 = lanes_sub(t318, t319);
+        let t321 = lanes_mul(t111, t242);
+        let t322 = lanes_mul(t108, t245);
+        let t323 = lanes_sub(t321, t322);
+        let t324 = lanes_mul(t105, t245);
+        let t325 = lanes_mul(t111, t239);
+        let t326 = lanes_sub(t324, t325);
+        let t327 = lanes_mul(t108, t239);
+        let t328 = lanes_mul(t105, t242);
+        let t329 = lanes_sub(t327, t328);
+        let t330 = lanes_mul(t108, t176);
+        let t331 = lanes_mul(t111, t173);
+        let t332 = lanes_sub(t330, t331);
+        let t333 = lanes_mul(t111, t170);
+        let t334 = lanes_mul(t105, t176);
+        let t335 = lanes_sub(t333, t334);
+        let t336 = lanes_mul(t105, t173);
+        let t337 = lanes_mul(t108, t170);
+        let t338 = lanes_sub(t336, t337);
+        let t339 = lanes_mul(t105, t314);
+        let t340 = lanes_mul(t108, t317);
+        let t341 = lanes_add(t339, t340);
+        let t342 = lanes_mul(t111, t320);
+        let t343 = lanes_add(t341, t342);
+        let t344 = lanes_mul(t25, t343);
+        let t345 = lanes_mul(t54, t344);
+        let t346 = lanes_mul(t91, t345);
+        let t347 = lanes_mul(lanes_splat(-8.009831458900992f64), t26);
+        let t348 = lanes_mul(t20, t137);
+        let t349 = lanes_mul(t24, t137);
+        let t350 = lanes_mul(t137, t143);
+        let t351 = lanes_mul(t20, t158);
+        let t352 = lanes_mul(t24, t158);
+        let t353 = lanes_mul(t24, t350);
+        let t354 = lanes_mul(t20, t350);
+        let t355 = lanes_sub(t351, t353);
+        let t356 = lanes_add(t352, t354);
+        let t357 = lanes_mul(lanes_splat(0.5773502691896258f64), t20);
+        let t358 = lanes_mul(t24, t30);
+        let t359 = lanes_sub(t357, t358);
+        let t360 = lanes_mul(lanes_splat(-9.81f64), t359);
+        let t361 = lanes_mul(lanes_splat(9.81f64), t305);
+        let t362 = lanes_mul(lanes_splat(-8.009831458900992f64), t55);
+        let t363 = lanes_mul(t49, t206);
+        let t364 = lanes_mul(t53, t206);
+        let t365 = lanes_mul(t206, t212);
+        let t366 = lanes_mul(t49, t227);
+        let t367 = lanes_mul(t53, t227);
+        let t368 = lanes_mul(t53, t365);
+        let t369 = lanes_mul(t49, t365);
+        let t370 = lanes_sub(t366, t368);
+        let t371 = lanes_add(t367, t369);
+        let t372 = lanes_mul(lanes_splat(0.5773502691896258f64), t49);
+        let t373 = lanes_mul(t53, t64);
+        let t374 = lanes_sub(t372, t373);
+        let t375 = lanes_mul(lanes_splat(-9.81f64), t374);
+        let t376 = lanes_mul(lanes_splat(9.81f64), t308);
+        let t377 = lanes_mul(lanes_splat(-8.009831458900992f64), t92);
+        let t378 = lanes_mul(t86, t272);
+        let t379 = lanes_mul(t90, t272);
+        let t380 = lanes_mul(t272, t278);
+        let t381 = lanes_mul(t86, t293);
+        let t382 = lanes_mul(t90, t293);
+        let t383 = lanes_mul(t90, t380);
+        let t384 = lanes_mul(t86, t380);
+        let t385 = lanes_sub(t381, t383);
+        let t386 = lanes_add(t382, t384);
+        let t387 = lanes_mul(lanes_splat(0.5773502691896258f64), t86);
+        let t388 = lanes_mul(t90, t101);
+        let t389 = lanes_sub(t387, t388);
+        let t390 = lanes_mul(lanes_splat(-9.81f64), t389);
+        let t391 = lanes_mul(lanes_splat(9.81f64), t311);
+        let t392 = lanes_mul(r[0], w[0]);
+        let t393 = lanes_mul(r[1], w[1]);
+        let t394 = lanes_add(t392, t393);
+        let t395 = lanes_mul(r[2], w[2]);
+        let t396 = lanes_add(t394, t395);
+        let t397 = lanes_mul(r[3], w[0]);
+        let t398 = lanes_mul(r[4], w[1]);
+        let t399 = lanes_add(t397, t398);
+        let t400 = lanes_mul(r[5], w[2]);
+        let t401 = lanes_add(t399, t400);
+        let t402 = lanes_mul(r[6], w[0]);
+        let t403 = lanes_mul(r[7], w[1]);
+        let t404 = lanes_add(t402, t403);
+        let t405 = lanes_mul(r[8], w[2]);
+        let t406 = lanes_add(t404, t405);
+        let t407 = lanes_mul(r[0], e[0]);
+        let t408 = lanes_mul(r[1], e[1]);
+        let t409 = lanes_add(t407, t408);
+        let t410 = lanes_mul(r[2], e[2]);
+        let t411 = lanes_add(t409, t410);
+        let t412 = lanes_mul(r[3], e[0]);
+        let t413 = lanes_mul(r[4], e[1]);
+        let t414 = lanes_add(t412, t413);
+        let t415 = lanes_mul(r[5], e[2]);
+        let t416 = lanes_add(t414, t415);
+        let t417 = lanes_mul(r[6], e[0]);
+        let t418 = lanes_mul(r[7], e[1]);
+        let t419 = lanes_add(t417, t418);
+        let t420 = lanes_mul(r[8], e[2]);
+        let t421 = lanes_add(t419, t420);
+        let t422 = lanes_mul(lanes_splat(-9.81f64), r[2]);
+        let t423 = lanes_mul(lanes_splat(-9.81f64), r[5]);
+        let t424 = lanes_mul(lanes_splat(-9.81f64), r[8]);
+        let t425 = lanes_div(lanes_splat(1.0f64), t343);
+        let t426 = lanes_mul(t24, t425);
+        let t427 = lanes_mul(t314, t426);
+        let t428 = lanes_mul(t317, t426);
+        let t429 = lanes_mul(t320, t426);
+        let t430 = lanes_mul(t53, t425);
+        let t431 = lanes_mul(t323, t430);
+        let t432 = lanes_mul(t326, t430);
+        let t433 = lanes_mul(t329, t430);
+        let t434 = lanes_mul(t90, t425);
+        let t435 = lanes_mul(t332, t434);
+        let t436 = lanes_mul(t335, t434);
+        let t437 = lanes_mul(t338, t434);
+        let t438 = lanes_mul(lanes_splat(8.009831458900992f64), t27);
+        let t439 = lanes_mul(lanes_splat(8.009831458900992f64), t26);
+        let t440 = lanes_mul(lanes_splat(8.009831458900992f64), t56);
+        let t441 = lanes_mul(lanes_splat(8.009831458900992f64), t55);
+        let t442 = lanes_mul(lanes_splat(8.009831458900992f64), t93);
+        let t443 = lanes_mul(lanes_splat(8.009831458900992f64), t92);
+        let t444 = lanes_mul(t112, t427);
+        let t445 = lanes_mul(t17, t428);
+        let t446 = lanes_add(t444, t445);
+        let t447 = lanes_mul(t113, t429);
+        let t448 = lanes_add(t446, t447);
+        let t449 = lanes_mul(t25, t448);
+        let t450 = lanes_mul(t112, t431);
+        let t451 = lanes_mul(t17, t432);
+        let t452 = lanes_add(t450, t451);
+        let t453 = lanes_mul(t113, t433);
+        let t454 = lanes_add(t452, t453);
+        let t455 = lanes_mul(t25, t454);
+        let t456 = lanes_mul(t112, t435);
+        let t457 = lanes_mul(t17, t436);
+        let t458 = lanes_add(t456, t457);
+        let t459 = lanes_mul(t113, t437);
+        let t460 = lanes_add(t458, t459);
+        let t461 = lanes_mul(t25, t460);
+        let t462 = lanes_mul(lanes_splat(-9.81f64), t305);
+        let t463 = lanes_mul(t24, t347);
+        let t464 = lanes_mul(t449, t462);
+        let t465 = lanes_sub(t464, t463);
+        let t466 = lanes_mul(t455, t462);
+        let t467 = lanes_mul(t461, t462);
+        let t468 = lanes_mul(lanes_splat(9.81f64), t359);
+        let t469 = lanes_mul(t20, t439);
+        let t470 = lanes_mul(t360, t449);
+        let t471 = lanes_add(t469, t470);
+        let t472 = lanes_mul(t360, t455);
+        let t473 = lanes_mul(t360, t461);
+        let t474 = lanes_mul(t20, t361);
+        let t475 = lanes_mul(t24, t468);
+        let t476 = lanes_sub(t474, t475);
+        let t477 = lanes_mul(t143, t348);
+        let t478 = lanes_mul(t348, t349);
+        let t479 = lanes_mul(t20, t355);
+        let t480 = lanes_mul(t24, t477);
+        let t481 = lanes_sub(t479, t480);
+        let t482 = lanes_mul(t449, t478);
+        let t483 = lanes_add(t481, t482);
+        let t484 = lanes_mul(t455, t478);
+        let t485 = lanes_mul(t461, t478);
+        let t486 = lanes_mul(t143, t349);
+        let t487 = lanes_mul(t348, t348);
+        let t488 = lanes_mul(t349, t349);
+        let t489 = lanes_sub(t487, t488);
+        let t490 = lanes_add(t356, t477);
+        let t491 = lanes_sub(t355, t486);
+        let t492 = lanes_mul(t20, t490);
+        let t493 = lanes_mul(t24, t491);
+        let t494 = lanes_add(t492, t493);
+        let t495 = lanes_mul(t449, t489);
+        let t496 = lanes_sub(t495, t494);
+        let t497 = lanes_mul(t455, t489);
+        let t498 = lanes_mul(t461, t489);
+        let t499 = lanes_mul(t143, t143);
+        let t500 = lanes_sub(t499, t487);
+        let t501 = lanes_sub(t167, t478);
+        let t502 = lanes_add(t355, t486);
+        let t503 = lanes_mul(t20, t501);
+        let t504 = lanes_mul(t24, t500);
+        let t505 = lanes_sub(t503, t504);
+        let t506 = lanes_mul(t449, t502);
+        let t507 = lanes_add(t505, t506);
+        let t508 = lanes_mul(t455, t502);
+        let t509 = lanes_mul(t461, t502);
+        let t510 = lanes_mul(t20, t486);
+        let t511 = lanes_mul(t24, t356);
+        let t512 = lanes_add(t510, t511);
+        let t513 = lanes_sub(t512, t482);
+        let t514 = lanes_neg(t484);
+        let t515 = lanes_neg(t485);
+        let t516 = lanes_sub(t488, t499);
+        let t517 = lanes_add(t167, t478);
+        let t518 = lanes_sub(t477, t356);
+        let t519 = lanes_mul(t20, t516);
+        let t520 = lanes_mul(t24, t517);
+        let t521 = lanes_sub(t519, t520);
+        let t522 = lanes_mul(t449, t518);
+        let t523 = lanes_add(t521, t522);
+        let t524 = lanes_mul(t455, t518);
+        let t525 = lanes_mul(t461, t518);
+        let t526 = lanes_sub(t480, t510);
+        let t527 = lanes_mul(t167, t449);
+        let t528 = lanes_add(t526, t527);
+        let t529 = lanes_mul(t167, t455);
+        let t530 = lanes_mul(t167, t461);
+        let t531 = lanes_mul(t179, t427);
+        let t532 = lanes_mul(t182, t428);
+        let t533 = lanes_add(t531, t532);
+        let t534 = lanes_mul(t185, t429);
+        let t535 = lanes_add(t533, t534);
+        let t536 = lanes_mul(t54, t535);
+        let t537 = lanes_mul(t179, t431);
+        let t538 = lanes_mul(t182, t432);
+        let t539 = lanes_add(t537, t538);
+        let t540 = lanes_mul(t185, t433);
+        let t541 = lanes_add(t539, t540);
+        let t542 = lanes_mul(t54, t541);
+        let t543 = lanes_mul(t179, t435);
+        let t544 = lanes_mul(t182, t436);
+        let t545 = lanes_add(t543, t544);
+        let t546 = lanes_mul(t185, t437);
+        let t547 = lanes_add(t545, t546);
+        let t548 = lanes_mul(t54, t547);
+        let t549 = lanes_mul(lanes_splat(-9.81f64), t308);
+        let t550 = lanes_mul(t53, t362);
+        let t551 = lanes_mul(t536, t549);
+        let t552 = lanes_mul(t542, t549);
+        let t553 = lanes_sub(t552, t550);
+        let t554 = lanes_mul(t548, t549);
+        let t555 = lanes_mul(lanes_splat(9.81f64), t374);
+        let t556 = lanes_mul(t49, t441);
+        let t557 = lanes_mul(t375, t536);
+        let t558 = lanes_mul(t375, t542);
+        let t559 = lanes_add(t556, t558);
+        let t560 = lanes_mul(t375, t548);
+        let t561 = lanes_mul(t49, t376);
+        let t562 = lanes_mul(t53, t555);
+        let t563 = lanes_sub(t561, t562);
+        let t564 = lanes_mul(t212, t363);
+        let t565 = lanes_mul(t363, t364);
+        let t566 = lanes_mul(t49, t370);
+        let t567 = lanes_mul(t53, t564);
+        let t568 = lanes_sub(t566, t567);
+        let t569 = lanes_mul(t536, t565);
+        let t570 = lanes_mul(t542, t565);
+        let t571 = lanes_add(t568, t570);
+        let t572 = lanes_mul(t548, t565);
+        let t573 = lanes_mul(t212, t364);
+        let t574 = lanes_mul(t363, t363);
+        let t575 = lanes_mul(t364, t364);
+        let t576 = lanes_sub(t574, t575);
+        let t577 = lanes_add(t371, t564);
+        let t578 = lanes_sub(t370, t573);
+        let t579 = lanes_mul(t49, t577);
+        let t580 = lanes_mul(t53, t578);
+        let t581 = lanes_add(t579, t580);
+        let t582 = lanes_mul(t536, t576);
+        let t583 = lanes_mul(t542, t576);
+        let t584 = lanes_sub(t583, t581);
+        let t585 = lanes_mul(t548, t576);
+        let t586 = lanes_mul(t212, t212);
+        let t587 = lanes_sub(t586, t574);
+        let t588 = lanes_sub(t236, t565);
+        let t589 = lanes_add(t370, t573);
+        let t590 = lanes_mul(t49, t588);
+        let t591 = lanes_mul(t53, t587);
+        let t592 = lanes_sub(t590, t591);
+        let t593 = lanes_mul(t536, t589);
+        let t594 = lanes_mul(t542, t589);
+        let t595 = lanes_add(t592, t594);
+        let t596 = lanes_mul(t548, t589);
+        let t597 = lanes_mul(t49, t573);
+        let t598 = lanes_mul(t53, t371);
+        let t599 = lanes_add(t597, t598);
+        let t600 = lanes_neg(t569);
+        let t601 = lanes_sub(t599, t570);
+        let t602 = lanes_neg(t572);
+        let t603 = lanes_sub(t575, t586);
+        let t604 = lanes_add(t236, t565);
+        let t605 = lanes_sub(t564, t371);
+        let t606 = lanes_mul(t49, t603);
+        let t607 = lanes_mul(t53, t604);
+        let t608 = lanes_sub(t606, t607);
+        let t609 = lanes_mul(t536, t605);
+        let t610 = lanes_mul(t542, t605);
+        let t611 = lanes_add(t608, t610);
+        let t612 = lanes_mul(t548, t605);
+        let t613 = lanes_sub(t567, t597);
+        let t614 = lanes_mul(t236, t536);
+        let t615 = lanes_mul(t236, t542);
+        let t616 = lanes_add(t613, t615);
+        let t617 = lanes_mul(t236, t548);
+        let t618 = lanes_mul(t248, t427);
+        let t619 = lanes_mul(t251, t428);
+        let t620 = lanes_add(t618, t619);
+        let t621 = lanes_mul(t254, t429);
+        let t622 = lanes_add(t620, t621);
+        let t623 = lanes_mul(t91, t622);
+        let t624 = lanes_mul(t248, t431);
+        let t625 = lanes_mul(t251, t432);
+        let t626 = lanes_add(t624, t625);
+        let t627 = lanes_mul(t254, t433);
+        let t628 = lanes_add(t626, t627);
+        let t629 = lanes_mul(t91, t628);
+        let t630 = lanes_mul(t248, t435);
+        let t631 = lanes_mul(t251, t436);
+        let t632 = lanes_add(t630, t631);
+        let t633 = lanes_mul(t254, t437);
+        let t634 = lanes_add(t632, t633);
+        let t635 = lanes_mul(t91, t634);
+        let t636 = lanes_mul(lanes_splat(-9.81f64), t311);
+        let t637 = lanes_mul(t90, t377);
+        let t638 = lanes_mul(t623, t636);
+        let t639 = lanes_mul(t629, t636);
+        let t640 = lanes_mul(t635, t636);
+        let t641 = lanes_sub(t640, t637);
+        let t642 = lanes_mul(lanes_splat(9.81f64), t389);
+        let t643 = lanes_mul(t86, t443);
+        let t644 = lanes_mul(t390, t623);
+        let t645 = lanes_mul(t390, t629);
+        let t646 = lanes_mul(t390, t635);
+        let t647 = lanes_add(t643, t646);
+        let t648 = lanes_mul(t86, t391);
+        let t649 = lanes_mul(t90, t642);
+        let t650 = lanes_sub(t648, t649);
+        let t651 = lanes_mul(t278, t378);
+        let t652 = lanes_mul(t378, t379);
+        let t653 = lanes_mul(t86, t385);
+        let t654 = lanes_mul(t90, t651);
+        let t655 = lanes_sub(t653, t654);
+        let t656 = lanes_mul(t623, t652);
+        let t657 = lanes_mul(t629, t652);
+        let t658 = lanes_mul(t635, t652);
+        let t659 = lanes_add(t655, t658);
+        let t660 = lanes_mul(t278, t379);
+        let t661 = lanes_mul(t378, t378);
+        let t662 = lanes_mul(t379, t379);
+        let t663 = lanes_sub(t661, t662);
+        let t664 = lanes_add(t386, t651);
+        let t665 = lanes_sub(t385, t660);
+        let t666 = lanes_mul(t86, t664);
+        let t667 = lanes_mul(t90, t665);
+        let t668 = lanes_add(t666, t667);
+        let t669 = lanes_mul(t623, t663);
+        let t670 = lanes_mul(t629, t663);
+        let t671 = lanes_mul(t635, t663);
+        let t672 = lanes_sub(t671, t668);
+        let t673 = lanes_mul(t278, t278);
+        let t674 = lanes_sub(t673, t661);
+        let t675 = lanes_sub(t302, t652);
+        let t676 = lanes_add(t385, t660);
+        let t677 = lanes_mul(t86, t675);
+        let t678 = lanes_mul(t90, t674);
+        let t679 = lanes_sub(t677, t678);
+        let t680 = lanes_mul(t623, t676);
+        let t681 = lanes_mul(t629, t676);
+        let t682 = lanes_mul(t635, t676);
+        let t683 = lanes_add(t679, t682);
+        let t684 = lanes_mul(t86, t660);
+        let t685 = lanes_mul(t90, t386);
+        let t686 = lanes_add(t684, t685);
+        let t687 = lanes_neg(t656);
+        let t688 = lanes_neg(t657);
+        let t689 = lanes_sub(t686, t658);
+        let t690 = lanes_sub(t662, t673);
+        let t691 = lanes_add(t302, t652);
+        let t692 = lanes_sub(t651, t386);
+        let t693 = lanes_mul(t86, t690);
+        let t694 = lanes_mul(t90, t691);
+        let t695 = lanes_sub(t693, t694);
+        let t696 = lanes_mul(t623, t692);
+        let t697 = lanes_mul(t629, t692);
+        let t698 = lanes_mul(t635, t692);
+        let t699 = lanes_add(t695, t698);
+        let t700 = lanes_sub(t654, t684);
+        let t701 = lanes_mul(t302, t623);
+        let t702 = lanes_mul(t302, t629);
+        let t703 = lanes_mul(t302, t635);
+        let t704 = lanes_add(t700, t703);
+        let t705 = lanes_mul(r[0], t427);
+        let t706 = lanes_mul(r[1], t428);
+        let t707 = lanes_add(t705, t706);
+        let t708 = lanes_mul(r[2], t429);
+        let t709 = lanes_add(t707, t708);
+        let t710 = lanes_mul(r[3], t427);
+        let t711 = lanes_mul(r[4], t428);
+        let t712 = lanes_add(t710, t711);
+        let t713 = lanes_mul(r[5], t429);
+        let t714 = lanes_add(t712, t713);
+        let t715 = lanes_mul(r[6], t427);
+        let t716 = lanes_mul(r[7], t428);
+        let t717 = lanes_add(t715, t716);
+        let t718 = lanes_mul(r[8], t429);
+        let t719 = lanes_add(t717, t718);
+        let t720 = lanes_mul(r[0], t431);
+        let t721 = lanes_mul(r[1], t432);
+        let t722 = lanes_add(t720, t721);
+        let t723 = lanes_mul(r[2], t433);
+        let t724 = lanes_add(t722, t723);
+        let t725 = lanes_mul(r[3], t431);
+        let t726 = lanes_mul(r[4], t432);
+        let t727 = lanes_add(t725, t726);
+        let t728 = lanes_mul(r[5], t433);
+        let t729 = lanes_add(t727, t728);
+        let t730 = lanes_mul(r[6], t431);
+        let t731 = lanes_mul(r[7], t432);
+        let t732 = lanes_add(t730, t731);
+        let t733 = lanes_mul(r[8], t433);
+        let t734 = lanes_add(t732, t733);
+        let t735 = lanes_mul(r[0], t435);
+        let t736 = lanes_mul(r[1], t436);
+        let t737 = lanes_add(t735, t736);
+        let t738 = lanes_mul(r[2], t437);
+        let t739 = lanes_add(t737, t738);
+        let t740 = lanes_mul(r[3], t435);
+        let t741 = lanes_mul(r[4], t436);
+        let t742 = lanes_add(t740, t741);
+        let t743 = lanes_mul(r[5], t437);
+        let t744 = lanes_add(t742, t743);
+        let t745 = lanes_mul(r[6], t435);
+        let t746 = lanes_mul(r[7], t436);
+        let t747 = lanes_add(t745, t746);
+        let t748 = lanes_mul(r[8], t437);
+        let t749 = lanes_add(t747, t748);
+        let t750 = lanes_mul(lanes_splat(9.81f64), r[8]);
+        let t751 = lanes_mul(lanes_splat(9.81f64), r[5]);
+        let t752 = lanes_mul(t424, t714);
+        let t753 = lanes_mul(t719, t751);
+        let t754 = lanes_add(t752, t753);
+        let t755 = lanes_mul(t424, t729);
+        let t756 = lanes_mul(t734, t751);
+        let t757 = lanes_add(t755, t756);
+        let t758 = lanes_mul(t424, t744);
+        let t759 = lanes_mul(t749, t751);
+        let t760 = lanes_add(t758, t759);
+        let t761 = lanes_mul(lanes_splat(9.81f64), r[2]);
+        let t762 = lanes_mul(t709, t750);
+        let t763 = lanes_mul(t422, t719);
+        let t764 = lanes_add(t762, t763);
+        let t765 = lanes_mul(t724, t750);
+        let t766 = lanes_mul(t422, t734);
+        let t767 = lanes_add(t765, t766);
+        let t768 = lanes_mul(t739, t750);
+        let t769 = lanes_mul(t422, t749);
+        let t770 = lanes_add(t768, t769);
+        let t771 = lanes_mul(t423, t709);
+        let t772 = lanes_mul(t714, t761);
+        let t773 = lanes_add(t771, t772);
+        let t774 = lanes_mul(t423, t724);
+        let t775 = lanes_mul(t729, t761);
+        let t776 = lanes_add(t774, t775);
+        let t777 = lanes_mul(t423, t739);
+        let t778 = lanes_mul(t744, t761);
+        let t779 = lanes_add(t777, t778);
+        let t780 = lanes_mul(t396, t406);
+        let t781 = lanes_mul(t396, t401);
+        let t782 = lanes_mul(t411, t709);
+        let t783 = lanes_mul(t714, t780);
+        let t784 = lanes_add(t782, t783);
+        let t785 = lanes_mul(t719, t781);
+        let t786 = lanes_sub(t784, t785);
+        let t787 = lanes_mul(t411, t724);
+        let t788 = lanes_mul(t729, t780);
+        let t789 = lanes_add(t787, t788);
+        let t790 = lanes_mul(t734, t781);
+        let t791 = lanes_sub(t789, t790);
+        let t792 = lanes_mul(t411, t739);
+        let t793 = lanes_mul(t744, t780);
+        let t794 = lanes_add(t792, t793);
+        let t795 = lanes_mul(t749, t781);
+        let t796 = lanes_sub(t794, t795);
+        let t797 = lanes_mul(t401, t406);
+        let t798 = lanes_mul(t396, t396);
+        let t799 = lanes_mul(t401, t401);
+        let t800 = lanes_sub(t798, t799);
+        let t801 = lanes_sub(t416, t780);
+        let t802 = lanes_add(t411, t797);
+        let t803 = lanes_mul(t709, t801);
+        let t804 = lanes_mul(t714, t802);
+        let t805 = lanes_add(t803, t804);
+        let t806 = lanes_mul(t719, t800);
+        let t807 = lanes_add(t805, t806);
+        let t808 = lanes_mul(t724, t801);
+        let t809 = lanes_mul(t729, t802);
+        let t810 = lanes_add(t808, t809);
+        let t811 = lanes_mul(t734, t800);
+        let t812 = lanes_add(t810, t811);
+        let t813 = lanes_mul(t739, t801);
+        let t814 = lanes_mul(t744, t802);
+        let t815 = lanes_add(t813, t814);
+        let t816 = lanes_mul(t749, t800);
+        let t817 = lanes_add(t815, t816);
+        let t818 = lanes_mul(t406, t406);
+        let t819 = lanes_sub(t818, t798);
+        let t820 = lanes_add(t421, t781);
+        let t821 = lanes_sub(t411, t797);
+        let t822 = lanes_mul(t709, t820);
+        let t823 = lanes_mul(t714, t819);
+        let t824 = lanes_add(t822, t823);
+        let t825 = lanes_mul(t719, t821);
+        let t826 = lanes_add(t824, t825);
+        let t827 = lanes_mul(t724, t820);
+        let t828 = lanes_mul(t729, t819);
+        let t829 = lanes_add(t827, t828);
+        let t830 = lanes_mul(t734, t821);
+        let t831 = lanes_add(t829, t830);
+        let t832 = lanes_mul(t739, t820);
+        let t833 = lanes_mul(t744, t819);
+        let t834 = lanes_add(t832, t833);
+        let t835 = lanes_mul(t749, t821);
+        let t836 = lanes_add(t834, t835);
+        let t837 = lanes_mul(t709, t797);
+        let t838 = lanes_mul(t416, t714);
+        let t839 = lanes_sub(t838, t837);
+        let t840 = lanes_add(t785, t839);
+        let t841 = lanes_mul(t724, t797);
+        let t842 = lanes_mul(t416, t729);
+        let t843 = lanes_sub(t842, t841);
+        let t844 = lanes_add(t790, t843);
+        let t845 = lanes_mul(t739, t797);
+        let t846 = lanes_mul(t416, t744);
+        let t847 = lanes_sub(t846, t845);
+        let t848 = lanes_add(t795, t847);
+        let t849 = lanes_sub(t799, t818);
+        let t850 = lanes_sub(t421, t781);
+        let t851 = lanes_add(t416, t780);
+        let t852 = lanes_mul(t709, t849);
+        let t853 = lanes_mul(t714, t850);
+        let t854 = lanes_add(t852, t853);
+        let t855 = lanes_mul(t719, t851);
+        let t856 = lanes_add(t854, t855);
+        let t857 = lanes_mul(t724, t849);
+        let t858 = lanes_mul(t729, t850);
+        let t859 = lanes_add(t857, t858);
+        let t860 = lanes_mul(t734, t851);
+        let t861 = lanes_add(t859, t860);
+        let t862 = lanes_mul(t739, t849);
+        let t863 = lanes_mul(t744, t850);
+        let t864 = lanes_add(t862, t863);
+        let t865 = lanes_mul(t749, t851);
+        let t866 = lanes_add(t864, t865);
+        let t867 = lanes_sub(t837, t783);
+        let t868 = lanes_mul(t421, t719);
+        let t869 = lanes_add(t867, t868);
+        let t870 = lanes_sub(t841, t788);
+        let t871 = lanes_mul(t421, t734);
+        let t872 = lanes_add(t870, t871);
+        let t873 = lanes_sub(t845, t793);
+        let t874 = lanes_mul(t421, t749);
+        let t875 = lanes_add(t873, t874);
+        let t876 = lanes_mul(t137, t137);
+        let t877 = lanes_add(lanes_splat(0.0001f64), t876);
+        let t878 = lanes_sqrt(t877);
+        let t879 = lanes_div(t137, t878);
+        let t880 = lanes_mul(t206, t206);
+        let t881 = lanes_add(lanes_splat(0.0001f64), t880);
+        let t882 = lanes_sqrt(t881);
+        let t883 = lanes_div(t206, t882);
+        let t884 = lanes_mul(t272, t272);
+        let t885 = lanes_add(lanes_splat(0.0001f64), t884);
+        let t886 = lanes_sqrt(t885);
+        let t887 = lanes_div(t272, t886);
+        let t438 = lanes_array(t438);
+        let t347 = lanes_array(t347);
+        let t158 = lanes_array(t158);
+        let t465 = lanes_array(t465);
+        let t471 = lanes_array(t471);
+        let t476 = lanes_array(t476);
+        let t483 = lanes_array(t483);
+        let t496 = lanes_array(t496);
+        let t507 = lanes_array(t507);
+        let t513 = lanes_array(t513);
+        let t523 = lanes_array(t523);
+        let t528 = lanes_array(t528);
+        let t551 = lanes_array(t551);
+        let t557 = lanes_array(t557);
+        let t569 = lanes_array(t569);
+        let t582 = lanes_array(t582);
+        let t593 = lanes_array(t593);
+        let t600 = lanes_array(t600);
+        let t609 = lanes_array(t609);
+        let t614 = lanes_array(t614);
+        let t638 = lanes_array(t638);
+        let t644 = lanes_array(t644);
+        let t656 = lanes_array(t656);
+        let t669 = lanes_array(t669);
+        let t680 = lanes_array(t680);
+        let t687 = lanes_array(t687);
+        let t696 = lanes_array(t696);
+        let t701 = lanes_array(t701);
+        let t754 = lanes_array(t754);
+        let t764 = lanes_array(t764);
+        let t773 = lanes_array(t773);
+        let t786 = lanes_array(t786);
+        let t807 = lanes_array(t807);
+        let t826 = lanes_array(t826);
+        let t840 = lanes_array(t840);
+        let t856 = lanes_array(t856);
+        let t869 = lanes_array(t869);
+        let t137 = lanes_array(t137);
+        let t879 = lanes_array(t879);
+        let t440 = lanes_array(t440);
+        let t362 = lanes_array(t362);
+        let t227 = lanes_array(t227);
+        let t466 = lanes_array(t466);
+        let t472 = lanes_array(t472);
+        let t484 = lanes_array(t484);
+        let t497 = lanes_array(t497);
+        let t508 = lanes_array(t508);
+        let t514 = lanes_array(t514);
+        let t524 = lanes_array(t524);
+        let t529 = lanes_array(t529);
+        let t553 = lanes_array(t553);
+        let t559 = lanes_array(t559);
+        let t563 = lanes_array(t563);
+        let t571 = lanes_array(t571);
+        let t584 = lanes_array(t584);
+        let t595 = lanes_array(t595);
+        let t601 = lanes_array(t601);
+        let t611 = lanes_array(t611);
+        let t616 = lanes_array(t616);
+        let t639 = lanes_array(t639);
+        let t645 = lanes_array(t645);
+        let t657 = lanes_array(t657);
+        let t670 = lanes_array(t670);
+        let t681 = lanes_array(t681);
+        let t688 = lanes_array(t688);
+        let t697 = lanes_array(t697);
+        let t702 = lanes_array(t702);
+        let t757 = lanes_array(t757);
+        let t767 = lanes_array(t767);
+        let t776 = lanes_array(t776);
+        let t791 = lanes_array(t791);
+        let t812 = lanes_array(t812);
+        let t831 = lanes_array(t831);
+        let t844 = lanes_array(t844);
+        let t861 = lanes_array(t861);
+        let t872 = lanes_array(t872);
+        let t206 = lanes_array(t206);
+        let t883 = lanes_array(t883);
+        let t442 = lanes_array(t442);
+        let t377 = lanes_array(t377);
+        let t293 = lanes_array(t293);
+        let t467 = lanes_array(t467);
+        let t473 = lanes_array(t473);
+        let t485 = lanes_array(t485);
+        let t498 = lanes_array(t498);
+        let t509 = lanes_array(t509);
+        let t515 = lanes_array(t515);
+        let t525 = lanes_array(t525);
+        let t530 = lanes_array(t530);
+        let t554 = lanes_array(t554);
+        let t560 = lanes_array(t560);
+        let t572 = lanes_array(t572);
+        let t585 = lanes_array(t585);
+        let t596 = lanes_array(t596);
+        let t602 = lanes_array(t602);
+        let t612 = lanes_array(t612);
+        let t617 = lanes_array(t617);
+        let t641 = lanes_array(t641);
+        let t647 = lanes_array(t647);
+        let t650 = lanes_array(t650);
+        let t659 = lanes_array(t659);
+        let t672 = lanes_array(t672);
+        let t683 = lanes_array(t683);
+        let t689 = lanes_array(t689);
+        let t699 = lanes_array(t699);
+        let t704 = lanes_array(t704);
+        let t760 = lanes_array(t760);
+        let t770 = lanes_array(t770);
+        let t779 = lanes_array(t779);
+        let t796 = lanes_array(t796);
+        let t817 = lanes_array(t817);
+        let t836 = lanes_array(t836);
+        let t848 = lanes_array(t848);
+        let t866 = lanes_array(t866);
+        let t875 = lanes_array(t875);
+        let t272 = lanes_array(t272);
+        let t887 = lanes_array(t887);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t346 = lanes_array(t346);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Regressor {
+                y: [
+                    t438[i],
+                    t347[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t158[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t465[i],
+                    t471[i],
+                    t476[i],
+                    t483[i],
+                    t496[i],
+                    t507[i],
+                    t513[i],
+                    t523[i],
+                    t528[i],
+                    t551[i],
+                    t557[i],
+                    0.0f64,
+                    t569[i],
+                    t582[i],
+                    t593[i],
+                    t600[i],
+                    t609[i],
+                    t614[i],
+                    t638[i],
+                    t644[i],
+                    0.0f64,
+                    t656[i],
+                    t669[i],
+                    t680[i],
+                    t687[i],
+                    t696[i],
+                    t701[i],
+                    t754[i],
+                    t764[i],
+                    t773[i],
+                    t786[i],
+                    t807[i],
+                    t826[i],
+                    t840[i],
+                    t856[i],
+                    t869[i],
+                    t158[i],
+                    t137[i],
+                    t879[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t440[i],
+                    t362[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t227[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t466[i],
+                    t472[i],
+                    0.0f64,
+                    t484[i],
+                    t497[i],
+                    t508[i],
+                    t514[i],
+                    t524[i],
+                    t529[i],
+                    t553[i],
+                    t559[i],
+                    t563[i],
+                    t571[i],
+                    t584[i],
+                    t595[i],
+                    t601[i],
+                    t611[i],
+                    t616[i],
+                    t639[i],
+                    t645[i],
+                    0.0f64,
+                    t657[i],
+                    t670[i],
+                    t681[i],
+                    t688[i],
+                    t697[i],
+                    t702[i],
+                    t757[i],
+                    t767[i],
+                    t776[i],
+                    t791[i],
+                    t812[i],
+                    t831[i],
+                    t844[i],
+                    t861[i],
+                    t872[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t227[i],
+                    t206[i],
+                    t883[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t442[i],
+                    t377[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t293[i],
+                    t467[i],
+                    t473[i],
+                    0.0f64,
+                    t485[i],
+                    t498[i],
+                    t509[i],
+                    t515[i],
+                    t525[i],
+                    t530[i],
+                    t554[i],
+                    t560[i],
+                    0.0f64,
+                    t572[i],
+                    t585[i],
+                    t596[i],
+                    t602[i],
+                    t612[i],
+                    t617[i],
+                    t641[i],
+                    t647[i],
+                    t650[i],
+                    t659[i],
+                    t672[i],
+                    t683[i],
+                    t689[i],
+                    t699[i],
+                    t704[i],
+                    t760[i],
+                    t770[i],
+                    t779[i],
+                    t796[i],
+                    t817[i],
+                    t836[i],
+                    t848[i],
+                    t866[i],
+                    t875[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t293[i],
+                    t272[i],
+                    t887[i],
+                ],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t346[i],
+                },
+            };
+        }
+    }
+    /// [`regressor`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `avx` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("avx")`).
+    #[target_feature(enable = "avx")]
+    pub fn regressor_batch(
+        r: &[[f64; 9]],
+        w: &[[f64; 3]],
+        e: &[[f64; 3]],
+        out: &mut [Regressor],
+    ) {
+        let n = out.len().min(r.len()).min(w.len()).min(e.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            let w = lanes_gather(w, start, last);
+            let e = lanes_gather(e, start, last);
+            regressor_lanes(&r, &w, &e, &mut out[start..end]);
+            start = end;
+        }
+    }
 }
 
 /// Square root through the selected math backend.
@@ -22165,7 +27129,7 @@ macro_rules! __for_each_entry_point_f64 {
     };
     ($callback:ident { $($extra:tt)* }) => {
         $callback! {
-            { $($extra)* } f64; [Validity, InverseKinematics, Kinematics, Dynamics, VelocityMap, MassMatrix, Tracking];
+            { $($extra)* } f64; [Validity, InverseKinematics, Kinematics, Dynamics, VelocityMap, MassMatrix, Tracking, Regressor];
             (inverse_kinematics, inverse_kinematics_batch, InverseKinematics, [r: 9])
             (kinematics, kinematics_batch, Kinematics, [r: 9, w: 3, e: 3])
             (inverse_dynamics_complete, inverse_dynamics_complete_batch, Dynamics, [r: 9, w: 3, e: 3])
@@ -22175,6 +27139,7 @@ macro_rules! __for_each_entry_point_f64 {
             (mass_matrix_simplified, mass_matrix_simplified_batch, MassMatrix, [r: 9, w: 3])
             (direct_kinematics_track, direct_kinematics_track_batch, Tracking, [phi10: 3, r_guess: 9])
             (gravity_torques, gravity_torques_batch, Dynamics, [r: 9])
+            (regressor, regressor_batch, Regressor, [r: 9, w: 3, e: 3])
         }
     };
 }

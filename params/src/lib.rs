@@ -23,6 +23,7 @@ mod body;
 mod error;
 #[cfg(feature = "toml")]
 mod io;
+pub mod standard;
 pub mod trig;
 mod validate;
 pub mod validity;

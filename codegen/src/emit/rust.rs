@@ -16,8 +16,8 @@ use quote::{format_ident, quote};
 
 use super::rust_constants::constant_tokens;
 use crate::ir::{
-    print, Call, Operand, Operation, Position, Precision, Printer, Real, Schedule, Schema, Shape,
-    Value,
+    print, Call, FieldSchema, Operand, Operation, Position, Precision, Printer, Real, Schedule,
+    Schema, Shape, Value,
 };
 
 /// `#[inline] pub fn name(args...) -> ReturnType { ... }` of `schedule`, with the doc of the
@@ -90,12 +90,45 @@ pub fn struct_items(schema: &Schema, precision: Precision) -> TokenStream {
                 };
                 quote!(#(#docs)* pub #name: #ty)
             });
+            // The standard library implements `Default` for arrays of at most 32 entries
+            // only: a struct with a longer one gets its `Default` written out (all zeros).
+            let long_array = |f: &FieldSchema| matches!(f.shape, Shape::Array(n) if n > 32);
+            if !s.fields.iter().any(long_array) {
+                return quote! {
+                    #(#docs)*
+                    #[repr(C)]
+                    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+                    pub struct #name {
+                        #(#fields),*
+                    }
+                };
+            }
+            let zeros = s.fields.iter().map(|field| {
+                let field_name = ident(field.name);
+                let zero = Literal::f64_unsuffixed(0.0);
+                match field.shape {
+                    Shape::Scalar => quote!(#field_name: #zero),
+                    Shape::Array(n) => {
+                        let n = Literal::usize_unsuffixed(n);
+                        quote!(#field_name: [#zero; #n])
+                    }
+                    Shape::Struct(t) => {
+                        let t = ident(t);
+                        quote!(#field_name: #t::default())
+                    }
+                }
+            });
             quote! {
                 #(#docs)*
                 #[repr(C)]
-                #[derive(Clone, Copy, Debug, Default, PartialEq)]
+                #[derive(Clone, Copy, Debug, PartialEq)]
                 pub struct #name {
                     #(#fields),*
+                }
+                impl Default for #name {
+                    fn default() -> Self {
+                        Self { #(#zeros),* }
+                    }
                 }
             }
         })

@@ -196,6 +196,21 @@ pub fn inverse_dynamics(
     model: DynamicModel,
 ) -> Result<Dynamics, ModelError> {
     let kin = kinematics(params, motion)?;
+    let tau = torques(params, &kin, model);
+    let omega10 = Vector3::from_fn(|i, _| kin.legs[i].omega.x);
+    let power = tau.component_mul(&omega10);
+    all_finite(tau.as_slice())?;
+    all_finite(power.as_slice())?;
+    Ok(Dynamics {
+        tau,
+        power,
+        omega10,
+    })
+}
+
+/// The actuator torques of `model` in the state `kin` (the virtual-work solve of
+/// [`inverse_dynamics`], which validated `kin`'s motion); not checked for finiteness.
+pub(crate) fn torques(params: &RobotParams, kin: &Kinematics, model: DynamicModel) -> Vector3<f64> {
     let gravity = Vector3::from(params.gravity);
     let n1 = kin.positions.legs.map(|p| {
         let [_, z2, z3] = p.axes();
@@ -228,20 +243,10 @@ pub fn inverse_dynamics(
         n1[0].cross(&n1[1]),
     ];
     let det_n = n1[0].dot(&c[0]);
-    let omega10 = Vector3::from_fn(|i, _| kin.legs[i].omega.x);
     // The actuators' own torques (docs/model.md section 6, "Actuator terms") act on
     // omega10_i alone, so they add to tau_i directly.
     let actuators = Vector3::from_fn(|i, _| {
         params.actuators[i].torque(kin.legs[i].omega.x, kin.legs[i].epsilon.x)
     });
-    let tau =
-        Vector3::from_fn(|i, _| sigma[i] + kin.legs[i].det_z * c[i].dot(&v) / det_n + actuators[i]);
-    let power = tau.component_mul(&omega10);
-    all_finite(tau.as_slice())?;
-    all_finite(power.as_slice())?;
-    Ok(Dynamics {
-        tau,
-        power,
-        omega10,
-    })
+    Vector3::from_fn(|i, _| sigma[i] + kin.legs[i].det_z * c[i].dot(&v) / det_n + actuators[i])
 }

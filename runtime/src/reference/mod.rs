@@ -6,7 +6,8 @@
 //! - [`dynamics`]: inverse dynamics by virtual work, complete and simplified (docs/model.md section 6);
 //! - [`direct`]: direct kinematics, every assembly mode for given actuated angles (docs/model.md section 11);
 //! - [`forward`]: the mass matrix and forward dynamics (docs/model.md section 11);
-//! - [`jacobian`](mod@jacobian): the velocity map K, its inverse and singular values (docs/model.md sections 5, 11).
+//! - [`jacobian`](mod@jacobian): the velocity map K, its inverse and singular values (docs/model.md sections 5, 11);
+//! - [`regressor`](mod@regressor): the regressor Y of the inverse dynamics, tau = Y theta (docs/model.md section 6).
 
 pub mod direct;
 pub mod dynamics;
@@ -14,6 +15,7 @@ pub mod forward;
 pub mod jacobian;
 pub mod kinematics;
 pub mod positions;
+pub mod regressor;
 
 pub use crate::DynamicModel;
 pub use direct::{
@@ -25,3 +27,4 @@ pub use forward::{forward_dynamics, mass_matrix, MassMatrix};
 pub use jacobian::{jacobian, VelocityMap};
 pub use kinematics::{kinematics, Kinematics, LegMotion};
 pub use positions::{inverse_kinematics, LegPosition, Positions};
+pub use regressor::{regressor, Regressor};
