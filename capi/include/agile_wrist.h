@@ -30,6 +30,12 @@
 #define aw_STATUS_NULL_POINTER 1
 
 /**
+ * The number of base parameters: the columns of `regressor_base`, the identifiable
+ * combinations of the standard parameters (docs/model.md section 6).
+ */
+#define aw_BASE_PARAMETERS 39
+
+/**
  * A leg is singular when `|det Z|`, or rho and |D|, are below this tolerance
  * (docs/model.md section 12; `agile_wrist_params::validity::LEG_SINGULARITY_TOLERANCE`).
  */

@@ -17,6 +17,12 @@
 #include "agile_wrist.h"
 
 /**
+ * The number of base parameters: the columns of `regressor_base`, the identifiable
+ * combinations of the standard parameters (docs/model.md section 6).
+ */
+#define aw_f32_BASE_PARAMETERS 39
+
+/**
  * Joint angles \[rad\], legs A, B, C, and the reach figures of every leg.
  */
 typedef struct aw_f32_InverseKinematics {

@@ -3,6 +3,7 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
+use crate::base::{base_parameters, BaseParameters, RegressorNodes};
 use crate::emit::lanes::batch_modules;
 use crate::emit::manifest::manifest;
 use crate::emit::rust::{emit_function, format_file, struct_items};
@@ -12,6 +13,7 @@ use crate::expr::sym::{Builder, Expr};
 use crate::expr::sym::{Mat3, Vec3};
 use crate::ir::{
     Arg, Atan2, Auxiliaries, Function, IrError, MathBackend, OpCounts, Output, Precision, Schedule,
+    Schema,
 };
 use crate::model::mass_matrix::mass_matrix;
 use crate::model::regressor::regressor;
@@ -21,6 +23,7 @@ use crate::model::{inverse_dynamics, leg_angles, Inputs, Mechanism};
 use crate::outputs::OUTPUT_SCHEMA;
 use crate::validate::checked;
 use crate::{DynamicModel, Leg, ParamsError, RobotParams};
+use agile_wrist_params::standard::{standard_parameters, STANDARD_PARAMETER_COUNT};
 
 /// How to generate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,8 +90,13 @@ pub struct Model {
     /// The expression graph of every entry point.
     pub graph: Graph,
     /// The entry points, in the order of the generated file; their outputs are nodes of
-    /// `graph`, their struct types those of [`OUTPUT_SCHEMA`].
+    /// `graph`, their struct types those of [`Model::schema`].
     pub functions: Vec<Function>,
+    /// The output structs: [`OUTPUT_SCHEMA`] with the lengths that depend on the robot (the
+    /// base regressor's) resolved.
+    pub schema: Schema,
+    /// The base parameters of the regressor (docs/model.md section 6, "Base parameters").
+    pub base: BaseParameters,
 }
 
 /// The model of `params` (graph and entry points), for backends other than [`generate`]
@@ -184,7 +192,7 @@ fn validity(mech: &Mechanism<'_>, det_k: Expr<'_>) -> Output {
 /// The names of the entry points of [`build_model`], in order: for checks that need every
 /// public name without building the model (the C prefix check of
 /// [`crate::generate_c`]); a unit test there keeps it equal to the model's list.
-pub(crate) const ENTRY_POINT_NAMES: [&str; 10] = [
+pub(crate) const ENTRY_POINT_NAMES: [&str; 11] = [
     "inverse_kinematics",
     "kinematics",
     "inverse_dynamics_complete",
@@ -195,6 +203,7 @@ pub(crate) const ENTRY_POINT_NAMES: [&str; 10] = [
     "direct_kinematics_track",
     "gravity_torques",
     "regressor",
+    "regressor_base",
 ];
 
 fn build_model(params: &RobotParams) -> Model {
@@ -405,13 +414,63 @@ fn build_model(params: &RobotParams) -> Model {
         vec![arg_r(), arg_w(), arg_e()],
         result_struct(
             "Regressor",
-            vec![Output::Array(y), validity(&reg.mech, reg.det_k)],
+            vec![Output::Array(y.clone()), validity(&reg.mech, reg.det_k)],
         ),
+    ));
+    // The base regressor: the columns of Y that the base parameters keep (no new nodes).
+    let base = {
+        let graph = b.graph();
+        base_parameters(
+            &graph,
+            &RegressorNodes {
+                y: &y,
+                reach: reg.mech.pos.map(|p| p.reach.id()),
+                det_z: reg.mech.pos.map(|p| p.det_z.id()),
+                det_k: reg.det_k.id(),
+            },
+        )
+    };
+    let schema = OUTPUT_SCHEMA.resolved(base.len());
+    let y_base: Vec<NodeId> = (0..3)
+        .flat_map(|i| base.columns.iter().map(|&k| (i, k)).collect::<Vec<_>>())
+        .map(|(i, k)| y[STANDARD_PARAMETER_COUNT * i + k])
+        .collect();
+    functions.push(entry_point_in(
+        &schema,
+        "regressor_base",
+        "The base regressor Y_b (docs/model.md section 6, \"Base parameters\"): the columns of \
+         `regressor` that the base parameters keep (`BASE_PARAMETER_NAMES`), so that \
+         tau = Y_b theta_b with theta_b the identifiable combinations of the standard \
+         parameters; the least-squares problem of identification, without the columns that \
+         no measurement can separate. With the validity figures."
+            .to_owned(),
+        vec![arg_r(), arg_w(), arg_e()],
+        "BaseRegressor",
+        vec![Output::Array(y_base), validity(&reg.mech, reg.det_k)],
     ));
     Model {
         graph: b.into_graph(),
         functions,
+        schema,
+        base,
     }
+}
+
+/// An entry point returning struct `name` of `schema` with `values` for its fields.
+fn entry_point_in(
+    schema: &Schema,
+    name: &str,
+    doc: String,
+    args: Vec<Arg>,
+    output: &str,
+    values: Vec<Output>,
+) -> Function {
+    entry_point(
+        name,
+        doc,
+        args,
+        (output.to_owned(), schema.value(output, values)),
+    )
 }
 
 /// Operation counts of every entry point for `params`, in the order of the generated file.
@@ -444,6 +503,22 @@ impl Model {
     }
 }
 
+/// `BASE_PARAMETERS` and `BASE_PARAMETER_NAMES`: how many base parameters the model has and
+/// the standard parameter each is named after (its first term).
+fn base_constants(base: &BaseParameters) -> TokenStream {
+    let n = proc_macro2::Literal::usize_unsuffixed(base.len());
+    let all = standard_parameters();
+    let names = base.columns.iter().map(|&k| all[k].name());
+    quote! {
+        /// The number of base parameters: the columns of `regressor_base`, the identifiable
+        /// combinations of the standard parameters (docs/model.md section 6).
+        pub const BASE_PARAMETERS: usize = #n;
+        /// Per base parameter, the standard parameter it is named after (its first term; the
+        /// others are folded into it, see `agile-wrist identify --explain`).
+        pub const BASE_PARAMETER_NAMES: [&str; #n] = [#(#names),*];
+    }
+}
+
 /// Rust source of the straight-line functions for `params`: pure, deterministic, no IO.
 ///
 /// The text starts with a `// @generated` line naming the generator version and the robot;
@@ -458,7 +533,8 @@ pub fn generate(params: &RobotParams, options: &Options) -> Result<String, Param
     let schedules = model
         .schedules(options.precision)
         .unwrap_or_else(|err| panic!("generator built an invalid function: {err}"));
-    let types = struct_items(&OUTPUT_SCHEMA, options.precision);
+    let types = struct_items(&model.schema, options.precision);
+    let base = base_constants(&model.base);
     let bodies = schedules.iter().map(emit_function);
     let total: OpCounts = schedules.iter().map(Schedule::counts).sum();
     let auxiliaries = Auxiliaries::of(&total, options.atan2);
@@ -471,6 +547,7 @@ pub fn generate(params: &RobotParams, options: &Options) -> Result<String, Param
     let decision = crate::decision::rust_constants();
     let file = quote! {
         #types
+        #base
         #decision
         #(#bodies)*
         #batch
@@ -491,7 +568,7 @@ pub fn generate(params: &RobotParams, options: &Options) -> Result<String, Param
         env!("CARGO_PKG_VERSION"),
         params.name.escape_default()
     );
-    let manifest = manifest(&model.functions, options.precision, options.math);
+    let manifest = manifest(&model, options.precision, options.math);
     Ok(header + &text + &manifest)
 }
 

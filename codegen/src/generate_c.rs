@@ -472,18 +472,19 @@ pub fn generate_c(
         h,
         "#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n/** The number type: {c_real}. */\ntypedef {c_real} {real};\n"
     );
-    for s in OUTPUT_SCHEMA.structs {
+    for s in m.schema.structs.iter() {
         let _ = write!(
             h,
             "\n/**\n{} */\ntypedef struct {prefix}{name} {{\n",
             comment_lines(&doc_of(s.doc), ""),
             name = s.name
         );
-        for field in s.fields {
+        for field in s.fields.iter() {
             let (ty, len) = match field.shape {
                 Shape::Scalar => (real.clone(), String::new()),
                 Shape::Array(n) => (real.clone(), format!("[{n}]")),
                 Shape::Struct(t) => (format!("{prefix}{t}"), String::new()),
+                Shape::PerBaseParameter(_) => crate::emit::rust::unresolved(s.name),
             };
             let _ = writeln!(
                 h,

@@ -21,6 +21,7 @@
 //! ensure_file_contents(&out, &code, Update::Write).expect("OUT_DIR is writable");
 //! ```
 
+pub mod base;
 mod decision;
 pub mod emit;
 pub mod expr;

@@ -3,16 +3,18 @@
 //! the same fields in the same order, and the model fills them by name
 //! ([`Schema::value`]).
 
+use std::borrow::Cow;
+
 use crate::ir::{FieldSchema, Schema, Shape, StructSchema};
 
 /// The output structs of the generated functions, in the order of the generated files (each
 /// after the structs it contains).
 pub static OUTPUT_SCHEMA: Schema = Schema {
-    structs: &[
+    structs: Cow::Borrowed(&[
         StructSchema {
             name: "Validity",
             doc: "Figures from which a caller decides whether a result is valid (docs/model.md sections 4-5).",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "reach",
                     doc: "Reach margin rho^2 - D^2 per leg: negative when the leg cannot reach.",
@@ -33,12 +35,12 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "det K: zero in a parallel singularity.",
                     shape: Shape::Scalar,
                 },
-            ],
+            ]),
         },
         StructSchema {
             name: "InverseKinematics",
             doc: "Joint angles \\[rad\\], legs A, B, C, and the reach figures of every leg.",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "phi10",
                     doc: "Actuated angles phi10 \\[rad\\].",
@@ -64,12 +66,12 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "rho^2.",
                     shape: Shape::Array(3),
                 },
-            ],
+            ]),
         },
         StructSchema {
             name: "Kinematics",
             doc: "Angles \\[rad\\], rates \\[rad/s\\] and accelerations \\[rad/s^2\\] of all nine joints, legs A, B, C.",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "phi10",
                     doc: "phi10 \\[rad\\].",
@@ -120,12 +122,12 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "Validity figures.",
                     shape: Shape::Struct("Validity"),
                 },
-            ],
+            ]),
         },
         StructSchema {
             name: "Dynamics",
             doc: "Actuator torques \\[N m\\], powers \\[W\\] and rates \\[rad/s\\], legs A, B, C.",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "tau",
                     doc: "tau_i: torque of motor i on its proximal link about +z1 \\[N m\\].",
@@ -146,12 +148,12 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "Validity figures.",
                     shape: Shape::Struct("Validity"),
                 },
-            ],
+            ]),
         },
         StructSchema {
             name: "VelocityMap",
             doc: "The velocity map omega10 = K w at one orientation (docs/model.md sections 5 and 11).",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "k_matrix",
                     doc: "K, row-major (`k_matrix[3 i + j] = K[i][j]`): row i is K_i = (z2 x z3)_i / det Z_i.",
@@ -177,12 +179,12 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "Validity figures (det K is the determinant of `k_matrix`).",
                     shape: Shape::Struct("Validity"),
                 },
-            ],
+            ]),
         },
         StructSchema {
             name: "MassMatrix",
             doc: "K^T tau = M e + h at one state (R, w) (docs/model.md section 11).",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "m",
                     doc: "M \\[kg m^2\\], all nine entries, row-major (`m[3 i + j] = M[i][j]`), each\ncomputed on its own: symmetric up to rounding.",
@@ -203,12 +205,12 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "Validity figures.",
                     shape: Shape::Struct("Validity"),
                 },
-            ],
+            ]),
         },
         StructSchema {
             name: "Tracking",
             doc: "The result of the direct-kinematics tracker: the final iterate and the figures\nfrom which a caller decides whether it converged (docs/model.md section 11).",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "r",
                     doc: "R = a_P0 after the last step, row-major.",
@@ -234,12 +236,12 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "|phi10|^2 / 1e16 (the squared norm of the actuated angles over the squared\nbound 1e8 rad): at most 1 when they are reduced to one turn exactly. Larger:\nthe result is meaningless. (In f32 the angles are not reduced: keep them\nwithin 2 pi.)",
                     shape: Shape::Scalar,
                 },
-            ],
+            ]),
         },
         StructSchema {
             name: "Regressor",
             doc: "The regressor Y of the complete inverse dynamics, tau = Y theta, with the validity\nfigures (docs/model.md section 6, \"Linear in the parameters\").",
-            fields: &[
+            fields: Cow::Borrowed(&[
                 FieldSchema {
                     name: "y",
                     doc: "Y, row-major: `y[72 i + k]` = d tau_i / d theta_k for actuator i (A, B, C) and\nstandard parameter k (`agile_wrist_params::standard`: 9 per body, proximal A-C,\ndistal A-C, platform, then I_a, f_v, f_c per actuator A-C).",
@@ -250,9 +252,25 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
                     doc: "Validity figures.",
                     shape: Shape::Struct("Validity"),
                 },
-            ],
+            ]),
         },
-    ],
+        StructSchema {
+            name: "BaseRegressor",
+            doc: "The base regressor Y_b: the columns of Y of the base parameters, tau = Y_b theta_b,\nwith the validity figures (docs/model.md section 6, \"Base parameters\").",
+            fields: Cow::Borrowed(&[
+                FieldSchema {
+                    name: "y",
+                    doc: "Y_b, row-major: `y[BASE_PARAMETERS * i + j]` = d tau_i / d theta_b_j for actuator i\n(A, B, C) and base parameter j (`BASE_PARAMETER_NAMES`).",
+                    shape: Shape::PerBaseParameter(3),
+                },
+                FieldSchema {
+                    name: "validity",
+                    doc: "Validity figures.",
+                    shape: Shape::Struct("Validity"),
+                },
+            ]),
+        },
+    ]),
 };
 
 #[cfg(test)]

@@ -148,6 +148,75 @@ impl Default for Regressor {
     }
 }
 
+/// The base regressor Y_b: the columns of Y of the base parameters, tau = Y_b theta_b,
+/// with the validity figures (docs/model.md section 6, "Base parameters").
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseRegressor {
+    /// Y_b, row-major: `y[BASE_PARAMETERS * i + j]` = d tau_i / d theta_b_j for actuator i
+    /// (A, B, C) and base parameter j (`BASE_PARAMETER_NAMES`).
+    pub y: [f64; 117],
+    /// Validity figures.
+    pub validity: Validity,
+}
+
+impl Default for BaseRegressor {
+    fn default() -> Self {
+        Self {
+            y: [0.0; 117],
+            validity: Validity::default(),
+        }
+    }
+}
+
+/// The number of base parameters: the columns of `regressor_base`, the identifiable
+/// combinations of the standard parameters (docs/model.md section 6).
+pub const BASE_PARAMETERS: usize = 39;
+
+/// Per base parameter, the standard parameter it is named after (its first term; the
+/// others are folded into it, see `agile-wrist identify --explain`).
+pub const BASE_PARAMETER_NAMES: [&str; 39] = [
+    "proximal_A.mcx",
+    "proximal_A.mcy",
+    "proximal_A.jzz",
+    "proximal_B.mcx",
+    "proximal_B.mcy",
+    "proximal_B.jzz",
+    "proximal_C.mcx",
+    "proximal_C.mcy",
+    "proximal_C.jzz",
+    "distal_A.mcx",
+    "distal_A.mcy",
+    "distal_A.jxx",
+    "distal_A.jxy",
+    "distal_A.jxz",
+    "distal_A.jyz",
+    "distal_A.jzz",
+    "distal_B.mcx",
+    "distal_B.mcy",
+    "distal_B.jxx",
+    "distal_B.jxy",
+    "distal_B.jxz",
+    "distal_B.jyz",
+    "distal_B.jzz",
+    "distal_C.mcx",
+    "distal_C.mcy",
+    "distal_C.jxx",
+    "distal_C.jxy",
+    "distal_C.jxz",
+    "distal_C.jyz",
+    "distal_C.jzz",
+    "platform.jxx",
+    "platform.jxy",
+    "platform.jxz",
+    "actuator_A.fv",
+    "actuator_A.fc",
+    "actuator_B.fv",
+    "actuator_B.fc",
+    "actuator_C.fv",
+    "actuator_C.fc",
+];
+
 /// A leg is singular when `|det Z|`, or rho and |D|, are below this tolerance
 /// (docs/model.md section 12; `agile_wrist_params::validity::LEG_SINGULARITY_TOLERANCE`).
 pub const LEG_SINGULARITY_TOLERANCE: f64 = 1e-7f64;
@@ -6402,6 +6471,932 @@ pub fn regressor(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> Regressor {
             t293,
             t272,
             t887,
+        ],
+        validity: Validity {
+            reach: [t23, t52, t89],
+            rho_sq: [t23, t52, t89],
+            det_z: [t31, t65, t102],
+            det_k: t346,
+        },
+    }
+}
+
+/// The base regressor Y_b (docs/model.md section 6, "Base parameters"): the columns of `regressor` that the base parameters keep (`BASE_PARAMETER_NAMES`), so that tau = Y_b theta_b with theta_b the identifiable combinations of the standard parameters; the least-squares problem of identification, without the columns that no measurement can separate. With the validity figures.
+///
+/// # Arguments
+///
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+/// - `w`: platform angular velocity, T0 components \[rad/s\]
+/// - `e`: platform angular acceleration, T0 components \[rad/s^2\]
+///
+/// Operation count: 271 add/sub, 499 mul, 7 div, 3 neg, 6 sqrt, 0 atan2 (780 arithmetic).
+#[inline]
+pub fn regressor_base(r: &[f64; 9], w: &[f64; 3], e: &[f64; 3]) -> BaseRegressor {
+    let t0 = (-0.408248290463863f64) * r[0];
+    let t1 = 0.7071067811865475f64 * r[3];
+    let t2 = t0 - t1;
+    let t3 = 0.5773502691896258f64 * r[6];
+    let t4 = t2 + t3;
+    let t5 = (-0.408248290463863f64) * r[1];
+    let t6 = 0.7071067811865475f64 * r[4];
+    let t7 = t5 - t6;
+    let t8 = 0.5773502691896258f64 * r[7];
+    let t9 = t7 + t8;
+    let t10 = (-0.408248290463863f64) * r[2];
+    let t11 = 0.7071067811865475f64 * r[5];
+    let t12 = t10 - t11;
+    let t13 = 0.5773502691896258f64 * r[8];
+    let t14 = t12 + t13;
+    let t15 = 0.5773502691896258f64 * t4;
+    let t16 = 0.816496580927726f64 * t14;
+    let t17 = t15 - t16;
+    let t18 = 0.816496580927726f64 * t4;
+    let t19 = 0.5773502691896258f64 * t14;
+    let t20 = t18 + t19;
+    let t21 = t17 * t17;
+    let t22 = t9 * t9;
+    let t23 = t21 + t22;
+    let t24 = sqrt(t23);
+    let t25 = 1.0f64 / t24;
+    let t26 = t9 * t25;
+    let t27 = t17 * t25;
+    let t28 = (-0.5773502691896258f64) * t26;
+    let t29 = 0.816496580927726f64 * t26;
+    let t30 = 0.816496580927726f64 * t27;
+    let t31 = -t24;
+    let t32 = 0.816496580927726f64 * r[0];
+    let t33 = t3 + t32;
+    let t34 = 0.816496580927726f64 * r[1];
+    let t35 = t8 + t34;
+    let t36 = 0.816496580927726f64 * r[2];
+    let t37 = t13 + t36;
+    let t38 = 0.5f64 * t35;
+    let t39 = 0.2886751345948129f64 * t33;
+    let t40 = t38 - t39;
+    let t41 = 0.816496580927726f64 * t37;
+    let t42 = t40 - t41;
+    let t43 = (-0.8660254037844386f64) * t33;
+    let t44 = t43 - t38;
+    let t45 = 0.7071067811865475f64 * t35;
+    let t46 = 0.408248290463863f64 * t33;
+    let t47 = t45 - t46;
+    let t48 = 0.5773502691896258f64 * t37;
+    let t49 = t47 + t48;
+    let t50 = t42 * t42;
+    let t51 = t44 * t44;
+    let t52 = t50 + t51;
+    let t53 = sqrt(t52);
+    let t54 = 1.0f64 / t53;
+    let t55 = t44 * t54;
+    let t56 = t42 * t54;
+    let t57 = 0.2886751345948129f64 * t55;
+    let t58 = (-0.5f64) * t55;
+    let t59 = 0.816496580927726f64 * t55;
+    let t60 = 0.8660254037844386f64 * t56;
+    let t61 = t57 - t60;
+    let t62 = 0.5f64 * t56;
+    let t63 = t58 - t62;
+    let t64 = 0.816496580927726f64 * t56;
+    let t65 = -t53;
+    let t66 = 0.408248290463863f64 * r[0];
+    let t67 = t1 - t66;
+    let t68 = t3 + t67;
+    let t69 = 0.408248290463863f64 * r[1];
+    let t70 = t6 - t69;
+    let t71 = t8 + t70;
+    let t72 = 0.408248290463863f64 * r[2];
+    let t73 = t11 - t72;
+    let t74 = t13 + t73;
+    let t75 = (-0.2886751345948129f64) * t68;
+    let t76 = 0.5f64 * t71;
+    let t77 = t75 - t76;
+    let t78 = 0.816496580927726f64 * t74;
+    let t79 = t77 - t78;
+    let t80 = 0.8660254037844386f64 * t68;
+    let t81 = t80 - t76;
+    let t82 = (-0.408248290463863f64) * t68;
+    let t83 = 0.7071067811865475f64 * t71;
+    let t84 = t82 - t83;
+    let t85 = 0.5773502691896258f64 * t74;
+    let t86 = t84 + t85;
+    let t87 = t79 * t79;
+    let t88 = t81 * t81;
+    let t89 = t87 + t88;
+    let t90 = sqrt(t89);
+    let t91 = 1.0f64 / t90;
+    let t92 = t81 * t91;
+    let t93 = t79 * t91;
+    let t94 = 0.2886751345948129f64 * t92;
+    let t95 = 0.5f64 * t92;
+    let t96 = 0.816496580927726f64 * t92;
+    let t97 = 0.8660254037844386f64 * t93;
+    let t98 = t94 + t97;
+    let t99 = 0.5f64 * t93;
+    let t100 = t95 - t99;
+    let t101 = 0.816496580927726f64 * t93;
+    let t102 = -t90;
+    let t103 = t9 * t29;
+    let t104 = t14 * t27;
+    let t105 = t103 - t104;
+    let t106 = t14 * t28;
+    let t107 = t4 * t29;
+    let t108 = t106 - t107;
+    let t109 = t4 * t27;
+    let t110 = t9 * t28;
+    let t111 = t109 - t110;
+    let t112 = (-0.5773502691896258f64) * t9;
+    let t113 = 0.816496580927726f64 * t9;
+    let t114 = 0.816496580927726f64 * w[0];
+    let t115 = 0.5773502691896258f64 * w[2];
+    let t116 = t114 + t115;
+    let t117 = w[0] * t28;
+    let t118 = w[1] * t27;
+    let t119 = t117 + t118;
+    let t120 = w[2] * t29;
+    let t121 = t119 + t120;
+    let t122 = w[0] * t4;
+    let t123 = w[1] * t9;
+    let t124 = t122 + t123;
+    let t125 = w[2] * t14;
+    let t126 = t124 + t125;
+    let t127 = w[0] * w[0];
+    let t128 = w[1] * w[1];
+    let t129 = t127 + t128;
+    let t130 = w[2] * w[2];
+    let t131 = t129 + t130;
+    let t132 = w[0] * t105;
+    let t133 = w[1] * t108;
+    let t134 = t132 + t133;
+    let t135 = w[2] * t111;
+    let t136 = t134 + t135;
+    let t137 = t25 * t136;
+    let t138 = w[0] * t112;
+    let t139 = w[1] * t17;
+    let t140 = t138 + t139;
+    let t141 = w[2] * t113;
+    let t142 = t140 + t141;
+    let t143 = t25 * t142;
+    let t144 = t20 * t121;
+    let t145 = t137 * t144;
+    let t146 = t121 * t126;
+    let t147 = t146 - t145;
+    let t148 = t116 * t126;
+    let t149 = t20 * t131;
+    let t150 = t149 - t148;
+    let t151 = e[0] * t105;
+    let t152 = e[1] * t108;
+    let t153 = t151 + t152;
+    let t154 = e[2] * t111;
+    let t155 = t153 + t154;
+    let t156 = t147 + t155;
+    let t157 = t156 - t145;
+    let t158 = t25 * t157;
+    let t159 = e[0] * t112;
+    let t160 = e[1] * t17;
+    let t161 = t159 + t160;
+    let t162 = e[2] * t113;
+    let t163 = t161 + t162;
+    let t164 = t150 + t163;
+    let t165 = t143 * t144;
+    let t166 = t164 - t165;
+    let t167 = t25 * t166;
+    let t168 = t35 * t59;
+    let t169 = t37 * t63;
+    let t170 = t168 - t169;
+    let t171 = t37 * t61;
+    let t172 = t33 * t59;
+    let t173 = t171 - t172;
+    let t174 = t33 * t63;
+    let t175 = t35 * t61;
+    let t176 = t174 - t175;
+    let t177 = 0.7071067811865475f64 * t37;
+    let t178 = 0.5773502691896258f64 * t35;
+    let t179 = t177 - t178;
+    let t180 = 0.5773502691896258f64 * t33;
+    let t181 = 0.408248290463863f64 * t37;
+    let t182 = t180 + t181;
+    let t183 = (-0.408248290463863f64) * t35;
+    let t184 = 0.7071067811865475f64 * t33;
+    let t185 = t183 - t184;
+    let t186 = (-0.408248290463863f64) * w[0];
+    let t187 = 0.7071067811865475f64 * w[1];
+    let t188 = 0.408248290463863f64 * w[0];
+    let t189 = t187 - t188;
+    let t190 = t115 + t189;
+    let t191 = w[0] * t61;
+    let t192 = w[1] * t63;
+    let t193 = t191 + t192;
+    let t194 = w[2] * t59;
+    let t195 = t193 + t194;
+    let t196 = w[0] * t33;
+    let t197 = w[1] * t35;
+    let t198 = t196 + t197;
+    let t199 = w[2] * t37;
+    let t200 = t198 + t199;
+    let t201 = w[0] * t170;
+    let t202 = w[1] * t173;
+    let t203 = t201 + t202;
+    let t204 = w[2] * t176;
+    let t205 = t203 + t204;
+    let t206 = t54 * t205;
+    let t207 = w[0] * t179;
+    let t208 = w[1] * t182;
+    let t209 = t207 + t208;
+    let t210 = w[2] * t185;
+    let t211 = t209 + t210;
+    let t212 = t54 * t211;
+    let t213 = t49 * t195;
+    let t214 = t206 * t213;
+    let t215 = t195 * t200;
+    let t216 = t215 - t214;
+    let t217 = t190 * t200;
+    let t218 = t49 * t131;
+    let t219 = t218 - t217;
+    let t220 = e[0] * t170;
+    let t221 = e[1] * t173;
+    let t222 = t220 + t221;
+    let t223 = e[2] * t176;
+    let t224 = t222 + t223;
+    let t225 = t216 + t224;
+    let t226 = t225 - t214;
+    let t227 = t54 * t226;
+    let t228 = e[0] * t179;
+    let t229 = e[1] * t182;
+    let t230 = t228 + t229;
+    let t231 = e[2] * t185;
+    let t232 = t230 + t231;
+    let t233 = t219 + t232;
+    let t234 = t212 * t213;
+    let t235 = t233 - t234;
+    let t236 = t54 * t235;
+    let t237 = t71 * t96;
+    let t238 = t74 * t100;
+    let t239 = t237 - t238;
+    let t240 = t74 * t98;
+    let t241 = t68 * t96;
+    let t242 = t240 - t241;
+    let t243 = t68 * t100;
+    let t244 = t71 * t98;
+    let t245 = t243 - t244;
+    let t246 = (-0.7071067811865475f64) * t74;
+    let t247 = 0.5773502691896258f64 * t71;
+    let t248 = t246 - t247;
+    let t249 = 0.5773502691896258f64 * t68;
+    let t250 = 0.408248290463863f64 * t74;
+    let t251 = t249 + t250;
+    let t252 = 0.7071067811865475f64 * t68;
+    let t253 = 0.408248290463863f64 * t71;
+    let t254 = t252 - t253;
+    let t255 = t186 - t187;
+    let t256 = t115 + t255;
+    let t257 = w[0] * t98;
+    let t258 = w[1] * t100;
+    let t259 = t257 + t258;
+    let t260 = w[2] * t96;
+    let t261 = t259 + t260;
+    let t262 = w[0] * t68;
+    let t263 = w[1] * t71;
+    let t264 = t262 + t263;
+    let t265 = w[2] * t74;
+    let t266 = t264 + t265;
+    let t267 = w[0] * t239;
+    let t268 = w[1] * t242;
+    let t269 = t267 + t268;
+    let t270 = w[2] * t245;
+    let t271 = t269 + t270;
+    let t272 = t91 * t271;
+    let t273 = w[0] * t248;
+    let t274 = w[1] * t251;
+    let t275 = t273 + t274;
+    let t276 = w[2] * t254;
+    let t277 = t275 + t276;
+    let t278 = t91 * t277;
+    let t279 = t86 * t261;
+    let t280 = t272 * t279;
+    let t281 = t261 * t266;
+    let t282 = t281 - t280;
+    let t283 = t256 * t266;
+    let t284 = t86 * t131;
+    let t285 = t284 - t283;
+    let t286 = e[0] * t239;
+    let t287 = e[1] * t242;
+    let t288 = t286 + t287;
+    let t289 = e[2] * t245;
+    let t290 = t288 + t289;
+    let t291 = t282 + t290;
+    let t292 = t291 - t280;
+    let t293 = t91 * t292;
+    let t294 = e[0] * t248;
+    let t295 = e[1] * t251;
+    let t296 = t294 + t295;
+    let t297 = e[2] * t254;
+    let t298 = t296 + t297;
+    let t299 = t285 + t298;
+    let t300 = t278 * t279;
+    let t301 = t299 - t300;
+    let t302 = t91 * t301;
+    let t303 = t20 * t30;
+    let t304 = 0.5773502691896258f64 * t24;
+    let t305 = t303 + t304;
+    let t306 = t49 * t64;
+    let t307 = 0.5773502691896258f64 * t53;
+    let t308 = t306 + t307;
+    let t309 = t86 * t101;
+    let t310 = 0.5773502691896258f64 * t90;
+    let t311 = t309 + t310;
+    let t312 = t173 * t245;
+    let t313 = t176 * t242;
+    let t314 = t312 - t313;
+    let t315 = t176 * t239;
+    let t316 = t170 * t245;
+    let t317 = t315 - t316;
+    let t318 = t170 * t242;
+    let t319 = t173 * t239;
+    let t320 = t318 - t319;
+    let t321 = t111 * t242;
+    let t322 = t108 * t245;
+    let t323 = t321 - t322;
+    let t324 = t105 * t245;
+    let t325 = t111 * t239;
+    let t326 = t324 - t325;
+    let t327 = t108 * t239;
+    let t328 = t105 * t242;
+    let t329 = t327 - t328;
+    let t330 = t108 * t176;
+    let t331 = t111 * t173;
+    let t332 = t330 - t331;
+    let t333 = t111 * t170;
+    let t334 = t105 * t176;
+    let t335 = t333 - t334;
+    let t336 = t105 * t173;
+    let t337 = t108 * t170;
+    let t338 = t336 - t337;
+    let t339 = t105 * t314;
+    let t340 = t108 * t317;
+    let t341 = t339 + t340;
+    let t342 = t111 * t320;
+    let t343 = t341 + t342;
+    let t344 = t25 * t343;
+    let t345 = t54 * t344;
+    let t346 = t91 * t345;
+    let t347 = (-8.009831458900992f64) * t26;
+    let t348 = t20 * t137;
+    let t349 = t24 * t137;
+    let t350 = t137 * t143;
+    let t351 = t20 * t158;
+    let t352 = t24 * t158;
+    let t353 = t24 * t350;
+    let t354 = t20 * t350;
+    let t355 = t351 - t353;
+    let t356 = t352 + t354;
+    let t357 = 0.5773502691896258f64 * t20;
+    let t358 = t24 * t30;
+    let t359 = t357 - t358;
+    let t360 = (-9.81f64) * t359;
+    let t361 = (-8.009831458900992f64) * t55;
+    let t362 = t49 * t206;
+    let t363 = t53 * t206;
+    let t364 = t206 * t212;
+    let t365 = t49 * t227;
+    let t366 = t53 * t227;
+    let t367 = t53 * t364;
+    let t368 = t49 * t364;
+    let t369 = t365 - t367;
+    let t370 = t366 + t368;
+    let t371 = 0.5773502691896258f64 * t49;
+    let t372 = t53 * t64;
+    let t373 = t371 - t372;
+    let t374 = (-9.81f64) * t373;
+    let t375 = (-8.009831458900992f64) * t92;
+    let t376 = t86 * t272;
+    let t377 = t90 * t272;
+    let t378 = t272 * t278;
+    let t379 = t86 * t293;
+    let t380 = t90 * t293;
+    let t381 = t90 * t378;
+    let t382 = t86 * t378;
+    let t383 = t379 - t381;
+    let t384 = t380 + t382;
+    let t385 = 0.5773502691896258f64 * t86;
+    let t386 = t90 * t101;
+    let t387 = t385 - t386;
+    let t388 = (-9.81f64) * t387;
+    let t389 = r[0] * w[0];
+    let t390 = r[1] * w[1];
+    let t391 = t389 + t390;
+    let t392 = r[2] * w[2];
+    let t393 = t391 + t392;
+    let t394 = r[3] * w[0];
+    let t395 = r[4] * w[1];
+    let t396 = t394 + t395;
+    let t397 = r[5] * w[2];
+    let t398 = t396 + t397;
+    let t399 = r[6] * w[0];
+    let t400 = r[7] * w[1];
+    let t401 = t399 + t400;
+    let t402 = r[8] * w[2];
+    let t403 = t401 + t402;
+    let t404 = r[0] * e[0];
+    let t405 = r[1] * e[1];
+    let t406 = t404 + t405;
+    let t407 = r[2] * e[2];
+    let t408 = t406 + t407;
+    let t409 = r[3] * e[0];
+    let t410 = r[4] * e[1];
+    let t411 = t409 + t410;
+    let t412 = r[5] * e[2];
+    let t413 = t411 + t412;
+    let t414 = r[6] * e[0];
+    let t415 = r[7] * e[1];
+    let t416 = t414 + t415;
+    let t417 = r[8] * e[2];
+    let t418 = t416 + t417;
+    let t419 = 1.0f64 / t343;
+    let t420 = t24 * t419;
+    let t421 = t314 * t420;
+    let t422 = t317 * t420;
+    let t423 = t320 * t420;
+    let t424 = t53 * t419;
+    let t425 = t323 * t424;
+    let t426 = t326 * t424;
+    let t427 = t329 * t424;
+    let t428 = t90 * t419;
+    let t429 = t332 * t428;
+    let t430 = t335 * t428;
+    let t431 = t338 * t428;
+    let t432 = 8.009831458900992f64 * t27;
+    let t433 = 8.009831458900992f64 * t26;
+    let t434 = 8.009831458900992f64 * t56;
+    let t435 = 8.009831458900992f64 * t55;
+    let t436 = 8.009831458900992f64 * t93;
+    let t437 = 8.009831458900992f64 * t92;
+    let t438 = t112 * t421;
+    let t439 = t17 * t422;
+    let t440 = t438 + t439;
+    let t441 = t113 * t423;
+    let t442 = t440 + t441;
+    let t443 = t25 * t442;
+    let t444 = t112 * t425;
+    let t445 = t17 * t426;
+    let t446 = t444 + t445;
+    let t447 = t113 * t427;
+    let t448 = t446 + t447;
+    let t449 = t25 * t448;
+    let t450 = t112 * t429;
+    let t451 = t17 * t430;
+    let t452 = t450 + t451;
+    let t453 = t113 * t431;
+    let t454 = t452 + t453;
+    let t455 = t25 * t454;
+    let t456 = (-9.81f64) * t305;
+    let t457 = t24 * t347;
+    let t458 = t443 * t456;
+    let t459 = t458 - t457;
+    let t460 = t449 * t456;
+    let t461 = t455 * t456;
+    let t462 = t20 * t433;
+    let t463 = t360 * t443;
+    let t464 = t462 + t463;
+    let t465 = t360 * t449;
+    let t466 = t360 * t455;
+    let t467 = t143 * t348;
+    let t468 = t348 * t349;
+    let t469 = t20 * t355;
+    let t470 = t24 * t467;
+    let t471 = t469 - t470;
+    let t472 = t443 * t468;
+    let t473 = t471 + t472;
+    let t474 = t449 * t468;
+    let t475 = t455 * t468;
+    let t476 = t143 * t349;
+    let t477 = t348 * t348;
+    let t478 = t349 * t349;
+    let t479 = t477 - t478;
+    let t480 = t356 + t467;
+    let t481 = t355 - t476;
+    let t482 = t20 * t480;
+    let t483 = t24 * t481;
+    let t484 = t482 + t483;
+    let t485 = t443 * t479;
+    let t486 = t485 - t484;
+    let t487 = t449 * t479;
+    let t488 = t455 * t479;
+    let t489 = t143 * t143;
+    let t490 = t489 - t477;
+    let t491 = t167 - t468;
+    let t492 = t355 + t476;
+    let t493 = t20 * t491;
+    let t494 = t24 * t490;
+    let t495 = t493 - t494;
+    let t496 = t443 * t492;
+    let t497 = t495 + t496;
+    let t498 = t449 * t492;
+    let t499 = t455 * t492;
+    let t500 = t20 * t476;
+    let t501 = t478 - t489;
+    let t502 = t167 + t468;
+    let t503 = t467 - t356;
+    let t504 = t20 * t501;
+    let t505 = t24 * t502;
+    let t506 = t504 - t505;
+    let t507 = t443 * t503;
+    let t508 = t506 + t507;
+    let t509 = t449 * t503;
+    let t510 = t455 * t503;
+    let t511 = t470 - t500;
+    let t512 = t167 * t443;
+    let t513 = t511 + t512;
+    let t514 = t167 * t449;
+    let t515 = t167 * t455;
+    let t516 = t179 * t421;
+    let t517 = t182 * t422;
+    let t518 = t516 + t517;
+    let t519 = t185 * t423;
+    let t520 = t518 + t519;
+    let t521 = t54 * t520;
+    let t522 = t179 * t425;
+    let t523 = t182 * t426;
+    let t524 = t522 + t523;
+    let t525 = t185 * t427;
+    let t526 = t524 + t525;
+    let t527 = t54 * t526;
+    let t528 = t179 * t429;
+    let t529 = t182 * t430;
+    let t530 = t528 + t529;
+    let t531 = t185 * t431;
+    let t532 = t530 + t531;
+    let t533 = t54 * t532;
+    let t534 = (-9.81f64) * t308;
+    let t535 = t53 * t361;
+    let t536 = t521 * t534;
+    let t537 = t527 * t534;
+    let t538 = t537 - t535;
+    let t539 = t533 * t534;
+    let t540 = t49 * t435;
+    let t541 = t374 * t521;
+    let t542 = t374 * t527;
+    let t543 = t540 + t542;
+    let t544 = t374 * t533;
+    let t545 = t212 * t362;
+    let t546 = t362 * t363;
+    let t547 = t49 * t369;
+    let t548 = t53 * t545;
+    let t549 = t547 - t548;
+    let t550 = t521 * t546;
+    let t551 = t527 * t546;
+    let t552 = t549 + t551;
+    let t553 = t533 * t546;
+    let t554 = t212 * t363;
+    let t555 = t362 * t362;
+    let t556 = t363 * t363;
+    let t557 = t555 - t556;
+    let t558 = t370 + t545;
+    let t559 = t369 - t554;
+    let t560 = t49 * t558;
+    let t561 = t53 * t559;
+    let t562 = t560 + t561;
+    let t563 = t521 * t557;
+    let t564 = t527 * t557;
+    let t565 = t564 - t562;
+    let t566 = t533 * t557;
+    let t567 = t212 * t212;
+    let t568 = t567 - t555;
+    let t569 = t236 - t546;
+    let t570 = t369 + t554;
+    let t571 = t49 * t569;
+    let t572 = t53 * t568;
+    let t573 = t571 - t572;
+    let t574 = t521 * t570;
+    let t575 = t527 * t570;
+    let t576 = t573 + t575;
+    let t577 = t533 * t570;
+    let t578 = t49 * t554;
+    let t579 = t556 - t567;
+    let t580 = t236 + t546;
+    let t581 = t545 - t370;
+    let t582 = t49 * t579;
+    let t583 = t53 * t580;
+    let t584 = t582 - t583;
+    let t585 = t521 * t581;
+    let t586 = t527 * t581;
+    let t587 = t584 + t586;
+    let t588 = t533 * t581;
+    let t589 = t548 - t578;
+    let t590 = t236 * t521;
+    let t591 = t236 * t527;
+    let t592 = t589 + t591;
+    let t593 = t236 * t533;
+    let t594 = t248 * t421;
+    let t595 = t251 * t422;
+    let t596 = t594 + t595;
+    let t597 = t254 * t423;
+    let t598 = t596 + t597;
+    let t599 = t91 * t598;
+    let t600 = t248 * t425;
+    let t601 = t251 * t426;
+    let t602 = t600 + t601;
+    let t603 = t254 * t427;
+    let t604 = t602 + t603;
+    let t605 = t91 * t604;
+    let t606 = t248 * t429;
+    let t607 = t251 * t430;
+    let t608 = t606 + t607;
+    let t609 = t254 * t431;
+    let t610 = t608 + t609;
+    let t611 = t91 * t610;
+    let t612 = (-9.81f64) * t311;
+    let t613 = t90 * t375;
+    let t614 = t599 * t612;
+    let t615 = t605 * t612;
+    let t616 = t611 * t612;
+    let t617 = t616 - t613;
+    let t618 = t86 * t437;
+    let t619 = t388 * t599;
+    let t620 = t388 * t605;
+    let t621 = t388 * t611;
+    let t622 = t618 + t621;
+    let t623 = t278 * t376;
+    let t624 = t376 * t377;
+    let t625 = t86 * t383;
+    let t626 = t90 * t623;
+    let t627 = t625 - t626;
+    let t628 = t599 * t624;
+    let t629 = t605 * t624;
+    let t630 = t611 * t624;
+    let t631 = t627 + t630;
+    let t632 = t278 * t377;
+    let t633 = t376 * t376;
+    let t634 = t377 * t377;
+    let t635 = t633 - t634;
+    let t636 = t384 + t623;
+    let t637 = t383 - t632;
+    let t638 = t86 * t636;
+    let t639 = t90 * t637;
+    let t640 = t638 + t639;
+    let t641 = t599 * t635;
+    let t642 = t605 * t635;
+    let t643 = t611 * t635;
+    let t644 = t643 - t640;
+    let t645 = t278 * t278;
+    let t646 = t645 - t633;
+    let t647 = t302 - t624;
+    let t648 = t383 + t632;
+    let t649 = t86 * t647;
+    let t650 = t90 * t646;
+    let t651 = t649 - t650;
+    let t652 = t599 * t648;
+    let t653 = t605 * t648;
+    let t654 = t611 * t648;
+    let t655 = t651 + t654;
+    let t656 = t86 * t632;
+    let t657 = t634 - t645;
+    let t658 = t302 + t624;
+    let t659 = t623 - t384;
+    let t660 = t86 * t657;
+    let t661 = t90 * t658;
+    let t662 = t660 - t661;
+    let t663 = t599 * t659;
+    let t664 = t605 * t659;
+    let t665 = t611 * t659;
+    let t666 = t662 + t665;
+    let t667 = t626 - t656;
+    let t668 = t302 * t599;
+    let t669 = t302 * t605;
+    let t670 = t302 * t611;
+    let t671 = t667 + t670;
+    let t672 = r[0] * t421;
+    let t673 = r[1] * t422;
+    let t674 = t672 + t673;
+    let t675 = r[2] * t423;
+    let t676 = t674 + t675;
+    let t677 = r[3] * t421;
+    let t678 = r[4] * t422;
+    let t679 = t677 + t678;
+    let t680 = r[5] * t423;
+    let t681 = t679 + t680;
+    let t682 = r[6] * t421;
+    let t683 = r[7] * t422;
+    let t684 = t682 + t683;
+    let t685 = r[8] * t423;
+    let t686 = t684 + t685;
+    let t687 = r[0] * t425;
+    let t688 = r[1] * t426;
+    let t689 = t687 + t688;
+    let t690 = r[2] * t427;
+    let t691 = t689 + t690;
+    let t692 = r[3] * t425;
+    let t693 = r[4] * t426;
+    let t694 = t692 + t693;
+    let t695 = r[5] * t427;
+    let t696 = t694 + t695;
+    let t697 = r[6] * t425;
+    let t698 = r[7] * t426;
+    let t699 = t697 + t698;
+    let t700 = r[8] * t427;
+    let t701 = t699 + t700;
+    let t702 = r[0] * t429;
+    let t703 = r[1] * t430;
+    let t704 = t702 + t703;
+    let t705 = r[2] * t431;
+    let t706 = t704 + t705;
+    let t707 = r[3] * t429;
+    let t708 = r[4] * t430;
+    let t709 = t707 + t708;
+    let t710 = r[5] * t431;
+    let t711 = t709 + t710;
+    let t712 = r[6] * t429;
+    let t713 = r[7] * t430;
+    let t714 = t712 + t713;
+    let t715 = r[8] * t431;
+    let t716 = t714 + t715;
+    let t717 = t393 * t403;
+    let t718 = t393 * t398;
+    let t719 = t408 * t676;
+    let t720 = t681 * t717;
+    let t721 = t719 + t720;
+    let t722 = t686 * t718;
+    let t723 = t721 - t722;
+    let t724 = t408 * t691;
+    let t725 = t696 * t717;
+    let t726 = t724 + t725;
+    let t727 = t701 * t718;
+    let t728 = t726 - t727;
+    let t729 = t408 * t706;
+    let t730 = t711 * t717;
+    let t731 = t729 + t730;
+    let t732 = t716 * t718;
+    let t733 = t731 - t732;
+    let t734 = t398 * t403;
+    let t735 = t393 * t393;
+    let t736 = t398 * t398;
+    let t737 = t735 - t736;
+    let t738 = t413 - t717;
+    let t739 = t408 + t734;
+    let t740 = t676 * t738;
+    let t741 = t681 * t739;
+    let t742 = t740 + t741;
+    let t743 = t686 * t737;
+    let t744 = t742 + t743;
+    let t745 = t691 * t738;
+    let t746 = t696 * t739;
+    let t747 = t745 + t746;
+    let t748 = t701 * t737;
+    let t749 = t747 + t748;
+    let t750 = t706 * t738;
+    let t751 = t711 * t739;
+    let t752 = t750 + t751;
+    let t753 = t716 * t737;
+    let t754 = t752 + t753;
+    let t755 = t403 * t403;
+    let t756 = t755 - t735;
+    let t757 = t418 + t718;
+    let t758 = t408 - t734;
+    let t759 = t676 * t757;
+    let t760 = t681 * t756;
+    let t761 = t759 + t760;
+    let t762 = t686 * t758;
+    let t763 = t761 + t762;
+    let t764 = t691 * t757;
+    let t765 = t696 * t756;
+    let t766 = t764 + t765;
+    let t767 = t701 * t758;
+    let t768 = t766 + t767;
+    let t769 = t706 * t757;
+    let t770 = t711 * t756;
+    let t771 = t769 + t770;
+    let t772 = t716 * t758;
+    let t773 = t771 + t772;
+    let t774 = t137 * t137;
+    let t775 = 0.0001f64 + t774;
+    let t776 = sqrt(t775);
+    let t777 = t137 / t776;
+    let t778 = t206 * t206;
+    let t779 = 0.0001f64 + t778;
+    let t780 = sqrt(t779);
+    let t781 = t206 / t780;
+    let t782 = t272 * t272;
+    let t783 = 0.0001f64 + t782;
+    let t784 = sqrt(t783);
+    let t785 = t272 / t784;
+    BaseRegressor {
+        y: [
+            t432,
+            t347,
+            t158,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t459,
+            t464,
+            t473,
+            t486,
+            t497,
+            t508,
+            t513,
+            t536,
+            t541,
+            t550,
+            t563,
+            t574,
+            t585,
+            t590,
+            t614,
+            t619,
+            t628,
+            t641,
+            t652,
+            t663,
+            t668,
+            t723,
+            t744,
+            t763,
+            t137,
+            t777,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t434,
+            t361,
+            t227,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t460,
+            t465,
+            t474,
+            t487,
+            t498,
+            t509,
+            t514,
+            t538,
+            t543,
+            t552,
+            t565,
+            t576,
+            t587,
+            t592,
+            t615,
+            t620,
+            t629,
+            t642,
+            t653,
+            t664,
+            t669,
+            t728,
+            t749,
+            t768,
+            0.0f64,
+            0.0f64,
+            t206,
+            t781,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t436,
+            t375,
+            t293,
+            t461,
+            t466,
+            t475,
+            t488,
+            t499,
+            t510,
+            t515,
+            t539,
+            t544,
+            t553,
+            t566,
+            t577,
+            t588,
+            t593,
+            t617,
+            t622,
+            t631,
+            t644,
+            t655,
+            t666,
+            t671,
+            t733,
+            t754,
+            t773,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            0.0f64,
+            t272,
+            t785,
         ],
         validity: Validity {
             reach: [t23, t52, t89],
@@ -13250,6 +14245,1044 @@ pub mod batch {
             let w = lanes_gather(w, start, last);
             let e = lanes_gather(e, start, last);
             regressor_lanes(&r, &w, &e, &mut out[start..end]);
+            start = end;
+        }
+    }
+    /// The batch body of [`regressor_base`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline(always)]
+    fn regressor_base_lanes(
+        r: &[Lanes; 9],
+        w: &[Lanes; 3],
+        e: &[Lanes; 3],
+        out: &mut [BaseRegressor],
+    ) {
+        let t0 = lanes_mul(lanes_splat(-0.408248290463863f64), r[0]);
+        let t1 = lanes_mul(lanes_splat(0.7071067811865475f64), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.5773502691896258f64), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.408248290463863f64), r[1]);
+        let t6 = lanes_mul(lanes_splat(0.7071067811865475f64), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.5773502691896258f64), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.408248290463863f64), r[2]);
+        let t11 = lanes_mul(lanes_splat(0.7071067811865475f64), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.5773502691896258f64), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.5773502691896258f64), t4);
+        let t16 = lanes_mul(lanes_splat(0.816496580927726f64), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.816496580927726f64), t4);
+        let t19 = lanes_mul(lanes_splat(0.5773502691896258f64), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f64), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.5773502691896258f64), t26);
+        let t29 = lanes_mul(lanes_splat(0.816496580927726f64), t26);
+        let t30 = lanes_mul(lanes_splat(0.816496580927726f64), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.816496580927726f64), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.816496580927726f64), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.816496580927726f64), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f64), t35);
+        let t39 = lanes_mul(lanes_splat(0.2886751345948129f64), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.816496580927726f64), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254037844386f64), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(0.7071067811865475f64), t35);
+        let t46 = lanes_mul(lanes_splat(0.408248290463863f64), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.5773502691896258f64), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f64), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.2886751345948129f64), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f64), t55);
+        let t59 = lanes_mul(lanes_splat(0.816496580927726f64), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254037844386f64), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f64), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.816496580927726f64), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.408248290463863f64), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.408248290463863f64), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.408248290463863f64), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.2886751345948129f64), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f64), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.816496580927726f64), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254037844386f64), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.408248290463863f64), t68);
+        let t83 = lanes_mul(lanes_splat(0.7071067811865475f64), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.5773502691896258f64), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f64), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.2886751345948129f64), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f64), t92);
+        let t96 = lanes_mul(lanes_splat(0.816496580927726f64), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254037844386f64), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f64), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.816496580927726f64), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.5773502691896258f64), t9);
+        let t113 = lanes_mul(lanes_splat(0.816496580927726f64), t9);
+        let t114 = lanes_mul(lanes_splat(0.816496580927726f64), w[0]);
+        let t115 = lanes_mul(lanes_splat(0.5773502691896258f64), w[2]);
+        let t116 = lanes_add(t114, t115);
+        let t117 = lanes_mul(w[0], t28);
+        let t118 = lanes_mul(w[1], t27);
+        let t119 = lanes_add(t117, t118);
+        let t120 = lanes_mul(w[2], t29);
+        let t121 = lanes_add(t119, t120);
+        let t122 = lanes_mul(w[0], t4);
+        let t123 = lanes_mul(w[1], t9);
+        let t124 = lanes_add(t122, t123);
+        let t125 = lanes_mul(w[2], t14);
+        let t126 = lanes_add(t124, t125);
+        let t127 = lanes_mul(w[0], w[0]);
+        let t128 = lanes_mul(w[1], w[1]);
+        let t129 = lanes_add(t127, t128);
+        let t130 = lanes_mul(w[2], w[2]);
+        let t131 = lanes_add(t129, t130);
+        let t132 = lanes_mul(w[0], t105);
+        let t133 = lanes_mul(w[1], t108);
+        let t134 = lanes_add(t132, t133);
+        let t135 = lanes_mul(w[2], t111);
+        let t136 = lanes_add(t134, t135);
+        let t137 = lanes_mul(t25, t136);
+        let t138 = lanes_mul(w[0], t112);
+        let t139 = lanes_mul(w[1], t17);
+        let t140 = lanes_add(t138, t139);
+        let t141 = lanes_mul(w[2], t113);
+        let t142 = lanes_add(t140, t141);
+        let t143 = lanes_mul(t25, t142);
+        let t144 = lanes_mul(t20, t121);
+        let t145 = lanes_mul(t137, t144);
+        let t146 = lanes_mul(t121, t126);
+        let t147 = lanes_sub(t146, t145);
+        let t148 = lanes_mul(t116, t126);
+        let t149 = lanes_mul(t20, t131);
+        let t150 = lanes_sub(t149, t148);
+        let t151 = lanes_mul(e[0], t105);
+        let t152 = lanes_mul(e[1], t108);
+        let t153 = lanes_add(t151, t152);
+        let t154 = lanes_mul(e[2], t111);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_add(t147, t155);
+        let t157 = lanes_sub(t156, t145);
+        let t158 = lanes_mul(t25, t157);
+        let t159 = lanes_mul(e[0], t112);
+        let t160 = lanes_mul(e[1], t17);
+        let t161 = lanes_add(t159, t160);
+        let t162 = lanes_mul(e[2], t113);
+        let t163 = lanes_add(t161, t162);
+        let t164 = lanes_add(t150, t163);
+        let t165 = lanes_mul(t143, t144);
+        let t166 = lanes_sub(t164, t165);
+        let t167 = lanes_mul(t25, t166);
+        let t168 = lanes_mul(t35, t59);
+        let t169 = lanes_mul(t37, t63);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t37, t61);
+        let t172 = lanes_mul(t33, t59);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t33, t63);
+        let t175 = lanes_mul(t35, t61);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(lanes_splat(0.7071067811865475f64), t37);
+        let t178 = lanes_mul(lanes_splat(0.5773502691896258f64), t35);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(lanes_splat(0.5773502691896258f64), t33);
+        let t181 = lanes_mul(lanes_splat(0.408248290463863f64), t37);
+        let t182 = lanes_add(t180, t181);
+        let t183 = lanes_mul(lanes_splat(-0.408248290463863f64), t35);
+        let t184 = lanes_mul(lanes_splat(0.7071067811865475f64), t33);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(lanes_splat(-0.408248290463863f64), w[0]);
+        let t187 = lanes_mul(lanes_splat(0.7071067811865475f64), w[1]);
+        let t188 = lanes_mul(lanes_splat(0.408248290463863f64), w[0]);
+        let t189 = lanes_sub(t187, t188);
+        let t190 = lanes_add(t115, t189);
+        let t191 = lanes_mul(w[0], t61);
+        let t192 = lanes_mul(w[1], t63);
+        let t193 = lanes_add(t191, t192);
+        let t194 = lanes_mul(w[2], t59);
+        let t195 = lanes_add(t193, t194);
+        let t196 = lanes_mul(w[0], t33);
+        let t197 = lanes_mul(w[1], t35);
+        let t198 = lanes_add(t196, t197);
+        let t199 = lanes_mul(w[2], t37);
+        let t200 = lanes_add(t198, t199);
+        let t201 = lanes_mul(w[0], t170);
+        let t202 = lanes_mul(w[1], t173);
+        let t203 = lanes_add(t201, t202);
+        let t204 = lanes_mul(w[2], t176);
+        let t205 = lanes_add(t203, t204);
+        let t206 = lanes_mul(t54, t205);
+        let t207 = lanes_mul(w[0], t179);
+        let t208 = lanes_mul(w[1], t182);
+        let t209 = lanes_add(t207, t208);
+        let t210 = lanes_mul(w[2], t185);
+        let t211 = lanes_add(t209, t210);
+        let t212 = lanes_mul(t54, t211);
+        let t213 = lanes_mul(t49, t195);
+        let t214 = lanes_mul(t206, t213);
+        let t215 = lanes_mul(t195, t200);
+        let t216 = lanes_sub(t215, t214);
+        let t217 = lanes_mul(t190, t200);
+        let t218 = lanes_mul(t49, t131);
+        let t219 = lanes_sub(t218, t217);
+        let t220 = lanes_mul(e[0], t170);
+        let t221 = lanes_mul(e[1], t173);
+        let t222 = lanes_add(t220, t221);
+        let t223 = lanes_mul(e[2], t176);
+        let t224 = lanes_add(t222, t223);
+        let t225 = lanes_add(t216, t224);
+        let t226 = lanes_sub(t225, t214);
+        let t227 = lanes_mul(t54, t226);
+        let t228 = lanes_mul(e[0], t179);
+        let t229 = lanes_mul(e[1], t182);
+        let t230 = lanes_add(t228, t229);
+        let t231 = lanes_mul(e[2], t185);
+        let t232 = lanes_add(t230, t231);
+        let t233 = lanes_add(t219, t232);
+        let t234 = lanes_mul(t212, t213);
+        let t235 = lanes_sub(t233, t234);
+        let t236 = lanes_mul(t54, t235);
+        let t237 = lanes_mul(t71, t96);
+        let t238 = lanes_mul(t74, t100);
+        let t239 = lanes_sub(t237, t238);
+        let t240 = lanes_mul(t74, t98);
+        let t241 = lanes_mul(t68, t96);
+        let t242 = lanes_sub(t240, t241);
+        let t243 = lanes_mul(t68, t100);
+        let t244 = lanes_mul(t71, t98);
+        let t245 = lanes_sub(t243, t244);
+        let t246 = lanes_mul(lanes_splat(-0.7071067811865475f64), t74);
+        let t247 = lanes_mul(lanes_splat(0.5773502691896258f64), t71);
+        let t248 = lanes_sub(t246, t247);
+        let t249 = lanes_mul(lanes_splat(0.5773502691896258f64), t68);
+        let t250 = lanes_mul(lanes_splat(0.408248290463863f64), t74);
+        let t251 = lanes_add(t249, t250);
+        let t252 = lanes_mul(lanes_splat(0.7071067811865475f64), t68);
+        let t253 = lanes_mul(lanes_splat(0.408248290463863f64), t71);
+        let t254 = lanes_sub(t252, t253);
+        let t255 = lanes_sub(t186, t187);
+        let t256 = lanes_add(t115, t255);
+        let t257 = lanes_mul(w[0], t98);
+        let t258 = lanes_mul(w[1], t100);
+        let t259 = lanes_add(t257, t258);
+        let t260 = lanes_mul(w[2], t96);
+        let t261 = lanes_add(t259, t260);
+        let t262 = lanes_mul(w[0], t68);
+        let t263 = lanes_mul(w[1], t71);
+        let t264 = lanes_add(t262, t263);
+        let t265 = lanes_mul(w[2], t74);
+        let t266 = lanes_add(t264, t265);
+        let t267 = lanes_mul(w[0], t239);
+        let t268 = lanes_mul(w[1], t242);
+        let t269 = lanes_add(t267, t268);
+        let t270 = lanes_mul(w[2], t245);
+        let t271 = lanes_add(t269, t270);
+        let t272 = lanes_mul(t91, t271);
+        let t273 = lanes_mul(w[0], t248);
+        let t274 = lanes_mul(w[1], t251);
+        let t275 = lanes_add(t273, t274);
+        let t276 = lanes_mul(w[2], t254);
+        let t277 = lanes_add(t275, t276);
+        let t278 = lanes_mul(t91, t277);
+        let t279 = lanes_mul(t86, t261);
+        let t280 = lanes_mul(t272, t279);
+        let t281 = lanes_mul(t261, t266);
+        let t282 = lanes_sub(t281, t280);
+        let t283 = lanes_mul(t256, t266);
+        let t284 = lanes_mul(t86, t131);
+        let t285 = lanes_sub(t284, t283);
+        let t286 = lanes_mul(e[0], t239);
+        let t287 = lanes_mul(e[1], t242);
+        let t288 = lanes_add(t286, t287);
+        let t289 = lanes_mul(e[2], t245);
+        let t290 = lanes_add(t288, t289);
+        let t291 = lanes_add(t282, t290);
+        let t292 = lanes_sub(t291, t280);
+        let t293 = lanes_mul(t91, t292);
+        let t294 = lanes_mul(e[0], t248);
+        let t295 = lanes_mul(e[1], t251);
+        let t296 = lanes_add(t294, t295);
+        let t297 = lanes_mul(e[2], t254);
+        let t298 = lanes_add(t296, t297);
+        let t299 = lanes_add(t285, t298);
+        let t300 = lanes_mul(t278, t279);
+        let t301 = lanes_sub(t299, t300);
+        let t302 = lanes_mul(t91, t301);
+        let t303 = lanes_mul(t20, t30);
+        let t304 = lanes_mul(lanes_splat(0.5773502691896258f64), t24);
+        let t305 = lanes_add(t303, t304);
+        let t306 = lanes_mul(t49, t64);
+        let t307 = lanes_mul(lanes_splat(0.5773502691896258f64), t53);
+        let t308 = lanes_add(t306, t307);
+        let t309 = lanes_mul(t86, t101);
+        let t310 = lanes_mul(lanes_splat(0.5773502691896258f64), t90);
+        let t311 = lanes_add(t309, t310);
+        let t312 = lanes_mul(t173, t245);
+        let t313 = lanes_mul(t176, t242);
+        let t314 = lanes_sub(t312, t313);
+        let t315 = lanes_mul(t176, t239);
+        let t316 = lanes_mul(t170, t245);
+        let t317 = lanes_sub(t315, t316);
+        let t318 = lanes_mul(t170, t242);
+        let t319 = lanes_mul(t173, t239);
+        let t320 = lanes_sub(t318, t319);
+        let t321 = lanes_mul(t111, t242);
+        let t322 = lanes_mul(t108, t245);
+        let t323 = lanes_sub(t321, t322);
+        let t324 = lanes_mul(t105, t245);
+        let t325 = lanes_mul(t111, t239);
+        let t326 = lanes_sub(t324, t325);
+        let t327 = lanes_mul(t108, t239);
+        let t328 = lanes_mul(t105, t242);
+        let t329 = lanes_sub(t327, t328);
+        let t330 = lanes_mul(t108, t176);
+        let t331 = lanes_mul(t111, t173);
+        let t332 = lanes_sub(t330, t331);
+        let t333 = lanes_mul(t111, t170);
+        let t334 = lanes_mul(t105, t176);
+        let t335 = lanes_sub(t333, t334);
+        let t336 = lanes_mul(t105, t173);
+        let t337 = lanes_mul(t108, t170);
+        let t338 = lanes_sub(t336, t337);
+        let t339 = lanes_mul(t105, t314);
+        let t340 = lanes_mul(t108, t317);
+        let t341 = lanes_add(t339, t340);
+        let t342 = lanes_mul(t111, t320);
+        let t343 = lanes_add(t341, t342);
+        let t344 = lanes_mul(t25, t343);
+        let t345 = lanes_mul(t54, t344);
+        let t346 = lanes_mul(t91, t345);
+        let t347 = lanes_mul(lanes_splat(-8.009831458900992f64), t26);
+        let t348 = lanes_mul(t20, t137);
+        let t349 = lanes_mul(t24, t137);
+        let t350 = lanes_mul(t137, t143);
+        let t351 = lanes_mul(t20, t158);
+        let t352 = lanes_mul(t24, t158);
+        let t353 = lanes_mul(t24, t350);
+        let t354 = lanes_mul(t20, t350);
+        let t355 = lanes_sub(t351, t353);
+        let t356 = lanes_add(t352, t354);
+        let t357 = lanes_mul(lanes_splat(0.5773502691896258f64), t20);
+        let t358 = lanes_mul(t24, t30);
+        let t359 = lanes_sub(t357, t358);
+        let t360 = lanes_mul(lanes_splat(-9.81f64), t359);
+        let t361 = lanes_mul(lanes_splat(-8.009831458900992f64), t55);
+        let t362 = lanes_mul(t49, t206);
+        let t363 = lanes_mul(t53, t206);
+        let t364 = lanes_mul(t206, t212);
+        let t365 = lanes_mul(t49, t227);
+        let t366 = lanes_mul(t53, t227);
+        let t367 = lanes_mul(t53, t364);
+        let t368 = lanes_mul(t49, t364);
+        let t369 = lanes_sub(t365, t367);
+        let t370 = lanes_add(t366, t368);
+        let t371 = lanes_mul(lanes_splat(0.5773502691896258f64), t49);
+        let t372 = lanes_mul(t53, t64);
+        let t373 = lanes_sub(t371, t372);
+        let t374 = lanes_mul(lanes_splat(-9.81f64), t373);
+        let t375 = lanes_mul(lanes_splat(-8.009831458900992f64), t92);
+        let t376 = lanes_mul(t86, t272);
+        let t377 = lanes_mul(t90, t272);
+        let t378 = lanes_mul(t272, t278);
+        let t379 = lanes_mul(t86, t293);
+        let t380 = lanes_mul(t90, t293);
+        let t381 = lanes_mul(t90, t378);
+        let t382 = lanes_mul(t86, t378);
+        let t383 = lanes_sub(t379, t381);
+        let t384 = lanes_add(t380, t382);
+        let t385 = lanes_mul(lanes_splat(0.5773502691896258f64), t86);
+        let t386 = lanes_mul(t90, t101);
+        let t387 = lanes_sub(t385, t386);
+        let t388 = lanes_mul(lanes_splat(-9.81f64), t387);
+        let t389 = lanes_mul(r[0], w[0]);
+        let t390 = lanes_mul(r[1], w[1]);
+        let t391 = lanes_add(t389, t390);
+        let t392 = lanes_mul(r[2], w[2]);
+        let t393 = lanes_add(t391, t392);
+        let t394 = lanes_mul(r[3], w[0]);
+        let t395 = lanes_mul(r[4], w[1]);
+        let t396 = lanes_add(t394, t395);
+        let t397 = lanes_mul(r[5], w[2]);
+        let t398 = lanes_add(t396, t397);
+        let t399 = lanes_mul(r[6], w[0]);
+        let t400 = lanes_mul(r[7], w[1]);
+        let t401 = lanes_add(t399, t400);
+        let t402 = lanes_mul(r[8], w[2]);
+        let t403 = lanes_add(t401, t402);
+        let t404 = lanes_mul(r[0], e[0]);
+        let t405 = lanes_mul(r[1], e[1]);
+        let t406 = lanes_add(t404, t405);
+        let t407 = lanes_mul(r[2], e[2]);
+        let t408 = lanes_add(t406, t407);
+        let t409 = lanes_mul(r[3], e[0]);
+        let t410 = lanes_mul(r[4], e[1]);
+        let t411 = lanes_add(t409, t410);
+        let t412 = lanes_mul(r[5], e[2]);
+        let t413 = lanes_add(t411, t412);
+        let t414 = lanes_mul(r[6], e[0]);
+        let t415 = lanes_mul(r[7], e[1]);
+        let t416 = lanes_add(t414, t415);
+        let t417 = lanes_mul(r[8], e[2]);
+        let t418 = lanes_add(t416, t417);
+        let t419 = lanes_div(lanes_splat(1.0f64), t343);
+        let t420 = lanes_mul(t24, t419);
+        let t421 = lanes_mul(t314, t420);
+        let t422 = lanes_mul(t317, t420);
+        let t423 = lanes_mul(t320, t420);
+        let t424 = lanes_mul(t53, t419);
+        let t425 = lanes_mul(t323, t424);
+        let t426 = lanes_mul(t326, t424);
+        let t427 = lanes_mul(t329, t424);
+        let t428 = lanes_mul(t90, t419);
+        let t429 = lanes_mul(t332, t428);
+        let t430 = lanes_mul(t335, t428);
+        let t431 = lanes_mul(t338, t428);
+        let t432 = lanes_mul(lanes_splat(8.009831458900992f64), t27);
+        let t433 = lanes_mul(lanes_splat(8.009831458900992f64), t26);
+        let t434 = lanes_mul(lanes_splat(8.009831458900992f64), t56);
+        let t435 = lanes_mul(lanes_splat(8.009831458900992f64), t55);
+        let t436 = lanes_mul(lanes_splat(8.009831458900992f64), t93);
+        let t437 = lanes_mul(lanes_splat(8.009831458900992f64), t92);
+        let t438 = lanes_mul(t112, t421);
+        let t439 = lanes_mul(t17, t422);
+        let t440 = lanes_add(t438, t439);
+        let t441 = lanes_mul(t113, t423);
+        let t442 = lanes_add(t440, t441);
+        let t443 = lanes_mul(t25, t442);
+        let t444 = lanes_mul(t112, t425);
+        let t445 = lanes_mul(t17, t426);
+        let t446 = lanes_add(t444, t445);
+        let t447 = lanes_mul(t113, t427);
+        let t448 = lanes_add(t446, t447);
+        let t449 = lanes_mul(t25, t448);
+        let t450 = lanes_mul(t112, t429);
+        let t451 = lanes_mul(t17, t430);
+        let t452 = lanes_add(t450, t451);
+        let t453 = lanes_mul(t113, t431);
+        let t454 = lanes_add(t452, t453);
+        let t455 = lanes_mul(t25, t454);
+        let t456 = lanes_mul(lanes_splat(-9.81f64), t305);
+        let t457 = lanes_mul(t24, t347);
+        let t458 = lanes_mul(t443, t456);
+        let t459 = lanes_sub(t458, t457);
+        let t460 = lanes_mul(t449, t456);
+        let t461 = lanes_mul(t455, t456);
+        let t462 = lanes_mul(t20, t433);
+        let t463 = lanes_mul(t360, t443);
+        let t464 = lanes_add(t462, t463);
+        let t465 = lanes_mul(t360, t449);
+        let t466 = lanes_mul(t360, t455);
+        let t467 = lanes_mul(t143, t348);
+        let t468 = lanes_mul(t348, t349);
+        let t469 = lanes_mul(t20, t355);
+        let t470 = lanes_mul(t24, t467);
+        let t471 = lanes_sub(t469, t470);
+        let t472 = lanes_mul(t443, t468);
+        let t473 = lanes_add(t471, t472);
+        let t474 = lanes_mul(t449, t468);
+        let t475 = lanes_mul(t455, t468);
+        let t476 = lanes_mul(t143, t349);
+        let t477 = lanes_mul(t348, t348);
+        let t478 = lanes_mul(t349, t349);
+        let t479 = lanes_sub(t477, t478);
+        let t480 = lanes_add(t356, t467);
+        let t481 = lanes_sub(t355, t476);
+        let t482 = lanes_mul(t20, t480);
+        let t483 = lanes_mul(t24, t481);
+        let t484 = lanes_add(t482, t483);
+        let t485 = lanes_mul(t443, t479);
+        let t486 = lanes_sub(t485, t484);
+        let t487 = lanes_mul(t449, t479);
+        let t488 = lanes_mul(t455, t479);
+        let t489 = lanes_mul(t143, t143);
+        let t490 = lanes_sub(t489, t477);
+        let t491 = lanes_sub(t167, t468);
+        let t492 = lanes_add(t355, t476);
+        let t493 = lanes_mul(t20, t491);
+        let t494 = lanes_mul(t24, t490);
+        let t495 = lanes_sub(t493, t494);
+        let t496 = lanes_mul(t443, t492);
+        let t497 = lanes_add(t495, t496);
+        let t498 = lanes_mul(t449, t492);
+        let t499 = lanes_mul(t455, t492);
+        let t500 = lanes_mul(t20, t476);
+        let t501 = lanes_sub(t478, t489);
+        let t502 = lanes_add(t167, t468);
+        let t503 = lanes_sub(t467, t356);
+        let t504 = lanes_mul(t20, t501);
+        let t505 = lanes_mul(t24, t502);
+        let t506 = lanes_sub(t504, t505);
+        let t507 = lanes_mul(t443, t503);
+        let t508 = lanes_add(t506, t507);
+        let t509 = lanes_mul(t449, t503);
+        let t510 = lanes_mul(t455, t503);
+        let t511 = lanes_sub(t470, t500);
+        let t512 = lanes_mul(t167, t443);
+        let t513 = lanes_add(t511, t512);
+        let t514 = lanes_mul(t167, t449);
+        let t515 = lanes_mul(t167, t455);
+        let t516 = lanes_mul(t179, t421);
+        let t517 = lanes_mul(t182, t422);
+        let t518 = lanes_add(t516, t517);
+        let t519 = lanes_mul(t185, t423);
+        let t520 = lanes_add(t518, t519);
+        let t521 = lanes_mul(t54, t520);
+        let t522 = lanes_mul(t179, t425);
+        let t523 = lanes_mul(t182, t426);
+        let t524 = lanes_add(t522, t523);
+        let t525 = lanes_mul(t185, t427);
+        let t526 = lanes_add(t524, t525);
+        let t527 = lanes_mul(t54, t526);
+        let t528 = lanes_mul(t179, t429);
+        let t529 = lanes_mul(t182, t430);
+        let t530 = lanes_add(t528, t529);
+        let t531 = lanes_mul(t185, t431);
+        let t532 = lanes_add(t530, t531);
+        let t533 = lanes_mul(t54, t532);
+        let t534 = lanes_mul(lanes_splat(-9.81f64), t308);
+        let t535 = lanes_mul(t53, t361);
+        let t536 = lanes_mul(t521, t534);
+        let t537 = lanes_mul(t527, t534);
+        let t538 = lanes_sub(t537, t535);
+        let t539 = lanes_mul(t533, t534);
+        let t540 = lanes_mul(t49, t435);
+        let t541 = lanes_mul(t374, t521);
+        let t542 = lanes_mul(t374, t527);
+        let t543 = lanes_add(t540, t542);
+        let t544 = lanes_mul(t374, t533);
+        let t545 = lanes_mul(t212, t362);
+        let t546 = lanes_mul(t362, t363);
+        let t547 = lanes_mul(t49, t369);
+        let t548 = lanes_mul(t53, t545);
+        let t549 = lanes_sub(t547, t548);
+        let t550 = lanes_mul(t521, t546);
+        let t551 = lanes_mul(t527, t546);
+        let t552 = lanes_add(t549, t551);
+        let t553 = lanes_mul(t533, t546);
+        let t554 = lanes_mul(t212, t363);
+        let t555 = lanes_mul(t362, t362);
+        let t556 = lanes_mul(t363, t363);
+        let t557 = lanes_sub(t555, t556);
+        let t558 = lanes_add(t370, t545);
+        let t559 = lanes_sub(t369, t554);
+        let t560 = lanes_mul(t49, t558);
+        let t561 = lanes_mul(t53, t559);
+        let t562 = lanes_add(t560, t561);
+        let t563 = lanes_mul(t521, t557);
+        let t564 = lanes_mul(t527, t557);
+        let t565 = lanes_sub(t564, t562);
+        let t566 = lanes_mul(t533, t557);
+        let t567 = lanes_mul(t212, t212);
+        let t568 = lanes_sub(t567, t555);
+        let t569 = lanes_sub(t236, t546);
+        let t570 = lanes_add(t369, t554);
+        let t571 = lanes_mul(t49, t569);
+        let t572 = lanes_mul(t53, t568);
+        let t573 = lanes_sub(t571, t572);
+        let t574 = lanes_mul(t521, t570);
+        let t575 = lanes_mul(t527, t570);
+        let t576 = lanes_add(t573, t575);
+        let t577 = lanes_mul(t533, t570);
+        let t578 = lanes_mul(t49, t554);
+        let t579 = lanes_sub(t556, t567);
+        let t580 = lanes_add(t236, t546);
+        let t581 = lanes_sub(t545, t370);
+        let t582 = lanes_mul(t49, t579);
+        let t583 = lanes_mul(t53, t580);
+        let t584 = lanes_sub(t582, t583);
+        let t585 = lanes_mul(t521, t581);
+        let t586 = lanes_mul(t527, t581);
+        let t587 = lanes_add(t584, t586);
+        let t588 = lanes_mul(t533, t581);
+        let t589 = lanes_sub(t548, t578);
+        let t590 = lanes_mul(t236, t521);
+        let t591 = lanes_mul(t236, t527);
+        let t592 = lanes_add(t589, t591);
+        let t593 = lanes_mul(t236, t533);
+        let t594 = lanes_mul(t248, t421);
+        let t595 = lanes_mul(t251, t422);
+        let t596 = lanes_add(t594, t595);
+        let t597 = lanes_mul(t254, t423);
+        let t598 = lanes_add(t596, t597);
+        let t599 = lanes_mul(t91, t598);
+        let t600 = lanes_mul(t248, t425);
+        let t601 = lanes_mul(t251, t426);
+        let t602 = lanes_add(t600, t601);
+        let t603 = lanes_mul(t254, t427);
+        let t604 = lanes_add(t602, t603);
+        let t605 = lanes_mul(t91, t604);
+        let t606 = lanes_mul(t248, t429);
+        let t607 = lanes_mul(t251, t430);
+        let t608 = lanes_add(t606, t607);
+        let t609 = lanes_mul(t254, t431);
+        let t610 = lanes_add(t608, t609);
+        let t611 = lanes_mul(t91, t610);
+        let t612 = lanes_mul(lanes_splat(-9.81f64), t311);
+        let t613 = lanes_mul(t90, t375);
+        let t614 = lanes_mul(t599, t612);
+        let t615 = lanes_mul(t605, t612);
+        let t616 = lanes_mul(t611, t612);
+        let t617 = lanes_sub(t616, t613);
+        let t618 = lanes_mul(t86, t437);
+        let t619 = lanes_mul(t388, t599);
+        let t620 = lanes_mul(t388, t605);
+        let t621 = lanes_mul(t388, t611);
+        let t622 = lanes_add(t618, t621);
+        let t623 = lanes_mul(t278, t376);
+        let t624 = lanes_mul(t376, t377);
+        let t625 = lanes_mul(t86, t383);
+        let t626 = lanes_mul(t90, t623);
+        let t627 = lanes_sub(t625, t626);
+        let t628 = lanes_mul(t599, t624);
+        let t629 = lanes_mul(t605, t624);
+        let t630 = lanes_mul(t611, t624);
+        let t631 = lanes_add(t627, t630);
+        let t632 = lanes_mul(t278, t377);
+        let t633 = lanes_mul(t376, t376);
+        let t634 = lanes_mul(t377, t377);
+        let t635 = lanes_sub(t633, t634);
+        let t636 = lanes_add(t384, t623);
+        let t637 = lanes_sub(t383, t632);
+        let t638 = lanes_mul(t86, t636);
+        let t639 = lanes_mul(t90, t637);
+        let t640 = lanes_add(t638, t639);
+        let t641 = lanes_mul(t599, t635);
+        let t642 = lanes_mul(t605, t635);
+        let t643 = lanes_mul(t611, t635);
+        let t644 = lanes_sub(t643, t640);
+        let t645 = lanes_mul(t278, t278);
+        let t646 = lanes_sub(t645, t633);
+        let t647 = lanes_sub(t302, t624);
+        let t648 = lanes_add(t383, t632);
+        let t649 = lanes_mul(t86, t647);
+        let t650 = lanes_mul(t90, t646);
+        let t651 = lanes_sub(t649, t650);
+        let t652 = lanes_mul(t599, t648);
+        let t653 = lanes_mul(t605, t648);
+        let t654 = lanes_mul(t611, t648);
+        let t655 = lanes_add(t651, t654);
+        let t656 = lanes_mul(t86, t632);
+        let t657 = lanes_sub(t634, t645);
+        let t658 = lanes_add(t302, t624);
+        let t659 = lanes_sub(t623, t384);
+        let t660 = lanes_mul(t86, t657);
+        let t661 = lanes_mul(t90, t658);
+        let t662 = lanes_sub(t660, t661);
+        let t663 = lanes_mul(t599, t659);
+        let t664 = lanes_mul(t605, t659);
+        let t665 = lanes_mul(t611, t659);
+        let t666 = lanes_add(t662, t665);
+        let t667 = lanes_sub(t626, t656);
+        let t668 = lanes_mul(t302, t599);
+        let t669 = lanes_mul(t302, t605);
+        let t670 = lanes_mul(t302, t611);
+        let t671 = lanes_add(t667, t670);
+        let t672 = lanes_mul(r[0], t421);
+        let t673 = lanes_mul(r[1], t422);
+        let t674 = lanes_add(t672, t673);
+        let t675 = lanes_mul(r[2], t423);
+        let t676 = lanes_add(t674, t675);
+        let t677 = lanes_mul(r[3], t421);
+        let t678 = lanes_mul(r[4], t422);
+        let t679 = lanes_add(t677, t678);
+        let t680 = lanes_mul(r[5], t423);
+        let t681 = lanes_add(t679, t680);
+        let t682 = lanes_mul(r[6], t421);
+        let t683 = lanes_mul(r[7], t422);
+        let t684 = lanes_add(t682, t683);
+        let t685 = lanes_mul(r[8], t423);
+        let t686 = lanes_add(t684, t685);
+        let t687 = lanes_mul(r[0], t425);
+        let t688 = lanes_mul(r[1], t426);
+        let t689 = lanes_add(t687, t688);
+        let t690 = lanes_mul(r[2], t427);
+        let t691 = lanes_add(t689, t690);
+        let t692 = lanes_mul(r[3], t425);
+        let t693 = lanes_mul(r[4], t426);
+        let t694 = lanes_add(t692, t693);
+        let t695 = lanes_mul(r[5], t427);
+        let t696 = lanes_add(t694, t695);
+        let t697 = lanes_mul(r[6], t425);
+        let t698 = lanes_mul(r[7], t426);
+        let t699 = lanes_add(t697, t698);
+        let t700 = lanes_mul(r[8], t427);
+        let t701 = lanes_add(t699, t700);
+        let t702 = lanes_mul(r[0], t429);
+        let t703 = lanes_mul(r[1], t430);
+        let t704 = lanes_add(t702, t703);
+        let t705 = lanes_mul(r[2], t431);
+        let t706 = lanes_add(t704, t705);
+        let t707 = lanes_mul(r[3], t429);
+        let t708 = lanes_mul(r[4], t430);
+        let t709 = lanes_add(t707, t708);
+        let t710 = lanes_mul(r[5], t431);
+        let t711 = lanes_add(t709, t710);
+        let t712 = lanes_mul(r[6], t429);
+        let t713 = lanes_mul(r[7], t430);
+        let t714 = lanes_add(t712, t713);
+        let t715 = lanes_mul(r[8], t431);
+        let t716 = lanes_add(t714, t715);
+        let t717 = lanes_mul(t393, t403);
+        let t718 = lanes_mul(t393, t398);
+        let t719 = lanes_mul(t408, t676);
+        let t720 = lanes_mul(t681, t717);
+        let t721 = lanes_add(t719, t720);
+        let t722 = lanes_mul(t686, t718);
+        let t723 = lanes_sub(t721, t722);
+        let t724 = lanes_mul(t408, t691);
+        let t725 = lanes_mul(t696, t717);
+        let t726 = lanes_add(t724, t725);
+        let t727 = lanes_mul(t701, t718);
+        let t728 = lanes_sub(t726, t727);
+        let t729 = lanes_mul(t408, t706);
+        let t730 = lanes_mul(t711, t717);
+        let t731 = lanes_add(t729, t730);
+        let t732 = lanes_mul(t716, t718);
+        let t733 = lanes_sub(t731, t732);
+        let t734 = lanes_mul(t398, t403);
+        let t735 = lanes_mul(t393, t393);
+        let t736 = lanes_mul(t398, t398);
+        let t737 = lanes_sub(t735, t736);
+        let t738 = lanes_sub(t413, t717);
+        let t739 = lanes_add(t408, t734);
+        let t740 = lanes_mul(t676, t738);
+        let t741 = lanes_mul(t681, t739);
+        let t742 = lanes_add(t740, t741);
+        let t743 = lanes_mul(t686, t737);
+        let t744 = lanes_add(t742, t743);
+        let t745 = lanes_mul(t691, t738);
+        let t746 = lanes_mul(t696, t739);
+        let t747 = lanes_add(t745, t746);
+        let t748 = lanes_mul(t701, t737);
+        let t749 = lanes_add(t747, t748);
+        let t750 = lanes_mul(t706, t738);
+        let t751 = lanes_mul(t711, t739);
+        let t752 = lanes_add(t750, t751);
+        let t753 = lanes_mul(t716, t737);
+        let t754 = lanes_add(t752, t753);
+        let t755 = lanes_mul(t403, t403);
+        let t756 = lanes_sub(t755, t735);
+        let t757 = lanes_add(t418, t718);
+        let t758 = lanes_sub(t408, t734);
+        let t759 = lanes_mul(t676, t757);
+        let t760 = lanes_mul(t681, t756);
+        let t761 = lanes_add(t759, t760);
+        let t762 = lanes_mul(t686, t758);
+        let t763 = lanes_add(t761, t762);
+        let t764 = lanes_mul(t691, t757);
+        let t765 = lanes_mul(t696, t756);
+        let t766 = lanes_add(t764, t765);
+        let t767 = lanes_mul(t701, t758);
+        let t768 = lanes_add(t766, t767);
+        let t769 = lanes_mul(t706, t757);
+        let t770 = lanes_mul(t711, t756);
+        let t771 = lanes_add(t769, t770);
+        let t772 = lanes_mul(t716, t758);
+        let t773 = lanes_add(t771, t772);
+        let t774 = lanes_mul(t137, t137);
+        let t775 = lanes_add(lanes_splat(0.0001f64), t774);
+        let t776 = lanes_sqrt(t775);
+        let t777 = lanes_div(t137, t776);
+        let t778 = lanes_mul(t206, t206);
+        let t779 = lanes_add(lanes_splat(0.0001f64), t778);
+        let t780 = lanes_sqrt(t779);
+        let t781 = lanes_div(t206, t780);
+        let t782 = lanes_mul(t272, t272);
+        let t783 = lanes_add(lanes_splat(0.0001f64), t782);
+        let t784 = lanes_sqrt(t783);
+        let t785 = lanes_div(t272, t784);
+        let t432 = lanes_array(t432);
+        let t347 = lanes_array(t347);
+        let t158 = lanes_array(t158);
+        let t459 = lanes_array(t459);
+        let t464 = lanes_array(t464);
+        let t473 = lanes_array(t473);
+        let t486 = lanes_array(t486);
+        let t497 = lanes_array(t497);
+        let t508 = lanes_array(t508);
+        let t513 = lanes_array(t513);
+        let t536 = lanes_array(t536);
+        let t541 = lanes_array(t541);
+        let t550 = lanes_array(t550);
+        let t563 = lanes_array(t563);
+        let t574 = lanes_array(t574);
+        let t585 = lanes_array(t585);
+        let t590 = lanes_array(t590);
+        let t614 = lanes_array(t614);
+        let t619 = lanes_array(t619);
+        let t628 = lanes_array(t628);
+        let t641 = lanes_array(t641);
+        let t652 = lanes_array(t652);
+        let t663 = lanes_array(t663);
+        let t668 = lanes_array(t668);
+        let t723 = lanes_array(t723);
+        let t744 = lanes_array(t744);
+        let t763 = lanes_array(t763);
+        let t137 = lanes_array(t137);
+        let t777 = lanes_array(t777);
+        let t434 = lanes_array(t434);
+        let t361 = lanes_array(t361);
+        let t227 = lanes_array(t227);
+        let t460 = lanes_array(t460);
+        let t465 = lanes_array(t465);
+        let t474 = lanes_array(t474);
+        let t487 = lanes_array(t487);
+        let t498 = lanes_array(t498);
+        let t509 = lanes_array(t509);
+        let t514 = lanes_array(t514);
+        let t538 = lanes_array(t538);
+        let t543 = lanes_array(t543);
+        let t552 = lanes_array(t552);
+        let t565 = lanes_array(t565);
+        let t576 = lanes_array(t576);
+        let t587 = lanes_array(t587);
+        let t592 = lanes_array(t592);
+        let t615 = lanes_array(t615);
+        let t620 = lanes_array(t620);
+        let t629 = lanes_array(t629);
+        let t642 = lanes_array(t642);
+        let t653 = lanes_array(t653);
+        let t664 = lanes_array(t664);
+        let t669 = lanes_array(t669);
+        let t728 = lanes_array(t728);
+        let t749 = lanes_array(t749);
+        let t768 = lanes_array(t768);
+        let t206 = lanes_array(t206);
+        let t781 = lanes_array(t781);
+        let t436 = lanes_array(t436);
+        let t375 = lanes_array(t375);
+        let t293 = lanes_array(t293);
+        let t461 = lanes_array(t461);
+        let t466 = lanes_array(t466);
+        let t475 = lanes_array(t475);
+        let t488 = lanes_array(t488);
+        let t499 = lanes_array(t499);
+        let t510 = lanes_array(t510);
+        let t515 = lanes_array(t515);
+        let t539 = lanes_array(t539);
+        let t544 = lanes_array(t544);
+        let t553 = lanes_array(t553);
+        let t566 = lanes_array(t566);
+        let t577 = lanes_array(t577);
+        let t588 = lanes_array(t588);
+        let t593 = lanes_array(t593);
+        let t617 = lanes_array(t617);
+        let t622 = lanes_array(t622);
+        let t631 = lanes_array(t631);
+        let t644 = lanes_array(t644);
+        let t655 = lanes_array(t655);
+        let t666 = lanes_array(t666);
+        let t671 = lanes_array(t671);
+        let t733 = lanes_array(t733);
+        let t754 = lanes_array(t754);
+        let t773 = lanes_array(t773);
+        let t272 = lanes_array(t272);
+        let t785 = lanes_array(t785);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t346 = lanes_array(t346);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = BaseRegressor {
+                y: [
+                    t432[i],
+                    t347[i],
+                    t158[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t459[i],
+                    t464[i],
+                    t473[i],
+                    t486[i],
+                    t497[i],
+                    t508[i],
+                    t513[i],
+                    t536[i],
+                    t541[i],
+                    t550[i],
+                    t563[i],
+                    t574[i],
+                    t585[i],
+                    t590[i],
+                    t614[i],
+                    t619[i],
+                    t628[i],
+                    t641[i],
+                    t652[i],
+                    t663[i],
+                    t668[i],
+                    t723[i],
+                    t744[i],
+                    t763[i],
+                    t137[i],
+                    t777[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t434[i],
+                    t361[i],
+                    t227[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t460[i],
+                    t465[i],
+                    t474[i],
+                    t487[i],
+                    t498[i],
+                    t509[i],
+                    t514[i],
+                    t538[i],
+                    t543[i],
+                    t552[i],
+                    t565[i],
+                    t576[i],
+                    t587[i],
+                    t592[i],
+                    t615[i],
+                    t620[i],
+                    t629[i],
+                    t642[i],
+                    t653[i],
+                    t664[i],
+                    t669[i],
+                    t728[i],
+                    t749[i],
+                    t768[i],
+                    0.0f64,
+                    0.0f64,
+                    t206[i],
+                    t781[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t436[i],
+                    t375[i],
+                    t293[i],
+                    t461[i],
+                    t466[i],
+                    t475[i],
+                    t488[i],
+                    t499[i],
+                    t510[i],
+                    t515[i],
+                    t539[i],
+                    t544[i],
+                    t553[i],
+                    t566[i],
+                    t577[i],
+                    t588[i],
+                    t593[i],
+                    t617[i],
+                    t622[i],
+                    t631[i],
+                    t644[i],
+                    t655[i],
+                    t666[i],
+                    t671[i],
+                    t733[i],
+                    t754[i],
+                    t773[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t272[i],
+                    t785[i],
+                ],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t346[i],
+                },
+            };
+        }
+    }
+    /// [`regressor_base`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    #[inline]
+    pub fn regressor_base_batch(
+        r: &[[f64; 9]],
+        w: &[[f64; 3]],
+        e: &[[f64; 3]],
+        out: &mut [BaseRegressor],
+    ) {
+        let n = out.len().min(r.len()).min(w.len()).min(e.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            let w = lanes_gather(w, start, last);
+            let e = lanes_gather(e, start, last);
+            regressor_base_lanes(&r, &w, &e, &mut out[start..end]);
             start = end;
         }
     }
@@ -20136,6 +22169,1048 @@ pub mod batch_sse2 {
             let w = lanes_gather(w, start, last);
             let e = lanes_gather(e, start, last);
             regressor_lanes(&r, &w, &e, &mut out[start..end]);
+            start = end;
+        }
+    }
+    /// The batch body of [`regressor_base`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn regressor_base_lanes(
+        r: &[Lanes; 9],
+        w: &[Lanes; 3],
+        e: &[Lanes; 3],
+        out: &mut [BaseRegressor],
+    ) {
+        let t0 = lanes_mul(lanes_splat(-0.408248290463863f64), r[0]);
+        let t1 = lanes_mul(lanes_splat(0.7071067811865475f64), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.5773502691896258f64), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.408248290463863f64), r[1]);
+        let t6 = lanes_mul(lanes_splat(0.7071067811865475f64), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.5773502691896258f64), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.408248290463863f64), r[2]);
+        let t11 = lanes_mul(lanes_splat(0.7071067811865475f64), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.5773502691896258f64), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.5773502691896258f64), t4);
+        let t16 = lanes_mul(lanes_splat(0.816496580927726f64), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.816496580927726f64), t4);
+        let t19 = lanes_mul(lanes_splat(0.5773502691896258f64), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f64), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.5773502691896258f64), t26);
+        let t29 = lanes_mul(lanes_splat(0.816496580927726f64), t26);
+        let t30 = lanes_mul(lanes_splat(0.816496580927726f64), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.816496580927726f64), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.816496580927726f64), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.816496580927726f64), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f64), t35);
+        let t39 = lanes_mul(lanes_splat(0.2886751345948129f64), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.816496580927726f64), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254037844386f64), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(0.7071067811865475f64), t35);
+        let t46 = lanes_mul(lanes_splat(0.408248290463863f64), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.5773502691896258f64), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f64), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.2886751345948129f64), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f64), t55);
+        let t59 = lanes_mul(lanes_splat(0.816496580927726f64), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254037844386f64), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f64), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.816496580927726f64), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.408248290463863f64), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.408248290463863f64), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.408248290463863f64), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.2886751345948129f64), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f64), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.816496580927726f64), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254037844386f64), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.408248290463863f64), t68);
+        let t83 = lanes_mul(lanes_splat(0.7071067811865475f64), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.5773502691896258f64), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f64), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.2886751345948129f64), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f64), t92);
+        let t96 = lanes_mul(lanes_splat(0.816496580927726f64), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254037844386f64), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f64), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.816496580927726f64), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.5773502691896258f64), t9);
+        let t113 = lanes_mul(lanes_splat(0.816496580927726f64), t9);
+        let t114 = lanes_mul(lanes_splat(0.816496580927726f64), w[0]);
+        let t115 = lanes_mul(lanes_splat(0.5773502691896258f64), w[2]);
+        let t116 = lanes_add(t114, t115);
+        let t117 = lanes_mul(w[0], t28);
+        let t118 = lanes_mul(w[1], t27);
+        let t119 = lanes_add(t117, t118);
+        let t120 = lanes_mul(w[2], t29);
+        let t121 = lanes_add(t119, t120);
+        let t122 = lanes_mul(w[0], t4);
+        let t123 = lanes_mul(w[1], t9);
+        let t124 = lanes_add(t122, t123);
+        let t125 = lanes_mul(w[2], t14);
+        let t126 = lanes_add(t124, t125);
+        let t127 = lanes_mul(w[0], w[0]);
+        let t128 = lanes_mul(w[1], w[1]);
+        let t129 = lanes_add(t127, t128);
+        let t130 = lanes_mul(w[2], w[2]);
+        let t131 = lanes_add(t129, t130);
+        let t132 = lanes_mul(w[0], t105);
+        let t133 = lanes_mul(w[1], t108);
+        let t134 = lanes_add(t132, t133);
+        let t135 = lanes_mul(w[2], t111);
+        let t136 = lanes_add(t134, t135);
+        let t137 = lanes_mul(t25, t136);
+        let t138 = lanes_mul(w[0], t112);
+        let t139 = lanes_mul(w[1], t17);
+        let t140 = lanes_add(t138, t139);
+        let t141 = lanes_mul(w[2], t113);
+        let t142 = lanes_add(t140, t141);
+        let t143 = lanes_mul(t25, t142);
+        let t144 = lanes_mul(t20, t121);
+        let t145 = lanes_mul(t137, t144);
+        let t146 = lanes_mul(t121, t126);
+        let t147 = lanes_sub(t146, t145);
+        let t148 = lanes_mul(t116, t126);
+        let t149 = lanes_mul(t20, t131);
+        let t150 = lanes_sub(t149, t148);
+        let t151 = lanes_mul(e[0], t105);
+        let t152 = lanes_mul(e[1], t108);
+        let t153 = lanes_add(t151, t152);
+        let t154 = lanes_mul(e[2], t111);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_add(t147, t155);
+        let t157 = lanes_sub(t156, t145);
+        let t158 = lanes_mul(t25, t157);
+        let t159 = lanes_mul(e[0], t112);
+        let t160 = lanes_mul(e[1], t17);
+        let t161 = lanes_add(t159, t160);
+        let t162 = lanes_mul(e[2], t113);
+        let t163 = lanes_add(t161, t162);
+        let t164 = lanes_add(t150, t163);
+        let t165 = lanes_mul(t143, t144);
+        let t166 = lanes_sub(t164, t165);
+        let t167 = lanes_mul(t25, t166);
+        let t168 = lanes_mul(t35, t59);
+        let t169 = lanes_mul(t37, t63);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t37, t61);
+        let t172 = lanes_mul(t33, t59);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t33, t63);
+        let t175 = lanes_mul(t35, t61);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(lanes_splat(0.7071067811865475f64), t37);
+        let t178 = lanes_mul(lanes_splat(0.5773502691896258f64), t35);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(lanes_splat(0.5773502691896258f64), t33);
+        let t181 = lanes_mul(lanes_splat(0.408248290463863f64), t37);
+        let t182 = lanes_add(t180, t181);
+        let t183 = lanes_mul(lanes_splat(-0.408248290463863f64), t35);
+        let t184 = lanes_mul(lanes_splat(0.7071067811865475f64), t33);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(lanes_splat(-0.408248290463863f64), w[0]);
+        let t187 = lanes_mul(lanes_splat(0.7071067811865475f64), w[1]);
+        let t188 = lanes_mul(lanes_splat(0.408248290463863f64), w[0]);
+        let t189 = lanes_sub(t187, t188);
+        let t190 = lanes_add(t115, t189);
+        let t191 = lanes_mul(w[0], t61);
+        let t192 = lanes_mul(w[1], t63);
+        let t193 = lanes_add(t191, t192);
+        let t194 = lanes_mul(w[2], t59);
+        let t195 = lanes_add(t193, t194);
+        let t196 = lanes_mul(w[0], t33);
+        let t197 = lanes_mul(w[1], t35);
+        let t198 = lanes_add(t196, t197);
+        let t199 = lanes_mul(w[2], t37);
+        let t200 = lanes_add(t198, t199);
+        let t201 = lanes_mul(w[0], t170);
+        let t202 = lanes_mul(w[1], t173);
+        let t203 = lanes_add(t201, t202);
+        let t204 = lanes_mul(w[2], t176);
+        let t205 = lanes_add(t203, t204);
+        let t206 = lanes_mul(t54, t205);
+        let t207 = lanes_mul(w[0], t179);
+        let t208 = lanes_mul(w[1], t182);
+        let t209 = lanes_add(t207, t208);
+        let t210 = lanes_mul(w[2], t185);
+        let t211 = lanes_add(t209, t210);
+        let t212 = lanes_mul(t54, t211);
+        let t213 = lanes_mul(t49, t195);
+        let t214 = lanes_mul(t206, t213);
+        let t215 = lanes_mul(t195, t200);
+        let t216 = lanes_sub(t215, t214);
+        let t217 = lanes_mul(t190, t200);
+        let t218 = lanes_mul(t49, t131);
+        let t219 = lanes_sub(t218, t217);
+        let t220 = lanes_mul(e[0], t170);
+        let t221 = lanes_mul(e[1], t173);
+        let t222 = lanes_add(t220, t221);
+        let t223 = lanes_mul(e[2], t176);
+        let t224 = lanes_add(t222, t223);
+        let t225 = lanes_add(t216, t224);
+        let t226 = lanes_sub(t225, t214);
+        let t227 = lanes_mul(t54, t226);
+        let t228 = lanes_mul(e[0], t179);
+        let t229 = lanes_mul(e[1], t182);
+        let t230 = lanes_add(t228, t229);
+        let t231 = lanes_mul(e[2], t185);
+        let t232 = lanes_add(t230, t231);
+        let t233 = lanes_add(t219, t232);
+        let t234 = lanes_mul(t212, t213);
+        let t235 = lanes_sub(t233, t234);
+        let t236 = lanes_mul(t54, t235);
+        let t237 = lanes_mul(t71, t96);
+        let t238 = lanes_mul(t74, t100);
+        let t239 = lanes_sub(t237, t238);
+        let t240 = lanes_mul(t74, t98);
+        let t241 = lanes_mul(t68, t96);
+        let t242 = lanes_sub(t240, t241);
+        let t243 = lanes_mul(t68, t100);
+        let t244 = lanes_mul(t71, t98);
+        let t245 = lanes_sub(t243, t244);
+        let t246 = lanes_mul(lanes_splat(-0.7071067811865475f64), t74);
+        let t247 = lanes_mul(lanes_splat(0.5773502691896258f64), t71);
+        let t248 = lanes_sub(t246, t247);
+        let t249 = lanes_mul(lanes_splat(0.5773502691896258f64), t68);
+        let t250 = lanes_mul(lanes_splat(0.408248290463863f64), t74);
+        let t251 = lanes_add(t249, t250);
+        let t252 = lanes_mul(lanes_splat(0.7071067811865475f64), t68);
+        let t253 = lanes_mul(lanes_splat(0.408248290463863f64), t71);
+        let t254 = lanes_sub(t252, t253);
+        let t255 = lanes_sub(t186, t187);
+        let t256 = lanes_add(t115, t255);
+        let t257 = lanes_mul(w[0], t98);
+        let t258 = lanes_mul(w[1], t100);
+        let t259 = lanes_add(t257, t258);
+        let t260 = lanes_mul(w[2], t96);
+        let t261 = lanes_add(t259, t260);
+        let t262 = lanes_mul(w[0], t68);
+        let t263 = lanes_mul(w[1], t71);
+        let t264 = lanes_add(t262, t263);
+        let t265 = lanes_mul(w[2], t74);
+        let t266 = lanes_add(t264, t265);
+        let t267 = lanes_mul(w[0], t239);
+        let t268 = lanes_mul(w[1], t242);
+        let t269 = lanes_add(t267, t268);
+        let t270 = lanes_mul(w[2], t245);
+        let t271 = lanes_add(t269, t270);
+        let t272 = lanes_mul(t91, t271);
+        let t273 = lanes_mul(w[0], t248);
+        let t274 = lanes_mul(w[1], t251);
+        let t275 = lanes_add(t273, t274);
+        let t276 = lanes_mul(w[2], t254);
+        let t277 = lanes_add(t275, t276);
+        let t278 = lanes_mul(t91, t277);
+        let t279 = lanes_mul(t86, t261);
+        let t280 = lanes_mul(t272, t279);
+        let t281 = lanes_mul(t261, t266);
+        let t282 = lanes_sub(t281, t280);
+        let t283 = lanes_mul(t256, t266);
+        let t284 = lanes_mul(t86, t131);
+        let t285 = lanes_sub(t284, t283);
+        let t286 = lanes_mul(e[0], t239);
+        let t287 = lanes_mul(e[1], t242);
+        let t288 = lanes_add(t286, t287);
+        let t289 = lanes_mul(e[2], t245);
+        let t290 = lanes_add(t288, t289);
+        let t291 = lanes_add(t282, t290);
+        let t292 = lanes_sub(t291, t280);
+        let t293 = lanes_mul(t91, t292);
+        let t294 = lanes_mul(e[0], t248);
+        let t295 = lanes_mul(e[1], t251);
+        let t296 = lanes_add(t294, t295);
+        let t297 = lanes_mul(e[2], t254);
+        let t298 = lanes_add(t296, t297);
+        let t299 = lanes_add(t285, t298);
+        let t300 = lanes_mul(t278, t279);
+        let t301 = lanes_sub(t299, t300);
+        let t302 = lanes_mul(t91, t301);
+        let t303 = lanes_mul(t20, t30);
+        let t304 = lanes_mul(lanes_splat(0.5773502691896258f64), t24);
+        let t305 = lanes_add(t303, t304);
+        let t306 = lanes_mul(t49, t64);
+        let t307 = lanes_mul(lanes_splat(0.5773502691896258f64), t53);
+        let t308 = lanes_add(t306, t307);
+        let t309 = lanes_mul(t86, t101);
+        let t310 = lanes_mul(lanes_splat(0.5773502691896258f64), t90);
+        let t311 = lanes_add(t309, t310);
+        let t312 = lanes_mul(t173, t245);
+        let t313 = lanes_mul(t176, t242);
+        let t314 = lanes_sub(t312, t313);
+        let t315 = lanes_mul(t176, t239);
+        let t316 = lanes_mul(t170, t245);
+        let t317 = lanes_sub(t315, t316);
+        let t318 = lanes_mul(t170, t242);
+        let t319 = lanes_mul(t173, t239);
+        let t320 = lanes_sub(t318, t319);
+        let t321 = lanes_mul(t111, t242);
+        let t322 = lanes_mul(t108, t245);
+        let t323 = lanes_sub(t321, t322);
+        let t324 = lanes_mul(t105, t245);
+        let t325 = lanes_mul(t111, t239);
+        let t326 = lanes_sub(t324, t325);
+        let t327 = lanes_mul(t108, t239);
+        let t328 = lanes_mul(t105, t242);
+        let t329 = lanes_sub(t327, t328);
+        let t330 = lanes_mul(t108, t176);
+        let t331 = lanes_mul(t111, t173);
+        let t332 = lanes_sub(t330, t331);
+        let t333 = lanes_mul(t111, t170);
+        let t334 = lanes_mul(t105, t176);
+        let t335 = lanes_sub(t333, t334);
+        let t336 = lanes_mul(t105, t173);
+        let t337 = lanes_mul(t108, t170);
+        let t338 = lanes_sub(t336, t337);
+        let t339 = lanes_mul(t105, t314);
+        let t340 = lanes_mul(t108, t317);
+        let t341 = lanes_add(t339, t340);
+        let t342 = lanes_mul(t111, t320);
+        let t343 = lanes_add(t341, t342);
+        let t344 = lanes_mul(t25, t343);
+        let t345 = lanes_mul(t54, t344);
+        let t346 = lanes_mul(t91, t345);
+        let t347 = lanes_mul(lanes_splat(-8.009831458900992f64), t26);
+        let t348 = lanes_mul(t20, t137);
+        let t349 = lanes_mul(t24, t137);
+        let t350 = lanes_mul(t137, t143);
+        let t351 = lanes_mul(t20, t158);
+        let t352 = lanes_mul(t24, t158);
+        let t353 = lanes_mul(t24, t350);
+        let t354 = lanes_mul(t20, t350);
+        let t355 = lanes_sub(t351, t353);
+        let t356 = lanes_add(t352, t354);
+        let t357 = lanes_mul(lanes_splat(0.5773502691896258f64), t20);
+        let t358 = lanes_mul(t24, t30);
+        let t359 = lanes_sub(t357, t358);
+        let t360 = lanes_mul(lanes_splat(-9.81f64), t359);
+        let t361 = lanes_mul(lanes_splat(-8.009831458900992f64), t55);
+        let t362 = lanes_mul(t49, t206);
+        let t363 = lanes_mul(t53, t206);
+        let t364 = lanes_mul(t206, t212);
+        let t365 = lanes_mul(t49, t227);
+        let t366 = lanes_mul(t53, t227);
+        let t367 = lanes_mul(t53, t364);
+        let t368 = lanes_mul(t49, t364);
+        let t369 = lanes_sub(t365, t367);
+        let t370 = lanes_add(t366, t368);
+        let t371 = lanes_mul(lanes_splat(0.5773502691896258f64), t49);
+        let t372 = lanes_mul(t53, t64);
+        let t373 = lanes_sub(t371, t372);
+        let t374 = lanes_mul(lanes_splat(-9.81f64), t373);
+        let t375 = lanes_mul(lanes_splat(-8.009831458900992f64), t92);
+        let t376 = lanes_mul(t86, t272);
+        let t377 = lanes_mul(t90, t272);
+        let t378 = lanes_mul(t272, t278);
+        let t379 = lanes_mul(t86, t293);
+        let t380 = lanes_mul(t90, t293);
+        let t381 = lanes_mul(t90, t378);
+        let t382 = lanes_mul(t86, t378);
+        let t383 = lanes_sub(t379, t381);
+        let t384 = lanes_add(t380, t382);
+        let t385 = lanes_mul(lanes_splat(0.5773502691896258f64), t86);
+        let t386 = lanes_mul(t90, t101);
+        let t387 = lanes_sub(t385, t386);
+        let t388 = lanes_mul(lanes_splat(-9.81f64), t387);
+        let t389 = lanes_mul(r[0], w[0]);
+        let t390 = lanes_mul(r[1], w[1]);
+        let t391 = lanes_add(t389, t390);
+        let t392 = lanes_mul(r[2], w[2]);
+        let t393 = lanes_add(t391, t392);
+        let t394 = lanes_mul(r[3], w[0]);
+        let t395 = lanes_mul(r[4], w[1]);
+        let t396 = lanes_add(t394, t395);
+        let t397 = lanes_mul(r[5], w[2]);
+        let t398 = lanes_add(t396, t397);
+        let t399 = lanes_mul(r[6], w[0]);
+        let t400 = lanes_mul(r[7], w[1]);
+        let t401 = lanes_add(t399, t400);
+        let t402 = lanes_mul(r[8], w[2]);
+        let t403 = lanes_add(t401, t402);
+        let t404 = lanes_mul(r[0], e[0]);
+        let t405 = lanes_mul(r[1], e[1]);
+        let t406 = lanes_add(t404, t405);
+        let t407 = lanes_mul(r[2], e[2]);
+        let t408 = lanes_add(t406, t407);
+        let t409 = lanes_mul(r[3], e[0]);
+        let t410 = lanes_mul(r[4], e[1]);
+        let t411 = lanes_add(t409, t410);
+        let t412 = lanes_mul(r[5], e[2]);
+        let t413 = lanes_add(t411, t412);
+        let t414 = lanes_mul(r[6], e[0]);
+        let t415 = lanes_mul(r[7], e[1]);
+        let t416 = lanes_add(t414, t415);
+        let t417 = lanes_mul(r[8], e[2]);
+        let t418 = lanes_add(t416, t417);
+        let t419 = lanes_div(lanes_splat(1.0f64), t343);
+        let t420 = lanes_mul(t24, t419);
+        let t421 = lanes_mul(t314, t420);
+        let t422 = lanes_mul(t317, t420);
+        let t423 = lanes_mul(t320, t420);
+        let t424 = lanes_mul(t53, t419);
+        let t425 = lanes_mul(t323, t424);
+        let t426 = lanes_mul(t326, t424);
+        let t427 = lanes_mul(t329, t424);
+        let t428 = lanes_mul(t90, t419);
+        let t429 = lanes_mul(t332, t428);
+        let t430 = lanes_mul(t335, t428);
+        let t431 = lanes_mul(t338, t428);
+        let t432 = lanes_mul(lanes_splat(8.009831458900992f64), t27);
+        let t433 = lanes_mul(lanes_splat(8.009831458900992f64), t26);
+        let t434 = lanes_mul(lanes_splat(8.009831458900992f64), t56);
+        let t435 = lanes_mul(lanes_splat(8.009831458900992f64), t55);
+        let t436 = lanes_mul(lanes_splat(8.009831458900992f64), t93);
+        let t437 = lanes_mul(lanes_splat(8.009831458900992f64), t92);
+        let t438 = lanes_mul(t112, t421);
+        let t439 = lanes_mul(t17, t422);
+        let t440 = lanes_add(t438, t439);
+        let t441 = lanes_mul(t113, t423);
+        let t442 = lanes_add(t440, t441);
+        let t443 = lanes_mul(t25, t442);
+        let t444 = lanes_mul(t112, t425);
+        let t445 = lanes_mul(t17, t426);
+        let t446 = lanes_add(t444, t445);
+        let t447 = lanes_mul(t113, t427);
+        let t448 = lanes_add(t446, t447);
+        let t449 = lanes_mul(t25, t448);
+        let t450 = lanes_mul(t112, t429);
+        let t451 = lanes_mul(t17, t430);
+        let t452 = lanes_add(t450, t451);
+        let t453 = lanes_mul(t113, t431);
+        let t454 = lanes_add(t452, t453);
+        let t455 = lanes_mul(t25, t454);
+        let t456 = lanes_mul(lanes_splat(-9.81f64), t305);
+        let t457 = lanes_mul(t24, t347);
+        let t458 = lanes_mul(t443, t456);
+        let t459 = lanes_sub(t458, t457);
+        let t460 = lanes_mul(t449, t456);
+        let t461 = lanes_mul(t455, t456);
+        let t462 = lanes_mul(t20, t433);
+        let t463 = lanes_mul(t360, t443);
+        let t464 = lanes_add(t462, t463);
+        let t465 = lanes_mul(t360, t449);
+        let t466 = lanes_mul(t360, t455);
+        let t467 = lanes_mul(t143, t348);
+        let t468 = lanes_mul(t348, t349);
+        let t469 = lanes_mul(t20, t355);
+        let t470 = lanes_mul(t24, t467);
+        let t471 = lanes_sub(t469, t470);
+        let t472 = lanes_mul(t443, t468);
+        let t473 = lanes_add(t471, t472);
+        let t474 = lanes_mul(t449, t468);
+        let t475 = lanes_mul(t455, t468);
+        let t476 = lanes_mul(t143, t349);
+        let t477 = lanes_mul(t348, t348);
+        let t478 = lanes_mul(t349, t349);
+        let t479 = lanes_sub(t477, t478);
+        let t480 = lanes_add(t356, t467);
+        let t481 = lanes_sub(t355, t476);
+        let t482 = lanes_mul(t20, t480);
+        let t483 = lanes_mul(t24, t481);
+        let t484 = lanes_add(t482, t483);
+        let t485 = lanes_mul(t443, t479);
+        let t486 = lanes_sub(t485, t484);
+        let t487 = lanes_mul(t449, t479);
+        let t488 = lanes_mul(t455, t479);
+        let t489 = lanes_mul(t143, t143);
+        let t490 = lanes_sub(t489, t477);
+        let t491 = lanes_sub(t167, t468);
+        let t492 = lanes_add(t355, t476);
+        let t493 = lanes_mul(t20, t491);
+        let t494 = lanes_mul(t24, t490);
+        let t495 = lanes_sub(t493, t494);
+        let t496 = lanes_mul(t443, t492);
+        let t497 = lanes_add(t495, t496);
+        let t498 = lanes_mul(t449, t492);
+        let t499 = lanes_mul(t455, t492);
+        let t500 = lanes_mul(t20, t476);
+        let t501 = lanes_sub(t478, t489);
+        let t502 = lanes_add(t167, t468);
+        let t503 = lanes_sub(t467, t356);
+        let t504 = lanes_mul(t20, t501);
+        let t505 = lanes_mul(t24, t502);
+        let t506 = lanes_sub(t504, t505);
+        let t507 = lanes_mul(t443, t503);
+        let t508 = lanes_add(t506, t507);
+        let t509 = lanes_mul(t449, t503);
+        let t510 = lanes_mul(t455, t503);
+        let t511 = lanes_sub(t470, t500);
+        let t512 = lanes_mul(t167, t443);
+        let t513 = lanes_add(t511, t512);
+        let t514 = lanes_mul(t167, t449);
+        let t515 = lanes_mul(t167, t455);
+        let t516 = lanes_mul(t179, t421);
+        let t517 = lanes_mul(t182, t422);
+        let t518 = lanes_add(t516, t517);
+        let t519 = lanes_mul(t185, t423);
+        let t520 = lanes_add(t518, t519);
+        let t521 = lanes_mul(t54, t520);
+        let t522 = lanes_mul(t179, t425);
+        let t523 = lanes_mul(t182, t426);
+        let t524 = lanes_add(t522, t523);
+        let t525 = lanes_mul(t185, t427);
+        let t526 = lanes_add(t524, t525);
+        let t527 = lanes_mul(t54, t526);
+        let t528 = lanes_mul(t179, t429);
+        let t529 = lanes_mul(t182, t430);
+        let t530 = lanes_add(t528, t529);
+        let t531 = lanes_mul(t185, t431);
+        let t532 = lanes_add(t530, t531);
+        let t533 = lanes_mul(t54, t532);
+        let t534 = lanes_mul(lanes_splat(-9.81f64), t308);
+        let t535 = lanes_mul(t53, t361);
+        let t536 = lanes_mul(t521, t534);
+        let t537 = lanes_mul(t527, t534);
+        let t538 = lanes_sub(t537, t535);
+        let t539 = lanes_mul(t533, t534);
+        let t540 = lanes_mul(t49, t435);
+        let t541 = lanes_mul(t374, t521);
+        let t542 = lanes_mul(t374, t527);
+        let t543 = lanes_add(t540, t542);
+        let t544 = lanes_mul(t374, t533);
+        let t545 = lanes_mul(t212, t362);
+        let t546 = lanes_mul(t362, t363);
+        let t547 = lanes_mul(t49, t369);
+        let t548 = lanes_mul(t53, t545);
+        let t549 = lanes_sub(t547, t548);
+        let t550 = lanes_mul(t521, t546);
+        let t551 = lanes_mul(t527, t546);
+        let t552 = lanes_add(t549, t551);
+        let t553 = lanes_mul(t533, t546);
+        let t554 = lanes_mul(t212, t363);
+        let t555 = lanes_mul(t362, t362);
+        let t556 = lanes_mul(t363, t363);
+        let t557 = lanes_sub(t555, t556);
+        let t558 = lanes_add(t370, t545);
+        let t559 = lanes_sub(t369, t554);
+        let t560 = lanes_mul(t49, t558);
+        let t561 = lanes_mul(t53, t559);
+        let t562 = lanes_add(t560, t561);
+        let t563 = lanes_mul(t521, t557);
+        let t564 = lanes_mul(t527, t557);
+        let t565 = lanes_sub(t564, t562);
+        let t566 = lanes_mul(t533, t557);
+        let t567 = lanes_mul(t212, t212);
+        let t568 = lanes_sub(t567, t555);
+        let t569 = lanes_sub(t236, t546);
+        let t570 = lanes_add(t369, t554);
+        let t571 = lanes_mul(t49, t569);
+        let t572 = lanes_mul(t53, t568);
+        let t573 = lanes_sub(t571, t572);
+        let t574 = lanes_mul(t521, t570);
+        let t575 = lanes_mul(t527, t570);
+        let t576 = lanes_add(t573, t575);
+        let t577 = lanes_mul(t533, t570);
+        let t578 = lanes_mul(t49, t554);
+        let t579 = lanes_sub(t556, t567);
+        let t580 = lanes_add(t236, t546);
+        let t581 = lanes_sub(t545, t370);
+        let t582 = lanes_mul(t49, t579);
+        let t583 = lanes_mul(t53, t580);
+        let t584 = lanes_sub(t582, t583);
+        let t585 = lanes_mul(t521, t581);
+        let t586 = lanes_mul(t527, t581);
+        let t587 = lanes_add(t584, t586);
+        let t588 = lanes_mul(t533, t581);
+        let t589 = lanes_sub(t548, t578);
+        let t590 = lanes_mul(t236, t521);
+        let t591 = lanes_mul(t236, t527);
+        let t592 = lanes_add(t589, t591);
+        let t593 = lanes_mul(t236, t533);
+        let t594 = lanes_mul(t248, t421);
+        let t595 = lanes_mul(t251, t422);
+        let t596 = lanes_add(t594, t595);
+        let t597 = lanes_mul(t254, t423);
+        let t598 = lanes_add(t596, t597);
+        let t599 = lanes_mul(t91, t598);
+        let t600 = lanes_mul(t248, t425);
+        let t601 = lanes_mul(t251, t426);
+        let t602 = lanes_add(t600, t601);
+        let t603 = lanes_mul(t254, t427);
+        let t604 = lanes_add(t602, t603);
+        let t605 = lanes_mul(t91, t604);
+        let t606 = lanes_mul(t248, t429);
+        let t607 = lanes_mul(t251, t430);
+        let t608 = lanes_add(t606, t607);
+        let t609 = lanes_mul(t254, t431);
+        let t610 = lanes_add(t608, t609);
+        let t611 = lanes_mul(t91, t610);
+        let t612 = lanes_mul(lanes_splat(-9.81f64), t311);
+        let t613 = lanes_mul(t90, t375);
+        let t614 = lanes_mul(t599, t612);
+        let t615 = lanes_mul(t605, t612);
+        let t616 = lanes_mul(t611, t612);
+        let t617 = lanes_sub(t616, t613);
+        let t618 = lanes_mul(t86, t437);
+        let t619 = lanes_mul(t388, t599);
+        let t620 = lanes_mul(t388, t605);
+        let t621 = lanes_mul(t388, t611);
+        let t622 = lanes_add(t618, t621);
+        let t623 = lanes_mul(t278, t376);
+        let t624 = lanes_mul(t376, t377);
+        let t625 = lanes_mul(t86, t383);
+        let t626 = lanes_mul(t90, t623);
+        let t627 = lanes_sub(t625, t626);
+        let t628 = lanes_mul(t599, t624);
+        let t629 = lanes_mul(t605, t624);
+        let t630 = lanes_mul(t611, t624);
+        let t631 = lanes_add(t627, t630);
+        let t632 = lanes_mul(t278, t377);
+        let t633 = lanes_mul(t376, t376);
+        let t634 = lanes_mul(t377, t377);
+        let t635 = lanes_sub(t633, t634);
+        let t636 = lanes_add(t384, t623);
+        let t637 = lanes_sub(t383, t632);
+        let t638 = lanes_mul(t86, t636);
+        let t639 = lanes_mul(t90, t637);
+        let t640 = lanes_add(t638, t639);
+        let t641 = lanes_mul(t599, t635);
+        let t642 = lanes_mul(t605, t635);
+        let t643 = lanes_mul(t611, t635);
+        let t644 = lanes_sub(t643, t640);
+        let t645 = lanes_mul(t278, t278);
+        let t646 = lanes_sub(t645, t633);
+        let t647 = lanes_sub(t302, t624);
+        let t648 = lanes_add(t383, t632);
+        let t649 = lanes_mul(t86, t647);
+        let t650 = lanes_mul(t90, t646);
+        let t651 = lanes_sub(t649, t650);
+        let t652 = lanes_mul(t599, t648);
+        let t653 = lanes_mul(t605, t648);
+        let t654 = lanes_mul(t611, t648);
+        let t655 = lanes_add(t651, t654);
+        let t656 = lanes_mul(t86, t632);
+        let t657 = lanes_sub(t634, t645);
+        let t658 = lanes_add(t302, t624);
+        let t659 = lanes_sub(t623, t384);
+        let t660 = lanes_mul(t86, t657);
+        let t661 = lanes_mul(t90, t658);
+        let t662 = lanes_sub(t660, t661);
+        let t663 = lanes_mul(t599, t659);
+        let t664 = lanes_mul(t605, t659);
+        let t665 = lanes_mul(t611, t659);
+        let t666 = lanes_add(t662, t665);
+        let t667 = lanes_sub(t626, t656);
+        let t668 = lanes_mul(t302, t599);
+        let t669 = lanes_mul(t302, t605);
+        let t670 = lanes_mul(t302, t611);
+        let t671 = lanes_add(t667, t670);
+        let t672 = lanes_mul(r[0], t421);
+        let t673 = lanes_mul(r[1], t422);
+        let t674 = lanes_add(t672, t673);
+        let t675 = lanes_mul(r[2], t423);
+        let t676 = lanes_add(t674, t675);
+        let t677 = lanes_mul(r[3], t421);
+        let t678 = lanes_mul(r[4], t422);
+        let t679 = lanes_add(t677, t678);
+        let t680 = lanes_mul(r[5], t423);
+        let t681 = lanes_add(t679, t680);
+        let t682 = lanes_mul(r[6], t421);
+        let t683 = lanes_mul(r[7], t422);
+        let t684 = lanes_add(t682, t683);
+        let t685 = lanes_mul(r[8], t423);
+        let t686 = lanes_add(t684, t685);
+        let t687 = lanes_mul(r[0], t425);
+        let t688 = lanes_mul(r[1], t426);
+        let t689 = lanes_add(t687, t688);
+        let t690 = lanes_mul(r[2], t427);
+        let t691 = lanes_add(t689, t690);
+        let t692 = lanes_mul(r[3], t425);
+        let t693 = lanes_mul(r[4], t426);
+        let t694 = lanes_add(t692, t693);
+        let t695 = lanes_mul(r[5], t427);
+        let t696 = lanes_add(t694, t695);
+        let t697 = lanes_mul(r[6], t425);
+        let t698 = lanes_mul(r[7], t426);
+        let t699 = lanes_add(t697, t698);
+        let t700 = lanes_mul(r[8], t427);
+        let t701 = lanes_add(t699, t700);
+        let t702 = lanes_mul(r[0], t429);
+        let t703 = lanes_mul(r[1], t430);
+        let t704 = lanes_add(t702, t703);
+        let t705 = lanes_mul(r[2], t431);
+        let t706 = lanes_add(t704, t705);
+        let t707 = lanes_mul(r[3], t429);
+        let t708 = lanes_mul(r[4], t430);
+        let t709 = lanes_add(t707, t708);
+        let t710 = lanes_mul(r[5], t431);
+        let t711 = lanes_add(t709, t710);
+        let t712 = lanes_mul(r[6], t429);
+        let t713 = lanes_mul(r[7], t430);
+        let t714 = lanes_add(t712, t713);
+        let t715 = lanes_mul(r[8], t431);
+        let t716 = lanes_add(t714, t715);
+        let t717 = lanes_mul(t393, t403);
+        let t718 = lanes_mul(t393, t398);
+        let t719 = lanes_mul(t408, t676);
+        let t720 = lanes_mul(t681, t717);
+        let t721 = lanes_add(t719, t720);
+        let t722 = lanes_mul(t686, t718);
+        let t723 = lanes_sub(t721, t722);
+        let t724 = lanes_mul(t408, t691);
+        let t725 = lanes_mul(t696, t717);
+        let t726 = lanes_add(t724, t725);
+        let t727 = lanes_mul(t701, t718);
+        let t728 = lanes_sub(t726, t727);
+        let t729 = lanes_mul(t408, t706);
+        let t730 = lanes_mul(t711, t717);
+        let t731 = lanes_add(t729, t730);
+        let t732 = lanes_mul(t716, t718);
+        let t733 = lanes_sub(t731, t732);
+        let t734 = lanes_mul(t398, t403);
+        let t735 = lanes_mul(t393, t393);
+        let t736 = lanes_mul(t398, t398);
+        let t737 = lanes_sub(t735, t736);
+        let t738 = lanes_sub(t413, t717);
+        let t739 = lanes_add(t408, t734);
+        let t740 = lanes_mul(t676, t738);
+        let t741 = lanes_mul(t681, t739);
+        let t742 = lanes_add(t740, t741);
+        let t743 = lanes_mul(t686, t737);
+        let t744 = lanes_add(t742, t743);
+        let t745 = lanes_mul(t691, t738);
+        let t746 = lanes_mul(t696, t739);
+        let t747 = lanes_add(t745, t746);
+        let t748 = lanes_mul(t701, t737);
+        let t749 = lanes_add(t747, t748);
+        let t750 = lanes_mul(t706, t738);
+        let t751 = lanes_mul(t711, t739);
+        let t752 = lanes_add(t750, t751);
+        let t753 = lanes_mul(t716, t737);
+        let t754 = lanes_add(t752, t753);
+        let t755 = lanes_mul(t403, t403);
+        let t756 = lanes_sub(t755, t735);
+        let t757 = lanes_add(t418, t718);
+        let t758 = lanes_sub(t408, t734);
+        let t759 = lanes_mul(t676, t757);
+        let t760 = lanes_mul(t681, t756);
+        let t761 = lanes_add(t759, t760);
+        let t762 = lanes_mul(t686, t758);
+        let t763 = lanes_add(t761, t762);
+        let t764 = lanes_mul(t691, t757);
+        let t765 = lanes_mul(t696, t756);
+        let t766 = lanes_add(t764, t765);
+        let t767 = lanes_mul(t701, t758);
+        let t768 = lanes_add(t766, t767);
+        let t769 = lanes_mul(t706, t757);
+        let t770 = lanes_mul(t711, t756);
+        let t771 = lanes_add(t769, t770);
+        let t772 = lanes_mul(t716, t758);
+        let t773 = lanes_add(t771, t772);
+        let t774 = lanes_mul(t137, t137);
+        let t775 = lanes_add(lanes_splat(0.0001f64), t774);
+        let t776 = lanes_sqrt(t775);
+        let t777 = lanes_div(t137, t776);
+        let t778 = lanes_mul(t206, t206);
+        let t779 = lanes_add(lanes_splat(0.0001f64), t778);
+        let t780 = lanes_sqrt(t779);
+        let t781 = lanes_div(t206, t780);
+        let t782 = lanes_mul(t272, t272);
+        let t783 = lanes_add(lanes_splat(0.0001f64), t782);
+        let t784 = lanes_sqrt(t783);
+        let t785 = lanes_div(t272, t784);
+        let t432 = lanes_array(t432);
+        let t347 = lanes_array(t347);
+        let t158 = lanes_array(t158);
+        let t459 = lanes_array(t459);
+        let t464 = lanes_array(t464);
+        let t473 = lanes_array(t473);
+        let t486 = lanes_array(t486);
+        let t497 = lanes_array(t497);
+        let t508 = lanes_array(t508);
+        let t513 = lanes_array(t513);
+        let t536 = lanes_array(t536);
+        let t541 = lanes_array(t541);
+        let t550 = lanes_array(t550);
+        let t563 = lanes_array(t563);
+        let t574 = lanes_array(t574);
+        let t585 = lanes_array(t585);
+        let t590 = lanes_array(t590);
+        let t614 = lanes_array(t614);
+        let t619 = lanes_array(t619);
+        let t628 = lanes_array(t628);
+        let t641 = lanes_array(t641);
+        let t652 = lanes_array(t652);
+        let t663 = lanes_array(t663);
+        let t668 = lanes_array(t668);
+        let t723 = lanes_array(t723);
+        let t744 = lanes_array(t744);
+        let t763 = lanes_array(t763);
+        let t137 = lanes_array(t137);
+        let t777 = lanes_array(t777);
+        let t434 = lanes_array(t434);
+        let t361 = lanes_array(t361);
+        let t227 = lanes_array(t227);
+        let t460 = lanes_array(t460);
+        let t465 = lanes_array(t465);
+        let t474 = lanes_array(t474);
+        let t487 = lanes_array(t487);
+        let t498 = lanes_array(t498);
+        let t509 = lanes_array(t509);
+        let t514 = lanes_array(t514);
+        let t538 = lanes_array(t538);
+        let t543 = lanes_array(t543);
+        let t552 = lanes_array(t552);
+        let t565 = lanes_array(t565);
+        let t576 = lanes_array(t576);
+        let t587 = lanes_array(t587);
+        let t592 = lanes_array(t592);
+        let t615 = lanes_array(t615);
+        let t620 = lanes_array(t620);
+        let t629 = lanes_array(t629);
+        let t642 = lanes_array(t642);
+        let t653 = lanes_array(t653);
+        let t664 = lanes_array(t664);
+        let t669 = lanes_array(t669);
+        let t728 = lanes_array(t728);
+        let t749 = lanes_array(t749);
+        let t768 = lanes_array(t768);
+        let t206 = lanes_array(t206);
+        let t781 = lanes_array(t781);
+        let t436 = lanes_array(t436);
+        let t375 = lanes_array(t375);
+        let t293 = lanes_array(t293);
+        let t461 = lanes_array(t461);
+        let t466 = lanes_array(t466);
+        let t475 = lanes_array(t475);
+        let t488 = lanes_array(t488);
+        let t499 = lanes_array(t499);
+        let t510 = lanes_array(t510);
+        let t515 = lanes_array(t515);
+        let t539 = lanes_array(t539);
+        let t544 = lanes_array(t544);
+        let t553 = lanes_array(t553);
+        let t566 = lanes_array(t566);
+        let t577 = lanes_array(t577);
+        let t588 = lanes_array(t588);
+        let t593 = lanes_array(t593);
+        let t617 = lanes_array(t617);
+        let t622 = lanes_array(t622);
+        let t631 = lanes_array(t631);
+        let t644 = lanes_array(t644);
+        let t655 = lanes_array(t655);
+        let t666 = lanes_array(t666);
+        let t671 = lanes_array(t671);
+        let t733 = lanes_array(t733);
+        let t754 = lanes_array(t754);
+        let t773 = lanes_array(t773);
+        let t272 = lanes_array(t272);
+        let t785 = lanes_array(t785);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t346 = lanes_array(t346);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = BaseRegressor {
+                y: [
+                    t432[i],
+                    t347[i],
+                    t158[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t459[i],
+                    t464[i],
+                    t473[i],
+                    t486[i],
+                    t497[i],
+                    t508[i],
+                    t513[i],
+                    t536[i],
+                    t541[i],
+                    t550[i],
+                    t563[i],
+                    t574[i],
+                    t585[i],
+                    t590[i],
+                    t614[i],
+                    t619[i],
+                    t628[i],
+                    t641[i],
+                    t652[i],
+                    t663[i],
+                    t668[i],
+                    t723[i],
+                    t744[i],
+                    t763[i],
+                    t137[i],
+                    t777[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t434[i],
+                    t361[i],
+                    t227[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t460[i],
+                    t465[i],
+                    t474[i],
+                    t487[i],
+                    t498[i],
+                    t509[i],
+                    t514[i],
+                    t538[i],
+                    t543[i],
+                    t552[i],
+                    t565[i],
+                    t576[i],
+                    t587[i],
+                    t592[i],
+                    t615[i],
+                    t620[i],
+                    t629[i],
+                    t642[i],
+                    t653[i],
+                    t664[i],
+                    t669[i],
+                    t728[i],
+                    t749[i],
+                    t768[i],
+                    0.0f64,
+                    0.0f64,
+                    t206[i],
+                    t781[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t436[i],
+                    t375[i],
+                    t293[i],
+                    t461[i],
+                    t466[i],
+                    t475[i],
+                    t488[i],
+                    t499[i],
+                    t510[i],
+                    t515[i],
+                    t539[i],
+                    t544[i],
+                    t553[i],
+                    t566[i],
+                    t577[i],
+                    t588[i],
+                    t593[i],
+                    t617[i],
+                    t622[i],
+                    t631[i],
+                    t644[i],
+                    t655[i],
+                    t666[i],
+                    t671[i],
+                    t733[i],
+                    t754[i],
+                    t773[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t272[i],
+                    t785[i],
+                ],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t346[i],
+                },
+            };
+        }
+    }
+    /// [`regressor_base`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `sse2` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("sse2")`).
+    #[target_feature(enable = "sse2")]
+    pub fn regressor_base_batch(
+        r: &[[f64; 9]],
+        w: &[[f64; 3]],
+        e: &[[f64; 3]],
+        out: &mut [BaseRegressor],
+    ) {
+        let n = out.len().min(r.len()).min(w.len()).min(e.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            let w = lanes_gather(w, start, last);
+            let e = lanes_gather(e, start, last);
+            regressor_base_lanes(&r, &w, &e, &mut out[start..end]);
             start = end;
         }
     }
@@ -27044,6 +30119,1048 @@ pub mod batch_avx {
             start = end;
         }
     }
+    /// The batch body of [`regressor_base`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    fn regressor_base_lanes(
+        r: &[Lanes; 9],
+        w: &[Lanes; 3],
+        e: &[Lanes; 3],
+        out: &mut [BaseRegressor],
+    ) {
+        let t0 = lanes_mul(lanes_splat(-0.408248290463863f64), r[0]);
+        let t1 = lanes_mul(lanes_splat(0.7071067811865475f64), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.5773502691896258f64), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.408248290463863f64), r[1]);
+        let t6 = lanes_mul(lanes_splat(0.7071067811865475f64), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.5773502691896258f64), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.408248290463863f64), r[2]);
+        let t11 = lanes_mul(lanes_splat(0.7071067811865475f64), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.5773502691896258f64), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.5773502691896258f64), t4);
+        let t16 = lanes_mul(lanes_splat(0.816496580927726f64), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(lanes_splat(0.816496580927726f64), t4);
+        let t19 = lanes_mul(lanes_splat(0.5773502691896258f64), t14);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_mul(t17, t17);
+        let t22 = lanes_mul(t9, t9);
+        let t23 = lanes_add(t21, t22);
+        let t24 = lanes_sqrt(t23);
+        let t25 = lanes_div(lanes_splat(1.0f64), t24);
+        let t26 = lanes_mul(t9, t25);
+        let t27 = lanes_mul(t17, t25);
+        let t28 = lanes_mul(lanes_splat(-0.5773502691896258f64), t26);
+        let t29 = lanes_mul(lanes_splat(0.816496580927726f64), t26);
+        let t30 = lanes_mul(lanes_splat(0.816496580927726f64), t27);
+        let t31 = lanes_neg(t24);
+        let t32 = lanes_mul(lanes_splat(0.816496580927726f64), r[0]);
+        let t33 = lanes_add(t3, t32);
+        let t34 = lanes_mul(lanes_splat(0.816496580927726f64), r[1]);
+        let t35 = lanes_add(t8, t34);
+        let t36 = lanes_mul(lanes_splat(0.816496580927726f64), r[2]);
+        let t37 = lanes_add(t13, t36);
+        let t38 = lanes_mul(lanes_splat(0.5f64), t35);
+        let t39 = lanes_mul(lanes_splat(0.2886751345948129f64), t33);
+        let t40 = lanes_sub(t38, t39);
+        let t41 = lanes_mul(lanes_splat(0.816496580927726f64), t37);
+        let t42 = lanes_sub(t40, t41);
+        let t43 = lanes_mul(lanes_splat(-0.8660254037844386f64), t33);
+        let t44 = lanes_sub(t43, t38);
+        let t45 = lanes_mul(lanes_splat(0.7071067811865475f64), t35);
+        let t46 = lanes_mul(lanes_splat(0.408248290463863f64), t33);
+        let t47 = lanes_sub(t45, t46);
+        let t48 = lanes_mul(lanes_splat(0.5773502691896258f64), t37);
+        let t49 = lanes_add(t47, t48);
+        let t50 = lanes_mul(t42, t42);
+        let t51 = lanes_mul(t44, t44);
+        let t52 = lanes_add(t50, t51);
+        let t53 = lanes_sqrt(t52);
+        let t54 = lanes_div(lanes_splat(1.0f64), t53);
+        let t55 = lanes_mul(t44, t54);
+        let t56 = lanes_mul(t42, t54);
+        let t57 = lanes_mul(lanes_splat(0.2886751345948129f64), t55);
+        let t58 = lanes_mul(lanes_splat(-0.5f64), t55);
+        let t59 = lanes_mul(lanes_splat(0.816496580927726f64), t55);
+        let t60 = lanes_mul(lanes_splat(0.8660254037844386f64), t56);
+        let t61 = lanes_sub(t57, t60);
+        let t62 = lanes_mul(lanes_splat(0.5f64), t56);
+        let t63 = lanes_sub(t58, t62);
+        let t64 = lanes_mul(lanes_splat(0.816496580927726f64), t56);
+        let t65 = lanes_neg(t53);
+        let t66 = lanes_mul(lanes_splat(0.408248290463863f64), r[0]);
+        let t67 = lanes_sub(t1, t66);
+        let t68 = lanes_add(t3, t67);
+        let t69 = lanes_mul(lanes_splat(0.408248290463863f64), r[1]);
+        let t70 = lanes_sub(t6, t69);
+        let t71 = lanes_add(t8, t70);
+        let t72 = lanes_mul(lanes_splat(0.408248290463863f64), r[2]);
+        let t73 = lanes_sub(t11, t72);
+        let t74 = lanes_add(t13, t73);
+        let t75 = lanes_mul(lanes_splat(-0.2886751345948129f64), t68);
+        let t76 = lanes_mul(lanes_splat(0.5f64), t71);
+        let t77 = lanes_sub(t75, t76);
+        let t78 = lanes_mul(lanes_splat(0.816496580927726f64), t74);
+        let t79 = lanes_sub(t77, t78);
+        let t80 = lanes_mul(lanes_splat(0.8660254037844386f64), t68);
+        let t81 = lanes_sub(t80, t76);
+        let t82 = lanes_mul(lanes_splat(-0.408248290463863f64), t68);
+        let t83 = lanes_mul(lanes_splat(0.7071067811865475f64), t71);
+        let t84 = lanes_sub(t82, t83);
+        let t85 = lanes_mul(lanes_splat(0.5773502691896258f64), t74);
+        let t86 = lanes_add(t84, t85);
+        let t87 = lanes_mul(t79, t79);
+        let t88 = lanes_mul(t81, t81);
+        let t89 = lanes_add(t87, t88);
+        let t90 = lanes_sqrt(t89);
+        let t91 = lanes_div(lanes_splat(1.0f64), t90);
+        let t92 = lanes_mul(t81, t91);
+        let t93 = lanes_mul(t79, t91);
+        let t94 = lanes_mul(lanes_splat(0.2886751345948129f64), t92);
+        let t95 = lanes_mul(lanes_splat(0.5f64), t92);
+        let t96 = lanes_mul(lanes_splat(0.816496580927726f64), t92);
+        let t97 = lanes_mul(lanes_splat(0.8660254037844386f64), t93);
+        let t98 = lanes_add(t94, t97);
+        let t99 = lanes_mul(lanes_splat(0.5f64), t93);
+        let t100 = lanes_sub(t95, t99);
+        let t101 = lanes_mul(lanes_splat(0.816496580927726f64), t93);
+        let t102 = lanes_neg(t90);
+        let t103 = lanes_mul(t9, t29);
+        let t104 = lanes_mul(t14, t27);
+        let t105 = lanes_sub(t103, t104);
+        let t106 = lanes_mul(t14, t28);
+        let t107 = lanes_mul(t4, t29);
+        let t108 = lanes_sub(t106, t107);
+        let t109 = lanes_mul(t4, t27);
+        let t110 = lanes_mul(t9, t28);
+        let t111 = lanes_sub(t109, t110);
+        let t112 = lanes_mul(lanes_splat(-0.5773502691896258f64), t9);
+        let t113 = lanes_mul(lanes_splat(0.816496580927726f64), t9);
+        let t114 = lanes_mul(lanes_splat(0.816496580927726f64), w[0]);
+        let t115 = lanes_mul(lanes_splat(0.5773502691896258f64), w[2]);
+        let t116 = lanes_add(t114, t115);
+        let t117 = lanes_mul(w[0], t28);
+        let t118 = lanes_mul(w[1], t27);
+        let t119 = lanes_add(t117, t118);
+        let t120 = lanes_mul(w[2], t29);
+        let t121 = lanes_add(t119, t120);
+        let t122 = lanes_mul(w[0], t4);
+        let t123 = lanes_mul(w[1], t9);
+        let t124 = lanes_add(t122, t123);
+        let t125 = lanes_mul(w[2], t14);
+        let t126 = lanes_add(t124, t125);
+        let t127 = lanes_mul(w[0], w[0]);
+        let t128 = lanes_mul(w[1], w[1]);
+        let t129 = lanes_add(t127, t128);
+        let t130 = lanes_mul(w[2], w[2]);
+        let t131 = lanes_add(t129, t130);
+        let t132 = lanes_mul(w[0], t105);
+        let t133 = lanes_mul(w[1], t108);
+        let t134 = lanes_add(t132, t133);
+        let t135 = lanes_mul(w[2], t111);
+        let t136 = lanes_add(t134, t135);
+        let t137 = lanes_mul(t25, t136);
+        let t138 = lanes_mul(w[0], t112);
+        let t139 = lanes_mul(w[1], t17);
+        let t140 = lanes_add(t138, t139);
+        let t141 = lanes_mul(w[2], t113);
+        let t142 = lanes_add(t140, t141);
+        let t143 = lanes_mul(t25, t142);
+        let t144 = lanes_mul(t20, t121);
+        let t145 = lanes_mul(t137, t144);
+        let t146 = lanes_mul(t121, t126);
+        let t147 = lanes_sub(t146, t145);
+        let t148 = lanes_mul(t116, t126);
+        let t149 = lanes_mul(t20, t131);
+        let t150 = lanes_sub(t149, t148);
+        let t151 = lanes_mul(e[0], t105);
+        let t152 = lanes_mul(e[1], t108);
+        let t153 = lanes_add(t151, t152);
+        let t154 = lanes_mul(e[2], t111);
+        let t155 = lanes_add(t153, t154);
+        let t156 = lanes_add(t147, t155);
+        let t157 = lanes_sub(t156, t145);
+        let t158 = lanes_mul(t25, t157);
+        let t159 = lanes_mul(e[0], t112);
+        let t160 = lanes_mul(e[1], t17);
+        let t161 = lanes_add(t159, t160);
+        let t162 = lanes_mul(e[2], t113);
+        let t163 = lanes_add(t161, t162);
+        let t164 = lanes_add(t150, t163);
+        let t165 = lanes_mul(t143, t144);
+        let t166 = lanes_sub(t164, t165);
+        let t167 = lanes_mul(t25, t166);
+        let t168 = lanes_mul(t35, t59);
+        let t169 = lanes_mul(t37, t63);
+        let t170 = lanes_sub(t168, t169);
+        let t171 = lanes_mul(t37, t61);
+        let t172 = lanes_mul(t33, t59);
+        let t173 = lanes_sub(t171, t172);
+        let t174 = lanes_mul(t33, t63);
+        let t175 = lanes_mul(t35, t61);
+        let t176 = lanes_sub(t174, t175);
+        let t177 = lanes_mul(lanes_splat(0.7071067811865475f64), t37);
+        let t178 = lanes_mul(lanes_splat(0.5773502691896258f64), t35);
+        let t179 = lanes_sub(t177, t178);
+        let t180 = lanes_mul(lanes_splat(0.5773502691896258f64), t33);
+        let t181 = lanes_mul(lanes_splat(0.408248290463863f64), t37);
+        let t182 = lanes_add(t180, t181);
+        let t183 = lanes_mul(lanes_splat(-0.408248290463863f64), t35);
+        let t184 = lanes_mul(lanes_splat(0.7071067811865475f64), t33);
+        let t185 = lanes_sub(t183, t184);
+        let t186 = lanes_mul(lanes_splat(-0.408248290463863f64), w[0]);
+        let t187 = lanes_mul(lanes_splat(0.7071067811865475f64), w[1]);
+        let t188 = lanes_mul(lanes_splat(0.408248290463863f64), w[0]);
+        let t189 = lanes_sub(t187, t188);
+        let t190 = lanes_add(t115, t189);
+        let t191 = lanes_mul(w[0], t61);
+        let t192 = lanes_mul(w[1], t63);
+        let t193 = lanes_add(t191, t192);
+        let t194 = lanes_mul(w[2], t59);
+        let t195 = lanes_add(t193, t194);
+        let t196 = lanes_mul(w[0], t33);
+        let t197 = lanes_mul(w[1], t35);
+        let t198 = lanes_add(t196, t197);
+        let t199 = lanes_mul(w[2], t37);
+        let t200 = lanes_add(t198, t199);
+        let t201 = lanes_mul(w[0], t170);
+        let t202 = lanes_mul(w[1], t173);
+        let t203 = lanes_add(t201, t202);
+        let t204 = lanes_mul(w[2], t176);
+        let t205 = lanes_add(t203, t204);
+        let t206 = lanes_mul(t54, t205);
+        let t207 = lanes_mul(w[0], t179);
+        let t208 = lanes_mul(w[1], t182);
+        let t209 = lanes_add(t207, t208);
+        let t210 = lanes_mul(w[2], t185);
+        let t211 = lanes_add(t209, t210);
+        let t212 = lanes_mul(t54, t211);
+        let t213 = lanes_mul(t49, t195);
+        let t214 = lanes_mul(t206, t213);
+        let t215 = lanes_mul(t195, t200);
+        let t216 = lanes_sub(t215, t214);
+        let t217 = lanes_mul(t190, t200);
+        let t218 = lanes_mul(t49, t131);
+        let t219 = lanes_sub(t218, t217);
+        let t220 = lanes_mul(e[0], t170);
+        let t221 = lanes_mul(e[1], t173);
+        let t222 = lanes_add(t220, t221);
+        let t223 = lanes_mul(e[2], t176);
+        let t224 = lanes_add(t222, t223);
+        let t225 = lanes_add(t216, t224);
+        let t226 = lanes_sub(t225, t214);
+        let t227 = lanes_mul(t54, t226);
+        let t228 = lanes_mul(e[0], t179);
+        let t229 = lanes_mul(e[1], t182);
+        let t230 = lanes_add(t228, t229);
+        let t231 = lanes_mul(e[2], t185);
+        let t232 = lanes_add(t230, t231);
+        let t233 = lanes_add(t219, t232);
+        let t234 = lanes_mul(t212, t213);
+        let t235 = lanes_sub(t233, t234);
+        let t236 = lanes_mul(t54, t235);
+        let t237 = lanes_mul(t71, t96);
+        let t238 = lanes_mul(t74, t100);
+        let t239 = lanes_sub(t237, t238);
+        let t240 = lanes_mul(t74, t98);
+        let t241 = lanes_mul(t68, t96);
+        let t242 = lanes_sub(t240, t241);
+        let t243 = lanes_mul(t68, t100);
+        let t244 = lanes_mul(t71, t98);
+        let t245 = lanes_sub(t243, t244);
+        let t246 = lanes_mul(lanes_splat(-0.7071067811865475f64), t74);
+        let t247 = lanes_mul(lanes_splat(0.5773502691896258f64), t71);
+        let t248 = lanes_sub(t246, t247);
+        let t249 = lanes_mul(lanes_splat(0.5773502691896258f64), t68);
+        let t250 = lanes_mul(lanes_splat(0.408248290463863f64), t74);
+        let t251 = lanes_add(t249, t250);
+        let t252 = lanes_mul(lanes_splat(0.7071067811865475f64), t68);
+        let t253 = lanes_mul(lanes_splat(0.408248290463863f64), t71);
+        let t254 = lanes_sub(t252, t253);
+        let t255 = lanes_sub(t186, t187);
+        let t256 = lanes_add(t115, t255);
+        let t257 = lanes_mul(w[0], t98);
+        let t258 = lanes_mul(w[1], t100);
+        let t259 = lanes_add(t257, t258);
+        let t260 = lanes_mul(w[2], t96);
+        let t261 = lanes_add(t259, t260);
+        let t262 = lanes_mul(w[0], t68);
+        let t263 = lanes_mul(w[1], t71);
+        let t264 = lanes_add(t262, t263);
+        let t265 = lanes_mul(w[2], t74);
+        let t266 = lanes_add(t264, t265);
+        let t267 = lanes_mul(w[0], t239);
+        let t268 = lanes_mul(w[1], t242);
+        let t269 = lanes_add(t267, t268);
+        let t270 = lanes_mul(w[2], t245);
+        let t271 = lanes_add(t269, t270);
+        let t272 = lanes_mul(t91, t271);
+        let t273 = lanes_mul(w[0], t248);
+        let t274 = lanes_mul(w[1], t251);
+        let t275 = lanes_add(t273, t274);
+        let t276 = lanes_mul(w[2], t254);
+        let t277 = lanes_add(t275, t276);
+        let t278 = lanes_mul(t91, t277);
+        let t279 = lanes_mul(t86, t261);
+        let t280 = lanes_mul(t272, t279);
+        let t281 = lanes_mul(t261, t266);
+        let t282 = lanes_sub(t281, t280);
+        let t283 = lanes_mul(t256, t266);
+        let t284 = lanes_mul(t86, t131);
+        let t285 = lanes_sub(t284, t283);
+        let t286 = lanes_mul(e[0], t239);
+        let t287 = lanes_mul(e[1], t242);
+        let t288 = lanes_add(t286, t287);
+        let t289 = lanes_mul(e[2], t245);
+        let t290 = lanes_add(t288, t289);
+        let t291 = lanes_add(t282, t290);
+        let t292 = lanes_sub(t291, t280);
+        let t293 = lanes_mul(t91, t292);
+        let t294 = lanes_mul(e[0], t248);
+        let t295 = lanes_mul(e[1], t251);
+        let t296 = lanes_add(t294, t295);
+        let t297 = lanes_mul(e[2], t254);
+        let t298 = lanes_add(t296, t297);
+        let t299 = lanes_add(t285, t298);
+        let t300 = lanes_mul(t278, t279);
+        let t301 = lanes_sub(t299, t300);
+        let t302 = lanes_mul(t91, t301);
+        let t303 = lanes_mul(t20, t30);
+        let t304 = lanes_mul(lanes_splat(0.5773502691896258f64), t24);
+        let t305 = lanes_add(t303, t304);
+        let t306 = lanes_mul(t49, t64);
+        let t307 = lanes_mul(lanes_splat(0.5773502691896258f64), t53);
+        let t308 = lanes_add(t306, t307);
+        let t309 = lanes_mul(t86, t101);
+        let t310 = lanes_mul(lanes_splat(0.5773502691896258f64), t90);
+        let t311 = lanes_add(t309, t310);
+        let t312 = lanes_mul(t173, t245);
+        let t313 = lanes_mul(t176, t242);
+        let t314 = lanes_sub(t312, t313);
+        let t315 = lanes_mul(t176, t239);
+        let t316 = lanes_mul(t170, t245);
+        let t317 = lanes_sub(t315, t316);
+        let t318 = lanes_mul(t170, t242);
+        let t319 = lanes_mul(t173, t239);
+        let t320 = lanes_sub(t318, t319);
+        let t321 = lanes_mul(t111, t242);
+        let t322 = lanes_mul(t108, t245);
+        let t323 = lanes_sub(t321, t322);
+        let t324 = lanes_mul(t105, t245);
+        let t325 = lanes_mul(t111, t239);
+        let t326 = lanes_sub(t324, t325);
+        let t327 = lanes_mul(t108, t239);
+        let t328 = lanes_mul(t105, t242);
+        let t329 = lanes_sub(t327, t328);
+        let t330 = lanes_mul(t108, t176);
+        let t331 = lanes_mul(t111, t173);
+        let t332 = lanes_sub(t330, t331);
+        let t333 = lanes_mul(t111, t170);
+        let t334 = lanes_mul(t105, t176);
+        let t335 = lanes_sub(t333, t334);
+        let t336 = lanes_mul(t105, t173);
+        let t337 = lanes_mul(t108, t170);
+        let t338 = lanes_sub(t336, t337);
+        let t339 = lanes_mul(t105, t314);
+        let t340 = lanes_mul(t108, t317);
+        let t341 = lanes_add(t339, t340);
+        let t342 = lanes_mul(t111, t320);
+        let t343 = lanes_add(t341, t342);
+        let t344 = lanes_mul(t25, t343);
+        let t345 = lanes_mul(t54, t344);
+        let t346 = lanes_mul(t91, t345);
+        let t347 = lanes_mul(lanes_splat(-8.009831458900992f64), t26);
+        let t348 = lanes_mul(t20, t137);
+        let t349 = lanes_mul(t24, t137);
+        let t350 = lanes_mul(t137, t143);
+        let t351 = lanes_mul(t20, t158);
+        let t352 = lanes_mul(t24, t158);
+        let t353 = lanes_mul(t24, t350);
+        let t354 = lanes_mul(t20, t350);
+        let t355 = lanes_sub(t351, t353);
+        let t356 = lanes_add(t352, t354);
+        let t357 = lanes_mul(lanes_splat(0.5773502691896258f64), t20);
+        let t358 = lanes_mul(t24, t30);
+        let t359 = lanes_sub(t357, t358);
+        let t360 = lanes_mul(lanes_splat(-9.81f64), t359);
+        let t361 = lanes_mul(lanes_splat(-8.009831458900992f64), t55);
+        let t362 = lanes_mul(t49, t206);
+        let t363 = lanes_mul(t53, t206);
+        let t364 = lanes_mul(t206, t212);
+        let t365 = lanes_mul(t49, t227);
+        let t366 = lanes_mul(t53, t227);
+        let t367 = lanes_mul(t53, t364);
+        let t368 = lanes_mul(t49, t364);
+        let t369 = lanes_sub(t365, t367);
+        let t370 = lanes_add(t366, t368);
+        let t371 = lanes_mul(lanes_splat(0.5773502691896258f64), t49);
+        let t372 = lanes_mul(t53, t64);
+        let t373 = lanes_sub(t371, t372);
+        let t374 = lanes_mul(lanes_splat(-9.81f64), t373);
+        let t375 = lanes_mul(lanes_splat(-8.009831458900992f64), t92);
+        let t376 = lanes_mul(t86, t272);
+        let t377 = lanes_mul(t90, t272);
+        let t378 = lanes_mul(t272, t278);
+        let t379 = lanes_mul(t86, t293);
+        let t380 = lanes_mul(t90, t293);
+        let t381 = lanes_mul(t90, t378);
+        let t382 = lanes_mul(t86, t378);
+        let t383 = lanes_sub(t379, t381);
+        let t384 = lanes_add(t380, t382);
+        let t385 = lanes_mul(lanes_splat(0.5773502691896258f64), t86);
+        let t386 = lanes_mul(t90, t101);
+        let t387 = lanes_sub(t385, t386);
+        let t388 = lanes_mul(lanes_splat(-9.81f64), t387);
+        let t389 = lanes_mul(r[0], w[0]);
+        let t390 = lanes_mul(r[1], w[1]);
+        let t391 = lanes_add(t389, t390);
+        let t392 = lanes_mul(r[2], w[2]);
+        let t393 = lanes_add(t391, t392);
+        let t394 = lanes_mul(r[3], w[0]);
+        let t395 = lanes_mul(r[4], w[1]);
+        let t396 = lanes_add(t394, t395);
+        let t397 = lanes_mul(r[5], w[2]);
+        let t398 = lanes_add(t396, t397);
+        let t399 = lanes_mul(r[6], w[0]);
+        let t400 = lanes_mul(r[7], w[1]);
+        let t401 = lanes_add(t399, t400);
+        let t402 = lanes_mul(r[8], w[2]);
+        let t403 = lanes_add(t401, t402);
+        let t404 = lanes_mul(r[0], e[0]);
+        let t405 = lanes_mul(r[1], e[1]);
+        let t406 = lanes_add(t404, t405);
+        let t407 = lanes_mul(r[2], e[2]);
+        let t408 = lanes_add(t406, t407);
+        let t409 = lanes_mul(r[3], e[0]);
+        let t410 = lanes_mul(r[4], e[1]);
+        let t411 = lanes_add(t409, t410);
+        let t412 = lanes_mul(r[5], e[2]);
+        let t413 = lanes_add(t411, t412);
+        let t414 = lanes_mul(r[6], e[0]);
+        let t415 = lanes_mul(r[7], e[1]);
+        let t416 = lanes_add(t414, t415);
+        let t417 = lanes_mul(r[8], e[2]);
+        let t418 = lanes_add(t416, t417);
+        let t419 = lanes_div(lanes_splat(1.0f64), t343);
+        let t420 = lanes_mul(t24, t419);
+        let t421 = lanes_mul(t314, t420);
+        let t422 = lanes_mul(t317, t420);
+        let t423 = lanes_mul(t320, t420);
+        let t424 = lanes_mul(t53, t419);
+        let t425 = lanes_mul(t323, t424);
+        let t426 = lanes_mul(t326, t424);
+        let t427 = lanes_mul(t329, t424);
+        let t428 = lanes_mul(t90, t419);
+        let t429 = lanes_mul(t332, t428);
+        let t430 = lanes_mul(t335, t428);
+        let t431 = lanes_mul(t338, t428);
+        let t432 = lanes_mul(lanes_splat(8.009831458900992f64), t27);
+        let t433 = lanes_mul(lanes_splat(8.009831458900992f64), t26);
+        let t434 = lanes_mul(lanes_splat(8.009831458900992f64), t56);
+        let t435 = lanes_mul(lanes_splat(8.009831458900992f64), t55);
+        let t436 = lanes_mul(lanes_splat(8.009831458900992f64), t93);
+        let t437 = lanes_mul(lanes_splat(8.009831458900992f64), t92);
+        let t438 = lanes_mul(t112, t421);
+        let t439 = lanes_mul(t17, t422);
+        let t440 = lanes_add(t438, t439);
+        let t441 = lanes_mul(t113, t423);
+        let t442 = lanes_add(t440, t441);
+        let t443 = lanes_mul(t25, t442);
+        let t444 = lanes_mul(t112, t425);
+        let t445 = lanes_mul(t17, t426);
+        let t446 = lanes_add(t444, t445);
+        let t447 = lanes_mul(t113, t427);
+        let t448 = lanes_add(t446, t447);
+        let t449 = lanes_mul(t25, t448);
+        let t450 = lanes_mul(t112, t429);
+        let t451 = lanes_mul(t17, t430);
+        let t452 = lanes_add(t450, t451);
+        let t453 = lanes_mul(t113, t431);
+        let t454 = lanes_add(t452, t453);
+        let t455 = lanes_mul(t25, t454);
+        let t456 = lanes_mul(lanes_splat(-9.81f64), t305);
+        let t457 = lanes_mul(t24, t347);
+        let t458 = lanes_mul(t443, t456);
+        let t459 = lanes_sub(t458, t457);
+        let t460 = lanes_mul(t449, t456);
+        let t461 = lanes_mul(t455, t456);
+        let t462 = lanes_mul(t20, t433);
+        let t463 = lanes_mul(t360, t443);
+        let t464 = lanes_add(t462, t463);
+        let t465 = lanes_mul(t360, t449);
+        let t466 = lanes_mul(t360, t455);
+        let t467 = lanes_mul(t143, t348);
+        let t468 = lanes_mul(t348, t349);
+        let t469 = lanes_mul(t20, t355);
+        let t470 = lanes_mul(t24, t467);
+        let t471 = lanes_sub(t469, t470);
+        let t472 = lanes_mul(t443, t468);
+        let t473 = lanes_add(t471, t472);
+        let t474 = lanes_mul(t449, t468);
+        let t475 = lanes_mul(t455, t468);
+        let t476 = lanes_mul(t143, t349);
+        let t477 = lanes_mul(t348, t348);
+        let t478 = lanes_mul(t349, t349);
+        let t479 = lanes_sub(t477, t478);
+        let t480 = lanes_add(t356, t467);
+        let t481 = lanes_sub(t355, t476);
+        let t482 = lanes_mul(t20, t480);
+        let t483 = lanes_mul(t24, t481);
+        let t484 = lanes_add(t482, t483);
+        let t485 = lanes_mul(t443, t479);
+        let t486 = lanes_sub(t485, t484);
+        let t487 = lanes_mul(t449, t479);
+        let t488 = lanes_mul(t455, t479);
+        let t489 = lanes_mul(t143, t143);
+        let t490 = lanes_sub(t489, t477);
+        let t491 = lanes_sub(t167, t468);
+        let t492 = lanes_add(t355, t476);
+        let t493 = lanes_mul(t20, t491);
+        let t494 = lanes_mul(t24, t490);
+        let t495 = lanes_sub(t493, t494);
+        let t496 = lanes_mul(t443, t492);
+        let t497 = lanes_add(t495, t496);
+        let t498 = lanes_mul(t449, t492);
+        let t499 = lanes_mul(t455, t492);
+        let t500 = lanes_mul(t20, t476);
+        let t501 = lanes_sub(t478, t489);
+        let t502 = lanes_add(t167, t468);
+        let t503 = lanes_sub(t467, t356);
+        let t504 = lanes_mul(t20, t501);
+        let t505 = lanes_mul(t24, t502);
+        let t506 = lanes_sub(t504, t505);
+        let t507 = lanes_mul(t443, t503);
+        let t508 = lanes_add(t506, t507);
+        let t509 = lanes_mul(t449, t503);
+        let t510 = lanes_mul(t455, t503);
+        let t511 = lanes_sub(t470, t500);
+        let t512 = lanes_mul(t167, t443);
+        let t513 = lanes_add(t511, t512);
+        let t514 = lanes_mul(t167, t449);
+        let t515 = lanes_mul(t167, t455);
+        let t516 = lanes_mul(t179, t421);
+        let t517 = lanes_mul(t182, t422);
+        let t518 = lanes_add(t516, t517);
+        let t519 = lanes_mul(t185, t423);
+        let t520 = lanes_add(t518, t519);
+        let t521 = lanes_mul(t54, t520);
+        let t522 = lanes_mul(t179, t425);
+        let t523 = lanes_mul(t182, t426);
+        let t524 = lanes_add(t522, t523);
+        let t525 = lanes_mul(t185, t427);
+        let t526 = lanes_add(t524, t525);
+        let t527 = lanes_mul(t54, t526);
+        let t528 = lanes_mul(t179, t429);
+        let t529 = lanes_mul(t182, t430);
+        let t530 = lanes_add(t528, t529);
+        let t531 = lanes_mul(t185, t431);
+        let t532 = lanes_add(t530, t531);
+        let t533 = lanes_mul(t54, t532);
+        let t534 = lanes_mul(lanes_splat(-9.81f64), t308);
+        let t535 = lanes_mul(t53, t361);
+        let t536 = lanes_mul(t521, t534);
+        let t537 = lanes_mul(t527, t534);
+        let t538 = lanes_sub(t537, t535);
+        let t539 = lanes_mul(t533, t534);
+        let t540 = lanes_mul(t49, t435);
+        let t541 = lanes_mul(t374, t521);
+        let t542 = lanes_mul(t374, t527);
+        let t543 = lanes_add(t540, t542);
+        let t544 = lanes_mul(t374, t533);
+        let t545 = lanes_mul(t212, t362);
+        let t546 = lanes_mul(t362, t363);
+        let t547 = lanes_mul(t49, t369);
+        let t548 = lanes_mul(t53, t545);
+        let t549 = lanes_sub(t547, t548);
+        let t550 = lanes_mul(t521, t546);
+        let t551 = lanes_mul(t527, t546);
+        let t552 = lanes_add(t549, t551);
+        let t553 = lanes_mul(t533, t546);
+        let t554 = lanes_mul(t212, t363);
+        let t555 = lanes_mul(t362, t362);
+        let t556 = lanes_mul(t363, t363);
+        let t557 = lanes_sub(t555, t556);
+        let t558 = lanes_add(t370, t545);
+        let t559 = lanes_sub(t369, t554);
+        let t560 = lanes_mul(t49, t558);
+        let t561 = lanes_mul(t53, t559);
+        let t562 = lanes_add(t560, t561);
+        let t563 = lanes_mul(t521, t557);
+        let t564 = lanes_mul(t527, t557);
+        let t565 = lanes_sub(t564, t562);
+        let t566 = lanes_mul(t533, t557);
+        let t567 = lanes_mul(t212, t212);
+        let t568 = lanes_sub(t567, t555);
+        let t569 = lanes_sub(t236, t546);
+        let t570 = lanes_add(t369, t554);
+        let t571 = lanes_mul(t49, t569);
+        let t572 = lanes_mul(t53, t568);
+        let t573 = lanes_sub(t571, t572);
+        let t574 = lanes_mul(t521, t570);
+        let t575 = lanes_mul(t527, t570);
+        let t576 = lanes_add(t573, t575);
+        let t577 = lanes_mul(t533, t570);
+        let t578 = lanes_mul(t49, t554);
+        let t579 = lanes_sub(t556, t567);
+        let t580 = lanes_add(t236, t546);
+        let t581 = lanes_sub(t545, t370);
+        let t582 = lanes_mul(t49, t579);
+        let t583 = lanes_mul(t53, t580);
+        let t584 = lanes_sub(t582, t583);
+        let t585 = lanes_mul(t521, t581);
+        let t586 = lanes_mul(t527, t581);
+        let t587 = lanes_add(t584, t586);
+        let t588 = lanes_mul(t533, t581);
+        let t589 = lanes_sub(t548, t578);
+        let t590 = lanes_mul(t236, t521);
+        let t591 = lanes_mul(t236, t527);
+        let t592 = lanes_add(t589, t591);
+        let t593 = lanes_mul(t236, t533);
+        let t594 = lanes_mul(t248, t421);
+        let t595 = lanes_mul(t251, t422);
+        let t596 = lanes_add(t594, t595);
+        let t597 = lanes_mul(t254, t423);
+        let t598 = lanes_add(t596, t597);
+        let t599 = lanes_mul(t91, t598);
+        let t600 = lanes_mul(t248, t425);
+        let t601 = lanes_mul(t251, t426);
+        let t602 = lanes_add(t600, t601);
+        let t603 = lanes_mul(t254, t427);
+        let t604 = lanes_add(t602, t603);
+        let t605 = lanes_mul(t91, t604);
+        let t606 = lanes_mul(t248, t429);
+        let t607 = lanes_mul(t251, t430);
+        let t608 = lanes_add(t606, t607);
+        let t609 = lanes_mul(t254, t431);
+        let t610 = lanes_add(t608, t609);
+        let t611 = lanes_mul(t91, t610);
+        let t612 = lanes_mul(lanes_splat(-9.81f64), t311);
+        let t613 = lanes_mul(t90, t375);
+        let t614 = lanes_mul(t599, t612);
+        let t615 = lanes_mul(t605, t612);
+        let t616 = lanes_mul(t611, t612);
+        let t617 = lanes_sub(t616, t613);
+        let t618 = lanes_mul(t86, t437);
+        let t619 = lanes_mul(t388, t599);
+        let t620 = lanes_mul(t388, t605);
+        let t621 = lanes_mul(t388, t611);
+        let t622 = lanes_add(t618, t621);
+        let t623 = lanes_mul(t278, t376);
+        let t624 = lanes_mul(t376, t377);
+        let t625 = lanes_mul(t86, t383);
+        let t626 = lanes_mul(t90, t623);
+        let t627 = lanes_sub(t625, t626);
+        let t628 = lanes_mul(t599, t624);
+        let t629 = lanes_mul(t605, t624);
+        let t630 = lanes_mul(t611, t624);
+        let t631 = lanes_add(t627, t630);
+        let t632 = lanes_mul(t278, t377);
+        let t633 = lanes_mul(t376, t376);
+        let t634 = lanes_mul(t377, t377);
+        let t635 = lanes_sub(t633, t634);
+        let t636 = lanes_add(t384, t623);
+        let t637 = lanes_sub(t383, t632);
+        let t638 = lanes_mul(t86, t636);
+        let t639 = lanes_mul(t90, t637);
+        let t640 = lanes_add(t638, t639);
+        let t641 = lanes_mul(t599, t635);
+        let t642 = lanes_mul(t605, t635);
+        let t643 = lanes_mul(t611, t635);
+        let t644 = lanes_sub(t643, t640);
+        let t645 = lanes_mul(t278, t278);
+        let t646 = lanes_sub(t645, t633);
+        let t647 = lanes_sub(t302, t624);
+        let t648 = lanes_add(t383, t632);
+        let t649 = lanes_mul(t86, t647);
+        let t650 = lanes_mul(t90, t646);
+        let t651 = lanes_sub(t649, t650);
+        let t652 = lanes_mul(t599, t648);
+        let t653 = lanes_mul(t605, t648);
+        let t654 = lanes_mul(t611, t648);
+        let t655 = lanes_add(t651, t654);
+        let t656 = lanes_mul(t86, t632);
+        let t657 = lanes_sub(t634, t645);
+        let t658 = lanes_add(t302, t624);
+        let t659 = lanes_sub(t623, t384);
+        let t660 = lanes_mul(t86, t657);
+        let t661 = lanes_mul(t90, t658);
+        let t662 = lanes_sub(t660, t661);
+        let t663 = lanes_mul(t599, t659);
+        let t664 = lanes_mul(t605, t659);
+        let t665 = lanes_mul(t611, t659);
+        let t666 = lanes_add(t662, t665);
+        let t667 = lanes_sub(t626, t656);
+        let t668 = lanes_mul(t302, t599);
+        let t669 = lanes_mul(t302, t605);
+        let t670 = lanes_mul(t302, t611);
+        let t671 = lanes_add(t667, t670);
+        let t672 = lanes_mul(r[0], t421);
+        let t673 = lanes_mul(r[1], t422);
+        let t674 = lanes_add(t672, t673);
+        let t675 = lanes_mul(r[2], t423);
+        let t676 = lanes_add(t674, t675);
+        let t677 = lanes_mul(r[3], t421);
+        let t678 = lanes_mul(r[4], t422);
+        let t679 = lanes_add(t677, t678);
+        let t680 = lanes_mul(r[5], t423);
+        let t681 = lanes_add(t679, t680);
+        let t682 = lanes_mul(r[6], t421);
+        let t683 = lanes_mul(r[7], t422);
+        let t684 = lanes_add(t682, t683);
+        let t685 = lanes_mul(r[8], t423);
+        let t686 = lanes_add(t684, t685);
+        let t687 = lanes_mul(r[0], t425);
+        let t688 = lanes_mul(r[1], t426);
+        let t689 = lanes_add(t687, t688);
+        let t690 = lanes_mul(r[2], t427);
+        let t691 = lanes_add(t689, t690);
+        let t692 = lanes_mul(r[3], t425);
+        let t693 = lanes_mul(r[4], t426);
+        let t694 = lanes_add(t692, t693);
+        let t695 = lanes_mul(r[5], t427);
+        let t696 = lanes_add(t694, t695);
+        let t697 = lanes_mul(r[6], t425);
+        let t698 = lanes_mul(r[7], t426);
+        let t699 = lanes_add(t697, t698);
+        let t700 = lanes_mul(r[8], t427);
+        let t701 = lanes_add(t699, t700);
+        let t702 = lanes_mul(r[0], t429);
+        let t703 = lanes_mul(r[1], t430);
+        let t704 = lanes_add(t702, t703);
+        let t705 = lanes_mul(r[2], t431);
+        let t706 = lanes_add(t704, t705);
+        let t707 = lanes_mul(r[3], t429);
+        let t708 = lanes_mul(r[4], t430);
+        let t709 = lanes_add(t707, t708);
+        let t710 = lanes_mul(r[5], t431);
+        let t711 = lanes_add(t709, t710);
+        let t712 = lanes_mul(r[6], t429);
+        let t713 = lanes_mul(r[7], t430);
+        let t714 = lanes_add(t712, t713);
+        let t715 = lanes_mul(r[8], t431);
+        let t716 = lanes_add(t714, t715);
+        let t717 = lanes_mul(t393, t403);
+        let t718 = lanes_mul(t393, t398);
+        let t719 = lanes_mul(t408, t676);
+        let t720 = lanes_mul(t681, t717);
+        let t721 = lanes_add(t719, t720);
+        let t722 = lanes_mul(t686, t718);
+        let t723 = lanes_sub(t721, t722);
+        let t724 = lanes_mul(t408, t691);
+        let t725 = lanes_mul(t696, t717);
+        let t726 = lanes_add(t724, t725);
+        let t727 = lanes_mul(t701, t718);
+        let t728 = lanes_sub(t726, t727);
+        let t729 = lanes_mul(t408, t706);
+        let t730 = lanes_mul(t711, t717);
+        let t731 = lanes_add(t729, t730);
+        let t732 = lanes_mul(t716, t718);
+        let t733 = lanes_sub(t731, t732);
+        let t734 = lanes_mul(t398, t403);
+        let t735 = lanes_mul(t393, t393);
+        let t736 = lanes_mul(t398, t398);
+        let t737 = lanes_sub(t735, t736);
+        let t738 = lanes_sub(t413, t717);
+        let t739 = lanes_add(t408, t734);
+        let t740 = lanes_mul(t676, t738);
+        let t741 = lanes_mul(t681, t739);
+        let t742 = lanes_add(t740, t741);
+        let t743 = lanes_mul(t686, t737);
+        let t744 = lanes_add(t742, t743);
+        let t745 = lanes_mul(t691, t738);
+        let t746 = lanes_mul(t696, t739);
+        let t747 = lanes_add(t745, t746);
+        let t748 = lanes_mul(t701, t737);
+        let t749 = lanes_add(t747, t748);
+        let t750 = lanes_mul(t706, t738);
+        let t751 = lanes_mul(t711, t739);
+        let t752 = lanes_add(t750, t751);
+        let t753 = lanes_mul(t716, t737);
+        let t754 = lanes_add(t752, t753);
+        let t755 = lanes_mul(t403, t403);
+        let t756 = lanes_sub(t755, t735);
+        let t757 = lanes_add(t418, t718);
+        let t758 = lanes_sub(t408, t734);
+        let t759 = lanes_mul(t676, t757);
+        let t760 = lanes_mul(t681, t756);
+        let t761 = lanes_add(t759, t760);
+        let t762 = lanes_mul(t686, t758);
+        let t763 = lanes_add(t761, t762);
+        let t764 = lanes_mul(t691, t757);
+        let t765 = lanes_mul(t696, t756);
+        let t766 = lanes_add(t764, t765);
+        let t767 = lanes_mul(t701, t758);
+        let t768 = lanes_add(t766, t767);
+        let t769 = lanes_mul(t706, t757);
+        let t770 = lanes_mul(t711, t756);
+        let t771 = lanes_add(t769, t770);
+        let t772 = lanes_mul(t716, t758);
+        let t773 = lanes_add(t771, t772);
+        let t774 = lanes_mul(t137, t137);
+        let t775 = lanes_add(lanes_splat(0.0001f64), t774);
+        let t776 = lanes_sqrt(t775);
+        let t777 = lanes_div(t137, t776);
+        let t778 = lanes_mul(t206, t206);
+        let t779 = lanes_add(lanes_splat(0.0001f64), t778);
+        let t780 = lanes_sqrt(t779);
+        let t781 = lanes_div(t206, t780);
+        let t782 = lanes_mul(t272, t272);
+        let t783 = lanes_add(lanes_splat(0.0001f64), t782);
+        let t784 = lanes_sqrt(t783);
+        let t785 = lanes_div(t272, t784);
+        let t432 = lanes_array(t432);
+        let t347 = lanes_array(t347);
+        let t158 = lanes_array(t158);
+        let t459 = lanes_array(t459);
+        let t464 = lanes_array(t464);
+        let t473 = lanes_array(t473);
+        let t486 = lanes_array(t486);
+        let t497 = lanes_array(t497);
+        let t508 = lanes_array(t508);
+        let t513 = lanes_array(t513);
+        let t536 = lanes_array(t536);
+        let t541 = lanes_array(t541);
+        let t550 = lanes_array(t550);
+        let t563 = lanes_array(t563);
+        let t574 = lanes_array(t574);
+        let t585 = lanes_array(t585);
+        let t590 = lanes_array(t590);
+        let t614 = lanes_array(t614);
+        let t619 = lanes_array(t619);
+        let t628 = lanes_array(t628);
+        let t641 = lanes_array(t641);
+        let t652 = lanes_array(t652);
+        let t663 = lanes_array(t663);
+        let t668 = lanes_array(t668);
+        let t723 = lanes_array(t723);
+        let t744 = lanes_array(t744);
+        let t763 = lanes_array(t763);
+        let t137 = lanes_array(t137);
+        let t777 = lanes_array(t777);
+        let t434 = lanes_array(t434);
+        let t361 = lanes_array(t361);
+        let t227 = lanes_array(t227);
+        let t460 = lanes_array(t460);
+        let t465 = lanes_array(t465);
+        let t474 = lanes_array(t474);
+        let t487 = lanes_array(t487);
+        let t498 = lanes_array(t498);
+        let t509 = lanes_array(t509);
+        let t514 = lanes_array(t514);
+        let t538 = lanes_array(t538);
+        let t543 = lanes_array(t543);
+        let t552 = lanes_array(t552);
+        let t565 = lanes_array(t565);
+        let t576 = lanes_array(t576);
+        let t587 = lanes_array(t587);
+        let t592 = lanes_array(t592);
+        let t615 = lanes_array(t615);
+        let t620 = lanes_array(t620);
+        let t629 = lanes_array(t629);
+        let t642 = lanes_array(t642);
+        let t653 = lanes_array(t653);
+        let t664 = lanes_array(t664);
+        let t669 = lanes_array(t669);
+        let t728 = lanes_array(t728);
+        let t749 = lanes_array(t749);
+        let t768 = lanes_array(t768);
+        let t206 = lanes_array(t206);
+        let t781 = lanes_array(t781);
+        let t436 = lanes_array(t436);
+        let t375 = lanes_array(t375);
+        let t293 = lanes_array(t293);
+        let t461 = lanes_array(t461);
+        let t466 = lanes_array(t466);
+        let t475 = lanes_array(t475);
+        let t488 = lanes_array(t488);
+        let t499 = lanes_array(t499);
+        let t510 = lanes_array(t510);
+        let t515 = lanes_array(t515);
+        let t539 = lanes_array(t539);
+        let t544 = lanes_array(t544);
+        let t553 = lanes_array(t553);
+        let t566 = lanes_array(t566);
+        let t577 = lanes_array(t577);
+        let t588 = lanes_array(t588);
+        let t593 = lanes_array(t593);
+        let t617 = lanes_array(t617);
+        let t622 = lanes_array(t622);
+        let t631 = lanes_array(t631);
+        let t644 = lanes_array(t644);
+        let t655 = lanes_array(t655);
+        let t666 = lanes_array(t666);
+        let t671 = lanes_array(t671);
+        let t733 = lanes_array(t733);
+        let t754 = lanes_array(t754);
+        let t773 = lanes_array(t773);
+        let t272 = lanes_array(t272);
+        let t785 = lanes_array(t785);
+        let t23 = lanes_array(t23);
+        let t52 = lanes_array(t52);
+        let t89 = lanes_array(t89);
+        let t31 = lanes_array(t31);
+        let t65 = lanes_array(t65);
+        let t102 = lanes_array(t102);
+        let t346 = lanes_array(t346);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = BaseRegressor {
+                y: [
+                    t432[i],
+                    t347[i],
+                    t158[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t459[i],
+                    t464[i],
+                    t473[i],
+                    t486[i],
+                    t497[i],
+                    t508[i],
+                    t513[i],
+                    t536[i],
+                    t541[i],
+                    t550[i],
+                    t563[i],
+                    t574[i],
+                    t585[i],
+                    t590[i],
+                    t614[i],
+                    t619[i],
+                    t628[i],
+                    t641[i],
+                    t652[i],
+                    t663[i],
+                    t668[i],
+                    t723[i],
+                    t744[i],
+                    t763[i],
+                    t137[i],
+                    t777[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t434[i],
+                    t361[i],
+                    t227[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t460[i],
+                    t465[i],
+                    t474[i],
+                    t487[i],
+                    t498[i],
+                    t509[i],
+                    t514[i],
+                    t538[i],
+                    t543[i],
+                    t552[i],
+                    t565[i],
+                    t576[i],
+                    t587[i],
+                    t592[i],
+                    t615[i],
+                    t620[i],
+                    t629[i],
+                    t642[i],
+                    t653[i],
+                    t664[i],
+                    t669[i],
+                    t728[i],
+                    t749[i],
+                    t768[i],
+                    0.0f64,
+                    0.0f64,
+                    t206[i],
+                    t781[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t436[i],
+                    t375[i],
+                    t293[i],
+                    t461[i],
+                    t466[i],
+                    t475[i],
+                    t488[i],
+                    t499[i],
+                    t510[i],
+                    t515[i],
+                    t539[i],
+                    t544[i],
+                    t553[i],
+                    t566[i],
+                    t577[i],
+                    t588[i],
+                    t593[i],
+                    t617[i],
+                    t622[i],
+                    t631[i],
+                    t644[i],
+                    t655[i],
+                    t666[i],
+                    t671[i],
+                    t733[i],
+                    t754[i],
+                    t773[i],
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    0.0f64,
+                    t272[i],
+                    t785[i],
+                ],
+                validity: Validity {
+                    reach: [t23[i], t52[i], t89[i]],
+                    rho_sq: [t23[i], t52[i], t89[i]],
+                    det_z: [t31[i], t65[i], t102[i]],
+                    det_k: t346[i],
+                },
+            };
+        }
+    }
+    /// [`regressor_base`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `avx` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("avx")`).
+    #[target_feature(enable = "avx")]
+    pub fn regressor_base_batch(
+        r: &[[f64; 9]],
+        w: &[[f64; 3]],
+        e: &[[f64; 3]],
+        out: &mut [BaseRegressor],
+    ) {
+        let n = out.len().min(r.len()).min(w.len()).min(e.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            let w = lanes_gather(w, start, last);
+            let e = lanes_gather(e, start, last);
+            regressor_base_lanes(&r, &w, &e, &mut out[start..end]);
+            start = end;
+        }
+    }
 }
 
 /// Square root through the selected math backend.
@@ -27129,7 +31246,7 @@ macro_rules! __for_each_entry_point_f64 {
     };
     ($callback:ident { $($extra:tt)* }) => {
         $callback! {
-            { $($extra)* } f64; [Validity, InverseKinematics, Kinematics, Dynamics, VelocityMap, MassMatrix, Tracking, Regressor];
+            { $($extra)* } f64; [Validity, InverseKinematics, Kinematics, Dynamics, VelocityMap, MassMatrix, Tracking, Regressor, BaseRegressor];
             (inverse_kinematics, inverse_kinematics_batch, InverseKinematics, [r: 9])
             (kinematics, kinematics_batch, Kinematics, [r: 9, w: 3, e: 3])
             (inverse_dynamics_complete, inverse_dynamics_complete_batch, Dynamics, [r: 9, w: 3, e: 3])
@@ -27140,6 +31257,7 @@ macro_rules! __for_each_entry_point_f64 {
             (direct_kinematics_track, direct_kinematics_track_batch, Tracking, [phi10: 3, r_guess: 9])
             (gravity_torques, gravity_torques_batch, Dynamics, [r: 9])
             (regressor, regressor_batch, Regressor, [r: 9, w: 3, e: 3])
+            (regressor_base, regressor_base_batch, BaseRegressor, [r: 9, w: 3, e: 3])
         }
     };
 }

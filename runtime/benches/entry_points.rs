@@ -2,7 +2,8 @@
 //! implementation, on the same batch of 1,024 random reachable states, one criterion group per
 //! entry point (`inverse_kinematics`, `kinematics`, `inverse_dynamics_complete`,
 //! `inverse_dynamics_simplified`, `jacobian`, `mass_matrix_complete`,
-//! `mass_matrix_simplified`, `gravity_torques`, `direct_kinematics_track`), ids `generated`
+//! `mass_matrix_simplified`, `gravity_torques`, `regressor`, `regressor_base`,
+//! `direct_kinematics_track`), ids `generated`
 //! and `reference`.
 //!
 //! For `direct_kinematics_track` the actuated angles are those of each state and the guess is
@@ -104,6 +105,34 @@ fn entry_points(c: &mut Criterion) {
     });
     per_call(&mut g, "reference", &at_rest, |(m, _)| {
         reference::inverse_dynamics(&params, m, DynamicModel::Complete)
+    });
+    g.finish();
+
+    // The regressor: the reference builds each of its 72 columns from a one-parameter
+    // mechanism; the base regressor's reference is the same with the base columns picked.
+    let mut g = group(c, "regressor");
+    per_call(&mut g, "generated", &states, |s| {
+        gen::regressor(&s.r, &s.w, &s.e)
+    });
+    per_call(&mut g, "reference", &states, |s| {
+        reference::regressor(&params, &s.motion)
+    });
+    g.finish();
+    let all = agile_wrist::params::standard::standard_parameters();
+    let base: Vec<usize> = gen::BASE_PARAMETER_NAMES
+        .iter()
+        .map(|name| {
+            all.iter()
+                .position(|p| p.name() == *name)
+                .expect("a standard name")
+        })
+        .collect();
+    let mut g = group(c, "regressor_base");
+    per_call(&mut g, "generated", &states, |s| {
+        gen::regressor_base(&s.r, &s.w, &s.e)
+    });
+    per_call(&mut g, "reference", &states, |s| {
+        reference::regressor(&params, &s.motion).map(|y| y.select_columns(&base))
     });
     g.finish();
 

@@ -159,6 +159,7 @@ bits! {
     gen::MassMatrix => [m, h, k_matrix, validity];
     gen::Tracking => [r, residual, correction, det_j, phi10_range];
     gen::Regressor => [y, validity];
+    gen::BaseRegressor => [y, validity];
     gen::f32::Validity => [reach, rho_sq, det_z, det_k];
     gen::f32::InverseKinematics => [phi10, phi21, phi32, reach, rho_sq];
     gen::f32::Kinematics => [phi10, phi21, phi32, omega10, omega21, omega32, epsilon10, epsilon21, epsilon32, validity];
@@ -167,6 +168,7 @@ bits! {
     gen::f32::MassMatrix => [m, h, k_matrix, validity];
     gen::f32::Tracking => [r, residual, correction, det_j, phi10_range];
     gen::f32::Regressor => [y, validity];
+    gen::f32::BaseRegressor => [y, validity];
 }
 
 /// Same bits, or both NaN.

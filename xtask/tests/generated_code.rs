@@ -165,8 +165,47 @@ fn expected_calls(name: &str) -> (usize, usize) {
         "inverse_kinematics" | "kinematics" => (9, 3),
         "jacobian" => (2, 3 + 2 * 2 + 3),
         "direct_kinematics_track" => (0, 0),
+        // Three for the legs, three for the smooth signs of the Coulomb columns.
+        "regressor" | "regressor_base" => (0, 6),
         _ => (0, 3),
     }
+}
+
+/// A literal, or an array of literals.
+fn is_literal(e: &syn::Expr) -> bool {
+    match e {
+        syn::Expr::Lit(_) => true,
+        syn::Expr::Array(a) => a.elems.iter().all(|e| matches!(e, syn::Expr::Lit(_))),
+        _ => false,
+    }
+}
+
+/// `impl Default for T { fn default() -> Self { Self { f: 0.0, a: [0.0; N], s: S::default() } } }`
+/// and nothing else: no computation hides in a written-out `Default`.
+fn is_zero_default(i: &syn::ItemImpl) -> bool {
+    let Some((path, _)) = &i.trait_ else {
+        return false;
+    };
+    if !path.is_ident("Default") || i.items.len() != 1 {
+        return false;
+    }
+    let syn::ImplItem::Fn(f) = &i.items[0] else {
+        return false;
+    };
+    let [syn::Stmt::Expr(syn::Expr::Struct(body), None)] = f.block.stmts.as_slice() else {
+        return false;
+    };
+    let zero =
+        |e: &syn::Expr| matches!(e, syn::Expr::Lit(l) if quote::quote!(#l).to_string() == "0.0");
+    f.sig.ident == "default"
+        && body.fields.iter().all(|field| match &field.expr {
+            syn::Expr::Array(_) | syn::Expr::Lit(_) => zero(&field.expr),
+            syn::Expr::Repeat(r) => zero(&r.expr),
+            syn::Expr::Call(c) => {
+                c.args.is_empty() && quote::quote!(#c).to_string().ends_with(":: default ()")
+            }
+            _ => false,
+        })
 }
 
 /// The entry points of the generator's model, in the order the generated file defines them
@@ -297,8 +336,11 @@ fn check_scalar_items(text: &str, precision: Precision) {
             // The private sqrt shims and the output types.
             syn::Item::Fn(f) => assert_eq!(f.sig.ident, "sqrt"),
             syn::Item::Struct(_) => {}
-            // The validity decision's tolerances and status codes: literals, nothing computed.
-            syn::Item::Const(c) if matches!(*c.expr, syn::Expr::Lit(_)) => {}
+            // The validity decision's tolerances and status codes, the number and names of
+            // the base parameters: literals, nothing computed.
+            syn::Item::Const(c) if is_literal(&c.expr) => {}
+            // `Default` of a struct with an array longer than 32: zeros and nested defaults.
+            syn::Item::Impl(i) if is_zero_default(i) => {}
             syn::Item::Mod(m) if BATCH_MODULES.contains(&m.ident.to_string().as_str()) => {
                 check_batch_module(m, precision);
                 modules.push(m.ident.to_string());

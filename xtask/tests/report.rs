@@ -48,6 +48,8 @@ fn write_fixture(dir: &Path) {
         ("mass_matrix_simplified", 56.0, 1510.0),
         ("direct_kinematics_track", 154.0, 55800.0),
         ("gravity_torques", 45.0, 1700.0),
+        ("regressor", 120.0, 90000.0),
+        ("regressor_base", 110.0, 90000.0),
         ("example_motion", 88.0, 1800.0),
     ] {
         write_estimates(dir, group, "generated", generated);

@@ -10,8 +10,8 @@
 //! `macro_expanded_macro_exports_accessed_by_absolute_paths`), nor can two `include!`s of one
 //! crate export the same name.
 
-use crate::ir::{Function, MathBackend, Precision};
-use crate::outputs::OUTPUT_SCHEMA;
+use crate::generate::Model;
+use crate::ir::{MathBackend, Precision};
 
 /// The exported (hidden) name of the manifest in `precision`, unique in its crate; the module
 /// re-exports it as `for_each_entry_point`.
@@ -21,13 +21,14 @@ fn exported_name(precision: Precision) -> String {
 
 /// The manifest of `functions` in `precision`, as Rust source to append to the formatted
 /// file; empty unless `math` is [`MathBackend::StdFeature`] (see the module doc).
-pub fn manifest(functions: &[Function], precision: Precision, math: MathBackend) -> String {
+pub fn manifest(model: &Model, precision: Precision, math: MathBackend) -> String {
+    let functions = &model.functions;
     if math != MathBackend::StdFeature {
         return String::new();
     }
     let real = precision.rust_type();
     let name = exported_name(precision);
-    let outputs: Vec<&str> = OUTPUT_SCHEMA.structs.iter().map(|s| s.name).collect();
+    let outputs: Vec<&str> = model.schema.structs.iter().map(|s| s.name).collect();
     let mut entries = String::new();
     for f in functions {
         let args: Vec<String> = f

@@ -87,6 +87,7 @@ pub fn struct_items(schema: &Schema, precision: Precision) -> TokenStream {
                         let t = ident(t);
                         quote!(#t)
                     }
+                    Shape::PerBaseParameter(_) => unresolved(s.name),
                 };
                 quote!(#(#docs)* pub #name: #ty)
             });
@@ -116,6 +117,7 @@ pub fn struct_items(schema: &Schema, precision: Precision) -> TokenStream {
                         let t = ident(t);
                         quote!(#field_name: #t::default())
                     }
+                    Shape::PerBaseParameter(_) => unresolved(s.name),
                 }
             });
             quote! {
@@ -133,6 +135,11 @@ pub fn struct_items(schema: &Schema, precision: Precision) -> TokenStream {
             }
         })
         .collect()
+}
+
+/// A schema that [`Schema::resolved`] did not resolve reached a printer: a generator bug.
+pub(crate) fn unresolved(name: &str) -> ! {
+    panic!("output schema: struct `{name}` has a length per base parameter that was not resolved")
 }
 
 /// `#[doc = " line"]` for every line of a schema doc.

@@ -4,6 +4,8 @@
 //! ([`Schema::value`]), so no field list is written twice. The same data can drive a manifest
 //! of entry points (struct and field names and shapes are all here).
 
+use std::borrow::Cow;
+
 use super::Output;
 
 /// The shape of one field.
@@ -15,6 +17,9 @@ pub enum Shape {
     Array(usize),
     /// A struct of the same schema, by name.
     Struct(&'static str),
+    /// This many numbers per base parameter of the model: a length that depends on the robot,
+    /// resolved to an [`Shape::Array`] by [`Schema::resolved`] before any printer sees it.
+    PerBaseParameter(usize),
 }
 
 /// One field of an output struct.
@@ -29,27 +34,52 @@ pub struct FieldSchema {
 }
 
 /// One output struct.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct StructSchema {
     /// Type name (the C printer prefixes it).
     pub name: &'static str,
     /// Doc, one or more lines, as [`FieldSchema::doc`].
     pub doc: &'static str,
     /// Fields, in order (the layout order of both languages).
-    pub fields: &'static [FieldSchema],
+    pub fields: Cow<'static, [FieldSchema]>,
 }
 
 /// The output structs of a module, in the order they are printed (a struct after those it
-/// contains).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// contains). Static for the structs every model has ([`crate::OUTPUT_SCHEMA`]), extended per
+/// model where a shape depends on the robot (the base regressor's number of columns).
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Schema {
     /// The structs.
-    pub structs: &'static [StructSchema],
+    pub structs: Cow<'static, [StructSchema]>,
 }
 
 impl Schema {
+    /// This schema with every [`Shape::PerBaseParameter`] made an array for a model of `base`
+    /// base parameters.
+    pub fn resolved(&self, base: usize) -> Schema {
+        let structs = self
+            .structs
+            .iter()
+            .map(|s| StructSchema {
+                fields: s
+                    .fields
+                    .iter()
+                    .map(|f| FieldSchema {
+                        shape: match f.shape {
+                            Shape::PerBaseParameter(n) => Shape::Array(n * base),
+                            shape => shape,
+                        },
+                        ..*f
+                    })
+                    .collect(),
+                ..s.clone()
+            })
+            .collect();
+        Schema { structs }
+    }
+
     /// The struct named `name`.
-    pub fn get(&self, name: &str) -> Option<&'static StructSchema> {
+    pub fn get(&self, name: &str) -> Option<&StructSchema> {
         self.structs.iter().find(|s| s.name == name)
     }
 
