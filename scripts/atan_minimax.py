@@ -13,7 +13,7 @@ error *relative to atan(t)*, i.e. it minimises
 in 80-digit arithmetic (mpmath), rounds the coefficients to the target precision and
 prints them for the Rust source, together with the error of the rounded polynomial
 evaluated exactly (the rounding of the generated code's own operations comes on top; the
-test `xtask/tests/atan2.rs` measures the whole function against the platform's atan2).
+test `conformance/tests/atan2.rs` measures the whole function against the platform's atan2).
 
     python3 -m venv /tmp/mp && /tmp/mp/bin/pip install mpmath
     /tmp/mp/bin/python scripts/atan_minimax.py 20 f64

@@ -13,7 +13,7 @@
 #
 #   cargo xtask report --casadi-peer OUT.tsv ...
 #
-# Steps: `cargo build --release -p xtask --bin casadi-peer`; `casadi-peer states` writes the
+# Steps: `cargo build --release -p agile-wrist-probes --bin casadi-peer`; `casadi-peer states` writes the
 # states and the reference torques; scripts/casadi_peer.py builds, generates, compiles, checks
 # (relative torque error at most 1e-10 for both implementations, or it fails) and times.
 set -euo pipefail
@@ -37,7 +37,7 @@ if [ "$("$venv/bin/python" -c 'import casadi; print(casadi.__version__)' 2>/dev/
     "$venv/bin/pip" install -q "casadi==$version"
 fi
 
-cargo build -q --release -p xtask --bin casadi-peer
+cargo build -q --release -p agile-wrist-probes --bin casadi-peer
 program=$target_dir/release/casadi-peer
 "$program" states "$work/bench-states.txt"
 "$venv/bin/python" scripts/casadi_peer.py \

@@ -408,7 +408,7 @@ def main():
         f.write(f"# cc: {cc_version} {' '.join(cflags)}\n")
         f.write(f"# date: {date}\n")
         f.write(f"# cpu: {cpu}, {os.cpu_count()} logical CPUs (shared)\n")
-        f.write(f"# states: {len(states)} (runtime/benches/common/states.rs)\n")
+        f.write(f"# states: {len(states)} (conformance/src/states.rs)\n")
         f.write(
             f"# timing: {ROUNDS} rounds (C harness then Rust program) x {RUNS} loops x {REPS} "
             f"passes over the states; median of the {ROUNDS * RUNS} loops\n"

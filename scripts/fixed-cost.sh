@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Fixed cost of the generated code: counts with valgrind's callgrind the instructions of one
-# call of every generated entry point at every state of xtask/src/bin/fixed_cost.rs, each
+# call of every generated entry point at every state of probes/src/bin/fixed_cost.rs, each
 # (state, entry point) in its own process, and writes the table read by `cargo xtask report`.
 #
 #   scripts/fixed-cost.sh [OUT.tsv]       (default target/fixed-cost.tsv)
 #
 # Run by hand, not in CI: it needs valgrind (callgrind_annotate comes with it) and builds
-# `cargo build --release -p xtask --bin fixed-cost`. It prints the table and whether the generated
+# `cargo build --release -p agile-wrist-probes --bin fixed-cost`. It prints the table and whether the generated
 # code ran the same number of instructions in every state.
 #
 # How: collection is on only inside `measured::<entry point>` (an #[inline(never)] wrapper
@@ -30,7 +30,7 @@ out=${1:-target/fixed-cost.tsv}
 target_dir=${CARGO_TARGET_DIR:-target}
 bin=$target_dir/release/fixed-cost
 
-cargo build --release -p xtask --bin fixed-cost >&2
+cargo build --release -p agile-wrist-probes --bin fixed-cost >&2
 # The generated manifest's entry points, then atan2 and atan2_platform.
 mapfile -t entries < <("$bin" --entries)
 

@@ -60,8 +60,8 @@ impl Options {
     }
 
     /// The options of the checked-in sources of `agile-wrist-generated` in `precision`: a
-    /// [`Options::no_std_crate`] with batch forms. One definition for the freshness test
-    /// (`xtask`) and for the generator-only bootstrap (`examples/bootstrap_generated.rs`).
+    /// [`Options::no_std_crate`] with batch forms. One definition for `cargo xtask regenerate`,
+    /// the freshness test and the census of the shipped sources.
     pub fn generated_crate(precision: Precision) -> Self {
         Self {
             precision,

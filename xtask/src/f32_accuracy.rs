@@ -1,36 +1,31 @@
-//! Accuracy of the `f32` generated code (`agile_wrist_generated::f32`) against the `f64`
-//! reference implementation: the figures of BENCHMARKS.md's "f32 accuracy" section and of the
-//! test `xtask/tests/f32_accuracy.rs`.
+//! The table of the `f32` accuracy measurement: written by the `f32-accuracy` program of
+//! `agile-wrist-probes` (which runs the generated code against the reference), read by the
+//! report. Writer and reader share this module, so the format has one definition.
 //!
-//! Each state is evaluated by the reference in `f64`; the `f32` code gets the same state
-//! rounded to `f32` (R, w, e each `as f32`), so the errors include the rounding of the inputs,
-//! as on a target that holds its state in `f32`. Errors:
-//!
-//! - angles (the nine joint angles of `inverse_kinematics`): the largest absolute difference
-//!   \[rad\], wrapped into (-pi, pi];
-//! - rates and accelerations (`kinematics`): the largest difference relative to the largest
-//!   magnitude of the same quantity over the three legs in that state;
-//! - torques (`inverse_dynamics_complete`, `_simplified`): the largest difference relative to
-//!   the torque scale of the state, max_i |tau_i| of the reference.
+//! The table: `# key: value` lines, a header line starting with `set`, then tab-separated
+//! rows `set states angle_abs rate_rel tau_complete_rel tau_simplified_rel`, one per set:
+//! `example` (the example motion), `random` (random regular states), `tail` (the recorded
+//! tail measurement behind the bounds) and `bound` (the bounds of the test, `-` states).
 
-use std::f64::consts::PI;
+/// Default `--f32-accuracy`: the table written by the `f32-accuracy` probe.
+pub const DEFAULT_F32_ACCURACY: &str = "target/f32-accuracy.tsv";
 
-use agile_wrist::generated::row_major;
-use agile_wrist::reference;
-use agile_wrist::trajectory::EulerMotion;
-use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
-use agile_wrist_generated::f32 as single;
+/// The command that writes [`DEFAULT_F32_ACCURACY`], from the workspace root.
+pub const F32_ACCURACY_COMMAND: &str =
+    "cargo run --release -p agile-wrist-probes --bin f32-accuracy";
 
-/// Instants of the example motion measured (`EulerMotion::example().sample(999)`).
-pub const EXAMPLE_INSTANTS: usize = 1000;
-/// Random regular states measured.
-pub const RANDOM_STATES: usize = 10_000;
-/// Seed of the random states.
-pub const RANDOM_SEED: u64 = 0x00f3_2acc;
-/// States of the tail measurement behind the bounds ([`tail`]).
-pub const TAIL_STATES: usize = 10_000_000;
-/// Its seed (another sequence than the report's [`RANDOM_SEED`]).
-pub const TAIL_SEED: u64 = 0x7a11_f32e;
+/// The columns of the table.
+pub const COLUMNS: [&str; 6] = [
+    "set",
+    "states",
+    "angle_abs",
+    "rate_rel",
+    "tau_complete_rel",
+    "tau_simplified_rel",
+];
+
+/// The sets of the table, in order.
+pub const SETS: [&str; 4] = ["example", "random", "tail", "bound"];
 
 /// The largest errors over a set of states.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -47,232 +42,9 @@ pub struct F32Errors {
     pub tau_simplified_rel: f64,
 }
 
-/// The measurement of BENCHMARKS.md: the example motion and the random states.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct F32Accuracy {
-    /// Over the example motion.
-    pub example: F32Errors,
-    /// Over [`RANDOM_STATES`] random regular states.
-    pub random: F32Errors,
-}
-
-/// Measures both sets.
-pub fn measure() -> F32Accuracy {
-    F32Accuracy {
-        example: errors(&example_states()),
-        random: errors(&random_states(RANDOM_STATES, RANDOM_SEED)),
-    }
-}
-
-/// The example motion at [`EXAMPLE_INSTANTS`] instants.
-pub fn example_states() -> Vec<PlatformMotion> {
-    EulerMotion::example()
-        .sample(EXAMPLE_INSTANTS - 1)
-        .into_iter()
-        .map(|(_, m)| m)
-        .collect()
-}
-
-/// `n` random states with Euler angles within +-0.5 rad, Euler rates within +-2 rad/s and
-/// accelerations within +-20 rad/s^2 (the ranges of the generated-vs-reference tests), each
-/// regular for the reference (a candidate with an error is drawn again), from the project's one
-/// seeded generator (`rand`'s `StdRng`).
-pub fn random_states(n: usize, seed: u64) -> Vec<PlatformMotion> {
-    let mut states = Vec::with_capacity(n);
-    let mut source = RandomStates::new(seed);
-    while states.len() < n {
-        states.push(source.next_state());
-    }
-    states
-}
-
-/// The random regular states of [`random_states`], drawn one at a time (the same sequence
-/// for the same seed), so that millions can be measured without holding them.
-pub struct RandomStates {
-    rng: rand::rngs::StdRng,
-    params: RobotParams,
-}
-
-impl RandomStates {
-    /// The generator of seed `seed`.
-    pub fn new(seed: u64) -> Self {
-        use rand::SeedableRng;
-        Self {
-            rng: rand::rngs::StdRng::seed_from_u64(seed),
-            params: RobotParams::agile_wrist(),
-        }
-    }
-
-    /// The next regular state.
-    pub fn next_state(&mut self) -> PlatformMotion {
-        use rand::RngExt;
-        loop {
-            let mut triple = |half: f64| [(); 3].map(|()| self.rng.random_range(-half..half));
-            let m = PlatformMotion::from_euler(triple(0.5), triple(2.0), triple(20.0));
-            let params = &self.params;
-            let regular = reference::kinematics(params, &m).is_ok()
-                && reference::inverse_dynamics(params, &m, DynamicModel::Complete).is_ok()
-                && reference::inverse_dynamics(params, &m, DynamicModel::Simplified).is_ok();
-            if regular {
-                return m;
-            }
-        }
-    }
-}
-
-/// The largest errors over the first `n` states of [`RandomStates`] of `seed`, evaluated in
-/// batches of 10^4 (memory independent of `n`), with the state where each figure of
-/// [`F32Errors::figures`] is largest: the tail measurement behind the bounds below.
-pub fn tail(n: usize, seed: u64) -> (F32Errors, [Option<PlatformMotion>; 4]) {
-    let mut source = RandomStates::new(seed);
-    let mut worst = F32Errors::default();
-    let mut at: [Option<PlatformMotion>; 4] = [None; 4];
-    let mut done = 0;
-    while done < n {
-        let batch: Vec<PlatformMotion> = (0..(n - done).min(10_000))
-            .map(|_| source.next_state())
-            .collect();
-        for m in &batch {
-            let e = errors(std::slice::from_ref(m));
-            let mut figures = worst.figures();
-            for (k, (figure, new)) in figures.iter_mut().zip(e.figures()).enumerate() {
-                if new > *figure {
-                    *figure = new;
-                    at[k] = Some(*m);
-                }
-            }
-            worst = F32Errors {
-                states: 0,
-                angle_abs: figures[0],
-                rate_rel: figures[1],
-                tau_complete_rel: figures[2],
-                tau_simplified_rel: figures[3],
-            };
-        }
-        done += batch.len();
-    }
-    worst.states = done;
-    (worst, at)
-}
-
-/// The state as the `f32` code takes it: R row-major, w, e, each rounded to `f32`.
-pub fn single_inputs(m: &PlatformMotion) -> ([f32; 9], [f32; 3], [f32; 3]) {
-    let r = row_major(&m.r).map(|x| x as f32);
-    let w: [f64; 3] = m.w.into();
-    let e: [f64; 3] = m.e.into();
-    (r, w.map(|x| x as f32), e.map(|x| x as f32))
-}
-
-/// Difference of two angles wrapped into (-pi, pi].
-fn angle_diff(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(2.0 * PI);
-    if d > PI {
-        d - 2.0 * PI
-    } else {
-        d
-    }
-}
-
-/// Largest `|single - reference| / max |reference|` over a group of three; the absolute
-/// difference when the reference group is exactly zero (at rest), so that nothing is divided
-/// by zero and dropped as NaN.
-fn group_rel(single: [f32; 3], reference: [f64; 3]) -> f64 {
-    let scale = reference.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let scale = if scale == 0.0 { 1.0 } else { scale };
-    (0..3).fold(0.0_f64, |m, i| {
-        m.max((f64::from(single[i]) - reference[i]).abs() / scale)
-    })
-}
-
-/// The largest errors over `states`.
-///
-/// # Panics
-/// If the reference fails at one of them (pass regular states).
-pub fn errors(states: &[PlatformMotion]) -> F32Errors {
-    let params = RobotParams::agile_wrist();
-    let mut out = F32Errors {
-        states: states.len(),
-        ..F32Errors::default()
-    };
-    for m in states {
-        let (r, w, e) = single_inputs(m);
-        let angles = reference::inverse_kinematics(&params, &m.r)
-            .expect("regular state")
-            .angles();
-        let ik = single::inverse_kinematics(&r);
-        for (s, d) in [
-            (ik.phi10, angles.phi10),
-            (ik.phi21, angles.phi21),
-            (ik.phi32, angles.phi32),
-        ] {
-            for leg in 0..3 {
-                let diff = angle_diff(f64::from(s[leg]), d[leg]).abs();
-                out.angle_abs = out.angle_abs.max(diff);
-            }
-        }
-        let k = reference::kinematics(&params, m)
-            .expect("regular state")
-            .joints();
-        let ks = single::kinematics(&r, &w, &e);
-        for (s, d) in [
-            (ks.omega10, k.omega[0]),
-            (ks.omega21, k.omega[1]),
-            (ks.omega32, k.omega[2]),
-            (ks.epsilon10, k.epsilon[0]),
-            (ks.epsilon21, k.epsilon[1]),
-            (ks.epsilon32, k.epsilon[2]),
-        ] {
-            out.rate_rel = out.rate_rel.max(group_rel(s, d));
-        }
-        for (model, slot) in [
-            (DynamicModel::Complete, &mut out.tau_complete_rel),
-            (DynamicModel::Simplified, &mut out.tau_simplified_rel),
-        ] {
-            let d = reference::inverse_dynamics(&params, m, model).expect("regular state");
-            let s = match model {
-                DynamicModel::Complete => single::inverse_dynamics_complete(&r, &w, &e),
-                DynamicModel::Simplified => single::inverse_dynamics_simplified(&r, &w, &e),
-            };
-            *slot = slot.max(group_rel(s.tau, d.tau.into()));
-        }
-    }
-    out
-}
-
-/// The tail measurement behind the bounds, recorded: the largest errors over the
-/// [`TAIL_STATES`] = 10^7 random regular states of [`TAIL_SEED`] (the order of
-/// [`F32Errors::figures`]: angle, rates, complete torques, simplified torques), measured on
-/// 2026-12-20 in a release build with
-/// `cargo test --release -p xtask --test f32_accuracy -- --ignored --nocapture`, which
-/// measures them again and checks them against the bounds.
-///
-/// The relative torque errors have a long tail: 5.6e-6 (complete) over the first 10^5 of
-/// these states, 2.9e-5 over 10^7; a seed of another tester found 1.17e-5 over 10^6. The
-/// largest come from states where the three torques nearly cancel: at the worst complete
-/// state max |tau| is 6.1e-3 N m against about 1 N m along a smooth motion, so the absolute
-/// error there is 1.8e-7 N m. The angles (3.7e-7 rad, a few ulps of `f32` near pi) have no
-/// such tail.
-pub const TAIL: [f64; 4] = [3.66e-7, 4.89e-6, 2.93e-5, 1.99e-5];
-
-/// Bound on the absolute error of an angle \[rad\]: about 4x the largest over 10^7 states
-/// (3.7e-7, [`TAIL`]); 10^4 random states give 3.0e-7 and the example motion 2.4e-7.
-pub const ANGLE_BOUND: f64 = 1.5e-6;
-/// Bound on the relative error of a joint rate or acceleration: about 2x the largest over
-/// 10^7 states (4.9e-6, [`TAIL`]); 10^4 random states give 5.7e-7 and the example motion
-/// 1.2e-6.
-pub const RATE_BOUND: f64 = 1e-5;
-/// Bound on a torque's error relative to max |tau| of its state, both models: about 2x the
-/// largest over 10^7 states (2.9e-5, complete model, [`TAIL`]); 10^4 random states give
-/// 2.5e-6 and the example motion 5.5e-7.
-pub const TORQUE_BOUND: f64 = 6e-5;
-
-/// The bounds in the order of [`F32Errors`]' figures: angle, rates, torques (both models).
-pub fn bounds() -> [f64; 4] {
-    [ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND, TORQUE_BOUND]
-}
-
 impl F32Errors {
-    /// The figures in the order of [`bounds`].
+    /// The figures in the order of the table's columns: angle, rates, torques (complete,
+    /// simplified).
     pub fn figures(&self) -> [f64; 4] {
         [
             self.angle_abs,
@@ -281,54 +53,153 @@ impl F32Errors {
             self.tau_simplified_rel,
         ]
     }
+
+    fn from_figures(states: usize, [angle_abs, rate_rel, c, s]: [f64; 4]) -> Self {
+        Self {
+            states,
+            angle_abs,
+            rate_rel,
+            tau_complete_rel: c,
+            tau_simplified_rel: s,
+        }
+    }
 }
 
-/// The BENCHMARKS.md section "f32 accuracy" for `a`.
-pub fn render_section(a: &F32Accuracy) -> String {
-    let mut md = String::from("## f32 accuracy\n\n");
-    md.push_str(
-        "Largest error of the `f32` generated code (`agile_wrist_generated::f32`, feature `f32`; \
-         constants rounded once from `f64` at generation, `f32` arithmetic throughout) against \
-         the `f64` reference, the state rounded to `f32` on input (computed when the report is \
-         written, `xtask::f32_accuracy`):\n\n",
+/// The measurement of BENCHMARKS.md's section "f32 accuracy".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct F32Accuracy {
+    /// Over the example motion.
+    pub example: F32Errors,
+    /// Over the random regular states.
+    pub random: F32Errors,
+    /// The recorded tail measurement behind the bounds (another seed, many more states).
+    pub tail: F32Errors,
+    /// The bounds of the test, in the order of [`F32Errors::figures`].
+    pub bounds: [f64; 4],
+}
+
+/// The table of `a`, as the probe writes it: every number the shortest decimal that reads back
+/// to the same `f64`, so that the report renders what was measured.
+pub fn to_tsv(a: &F32Accuracy) -> String {
+    let mut text = String::from(
+        "# f32 accuracy: agile_wrist_generated::f32 against the f64 reference \
+         (agile-wrist-probes, f32-accuracy)\n",
     );
-    md.push_str(
-        "| states | count | angles, absolute [rad] | joint rates and accelerations, relative | \
-         torques, complete, relative to max abs(tau) | torques, simplified, relative to max abs(tau) |\n\
-         |---|--:|--:|--:|--:|--:|\n",
-    );
-    let row = |md: &mut String, name: &str, e: &F32Errors| {
-        let cells: Vec<String> = e.figures().iter().map(|x| format!("{x:.1e}")).collect();
-        md.push_str(&format!(
-            "| {name} | {} | {} |\n",
-            e.states,
-            cells.join(" | ")
-        ));
+    text.push_str(&COLUMNS.join("\t"));
+    text.push('\n');
+    let mut row = |set: &str, states: String, figures: [f64; 4]| {
+        let cells: Vec<String> = figures.iter().map(|x| format!("{x:e}")).collect();
+        text.push_str(&format!("{set}\t{states}\t{}\n", cells.join("\t")));
     };
-    row(&mut md, "example motion", &a.example);
-    row(
-        &mut md,
-        "random regular states (Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within +-20 rad/s^2)",
-        &a.random,
-    );
-    let tail: Vec<String> = TAIL.iter().map(|x| format!("{x:.1e}")).collect();
-    md.push_str(&format!(
-        "| the same kind of states, another seed, recorded tail measurement (`cargo test --release -p xtask --test f32_accuracy -- --ignored`) | {TAIL_STATES} | {} |\n",
-        tail.join(" | ")
-    ));
-    let b: Vec<String> = bounds().iter().map(|x| format!("{x:.1e}")).collect();
-    md.push_str(&format!(
-        "| bound of the test `xtask/tests/f32_accuracy.rs` (about 2x the tail, 4x for angles) | - | {} |\n\n",
-        b.join(" | ")
-    ));
-    md.push_str(
-        "Relative errors of rates and accelerations are taken against the largest magnitude of \
-         the same quantity over the three legs, torque errors against the largest torque of the \
-         state. The relative torque errors have a long tail (5.6e-6 over 10^5 states, 2.9e-5 \
-         over 10^7): the largest come from states where the three torques nearly cancel (max \
-         abs(tau) = 6.1e-3 N m at the worst one, about 1 N m along a smooth motion), where the \
-         absolute error is 1.8e-7 N m. The C backend in `f32` (`agile-wrist codegen --lang c --precision f32`) computes \
-         the same operations in the same order and is tested against the same bounds.\n\n",
-    );
-    md
+    for (set, e) in [
+        ("example", &a.example),
+        ("random", &a.random),
+        ("tail", &a.tail),
+    ] {
+        row(set, e.states.to_string(), e.figures());
+    }
+    row("bound", "-".into(), a.bounds);
+    text
+}
+
+/// A malformed line of the table.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("f32-accuracy table, line {line}: {message}")]
+pub struct F32AccuracyError {
+    /// 1-based line number.
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Parses and validates the table of [`to_tsv`]: every set of [`SETS`] exactly once, a whole
+/// number of states (`-` for `bound`), figures finite and non-negative.
+pub fn parse_f32_accuracy(text: &str) -> Result<F32Accuracy, F32AccuracyError> {
+    let split = crate::tsv::split(text, &COLUMNS)
+        .map_err(|(line, message)| F32AccuracyError { line, message })?;
+    let mut sets: [Option<F32Errors>; 4] = [None; 4];
+    for (line, [set, states, figures @ ..]) in split.rows {
+        let err = |message: String| F32AccuracyError { line, message };
+        let k = SETS
+            .iter()
+            .position(|s| *s == set)
+            .ok_or_else(|| err(format!("unknown set `{set}` ({})", SETS.join(", "))))?;
+        if sets[k].is_some() {
+            return Err(err(format!("set `{set}` listed twice")));
+        }
+        let states = match (set, states) {
+            ("bound", "-") => 0,
+            ("bound", other) => {
+                return Err(err(format!("states of `bound` are `{other}`, not `-`")))
+            }
+            (_, n) => n
+                .parse::<usize>()
+                .map_err(|_| err(format!("states `{n}` is not a whole number")))?,
+        };
+        let mut values = [0.0; 4];
+        for ((slot, cell), column) in values.iter_mut().zip(figures).zip(&COLUMNS[2..]) {
+            *slot = cell
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+                .ok_or_else(|| err(format!("{column} `{cell}` is not a non-negative number")))?;
+        }
+        sets[k] = Some(F32Errors::from_figures(states, values));
+    }
+    let line = text.lines().count();
+    let missing = |k: usize| F32AccuracyError {
+        line,
+        message: format!("no row for set `{}`", SETS[k]),
+    };
+    let get = |k: usize| sets[k].ok_or_else(|| missing(k));
+    Ok(F32Accuracy {
+        example: get(0)?,
+        random: get(1)?,
+        tail: get(2)?,
+        bounds: get(3)?.figures(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> F32Accuracy {
+        let e = |states, x: f64| F32Errors::from_figures(states, [x, 2.0 * x, 3.0 * x, 4.0 * x]);
+        F32Accuracy {
+            example: e(1000, 3.1e-7),
+            random: e(10_000, 1.0 / 3.0 * 1e-6),
+            tail: e(10_000_000, 3.66e-7),
+            bounds: [1.5e-6, 1e-5, 6e-5, 6e-5],
+        }
+    }
+
+    #[test]
+    fn the_written_table_reads_back_to_the_same_numbers() {
+        let a = sample();
+        assert_eq!(parse_f32_accuracy(&to_tsv(&a)), Ok(a));
+    }
+
+    #[test]
+    fn malformed_tables_name_the_line() {
+        let text = to_tsv(&sample());
+        let missing: String = text
+            .lines()
+            .filter(|l| !l.starts_with("tail"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert!(parse_f32_accuracy(&missing)
+            .expect_err("no tail")
+            .message
+            .contains("`tail`"));
+        let twice = format!("{text}example\t1\t0\t0\t0\t0\n");
+        assert_eq!(parse_f32_accuracy(&twice).map_err(|e| e.line), Err(7));
+        let negative = text.replacen("3.1e-7", "-3.1e-7", 1);
+        assert_eq!(parse_f32_accuracy(&negative).map_err(|e| e.line), Err(3));
+        let nan = text.replacen("3.1e-7", "NaN", 1);
+        assert!(parse_f32_accuracy(&nan).is_err());
+        let counted_bound = text.replace("bound\t-", "bound\t5");
+        assert!(parse_f32_accuracy(&counted_bound).is_err());
+        assert!(parse_f32_accuracy(&text.replace("random\t", "randomly\t")).is_err());
+    }
 }

@@ -3,11 +3,14 @@
 //!
 //! - [`checked_in`]: the derived files kept in the repository (generated code, robot files);
 //! - [`report`]: the benchmark report `BENCHMARKS.md`;
-//! - [`casadi_peer`]: CasADi measured against the generated Rust (`scripts/casadi-peer.sh`).
+//! - [`casadi_peer`]: CasADi measured against the generated Rust (`scripts/casadi-peer.sh`);
+//! - [`f32_accuracy`]: the table of the f32 accuracy, written by the `f32-accuracy` probe.
 //!
-//! The fixed-cost probe (`src/bin/fixed_cost.rs`) is run under callgrind by
-//! `scripts/fixed-cost.sh`; the CasADi comparison's program (`src/bin/casadi_peer.rs`) by
-//! `scripts/casadi-peer.sh`.
+//! xtask depends on the generator and the parameters, never on the runtime or the generated
+//! code, so that `cargo xtask regenerate` works when the checked-in code is stale. The programs
+//! that run that code (the fixed-cost probe run under callgrind by `scripts/fixed-cost.sh`, the
+//! CasADi comparison's program run by `scripts/casadi-peer.sh`, the f32 accuracy) are in
+//! `agile-wrist-probes` (`probes/`); the report reads the tables they write.
 
 pub mod casadi_peer;
 pub mod checked_in;

@@ -26,7 +26,7 @@ use agile_wrist_codegen::{entry_points, EntryPoint, OpCounts, RobotParams};
 use crate::casadi_peer::{parse_casadi_peer, CasadiPeer};
 use crate::checked_in;
 use crate::cost_facts::{parse_cost_facts, CostFacts};
-use crate::f32_accuracy::F32Accuracy;
+use crate::f32_accuracy::{parse_f32_accuracy, F32Accuracy, F32_ACCURACY_COMMAND};
 
 /// Default `--criterion-dir`: where `cargo bench` saves criterion's results.
 pub const DEFAULT_CRITERION_DIR: &str = "target/criterion";
@@ -35,8 +35,9 @@ pub const DEFAULT_CRITERION_DIR: &str = "target/criterion";
 pub const DEFAULT_FIXED_COST: &str = "target/fixed-cost.tsv";
 
 /// The commands that refresh `BENCHMARKS.md`, from the workspace root, in order.
-pub const REFRESH_COMMANDS: [&str; 6] = [
+pub const REFRESH_COMMANDS: [&str; 7] = [
     "cargo bench -p agile-wrist --features rayon",
+    F32_ACCURACY_COMMAND,
     "scripts/fixed-cost.sh",
     "scripts/cost-facts.sh",
     "scripts/casadi-peer.sh",
@@ -91,6 +92,10 @@ pub struct ReportArgs {
     /// how to make it when the file is missing.
     #[arg(long, value_name = "FILE.tsv", default_value = crate::casadi_peer::DEFAULT_CASADI_PEER)]
     pub casadi_peer: PathBuf,
+    /// Errors of the f32 generated code, measured by the `f32-accuracy` probe; the report says
+    /// how to make them when the file is missing.
+    #[arg(long, value_name = "FILE.tsv", default_value = crate::f32_accuracy::DEFAULT_F32_ACCURACY)]
+    pub f32_accuracy: PathBuf,
 }
 
 /// One criterion benchmark the report reads.
@@ -683,8 +688,9 @@ pub struct ReportData {
     pub generated_up_to_date: bool,
     /// [`generated_fingerprint`] of this build.
     pub generated_fingerprint: String,
-    /// Errors of the `f32` generated code against the reference.
-    pub f32_accuracy: F32Accuracy,
+    /// Errors of the `f32` generated code against the reference, or the file that was looked
+    /// for.
+    pub f32_accuracy: Result<F32Accuracy, PathBuf>,
     /// Code sizes and stack frames, or the file that was looked for.
     pub cost_facts: Result<CostFacts, PathBuf>,
     /// CasADi and the generated Rust measured side by side, or the file that was looked for.
@@ -801,7 +807,7 @@ pub fn render(data: &ReportData) -> String {
     render_example_motion(&mut md, data);
     render_wrapper(&mut md, data);
     render_fixed_cost(&mut md, &data.fixed_cost, &data.generated_fingerprint);
-    md.push_str(&crate::f32_accuracy::render_section(&data.f32_accuracy));
+    render_f32_accuracy(&mut md, &data.f32_accuracy);
     render_precision(&mut md, data);
     render_atan2(&mut md, data);
     render_batch(&mut md, data);
@@ -1043,7 +1049,7 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
     md.push_str(
         "Instructions executed by one call of each generated entry point (`Ir`, counted by \
          `valgrind --tool=callgrind` with collection on only inside the `#[inline(never)]` \
-         wrapper of `xtask/src/bin/fixed_cost.rs`), one process per state. \"Generated code\" is \
+         wrapper of `probes/src/bin/fixed_cost.rs`), one process per state. \"Generated code\" is \
          everything but libm: `sqrt` compiles to one instruction and `atan2` is the generated \
          branch-free function (docs/model.md section 13). The rows `atan2` and \
          `atan2_platform` measure one call of the generated `atan2` and of the system libm's \
@@ -1145,6 +1151,70 @@ fn render_fixed_cost(md: &mut String, fixed: &Result<FixedCost, PathBuf>, curren
     }
 }
 
+/// The section "f32 accuracy": the probe's table, or how to make it.
+fn render_f32_accuracy(md: &mut String, a: &Result<F32Accuracy, PathBuf>) {
+    md.push_str("## f32 accuracy\n\n");
+    let a = match a {
+        Ok(a) => a,
+        Err(path) => {
+            let _ = writeln!(
+                md,
+                "Not measured: `{}` is missing. Run `{F32_ACCURACY_COMMAND}`, then this report \
+                 again.\n",
+                path.display()
+            );
+            return;
+        }
+    };
+    md.push_str(
+        "Largest error of the `f32` generated code (`agile_wrist_generated::f32`, feature `f32`; \
+         constants rounded once from `f64` at generation, `f32` arithmetic throughout) against \
+         the `f64` reference, the state rounded to `f32` on input (measured by the \
+         `f32-accuracy` probe, `agile_wrist_probes::f32_accuracy`):\n\n",
+    );
+    md.push_str(
+        "| states | count | angles, absolute [rad] | joint rates and accelerations, relative | \
+         torques, complete, relative to max abs(tau) | torques, simplified, relative to max abs(tau) |\n\
+         |---|--:|--:|--:|--:|--:|\n",
+    );
+    let cells = |figures: [f64; 4]| {
+        let cells: Vec<String> = figures.iter().map(|x| format!("{x:.1e}")).collect();
+        cells.join(" | ")
+    };
+    let _ = writeln!(
+        md,
+        "| example motion | {} | {} |",
+        a.example.states,
+        cells(a.example.figures())
+    );
+    let _ = writeln!(
+        md,
+        "| random regular states (Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within +-20 rad/s^2) | {} | {} |",
+        a.random.states,
+        cells(a.random.figures())
+    );
+    let _ = writeln!(
+        md,
+        "| the same kind of states, another seed, recorded tail measurement (`cargo test --release -p agile-wrist-conformance --test f32_accuracy -- --ignored`) | {} | {} |",
+        a.tail.states,
+        cells(a.tail.figures())
+    );
+    let _ = writeln!(
+        md,
+        "| bound of the test `conformance/tests/f32_accuracy.rs` (about 2x the tail, 4x for angles) | - | {} |\n",
+        cells(a.bounds)
+    );
+    md.push_str(
+        "Relative errors of rates and accelerations are taken against the largest magnitude of \
+         the same quantity over the three legs, torque errors against the largest torque of the \
+         state. The relative torque errors have a long tail (5.6e-6 over 10^5 states, 2.9e-5 \
+         over 10^7): the largest come from states where the three torques nearly cancel (max \
+         abs(tau) = 6.1e-3 N m at the worst one, about 1 N m along a smooth motion), where the \
+         absolute error is 1.8e-7 N m. The C backend in `f32` (`agile-wrist codegen --lang c --precision f32`) computes \
+         the same operations in the same order and is tested against the same bounds.\n\n",
+    );
+}
+
 fn render_estimates(md: &mut String, data: &ReportData) {
     md.push_str("## All criterion estimates\n\n");
     md.push_str(
@@ -1176,8 +1246,8 @@ fn render_estimates(md: &mut String, data: &ReportData) {
 fn render_method(md: &mut String) {
     md.push_str(
         "## How the numbers are made\n\n\
-         - Inputs (`benches/common/mod.rs`): 1,024 distinct states from `rand`'s `StdRng` \
-         with a fixed seed (the generator of the tests, `tests/common/random.rs`): Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within \
+         - Inputs (`agile_wrist_conformance::states`): 1,024 distinct states from `rand`'s `StdRng` \
+         with a fixed seed (the generator of the tests, `agile_wrist_conformance::random`): Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within \
          +-20 rad/s^2, through `PlatformMotion::from_euler`; a candidate is kept only when both \
          engines evaluate every entry point without error. Row-major arrays for the generated \
          code are made before timing.\n\
@@ -1200,7 +1270,7 @@ fn render_method(md: &mut String) {
          as CasADi SX expressions (`scripts/casadi_peer.py`, from docs/model.md and \
          robots/agile-wrist.toml), C from CasADi's `CodeGenerator` with CSE, cc -O3, a C \
          harness timing loops over the benchmarks' 1,024 states (written by the `casadi-peer` \
-         program of xtask from `benches/common/states.rs`, with the reference torques); the \
+         probe from `agile_wrist_conformance::states`, with the reference torques); the \
          generated Rust is timed by that program with the same loop, interleaved in the same \
          run; both must match the reference to 1e-10 relative. Read from \
          `--casadi-peer` (default target/casadi-peer.tsv). SymPy is not measured.\n",
@@ -1216,6 +1286,9 @@ pub enum ReportError {
     /// The CasADi peer table exists but cannot be read or is invalid.
     #[error("{0}")]
     CasadiPeer(String),
+    /// The f32 accuracy table exists but cannot be read or is invalid.
+    #[error("{0}")]
+    F32Accuracy(String),
     /// Criterion has not saved (all) the estimates the report needs.
     #[error(
         "no saved criterion estimates for {} in {}: run {} first (or `cargo bench -p agile-wrist` for all \
@@ -1326,6 +1399,20 @@ pub fn load_casadi_peer(path: &Path) -> Result<Result<CasadiPeer, PathBuf>, Repo
             .map_err(|e| ReportError::CasadiPeer(format!("{}: {e}", path.display()))),
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Err(path.to_path_buf())),
         Err(e) => Err(ReportError::CasadiPeer(format!(
+            "cannot read {}: {e}",
+            path.display()
+        ))),
+    }
+}
+
+/// Reads the f32 accuracy table; `Err(path)` inside `Ok` when the file does not exist.
+pub fn load_f32_accuracy(path: &Path) -> Result<Result<F32Accuracy, PathBuf>, ReportError> {
+    match crate::tsv::read_table(path) {
+        Ok(text) => parse_f32_accuracy(&text)
+            .map(Ok)
+            .map_err(|e| ReportError::F32Accuracy(format!("{}: {e}", path.display()))),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Err(path.to_path_buf())),
+        Err(e) => Err(ReportError::F32Accuracy(format!(
             "cannot read {}: {e}",
             path.display()
         ))),
@@ -1465,7 +1552,7 @@ pub fn make(args: &ReportArgs) -> Result<Rendered, ReportError> {
         fixed_cost: load_fixed_cost(&args.fixed_cost)?,
         generated_up_to_date: generated_up_to_date(),
         generated_fingerprint: generated_fingerprint(),
-        f32_accuracy: crate::f32_accuracy::measure(),
+        f32_accuracy: load_f32_accuracy(&args.f32_accuracy)?,
         cost_facts: load_cost_facts(&args.cost_facts)?,
         casadi_peer: load_casadi_peer(&args.casadi_peer)?,
     };
@@ -1605,7 +1692,7 @@ mod tests {
             generated_fingerprint: "0123456789abcdef".into(),
             cost_facts: Err(PathBuf::from("target/cost-facts.tsv")),
             casadi_peer: Err(PathBuf::from("target/casadi-peer.tsv")),
-            f32_accuracy: F32Accuracy {
+            f32_accuracy: Ok(F32Accuracy {
                 example: F32Errors {
                     states: 1000,
                     angle_abs: 3.1e-7,
@@ -1620,7 +1707,15 @@ mod tests {
                     tau_complete_rel: 1.7e-6,
                     tau_simplified_rel: 2.5e-6,
                 },
-            },
+                tail: F32Errors {
+                    states: 10_000_000,
+                    angle_abs: 3.66e-7,
+                    rate_rel: 4.89e-6,
+                    tau_complete_rel: 2.93e-5,
+                    tau_simplified_rel: 1.99e-5,
+                },
+                bounds: [1.5e-6, 1e-5, 6e-5, 6e-5],
+            }),
         }
     }
 

@@ -21,9 +21,9 @@
 //!    `atan2(-0, -1) = -pi`.
 //!
 //! The Rust ([`rust_function`]) and C ([`c_function`]) spellings execute the same IEEE
-//! operations in the same order, so they agree bit for bit (`xtask/tests/c_backend.rs`); the
+//! operations in the same order, so they agree bit for bit (`conformance/tests/c_backend.rs`); the
 //! error is measured against the platform's `atan2` over the whole plane by
-//! `xtask/tests/atan2.rs` and stated in [`MAX_ULP_F64`] and [`MAX_ULP_F32`].
+//! `conformance/tests/atan2.rs` and stated in [`MAX_ULP_F64`] and [`MAX_ULP_F32`].
 
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -71,7 +71,7 @@ pub const COEFFICIENTS_F32: [f32; 8] = [
 ];
 
 /// Largest distance, in units in the last place, of the `f64` function from the platform's
-/// `atan2` over the plane (measured by `xtask/tests/atan2.rs`, which fails above it).
+/// `atan2` over the plane (measured by `conformance/tests/atan2.rs`, which fails above it).
 pub const MAX_ULP_F64: u64 = 2;
 
 /// [`MAX_ULP_F64`] for the `f32` function, against the `f64` platform `atan2` rounded to `f32`.

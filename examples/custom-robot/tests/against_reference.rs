@@ -16,15 +16,10 @@ use nalgebra::{Quaternion, UnitQuaternion};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
-/// The tests' seeded generator of the `agile-wrist` crate (`rand`'s `StdRng`).
-#[path = "../../../runtime/tests/common/random.rs"]
-mod random;
-/// The band where the two engines may legitimately give different errors.
-#[path = "../../../runtime/tests/common/ties.rs"]
-mod ties;
-
-use random::Rng;
-use ties::{agree_up_to_ties, Agreement};
+// The tests' seeded generator of the workspace (`rand`'s `StdRng`).
+use agile_wrist_conformance::random::Rng;
+// The band where the two engines may legitimately give different errors.
+use agile_wrist_conformance::ties::{agree_up_to_ties, Agreement};
 
 const TOL: f64 = 1e-12;
 

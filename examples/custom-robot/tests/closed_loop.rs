@@ -9,11 +9,8 @@ use agile_wrist::RobotParams;
 use custom_robot::{robot, ROBOT_TOML};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
-/// The tests' seeded generator of the `agile-wrist` crate (`rand`'s `StdRng`).
-#[path = "../../../runtime/tests/common/random.rs"]
-mod random;
-
-use random::Rng;
+// The tests' seeded generator of the workspace (`rand`'s `StdRng`).
+use agile_wrist_conformance::random::Rng;
 
 const TOL: f64 = 1e-12;
 
@@ -94,7 +91,7 @@ fn angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
 /// guess), its orientation is one of the reference's assemblies; from 0.01 rad of a regular
 /// assembly it converges to that assembly. (This wrist has beta = gamma, so the orientation
 /// with z3_i = z1_i closes every leg for any phi10, and the reference never finds an empty
-/// list; the case without assembly is `xtask/tests/tracker_without_assembly.rs`.)
+/// list; the case without assembly is `conformance/tests/tracker_without_assembly.rs`.)
 #[test]
 fn tracker_converges_to_the_references_assemblies() {
     let params = params();

@@ -8,9 +8,8 @@ use agile_wrist::reference;
 use agile_wrist::RobotParams;
 use custom_robot::{robot, ROBOT_TOML};
 
-#[path = "../../../runtime/tests/common/random.rs"]
-mod random;
-use random::Rng;
+// The tests' seeded generator of the workspace (`rand`'s `StdRng`).
+use agile_wrist_conformance::random::Rng;
 
 #[test]
 #[ignore = "slow hostile probe (issue 16 follow-up); run with --ignored"]

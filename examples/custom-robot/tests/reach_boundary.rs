@@ -11,11 +11,8 @@ use agile_wrist::RobotParams;
 use custom_robot::{robot, robot_libm, ROBOT_TOML};
 use nalgebra::{Matrix3, Rotation3, Unit};
 
-/// The tests' seeded generator of the `agile-wrist` crate (`rand`'s `StdRng`).
-#[path = "../../../runtime/tests/common/random.rs"]
-mod random;
-
-use random::Rng;
+// The tests' seeded generator of the workspace (`rand`'s `StdRng`).
+use agile_wrist_conformance::random::Rng;
 
 /// Seeded rays from random reachable orientations; each is bisected to adjacent floats.
 const PROBES: usize = 3000;

@@ -15,10 +15,8 @@ fn params() -> RobotParams {
     RobotParams::from_toml_str(ROBOT_TOML).expect("robot.toml is valid")
 }
 
-// The project's one seeded generator (runtime/tests/common/random.rs).
-#[path = "../../../runtime/tests/common/random.rs"]
-mod random;
-use random::Rng;
+// The tests' seeded generator of the workspace (`rand`'s `StdRng`).
+use agile_wrist_conformance::random::Rng;
 
 fn generated_validity(m: &PlatformMotion) -> Validity {
     let v = robot::inverse_dynamics_complete(&row_major(&m.r), &m.w.into(), &m.e.into()).validity;

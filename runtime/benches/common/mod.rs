@@ -17,16 +17,12 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkGroup, Criterion, Throughput};
 
-/// The tests' seeded generator (`rand`'s `StdRng`), so tests and benches draw states one way.
-#[path = "../../tests/common/random.rs"]
-mod random;
-
-/// The batch of states, without criterion: also included by xtask's `casadi-peer` program, so
-/// that the CasADi comparison runs on exactly these states.
-mod states;
+/// The batch of states (drawn by the tests' seeded generator), without criterion: shared from
+/// `agile-wrist-conformance`, also with the probes' `casadi-peer` program, so that the CasADi
+/// comparison runs on exactly these states.
 // (the atan2 bench draws its own points)
 #[allow(unused_imports)]
-pub use states::*;
+pub use agile_wrist_conformance::states::*;
 
 /// Criterion settings of every bench target: 50 samples, 1 s warm-up, 4 s of measurement
 /// per benchmark (about 1 min 10 s for the 12 benchmarks of `cargo bench`, build excluded).

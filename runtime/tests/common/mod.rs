@@ -1,5 +1,6 @@
 //! Shared helpers of the independent verification tests of the reference implementation
-//! (docs/model.md section 9): the seeded random generator ([`random`]), the two robots, the chain of model
+//! (docs/model.md section 9): the seeded random generator ([`random`], with the rounding
+//! [`ties`] shared from `agile-wrist-conformance`), the two robots, the chain of model
 //! section 3 rebuilt from joint angles, angular velocities from finite differences of rotation
 //! matrices, body energies, finite-difference stencils and error bookkeeping.
 //!
@@ -17,8 +18,8 @@ use agile_wrist::reference::{inverse_kinematics, DynamicModel, Positions};
 use agile_wrist::{Body, ModelError, RobotParams};
 use nalgebra::{Matrix3, Vector3};
 
-pub mod random;
-pub mod ties;
+#[allow(unused_imports)]
+pub use agile_wrist_conformance::{random, ties};
 #[allow(unused_imports)]
 pub use random::Rng;
 

@@ -7,7 +7,7 @@
 //!   (the operations of the Rust code, in the same order), for every entry point the model has;
 //! - the angles, rates, torques and powers agree with the `f64` reference within 1e-12
 //!   (`f64`, relative to the group) or within the documented `f32` bounds
-//!   (`xtask::f32_accuracy`).
+//!   (`agile_wrist_probes::f32_accuracy`).
 //!
 //! Without a C compiler (`$CC`, else `cc`), the test fails when `CI=true` and is skipped with a
 //! message otherwise.
@@ -24,8 +24,8 @@ use agile_wrist::{reference, DynamicModel, PlatformMotion, RobotParams};
 use agile_wrist_codegen::expr::{Graph, Node, NodeId};
 use agile_wrist_codegen::ir::{Function, Output, Real};
 use agile_wrist_codegen::{generate_c, model_for, Atan2, COptions, Precision};
+use agile_wrist_probes::f32_accuracy::{self, ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND};
 use rand::{RngExt, SeedableRng};
-use xtask::f32_accuracy::{self, ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND};
 
 /// Relative tolerance of the f64 C code against the reference (docs/model.md section 9).
 const F64_TOL: f64 = 1e-12;

@@ -2,9 +2,9 @@
 //! (BENCHMARKS.md, "f32 accuracy"): over the example motion and 10^4 random regular states,
 //! fast enough for CI. The bounds come from the tail over 10^7 states
 //! (`f32_accuracy::TAIL`), which the ignored test below measures again in a few minutes
-//! (`cargo test --release -p xtask --test f32_accuracy -- --ignored --nocapture`).
+//! (`cargo test --release -p agile-wrist-conformance --test f32_accuracy -- --ignored --nocapture`).
 
-use xtask::f32_accuracy::{self, bounds, F32Errors};
+use agile_wrist_probes::f32_accuracy::{self, bounds, F32Errors};
 
 const NAMES: [&str; 4] = [
     "angle (absolute, rad)",
@@ -63,7 +63,7 @@ fn the_tail_measurement_draws_the_states_of_random_states() {
 
 /// The measurement behind the bounds (not run in CI, it takes minutes): the tail over 10^7
 /// random regular states, in release mode:
-/// `cargo test --release -p xtask --test f32_accuracy -- --ignored --nocapture`
+/// `cargo test --release -p agile-wrist-conformance --test f32_accuracy -- --ignored --nocapture`
 /// (`F32_TAIL_STATES` sets another count). Prints the largest errors and where they occur,
 /// and checks them against the bounds.
 #[test]

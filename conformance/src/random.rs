@@ -1,12 +1,8 @@
 //! The one seeded random generator of the tests and benches: a thin helper over `rand`'s
 //! `StdRng::seed_from_u64`, so every random state is reproducible from its seed.
 //!
-//! Shared by file: the tests' `common` module declares it as `mod random`, the benches and
-//! the custom-robot example's tests include this file with `#[path]`. It depends on `rand`
-//! and `nalgebra` only.
-
-// Each includer uses a part of it.
-#![allow(dead_code)]
+//! Used by the runtime's tests and benches, the custom-robot example's tests, the conformance
+//! tests and the probes. It depends on `rand` and `nalgebra` only.
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use rand::rngs::StdRng;

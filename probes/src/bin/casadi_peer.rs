@@ -3,7 +3,7 @@
 //! those states with the same loop as the C harness of the CasADi code.
 //!
 //! ```text
-//! cargo build --release -p xtask --bin casadi-peer
+//! cargo build --release -p agile-wrist-probes --bin casadi-peer
 //! target/release/casadi-peer states OUT.txt
 //! target/release/casadi-peer time STATES.txt RUNS REPS
 //! ```
@@ -12,8 +12,8 @@
 //! that reads back to the same `f64`: R = a_P0 row-major (9), w (3, T0 components \[rad/s\]),
 //! e (3, T0 \[rad/s^2\]), then the reference torques tau \[N m\] of the complete model (3) and
 //! of the simplified model (3). Lines starting with `#` are comments. The states are those of
-//! `runtime/benches/common/states.rs` (the same file is compiled in here), so the CasADi code
-//! and the criterion benches see the same 1,024 states.
+//! the criterion benches (`agile_wrist_conformance::states`, shared with them), so the CasADi
+//! code and the benches see the same 1,024 states.
 //!
 //! `time` reads that file and, for each model, runs RUNS timed loops of REPS passes over all
 //! states (inputs and outputs through `black_box`); it prints one line per model,
@@ -29,13 +29,8 @@ use agile_wrist::reference::{self, DynamicModel};
 use agile_wrist::RobotParams;
 use agile_wrist_generated as gen;
 
-/// The tests' seeded generator, declared here for `states` (its sibling `super::random`).
-#[path = "../../../runtime/tests/common/random.rs"]
-mod random;
-
 /// The benchmarks' batch of states.
-#[path = "../../../runtime/benches/common/states.rs"]
-mod states;
+use agile_wrist_conformance::states;
 
 /// Numbers on one line of the states file.
 const FIELDS: usize = 21;
@@ -53,7 +48,7 @@ fn write_states(out: &str) -> Result<(), String> {
     let params = RobotParams::agile_wrist();
     let batch = states::batch();
     let mut text = format!(
-        "# {} states of runtime/benches/common/states.rs (seed {:#x}): r[9] (a_P0 row-major) \
+        "# {} states of agile_wrist_conformance::states (seed {:#x}): r[9] (a_P0 row-major) \
          w[3] e[3] tau_complete[3] tau_simplified[3] (reference)\n",
         batch.len(),
         states::SEED

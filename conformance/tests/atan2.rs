@@ -4,7 +4,7 @@
 //! swap (|y| = |x|), the axes, signed zeros, subnormals, infinities, NaN and the -pi/pi seam.
 //!
 //! The bound is the one the generator states ([`MAX_ULP_F64`], [`MAX_ULP_F32`]); the worst
-//! case found is printed (`cargo test -p xtask --test atan2 -- --nocapture`).
+//! case found is printed (`cargo test -p agile-wrist-conformance --test atan2 -- --nocapture`).
 
 use agile_wrist_codegen::emit::atan2::{MAX_ULP_F32, MAX_ULP_F64};
 use agile_wrist_generated::atan2;

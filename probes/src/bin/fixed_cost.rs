@@ -3,7 +3,7 @@
 //! process and an instruction counter (callgrind) can compare them.
 //!
 //! ```text
-//! cargo build --release -p xtask --bin fixed-cost
+//! cargo build --release -p agile-wrist-probes --bin fixed-cost
 //! target/release/fixed-cost --list            # the states, one a line
 //! target/release/fixed-cost --entries         # the entry points, one a line
 //! target/release/fixed-cost --fingerprint     # of the generated code built in

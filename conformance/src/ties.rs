@@ -8,10 +8,8 @@
 //! the documented decision ([`check`], [`check_reach`]) gives for the generated figures with
 //! the tied figures moved to one side or the other of their thresholds: [`tie_verdicts`].
 //!
-//! Shared by file: the tests' `common` module declares it, the custom-robot example's tests
-//! include it with `#[path]`.
-
-#![allow(dead_code)]
+//! Used by the runtime's test `generated_vs_reference` and the
+//! custom-robot example's tests.
 
 use agile_wrist::error::{LEG_SINGULARITY_TOLERANCE as TL, PARALLEL_SINGULARITY_TOLERANCE as TP};
 use agile_wrist::validity::{check, check_reach, Validity};

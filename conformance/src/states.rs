@@ -1,14 +1,12 @@
-//! The benchmarks' batch of input states (see `mod.rs`), free of criterion so that other
-//! programs can include it by `#[path]`: the includer declares the seeded generator as a
-//! sibling module `random` (`runtime/tests/common/random.rs`).
-
-#![allow(dead_code)]
+//! The benchmarks' batch of input states (`runtime/benches/common/mod.rs`), free of criterion
+//! so that other programs use the same states: the CasADi comparison's `casadi-peer` program
+//! (`probes/src/bin/casadi_peer.rs`) writes them for the C harness.
 
 use agile_wrist::generated::row_major;
 use agile_wrist::reference::{self, DynamicModel};
 use agile_wrist::{PlatformMotion, RobotParams};
 
-use super::random;
+use crate::random;
 
 /// Number of states in the random batch.
 pub const BATCH_LEN: usize = 1024;
