@@ -21,7 +21,7 @@ use agile_wrist::reference;
 use agile_wrist::trajectory::EulerMotion;
 use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
 use agile_wrist_generated::f32 as single;
-pub use xtask::f32_accuracy::{F32Accuracy, F32Errors};
+pub use xtask::report::inputs::f32_accuracy::{F32Accuracy, F32Errors};
 
 /// Instants of the example motion measured (`EulerMotion::example().sample(999)`).
 pub const EXAMPLE_INSTANTS: usize = 1000;

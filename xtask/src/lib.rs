@@ -2,9 +2,9 @@
 //! in `.cargo/config.toml`). Never a dependency of a library.
 //!
 //! - [`checked_in`]: the derived files kept in the repository (generated code, robot files);
-//! - [`report`]: the benchmark report `BENCHMARKS.md`;
-//! - [`casadi_peer`]: CasADi measured against the generated Rust (`scripts/casadi-peer.sh`);
-//! - [`f32_accuracy`]: the table of the f32 accuracy, written by the `f32-accuracy` probe.
+//! - [`report`]: the benchmark report `BENCHMARKS.md`, from criterion's estimates and the
+//!   tables of the measuring scripts and probes (CasADi as a peer, fixed cost, cost facts, f32
+//!   accuracy).
 //!
 //! xtask depends on the generator and the parameters, never on the runtime or the generated
 //! code, so that `cargo xtask regenerate` works when the checked-in code is stale. The programs
@@ -12,9 +12,5 @@
 //! CasADi comparison's program run by `scripts/casadi-peer.sh`, the f32 accuracy) are in
 //! `agile-wrist-probes` (`probes/`); the report reads the tables they write.
 
-pub mod casadi_peer;
 pub mod checked_in;
-pub mod cost_facts;
-pub mod f32_accuracy;
 pub mod report;
-pub mod tsv;

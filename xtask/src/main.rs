@@ -30,7 +30,7 @@ enum Command {
     /// left out).
     Peers {
         /// The table written by scripts/casadi-peer.sh.
-        #[arg(long, value_name = "FILE.tsv", default_value = xtask::casadi_peer::DEFAULT_CASADI_PEER)]
+        #[arg(long, value_name = "FILE.tsv", default_value = xtask::report::inputs::casadi_peer::DEFAULT_CASADI_PEER)]
         casadi_peer: PathBuf,
     },
 }
@@ -40,9 +40,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Report(args) => run_report(args),
         Command::Regenerate => regenerate(),
-        Command::Peers { casadi_peer } => report::load_casadi_peer(casadi_peer)
+        Command::Peers { casadi_peer } => report::inputs::load_casadi_peer(casadi_peer)
             .map_err(|e| e.to_string())
-            .map(|peer| print!("{}", xtask::casadi_peer::render_section(&peer, None))),
+            .map(|peer| print!("{}", report::render::peers::render_section(&peer, None))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,7 +2,7 @@
 //! only by its first cell and its width, so a table whose columns are in another order, or
 //! renamed, is read by position and its numbers land in the wrong fields.
 
-use xtask::casadi_peer::parse_casadi_peer;
+use xtask::report::inputs::casadi_peer::parse_casadi_peer;
 
 const HEADER: &str =
     "implementation\tmodel\tns_per_call\tarithmetic\tinstructions\ttrig\tsqrt\tmax_rel_error\n";

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use agile_wrist_probes::f32_accuracy;
-use xtask::f32_accuracy::{to_tsv, DEFAULT_F32_ACCURACY};
+use xtask::report::inputs::f32_accuracy::{to_tsv, DEFAULT_F32_ACCURACY};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -1,6 +1,6 @@
 //! CasADi as a measured peer: the table written by `scripts/casadi-peer.sh` (CasADi SX emitted
-//! as C and the generated Rust, timed in one run on the benchmarks' states) and its section of
-//! BENCHMARKS.md, "Compared with other code generators".
+//! as C and the generated Rust, timed in one run on the benchmarks' states), rendered as the
+//! section "Compared with other code generators" by `render::peers`.
 //!
 //! The table: `# key: value` lines (casadi and cc versions, date, machine, timing), a header
 //! line starting with `implementation`, then tab-separated rows
@@ -8,9 +8,6 @@
 //! implementation is `casadi` or `rust`, model `complete` or `simplified`, ns_per_call the
 //! median time of one call \[ns\], instructions CasADi's `n_instructions()` (`-` for Rust) and
 //! max_rel_error the largest over the states of max_i |tau_i - ref_i| / max_i |ref_i|.
-
-use std::fmt::Write as _;
-use std::path::PathBuf;
 
 /// Default `--casadi-peer`: the table written by `scripts/casadi-peer.sh`.
 pub const DEFAULT_CASADI_PEER: &str = "target/casadi-peer.tsv";
@@ -100,7 +97,7 @@ pub const COLUMNS: [&str; 8] = [
 /// numbers, instructions given for CasADi and `-` for Rust; each implementation and model
 /// known and listed once, and every pair of them present (the report compares them).
 pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
-    let split = crate::tsv::split(text, &COLUMNS)
+    let split = super::tsv::split(text, &COLUMNS)
         .map_err(|(line, message)| CasadiPeerError { line, message })?;
     let mut table = CasadiPeer {
         meta: split.meta,
@@ -201,98 +198,6 @@ pub fn parse_casadi_peer(text: &str) -> Result<CasadiPeer, CasadiPeerError> {
     Ok(table)
 }
 
-fn ratio(num: f64, den: f64) -> String {
-    if den > 0.0 {
-        format!("{:.2}x", num / den)
-    } else {
-        "-".into()
-    }
-}
-
-/// The section "Compared with other code generators"; `Err(path)` says how to measure.
-/// `reference_ns` is criterion's mean of the reference, complete model, if measured.
-pub fn render_section(peer: &Result<CasadiPeer, PathBuf>, reference_ns: Option<f64>) -> String {
-    let mut md = String::from("## Compared with other code generators\n\n");
-    let peer = match peer {
-        Ok(p) => p,
-        Err(path) => {
-            let _ = write!(
-                md,
-                "Not measured: `{}` is missing. Run `scripts/casadi-peer.sh` (installs casadi \
-                 from PyPI into a virtual environment under target/), then write the report \
-                 again.\n\n",
-                path.display()
-            );
-            return md;
-        }
-    };
-    md.push_str(
-        "CasADi SX expressions of the same complete and simplified inverse dynamics (docs/model.md \
-         sections 4-6 written as a CasADi user would: rotation matrices with sin and cos of the \
-         joint angles, the 3x3 velocity and acceleration systems, the virtual-work sum, a 3x3 \
-         solve), emitted as C by CasADi's `CodeGenerator` with CSE and compiled with cc -O3 \
-         as its own translation unit, against the generated Rust: both checked against the \
-         reference and timed in the same run of `scripts/casadi-peer.sh`, on the benchmarks' \
-         1,024 states, C and Rust loops interleaved; times are medians over all loops.\n\n",
-    );
-    if !peer.meta.is_empty() {
-        let meta: Vec<String> = peer.meta.iter().map(|(k, v)| format!("{k}: {v}")).collect();
-        let _ = writeln!(md, "Measured with {}.\n", meta.join("; "));
-    }
-    md.push_str(
-        "| implementation | model | arithmetic operations | CasADi instructions | \
-         trigonometric calls | sqrt | time per call [ns] | max relative error vs reference |\n\
-         |---|---|--:|--:|--:|--:|--:|--:|\n",
-    );
-    for model in MODELS {
-        for (key, name) in IMPLEMENTATIONS {
-            if let Some(r) = peer.get(key, model) {
-                let _ = writeln!(
-                    md,
-                    "| {name} | {model} | {} | {} | {} | {} | {:.1} | {:.1e} |",
-                    r.arithmetic,
-                    r.instructions.map_or_else(|| "-".into(), |n| n.to_string()),
-                    r.trig,
-                    r.sqrt,
-                    r.ns,
-                    r.max_rel_error
-                );
-            }
-        }
-    }
-    md.push_str(
-        "\n| model | CasADi / generated Rust, arithmetic | CasADi / generated Rust, time |\n\
-         |---|--:|--:|\n",
-    );
-    for model in MODELS {
-        if let (Some(c), Some(r)) = (peer.get("casadi", model), peer.get("rust", model)) {
-            let _ = writeln!(
-                md,
-                "| {model} | {} | {} |",
-                ratio(c.arithmetic as f64, r.arithmetic as f64),
-                ratio(c.ns, r.ns)
-            );
-        }
-    }
-    md.push_str(
-        "\nArithmetic: CasADi's add, sub, mul, div, neg, sq, twice and inv instructions after \
-         its CSE; CasADi instructions also count inputs, outputs and constants. Trigonometric \
-         calls and sqrt are counted in the body of the generated C (CasADi folds what it can: \
-         the Agile Wrist's cos(beta) = cos(gamma) = 0 make D = 0 and acos(D / rho) a constant, \
-         so neither acos nor rho's sqrt is left). The generated Rust's counts are the \
-         generator's (table above).",
-    );
-    if let Some(t) = reference_ns {
-        let _ = write!(
-            md,
-            " The reference (nalgebra), complete model, takes {t:.1} ns per call (criterion, \
-             above)."
-        );
-    }
-    md.push_str(" SymPy is not measured.\n\n");
-    md
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -322,35 +227,6 @@ rust\tsimplified\t67.10\t351\t-\t0\t3\t3.46e-15
             t.get("rust", "simplified").map(|r| r.instructions),
             Some(None)
         );
-    }
-
-    #[test]
-    fn section_shows_measured_rows_and_ratios() {
-        let md = render_section(&Ok(parse_casadi_peer(FIXTURE).unwrap()), Some(1890.0));
-        for expected in [
-            "| CasADi SX (CSE on) emitted as C, cc -O3 | complete | 1518 | 1608 | 18 | 0 | 378.9 | 3.7e-15 |",
-            "| agile-wrist generated Rust | complete | 616 | - | 0 | 3 | 93.8 | 4.7e-15 |",
-            "| agile-wrist generated Rust | simplified | 351 | - | 0 | 3 | 67.1 | 3.5e-15 |",
-            "| complete | 2.46x | 4.04x |",
-            "| simplified | 2.68x | 3.33x |",
-            "Measured with casadi: 3.8.2; cc: cc (Debian 12.2.0-14) 12.2.0 -O3; date: 2026-01-02 03:04 UTC.",
-            "takes 1890.0 ns per call",
-        ] {
-            assert!(md.contains(expected), "missing {expected:?} in\n{md}");
-        }
-        assert!(!md.contains("quoted"), "{md}");
-    }
-
-    #[test]
-    fn missing_table_says_how_to_measure() {
-        let md = render_section(&Err(PathBuf::from("target/casadi-peer.tsv")), None);
-        assert!(
-            md.contains(
-                "Not measured: `target/casadi-peer.tsv` is missing. Run `scripts/casadi-peer.sh`"
-            ),
-            "{md}"
-        );
-        assert!(!md.contains("| complete |"), "{md}");
     }
 
     #[test]

@@ -51,12 +51,12 @@ pub struct Table<'a, const N: usize> {
 ///
 /// ```
 /// let columns = ["entry", "size"];
-/// let t = xtask::tsv::split("# cc: gcc\nentry\tsize\n\na\t1\n", &columns).unwrap();
+/// let t = xtask::report::inputs::tsv::split("# cc: gcc\nentry\tsize\n\na\t1\n", &columns).unwrap();
 /// assert_eq!(t.meta, vec![("cc".to_string(), "gcc".to_string())]);
 /// assert_eq!(t.rows, vec![(4, ["a", "1"])]);
-/// assert!(xtask::tsv::split("entry\tsize\na\t1\t2\n", &columns).is_err());
-/// assert!(xtask::tsv::split("a\t1\n", &columns).is_err());
-/// assert!(xtask::tsv::split("entry\tbytes\na\t1\n", &columns).is_err());
+/// assert!(xtask::report::inputs::tsv::split("entry\tsize\na\t1\t2\n", &columns).is_err());
+/// assert!(xtask::report::inputs::tsv::split("a\t1\n", &columns).is_err());
+/// assert!(xtask::report::inputs::tsv::split("entry\tbytes\na\t1\n", &columns).is_err());
 /// ```
 pub fn split<'a, const N: usize>(
     text: &'a str,

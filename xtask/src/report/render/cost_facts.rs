@@ -1,84 +1,19 @@
-//! Cost facts of the generated entry points (machine-code size and stack frame per target),
-//! measured by `scripts/cost-facts.sh` into `target/cost-facts.tsv` and rendered into
-//! BENCHMARKS.md's "Cost facts" section with the generator's operation counts.
-//!
-//! The table: `# key: value` lines (tool versions, date), a header line starting with
-//! `entry`, then tab-separated `entry target code_bytes stack_bytes` rows.
-
-use std::collections::BTreeMap;
+//! The section "Cost facts": per entry point, the generator's operation counts and, per target,
+//! code size and stack frame (`inputs::cost_facts`).
 
 use agile_wrist_codegen::EntryPoint;
 
-/// Default `--cost-facts`: the table written by `scripts/cost-facts.sh`.
-pub const DEFAULT_COST_FACTS: &str = "target/cost-facts.tsv";
+use crate::report::inputs::cost_facts::{CostFacts, TARGETS};
+use crate::report::markdown::{Align, Table};
 
-/// Targets in the order of the table's columns, with their description.
-pub const TARGETS: [(&str, &str); 4] = [
-    (
-        "rust-x86-64",
-        "Rust, x86-64 (agile-wrist-capi, profile capi = release)",
-    ),
-    ("c-x86-64-f64", "C f64, x86-64 (gcc -O2)"),
-    (
-        "c-cortex-m4f-f32",
-        "C f32, Cortex-M4F (-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2)",
-    ),
-    (
-        "c-cortex-m7-f64",
-        "C f64, Cortex-M7 (-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -O2)",
-    ),
-];
-
-/// The measurement.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct CostFacts {
-    /// `# key: value` lines, in order.
-    pub meta: Vec<(String, String)>,
-    /// (entry point, target) -> (code bytes, stack bytes).
-    pub rows: BTreeMap<(String, String), (u64, u64)>,
-}
-
-/// A malformed line of the table.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("cost-facts table, line {line}: {message}")]
-pub struct CostFactsError {
-    /// 1-based line number.
-    pub line: usize,
-    /// What is wrong.
-    pub message: String,
-}
-
-/// Parses the table of `scripts/cost-facts.sh`.
-pub fn parse_cost_facts(text: &str) -> Result<CostFacts, CostFactsError> {
-    let table = crate::tsv::split(text, &["entry", "target", "code_bytes", "stack_bytes"])
-        .map_err(|(line, message)| CostFactsError { line, message })?;
-    let mut facts = CostFacts {
-        meta: table.meta,
-        ..CostFacts::default()
-    };
-    for (line, [entry, target, code, stack]) in table.rows {
-        let err = |message: String| CostFactsError { line, message };
-        let number = |s: &str, what: &str| {
-            s.parse::<u64>()
-                .map_err(|_| err(format!("{what} `{s}` is not a number of bytes")))
-        };
-        facts.rows.insert(
-            (entry.to_string(), target.to_string()),
-            (number(code, "code size")?, number(stack, "stack")?),
-        );
-    }
-    Ok(facts)
-}
-
-/// The `code / stack` cells of `entry` on every target (`-` where not measured), ending the row.
-fn push_target_cells(md: &mut String, facts: &CostFacts, entry: &str) {
-    for (target, _) in TARGETS {
+/// The `code / stack` cells of `entry` on every target (`-` where not measured).
+fn target_cells<'a>(facts: &'a CostFacts, entry: &'a str) -> impl Iterator<Item = String> + 'a {
+    TARGETS.iter().map(move |(target, _)| {
         match facts.rows.get(&(entry.to_string(), target.to_string())) {
-            Some((code, stack)) => md.push_str(&format!(" {code} / {stack} |")),
-            None => md.push_str(" - |"),
+            Some((code, stack)) => format!("{code} / {stack}"),
+            None => "-".to_string(),
         }
-    }
-    md.push('\n');
+    })
 }
 
 /// The "Cost facts" section: per entry point, the generator's operation counts and, per
@@ -117,27 +52,34 @@ pub fn render_section(
             .collect();
         md.push_str(&format!("Measured with {}.\n\n", meta.join("; ")));
     }
-    md.push_str("| entry point | arithmetic | sqrt | atan2 |");
-    for (_, description) in TARGETS {
-        md.push_str(&format!(" {description}: code / stack [bytes] |"));
-    }
-    md.push_str("\n|---|--:|--:|--:|");
-    md.push_str(&"--:|".repeat(TARGETS.len()));
-    md.push('\n');
+    let descriptions: Vec<String> = TARGETS
+        .iter()
+        .map(|(_, description)| format!("{description}: code / stack [bytes]"))
+        .collect();
+    let mut table = Table::new(
+        [("entry point".to_string(), Align::Left)]
+            .into_iter()
+            .chain(
+                ["arithmetic", "sqrt", "atan2"]
+                    .map(String::from)
+                    .into_iter()
+                    .chain(descriptions)
+                    .map(|c| (c, Align::Right)),
+            ),
+    );
     for e in entries {
-        md.push_str(&format!(
-            "| `{}` | {} | {} | {} |",
-            e.name,
-            e.ops.arithmetic(),
-            e.ops.sqrt,
-            e.ops.atan2
-        ));
-        push_target_cells(&mut md, facts, &e.name);
+        let counts = [e.ops.arithmetic(), e.ops.sqrt, e.ops.atan2].map(|n| n.to_string());
+        table.row(
+            std::iter::once(format!("`{}`", e.name))
+                .chain(counts)
+                .chain(target_cells(facts, &e.name)),
+        );
     }
     if facts.rows.keys().any(|(entry, _)| entry == "atan2") {
-        md.push_str("| `atan2` (branch-free) | - | - | - |");
-        push_target_cells(&mut md, facts, "atan2");
+        let counts = ["`atan2` (branch-free)", "-", "-", "-"].map(String::from);
+        table.row(counts.into_iter().chain(target_cells(facts, "atan2")));
     }
+    md.push_str(&table.render());
     md.push('\n');
     md
 }
@@ -145,6 +87,7 @@ pub fn render_section(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::inputs::cost_facts::parse_cost_facts;
     use agile_wrist_codegen::OpCounts;
 
     const TABLE: &str = "# gcc: gcc 12.2.0\n# date: 2026-12-15 19:59 UTC\n\

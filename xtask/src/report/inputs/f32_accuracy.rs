@@ -115,7 +115,7 @@ pub struct F32AccuracyError {
 /// Parses and validates the table of [`to_tsv`]: every set of [`SETS`] exactly once, a whole
 /// number of states (`-` for `bound`), figures finite and non-negative.
 pub fn parse_f32_accuracy(text: &str) -> Result<F32Accuracy, F32AccuracyError> {
-    let split = crate::tsv::split(text, &COLUMNS)
+    let split = super::tsv::split(text, &COLUMNS)
         .map_err(|(line, message)| F32AccuracyError { line, message })?;
     let mut sets: [Option<F32Errors>; 4] = [None; 4];
     for (line, [set, states, figures @ ..]) in split.rows {
