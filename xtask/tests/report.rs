@@ -6,6 +6,8 @@ use std::path::Path;
 
 use std::process::{Command, Output};
 
+use xtask::report::inputs::f32_accuracy::{to_tsv, F32Accuracy, F32Errors};
+
 /// Runs the built `xtask` binary with `args`.
 fn xtask(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_xtask"))
@@ -154,6 +156,22 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
          atan2_platform\ttilted\t5\t137\t142\ttilted pose\n",
     )
     .expect("write fixed-cost table");
+    // The f32 accuracy as the probe writes it (through the same writer).
+    let f32_accuracy = dir.path().join("f32-accuracy.tsv");
+    let errors = |states, x: f64| F32Errors {
+        states,
+        angle_abs: x,
+        rate_rel: 2.0 * x,
+        tau_complete_rel: 3.0 * x,
+        tau_simplified_rel: 4.0 * x,
+    };
+    let measured = F32Accuracy {
+        example: errors(1000, 2.4e-7),
+        random: errors(10_000, 3.0e-7),
+        tail: errors(10_000_000, 3.7e-7),
+        bounds: [1.5e-6, 1e-5, 6e-5, 6e-5],
+    };
+    fs::write(&f32_accuracy, to_tsv(&measured)).expect("write f32 table");
     let out = dir.path().join("BENCHMARKS.md");
     let no_peer = dir.path().join("no-casadi-peer.tsv");
     let output = xtask(&[
@@ -164,6 +182,8 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
         fixed_cost.to_str().expect("utf-8 path"),
         "--casadi-peer",
         no_peer.to_str().expect("utf-8 path"),
+        "--f32-accuracy",
+        f32_accuracy.to_str().expect("utf-8 path"),
         "--out",
         out.to_str().expect("utf-8 path"),
     ]);
@@ -190,6 +210,9 @@ fn report_from_fixture_estimates_writes_the_table_and_targets() {
         "| f64 | 4.0 | 10.0 | 2.50x |",
         "branch-free 99, platform 57 to 142",
         "and calls nothing in libm",
+        // The f32 table, rendered from the probe's file.
+        "| example motion | 1000 | 2.4e-7 | 4.8e-7 | 7.2e-7 | 9.6e-7 |",
+        "| - | 1.5e-6 | 1.0e-5 | 6.0e-5 | 6.0e-5 |",
     ] {
         assert!(md.contains(expected), "missing {expected:?} in\n{md}");
     }
@@ -215,10 +238,44 @@ fn report_without_fixed_cost_table_says_how_to_make_it() {
         dir.path().to_str().expect("utf-8 path"),
         "--fixed-cost",
         missing.to_str().expect("utf-8 path"),
+        "--f32-accuracy",
+        missing.to_str().expect("utf-8 path"),
     ]);
     assert!(output.status.success(), "stderr: {}", text(&output.stderr));
     let md = text(&output.stdout);
     assert!(md.contains("Run `scripts/fixed-cost.sh`"), "{md}");
+    assert!(
+        md.contains("Run `cargo run --release -p agile-wrist-probes --bin f32-accuracy`"),
+        "{md}"
+    );
+}
+
+/// An f32 table that the probe did not write (a row missing) fails the report, naming the
+/// file and the set, instead of rendering a partial section.
+#[test]
+fn report_refuses_an_invalid_f32_table_naming_it() {
+    let dir = temp_dir("bad-f32");
+    write_fixture(dir.path());
+    let table = dir.path().join("f32-accuracy.tsv");
+    fs::write(
+        &table,
+        "set\tstates\tangle_abs\trate_rel\ttau_complete_rel\ttau_simplified_rel\n\
+         example\t1000\t1e-7\t1e-7\t1e-7\t1e-7\n",
+    )
+    .expect("write table");
+    let output = xtask(&[
+        "report",
+        "--criterion-dir",
+        dir.path().to_str().expect("utf-8 path"),
+        "--f32-accuracy",
+        table.to_str().expect("utf-8 path"),
+    ]);
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("f32-accuracy.tsv") && stderr.contains("no row for set `random`"),
+        "{stderr}"
+    );
 }
 
 /// The peer table is read up to 1 MiB: an endless file is refused, not read into memory, and
