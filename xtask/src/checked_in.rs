@@ -18,15 +18,6 @@ pub const CAPI_HEADER: &str = "capi/include/agile_wrist.h";
 /// The command that rewrites every checked-in derived file.
 pub const REGENERATE_COMMAND: &str = "UPDATE_EXPECT=1 cargo test -p xtask --test freshness";
 
-/// One derived file: where it lives (relative to the workspace root) and what it must hold.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct CheckedInFile {
-    /// Path relative to the workspace root.
-    pub path: PathBuf,
-    /// The exact contents.
-    pub contents: String,
-}
-
 /// The workspace root (the folder above this crate).
 pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -201,32 +192,44 @@ pub fn robot_file(constructor: &str, params: &RobotParams) -> String {
     )
 }
 
-/// Every derived file, in a fixed order.
-pub fn files() -> Vec<CheckedInFile> {
+/// One derived file and the function that makes its contents, called only when the file is
+/// reached: the C headers are read by cbindgen from the checked-in generated code, so making
+/// them after the generated sources are written (see [`derived`]) lets regeneration start from
+/// generated code that does not even parse.
+#[derive(Clone, Debug)]
+pub struct Derived {
+    /// Path relative to the workspace root.
+    pub path: PathBuf,
+    /// Makes the exact contents.
+    pub make: fn() -> String,
+}
+
+impl Derived {
+    fn new(path: &str, make: fn() -> String) -> Self {
+        Self {
+            path: PathBuf::from(path),
+            make,
+        }
+    }
+}
+
+fn agile_wrist_robot_file() -> String {
+    robot_file("agile_wrist", &RobotParams::agile_wrist())
+}
+
+fn non_orthogonal_robot_file() -> String {
+    robot_file("non_orthogonal_wrist", &RobotParams::non_orthogonal_wrist())
+}
+
+/// Every derived file, in the order to write them: the generated sources before the C headers
+/// that cbindgen reads from them.
+pub fn derived() -> Vec<Derived> {
     vec![
-        CheckedInFile {
-            path: PathBuf::from(GENERATED_SOURCE),
-            contents: generated_source(),
-        },
-        CheckedInFile {
-            path: PathBuf::from(GENERATED_F32_SOURCE),
-            contents: generated_f32_source(),
-        },
-        CheckedInFile {
-            path: PathBuf::from(CAPI_HEADER),
-            contents: capi_header(),
-        },
-        CheckedInFile {
-            path: PathBuf::from(CAPI_F32_HEADER),
-            contents: capi_f32_header(),
-        },
-        CheckedInFile {
-            path: PathBuf::from("robots/agile-wrist.toml"),
-            contents: robot_file("agile_wrist", &RobotParams::agile_wrist()),
-        },
-        CheckedInFile {
-            path: PathBuf::from("robots/non-orthogonal.toml"),
-            contents: robot_file("non_orthogonal_wrist", &RobotParams::non_orthogonal_wrist()),
-        },
+        Derived::new(GENERATED_SOURCE, generated_source),
+        Derived::new(GENERATED_F32_SOURCE, generated_f32_source),
+        Derived::new(CAPI_HEADER, capi_header),
+        Derived::new(CAPI_F32_HEADER, capi_f32_header),
+        Derived::new("robots/agile-wrist.toml", agile_wrist_robot_file),
+        Derived::new("robots/non-orthogonal.toml", non_orthogonal_robot_file),
     ]
 }

@@ -69,9 +69,11 @@ fn run_report(args: &ReportArgs) -> Result<(), String> {
 
 fn regenerate() -> Result<(), String> {
     let root = checked_in::workspace_root();
-    for file in checked_in::files() {
+    // One at a time: each file is made after the ones before it are written (the C headers
+    // from the new generated code).
+    for file in checked_in::derived() {
         let path: PathBuf = root.join(&file.path);
-        let status = ensure_file_contents(&path, &file.contents, Update::Write)
+        let status = ensure_file_contents(&path, &(file.make)(), Update::Write)
             .map_err(|e| e.to_string())?;
         let verb = match status {
             FileStatus::Unchanged => "unchanged",

@@ -22,10 +22,12 @@ fn workspace_root() -> PathBuf {
 fn checked_in_files_are_up_to_date() {
     let root = workspace_root();
     let mut stale = Vec::new();
-    for file in checked_in::files() {
+    // Made one at a time, so that with UPDATE_EXPECT=1 the C headers are made from the
+    // generated code just rewritten.
+    for file in checked_in::derived() {
         let path = root.join(&file.path);
         if let Err(err) =
-            ensure_file_contents(&path, &file.contents, Update::from_env(TEST_COMMAND))
+            ensure_file_contents(&path, &(file.make)(), Update::from_env(TEST_COMMAND))
         {
             stale.push(err.to_string());
         }
@@ -36,9 +38,9 @@ fn checked_in_files_are_up_to_date() {
 #[test]
 fn every_shipped_robot_file_and_the_generated_source_are_checked() {
     // Listed from the repository, not from the set: a robot file added without registering it
-    // in `checked_in::files` fails here.
+    // in `checked_in::derived` fails here.
     let root = workspace_root();
-    let listed: Vec<PathBuf> = checked_in::files().into_iter().map(|f| f.path).collect();
+    let listed: Vec<PathBuf> = checked_in::derived().into_iter().map(|f| f.path).collect();
     let mut shipped: Vec<PathBuf> = std::fs::read_dir(root.join("robots"))
         .expect("robots/ is readable")
         .map(|e| PathBuf::from("robots").join(e.expect("entry").file_name()))
