@@ -14,7 +14,7 @@ use crate::report::{ReportData, COMPLETE, REFRESH_COMMANDS};
 pub fn render_header(md: &mut String, data: &ReportData) {
     md.push_str("# Benchmarks\n\n");
     md.push_str(
-        "<!-- Written by `cargo xtask report` (xtask/src/report.rs); do not edit by hand. -->\n\n",
+        "<!-- Written by `cargo xtask report` (xtask/src/report/); do not edit by hand. -->\n\n",
     );
     md.push_str(
         "Refresh this file from the workspace root, on an otherwise idle machine (the benches \
