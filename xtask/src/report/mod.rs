@@ -4,9 +4,9 @@
 //!
 //! - [`inputs`]: what is read (criterion's estimates, the tables, the machine), parsed by pure
 //!   functions;
-//! - [`targets`]: the targets of the issue judged from the data;
-//! - [`render`]: the markdown, one module per section, every table a [`markdown::Table`];
-//! - [`fingerprint`], [`utc`]: whether the measurements describe the code now, and the dates.
+//! - [`mod@targets`]: the targets of the issue judged from the data;
+//! - [`mod@render`]: the markdown, one module per section, every table a [`markdown::Table`];
+//! - [`mod@fingerprint`], [`mod@utc`]: whether the measurements describe the code now, and the dates.
 //!
 //! Only [`make`] and the `load_*`/`read_*` helpers read files, and the command line writes the
 //! result. Nothing here runs the generated code: what is measured on it comes from the tables
