@@ -1,6 +1,7 @@
 //! Accuracy of the `f32` generated code (`agile_wrist_generated::f32`) against the `f64`
-//! reference implementation: the figures of BENCHMARKS.md's "f32 accuracy" section and of the
-//! test `xtask/tests/f32_accuracy.rs`.
+//! reference implementation: the figures of BENCHMARKS.md's "f32 accuracy" section (written to
+//! a table by the `f32-accuracy` program, read by `cargo xtask report`) and of the test
+//! `conformance/tests/f32_accuracy.rs`.
 //!
 //! Each state is evaluated by the reference in `f64`; the `f32` code gets the same state
 //! rounded to `f32` (R, w, e each `as f32`), so the errors include the rounding of the inputs,
@@ -20,6 +21,7 @@ use agile_wrist::reference;
 use agile_wrist::trajectory::EulerMotion;
 use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
 use agile_wrist_generated::f32 as single;
+pub use xtask::report::inputs::f32_accuracy::{F32Accuracy, F32Errors};
 
 /// Instants of the example motion measured (`EulerMotion::example().sample(999)`).
 pub const EXAMPLE_INSTANTS: usize = 1000;
@@ -32,35 +34,21 @@ pub const TAIL_STATES: usize = 10_000_000;
 /// Its seed (another sequence than the report's [`RANDOM_SEED`]).
 pub const TAIL_SEED: u64 = 0x7a11_f32e;
 
-/// The largest errors over a set of states.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct F32Errors {
-    /// States evaluated (every one regular for the reference).
-    pub states: usize,
-    /// Largest absolute error of a joint angle \[rad\].
-    pub angle_abs: f64,
-    /// Largest relative error of a joint rate or acceleration (relative to its group).
-    pub rate_rel: f64,
-    /// Largest error of a torque of the complete model relative to max |tau|.
-    pub tau_complete_rel: f64,
-    /// The same for the simplified model.
-    pub tau_simplified_rel: f64,
-}
-
-/// The measurement of BENCHMARKS.md: the example motion and the random states.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct F32Accuracy {
-    /// Over the example motion.
-    pub example: F32Errors,
-    /// Over [`RANDOM_STATES`] random regular states.
-    pub random: F32Errors,
-}
-
-/// Measures both sets.
+/// Measures the example motion and the random states, with the recorded tail ([`TAIL`]) and
+/// the [`bounds`] beside them: the whole table of BENCHMARKS.md's section.
 pub fn measure() -> F32Accuracy {
+    let [angle_abs, rate_rel, tau_complete_rel, tau_simplified_rel] = TAIL;
     F32Accuracy {
         example: errors(&example_states()),
         random: errors(&random_states(RANDOM_STATES, RANDOM_SEED)),
+        tail: F32Errors {
+            states: TAIL_STATES,
+            angle_abs,
+            rate_rel,
+            tau_complete_rel,
+            tau_simplified_rel,
+        },
+        bounds: bounds(),
     }
 }
 
@@ -122,7 +110,7 @@ impl RandomStates {
 
 /// The largest errors over the first `n` states of [`RandomStates`] of `seed`, evaluated in
 /// batches of 10^4 (memory independent of `n`), with the state where each figure of
-/// [`F32Errors::figures`] is largest: the tail measurement behind the bounds below.
+/// `F32Errors::figures` is largest: the tail measurement behind the bounds below.
 pub fn tail(n: usize, seed: u64) -> (F32Errors, [Option<PlatformMotion>; 4]) {
     let mut source = RandomStates::new(seed);
     let mut worst = F32Errors::default();
@@ -241,10 +229,10 @@ pub fn errors(states: &[PlatformMotion]) -> F32Errors {
 
 /// The tail measurement behind the bounds, recorded: the largest errors over the
 /// [`TAIL_STATES`] = 10^7 random regular states of [`TAIL_SEED`] (the order of
-/// [`F32Errors::figures`]: angle, rates, complete torques, simplified torques), measured on
-/// 2026-12-20 in a release build with
-/// `cargo test --release -p xtask --test f32_accuracy -- --ignored --nocapture`, which
-/// measures them again and checks them against the bounds.
+/// `F32Errors::figures`: angle, rates, complete torques, simplified torques), measured on
+/// 2026-12-20 in a release build; `cargo test --release -p agile-wrist-conformance --test
+/// f32_accuracy -- --ignored --nocapture` measures them again and checks them against the
+/// bounds.
 ///
 /// The relative torque errors have a long tail: 5.6e-6 (complete) over the first 10^5 of
 /// these states, 2.9e-5 over 10^7; a seed of another tester found 1.17e-5 over 10^6. The
@@ -266,69 +254,7 @@ pub const RATE_BOUND: f64 = 1e-5;
 /// 2.5e-6 and the example motion 5.5e-7.
 pub const TORQUE_BOUND: f64 = 6e-5;
 
-/// The bounds in the order of [`F32Errors`]' figures: angle, rates, torques (both models).
+/// The bounds in the order of `F32Errors::figures`: angle, rates, torques (both models).
 pub fn bounds() -> [f64; 4] {
     [ANGLE_BOUND, RATE_BOUND, TORQUE_BOUND, TORQUE_BOUND]
-}
-
-impl F32Errors {
-    /// The figures in the order of [`bounds`].
-    pub fn figures(&self) -> [f64; 4] {
-        [
-            self.angle_abs,
-            self.rate_rel,
-            self.tau_complete_rel,
-            self.tau_simplified_rel,
-        ]
-    }
-}
-
-/// The BENCHMARKS.md section "f32 accuracy" for `a`.
-pub fn render_section(a: &F32Accuracy) -> String {
-    let mut md = String::from("## f32 accuracy\n\n");
-    md.push_str(
-        "Largest error of the `f32` generated code (`agile_wrist_generated::f32`, feature `f32`; \
-         constants rounded once from `f64` at generation, `f32` arithmetic throughout) against \
-         the `f64` reference, the state rounded to `f32` on input (computed when the report is \
-         written, `xtask::f32_accuracy`):\n\n",
-    );
-    md.push_str(
-        "| states | count | angles, absolute [rad] | joint rates and accelerations, relative | \
-         torques, complete, relative to max abs(tau) | torques, simplified, relative to max abs(tau) |\n\
-         |---|--:|--:|--:|--:|--:|\n",
-    );
-    let row = |md: &mut String, name: &str, e: &F32Errors| {
-        let cells: Vec<String> = e.figures().iter().map(|x| format!("{x:.1e}")).collect();
-        md.push_str(&format!(
-            "| {name} | {} | {} |\n",
-            e.states,
-            cells.join(" | ")
-        ));
-    };
-    row(&mut md, "example motion", &a.example);
-    row(
-        &mut md,
-        "random regular states (Euler angles within +-0.5 rad, rates within +-2 rad/s, accelerations within +-20 rad/s^2)",
-        &a.random,
-    );
-    let tail: Vec<String> = TAIL.iter().map(|x| format!("{x:.1e}")).collect();
-    md.push_str(&format!(
-        "| the same kind of states, another seed, recorded tail measurement (`cargo test --release -p xtask --test f32_accuracy -- --ignored`) | {TAIL_STATES} | {} |\n",
-        tail.join(" | ")
-    ));
-    let b: Vec<String> = bounds().iter().map(|x| format!("{x:.1e}")).collect();
-    md.push_str(&format!(
-        "| bound of the test `xtask/tests/f32_accuracy.rs` (about 2x the tail, 4x for angles) | - | {} |\n\n",
-        b.join(" | ")
-    ));
-    md.push_str(
-        "Relative errors of rates and accelerations are taken against the largest magnitude of \
-         the same quantity over the three legs, torque errors against the largest torque of the \
-         state. The relative torque errors have a long tail (5.6e-6 over 10^5 states, 2.9e-5 \
-         over 10^7): the largest come from states where the three torques nearly cancel (max \
-         abs(tau) = 6.1e-3 N m at the worst one, about 1 N m along a smooth motion), where the \
-         absolute error is 1.8e-7 N m. The C backend in `f32` (`agile-wrist codegen --lang c --precision f32`) computes \
-         the same operations in the same order and is tested against the same bounds.\n\n",
-    );
-    md
 }
