@@ -59,26 +59,65 @@ fn check(input: &'static str, len: usize, expected: usize) -> Result<(), BatchEr
 #[cfg(feature = "rayon")]
 pub const PAR_CHUNK: usize = 512;
 
-/// The lane type the batch functions use on this machine: `"avx"` (x86-64 with AVX, detected
-/// at run time: 256-bit vectors), `"sse2"` (other x86-64 CPUs: 128-bit vectors) or
-/// `"portable"` (arrays, other architectures).
+/// The lane type of the batch functions: which vector instructions run the lanes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LaneKind {
+    /// x86-64 with AVX (detected at run time): 256-bit vectors.
+    Avx,
+    /// Other x86-64 CPUs: SSE2, 128-bit vectors.
+    Sse2,
+    /// Arrays of lanes, for other architectures.
+    Portable,
+}
+
+impl LaneKind {
+    /// The lowercase name: `"avx"`, `"sse2"` or `"portable"` (what [`Display`](std::fmt::Display)
+    /// writes).
+    ///
+    /// ```
+    /// use agile_wrist::batch::LaneKind;
+    /// assert_eq!(LaneKind::Sse2.name(), "sse2");
+    /// assert_eq!(LaneKind::Avx.to_string(), "avx");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Avx => "avx",
+            Self::Sse2 => "sse2",
+            Self::Portable => "portable",
+        }
+    }
+}
+
+impl std::fmt::Display for LaneKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The lane type the batch functions use on this machine: [`LaneKind::Avx`] (x86-64 with AVX,
+/// detected at run time), [`LaneKind::Sse2`] (other x86-64 CPUs) or [`LaneKind::Portable`]
+/// (other architectures).
 ///
 /// ```
-/// let kind = agile_wrist::batch::lane_kind();
-/// assert!(["avx", "sse2", "portable"].contains(&kind));
+/// use agile_wrist::batch::{lane_kind, LaneKind};
+/// let kind = lane_kind();
+/// #[cfg(target_arch = "x86_64")]
+/// assert_eq!(kind, if std::is_x86_feature_detected!("avx") { LaneKind::Avx } else { LaneKind::Sse2 });
+/// #[cfg(not(target_arch = "x86_64"))]
+/// assert_eq!(kind, LaneKind::Portable);
 /// ```
-pub fn lane_kind() -> &'static str {
+pub fn lane_kind() -> LaneKind {
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx") {
-            "avx"
+            LaneKind::Avx
         } else {
-            "sse2"
+            LaneKind::Sse2
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        "portable"
+        LaneKind::Portable
     }
 }
 

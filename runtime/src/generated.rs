@@ -1,9 +1,12 @@
 //! Safe wrappers over the generated, branch-free functions for the example robot.
 //!
-//! Each wrapper validates its inputs exactly as the reference does, calls the straight-line
-//! code of `agile-wrist-generated`, and turns the validity figures it returns into the same
-//! typed errors as the reference ([`crate::validity::check`]). Results are the same types as
-//! the reference's, so the two engines are interchangeable.
+//! Each wrapper validates its inputs exactly as the reference does ([`crate::validity`]), calls
+//! the straight-line code of `agile-wrist-generated`, and turns the validity figures it
+//! returns into the same typed errors as the reference ([`crate::validity::check`]). Results
+//! are the shared types of [`crate::engine`], and [`GeneratedEngine`] puts these wrappers
+//! behind the [`Engine`] interface, so the two engines are interchangeable. The raw row-major
+//! arrays of the generated code do not leave this module (except [`row_major`], for callers
+//! of `agile-wrist-generated` itself).
 //!
 //! The generated code is specific to the robot it was generated for:
 //! [`RobotParams::agile_wrist`](crate::RobotParams::agile_wrist). For another robot, generate
@@ -12,13 +15,12 @@
 use agile_wrist_generated as gen;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::PARALLEL_SINGULARITY_TOLERANCE;
-
-use crate::error::ModelError;
-use crate::joints::{JointAngles, JointKinematics};
-use crate::reference::direct::RESIDUAL_TOLERANCE;
-use crate::reference::{Dynamics, MassMatrix, VelocityMap};
-use crate::validity::{check, check_legs, check_motion, check_reach, finite};
+use crate::engine::{Dynamics, Engine, JointAngles, JointKinematics, MassMatrix, VelocityMap};
+use crate::error::{ModelError, PARALLEL_SINGULARITY_TOLERANCE};
+use crate::validity::{
+    check, check_forward_inputs, check_legs, check_motion, check_reach, check_state, finite,
+    RESIDUAL_TOLERANCE,
+};
 use crate::{DynamicModel, PlatformMotion};
 
 /// R as the row-major array the generated code takes: `r[3 i + j] = R[i][j]`.
@@ -139,6 +141,29 @@ pub fn inverse_dynamics(
     })
 }
 
+/// The torques tau \[N m\] (legs A, B, C) that hold the example robot still at orientation
+/// `r` = a_P0 against gravity (generated `gravity_torques`: the complete model at w = e = 0
+/// with those terms folded away at generation, docs/model.md section 6, "At rest"); the same
+/// results and errors as [`reference::gravity_torques`](crate::reference::gravity_torques()).
+///
+/// ```
+/// use agile_wrist::{generated, reference, RobotParams};
+/// let r = agile_wrist::platform::euler_to_rotation([0.2, -0.1, 0.3]);
+/// let fast = generated::gravity_torques(&r)?;
+/// let slow = reference::gravity_torques(&RobotParams::agile_wrist(), &r)?;
+/// for i in 0..3 {
+///     approx::assert_relative_eq!(fast[i], slow[i], max_relative = 1e-12);
+/// }
+/// assert!(generated::gravity_torques(&(r * 1.1)).is_err());
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn gravity_torques(r: &Matrix3<f64>) -> Result<Vector3<f64>, ModelError> {
+    PlatformMotion::at_rest(*r).validate()?;
+    let out = gen::gravity_torques(&row_major(r));
+    check(&out.validity)?;
+    Ok(Vector3::from(finite(out.tau)?))
+}
+
 /// A row-major array as a matrix: `m[(i, j)] = a[3 i + j]`.
 fn from_row_major(a: [f64; 9]) -> Matrix3<f64> {
     Matrix3::from_row_slice(&a)
@@ -200,12 +225,7 @@ pub fn mass_matrix(
     w: &Vector3<f64>,
     model: DynamicModel,
 ) -> Result<MassMatrix, ModelError> {
-    PlatformMotion {
-        r: *r,
-        w: *w,
-        e: Vector3::zeros(),
-    }
-    .validate()?;
+    check_state(r, w)?;
     let (r, w) = (row_major(r), (*w).into());
     let out = match model {
         DynamicModel::Complete => gen::mass_matrix_complete(&r, &w),
@@ -240,7 +260,7 @@ pub fn forward_dynamics(
     tau: &Vector3<f64>,
     model: DynamicModel,
 ) -> Result<Vector3<f64>, ModelError> {
-    crate::reference::forward::validate_forward_inputs(r, w, tau)?;
+    check_forward_inputs(r, w, tau)?;
     mass_matrix(r, w, model)?.acceleration(tau)
 }
 
@@ -273,22 +293,11 @@ pub struct Tracked {
 /// Why [`direct_kinematics_track`] gives no orientation.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum TrackError {
-    /// An input number is NaN or infinite; `input` names it (`"phi10"`, `"guess"`).
-    #[error("input {input} contains a non-finite number")]
-    NonFinite {
-        /// Name of the offending input.
-        input: &'static str,
-    },
-    /// The guess is not a rotation (`max |R^T R - I| > ROTATION_TOLERANCE` or `det R <= 0`).
-    #[error(
-        "the guess is not a rotation: max |R^T R - I| = {orthonormality_error:e}, det R = {determinant}"
-    )]
-    NotARotation {
-        /// `max |R^T R - I|` over the entries.
-        orthonormality_error: f64,
-        /// `det R`.
-        determinant: f64,
-    },
+    /// The inputs are not valid, as the model's other inputs: `NonFinite` (`input` is
+    /// `"phi10"` or `"guess"`) or `NotARotation` (the guess, with the tolerance of
+    /// docs/model.md section 12).
+    #[error("{0}")]
+    Input(ModelError),
     /// The Newton steps did not reach a residual of [`TRACK_RESIDUAL_TOLERANCE`] and an error
     /// estimate of [`TRACK_ANGLE_TOLERANCE`]: the actuated angles have no assembly (the
     /// reference's list is then empty), or none near enough to the guess. NaN when the steps
@@ -364,20 +373,15 @@ pub fn direct_kinematics_track(
     guess: &Matrix3<f64>,
 ) -> Result<Tracked, TrackError> {
     if !phi10.iter().all(|x| x.is_finite()) {
-        return Err(TrackError::NonFinite { input: "phi10" });
+        return Err(TrackError::Input(ModelError::NonFinite { input: "phi10" }));
     }
     match PlatformMotion::at_rest(*guess).validate() {
         Ok(()) => {}
-        Err(ModelError::NotARotation {
-            orthonormality_error,
-            determinant,
-        }) => {
-            return Err(TrackError::NotARotation {
-                orthonormality_error,
-                determinant,
-            })
+        // The guess is the only matrix: name it.
+        Err(ModelError::NonFinite { .. }) => {
+            return Err(TrackError::Input(ModelError::NonFinite { input: "guess" }))
         }
-        Err(_) => return Err(TrackError::NonFinite { input: "guess" }),
+        Err(other) => return Err(TrackError::Input(other)),
     }
     let out = gen::direct_kinematics_track(&phi10, &row_major(guess));
     // NaN is refused too.
@@ -418,4 +422,65 @@ pub fn direct_kinematics_track(
         error,
         det_j: out.det_j,
     })
+}
+
+/// The generated code of the example robot
+/// ([`RobotParams::agile_wrist`](crate::RobotParams::agile_wrist)) behind the [`Engine`]
+/// interface: the wrappers of this module. A unit struct: the robot is compiled in.
+///
+/// ```
+/// use agile_wrist::{Engine, GeneratedEngine, PlatformMotion};
+/// let motion = PlatformMotion::at_rest(nalgebra::Matrix3::identity());
+/// let held = GeneratedEngine.gravity_torques(&motion)?;
+/// assert_eq!(held, agile_wrist::generated::gravity_torques(&motion.r)?);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GeneratedEngine;
+
+impl Engine for GeneratedEngine {
+    fn name(&self) -> &'static str {
+        "generated"
+    }
+
+    fn inverse_kinematics(&self, motion: &PlatformMotion) -> Result<JointAngles, ModelError> {
+        inverse_kinematics(&motion.r)
+    }
+
+    fn kinematics(&self, motion: &PlatformMotion) -> Result<JointKinematics, ModelError> {
+        kinematics(motion)
+    }
+
+    fn inverse_dynamics(
+        &self,
+        motion: &PlatformMotion,
+        model: DynamicModel,
+    ) -> Result<Dynamics, ModelError> {
+        inverse_dynamics(motion, model)
+    }
+
+    fn gravity_torques(&self, motion: &PlatformMotion) -> Result<Vector3<f64>, ModelError> {
+        gravity_torques(&motion.r)
+    }
+
+    fn jacobian(&self, motion: &PlatformMotion) -> Result<VelocityMap, ModelError> {
+        jacobian(&motion.r)
+    }
+
+    fn mass_matrix(
+        &self,
+        motion: &PlatformMotion,
+        model: DynamicModel,
+    ) -> Result<MassMatrix, ModelError> {
+        mass_matrix(&motion.r, &motion.w, model)
+    }
+
+    fn forward_dynamics(
+        &self,
+        motion: &PlatformMotion,
+        tau: &Vector3<f64>,
+        model: DynamicModel,
+    ) -> Result<Vector3<f64>, ModelError> {
+        forward_dynamics(&motion.r, &motion.w, tau, model)
+    }
 }

@@ -38,9 +38,9 @@
 //! ```
 
 pub mod batch;
+pub mod engine;
 pub mod error;
 pub mod generated;
-pub mod joints;
 pub mod platform;
 pub mod reference;
 pub mod simulation;
@@ -49,5 +49,8 @@ pub mod validity;
 
 pub use agile_wrist_params as params;
 pub use agile_wrist_params::{Body, DynamicModel, Leg, RobotParams};
+pub use engine::Engine;
 pub use error::ModelError;
+pub use generated::GeneratedEngine;
 pub use platform::PlatformMotion;
+pub use reference::ReferenceEngine;

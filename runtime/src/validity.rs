@@ -11,6 +11,13 @@ use crate::error::{
     PARALLEL_SINGULARITY_TOLERANCE,
 };
 use crate::{Leg, PlatformMotion};
+use nalgebra::{Matrix3, Vector3};
+
+/// Largest closure residual `max_i |z2_i . z3_i - cos(gamma)|` (dimensionless) of an accepted
+/// platform orientation for given actuated angles: the threshold of both engines' direct
+/// kinematics (the reference's assemblies after Newton polishing, the generated tracker).
+/// Regular solutions reach a few 1e-16.
+pub const RESIDUAL_TOLERANCE: f64 = 1e-10;
 
 /// The validity figures every generated entry point with rates reports, per leg A, B, C:
 /// reach margins rho^2 - D^2, rho^2, det Z and det K (model sections 4 and 5). The generated
@@ -107,6 +114,53 @@ pub fn check_motion(motion: &PlatformMotion) -> Result<(), ModelError> {
     let large = |v: &nalgebra::Vector3<f64>, max: f64| v.iter().any(|x| x.abs() > max);
     if large(&motion.w, MAX_RATE) || large(&motion.e, MAX_ACCELERATION) {
         return Err(ModelError::Overflow);
+    }
+    Ok(())
+}
+
+/// Validates the state of the forward problems (mass matrix, forward dynamics): R a rotation
+/// and w finite, as [`PlatformMotion::validate`] (`NonFinite` for `"R"`, then `"w"`;
+/// `NotARotation`). The acceleration is not an input there.
+///
+/// ```
+/// use agile_wrist::{validity::check_state, ModelError};
+/// use nalgebra::{Matrix3, Vector3};
+/// assert_eq!(check_state(&Matrix3::identity(), &Vector3::zeros()), Ok(()));
+/// assert_eq!(
+///     check_state(&Matrix3::identity(), &Vector3::new(0.0, f64::NAN, 0.0)),
+///     Err(ModelError::NonFinite { input: "w" })
+/// );
+/// ```
+pub fn check_state(r: &Matrix3<f64>, w: &Vector3<f64>) -> Result<(), ModelError> {
+    PlatformMotion {
+        r: *r,
+        w: *w,
+        e: Vector3::zeros(),
+    }
+    .validate()
+}
+
+/// Validates the inputs of forward dynamics (both engines): [`check_state`], then
+/// `NonFinite { input: "tau" }` for a non-finite torque.
+///
+/// ```
+/// use agile_wrist::{validity::check_forward_inputs, ModelError};
+/// use nalgebra::{Matrix3, Vector3};
+/// let (r, w) = (Matrix3::identity(), Vector3::zeros());
+/// assert_eq!(check_forward_inputs(&r, &w, &Vector3::new(1.0, 2.0, 3.0)), Ok(()));
+/// assert_eq!(
+///     check_forward_inputs(&r, &w, &Vector3::new(f64::INFINITY, 0.0, 0.0)),
+///     Err(ModelError::NonFinite { input: "tau" })
+/// );
+/// ```
+pub fn check_forward_inputs(
+    r: &Matrix3<f64>,
+    w: &Vector3<f64>,
+    tau: &Vector3<f64>,
+) -> Result<(), ModelError> {
+    check_state(r, w)?;
+    if !tau.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite { input: "tau" });
     }
     Ok(())
 }

@@ -4,7 +4,7 @@
 
 use std::f64::consts::PI;
 
-use agile_wrist::joints::JointAngles;
+use agile_wrist::engine::JointAngles;
 use agile_wrist::platform::ry;
 use agile_wrist::reference::positions::angle_of;
 use agile_wrist::{generated, reference, PlatformMotion, RobotParams};

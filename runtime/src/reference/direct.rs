@@ -132,9 +132,7 @@ use crate::{Leg, RobotParams};
 
 mod polynomial;
 
-/// Largest closure residual `max_i |z2_i . z3_i - cos(gamma)|` (dimensionless) of an accepted
-/// assembly, after Newton polishing. Regular solutions reach a few 1e-16.
-pub const RESIDUAL_TOLERANCE: f64 = 1e-10;
+pub use crate::validity::RESIDUAL_TOLERANCE;
 
 /// Two solutions whose attitudes differ by less than this rotation angle \[rad\] are the same
 /// assembly, reported once (the one with the smaller residual).

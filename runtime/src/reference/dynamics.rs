@@ -3,20 +3,10 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::kinematics::{kinematics, Kinematics};
+use crate::engine::Dynamics;
 use crate::error::ModelError;
 use crate::validity::all_finite;
 use crate::{Body, DynamicModel, Leg, PlatformMotion, RobotParams};
-
-/// Actuator torques and powers.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dynamics {
-    /// tau_i: torque of motor i on its proximal link about +z1 \[N m\], legs A, B, C.
-    pub tau: Vector3<f64>,
-    /// p_i = tau_i omega10_i \[W\].
-    pub power: Vector3<f64>,
-    /// omega10_i, actuator rates \[rad/s\].
-    pub omega10: Vector3<f64>,
-}
 
 /// What a body is, for the virtual-work projection.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -249,4 +239,28 @@ pub(crate) fn torques(params: &RobotParams, kin: &Kinematics, model: DynamicMode
         params.actuators[i].torque(kin.legs[i].omega.x, kin.legs[i].epsilon.x)
     });
     Vector3::from_fn(|i, _| sigma[i] + kin.legs[i].det_z * c[i].dot(&v) / det_n + actuators[i])
+}
+
+/// The torques tau \[N m\] (legs A, B, C) that hold the platform still at orientation `r` =
+/// a_P0 against gravity (docs/model.md section 6, "At rest"): the complete model's
+/// [`inverse_dynamics`] at w = e = 0, with its errors. The reference counterpart of the
+/// generated `gravity_torques`.
+///
+/// ```
+/// use agile_wrist::reference::{gravity_torques, inverse_dynamics};
+/// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
+/// let params = RobotParams::agile_wrist();
+/// let r = agile_wrist::platform::euler_to_rotation([0.2, -0.1, 0.3]);
+/// let held = gravity_torques(&params, &r)?;
+/// let full = inverse_dynamics(&params, &PlatformMotion::at_rest(r), DynamicModel::Complete)?;
+/// assert_eq!(held, full.tau);
+/// // Without gravity nothing needs holding.
+/// let weightless = RobotParams { gravity: [0.0; 3], ..params };
+/// assert_eq!(gravity_torques(&weightless, &r)?, Vector3::zeros());
+/// # use nalgebra::Vector3;
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn gravity_torques(params: &RobotParams, r: &Matrix3<f64>) -> Result<Vector3<f64>, ModelError> {
+    let motion = PlatformMotion::at_rest(*r);
+    Ok(inverse_dynamics(params, &motion, DynamicModel::Complete)?.tau)
 }

@@ -36,68 +36,10 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::positions::inverse_kinematics;
+use crate::engine::MassMatrix;
 use crate::error::{ModelError, LEG_SINGULARITY_TOLERANCE};
-use crate::validity::finite;
-use crate::{Body, DynamicModel, Leg, PlatformMotion, RobotParams};
-
-/// The forward-dynamics form of the virtual-work equation at one state (R, w):
-/// `K^T tau = m e + h`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MassMatrix {
-    /// M: symmetric positive definite mass matrix about O in T0 components \[kg m^2\]; maps
-    /// the platform's angular acceleration e \[rad/s^2\] to generalized moments \[N m\].
-    pub m: Matrix3<f64>,
-    /// h: velocity-product and gravity terms, T0 components \[N m\].
-    pub h: Vector3<f64>,
-    /// K: row i is K_i, so (omega10_A, omega10_B, omega10_C) = K w (dimensionless).
-    pub k_matrix: Matrix3<f64>,
-}
-
-impl MassMatrix {
-    /// The platform's angular acceleration under actuator torques `tau` \[N m\]:
-    /// e = M^-1 (K^T tau - h) \[rad/s^2\], by Cholesky; `ParallelSingular` if M is not positive
-    /// definite (which validated parameters exclude), `Overflow` if e is not finite. The one
-    /// solve of both engines' `forward_dynamics`.
-    ///
-    /// ```
-    /// use agile_wrist::reference::{mass_matrix, inverse_dynamics};
-    /// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
-    /// let params = RobotParams::agile_wrist();
-    /// let motion = PlatformMotion::from_euler([0.1, 0.2, -0.1], [0.5, -0.3, 0.2], [1.0, 2.0, -1.0]);
-    /// let tau = inverse_dynamics(&params, &motion, DynamicModel::Complete)?.tau;
-    /// let mm = mass_matrix(&params, &motion.r, &motion.w, DynamicModel::Complete)?;
-    /// assert!((mm.acceleration(&tau)? - motion.e).amax() < 1e-11);
-    /// # Ok::<(), agile_wrist::ModelError>(())
-    /// ```
-    pub fn acceleration(&self, tau: &Vector3<f64>) -> Result<Vector3<f64>, ModelError> {
-        let rhs = self.k_matrix.transpose() * tau - self.h;
-        let e = self
-            .m
-            .cholesky()
-            .ok_or(ModelError::ParallelSingular)?
-            .solve(&rhs);
-        finite(e.into()).map(Vector3::from)
-    }
-}
-
-/// Checks the inputs of `forward_dynamics` (both engines): R a rotation and w finite, then
-/// `NonFinite { input: "tau" }` for a non-finite torque.
-pub(crate) fn validate_forward_inputs(
-    r: &Matrix3<f64>,
-    w: &Vector3<f64>,
-    tau: &Vector3<f64>,
-) -> Result<(), ModelError> {
-    PlatformMotion {
-        r: *r,
-        w: *w,
-        e: Vector3::zeros(),
-    }
-    .validate()?;
-    if !tau.iter().all(|x| x.is_finite()) {
-        return Err(ModelError::NonFinite { input: "tau" });
-    }
-    Ok(())
-}
+use crate::validity::{check_forward_inputs, check_state, finite};
+use crate::{Body, DynamicModel, Leg, RobotParams};
 
 /// One body's contribution: projection G_b, rotation a_b0, body data, velocity w_b and
 /// velocity-product acceleration g_b (T0 components).
@@ -136,12 +78,7 @@ pub fn mass_matrix(
     w: &Vector3<f64>,
     model: DynamicModel,
 ) -> Result<MassMatrix, ModelError> {
-    PlatformMotion {
-        r: *r,
-        w: *w,
-        e: Vector3::zeros(),
-    }
-    .validate()?;
+    check_state(r, w)?;
     let positions = inverse_kinematics(params, r)?;
     let proximal = Leg::ALL.map(|leg| match model {
         DynamicModel::Complete => params.proximal_of(leg).clone(),
@@ -253,6 +190,6 @@ pub fn forward_dynamics(
     tau: &Vector3<f64>,
     model: DynamicModel,
 ) -> Result<Vector3<f64>, ModelError> {
-    validate_forward_inputs(r, w, tau)?;
+    check_forward_inputs(r, w, tau)?;
     mass_matrix(params, r, w, model)?.acceleration(tau)
 }

@@ -4,29 +4,10 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::positions::inverse_kinematics;
+use crate::engine::VelocityMap;
 use crate::error::ModelError;
 use crate::validity::{self, all_finite, Validity};
 use crate::{PlatformMotion, RobotParams};
-
-/// The velocity map at one platform orientation.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct VelocityMap {
-    /// K (dimensionless): row i is `K_i = (z2 x z3)_i / det Z_i`, so
-    /// (omega10_A, omega10_B, omega10_C) = K w.
-    pub k_matrix: Matrix3<f64>,
-    /// K^-1: the platform's angular velocity (T0 components) from the actuator rates,
-    /// `w = K^-1 omega10`.
-    pub k_inverse: Matrix3<f64>,
-    /// det K: zero at a parallel singularity.
-    pub det_k: f64,
-    /// det Z of legs A, B, C: zero at a leg singularity.
-    pub det_z: [f64; 3],
-    /// Singular values of K, largest first.
-    pub singular_values: Vector3<f64>,
-    /// The inverse condition number `sigma_min / sigma_max` in [0, 1]: 1 at an isotropic
-    /// pose, 0 at a parallel singularity.
-    pub inverse_condition: f64,
-}
 
 /// K, K^-1, det K, det Z and the singular values of K at platform orientation `r` = a_P0.
 ///

@@ -171,8 +171,8 @@ impl Kinematics {
     /// assert_eq!(joints.omega[1], kin.legs.map(|l| l.omega.y));
     /// # Ok::<(), agile_wrist::ModelError>(())
     /// ```
-    pub fn joints(&self) -> crate::joints::JointKinematics {
-        crate::joints::JointKinematics {
+    pub fn joints(&self) -> crate::engine::JointKinematics {
+        crate::engine::JointKinematics {
             angles: self.positions.angles(),
             omega: [0, 1, 2].map(|k| self.legs.map(|l| l.omega[k])),
             epsilon: [0, 1, 2].map(|k| self.legs.map(|l| l.epsilon[k])),

@@ -7,10 +7,13 @@
 //! - [`direct`]: direct kinematics, every assembly mode for given actuated angles (docs/model.md section 11);
 //! - [`forward`]: the mass matrix and forward dynamics (docs/model.md section 11);
 //! - [`jacobian`](mod@jacobian): the velocity map K, its inverse and singular values (docs/model.md sections 5, 11);
-//! - [`regressor`](mod@regressor): the regressor Y of the inverse dynamics, tau = Y theta (docs/model.md section 6).
+//! - [`regressor`](mod@regressor): the regressor Y of the inverse dynamics, tau = Y theta (docs/model.md section 6);
+//! - [`engine`](mod@engine): all of it behind the engines' shared interface
+//!   ([`ReferenceEngine`], [`crate::Engine`]).
 
 pub mod direct;
 pub mod dynamics;
+pub mod engine;
 pub mod forward;
 pub mod jacobian;
 pub mod kinematics;
@@ -22,9 +25,11 @@ pub use direct::{
     closure_residuals, direct_kinematics, elbow_axes, Assembly, AssemblyJoints, DirectError,
     SelfMotion,
 };
-pub use dynamics::{bodies, inverse_dynamics, BodyKind, BodyState, Dynamics};
-pub use forward::{forward_dynamics, mass_matrix, MassMatrix};
-pub use jacobian::{jacobian, VelocityMap};
+pub use crate::engine::{Dynamics, MassMatrix, VelocityMap};
+pub use dynamics::{bodies, gravity_torques, inverse_dynamics, BodyKind, BodyState};
+pub use engine::ReferenceEngine;
+pub use forward::{forward_dynamics, mass_matrix};
+pub use jacobian::jacobian;
 pub use kinematics::{kinematics, Kinematics, LegMotion};
 pub use positions::{inverse_kinematics, LegPosition, Positions};
 pub use regressor::{regressor, Regressor};

@@ -271,8 +271,8 @@ impl Positions {
     /// assert_eq!(pos.angles().phi21, pos.legs.map(|l| l.phi21));
     /// # Ok::<(), agile_wrist::ModelError>(())
     /// ```
-    pub fn angles(&self) -> crate::joints::JointAngles {
-        crate::joints::JointAngles {
+    pub fn angles(&self) -> crate::engine::JointAngles {
+        crate::engine::JointAngles {
             phi10: self.legs.map(|l| l.phi10),
             phi21: self.legs.map(|l| l.phi21),
             phi32: self.legs.map(|l| l.phi32),
