@@ -3,7 +3,7 @@
 //! The state is the platform's attitude q (a unit quaternion in the active sense, platform to
 //! T0 components, `R = a_P0 = rot(q)^T`) and its angular velocity w (T0 components). Given
 //! the motor torques tau(t, state) of a [`Controller`], the platform's angular acceleration
-//! is `e = M^-1 (K^T tau - h)` ([`forward_dynamics`]), and the attitude follows
+//! is `e = M^-1 (K^T tau - h)` ([`Engine::forward_dynamics`]), and the attitude follows
 //! `d rot(q)/dt = [w]x rot(q)`, i.e. `q' = 1/2 (0, w) ⊗ q` (w multiplies from the left
 //! because it is given in the fixed frame T0).
 //!
@@ -32,7 +32,7 @@
 //! # Stopping
 //!
 //! Every state at which the model is evaluated (each stage of each step) is first checked by
-//! [`kinematics()`]: when the motion leaves the workspace (`Unreachable`) or reaches
+//! [`Engine::kinematics`]: when the motion leaves the workspace (`Unreachable`) or reaches
 //! a leg or parallel singularity (`LegSingular`, `ParallelSingular`, with the tolerances of
 //! docs/model.md section 12), [`simulate`] stops with a [`Stopped`] error that keeps every
 //! state computed so far. The edge of the workspace is a leg singularity (the leg stretched or
@@ -40,13 +40,20 @@
 //! fixed step diverges before the tolerance is reached, so a step that turns the platform by
 //! more than [`MAX_STEP_ROTATION`] is refused too, and no diverging state is kept. A parallel singularity is not a singularity of the dynamics (M stays
 //! positive definite) but the motors lose their authority there, so the simulation stops too.
+//!
+//! # Engines
+//!
+//! The model is any [`Engine`]: the reference ([`ReferenceEngine`](crate::ReferenceEngine),
+//! any robot) or the generated code of the example robot
+//! ([`GeneratedEngine`](crate::GeneratedEngine)). Both evaluate the same equations to 1e-12
+//! relative, so their simulations agree to the integrator's sensitivity to such differences
+//! (`runtime/tests/simulation.rs` compares them along the example motion).
 
 use std::fmt;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::reference::{forward_dynamics, kinematics};
-use crate::{DynamicModel, ModelError, PlatformMotion, RobotParams};
+use crate::{DynamicModel, Engine, ModelError, PlatformMotion};
 
 /// Default time step \[s\] (1 ms).
 pub const DEFAULT_DT: f64 = 1e-3;
@@ -332,38 +339,43 @@ impl<E: fmt::Display> fmt::Display for Stopped<E> {
 impl<E: fmt::Debug + fmt::Display> std::error::Error for Stopped<E> {}
 
 /// What the model gives at one state: the checked kinematics and the actuator rates.
-fn actuator_rates(
-    params: &RobotParams,
+fn actuator_rates<E: Engine + ?Sized>(
+    engine: &E,
     state: &State,
 ) -> Result<([f64; 3], Vector3<f64>), ModelError> {
-    let motion = PlatformMotion {
+    let kin = engine.kinematics(&at(state))?;
+    Ok((kin.angles.phi10, Vector3::from(kin.omega[0])))
+}
+
+/// The platform state of `state` for the engine, without acceleration (what the forward
+/// problem finds): R = rot(q)^T and w.
+fn at(state: &State) -> PlatformMotion {
+    PlatformMotion {
         r: state.r(),
         w: state.w,
         e: Vector3::zeros(),
-    };
-    let kin = kinematics(params, &motion)?;
-    let omega10 = Vector3::from_fn(|i, _| kin.legs[i].omega.x);
-    Ok((kin.positions.angles().phi10, omega10))
+    }
 }
 
 /// The angular acceleration e \[rad/s^2\] (T0) and the motors' power tau . omega10 \[W\] at
 /// `state` under the torques of `controller`, after checking the state (workspace,
 /// singularities).
-fn derivatives<C: Controller>(
-    params: &RobotParams,
+fn derivatives<E: Engine + ?Sized, C: Controller>(
+    engine: &E,
     model: DynamicModel,
     state: &State,
     controller: &mut C,
 ) -> Result<(Vector3<f64>, f64), SimulationError<C::Error>> {
     let t = state.t;
-    let (_, omega10) = actuator_rates(params, state).map_err(|e| model_error(state, None, e))?;
+    let (_, omega10) = actuator_rates(engine, state).map_err(|e| model_error(state, None, e))?;
     let tau = controller
         .torques(state)
         .map_err(|source| SimulationError::Controller { t, source })?;
     if !tau.iter().all(|x| x.is_finite()) {
         return Err(SimulationError::NonFiniteTorques { t, tau });
     }
-    let e = forward_dynamics(params, &state.r(), &state.w, &tau, model)
+    let e = engine
+        .forward_dynamics(&at(state), &tau, model)
         .map_err(|e| model_error(state, Some(tau), e))?;
     Ok((e, tau.dot(&omega10)))
 }
@@ -453,7 +465,7 @@ fn rkmk4<E>(
 }
 
 /// One integrator step (RKMK4, module docs) from `state` to time `t_next` \[s\] under the
-/// torques of `controller`, for the complete or the simplified model. Returns the new state
+/// torques of `controller`, for the complete or the simplified model of `engine`. Returns the new state
 /// and the work of the motors over the step \[J\].
 ///
 /// Errors: a stage state outside the workspace or at a singularity (`Model`), the
@@ -462,24 +474,24 @@ fn rkmk4<E>(
 ///
 /// ```
 /// use agile_wrist::simulation::{step, State};
-/// use agile_wrist::{DynamicModel, RobotParams};
+/// use agile_wrist::{DynamicModel, ReferenceEngine, RobotParams};
 /// use std::convert::Infallible;
-/// let params = RobotParams::agile_wrist();
+/// let engine = ReferenceEngine::new(RobotParams::agile_wrist());
 /// // Without torques the platform starts to fall from the home pose under gravity.
 /// let mut no_torques = |_: &State| Ok::<_, Infallible>(nalgebra::Vector3::zeros());
-/// let (next, work) = step(&params, DynamicModel::Complete, &State::home(0.0), 0.001, &mut no_torques)?;
+/// let (next, work) = step(&engine, DynamicModel::Complete, &State::home(0.0), 0.001, &mut no_torques)?;
 /// assert_eq!((next.t, work), (0.001, 0.0));
 /// assert!(next.w.norm() > 0.0);
 /// # Ok::<(), agile_wrist::simulation::SimulationError<Infallible>>(())
 /// ```
-pub fn step<C: Controller>(
-    params: &RobotParams,
+pub fn step<E: Engine + ?Sized, C: Controller>(
+    engine: &E,
     model: DynamicModel,
     state: &State,
     t_next: f64,
     controller: &mut C,
 ) -> Result<(State, f64), SimulationError<C::Error>> {
-    let (next, work) = rkmk4(state, t_next, |s| derivatives(params, model, s, controller))?;
+    let (next, work) = rkmk4(state, t_next, |s| derivatives(engine, model, s, controller))?;
     let h = t_next - state.t;
     let rotation = state
         .attitude
@@ -512,7 +524,8 @@ fn step_count<E>(span: f64, dt: f64) -> Result<usize, SimulationError<E>> {
 
 /// Simulates the wrist from `initial` (at time `initial.t`) to time `end` \[s\] under the
 /// torques of `controller`, with equal steps of at most `dt` \[s\] (`span / dt` rounded up,
-/// [`DEFAULT_DT`] is 1 ms), for the complete or the simplified model. Returns every state,
+/// [`DEFAULT_DT`] is 1 ms), for the complete or the simplified model of `engine` (module
+/// docs, "Engines"). Returns every state,
 /// the initial one first and one per step, each with its actuated angles and the motor work.
 ///
 /// The step times are `t_j = t0 + (end - t0) j / n`, so the last state is at `end` exactly.
@@ -521,25 +534,25 @@ fn step_count<E>(span: f64, dt: f64) -> Result<usize, SimulationError<E>> {
 /// state itself cannot be evaluated).
 ///
 /// ```
-/// use agile_wrist::reference::inverse_dynamics;
 /// use agile_wrist::simulation::{simulate, State, DEFAULT_DT};
 /// use agile_wrist::trajectory::EulerMotion;
-/// use agile_wrist::{DynamicModel, PlatformMotion, RobotParams};
-/// let params = RobotParams::agile_wrist();
+/// use agile_wrist::{DynamicModel, Engine, GeneratedEngine, PlatformMotion};
+/// // The generated code of the example robot; `ReferenceEngine::new(params)` for any robot.
+/// let engine = GeneratedEngine;
 /// let motion = EulerMotion::example();
 /// // Feed-forward: the torques of the example motion at the stage's time.
 /// let mut controller = |s: &State| {
-///     inverse_dynamics(&params, &motion.at(s.t), DynamicModel::Complete).map(|d| d.tau)
+///     engine.inverse_dynamics(&motion.at(s.t), DynamicModel::Complete).map(|d| d.tau)
 /// };
-/// let samples = simulate(&params, DynamicModel::Complete, State::home(0.0), 0.1, DEFAULT_DT, &mut controller)?;
+/// let samples = simulate(&engine, DynamicModel::Complete, State::home(0.0), 0.1, DEFAULT_DT, &mut controller)?;
 /// assert_eq!(samples.len(), 101);
 /// let last = samples.last().unwrap().state;
 /// let expected = PlatformMotion::from_euler(motion.euler(0.1).alpha, [0.0; 3], [0.0; 3]).attitude();
 /// assert!(last.attitude.angle_to(&expected) < 1e-10);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn simulate<C: Controller>(
-    params: &RobotParams,
+pub fn simulate<E: Engine + ?Sized, C: Controller>(
+    engine: &E,
     model: DynamicModel,
     initial: State,
     end: f64,
@@ -551,7 +564,7 @@ pub fn simulate<C: Controller>(
         samples.push(*sample);
         Ok::<(), std::convert::Infallible>(())
     };
-    match simulate_each(params, model, initial, end, dt, controller, keep) {
+    match simulate_each(engine, model, initial, end, dt, controller, keep) {
         Ok(Ok(())) => Ok(samples),
         Ok(Err(error)) => Err(Stopped { samples, error }),
         Err(never) => match never {},
@@ -567,18 +580,18 @@ pub fn simulate<C: Controller>(
 ///
 /// ```
 /// use agile_wrist::simulation::{simulate_each, State};
-/// use agile_wrist::{DynamicModel, RobotParams};
+/// use agile_wrist::{DynamicModel, ReferenceEngine, RobotParams};
 /// use std::convert::Infallible;
-/// let params = RobotParams::agile_wrist();
+/// let engine = ReferenceEngine::new(RobotParams::agile_wrist());
 /// let mut hold = |_: &State| Ok::<_, Infallible>(nalgebra::Vector3::new(0.0, 0.0, 0.0));
 /// let mut count = 0;
-/// let outcome = simulate_each(&params, DynamicModel::Complete, State::home(0.0), 0.01, 1e-3,
+/// let outcome = simulate_each(&engine, DynamicModel::Complete, State::home(0.0), 0.01, 1e-3,
 ///     &mut hold, |_| { count += 1; Ok::<(), Infallible>(()) });
 /// assert_eq!(outcome, Ok(Ok(())));
 /// assert_eq!(count, 11);
 /// ```
-pub fn simulate_each<C: Controller, S>(
-    params: &RobotParams,
+pub fn simulate_each<E: Engine + ?Sized, C: Controller, S>(
+    engine: &E,
     model: DynamicModel,
     initial: State,
     end: f64,
@@ -611,7 +624,7 @@ pub fn simulate_each<C: Controller, S>(
     let mut state = initial;
     let mut work = 0.0;
     for j in 0..=n {
-        match actuator_rates(params, &state) {
+        match actuator_rates(engine, &state) {
             Ok((phi10, omega10)) => sink(&Sample {
                 state,
                 phi10,
@@ -628,7 +641,7 @@ pub fn simulate_each<C: Controller, S>(
         } else {
             start + span * (j + 1) as f64 / n as f64
         };
-        match step(params, model, &state, t_next, controller) {
+        match step(engine, model, &state, t_next, controller) {
             Ok((next, dw)) => {
                 state = next;
                 work += dw;

@@ -5,7 +5,7 @@
 use agile_wrist::generated::{self, direct_kinematics_track, TrackError};
 use agile_wrist::platform::euler_to_rotation;
 use agile_wrist::reference::direct::closure_residuals;
-use agile_wrist::RobotParams;
+use agile_wrist::{ModelError, RobotParams};
 
 /// x mod 2 pi, exactly enough: with 2 pi split into three doubles (TwoProd-free, using f64
 /// products of a 26-bit k only).
@@ -98,7 +98,10 @@ fn tracker_at_huge_and_odd_angles() {
             );
         }
         if phi0.is_nan() || phi0.is_infinite() {
-            assert_eq!(res, Err(TrackError::NonFinite { input: "phi10" }));
+            assert_eq!(
+                res,
+                Err(TrackError::Input(ModelError::NonFinite { input: "phi10" }))
+            );
         }
         if phi0.is_finite() && phi0.abs() > 1.0000001e8 {
             assert!(

@@ -11,8 +11,15 @@ use std::convert::Infallible;
 use agile_wrist::reference::{bodies, inverse_dynamics, kinematics, mass_matrix};
 use agile_wrist::simulation::{simulate, simulate_each, Sample, SimulationError, State};
 use agile_wrist::trajectory::EulerMotion;
-use agile_wrist::{DynamicModel, ModelError, PlatformMotion, RobotParams};
+use agile_wrist::{
+    DynamicModel, Engine, GeneratedEngine, ModelError, PlatformMotion, ReferenceEngine, RobotParams,
+};
 use nalgebra::Vector3;
+
+/// The reference engine of `params`, which these tests simulate.
+fn reference(params: &RobotParams) -> ReferenceEngine {
+    ReferenceEngine::new(params.clone())
+}
 
 /// Largest angle between the simulated attitudes and the example motion's, and the largest
 /// error of the angular velocity.
@@ -33,8 +40,15 @@ fn inverse_dynamics_torques_at_every_stage_reproduce_the_example_motion() {
         for model in [DynamicModel::Complete, DynamicModel::Simplified] {
             let mut controller =
                 |s: &State| inverse_dynamics(&params, &motion.at(s.t), model).map(|d| d.tau);
-            let samples = simulate(&params, model, State::home(0.0), 1.0, 1e-3, &mut controller)
-                .unwrap_or_else(|e| panic!("{name} {model:?}: {e}"));
+            let samples = simulate(
+                &reference(&params),
+                model,
+                State::home(0.0),
+                1.0,
+                1e-3,
+                &mut controller,
+            )
+            .unwrap_or_else(|e| panic!("{name} {model:?}: {e}"));
             assert_eq!(samples.len(), 1001);
             assert_eq!(samples[1000].state.t, 1.0);
             let (angle, rate) = deviation(&motion, &samples);
@@ -136,8 +150,15 @@ fn wobbling_torques(
 /// `work - (E(end) - E(start))` along a simulation of `duration` at step `dt`.
 fn energy_balance_error(params: &RobotParams, model: DynamicModel, duration: f64, dt: f64) -> f64 {
     let mut torques = wobbling_torques(params, model);
-    let samples = simulate(params, model, State::home(0.0), duration, dt, &mut torques)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let samples = simulate(
+        &reference(params),
+        model,
+        State::home(0.0),
+        duration,
+        dt,
+        &mut torques,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     let (first, last) = (&samples[0], &samples[samples.len() - 1]);
     last.work - (energy(params, model, &last.state) - energy(params, model, &first.state))
 }
@@ -173,7 +194,7 @@ fn a_motion_leaving_the_workspace_stops_with_the_states_computed_so_far() {
     // A constant torque on motor A drives the platform towards the edge of its workspace.
     let mut push = |_: &State| Ok::<_, Infallible>(Vector3::new(1.5, 0.0, 0.0));
     let stopped = simulate(
-        &params,
+        &reference(&params),
         DynamicModel::Complete,
         State::home(0.0),
         5.0,
@@ -206,7 +227,7 @@ fn a_motion_leaving_the_workspace_stops_with_the_states_computed_so_far() {
     // The states are those of the uninterrupted simulation up to there.
     let last = stopped.samples[n - 1].state.t;
     let again = simulate(
-        &params,
+        &reference(&params),
         DynamicModel::Complete,
         State::home(0.0),
         last,
@@ -231,7 +252,7 @@ fn bad_steps_and_times_are_refused_before_anything_is_computed() {
     let mut none = |_: &State| Ok::<_, Infallible>(Vector3::zeros());
     for dt in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         let e = simulate(
-            &params,
+            &reference(&params),
             DynamicModel::Complete,
             State::home(0.0),
             1.0,
@@ -244,7 +265,7 @@ fn bad_steps_and_times_are_refused_before_anything_is_computed() {
     }
     for end in [0.0, -1.0, f64::NAN] {
         let e = simulate(
-            &params,
+            &reference(&params),
             DynamicModel::Complete,
             State::home(0.0),
             end,
@@ -255,7 +276,7 @@ fn bad_steps_and_times_are_refused_before_anything_is_computed() {
         assert!(matches!(e.error, SimulationError::BadTimes { .. }), "{e}");
     }
     let e = simulate(
-        &params,
+        &reference(&params),
         DynamicModel::Complete,
         State::home(0.0),
         1e6,
@@ -269,7 +290,7 @@ fn bad_steps_and_times_are_refused_before_anything_is_computed() {
     );
     let mut nan = |_: &State| Ok::<_, Infallible>(Vector3::new(f64::NAN, 0.0, 0.0));
     let e = simulate(
-        &params,
+        &reference(&params),
         DynamicModel::Complete,
         State::home(0.0),
         1.0,
@@ -289,7 +310,7 @@ fn the_streamed_simulation_hands_over_the_states_of_simulate_and_stops_when_aske
     let params = RobotParams::non_orthogonal_wrist();
     let mut push = |_: &State| Ok::<_, Infallible>(Vector3::new(1.5, 0.0, 0.0));
     let stopped = simulate(
-        &params,
+        &reference(&params),
         DynamicModel::Complete,
         State::home(0.0),
         5.0,
@@ -299,7 +320,7 @@ fn the_streamed_simulation_hands_over_the_states_of_simulate_and_stops_when_aske
     .expect_err("the motion must leave the workspace");
     let mut streamed = Vec::new();
     let outcome = simulate_each(
-        &params,
+        &reference(&params),
         DynamicModel::Complete,
         State::home(0.0),
         5.0,
@@ -315,7 +336,7 @@ fn the_streamed_simulation_hands_over_the_states_of_simulate_and_stops_when_aske
     // The sink's error stops the simulation at once and is returned as it is.
     let mut count = 0;
     let outcome = simulate_each(
-        &params,
+        &reference(&params),
         DynamicModel::Complete,
         State::home(0.0),
         5.0,
@@ -341,7 +362,7 @@ fn overflows_and_times_too_coarse_for_the_step_are_named_for_what_they_are() {
     let mut none = |_: &State| Ok::<_, Infallible>(Vector3::zeros());
     // Near 1e15 s consecutive f64 times are 0.125 s apart: 1 ms steps cannot be represented.
     let e = simulate(
-        &params,
+        &reference(&params),
         model,
         State::home(1e15),
         1e15 + 1.0,
@@ -360,7 +381,7 @@ fn overflows_and_times_too_coarse_for_the_step_are_named_for_what_they_are() {
     assert!(e.samples.is_empty());
     // At 1e6 s the spacing is 1.2e-10 s: 1 ms steps are fine.
     let late = simulate(
-        &params,
+        &reference(&params),
         model,
         State::home(1e6),
         1e6 + 0.01,
@@ -374,7 +395,7 @@ fn overflows_and_times_too_coarse_for_the_step_are_named_for_what_they_are() {
         w: Vector3::new(0.0, 1e150, 0.0),
         ..State::home(0.0)
     };
-    let e = simulate(&params, model, fast, 1.0, 1e-3, &mut none).expect_err("too fast");
+    let e = simulate(&reference(&params), model, fast, 1.0, 1e-3, &mut none).expect_err("too fast");
     assert_eq!(
         e.error,
         SimulationError::Overflow {
@@ -387,11 +408,66 @@ fn overflows_and_times_too_coarse_for_the_step_are_named_for_what_they_are() {
     // Torques whose acceleration overflows are named.
     let tau = Vector3::new(1e308, 0.0, 0.0);
     let mut huge = |_: &State| Ok::<_, Infallible>(tau);
-    let e = simulate(&params, model, State::home(0.0), 1.0, 1e-3, &mut huge)
-        .expect_err("overflowing torques");
+    let e = simulate(
+        &reference(&params),
+        model,
+        State::home(0.0),
+        1.0,
+        1e-3,
+        &mut huge,
+    )
+    .expect_err("overflowing torques");
     assert!(
         matches!(e.error, SimulationError::Overflow { tau: Some(t), .. } if t == tau),
         "{e}"
     );
     assert!(!e.to_string().contains("singularity"), "{e}");
+}
+
+/// Largest attitude angle \[rad\] and angular-velocity difference \[rad/s\] allowed between
+/// the two engines' simulations of the example motion (1 s, 1000 steps), and for the
+/// actuated angles \[rad\] and the work \[J\]: each evaluation agrees to 1e-12 relative;
+/// measured along the whole second, 2.5e-15 rad and 1.2e-14 rad/s (complete model), so the
+/// bound leaves a margin of about 100.
+const ENGINE_STATE_TOLERANCE: f64 = 1e-12;
+
+#[test]
+fn both_engines_simulate_the_example_motion_alike() {
+    let motion = EulerMotion::example();
+    let engines: [&dyn Engine; 2] = [&reference(&RobotParams::agile_wrist()), &GeneratedEngine];
+    for model in [DynamicModel::Complete, DynamicModel::Simplified] {
+        let [slow, fast] = engines.map(|engine| {
+            let mut controller = |s: &State| {
+                engine
+                    .inverse_dynamics(&motion.at(s.t), model)
+                    .map(|d| d.tau)
+            };
+            simulate(engine, model, State::home(0.0), 1.0, 1e-3, &mut controller)
+                .unwrap_or_else(|e| panic!("{} {model:?}: {e}", engine.name()))
+        });
+        assert_eq!(slow.len(), fast.len());
+        let (mut angle, mut rate, mut phi, mut work) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+        for (a, b) in slow.iter().zip(&fast) {
+            assert_eq!(a.state.t, b.state.t);
+            angle = angle.max(a.state.attitude.angle_to(&b.state.attitude));
+            rate = rate.max((a.state.w - b.state.w).amax());
+            phi = phi.max((Vector3::from(a.phi10) - Vector3::from(b.phi10)).amax());
+            work = work.max((a.work - b.work).abs());
+        }
+        println!(
+            "{model:?}: generated vs reference simulation: attitude {angle:.2e} rad, rate \
+             {rate:.2e} rad/s, phi10 {phi:.2e} rad, work {work:.2e} J"
+        );
+        for (what, value) in [
+            ("attitude", angle),
+            ("rate", rate),
+            ("phi10", phi),
+            ("work", work),
+        ] {
+            assert!(
+                value <= ENGINE_STATE_TOLERANCE,
+                "{model:?} {what}: {value:e}"
+            );
+        }
+    }
 }

@@ -9,7 +9,7 @@ use agile_wrist::generated::{self, TrackError};
 use agile_wrist::platform::euler_to_rotation;
 use agile_wrist::reference;
 use agile_wrist::trajectory::EulerMotion;
-use agile_wrist::RobotParams;
+use agile_wrist::{ModelError, RobotParams};
 use common::Rng;
 use nalgebra::{Matrix3, Rotation3, Unit};
 
@@ -180,17 +180,17 @@ fn tracker_rejects_bad_inputs() {
     let id = Matrix3::identity();
     assert_eq!(
         generated::direct_kinematics_track([0.0, f64::NAN, 0.0], &id),
-        Err(TrackError::NonFinite { input: "phi10" })
+        Err(TrackError::Input(ModelError::NonFinite { input: "phi10" }))
     );
     let mut nan = id;
     nan[(2, 2)] = f64::INFINITY;
     assert_eq!(
         generated::direct_kinematics_track([0.0; 3], &nan),
-        Err(TrackError::NonFinite { input: "guess" })
+        Err(TrackError::Input(ModelError::NonFinite { input: "guess" }))
     );
     assert!(matches!(
         generated::direct_kinematics_track([0.0; 3], &(id * 1.01)),
-        Err(TrackError::NotARotation { .. })
+        Err(TrackError::Input(ModelError::NotARotation { .. }))
     ));
     // Angles beyond one turn are reduced first: the same result as the wrapped angles.
     let phi10 = [-std::f64::consts::FRAC_PI_4; 3];

@@ -20,12 +20,12 @@ pub mod kinematics;
 pub mod positions;
 pub mod regressor;
 
+pub use crate::engine::{Dynamics, MassMatrix, VelocityMap};
 pub use crate::DynamicModel;
 pub use direct::{
     closure_residuals, direct_kinematics, elbow_axes, Assembly, AssemblyJoints, DirectError,
     SelfMotion,
 };
-pub use crate::engine::{Dynamics, MassMatrix, VelocityMap};
 pub use dynamics::{bodies, gravity_torques, inverse_dynamics, BodyKind, BodyState};
 pub use engine::ReferenceEngine;
 pub use forward::{forward_dynamics, mass_matrix};
