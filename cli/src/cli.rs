@@ -18,7 +18,7 @@ use agile_wrist_codegen::{
 use agile_wrist_params::ParamsError;
 
 use crate::args;
-use crate::example::{self, Engine, ExampleConfig, ExampleError, ExampleOutput};
+use crate::example::{self, EngineArg, ExampleConfig, ExampleError, ExampleOutput};
 use crate::fk::{self, FkError};
 use crate::output::{OutputError, Staging};
 use crate::simulate::{self, SimulateConfig, SimulateError, SimulateOutput};
@@ -98,6 +98,9 @@ pub struct WorkspaceArgs {
     /// Largest tilt in degrees, above 0 and at most 180.
     #[arg(long, value_name = "DEG", default_value_t = workspace::DEFAULT_MAX_TILT, value_parser = parse_max_tilt, allow_hyphen_values = true)]
     pub max_tilt: f64,
+    /// Implementation of the model (`generated`: the example robot only).
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
 }
 
 /// The torsions of `--torsion`, in degrees.
@@ -206,6 +209,9 @@ pub struct SimulateArgs {
     /// The dynamic model.
     #[arg(long, value_enum, default_value_t = Model::Complete)]
     pub model: Model,
+    /// Implementation of the model (`generated`: the example robot only).
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
 }
 
 /// Parses `--dt`: a positive finite number of seconds.
@@ -251,6 +257,10 @@ pub struct FkArgs {
     /// platform to T0 components; norms within 1e-6 of 1 are renormalised).
     #[arg(long, value_name = "qw,qx,qy,qz", value_parser = args::parse_near, allow_hyphen_values = true)]
     pub near: Option<UnitQuaternion<f64>>,
+    /// Implementation of the model: `reference` finds every assembly; `generated` (the
+    /// example robot only) tracks the one nearest to --near (the home pose without it).
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
 }
 
 /// The long help of `agile-wrist torques`: the motion file and how missing rates are
@@ -411,8 +421,8 @@ pub struct ExampleArgs {
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
     /// Implementation of the model.
-    #[arg(long, value_enum, default_value_t = Engine::Reference)]
-    pub engine: Engine,
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
 }
 
 /// Arguments of `agile-wrist torques`.
@@ -429,8 +439,8 @@ pub struct TorquesArgs {
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
     /// Implementation of the model.
-    #[arg(long, value_enum, default_value_t = Engine::Reference)]
-    pub engine: Engine,
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
 }
 
 /// Largest accepted `--steps`. Rows are streamed to disk and the plots decimated, so memory
@@ -729,7 +739,7 @@ pub fn run_ops(args: &OpsArgs, stdout: &mut impl io::Write) -> Result<(), CliErr
 /// `agile-wrist fk`: prints every assembly mode (see [`FK_HELP`]).
 pub fn run_fk(args: &FkArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
     let (params, _) = load_robot(args.robot.as_deref())?;
-    let found = fk::assemblies(&params, args.phi10, args.near.as_ref())?;
+    let found = fk::find(args.engine, &params, args.phi10, args.near.as_ref())?;
     write_stdout(stdout, &fk::format_assemblies(&found))
 }
 
@@ -744,6 +754,7 @@ pub fn run_simulate(args: &SimulateArgs, stdout: &mut impl io::Write) -> Result<
             .initial
             .unwrap_or((UnitQuaternion::identity(), Vector3::zeros())),
         model: args.model.into(),
+        engine: args.engine,
     };
     let output = simulate::run(&params, &config)?;
     write_stdout(stdout, &simulate_report(&params, &robot, &config, &output))
@@ -758,11 +769,12 @@ pub fn simulate_report(
 ) -> String {
     let (t0, t1) = output.t_range;
     let mut text = format!(
-        "Simulated robot \"{}\" ({robot}), {} model, under the torques of {} ({} samples, \
+        "Simulated robot \"{}\" ({robot}), {} model ({} engine), under the torques of {} ({} samples, \
          interpolated linearly): {} states from t = {t0} s to t = {t1} s, step {} s \
          (RKMK4, order 4)\n",
         params.name,
         simulate::model_name(config.model),
+        config.engine.name(),
         config.torques.display(),
         output.torque_samples,
         output.states,
@@ -782,6 +794,7 @@ pub fn run_workspace(args: &WorkspaceArgs, stdout: &mut impl io::Write) -> Resul
         torsions: args.torsion.0.clone(),
         max_tilt: args.max_tilt,
         resolution: args.resolution,
+        engine: args.engine,
     };
     let output = workspace::run(&params, &config)?;
     write_stdout(stdout, &workspace_report(&params, &robot, &config, &output))
@@ -795,9 +808,10 @@ pub fn workspace_report(
     output: &WorkspaceOutput,
 ) -> String {
     let mut text = format!(
-        "Workspace of robot \"{}\" ({robot}): tilt 0 to {} deg in {} steps, azimuth 0 to 360 \
+        "Workspace of robot \"{}\" ({robot}), {} engine: tilt 0 to {} deg in {} steps, azimuth 0 to 360 \
          deg in {} steps, {} points per torsion\n",
         params.name,
+        config.engine.name(),
         config.max_tilt,
         config.resolution,
         4 * config.resolution,
@@ -924,7 +938,7 @@ mod tests {
         assert_eq!(args.out, PathBuf::from("results"));
         assert_eq!(args.steps, 200);
         assert_eq!(args.robot, None);
-        assert_eq!(args.engine, Engine::Reference);
+        assert_eq!(args.engine, EngineArg::Reference);
     }
 
     #[test]

@@ -13,17 +13,21 @@ use std::fs::File;
 use std::io::{self, BufWriter, Write as _};
 use std::path::PathBuf;
 
-use agile_wrist::reference::{self, Dynamics};
+use agile_wrist::reference::Dynamics;
 use agile_wrist::trajectory::EulerMotion;
-use agile_wrist::{generated, DynamicModel, Leg, ModelError, PlatformMotion, RobotParams};
+use agile_wrist::{
+    DynamicModel, Engine, GeneratedEngine, Leg, ModelError, PlatformMotion, ReferenceEngine,
+    RobotParams,
+};
 
 use crate::output::{OutputError, Staging};
 use crate::plot::{self, ComparisonPlot, PlotError};
 
-/// The implementation of the model that evaluates the example.
-///
+/// The implementation of the model, as chosen with `--engine`: the command line's mirror of
+/// the runtime's engines ([`ReferenceEngine`], [`GeneratedEngine`]), so that clap stays out of
+/// the library; [`EngineArg::engine`] maps it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, clap::ValueEnum)]
-pub enum Engine {
+pub enum EngineArg {
     /// The nalgebra reference implementation of docs/model.md, written to be read next to the paper.
     #[default]
     Reference,
@@ -32,13 +36,24 @@ pub enum Engine {
     Generated,
 }
 
-impl Engine {
-    /// The name used on the command line and in reports.
+impl EngineArg {
+    /// The name used on the command line and in reports (the runtime engine's
+    /// [`Engine::name`]).
     pub fn name(self) -> &'static str {
         match self {
-            Engine::Reference => "reference",
-            Engine::Generated => "generated",
+            EngineArg::Reference => "reference",
+            EngineArg::Generated => "generated",
         }
+    }
+
+    /// The runtime's engine for the robot `params`: the reference for any robot, the
+    /// generated code for the example robot only ([`check_engine`] refuses another one).
+    pub fn engine(self, params: &RobotParams) -> Result<Box<dyn Engine>, ExampleError> {
+        check_engine(self, params)?;
+        Ok(match self {
+            EngineArg::Reference => Box::new(ReferenceEngine::new(params.clone())),
+            EngineArg::Generated => Box::new(GeneratedEngine),
+        })
     }
 }
 
@@ -230,24 +245,10 @@ fn list(values: &[f64]) -> String {
 }
 
 /// Evaluates `engine` for the platform motion `motion` at time `t` `[s]`.
-pub fn evaluate(
-    engine: Engine,
-    params: &RobotParams,
-    t: f64,
-    motion: &PlatformMotion,
-) -> Result<Row, ModelError> {
-    let (joints, complete, simplified) = match engine {
-        Engine::Reference => (
-            reference::kinematics(params, motion)?.joints(),
-            reference::inverse_dynamics(params, motion, DynamicModel::Complete)?,
-            reference::inverse_dynamics(params, motion, DynamicModel::Simplified)?,
-        ),
-        Engine::Generated => (
-            generated::kinematics(motion)?,
-            generated::inverse_dynamics(motion, DynamicModel::Complete)?,
-            generated::inverse_dynamics(motion, DynamicModel::Simplified)?,
-        ),
-    };
+pub fn evaluate(engine: &dyn Engine, t: f64, motion: &PlatformMotion) -> Result<Row, ModelError> {
+    let joints = engine.kinematics(motion)?;
+    let complete = engine.inverse_dynamics(motion, DynamicModel::Complete)?;
+    let simplified = engine.inverse_dynamics(motion, DynamicModel::Simplified)?;
     let loads = |d: Dynamics| ActuatorLoads {
         tau: d.tau.into(),
         power: d.power.into(),
@@ -266,14 +267,13 @@ pub fn evaluate(
 
 /// Evaluates `engine` at every sample `(t, motion)`; the error names the first failing instant.
 pub fn compute_rows(
-    engine: Engine,
-    params: &RobotParams,
+    engine: &dyn Engine,
     samples: &[(f64, PlatformMotion)],
 ) -> Result<Vec<Row>, ExampleError> {
     samples
         .iter()
         .map(|(t, motion)| {
-            evaluate(engine, params, *t, motion).map_err(|source| ExampleError::Model {
+            evaluate(engine, *t, motion).map_err(|source| ExampleError::Model {
                 engine: engine.name(),
                 t: *t,
                 source,
@@ -742,7 +742,7 @@ pub struct ExampleConfig {
     /// Number of time steps: the motion is sampled at `steps + 1` instants (at least 1).
     pub steps: usize,
     /// The implementation of the model.
-    pub engine: Engine,
+    pub engine: EngineArg,
 }
 
 /// What [`run`] (or [`Recorder::finish`]) computed and wrote.
@@ -860,13 +860,13 @@ impl Recorder {
 
 /// Refuses the generated engine for a robot other than the example robot, naming the first
 /// parameter that differs.
-pub fn check_engine(engine: Engine, params: &RobotParams) -> Result<(), ExampleError> {
+pub fn check_engine(engine: EngineArg, params: &RobotParams) -> Result<(), ExampleError> {
     let example_robot = RobotParams::agile_wrist();
     let renamed = RobotParams {
         name: example_robot.name.clone(),
         ..params.clone()
     };
-    if engine == Engine::Generated && renamed != example_robot {
+    if engine == EngineArg::Generated && renamed != example_robot {
         return Err(ExampleError::EngineRobotMismatch {
             difference: first_difference(&example_robot, params)
                 .unwrap_or_else(|| "the parameters differ".to_string()),
@@ -887,18 +887,16 @@ pub fn run(params: &RobotParams, config: &ExampleConfig) -> Result<ExampleOutput
     if config.steps == 0 {
         return Err(ExampleError::NoSteps);
     }
-    check_engine(config.engine, params)?;
+    let engine = config.engine.engine(params)?;
     let mut recorder = Recorder::new(&config.out_dir, CSV_FILE)?;
     let motion = EulerMotion::example();
     // The instants of EulerMotion::times, one at a time instead of all in memory.
     for j in 0..=config.steps {
         let t = motion.duration * j as f64 / config.steps as f64;
-        let row = evaluate(config.engine, params, t, &motion.at(t)).map_err(|source| {
-            ExampleError::Model {
-                engine: config.engine.name(),
-                t,
-                source,
-            }
+        let row = evaluate(&*engine, t, &motion.at(t)).map_err(|source| ExampleError::Model {
+            engine: engine.name(),
+            t,
+            source,
         })?;
         recorder.push(&row)?;
     }
@@ -1075,7 +1073,8 @@ mod tests {
     fn incremental_summary_equals_the_batch_summary_along_the_example_motion() {
         let params = RobotParams::agile_wrist();
         let samples = EulerMotion::example().sample(40);
-        let rows = compute_rows(Engine::Reference, &params, &samples).expect("example motion");
+        let rows =
+            compute_rows(&ReferenceEngine::new(params.clone()), &samples).expect("example motion");
         let mut accumulator = SummaryAccumulator::new();
         for row in &rows {
             accumulator.push(row);

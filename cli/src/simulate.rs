@@ -26,6 +26,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use agile_wrist::simulation::{simulate_each, Sample, State, TorqueTable};
 use agile_wrist::{DynamicModel, RobotParams};
 
+use crate::example::{EngineArg, ExampleError};
 use crate::motion_file::{self, ParseError};
 use crate::output::{OutputError, Staging};
 use crate::plot::{self, Panel, PlotError, TimeSeriesPlot};
@@ -54,6 +55,8 @@ pub struct SimulateConfig {
     pub initial: (UnitQuaternion<f64>, Vector3<f64>),
     /// The dynamic model simulated.
     pub model: DynamicModel,
+    /// The implementation of the model.
+    pub engine: EngineArg,
 }
 
 /// What [`run`] computed and wrote.
@@ -74,6 +77,9 @@ pub struct SimulateOutput {
 /// Why `simulate` failed.
 #[derive(Debug, thiserror::Error)]
 pub enum SimulateError {
+    /// The engine cannot evaluate this robot.
+    #[error(transparent)]
+    Engine(#[from] ExampleError),
     /// The torque file cannot be read.
     #[error("cannot read the torque file {}: {source}", path.display())]
     Read {
@@ -337,6 +343,7 @@ fn empty_plot(title: &str) -> String {
 /// Simulates the wrist under the torques of `config.torques` and writes [`CSV_FILE`] and
 /// [`PLOT_FILE`] into `config.out_dir` (see the module documentation).
 pub fn run(params: &RobotParams, config: &SimulateConfig) -> Result<SimulateOutput, SimulateError> {
+    let engine = config.engine.engine(params)?;
     let (mut table, torque_samples) = load_torques(&config.torques)?;
     let staging = Staging::prepare(&config.out_dir, &[CSV_FILE, PLOT_FILE])?;
     let (t0, t1) = table.range();
@@ -357,7 +364,7 @@ pub fn run(params: &RobotParams, config: &SimulateConfig) -> Result<SimulateOutp
     let mut staging = staging;
     let mut writer = MotionWriter::new(&mut staging)?;
     let outcome = simulate_each(
-        params,
+        &*engine,
         config.model,
         initial,
         t1,

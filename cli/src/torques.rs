@@ -18,7 +18,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use agile_wrist::{ModelError, PlatformMotion, RobotParams};
 
-use crate::example::{self, Engine, ExampleError, ExampleOutput, RecordError, Recorder};
+use crate::example::{self, EngineArg, ExampleError, ExampleOutput, RecordError, Recorder};
 #[cfg(test)]
 use crate::motion_file;
 use crate::motion_file::{MotionReader, ParseError, ReadError, Sample};
@@ -35,7 +35,7 @@ pub struct TorquesConfig {
     /// Folder of the results; created if missing.
     pub out_dir: PathBuf,
     /// The implementation of the model.
-    pub engine: Engine,
+    pub engine: EngineArg,
 }
 
 /// Which parts of the platform motion were derived from the sampled attitudes.
@@ -313,10 +313,10 @@ pub fn stream_motion(
 /// sample (memory does not grow with its length); any error drops the staged results, so the
 /// previous ones stay intact.
 pub fn run(params: &RobotParams, config: &TorquesConfig) -> Result<TorquesOutput, TorquesError> {
-    example::check_engine(config.engine, params).map_err(TorquesError::Engine)?;
+    let engine = config.engine.engine(params).map_err(TorquesError::Engine)?;
     let mut recorder = Recorder::new(&config.out_dir, CSV_FILE)?;
     let derived = stream_motion(&config.motion, |sample, motion| {
-        let row = example::evaluate(config.engine, params, sample.t, motion).map_err(|source| {
+        let row = example::evaluate(&*engine, sample.t, motion).map_err(|source| {
             TorquesError::Model {
                 engine: config.engine.name(),
                 t: sample.t,

@@ -5,8 +5,8 @@
 //! The grid: tilt theta from 0 to `max_tilt` in `resolution` equal steps (both ends
 //! included), azimuth phi from 0 to 360 degrees (excluded) in `4 resolution` equal steps, for
 //! each torsion sigma. At each point the attitude is `Rz(phi) Ry(theta) Rz(sigma - phi)`
-//! (`agile_wrist::platform::tilt_torsion_to_attitude`) and the reference kinematics at rest
-//! decides:
+//! (`agile_wrist::platform::tilt_torsion_to_attitude`) and the velocity map of the chosen
+//! engine (`Engine::jacobian`, `--engine`) decides:
 //!
 //! | status | `reachable` | `inv_cond` | `det_k` |
 //! |---|---|---|---|
@@ -14,7 +14,8 @@
 //! | singular (`LegSingular`, `ParallelSingular`) | `1` | `0` (the limit at a singularity) | empty |
 //! | unreachable (`Unreachable`) | `0` | empty | empty |
 //!
-//! The singular values come from nalgebra's SVD of `reference::kinematics(..).k_matrix`.
+//! inv_cond is the engine's `VelocityMap::inverse_condition`: the reference's from nalgebra's
+//! SVD of K, the generated code's from closed forms (the same to 1e-12 relative).
 //! `workspace.csv` holds every point of every torsion (columns [`CSV_HEADER`]);
 //! `workspace_torsion_{sigma}.svg` is a polar map per torsion: tilt as the radius, azimuth as
 //! the angle (0 along x0, counter-clockwise seen from above), regular points coloured by
@@ -32,10 +33,10 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use agile_wrist::platform::tilt_torsion_to_attitude;
-use agile_wrist::reference::kinematics;
-use agile_wrist::{ModelError, PlatformMotion, RobotParams};
+use agile_wrist::{Engine, ModelError, PlatformMotion, RobotParams};
 
 use crate::args::format_number;
+use crate::example::{EngineArg, ExampleError};
 use crate::output::{OutputError, Staging};
 
 /// File name of the grid.
@@ -78,29 +79,18 @@ pub struct Point {
     pub status: Status,
 }
 
-/// The inverse condition number of K, sigma_min / sigma_max (nalgebra's SVD).
-pub fn inverse_condition_number(k: &nalgebra::Matrix3<f64>) -> f64 {
-    let s = k.singular_values();
-    let (lo, hi) = (s.min(), s.max());
-    if hi > 0.0 {
-        lo / hi
-    } else {
-        0.0
-    }
-}
-
-/// The status of the orientation with tilt-and-torsion angles in degrees.
-pub fn evaluate(params: &RobotParams, azimuth: f64, tilt: f64, torsion: f64) -> Status {
+/// The status of the orientation with tilt-and-torsion angles in degrees, from `engine`.
+pub fn evaluate(engine: &dyn Engine, azimuth: f64, tilt: f64, torsion: f64) -> Status {
     let q = tilt_torsion_to_attitude(
         azimuth.to_radians(),
         tilt.to_radians(),
         torsion.to_radians(),
     );
     let r = q.to_rotation_matrix().matrix().transpose();
-    match kinematics(params, &PlatformMotion::at_rest(r)) {
-        Ok(kin) => Status::Regular {
-            inv_cond: inverse_condition_number(&kin.k_matrix),
-            det_k: kin.det_k,
+    match engine.jacobian(&PlatformMotion::at_rest(r)) {
+        Ok(map) => Status::Regular {
+            inv_cond: map.inverse_condition,
+            det_k: map.det_k,
         },
         Err(ModelError::Unreachable { .. }) => Status::Unreachable,
         // Singular, or figures too large to represent near a singularity.
@@ -120,7 +110,7 @@ pub fn grid(max_tilt: f64, resolution: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// Every grid point of one torsion, tilt-major (all azimuths of tilt 0 first).
-pub fn map(params: &RobotParams, torsion: f64, max_tilt: f64, resolution: usize) -> Vec<Point> {
+pub fn map(engine: &dyn Engine, torsion: f64, max_tilt: f64, resolution: usize) -> Vec<Point> {
     let (azimuths, tilts) = grid(max_tilt, resolution);
     let mut points = Vec::with_capacity(azimuths.len() * tilts.len());
     for &tilt in &tilts {
@@ -129,7 +119,7 @@ pub fn map(params: &RobotParams, torsion: f64, max_tilt: f64, resolution: usize)
                 azimuth,
                 tilt,
                 torsion,
-                status: evaluate(params, azimuth, tilt, torsion),
+                status: evaluate(engine, azimuth, tilt, torsion),
             });
         }
     }
@@ -178,6 +168,8 @@ pub struct WorkspaceConfig {
     pub max_tilt: f64,
     /// Number of tilt steps (4 times as many azimuth steps).
     pub resolution: usize,
+    /// The implementation of the model.
+    pub engine: EngineArg,
 }
 
 /// What [`run`] computed and wrote.
@@ -201,6 +193,9 @@ pub enum WorkspaceError {
     /// More torsions than [`MAX_TORSIONS`].
     #[error("{0} torsions are too many: at most {MAX_TORSIONS} maps are drawn in one run")]
     TooManyTorsions(usize),
+    /// The engine cannot evaluate this robot.
+    #[error(transparent)]
+    Engine(#[from] ExampleError),
     /// The output folder cannot take the results.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -332,6 +327,7 @@ pub fn run(
     if config.torsions.len() > MAX_TORSIONS {
         return Err(WorkspaceError::TooManyTorsions(config.torsions.len()));
     }
+    let engine = config.engine.engine(params)?;
     let names: Vec<String> = config.torsions.iter().map(|t| svg_name(*t)).collect();
     for (k, name) in names.iter().enumerate() {
         if names[..k].contains(name) {
@@ -360,7 +356,7 @@ pub fn run(
                     azimuth,
                     tilt,
                     torsion,
-                    status: evaluate(params, azimuth, tilt, torsion),
+                    status: evaluate(&*engine, azimuth, tilt, torsion),
                 };
                 csv.write_all(csv_row(&point).as_bytes())
                     .map_err(write_error)?;
