@@ -172,7 +172,6 @@ fn both_engines_give_the_same_errors_for_bad_inputs() {
         ..home
     };
     // The platform axis of leg A on its actuator axis: a leg singularity.
-    let reference = ReferenceEngine::new(RobotParams::agile_wrist());
     let singular = leg_a_singular_pose();
     let non_finite = |input| Err(ModelError::NonFinite { input });
     for engine in engines {
@@ -216,18 +215,32 @@ fn both_engines_give_the_same_errors_for_bad_inputs() {
             Err(ModelError::Overflow),
             "{name}"
         );
-        for motion in [singular] {
-            assert_eq!(
-                engine.gravity_torques(&motion).map(|_| ()),
-                reference.gravity_torques(&motion).map(|_| ()),
-                "{name}"
-            );
-            assert_eq!(
-                engine.gravity_torques(&motion),
-                Err(ModelError::LegSingular { leg: Leg::A }),
-                "{name}"
-            );
-        }
+        // A leg singularity: the same leg named by every method.
+        let leg_a = Err(ModelError::LegSingular { leg: Leg::A });
+        assert_eq!(
+            engine.inverse_kinematics(&singular).map(|_| ()),
+            leg_a,
+            "{name}"
+        );
+        assert_eq!(engine.kinematics(&singular).map(|_| ()), leg_a, "{name}");
+        assert_eq!(
+            engine.gravity_torques(&singular).map(|_| ()),
+            leg_a,
+            "{name}"
+        );
+        assert_eq!(engine.jacobian(&singular).map(|_| ()), leg_a, "{name}");
+        assert_eq!(
+            engine.mass_matrix(&singular, model).map(|_| ()),
+            leg_a,
+            "{name}"
+        );
+        assert_eq!(
+            engine
+                .forward_dynamics(&singular, &Vector3::zeros(), model)
+                .map(|_| ()),
+            leg_a,
+            "{name}"
+        );
     }
 }
 
