@@ -102,7 +102,9 @@ impl std::fmt::Display for LaneKind {
 /// use agile_wrist::batch::{lane_kind, LaneKind};
 /// let kind = lane_kind();
 /// #[cfg(target_arch = "x86_64")]
-/// assert_eq!(kind, if std::is_x86_feature_detected!("avx") { LaneKind::Avx } else { LaneKind::Sse2 });
+/// let avx = std::is_x86_feature_detected!("avx");
+/// #[cfg(target_arch = "x86_64")]
+/// assert_eq!(kind, if avx { LaneKind::Avx } else { LaneKind::Sse2 });
 /// #[cfg(not(target_arch = "x86_64"))]
 /// assert_eq!(kind, LaneKind::Portable);
 /// ```

@@ -8,17 +8,19 @@
 //! the command line) runs on either; results agree to 1e-12 relative (tested in
 //! `runtime/tests/generated_vs_reference.rs` and `runtime/tests/engines.rs`).
 //!
-//! Every method takes the platform state as a [`PlatformMotion`] (built from a typed attitude
-//! with [`PlatformMotion::from_attitude`] (`UnitQuaternion`), [`PlatformMotion::from_attitude_matrix`]
-//! (`Rotation3`), from Euler angles or from R = a_P0) and reads only what its problem needs,
-//! as each method says; the raw row-major arrays of the generated code stay inside
+//! Every method takes the platform state as a [`PlatformMotion`], built from a typed attitude
+//! ([`PlatformMotion::from_attitude`] for a `UnitQuaternion`,
+//! [`PlatformMotion::from_attitude_matrix`] for a `Rotation3`), from Euler angles or from
+//! R = a_P0, and reads only what its problem needs, as each method says; the raw row-major arrays of the generated code stay inside
 //! [`crate::generated`]. The reference's richer results (per-leg geometry, body states, every
 //! assembly mode) remain its own functions in [`crate::reference`].
 //!
 //! ```
-//! use agile_wrist::{DynamicModel, Engine, GeneratedEngine, PlatformMotion, ReferenceEngine, RobotParams};
+//! use agile_wrist::{DynamicModel, Engine, GeneratedEngine, PlatformMotion, ReferenceEngine};
 //! let motion = PlatformMotion::from_euler([0.1, 0.05, 0.02], [0.3, 0.1, 0.0], [0.0, 0.0, 1.0]);
-//! let engines: [&dyn Engine; 2] = [&ReferenceEngine::new(RobotParams::agile_wrist()), &GeneratedEngine];
+//! let reference = ReferenceEngine::new(agile_wrist::RobotParams::agile_wrist());
+//! // Chosen at run time: both behind `&dyn Engine`.
+//! let engines: [&dyn Engine; 2] = [&reference, &GeneratedEngine];
 //! let [slow, fast] = engines.map(|e| e.inverse_dynamics(&motion, DynamicModel::Complete));
 //! let (slow, fast) = (slow?, fast?);
 //! for i in 0..3 {

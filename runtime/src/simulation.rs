@@ -465,8 +465,8 @@ fn rkmk4<E>(
 }
 
 /// One integrator step (RKMK4, module docs) from `state` to time `t_next` \[s\] under the
-/// torques of `controller`, for the complete or the simplified model of `engine`. Returns the new state
-/// and the work of the motors over the step \[J\].
+/// torques of `controller`, for the complete or the simplified model of `engine`. Returns the
+/// new state and the work of the motors over the step \[J\].
 ///
 /// Errors: a stage state outside the workspace or at a singularity (`Model`), the
 /// controller's error (`Controller`) or non-finite torques (`NonFiniteTorques`), each with
