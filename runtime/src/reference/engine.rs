@@ -23,11 +23,24 @@ pub struct ReferenceEngine {
 
 impl ReferenceEngine {
     /// The reference for the robot `params` (validated parameters: `RobotParams::validate`).
+    ///
+    /// ```
+    /// use agile_wrist::{Engine, ReferenceEngine, RobotParams};
+    /// let engine = ReferenceEngine::new(RobotParams::non_orthogonal_wrist());
+    /// assert_eq!(engine.name(), "reference");
+    /// assert_eq!(engine, ReferenceEngine::from(RobotParams::non_orthogonal_wrist()));
+    /// ```
     pub fn new(params: RobotParams) -> Self {
         Self { params }
     }
 
     /// The robot this engine evaluates.
+    ///
+    /// ```
+    /// use agile_wrist::{ReferenceEngine, RobotParams};
+    /// let engine = ReferenceEngine::new(RobotParams::agile_wrist());
+    /// assert_eq!(engine.params(), &RobotParams::agile_wrist());
+    /// ```
     pub fn params(&self) -> &RobotParams {
         &self.params
     }
