@@ -558,12 +558,12 @@ pub fn virtual_work_of<'g>(
         if let Some(distal) = &bodies.distal[i] {
             let f = DistalFrame::new(b, params, &t, pos, rates);
             let m2 = body_moment(b, distal, f.w2, f.e2, f.g2);
-            s[i] = s[i] + f.zeta.dot(m2);
+            s[i] += f.zeta.dot(m2);
             t_over_det[i] = m2.z() * pos.inv_abs_det_z;
         }
         // The actuator's own torque adds to tau_i directly: it acts on omega10_i alone.
         if let Some(extra) = actuator_torque(&bodies.actuators[i], w10, e10) {
-            s[i] = s[i] + extra;
+            s[i] += extra;
         }
     }
 

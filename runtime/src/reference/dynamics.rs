@@ -208,7 +208,7 @@ pub(crate) fn torques(params: &RobotParams, kin: &Kinematics, model: DynamicMode
     });
     let mut sigma = Vector3::<f64>::zeros();
     let mut v = Vector3::<f64>::zeros();
-    for b in bodies(params, &kin, model) {
+    for b in bodies(params, kin, model) {
         let m = b.required_moment(&gravity);
         let leg = match b.kind {
             BodyKind::Platform => {
