@@ -33,6 +33,7 @@ pub mod outputs;
 mod validate;
 
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
+pub use emit::capi::generate_capi;
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
 pub use generate::{entry_points, generate, model_for, EntryPoint, Model, Options};
 pub use generate_c::{generate_c, COptions, CPrefix, PrefixError};

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use agile_wrist_codegen::{generate, Options, Precision, RobotParams};
+use agile_wrist_codegen::{generate, generate_capi, Options, Precision, RobotParams};
 
 /// The generated source of `agile-wrist-generated`, relative to the workspace root.
 pub const GENERATED_SOURCE: &str = "generated/src/agile_wrist.rs";
@@ -11,6 +11,19 @@ pub const GENERATED_SOURCE: &str = "generated/src/agile_wrist.rs";
 /// The `f32` variant of the generated source (module `agile_wrist_generated::f32`, feature
 /// `f32`), relative to the workspace root.
 pub const GENERATED_F32_SOURCE: &str = "generated/src/agile_wrist_f32.rs";
+
+/// The generated C ABI functions of `agile-wrist-capi` over `f64` (one per entry point),
+/// relative to the workspace root; cbindgen reads them for [`CAPI_HEADER`].
+pub const CAPI_F64_SOURCE: &str = "capi/src/f64.rs";
+
+/// The same over `f32` (feature `f32`), read for [`CAPI_F32_HEADER`].
+pub const CAPI_F32_SOURCE: &str = "capi/src/f32.rs";
+
+/// What a generated C ABI module of `agile-wrist-capi` must contain, in `precision`.
+pub fn capi_source(precision: Precision) -> String {
+    generate_capi(&RobotParams::agile_wrist(), precision)
+        .unwrap_or_else(|e| panic!("the example robot is valid: {e}"))
+}
 
 /// The C header of `agile-wrist-capi`, relative to the workspace root.
 pub const CAPI_HEADER: &str = "capi/include/agile_wrist.h";
@@ -66,7 +79,8 @@ pub fn capi_header() -> String {
     let config = capi_config(
         "AGILE_WRIST_H",
         &format!(
-            "capi/src/status.rs, capi/src/f64.rs, capi/src/decision.rs and {GENERATED_SOURCE}"
+            "capi/src/status.rs, {CAPI_F64_SOURCE}, capi/src/atan2.rs, capi/src/decision.rs and \
+             {GENERATED_SOURCE}"
         ),
         "/* agile-wrist-capi: C ABI over the generated code of the Agile Wrist example robot.\n \
          * R = a_P0 row-major (r[3 i + j] = R[i][j]); w [rad/s], e [rad/s^2] in T0 components;\n \
@@ -87,7 +101,8 @@ pub fn capi_header() -> String {
         config,
         &[
             "capi/src/status.rs",
-            "capi/src/f64.rs",
+            CAPI_F64_SOURCE,
+            "capi/src/atan2.rs",
             "capi/src/decision.rs",
             GENERATED_SOURCE,
         ],
@@ -104,7 +119,10 @@ pub fn capi_header() -> String {
 pub fn capi_f32_header() -> String {
     let config = capi_config(
         "AGILE_WRIST_F32_H",
-        &format!("capi/src/f32.rs, capi/src/decision_f32.rs and {GENERATED_F32_SOURCE}"),
+        &format!(
+            "{CAPI_F32_SOURCE}, capi/src/atan2_f32.rs, capi/src/decision_f32.rs and \
+             {GENERATED_F32_SOURCE}"
+        ),
         "/* agile-wrist-capi, float functions (feature f32, on by default): the functions of\n \
          * agile_wrist.h over float, named aw_f32_<entry point>, with the output types\n \
          * aw_f32_Dynamics, ... (same fields as the double ones). Same conventions: R = a_P0\n \
@@ -136,7 +154,8 @@ pub fn capi_f32_header() -> String {
     capi_bindings(
         config,
         &[
-            "capi/src/f32.rs",
+            CAPI_F32_SOURCE,
+            "capi/src/atan2_f32.rs",
             "capi/src/decision_f32.rs",
             GENERATED_F32_SOURCE,
         ],
@@ -211,6 +230,16 @@ pub fn files() -> Vec<CheckedInFile> {
         CheckedInFile {
             path: PathBuf::from(GENERATED_F32_SOURCE),
             contents: generated_f32_source(),
+        },
+        // Before the headers, which cbindgen writes from them as they are on disk (after a
+        // change, the headers follow on the next run).
+        CheckedInFile {
+            path: PathBuf::from(CAPI_F64_SOURCE),
+            contents: capi_source(Precision::F64),
+        },
+        CheckedInFile {
+            path: PathBuf::from(CAPI_F32_SOURCE),
+            contents: capi_source(Precision::F32),
         },
         CheckedInFile {
             path: PathBuf::from(CAPI_HEADER),

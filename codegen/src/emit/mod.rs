@@ -8,10 +8,12 @@
 //! - [`lanes`]: the batch forms over lanes of several states (portable, SSE2, AVX);
 //! - [`manifest`]: the list of entry points as a macro, for the code around the generated code;
 //! - [`c`]: C99 functions;
+//! - [`capi`]: the C ABI shell (`extern "C"` Rust functions over the generated code);
 //! - [`atan2`]: the branch-free `atan2`, one description spelled in Rust and in C.
 
 pub mod atan2;
 pub mod c;
+pub mod capi;
 pub mod lanes;
 pub mod manifest;
 pub mod rust;
