@@ -1,3 +1,6 @@
+//! Driven by the generated manifest (`for_each_entry_point!`) and the generator's output
+//! schema, so a new entry point is called and compared without editing this test.
+//!
 //! Builds the no_std static library (`--profile capi --no-default-features --features
 //! panic-handler,f32`, what firmware links), compiles a C99 program against both checked-in
 //! headers with `-Wall -Wextra -Werror -pedantic`, links it with nothing but the library, calls
@@ -14,20 +17,38 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::process::Command;
 
+use agile_wrist_codegen::ir::Shape;
+use agile_wrist_codegen::{entry_points, RobotParams, OUTPUT_SCHEMA};
 use agile_wrist_generated as gen;
 use agile_wrist_generated::f32 as gen32;
 
 mod common;
 use common::{build_staticlib, compiler, workspace_root};
 
-/// One state: R (row-major), w \[rad/s\], e \[rad/s^2\], and the tracker's inputs (the actuated
-/// angles at R and a guess near R).
-struct State {
-    r: [f64; 9],
-    w: [f64; 3],
-    e: [f64; 3],
-    phi10: [f64; 3],
-    r_guess: [f64; 9],
+/// The inputs of every entry point at one state, one field per argument name of the generated
+/// manifest (`for_each_entry_point!`): R (row-major), w \[rad/s\], e \[rad/s^2\], and the
+/// tracker's inputs (the actuated angles at R and a guess near R). An entry point with a new
+/// argument name fails to compile here until the field is added.
+struct Inputs<T> {
+    r: [T; 9],
+    w: [T; 3],
+    e: [T; 3],
+    phi10: [T; 3],
+    r_guess: [T; 9],
+}
+
+impl Inputs<f64> {
+    /// Every input rounded to `f32`.
+    fn single(&self) -> Inputs<f32> {
+        let f = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
+        Inputs {
+            r: f(&self.r).try_into().expect("9"),
+            w: f(&self.w).try_into().expect("3"),
+            e: f(&self.e).try_into().expect("3"),
+            phi10: f(&self.phi10).try_into().expect("3"),
+            r_guess: f(&self.r_guess).try_into().expect("9"),
+        }
+    }
 }
 
 /// The rotation by `angle` \[rad\] about the unit vector along `axis`, row-major.
@@ -49,7 +70,7 @@ fn rotation(axis: [f64; 3], angle: f64) -> [f64; 9] {
     ]
 }
 
-fn states() -> Vec<State> {
+fn states() -> Vec<Inputs<f64>> {
     [
         ([0.2, 0.5, 1.0], 0.35, [0.3, -0.2, 0.5], [2.0, 1.0, -3.0]),
         ([1.0, 0.0, 0.0], 0.0, [0.0, 0.0, 1.5], [0.0, 0.0, 0.0]),
@@ -58,7 +79,7 @@ fn states() -> Vec<State> {
     .into_iter()
     .map(|(axis, angle, w, e)| {
         let r = rotation(axis, angle);
-        State {
+        Inputs {
             r,
             w,
             e,
@@ -69,142 +90,86 @@ fn states() -> Vec<State> {
     .collect()
 }
 
-/// Appends numbers to a flat list, widened to `f64` (exact for `f32`).
-trait Flat {
-    fn push_to(&self, out: &mut Vec<f64>);
+/// The numbers of an output in the order of its fields (its `repr(C)` layout, that of the C
+/// struct), widened to `f64` (exact for `f32`): read back from `Debug`, which prints every
+/// field in order and every number so that it parses back to the same value (the shortest
+/// round-trip decimal, `NaN`, `inf`); field and type names do not parse as numbers.
+fn numbers<T: std::str::FromStr + Into<f64>>(output: &impl std::fmt::Debug) -> Vec<f64> {
+    format!("{output:?}")
+        .split(|c: char| "{}[]:,".contains(c) || c.is_whitespace())
+        .filter_map(|word| word.parse::<T>().ok().map(Into::into))
+        .collect()
 }
 
-impl Flat for f64 {
-    fn push_to(&self, out: &mut Vec<f64>) {
-        out.push(*self);
-    }
-}
-
-impl Flat for f32 {
-    fn push_to(&self, out: &mut Vec<f64>) {
-        out.push(f64::from(*self));
-    }
-}
-
-impl<T: Flat, const N: usize> Flat for [T; N] {
-    fn push_to(&self, out: &mut Vec<f64>) {
-        for x in self {
-            x.push_to(out);
+/// The C field paths of output struct `ty` of the generator's schema (nested structs as
+/// `validity.reach`), each with its number of values, in layout order.
+fn fields(ty: &str) -> Vec<(String, usize)> {
+    let schema = OUTPUT_SCHEMA
+        .get(ty)
+        .unwrap_or_else(|| panic!("{ty} is not an output struct of the generator"));
+    let mut out = Vec::new();
+    for field in schema.fields {
+        match field.shape {
+            Shape::Scalar => out.push((field.name.to_owned(), 1)),
+            Shape::Array(n) => out.push((field.name.to_owned(), n)),
+            Shape::Struct(inner) => out.extend(
+                fields(inner)
+                    .into_iter()
+                    .map(|(path, n)| (format!("{}.{path}", field.name), n)),
+            ),
         }
     }
+    out
 }
 
-/// The C field paths of an output, the number of values of each, and the values in that
-/// order.
-macro_rules! flat {
-    ($x:expr; $($($f:ident).+),+) => {{
-        let x = $x;
-        let mut values = Vec::new();
-        let mut lengths = Vec::new();
-        $(
-            let before = values.len();
-            Flat::push_to(&x.$($f).+, &mut values);
-            lengths.push(values.len() - before);
-        )+
-        (vec![$(stringify!($($f).+).replace(' ', "")),+], lengths, values)
-    }};
-}
-
-/// Every field of every output type (the same names in both precisions).
-macro_rules! fields {
-    (InverseKinematics, $x:expr) => { flat!($x; phi10, phi21, phi32, reach, rho_sq) };
-    (Kinematics, $x:expr) => {
-        flat!($x; phi10, phi21, phi32, omega10, omega21, omega32, epsilon10, epsilon21,
-            epsilon32, validity.reach, validity.rho_sq, validity.det_z, validity.det_k)
-    };
-    (Dynamics, $x:expr) => {
-        flat!($x; tau, power, omega10, validity.reach, validity.rho_sq, validity.det_z,
-            validity.det_k)
-    };
-    (VelocityMap, $x:expr) => {
-        flat!($x; k_matrix, k_inverse, singular_values, inverse_condition, validity.reach,
-            validity.rho_sq, validity.det_z, validity.det_k)
-    };
-    (MassMatrix, $x:expr) => {
-        flat!($x; m, h, k_matrix, validity.reach, validity.rho_sq, validity.det_z,
-            validity.det_k)
-    };
-    (Tracking, $x:expr) => { flat!($x; r, residual, correction, det_j, phi10_range) };
-}
-
-/// One call of the C program: the entry point, the names of its input arrays, its output
-/// type, and what the Rust code gives (field paths, their lengths, the values).
+/// One call of the C program: the entry point, its input arrays (name and numbers as C
+/// literals), its output type, and what the Rust code gives (field paths, their lengths, the
+/// values).
 struct Call {
     name: &'static str,
-    args: &'static [&'static str],
+    args: Vec<(&'static str, Vec<String>)>,
     ty: &'static str,
     fields: Vec<String>,
     lengths: Vec<usize>,
     expected: Vec<f64>,
 }
 
-/// Every entry point of the generated module `$g` at the arrays `$s` (of its precision).
-macro_rules! calls {
-    ($g:ident, $s:expr) => {{
-        let (r, w, e, phi10, r_guess) = $s;
-        macro_rules! call {
-            ($name:ident, $args:expr, $ty:ident, $value:expr) => {{
-                let (fields, lengths, expected) = fields!($ty, $value);
-                Call {
-                    name: stringify!($name),
-                    args: $args,
-                    ty: stringify!($ty),
-                    fields,
-                    lengths,
-                    expected,
-                }
-            }};
+impl Call {
+    fn new(
+        name: &'static str,
+        args: Vec<(&'static str, Vec<String>)>,
+        ty: &'static str,
+        expected: Vec<f64>,
+    ) -> Self {
+        let (fields, lengths) = fields(ty).into_iter().unzip();
+        Self {
+            name,
+            args,
+            ty,
+            fields,
+            lengths,
+            expected,
         }
-        vec![
-            call!(
-                inverse_kinematics,
-                &["r"],
-                InverseKinematics,
-                $g::inverse_kinematics(r)
-            ),
-            call!(
-                kinematics,
-                &["r", "w", "e"],
-                Kinematics,
-                $g::kinematics(r, w, e)
-            ),
-            call!(
-                inverse_dynamics_complete,
-                &["r", "w", "e"],
-                Dynamics,
-                $g::inverse_dynamics_complete(r, w, e)
-            ),
-            call!(
-                inverse_dynamics_simplified,
-                &["r", "w", "e"],
-                Dynamics,
-                $g::inverse_dynamics_simplified(r, w, e)
-            ),
-            call!(jacobian, &["r"], VelocityMap, $g::jacobian(r)),
-            call!(
-                mass_matrix_complete,
-                &["r", "w"],
-                MassMatrix,
-                $g::mass_matrix_complete(r, w)
-            ),
-            call!(
-                mass_matrix_simplified,
-                &["r", "w"],
-                MassMatrix,
-                $g::mass_matrix_simplified(r, w)
-            ),
-            call!(
-                direct_kinematics_track,
-                &["phi10", "r_guess"],
-                Tracking,
-                $g::direct_kinematics_track(phi10, r_guess)
-            ),
-        ]
+    }
+}
+
+/// The callback of the generated manifest: a [`Call`] of every entry point of module `$g` at
+/// the inputs `$s` (of its precision).
+macro_rules! calls {
+    (
+        { $g:path, $s:expr } $real:ident; [$($type:ident),+];
+        $(($name:ident, $batch:ident, $out:ident, [$($arg:ident: $len:literal),+]))+
+    ) => {{
+        use $g as g;
+        let s = $s;
+        vec![$(
+            Call::new(
+                stringify!($name),
+                vec![$((stringify!($arg), s.$arg.iter().map(|x| format!("{x:?}")).collect())),+],
+                stringify!($out),
+                numbers::<$real>(&g::$name($(&s.$arg),+)),
+            )
+        ),+]
     }};
 }
 
@@ -229,31 +194,36 @@ const F32: Precision = Precision {
     literal_suffix: "f",
 };
 
-/// `const <real> <name><state>[n] = {...};` with every number exactly (shortest round-trip
-/// decimal, with `f` for `float` so that the compiler rounds once).
-fn c_array(p: &Precision, name: &str, state: usize, values: &[String]) -> String {
+/// `const <real> <name>[n] = {...};` with every number exactly (shortest round-trip decimal,
+/// with `f` for `float` so that the compiler rounds once).
+fn c_array(p: &Precision, name: &str, values: &[String]) -> String {
     let items: Vec<String> = values
         .iter()
         .map(|x| format!("{x}{}", p.literal_suffix))
         .collect();
     format!(
-        "    const {} {name}{state}[{}] = {{{}}};\n",
+        "        const {} {name}[{}] = {{{}}};\n",
         p.real,
         values.len(),
         items.join(", ")
     )
 }
 
-/// The C statements of one call at one state: every argument null in turn, each time into an
-/// output filled with a byte pattern (status, and whether the output changed), then the call
-/// itself and every field of its output, one line each:
+/// The C block of one call at one state: its input arrays, every argument null in turn, each
+/// time into an output filled with a byte pattern (status, and whether the output changed),
+/// then the call itself and every field of its output, one line each:
 /// `null <label> <argument> <status> <changed>` and `value <label> <status> <numbers>`.
 fn c_call(p: &Precision, call: &Call, state: usize) -> String {
     let label = format!("{} {} {state}", p.label, call.name);
-    let mut args: Vec<String> = call.args.iter().map(|a| format!("&{a}{state}")).collect();
+    let mut args: Vec<String> = call.args.iter().map(|(a, _)| format!("&{a}")).collect();
     args.push("&out".into());
-    let mut c = format!(
-        "    {{\n        {prefix}{ty} out, before;\n        int s;\n        \
+    let mut c = String::from("    {\n");
+    for (name, values) in &call.args {
+        c.push_str(&c_array(p, name, values));
+    }
+    let _ = write!(
+        c,
+        "        {prefix}{ty} out, before;\n        int s;\n        \
          memset(&before, 0x5a, sizeof before);\n",
         prefix = p.prefix,
         ty = call.ty
@@ -380,7 +350,7 @@ fn atan2_agrees(label: &str, i: usize, got: u64) -> bool {
 }
 
 /// The C program and, by label, the calls it makes.
-fn program(states: &[State]) -> (String, BTreeMap<String, Call>) {
+fn program(states: &[Inputs<f64>]) -> (String, BTreeMap<String, Call>) {
     let mut c = String::from(
         "#include <inttypes.h>\n#include <stdio.h>\n#include <string.h>\n\
          #include \"agile_wrist.h\"\n\
@@ -393,52 +363,21 @@ fn program(states: &[State]) -> (String, BTreeMap<String, Call>) {
     );
     let mut calls = BTreeMap::new();
     for (i, s) in states.iter().enumerate() {
-        let s32 = (
-            s.r.map(|x| x as f32),
-            s.w.map(|x| x as f32),
-            s.e.map(|x| x as f32),
-            s.phi10.map(|x| x as f32),
-            s.r_guess.map(|x| x as f32),
-        );
-        let arrays64: [(&str, Vec<String>); 5] = [
-            ("r", s.r.iter().map(|x| format!("{x:?}")).collect()),
-            ("w", s.w.iter().map(|x| format!("{x:?}")).collect()),
-            ("e", s.e.iter().map(|x| format!("{x:?}")).collect()),
-            ("phi10", s.phi10.iter().map(|x| format!("{x:?}")).collect()),
-            (
-                "r_guess",
-                s.r_guess.iter().map(|x| format!("{x:?}")).collect(),
-            ),
-        ];
-        let arrays32: [(&str, Vec<String>); 5] = [
-            ("r", s32.0.iter().map(|x| format!("{x:?}")).collect()),
-            ("w", s32.1.iter().map(|x| format!("{x:?}")).collect()),
-            ("e", s32.2.iter().map(|x| format!("{x:?}")).collect()),
-            ("phi10", s32.3.iter().map(|x| format!("{x:?}")).collect()),
-            ("r_guess", s32.4.iter().map(|x| format!("{x:?}")).collect()),
-        ];
         let both = [
             (
                 &F64,
-                arrays64,
-                calls!(gen, (&s.r, &s.w, &s.e, &s.phi10, &s.r_guess)),
+                gen::for_each_entry_point!(calls { agile_wrist_generated, s }),
             ),
             (
                 &F32,
-                arrays32,
-                calls!(gen32, (&s32.0, &s32.1, &s32.2, &s32.3, &s32.4)),
+                gen32::for_each_entry_point!(calls { agile_wrist_generated::f32, &s.single() }),
             ),
         ];
-        for (p, arrays, list) in both {
-            c.push_str("    {\n");
-            for (name, values) in &arrays {
-                c.push_str(&c_array(p, name, i, values));
-            }
+        for (p, list) in both {
             for call in list {
                 c.push_str(&c_call(p, &call, i));
                 calls.insert(format!("{} {} {i}", p.label, call.name), call);
             }
-            c.push_str("    }\n");
         }
     }
     c.push_str(&c_atan2("f64", "double", "aw_", 64, &atan2_points_f64()));
@@ -597,7 +536,12 @@ fn a_c_program_calls_every_function_of_the_no_std_staticlib_in_both_precisions()
     seen.sort();
     let expected: Vec<&String> = calls.keys().collect();
     assert_eq!(seen.iter().collect::<Vec<_>>(), expected, "calls made");
-    assert_eq!(seen.len(), 2 * 8 * states.len());
+    // Every entry point of the generator's list, in both precisions, at every state.
+    let entries = entry_points(&RobotParams::agile_wrist()).expect("valid robot");
+    assert_eq!(seen.len(), 2 * entries.len() * states.len());
+    for e in &entries {
+        assert!(calls.contains_key(&format!("f32 {} 0", e.name)), "{}", e.name);
+    }
     let pointers: usize = calls.values().map(|c| c.args.len() + 1).sum();
     assert_eq!(null_checks, pointers, "null-pointer checks made");
     assert_eq!(
