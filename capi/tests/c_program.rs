@@ -366,7 +366,10 @@ fn program(states: &[Inputs<f64>]) -> (String, BTreeMap<String, Call>) {
         let both = [
             (
                 &F64,
-                gen::for_each_entry_point!(calls { agile_wrist_generated, s }),
+                gen::for_each_entry_point!(calls {
+                    agile_wrist_generated,
+                    s
+                }),
             ),
             (
                 &F32,
@@ -540,7 +543,11 @@ fn a_c_program_calls_every_function_of_the_no_std_staticlib_in_both_precisions()
     let entries = entry_points(&RobotParams::agile_wrist()).expect("valid robot");
     assert_eq!(seen.len(), 2 * entries.len() * states.len());
     for e in &entries {
-        assert!(calls.contains_key(&format!("f32 {} 0", e.name)), "{}", e.name);
+        assert!(
+            calls.contains_key(&format!("f32 {} 0", e.name)),
+            "{}",
+            e.name
+        );
     }
     let pointers: usize = calls.values().map(|c| c.args.len() + 1).sum();
     assert_eq!(null_checks, pointers, "null-pointer checks made");

@@ -35,7 +35,9 @@ mod validate;
 pub use agile_wrist_params::{Body, DynamicModel, Leg, ParamsError, RobotParams};
 pub use emit::capi::generate_capi;
 pub use files::{ensure_file_contents, FileError, FileStatus, Update, UPDATE_ENV};
-pub use generate::{entry_points, generate, model_for, EntryPoint, Model, Options};
+pub use generate::{
+    entry_points, generate, generate_manifest, model_for, EntryPoint, Model, Options,
+};
 pub use generate_c::{generate_c, COptions, CPrefix, PrefixError};
 pub use ir::{Atan2, IrError, MathBackend, OpCounts, Precision};
 pub use outputs::OUTPUT_SCHEMA;

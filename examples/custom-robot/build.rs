@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use agile_wrist_codegen::{
-    ensure_file_contents, generate, MathBackend, Options, RobotParams, Update,
+    ensure_file_contents, generate, generate_manifest, MathBackend, Options, Precision,
+    RobotParams, Update,
 };
 
 fn main() {
@@ -37,5 +38,19 @@ fn main() {
             eprintln!("{err}");
             std::process::exit(1);
         }
+    }
+    // The list of entry points of both files (`for_each_entry_point!`), which `include!`d code
+    // cannot export: the tests include it to cover every entry point without naming them.
+    let manifest = generate_manifest(&params, Precision::F64).unwrap_or_else(|err| {
+        eprintln!("robot.toml: {err}");
+        std::process::exit(1);
+    });
+    if let Err(err) = ensure_file_contents(
+        &out_dir.join("robot_entry_points.rs"),
+        &manifest,
+        Update::Write,
+    ) {
+        eprintln!("{err}");
+        std::process::exit(1);
     }
 }

@@ -1,14 +1,18 @@
 //! Time per call of every entry point: the raw generated function against the reference
 //! implementation, on the same batch of 1,024 random reachable states, one criterion group per
-//! entry point (`inverse_kinematics`, `kinematics`, `inverse_dynamics_complete`,
-//! `inverse_dynamics_simplified`, `jacobian`, `mass_matrix_complete`,
-//! `mass_matrix_simplified`, `gravity_torques`, `direct_kinematics_track`), ids `generated`
-//! and `reference`.
+//! entry point of the generated manifest (`for_each_entry_point!`), ids `generated` and
+//! `reference`.
+//!
+//! The generated side is driven by the manifest, so a new entry point is timed without editing
+//! this file (an argument with a new name needs a field in [`Inputs`]). The reference side is
+//! one independent implementation per entry point ([`reference_call`]); an entry point without
+//! one gets its `generated` time only (the report prints `-` for the reference).
 //!
 //! For `direct_kinematics_track` the actuated angles are those of each state and the guess is
 //! the state's orientation turned by 1e-3 rad (a 1 kHz control loop at 1 rad/s); the
 //! reference is the complete direct kinematics (`reference::direct_kinematics`, every
-//! assembly, sorted by the distance to the guess), which is what a tracker replaces.
+//! assembly, sorted by the distance to the guess), which is what a tracker replaces. For
+//! `gravity_torques` the reference is the complete inverse dynamics at w = e = 0.
 //!
 //! Run with `cargo bench --bench entry_points`; times are per call (see `common`).
 
@@ -19,112 +23,114 @@ use agile_wrist::platform::euler_to_rotation;
 use agile_wrist::reference::{self, DynamicModel};
 use agile_wrist::{PlatformMotion, RobotParams};
 use agile_wrist_generated as gen;
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use nalgebra::{UnitQuaternion, Vector3};
 
-use common::{batch, group, per_call};
+use common::{batch, group, per_call, State};
+
+/// The inputs of every entry point at one state, one field per argument name of the manifest,
+/// converted before timing, with what the reference takes.
+struct Inputs {
+    /// The state (its motion for the reference).
+    state: State,
+    r: [f64; 9],
+    w: [f64; 3],
+    e: [f64; 3],
+    /// The actuated angles of the state (its inverse kinematics).
+    phi10: [f64; 3],
+    /// The state's orientation turned by 1e-3 rad, row-major.
+    r_guess: [f64; 9],
+    /// The same guess as the reference's `near` attitude.
+    near: UnitQuaternion<f64>,
+}
+
+impl Inputs {
+    fn new(state: &State) -> Self {
+        let guess = euler_to_rotation([6e-4, -5e-4, 6e-4]) * state.motion.r;
+        Self {
+            state: *state,
+            r: state.r,
+            w: state.w,
+            e: state.e,
+            phi10: gen::inverse_kinematics(&state.r).phi10,
+            r_guess: row_major(&guess),
+            near: UnitQuaternion::from_matrix(&guess.transpose()),
+        }
+    }
+}
+
+type Group<'c> = BenchmarkGroup<'c, criterion::measurement::WallTime>;
+
+/// Times the reference implementation of entry point `name` as id `reference` of `g`; false
+/// when it has none.
+fn reference_call(g: &mut Group<'_>, name: &str, params: &RobotParams, inputs: &[Inputs]) -> bool {
+    match name {
+        "inverse_kinematics" => per_call(g, "reference", inputs, |s| {
+            reference::inverse_kinematics(params, &s.state.motion.r)
+        }),
+        "kinematics" => per_call(g, "reference", inputs, |s| {
+            reference::kinematics(params, &s.state.motion)
+        }),
+        "inverse_dynamics_complete" => per_call(g, "reference", inputs, |s| {
+            reference::inverse_dynamics(params, &s.state.motion, DynamicModel::Complete)
+        }),
+        "inverse_dynamics_simplified" => per_call(g, "reference", inputs, |s| {
+            reference::inverse_dynamics(params, &s.state.motion, DynamicModel::Simplified)
+        }),
+        "jacobian" => per_call(g, "reference", inputs, |s| {
+            reference::jacobian(params, &s.state.motion.r)
+        }),
+        "mass_matrix_complete" => per_call(g, "reference", inputs, |s| {
+            let m = &s.state.motion;
+            reference::mass_matrix(params, &m.r, &m.w, DynamicModel::Complete)
+        }),
+        "mass_matrix_simplified" => per_call(g, "reference", inputs, |s| {
+            let m = &s.state.motion;
+            reference::mass_matrix(params, &m.r, &m.w, DynamicModel::Simplified)
+        }),
+        "direct_kinematics_track" => per_call(g, "reference", inputs, |s| {
+            reference::direct_kinematics(params, s.phi10, Some(&s.near))
+        }),
+        // Holding torques at rest: the complete inverse dynamics at w = e = 0.
+        "gravity_torques" => {
+            let at_rest: Vec<PlatformMotion> = inputs
+                .iter()
+                .map(|s| PlatformMotion {
+                    w: Vector3::zeros(),
+                    e: Vector3::zeros(),
+                    ..s.state.motion
+                })
+                .collect();
+            per_call(g, "reference", &at_rest, |m| {
+                reference::inverse_dynamics(params, m, DynamicModel::Complete)
+            });
+        }
+        _ => return false,
+    }
+    true
+}
+
+/// The callback of the generated manifest: a group per entry point, the generated function
+/// over the inputs, then its reference.
+macro_rules! time_every_entry_point {
+    (
+        { $c:ident, $params:ident, $inputs:ident } $real:ident; [$($type:ident),+];
+        $(($name:ident, $batch:ident, $out:ident, [$($arg:ident: $len:literal),+]))+
+    ) => {$({
+        let name = stringify!($name);
+        let mut g = group($c, name);
+        per_call(&mut g, "generated", &$inputs, |s| gen::$name($(&s.$arg),+));
+        if !reference_call(&mut g, name, &$params, &$inputs) {
+            eprintln!("{name}: no reference implementation, timed generated only");
+        }
+        g.finish();
+    })+};
+}
 
 fn entry_points(c: &mut Criterion) {
     let params = RobotParams::agile_wrist();
-    let states = batch();
-
-    let mut g = group(c, "inverse_kinematics");
-    per_call(&mut g, "generated", &states, |s| {
-        gen::inverse_kinematics(&s.r)
-    });
-    per_call(&mut g, "reference", &states, |s| {
-        reference::inverse_kinematics(&params, &s.motion.r)
-    });
-    g.finish();
-
-    let mut g = group(c, "kinematics");
-    per_call(&mut g, "generated", &states, |s| {
-        gen::kinematics(&s.r, &s.w, &s.e)
-    });
-    per_call(&mut g, "reference", &states, |s| {
-        reference::kinematics(&params, &s.motion)
-    });
-    g.finish();
-
-    let mut g = group(c, "inverse_dynamics_complete");
-    per_call(&mut g, "generated", &states, |s| {
-        gen::inverse_dynamics_complete(&s.r, &s.w, &s.e)
-    });
-    per_call(&mut g, "reference", &states, |s| {
-        reference::inverse_dynamics(&params, &s.motion, DynamicModel::Complete)
-    });
-    g.finish();
-
-    let mut g = group(c, "inverse_dynamics_simplified");
-    per_call(&mut g, "generated", &states, |s| {
-        gen::inverse_dynamics_simplified(&s.r, &s.w, &s.e)
-    });
-    per_call(&mut g, "reference", &states, |s| {
-        reference::inverse_dynamics(&params, &s.motion, DynamicModel::Simplified)
-    });
-    g.finish();
-
-    let mut g = group(c, "jacobian");
-    per_call(&mut g, "generated", &states, |s| gen::jacobian(&s.r));
-    per_call(&mut g, "reference", &states, |s| {
-        reference::jacobian(&params, &s.motion.r)
-    });
-    g.finish();
-
-    for (name, model) in [
-        ("mass_matrix_complete", DynamicModel::Complete),
-        ("mass_matrix_simplified", DynamicModel::Simplified),
-    ] {
-        let mut g = group(c, name);
-        per_call(&mut g, "generated", &states, |s| match model {
-            DynamicModel::Complete => gen::mass_matrix_complete(&s.r, &s.w),
-            DynamicModel::Simplified => gen::mass_matrix_simplified(&s.r, &s.w),
-        });
-        per_call(&mut g, "reference", &states, |s| {
-            reference::mass_matrix(&params, &s.motion.r, &s.motion.w, model)
-        });
-        g.finish();
-    }
-
-    // Holding torques at rest: the reference is its complete inverse dynamics at w = e = 0.
-    let at_rest: Vec<(PlatformMotion, [f64; 9])> = states
-        .iter()
-        .map(|s| {
-            let m = PlatformMotion {
-                w: Vector3::zeros(),
-                e: Vector3::zeros(),
-                ..s.motion
-            };
-            (m, s.r)
-        })
-        .collect();
-    let mut g = group(c, "gravity_torques");
-    per_call(&mut g, "generated", &at_rest, |(_, r)| {
-        gen::gravity_torques(r)
-    });
-    per_call(&mut g, "reference", &at_rest, |(m, _)| {
-        reference::inverse_dynamics(&params, m, DynamicModel::Complete)
-    });
-    g.finish();
-
-    // (phi10, guess row-major, guess as the reference's `near` attitude).
-    let tracks: Vec<([f64; 3], [f64; 9], UnitQuaternion<f64>)> = states
-        .iter()
-        .map(|s| {
-            let phi10 = gen::inverse_kinematics(&s.r).phi10;
-            let guess = euler_to_rotation([6e-4, -5e-4, 6e-4]) * s.motion.r;
-            let near = UnitQuaternion::from_matrix(&guess.transpose());
-            (phi10, row_major(&guess), near)
-        })
-        .collect();
-    let mut g = group(c, "direct_kinematics_track");
-    per_call(&mut g, "generated", &tracks, |(phi10, guess, _)| {
-        gen::direct_kinematics_track(phi10, guess)
-    });
-    per_call(&mut g, "reference", &tracks, |(phi10, _, near)| {
-        reference::direct_kinematics(&params, *phi10, Some(near))
-    });
-    g.finish();
+    let inputs: Vec<Inputs> = batch().iter().map(Inputs::new).collect();
+    gen::for_each_entry_point!(time_every_entry_point { c, params, inputs });
 }
 
 criterion_group! {

@@ -9,6 +9,12 @@
 //! an exported macro defined in `include!`d code cannot be re-exported by path (rustc's
 //! `macro_expanded_macro_exports_accessed_by_absolute_paths`), nor can two `include!`s of one
 //! crate export the same name.
+//!
+//! Code generated from a build script is `include!`d, so it gets no manifest; instead
+//! [`standalone_manifest`] is a file of its own, a `macro_rules!` that is not exported, for the
+//! build script to write beside the code and for each crate that wants the list (the
+//! integrator's library, its tests) to `include!` where it uses it: textually scoped, nothing
+//! to re-export.
 
 use crate::ir::{Function, MathBackend, Precision};
 use crate::outputs::OUTPUT_SCHEMA;
@@ -19,15 +25,9 @@ fn exported_name(precision: Precision) -> String {
     format!("__for_each_entry_point_{}", precision.rust_type())
 }
 
-/// The manifest of `functions` in `precision`, as Rust source to append to the formatted
-/// file; empty unless `math` is [`MathBackend::StdFeature`] (see the module doc).
-pub fn manifest(functions: &[Function], precision: Precision, math: MathBackend) -> String {
-    if math != MathBackend::StdFeature {
-        return String::new();
-    }
-    let real = precision.rust_type();
-    let name = exported_name(precision);
-    let outputs: Vec<&str> = OUTPUT_SCHEMA.structs.iter().map(|s| s.name).collect();
+/// The rows of the manifest of `functions`: `(name, name_batch, Output, [arg: len, ...])`, one
+/// a line.
+fn entries(functions: &[Function]) -> String {
     let mut entries = String::new();
     for f in functions {
         let args: Vec<String> = f
@@ -42,6 +42,24 @@ pub fn manifest(functions: &[Function], precision: Precision, math: MathBackend)
             args = args.join(", "),
         ));
     }
+    entries
+}
+
+/// The output structs of the schema, as the manifest lists them.
+fn outputs() -> String {
+    let outputs: Vec<&str> = OUTPUT_SCHEMA.structs.iter().map(|s| s.name).collect();
+    outputs.join(", ")
+}
+
+/// The manifest of `functions` in `precision`, as Rust source to append to the formatted
+/// file; empty unless `math` is [`MathBackend::StdFeature`] (see the module doc).
+pub fn manifest(functions: &[Function], precision: Precision, math: MathBackend) -> String {
+    if math != MathBackend::StdFeature {
+        return String::new();
+    }
+    let real = precision.rust_type();
+    let name = exported_name(precision);
+    let entries = entries(functions);
     format!(
         "\n/// The manifest of the entry points of this module, in the order of this file: \
          `for_each_entry_point!(callback)` or\n\
@@ -73,6 +91,43 @@ pub fn manifest(functions: &[Function], precision: Precision, math: MathBackend)
          }}\n\
          #[doc(inline)]\n\
          pub use crate::{name} as for_each_entry_point;\n",
-        outputs = outputs.join(", "),
+        outputs = outputs(),
+    )
+}
+
+/// The manifest of `functions` in `precision` as a file of its own for `include!`
+/// (`for_each_entry_point!`, not exported, the same expansion as [`manifest`]'s), after
+/// `header` (`//` lines).
+pub fn standalone_manifest(functions: &[Function], precision: Precision, header: &str) -> String {
+    let real = precision.rust_type();
+    let entries = entries(functions);
+    format!(
+        "{header}\
+         /// The manifest of the entry points of the code generated beside this file, in the\n\
+         /// order of that file: `for_each_entry_point!(callback)` or\n\
+         /// `for_each_entry_point!(callback {{ extra tokens }})` expands to\n\
+         ///\n\
+         /// ```text\n\
+         /// callback! {{\n\
+         ///     {{ extra tokens }} {real}; [OutputStruct, ...];\n\
+         ///     (name, name_batch, OutputStruct, [arg: length, ...]) ...\n\
+         /// }}\n\
+         /// ```\n\
+         ///\n\
+         /// (see `agile_wrist_codegen::emit::manifest`). Not exported: `include!` this file where\n\
+         /// the list is used.\n\
+         #[allow(unused_macros)]\n\
+         macro_rules! for_each_entry_point {{\n\
+         \x20   ($callback:ident) => {{\n\
+         \x20       for_each_entry_point! {{ $callback {{}} }}\n\
+         \x20   }};\n\
+         \x20   ($callback:ident {{ $($extra:tt)* }}) => {{\n\
+         \x20       $callback! {{\n\
+         \x20           {{ $($extra)* }} {real}; [{outputs}];\n\
+         {entries}\
+         \x20       }}\n\
+         \x20   }};\n\
+         }}\n",
+        outputs = outputs(),
     )
 }

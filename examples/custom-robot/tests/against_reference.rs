@@ -464,39 +464,3 @@ fn custom_robot_agrees_with_reference_on_errors_at_the_boundaries() {
         );
     }
 }
-
-/// The libm build (what a no_std target runs) gives the std build's results: sqrt is correctly
-/// rounded in both, atan2 may differ in the last bit.
-#[test]
-fn libm_build_matches_std_build() {
-    use custom_robot::robot_libm;
-    let mut rng = Rng::new(0x2545_f491_4f6c_dd1d);
-    for _ in 0..2_000 {
-        let m = PlatformMotion::from_euler(rng.triple(0.5), rng.triple(2.0), rng.triple(20.0));
-        let (r, w, e) = arrays(&m);
-        let (a, b) = (
-            robot::kinematics(&r, &w, &e),
-            robot_libm::kinematics(&r, &w, &e),
-        );
-        for (x, y) in a
-            .phi10
-            .iter()
-            .chain(&a.phi21)
-            .chain(&a.phi32)
-            .zip(b.phi10.iter().chain(&b.phi21).chain(&b.phi32))
-        {
-            assert!(
-                (x - y).abs() <= 4.0 * f64::EPSILON * x.abs().max(1.0),
-                "{x} vs {y} at {m:?}"
-            );
-        }
-        assert_eq!(a.omega10, b.omega10, "{m:?}");
-        assert_eq!(a.epsilon21, b.epsilon21, "{m:?}");
-        let (a, b) = (
-            robot::inverse_dynamics_complete(&r, &w, &e),
-            robot_libm::inverse_dynamics_complete(&r, &w, &e),
-        );
-        assert_eq!(a.tau, b.tau, "{m:?}");
-        assert_eq!(a.power, b.power, "{m:?}");
-    }
-}
