@@ -5263,6 +5263,154 @@ pub fn gravity_torques(r: &[f32; 9]) -> Dynamics {
     }
 }
 
+/// The validity figures of orientation R alone (docs/model.md section 12): reach margins, rho^2 and det Z of every leg and det K, for a caller that decides before evaluating.
+///
+/// # Arguments
+///
+/// - `r`: platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+///
+/// Operation count: 43 add/sub, 79 mul, 3 div, 3 neg, 3 sqrt, 0 atan2 (128 arithmetic).
+#[inline]
+pub fn validity_figures(r: &[f32; 9]) -> Validity {
+    let t0 = (-0.4082483f32) * r[0];
+    let t1 = ::core::f32::consts::FRAC_1_SQRT_2 * r[3];
+    let t2 = t0 - t1;
+    let t3 = 0.57735026f32 * r[6];
+    let t4 = t2 + t3;
+    let t5 = (-0.4082483f32) * r[1];
+    let t6 = ::core::f32::consts::FRAC_1_SQRT_2 * r[4];
+    let t7 = t5 - t6;
+    let t8 = 0.57735026f32 * r[7];
+    let t9 = t7 + t8;
+    let t10 = (-0.4082483f32) * r[2];
+    let t11 = ::core::f32::consts::FRAC_1_SQRT_2 * r[5];
+    let t12 = t10 - t11;
+    let t13 = 0.57735026f32 * r[8];
+    let t14 = t12 + t13;
+    let t15 = 0.57735026f32 * t4;
+    let t16 = 0.8164966f32 * t14;
+    let t17 = t15 - t16;
+    let t18 = t17 * t17;
+    let t19 = t9 * t9;
+    let t20 = t18 + t19;
+    let t21 = sqrt(t20);
+    let t22 = 1.0f32 / t21;
+    let t23 = t9 * t22;
+    let t24 = t17 * t22;
+    let t25 = (-0.57735026f32) * t23;
+    let t26 = 0.8164966f32 * t23;
+    let t27 = -t21;
+    let t28 = 0.8164966f32 * r[0];
+    let t29 = t3 + t28;
+    let t30 = 0.8164966f32 * r[1];
+    let t31 = t8 + t30;
+    let t32 = 0.8164966f32 * r[2];
+    let t33 = t13 + t32;
+    let t34 = 0.5f32 * t31;
+    let t35 = 0.28867513f32 * t29;
+    let t36 = t34 - t35;
+    let t37 = 0.8164966f32 * t33;
+    let t38 = t36 - t37;
+    let t39 = (-0.8660254f32) * t29;
+    let t40 = t39 - t34;
+    let t41 = t38 * t38;
+    let t42 = t40 * t40;
+    let t43 = t41 + t42;
+    let t44 = sqrt(t43);
+    let t45 = 1.0f32 / t44;
+    let t46 = t40 * t45;
+    let t47 = t38 * t45;
+    let t48 = 0.28867513f32 * t46;
+    let t49 = (-0.5f32) * t46;
+    let t50 = 0.8164966f32 * t46;
+    let t51 = 0.8660254f32 * t47;
+    let t52 = t48 - t51;
+    let t53 = 0.5f32 * t47;
+    let t54 = t49 - t53;
+    let t55 = -t44;
+    let t56 = 0.4082483f32 * r[0];
+    let t57 = t1 - t56;
+    let t58 = t3 + t57;
+    let t59 = 0.4082483f32 * r[1];
+    let t60 = t6 - t59;
+    let t61 = t8 + t60;
+    let t62 = 0.4082483f32 * r[2];
+    let t63 = t11 - t62;
+    let t64 = t13 + t63;
+    let t65 = (-0.28867513f32) * t58;
+    let t66 = 0.5f32 * t61;
+    let t67 = t65 - t66;
+    let t68 = 0.8164966f32 * t64;
+    let t69 = t67 - t68;
+    let t70 = 0.8660254f32 * t58;
+    let t71 = t70 - t66;
+    let t72 = t69 * t69;
+    let t73 = t71 * t71;
+    let t74 = t72 + t73;
+    let t75 = sqrt(t74);
+    let t76 = 1.0f32 / t75;
+    let t77 = t71 * t76;
+    let t78 = t69 * t76;
+    let t79 = 0.28867513f32 * t77;
+    let t80 = 0.5f32 * t77;
+    let t81 = 0.8164966f32 * t77;
+    let t82 = 0.8660254f32 * t78;
+    let t83 = t79 + t82;
+    let t84 = 0.5f32 * t78;
+    let t85 = t80 - t84;
+    let t86 = -t75;
+    let t87 = t9 * t26;
+    let t88 = t14 * t24;
+    let t89 = t87 - t88;
+    let t90 = t14 * t25;
+    let t91 = t4 * t26;
+    let t92 = t90 - t91;
+    let t93 = t4 * t24;
+    let t94 = t9 * t25;
+    let t95 = t93 - t94;
+    let t96 = t31 * t50;
+    let t97 = t33 * t54;
+    let t98 = t96 - t97;
+    let t99 = t33 * t52;
+    let t100 = t29 * t50;
+    let t101 = t99 - t100;
+    let t102 = t29 * t54;
+    let t103 = t31 * t52;
+    let t104 = t102 - t103;
+    let t105 = t61 * t81;
+    let t106 = t64 * t85;
+    let t107 = t105 - t106;
+    let t108 = t64 * t83;
+    let t109 = t58 * t81;
+    let t110 = t108 - t109;
+    let t111 = t58 * t85;
+    let t112 = t61 * t83;
+    let t113 = t111 - t112;
+    let t114 = t101 * t113;
+    let t115 = t104 * t110;
+    let t116 = t114 - t115;
+    let t117 = t104 * t107;
+    let t118 = t98 * t113;
+    let t119 = t117 - t118;
+    let t120 = t98 * t110;
+    let t121 = t101 * t107;
+    let t122 = t120 - t121;
+    let t123 = t89 * t116;
+    let t124 = t92 * t119;
+    let t125 = t123 + t124;
+    let t126 = t95 * t122;
+    let t127 = t125 + t126;
+    let t128 = t22 * t127;
+    let t129 = t45 * t128;
+    let t130 = t76 * t129;
+    Validity {
+        reach: [t20, t43, t74],
+        rho_sq: [t20, t43, t74],
+        det_z: [t27, t55, t86],
+        det_k: t130,
+    }
+}
+
 /// Batch forms over 8 `f32` lanes in arrays: portable safe Rust (see the crate documentation).
 pub mod batch {
     use super::*;
@@ -10897,6 +11045,169 @@ pub mod batch {
             start = end;
         }
     }
+    /// The batch body of [`validity_figures`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline(always)]
+    fn validity_figures_lanes(r: &[Lanes; 9], out: &mut [Validity]) {
+        let t0 = lanes_mul(lanes_splat(-0.4082483f32), r[0]);
+        let t1 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.57735026f32), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.4082483f32), r[1]);
+        let t6 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.57735026f32), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.4082483f32), r[2]);
+        let t11 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.57735026f32), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.57735026f32), t4);
+        let t16 = lanes_mul(lanes_splat(0.8164966f32), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(t17, t17);
+        let t19 = lanes_mul(t9, t9);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_sqrt(t20);
+        let t22 = lanes_div(lanes_splat(1.0f32), t21);
+        let t23 = lanes_mul(t9, t22);
+        let t24 = lanes_mul(t17, t22);
+        let t25 = lanes_mul(lanes_splat(-0.57735026f32), t23);
+        let t26 = lanes_mul(lanes_splat(0.8164966f32), t23);
+        let t27 = lanes_neg(t21);
+        let t28 = lanes_mul(lanes_splat(0.8164966f32), r[0]);
+        let t29 = lanes_add(t3, t28);
+        let t30 = lanes_mul(lanes_splat(0.8164966f32), r[1]);
+        let t31 = lanes_add(t8, t30);
+        let t32 = lanes_mul(lanes_splat(0.8164966f32), r[2]);
+        let t33 = lanes_add(t13, t32);
+        let t34 = lanes_mul(lanes_splat(0.5f32), t31);
+        let t35 = lanes_mul(lanes_splat(0.28867513f32), t29);
+        let t36 = lanes_sub(t34, t35);
+        let t37 = lanes_mul(lanes_splat(0.8164966f32), t33);
+        let t38 = lanes_sub(t36, t37);
+        let t39 = lanes_mul(lanes_splat(-0.8660254f32), t29);
+        let t40 = lanes_sub(t39, t34);
+        let t41 = lanes_mul(t38, t38);
+        let t42 = lanes_mul(t40, t40);
+        let t43 = lanes_add(t41, t42);
+        let t44 = lanes_sqrt(t43);
+        let t45 = lanes_div(lanes_splat(1.0f32), t44);
+        let t46 = lanes_mul(t40, t45);
+        let t47 = lanes_mul(t38, t45);
+        let t48 = lanes_mul(lanes_splat(0.28867513f32), t46);
+        let t49 = lanes_mul(lanes_splat(-0.5f32), t46);
+        let t50 = lanes_mul(lanes_splat(0.8164966f32), t46);
+        let t51 = lanes_mul(lanes_splat(0.8660254f32), t47);
+        let t52 = lanes_sub(t48, t51);
+        let t53 = lanes_mul(lanes_splat(0.5f32), t47);
+        let t54 = lanes_sub(t49, t53);
+        let t55 = lanes_neg(t44);
+        let t56 = lanes_mul(lanes_splat(0.4082483f32), r[0]);
+        let t57 = lanes_sub(t1, t56);
+        let t58 = lanes_add(t3, t57);
+        let t59 = lanes_mul(lanes_splat(0.4082483f32), r[1]);
+        let t60 = lanes_sub(t6, t59);
+        let t61 = lanes_add(t8, t60);
+        let t62 = lanes_mul(lanes_splat(0.4082483f32), r[2]);
+        let t63 = lanes_sub(t11, t62);
+        let t64 = lanes_add(t13, t63);
+        let t65 = lanes_mul(lanes_splat(-0.28867513f32), t58);
+        let t66 = lanes_mul(lanes_splat(0.5f32), t61);
+        let t67 = lanes_sub(t65, t66);
+        let t68 = lanes_mul(lanes_splat(0.8164966f32), t64);
+        let t69 = lanes_sub(t67, t68);
+        let t70 = lanes_mul(lanes_splat(0.8660254f32), t58);
+        let t71 = lanes_sub(t70, t66);
+        let t72 = lanes_mul(t69, t69);
+        let t73 = lanes_mul(t71, t71);
+        let t74 = lanes_add(t72, t73);
+        let t75 = lanes_sqrt(t74);
+        let t76 = lanes_div(lanes_splat(1.0f32), t75);
+        let t77 = lanes_mul(t71, t76);
+        let t78 = lanes_mul(t69, t76);
+        let t79 = lanes_mul(lanes_splat(0.28867513f32), t77);
+        let t80 = lanes_mul(lanes_splat(0.5f32), t77);
+        let t81 = lanes_mul(lanes_splat(0.8164966f32), t77);
+        let t82 = lanes_mul(lanes_splat(0.8660254f32), t78);
+        let t83 = lanes_add(t79, t82);
+        let t84 = lanes_mul(lanes_splat(0.5f32), t78);
+        let t85 = lanes_sub(t80, t84);
+        let t86 = lanes_neg(t75);
+        let t87 = lanes_mul(t9, t26);
+        let t88 = lanes_mul(t14, t24);
+        let t89 = lanes_sub(t87, t88);
+        let t90 = lanes_mul(t14, t25);
+        let t91 = lanes_mul(t4, t26);
+        let t92 = lanes_sub(t90, t91);
+        let t93 = lanes_mul(t4, t24);
+        let t94 = lanes_mul(t9, t25);
+        let t95 = lanes_sub(t93, t94);
+        let t96 = lanes_mul(t31, t50);
+        let t97 = lanes_mul(t33, t54);
+        let t98 = lanes_sub(t96, t97);
+        let t99 = lanes_mul(t33, t52);
+        let t100 = lanes_mul(t29, t50);
+        let t101 = lanes_sub(t99, t100);
+        let t102 = lanes_mul(t29, t54);
+        let t103 = lanes_mul(t31, t52);
+        let t104 = lanes_sub(t102, t103);
+        let t105 = lanes_mul(t61, t81);
+        let t106 = lanes_mul(t64, t85);
+        let t107 = lanes_sub(t105, t106);
+        let t108 = lanes_mul(t64, t83);
+        let t109 = lanes_mul(t58, t81);
+        let t110 = lanes_sub(t108, t109);
+        let t111 = lanes_mul(t58, t85);
+        let t112 = lanes_mul(t61, t83);
+        let t113 = lanes_sub(t111, t112);
+        let t114 = lanes_mul(t101, t113);
+        let t115 = lanes_mul(t104, t110);
+        let t116 = lanes_sub(t114, t115);
+        let t117 = lanes_mul(t104, t107);
+        let t118 = lanes_mul(t98, t113);
+        let t119 = lanes_sub(t117, t118);
+        let t120 = lanes_mul(t98, t110);
+        let t121 = lanes_mul(t101, t107);
+        let t122 = lanes_sub(t120, t121);
+        let t123 = lanes_mul(t89, t116);
+        let t124 = lanes_mul(t92, t119);
+        let t125 = lanes_add(t123, t124);
+        let t126 = lanes_mul(t95, t122);
+        let t127 = lanes_add(t125, t126);
+        let t128 = lanes_mul(t22, t127);
+        let t129 = lanes_mul(t45, t128);
+        let t130 = lanes_mul(t76, t129);
+        let t20 = lanes_array(t20);
+        let t43 = lanes_array(t43);
+        let t74 = lanes_array(t74);
+        let t27 = lanes_array(t27);
+        let t55 = lanes_array(t55);
+        let t86 = lanes_array(t86);
+        let t130 = lanes_array(t130);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Validity {
+                reach: [t20[i], t43[i], t74[i]],
+                rho_sq: [t20[i], t43[i], t74[i]],
+                det_z: [t27[i], t55[i], t86[i]],
+                det_k: t130[i],
+            };
+        }
+    }
+    /// [`validity_figures`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    #[inline]
+    pub fn validity_figures_batch(r: &[[f32; 9]], out: &mut [Validity]) {
+        let n = out.len().min(r.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            validity_figures_lanes(&r, &mut out[start..end]);
+            start = end;
+        }
+    }
 }
 
 /// Batch forms over 4 `f32` lanes in SSE2 vectors (x86-64, 128 bits); the functions need the `sse2` target feature, which every x86-64 CPU has.
@@ -16522,6 +16833,173 @@ pub mod batch_sse2 {
             let last = end - 1;
             let r = lanes_gather(r, start, last);
             gravity_torques_lanes(&r, &mut out[start..end]);
+            start = end;
+        }
+    }
+    /// The batch body of [`validity_figures`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn validity_figures_lanes(r: &[Lanes; 9], out: &mut [Validity]) {
+        let t0 = lanes_mul(lanes_splat(-0.4082483f32), r[0]);
+        let t1 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.57735026f32), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.4082483f32), r[1]);
+        let t6 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.57735026f32), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.4082483f32), r[2]);
+        let t11 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.57735026f32), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.57735026f32), t4);
+        let t16 = lanes_mul(lanes_splat(0.8164966f32), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(t17, t17);
+        let t19 = lanes_mul(t9, t9);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_sqrt(t20);
+        let t22 = lanes_div(lanes_splat(1.0f32), t21);
+        let t23 = lanes_mul(t9, t22);
+        let t24 = lanes_mul(t17, t22);
+        let t25 = lanes_mul(lanes_splat(-0.57735026f32), t23);
+        let t26 = lanes_mul(lanes_splat(0.8164966f32), t23);
+        let t27 = lanes_neg(t21);
+        let t28 = lanes_mul(lanes_splat(0.8164966f32), r[0]);
+        let t29 = lanes_add(t3, t28);
+        let t30 = lanes_mul(lanes_splat(0.8164966f32), r[1]);
+        let t31 = lanes_add(t8, t30);
+        let t32 = lanes_mul(lanes_splat(0.8164966f32), r[2]);
+        let t33 = lanes_add(t13, t32);
+        let t34 = lanes_mul(lanes_splat(0.5f32), t31);
+        let t35 = lanes_mul(lanes_splat(0.28867513f32), t29);
+        let t36 = lanes_sub(t34, t35);
+        let t37 = lanes_mul(lanes_splat(0.8164966f32), t33);
+        let t38 = lanes_sub(t36, t37);
+        let t39 = lanes_mul(lanes_splat(-0.8660254f32), t29);
+        let t40 = lanes_sub(t39, t34);
+        let t41 = lanes_mul(t38, t38);
+        let t42 = lanes_mul(t40, t40);
+        let t43 = lanes_add(t41, t42);
+        let t44 = lanes_sqrt(t43);
+        let t45 = lanes_div(lanes_splat(1.0f32), t44);
+        let t46 = lanes_mul(t40, t45);
+        let t47 = lanes_mul(t38, t45);
+        let t48 = lanes_mul(lanes_splat(0.28867513f32), t46);
+        let t49 = lanes_mul(lanes_splat(-0.5f32), t46);
+        let t50 = lanes_mul(lanes_splat(0.8164966f32), t46);
+        let t51 = lanes_mul(lanes_splat(0.8660254f32), t47);
+        let t52 = lanes_sub(t48, t51);
+        let t53 = lanes_mul(lanes_splat(0.5f32), t47);
+        let t54 = lanes_sub(t49, t53);
+        let t55 = lanes_neg(t44);
+        let t56 = lanes_mul(lanes_splat(0.4082483f32), r[0]);
+        let t57 = lanes_sub(t1, t56);
+        let t58 = lanes_add(t3, t57);
+        let t59 = lanes_mul(lanes_splat(0.4082483f32), r[1]);
+        let t60 = lanes_sub(t6, t59);
+        let t61 = lanes_add(t8, t60);
+        let t62 = lanes_mul(lanes_splat(0.4082483f32), r[2]);
+        let t63 = lanes_sub(t11, t62);
+        let t64 = lanes_add(t13, t63);
+        let t65 = lanes_mul(lanes_splat(-0.28867513f32), t58);
+        let t66 = lanes_mul(lanes_splat(0.5f32), t61);
+        let t67 = lanes_sub(t65, t66);
+        let t68 = lanes_mul(lanes_splat(0.8164966f32), t64);
+        let t69 = lanes_sub(t67, t68);
+        let t70 = lanes_mul(lanes_splat(0.8660254f32), t58);
+        let t71 = lanes_sub(t70, t66);
+        let t72 = lanes_mul(t69, t69);
+        let t73 = lanes_mul(t71, t71);
+        let t74 = lanes_add(t72, t73);
+        let t75 = lanes_sqrt(t74);
+        let t76 = lanes_div(lanes_splat(1.0f32), t75);
+        let t77 = lanes_mul(t71, t76);
+        let t78 = lanes_mul(t69, t76);
+        let t79 = lanes_mul(lanes_splat(0.28867513f32), t77);
+        let t80 = lanes_mul(lanes_splat(0.5f32), t77);
+        let t81 = lanes_mul(lanes_splat(0.8164966f32), t77);
+        let t82 = lanes_mul(lanes_splat(0.8660254f32), t78);
+        let t83 = lanes_add(t79, t82);
+        let t84 = lanes_mul(lanes_splat(0.5f32), t78);
+        let t85 = lanes_sub(t80, t84);
+        let t86 = lanes_neg(t75);
+        let t87 = lanes_mul(t9, t26);
+        let t88 = lanes_mul(t14, t24);
+        let t89 = lanes_sub(t87, t88);
+        let t90 = lanes_mul(t14, t25);
+        let t91 = lanes_mul(t4, t26);
+        let t92 = lanes_sub(t90, t91);
+        let t93 = lanes_mul(t4, t24);
+        let t94 = lanes_mul(t9, t25);
+        let t95 = lanes_sub(t93, t94);
+        let t96 = lanes_mul(t31, t50);
+        let t97 = lanes_mul(t33, t54);
+        let t98 = lanes_sub(t96, t97);
+        let t99 = lanes_mul(t33, t52);
+        let t100 = lanes_mul(t29, t50);
+        let t101 = lanes_sub(t99, t100);
+        let t102 = lanes_mul(t29, t54);
+        let t103 = lanes_mul(t31, t52);
+        let t104 = lanes_sub(t102, t103);
+        let t105 = lanes_mul(t61, t81);
+        let t106 = lanes_mul(t64, t85);
+        let t107 = lanes_sub(t105, t106);
+        let t108 = lanes_mul(t64, t83);
+        let t109 = lanes_mul(t58, t81);
+        let t110 = lanes_sub(t108, t109);
+        let t111 = lanes_mul(t58, t85);
+        let t112 = lanes_mul(t61, t83);
+        let t113 = lanes_sub(t111, t112);
+        let t114 = lanes_mul(t101, t113);
+        let t115 = lanes_mul(t104, t110);
+        let t116 = lanes_sub(t114, t115);
+        let t117 = lanes_mul(t104, t107);
+        let t118 = lanes_mul(t98, t113);
+        let t119 = lanes_sub(t117, t118);
+        let t120 = lanes_mul(t98, t110);
+        let t121 = lanes_mul(t101, t107);
+        let t122 = lanes_sub(t120, t121);
+        let t123 = lanes_mul(t89, t116);
+        let t124 = lanes_mul(t92, t119);
+        let t125 = lanes_add(t123, t124);
+        let t126 = lanes_mul(t95, t122);
+        let t127 = lanes_add(t125, t126);
+        let t128 = lanes_mul(t22, t127);
+        let t129 = lanes_mul(t45, t128);
+        let t130 = lanes_mul(t76, t129);
+        let t20 = lanes_array(t20);
+        let t43 = lanes_array(t43);
+        let t74 = lanes_array(t74);
+        let t27 = lanes_array(t27);
+        let t55 = lanes_array(t55);
+        let t86 = lanes_array(t86);
+        let t130 = lanes_array(t130);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Validity {
+                reach: [t20[i], t43[i], t74[i]],
+                rho_sq: [t20[i], t43[i], t74[i]],
+                det_z: [t27[i], t55[i], t86[i]],
+                det_k: t130[i],
+            };
+        }
+    }
+    /// [`validity_figures`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `sse2` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("sse2")`).
+    #[target_feature(enable = "sse2")]
+    pub fn validity_figures_batch(r: &[[f32; 9]], out: &mut [Validity]) {
+        let n = out.len().min(r.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            validity_figures_lanes(&r, &mut out[start..end]);
             start = end;
         }
     }
@@ -22178,6 +22656,173 @@ pub mod batch_avx {
             start = end;
         }
     }
+    /// The batch body of [`validity_figures`]: its operations in the same order on every lane; lane `i` is written to `out[i]` for `i < min(LANES, out.len())`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    fn validity_figures_lanes(r: &[Lanes; 9], out: &mut [Validity]) {
+        let t0 = lanes_mul(lanes_splat(-0.4082483f32), r[0]);
+        let t1 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[3]);
+        let t2 = lanes_sub(t0, t1);
+        let t3 = lanes_mul(lanes_splat(0.57735026f32), r[6]);
+        let t4 = lanes_add(t2, t3);
+        let t5 = lanes_mul(lanes_splat(-0.4082483f32), r[1]);
+        let t6 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[4]);
+        let t7 = lanes_sub(t5, t6);
+        let t8 = lanes_mul(lanes_splat(0.57735026f32), r[7]);
+        let t9 = lanes_add(t7, t8);
+        let t10 = lanes_mul(lanes_splat(-0.4082483f32), r[2]);
+        let t11 = lanes_mul(lanes_splat(::core::f32::consts::FRAC_1_SQRT_2), r[5]);
+        let t12 = lanes_sub(t10, t11);
+        let t13 = lanes_mul(lanes_splat(0.57735026f32), r[8]);
+        let t14 = lanes_add(t12, t13);
+        let t15 = lanes_mul(lanes_splat(0.57735026f32), t4);
+        let t16 = lanes_mul(lanes_splat(0.8164966f32), t14);
+        let t17 = lanes_sub(t15, t16);
+        let t18 = lanes_mul(t17, t17);
+        let t19 = lanes_mul(t9, t9);
+        let t20 = lanes_add(t18, t19);
+        let t21 = lanes_sqrt(t20);
+        let t22 = lanes_div(lanes_splat(1.0f32), t21);
+        let t23 = lanes_mul(t9, t22);
+        let t24 = lanes_mul(t17, t22);
+        let t25 = lanes_mul(lanes_splat(-0.57735026f32), t23);
+        let t26 = lanes_mul(lanes_splat(0.8164966f32), t23);
+        let t27 = lanes_neg(t21);
+        let t28 = lanes_mul(lanes_splat(0.8164966f32), r[0]);
+        let t29 = lanes_add(t3, t28);
+        let t30 = lanes_mul(lanes_splat(0.8164966f32), r[1]);
+        let t31 = lanes_add(t8, t30);
+        let t32 = lanes_mul(lanes_splat(0.8164966f32), r[2]);
+        let t33 = lanes_add(t13, t32);
+        let t34 = lanes_mul(lanes_splat(0.5f32), t31);
+        let t35 = lanes_mul(lanes_splat(0.28867513f32), t29);
+        let t36 = lanes_sub(t34, t35);
+        let t37 = lanes_mul(lanes_splat(0.8164966f32), t33);
+        let t38 = lanes_sub(t36, t37);
+        let t39 = lanes_mul(lanes_splat(-0.8660254f32), t29);
+        let t40 = lanes_sub(t39, t34);
+        let t41 = lanes_mul(t38, t38);
+        let t42 = lanes_mul(t40, t40);
+        let t43 = lanes_add(t41, t42);
+        let t44 = lanes_sqrt(t43);
+        let t45 = lanes_div(lanes_splat(1.0f32), t44);
+        let t46 = lanes_mul(t40, t45);
+        let t47 = lanes_mul(t38, t45);
+        let t48 = lanes_mul(lanes_splat(0.28867513f32), t46);
+        let t49 = lanes_mul(lanes_splat(-0.5f32), t46);
+        let t50 = lanes_mul(lanes_splat(0.8164966f32), t46);
+        let t51 = lanes_mul(lanes_splat(0.8660254f32), t47);
+        let t52 = lanes_sub(t48, t51);
+        let t53 = lanes_mul(lanes_splat(0.5f32), t47);
+        let t54 = lanes_sub(t49, t53);
+        let t55 = lanes_neg(t44);
+        let t56 = lanes_mul(lanes_splat(0.4082483f32), r[0]);
+        let t57 = lanes_sub(t1, t56);
+        let t58 = lanes_add(t3, t57);
+        let t59 = lanes_mul(lanes_splat(0.4082483f32), r[1]);
+        let t60 = lanes_sub(t6, t59);
+        let t61 = lanes_add(t8, t60);
+        let t62 = lanes_mul(lanes_splat(0.4082483f32), r[2]);
+        let t63 = lanes_sub(t11, t62);
+        let t64 = lanes_add(t13, t63);
+        let t65 = lanes_mul(lanes_splat(-0.28867513f32), t58);
+        let t66 = lanes_mul(lanes_splat(0.5f32), t61);
+        let t67 = lanes_sub(t65, t66);
+        let t68 = lanes_mul(lanes_splat(0.8164966f32), t64);
+        let t69 = lanes_sub(t67, t68);
+        let t70 = lanes_mul(lanes_splat(0.8660254f32), t58);
+        let t71 = lanes_sub(t70, t66);
+        let t72 = lanes_mul(t69, t69);
+        let t73 = lanes_mul(t71, t71);
+        let t74 = lanes_add(t72, t73);
+        let t75 = lanes_sqrt(t74);
+        let t76 = lanes_div(lanes_splat(1.0f32), t75);
+        let t77 = lanes_mul(t71, t76);
+        let t78 = lanes_mul(t69, t76);
+        let t79 = lanes_mul(lanes_splat(0.28867513f32), t77);
+        let t80 = lanes_mul(lanes_splat(0.5f32), t77);
+        let t81 = lanes_mul(lanes_splat(0.8164966f32), t77);
+        let t82 = lanes_mul(lanes_splat(0.8660254f32), t78);
+        let t83 = lanes_add(t79, t82);
+        let t84 = lanes_mul(lanes_splat(0.5f32), t78);
+        let t85 = lanes_sub(t80, t84);
+        let t86 = lanes_neg(t75);
+        let t87 = lanes_mul(t9, t26);
+        let t88 = lanes_mul(t14, t24);
+        let t89 = lanes_sub(t87, t88);
+        let t90 = lanes_mul(t14, t25);
+        let t91 = lanes_mul(t4, t26);
+        let t92 = lanes_sub(t90, t91);
+        let t93 = lanes_mul(t4, t24);
+        let t94 = lanes_mul(t9, t25);
+        let t95 = lanes_sub(t93, t94);
+        let t96 = lanes_mul(t31, t50);
+        let t97 = lanes_mul(t33, t54);
+        let t98 = lanes_sub(t96, t97);
+        let t99 = lanes_mul(t33, t52);
+        let t100 = lanes_mul(t29, t50);
+        let t101 = lanes_sub(t99, t100);
+        let t102 = lanes_mul(t29, t54);
+        let t103 = lanes_mul(t31, t52);
+        let t104 = lanes_sub(t102, t103);
+        let t105 = lanes_mul(t61, t81);
+        let t106 = lanes_mul(t64, t85);
+        let t107 = lanes_sub(t105, t106);
+        let t108 = lanes_mul(t64, t83);
+        let t109 = lanes_mul(t58, t81);
+        let t110 = lanes_sub(t108, t109);
+        let t111 = lanes_mul(t58, t85);
+        let t112 = lanes_mul(t61, t83);
+        let t113 = lanes_sub(t111, t112);
+        let t114 = lanes_mul(t101, t113);
+        let t115 = lanes_mul(t104, t110);
+        let t116 = lanes_sub(t114, t115);
+        let t117 = lanes_mul(t104, t107);
+        let t118 = lanes_mul(t98, t113);
+        let t119 = lanes_sub(t117, t118);
+        let t120 = lanes_mul(t98, t110);
+        let t121 = lanes_mul(t101, t107);
+        let t122 = lanes_sub(t120, t121);
+        let t123 = lanes_mul(t89, t116);
+        let t124 = lanes_mul(t92, t119);
+        let t125 = lanes_add(t123, t124);
+        let t126 = lanes_mul(t95, t122);
+        let t127 = lanes_add(t125, t126);
+        let t128 = lanes_mul(t22, t127);
+        let t129 = lanes_mul(t45, t128);
+        let t130 = lanes_mul(t76, t129);
+        let t20 = lanes_array(t20);
+        let t43 = lanes_array(t43);
+        let t74 = lanes_array(t74);
+        let t27 = lanes_array(t27);
+        let t55 = lanes_array(t55);
+        let t86 = lanes_array(t86);
+        let t130 = lanes_array(t130);
+        for (i, o) in out.iter_mut().enumerate().take(LANES) {
+            *o = Validity {
+                reach: [t20[i], t43[i], t74[i]],
+                rho_sq: [t20[i], t43[i], t74[i]],
+                det_z: [t27[i], t55[i], t86[i]],
+                det_k: t130[i],
+            };
+        }
+    }
+    /// [`validity_figures`] of every state: `out[k]` from state `k` of every argument, for `k` below the shortest length, in chunks of [`LANES`] states (the last chunk padded by repeating its last state; only valid outputs are written). The same bits as the scalar function, state by state.
+    ///
+    /// # Safety
+    /// The CPU must have the `avx` target feature: code compiled without it calls this function in `unsafe`, after checking (`is_x86_feature_detected!("avx")`).
+    #[target_feature(enable = "avx")]
+    pub fn validity_figures_batch(r: &[[f32; 9]], out: &mut [Validity]) {
+        let n = out.len().min(r.len());
+        let mut start = 0;
+        while start < n {
+            let end = n.min(start + LANES);
+            let last = end - 1;
+            let r = lanes_gather(r, start, last);
+            validity_figures_lanes(&r, &mut out[start..end]);
+            start = end;
+        }
+    }
 }
 
 /// Square root through the selected math backend.
@@ -22262,6 +22907,7 @@ macro_rules! __for_each_entry_point_f32 {
             (mass_matrix_simplified, mass_matrix_simplified_batch, MassMatrix, [r: 9, w: 3])
             (direct_kinematics_track, direct_kinematics_track_batch, Tracking, [phi10: 3, r_guess: 9])
             (gravity_torques, gravity_torques_batch, Dynamics, [r: 9])
+            (validity_figures, validity_figures_batch, Validity, [r: 9])
         }
     };
 }
