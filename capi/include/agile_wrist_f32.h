@@ -378,20 +378,6 @@ int32_t aw_f32_direct_kinematics_track(const float (*phi10)[3],
 int32_t aw_f32_gravity_torques(const float (*r)[9], struct aw_f32_Dynamics *out);
 
 /**
- * The validity figures of orientation R alone (docs/model.md section 12): reach margins, rho^2
- * and det Z of every leg and det K, for a caller that decides before evaluating.
- *
- * # Arguments
- *
- * - `r`: 9 numbers, platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
- * - `out`: the result
- *
- * The `f32` form of `aw_validity_figures`. Returns [`STATUS_OK`], or [`STATUS_NULL_POINTER`]
- * (writing nothing) if an argument is null.
- */
-int32_t aw_f32_validity_figures(const float (*r)[9], struct aw_f32_Validity *out);
-
-/**
  * Four-quadrant arc tangent of `y / x` \[rad\] in \[-pi, pi\]: the generated branch-free
  * `atan2` that the entry points use (docs/model.md section 13), the same instructions for
  * every input, at most 2 ulp from the platform's; zeros, axes, infinities and the -pi/pi seam

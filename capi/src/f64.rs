@@ -247,26 +247,3 @@ pub extern "C" fn aw_gravity_torques(
         _ => STATUS_NULL_POINTER,
     }
 }
-
-/// The validity figures of orientation R alone (docs/model.md section 12): reach margins, rho^2
-/// and det Z of every leg and det K, for a caller that decides before evaluating.
-///
-/// # Arguments
-///
-/// - `r`: 9 numbers, platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
-/// - `out`: the result
-///
-/// Returns [`STATUS_OK`], or [`STATUS_NULL_POINTER`] (writing nothing) if an argument is null.
-#[no_mangle]
-pub extern "C" fn aw_validity_figures(
-    r: Option<&[f64; 9]>,
-    out: Option<&mut Validity>,
-) -> i32 {
-    match (r, out) {
-        (Some(r), Some(out)) => {
-            *out = gen::validity_figures(r);
-            STATUS_OK
-        }
-        _ => STATUS_NULL_POINTER,
-    }
-}

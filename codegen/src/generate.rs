@@ -183,7 +183,7 @@ fn validity(mech: &Mechanism<'_>, det_k: Expr<'_>) -> Output {
 /// The names of the entry points of [`build_model`], in order: for checks that need every
 /// public name without building the model (the C prefix check of
 /// [`crate::generate_c`]); a unit test there keeps it equal to the model's list.
-pub(crate) const ENTRY_POINT_NAMES: [&str; 10] = [
+pub(crate) const ENTRY_POINT_NAMES: [&str; 9] = [
     "inverse_kinematics",
     "kinematics",
     "inverse_dynamics_complete",
@@ -193,7 +193,6 @@ pub(crate) const ENTRY_POINT_NAMES: [&str; 10] = [
     "mass_matrix_simplified",
     "direct_kinematics_track",
     "gravity_torques",
-    "validity_figures",
 ];
 
 fn build_model(params: &RobotParams) -> Model {
@@ -388,17 +387,6 @@ fn build_model(params: &RobotParams) -> Model {
                 validity(&mech, holding.det_k),
             ],
         ),
-    ));
-    // The validity figures alone (reach margins, rho^2, det Z, det K), built last so that the
-    // code of the others is unchanged.
-    let (_, _, det_k) = mech.k_solve();
-    functions.push(entry_point(
-        "validity_figures",
-        "The validity figures of orientation R alone (docs/model.md section 12): reach margins, \
-         rho^2 and det Z of every leg and det K, for a caller that decides before evaluating."
-            .to_owned(),
-        vec![arg_r()],
-        ("Validity".to_owned(), validity(&mech, det_k)),
     ));
     Model {
         graph: b.into_graph(),
