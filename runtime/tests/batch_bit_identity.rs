@@ -105,78 +105,35 @@ fn non_finite_mix(rng: &mut Rng) -> f64 {
     }
 }
 
-/// The numbers of an output as bits, NaN as one value: the promise is the same bits for every
-/// number that is not NaN and NaN where the scalar code gives NaN; the sign and payload of a
-/// NaN are not part of it (docs/model.md section 12, "NaN results").
-trait Bits {
-    fn bits(&self, out: &mut Vec<u64>);
+/// The numbers of an output in the order of its fields, read back from `Debug` (which prints
+/// every number so that it parses back to the same value, `-0.0` with its sign, every NaN as
+/// `NaN`), as bits with NaN as one value: the promise is the same bits for every number that is
+/// not NaN and NaN where the scalar code gives NaN; the sign and payload of a NaN are not part
+/// of it (docs/model.md section 12, "NaN results"). Any output struct of the generated code,
+/// without a table of its fields.
+fn bits<T: std::str::FromStr + Into<f64>>(output: &impl std::fmt::Debug) -> Vec<u64> {
+    format!("{output:?}")
+        .split(|c: char| "{}[]:,".contains(c) || c.is_whitespace())
+        .filter_map(|word| word.parse::<T>().ok().map(Into::into))
+        .map(|x: f64| if x.is_nan() { u64::MAX } else { x.to_bits() })
+        .collect()
 }
 
-impl Bits for f64 {
-    fn bits(&self, out: &mut Vec<u64>) {
-        out.push(if self.is_nan() {
-            u64::MAX
-        } else {
-            self.to_bits()
-        });
-    }
-}
-
-impl Bits for f32 {
-    fn bits(&self, out: &mut Vec<u64>) {
-        out.push(if self.is_nan() {
-            u64::MAX
-        } else {
-            u64::from(self.to_bits())
-        });
-    }
-}
-
-impl<T: Bits, const N: usize> Bits for [T; N] {
-    fn bits(&self, out: &mut Vec<u64>) {
-        for x in self {
-            x.bits(out);
-        }
-    }
-}
-
-macro_rules! bits {
-    ($($t:ty => [$($f:ident),*];)*) => {$(
-        impl Bits for $t {
-            fn bits(&self, out: &mut Vec<u64>) {
-                $(self.$f.bits(out);)*
-            }
-        }
-    )*};
-}
-
-bits! {
-    gen::Validity => [reach, rho_sq, det_z, det_k];
-    gen::InverseKinematics => [phi10, phi21, phi32, reach, rho_sq];
-    gen::Kinematics => [phi10, phi21, phi32, omega10, omega21, omega32, epsilon10, epsilon21, epsilon32, validity];
-    gen::Dynamics => [tau, power, omega10, validity];
-    gen::VelocityMap => [k_matrix, k_inverse, singular_values, inverse_condition, validity];
-    gen::MassMatrix => [m, h, k_matrix, validity];
-    gen::Tracking => [r, residual, correction, det_j, phi10_range];
-    gen::f32::Validity => [reach, rho_sq, det_z, det_k];
-    gen::f32::InverseKinematics => [phi10, phi21, phi32, reach, rho_sq];
-    gen::f32::Kinematics => [phi10, phi21, phi32, omega10, omega21, omega32, epsilon10, epsilon21, epsilon32, validity];
-    gen::f32::Dynamics => [tau, power, omega10, validity];
-    gen::f32::VelocityMap => [k_matrix, k_inverse, singular_values, inverse_condition, validity];
-    gen::f32::MassMatrix => [m, h, k_matrix, validity];
-    gen::f32::Tracking => [r, residual, correction, det_j, phi10_range];
-}
-
-/// Same bits, or both NaN.
-fn assert_same<T: Bits + std::fmt::Debug>(what: &str, k: usize, batch: &T, scalar: &T) {
-    let (mut a, mut b) = (Vec::new(), Vec::new());
-    batch.bits(&mut a);
-    scalar.bits(&mut b);
-    if let Some(i) = (0..a.len()).find(|&i| a[i] != b[i]) {
+/// Same bits, or both NaN (numbers of type `T`).
+fn assert_same<T: std::str::FromStr + Into<f64>, O: std::fmt::Debug>(
+    what: &str,
+    k: usize,
+    batch: &O,
+    scalar: &O,
+) {
+    let (a, b) = (bits::<T>(batch), bits::<T>(scalar));
+    assert!(!b.is_empty(), "{what}: no numbers in {scalar:?}");
+    if let Some(i) = (0..a.len().max(b.len())).find(|&i| a.get(i) != b.get(i)) {
         panic!(
-            "{what}: state {k}, number {i}: batch {:#x} != scalar {:#x}\n\
+            "{what}: state {k}, number {i}: batch {:#x?} != scalar {:#x?}\n\
              batch {batch:?}\nscalar {scalar:?}",
-            a[i], b[i]
+            a.get(i),
+            b.get(i)
         );
     }
 }
@@ -211,7 +168,7 @@ fn single<const N: usize>(x: &[[f64; N]]) -> Vec<[f32; N]> {
 /// Runs every batch form of entry point `$name` (module `$gen` of the generated crate,
 /// wrapper module `$wrap`) over the arguments `$arg` and compares with the scalar function.
 macro_rules! compare {
-    ($gen:path, $wrap:path, $out:ident, $name:ident, $batch:ident, $start:expr, $($arg:ident),+) => {{
+    ($gen:path, $wrap:path, $real:ident, $out:ident, $name:ident, $batch:ident, $start:expr, $($arg:ident),+) => {{
         use $gen as g;
         use $wrap as w;
         let len = out_len!($($arg),+);
@@ -233,11 +190,16 @@ macro_rules! compare {
             unsafe { g::batch_avx::$batch($($arg,)+ &mut out) };
             flavors.push(("avx", out));
         }
-        for (flavor, out) in &flavors {
-            for k in 0..len {
-                let scalar = g::$name($(&$arg[k]),+);
-                let what = concat!(stringify!($gen), "::", stringify!($name));
-                assert_same(&format!("{what} ({flavor})"), $start + k, &out[k], &scalar);
+        for k in 0..len {
+            let scalar = g::$name($(&$arg[k]),+);
+            // Equal `Debug` text is the promise (see `bits`), checked fast; `assert_same` names
+            // the number that differs.
+            let want = format!("{scalar:?}");
+            for (flavor, out) in &flavors {
+                if format!("{:?}", out[k]) != want {
+                    let what = concat!(stringify!($gen), "::", stringify!($name));
+                    assert_same::<$real, _>(&format!("{what} ({flavor})"), $start + k, &out[k], &scalar);
+                }
             }
         }
     }};
@@ -294,7 +256,7 @@ macro_rules! compare_every {
     ) => {
         $({
             $(let $arg = &$inputs.$arg[$range.clone()];)+
-            compare!($gen, $wrap, $out, $name, $batch, $start, $($arg),+);
+            compare!($gen, $wrap, $real, $out, $name, $batch, $start, $($arg),+);
         })+
     };
 }
@@ -358,7 +320,7 @@ fn parallel_batches_give_the_same_bits_as_sequential_ones() {
         batch::f64::inverse_dynamics_complete(r, w, e, &mut seq).unwrap();
         batch::f64::par_inverse_dynamics_complete(r, w, e, &mut par).unwrap();
         for k in 0..len {
-            assert_same("par", k, &par[k], &seq[k]);
+            assert_same::<f64, _>("par", k, &par[k], &seq[k]);
         }
         let (r, w, e) = (single(r), single(w), single(e));
         let mut seq = vec![gen::f32::Kinematics::default(); len];
@@ -366,7 +328,7 @@ fn parallel_batches_give_the_same_bits_as_sequential_ones() {
         batch::f32::kinematics(&r, &w, &e, &mut seq).unwrap();
         batch::f32::par_kinematics(&r, &w, &e, &mut par).unwrap();
         for k in 0..len {
-            assert_same("f32 par", k, &par[k], &seq[k]);
+            assert_same::<f32, _>("f32 par", k, &par[k], &seq[k]);
         }
     }
 }

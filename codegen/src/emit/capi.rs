@@ -189,3 +189,54 @@ pub fn generate_capi(params: &RobotParams, precision: Precision) -> Result<Strin
     let model = model_for(params)?;
     Ok(capi_module(&model.functions, precision, &params.name))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrapped_lines_keep_every_word_within_the_width() {
+        let text = "a ".repeat(40) + &"word ".repeat(40) + &"x".repeat(100);
+        let lines = wrap(&text, 2);
+        assert!(lines.len() > 3, "{lines:?}");
+        for (i, line) in lines.iter().enumerate() {
+            let one_word = line.split_whitespace().count() == 1;
+            assert!(line.len() <= DOC_WIDTH || one_word, "{line:?}");
+            assert_eq!(line.starts_with("  "), i > 0, "{line:?}");
+        }
+        let words: Vec<&str> = lines.iter().flat_map(|l| l.split_whitespace()).collect();
+        assert_eq!(words, text.split_whitespace().collect::<Vec<_>>());
+    }
+
+    /// Every entry point of the model, and nothing else, gets an `extern "C"` function named
+    /// for its precision, with one nullable pointer per argument and the output.
+    #[test]
+    fn every_entry_point_gets_its_c_function_in_both_precisions() {
+        let params = RobotParams::agile_wrist();
+        let model = model_for(&params).expect("valid robot");
+        for precision in [Precision::F64, Precision::F32] {
+            let text = generate_capi(&params, precision).expect("valid robot");
+            let file = syn::parse_file(&text).expect("the printed module parses");
+            let functions: Vec<(String, usize)> = file
+                .items
+                .iter()
+                .filter_map(|item| match item {
+                    syn::Item::Fn(f) if f.sig.abi.is_some() => {
+                        Some((f.sig.ident.to_string(), f.sig.inputs.len()))
+                    }
+                    _ => None,
+                })
+                .collect();
+            let expected: Vec<(String, usize)> = model
+                .functions
+                .iter()
+                .map(|f| (c_function_name(&f.name, precision), f.args.len() + 1))
+                .collect();
+            assert_eq!(functions, expected, "{precision:?}");
+        }
+        assert_eq!(
+            c_function_name("jacobian", Precision::F32),
+            "aw_f32_jacobian"
+        );
+    }
+}
