@@ -85,13 +85,19 @@ mod tests {
     fn the_example_robot_has_39_named_base_parameters() {
         let base = base_parameters(&RobotParams::agile_wrist()).expect("valid");
         let text = explain(&base);
-        assert!(text.starts_with("39 base parameters (of 72 standard"), "{text}");
+        assert!(
+            text.starts_with("39 base parameters (of 72 standard"),
+            "{text}"
+        );
         // The rotor inertia is folded into the proximal link's J_zz, which names it.
         let line = text
             .lines()
             .find(|l| l.trim_start().starts_with("proximal_A.jzz"))
             .expect("proximal_A.jzz is a base parameter");
         assert!(line.contains("+ 1.000000 actuator_A.ia"), "{line}");
-        assert!(text.contains("not identifiable (they move nothing): proximal_A.mcz"), "{text}");
+        assert!(
+            text.contains("not identifiable (they move nothing): proximal_A.mcz"),
+            "{text}"
+        );
     }
 }
