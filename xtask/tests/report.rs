@@ -38,25 +38,33 @@ fn write_estimates(dir: &Path, group: &str, id: &str, mean: f64) {
     fs::write(folder.join("estimates.json"), json).expect("write estimates");
 }
 
-/// A criterion folder with every benchmark the report reads.
+/// A criterion folder with every benchmark the report reads: the entry points of the
+/// generator's list (the ones the assertions read with the numbers given here, every other
+/// with a time from its operation count and no reference timing, as the bench writes for an
+/// entry point the reference does not have).
 fn write_fixture(dir: &Path) {
-    for (group, generated, reference) in [
+    let given = [
         ("inverse_kinematics", 50.0, 950.0),
         ("kinematics", 180.0, 1430.0),
         ("inverse_dynamics_complete", 90.0, 1890.0),
         ("inverse_dynamics_simplified", 57.0, 1870.0),
         ("jacobian", 205.0, 1950.0),
         ("mass_matrix_complete", 93.0, 1560.0),
-        ("mass_matrix_simplified", 56.0, 1510.0),
-        ("direct_kinematics_track", 154.0, 55800.0),
-        ("gravity_torques", 45.0, 1700.0),
-        ("regressor", 120.0, 90000.0),
-        ("regressor_base", 110.0, 90000.0),
-        ("example_motion", 88.0, 1800.0),
-    ] {
-        write_estimates(dir, group, "generated", generated);
-        write_estimates(dir, group, "reference", reference);
+    ];
+    let entries =
+        agile_wrist_codegen::entry_points(&agile_wrist_codegen::RobotParams::agile_wrist())
+            .expect("the example robot is valid");
+    for e in &entries {
+        match given.iter().find(|(name, _, _)| *name == e.name) {
+            Some(&(group, generated, reference)) => {
+                write_estimates(dir, group, "generated", generated);
+                write_estimates(dir, group, "reference", reference);
+            }
+            None => write_estimates(dir, &e.name, "generated", e.ops.arithmetic() as f64 / 7.0),
+        }
     }
+    write_estimates(dir, "example_motion", "generated", 88.0);
+    write_estimates(dir, "example_motion", "reference", 1800.0);
     write_estimates(dir, "wrapper_overhead", "raw", 90.0);
     write_estimates(dir, "wrapper_overhead", "wrapper", 120.0);
     for (entry, f64_ns, f32_ns) in [

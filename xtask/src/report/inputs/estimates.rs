@@ -64,6 +64,10 @@ pub struct Benchmark {
     pub group: String,
     /// Criterion function id within the group.
     pub id: &'static str,
+    /// Whether the report renders without it (`-` in its cells): the reference timing of an
+    /// entry point, which exists only where the reference implements the entry point (the
+    /// bench times the generated code alone otherwise).
+    pub optional: bool,
 }
 impl Benchmark {
     fn new(bench: &'static str, group: &str, id: &'static str) -> Self {
@@ -71,6 +75,14 @@ impl Benchmark {
             bench,
             group: group.to_string(),
             id,
+            optional: false,
+        }
+    }
+
+    fn optional(self) -> Self {
+        Self {
+            optional: true,
+            ..self
         }
     }
 
@@ -87,13 +99,14 @@ impl Benchmark {
             .join("estimates.json")
     }
 }
-/// Every benchmark the report needs: `generated` and `reference` for each entry point (group
-/// named after it), the example motion and the wrapper overhead.
+/// Every benchmark the report reads: `generated` and (where the reference has the entry point,
+/// optional) `reference` for each entry point (group named after it), the example motion and
+/// the wrapper overhead.
 pub fn benchmarks(entries: &[EntryPoint]) -> Vec<Benchmark> {
     let mut list = Vec::new();
     for e in entries {
         list.push(Benchmark::new(ENTRY_POINTS_BENCH, &e.name, "generated"));
-        list.push(Benchmark::new(ENTRY_POINTS_BENCH, &e.name, "reference"));
+        list.push(Benchmark::new(ENTRY_POINTS_BENCH, &e.name, "reference").optional());
     }
     list.push(Benchmark::new(EXAMPLE_MOTION, EXAMPLE_MOTION, "generated"));
     list.push(Benchmark::new(EXAMPLE_MOTION, EXAMPLE_MOTION, "reference"));
@@ -233,6 +246,7 @@ pub fn load_timings(
         let path = b.estimates_path(dir);
         let text = match std::fs::read_to_string(&path) {
             Ok(text) => text,
+            Err(e) if e.kind() == io::ErrorKind::NotFound && b.optional => continue,
             Err(e) if e.kind() == io::ErrorKind::NotFound => {
                 missing.push(b.name());
                 let command = format!("`cargo bench -p agile-wrist --bench {}`", b.bench);
