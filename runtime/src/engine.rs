@@ -35,6 +35,11 @@ use crate::error::ModelError;
 use crate::validity::finite;
 use crate::{DynamicModel, PlatformMotion};
 
+/// The regressor Y: `y[(i, k)]` = d tau_i / d theta_k, actuators A, B, C by the standard
+/// parameters in the order of `agile_wrist::params::standard::standard_parameters`.
+pub type Regressor =
+    nalgebra::SMatrix<f64, 3, { crate::params::standard::STANDARD_PARAMETER_COUNT }>;
+
 /// The nine joint angles \[rad\], each wrapped to (-pi, pi].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointAngles {
@@ -166,6 +171,11 @@ pub trait Engine {
     /// `motion.r` (model sections 5 and 11); only `motion.r` is read. The errors of
     /// [`Engine::kinematics`] at rest (K^-1 does not exist at a singularity).
     fn jacobian(&self, motion: &PlatformMotion) -> Result<VelocityMap, ModelError>;
+
+    /// The regressor Y of the complete inverse dynamics at `motion`, `tau = Y theta` for the
+    /// standard parameter vector theta (model section 6, "Linear in the parameters";
+    /// `crate::params::standard`). The errors of [`Engine::inverse_dynamics`].
+    fn regressor(&self, motion: &PlatformMotion) -> Result<Regressor, ModelError>;
 
     /// M, h and K of `K^T tau = M e + h` at the orientation `motion.r` and angular velocity
     /// `motion.w` for `model` (model section 11); `motion.e` is not read (it is what the

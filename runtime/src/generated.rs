@@ -15,7 +15,9 @@
 use agile_wrist_generated as gen;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::engine::{Dynamics, Engine, JointAngles, JointKinematics, MassMatrix, VelocityMap};
+use crate::engine::{
+    Dynamics, Engine, JointAngles, JointKinematics, MassMatrix, Regressor, VelocityMap,
+};
 use crate::error::{ModelError, PARALLEL_SINGULARITY_TOLERANCE};
 use crate::validity::{
     check, check_forward_inputs, check_legs, check_motion, check_reach, check_state, finite,
@@ -438,6 +440,52 @@ pub fn direct_kinematics_track(
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GeneratedEngine;
 
+/// The regressor Y of the example robot's complete inverse dynamics at `motion` (generated
+/// `regressor`, model section 6): `tau = Y theta` for the standard parameter vector theta
+/// (`crate::params::standard`); the same results and errors as
+/// [`reference::regressor`](crate::reference::regressor()).
+///
+/// ```
+/// use agile_wrist::{generated, reference, PlatformMotion, RobotParams};
+/// let params = RobotParams::agile_wrist();
+/// let motion = PlatformMotion::from_euler([0.2, -0.1, 0.3], [0.5, 0.0, -0.4], [2.0, 1.0, 0.0]);
+/// let y = generated::regressor(&motion)?;
+/// let theta = nalgebra::DVector::from_vec(params.standard_vector());
+/// let tau = reference::inverse_dynamics(&params, &motion, agile_wrist::DynamicModel::Complete)?.tau;
+/// assert!((y * theta - tau).amax() < 1e-12 * tau.amax());
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn regressor(motion: &PlatformMotion) -> Result<Regressor, ModelError> {
+    check_motion(motion)?;
+    let (r, w, e) = motion_arrays(motion);
+    let out = gen::regressor(&r, &w, &e);
+    check(&out.validity)?;
+    finite_slice(&out.y)?;
+    Ok(Regressor::from_row_slice(&out.y))
+}
+
+/// The base regressor Y_b of the example robot at `motion` (generated `regressor_base`, model
+/// section 6, "Base parameters"): `tau = Y_b theta_b` with theta_b the
+/// [`BASE_PARAMETERS`](gen::BASE_PARAMETERS) identifiable combinations named
+/// [`BASE_PARAMETER_NAMES`](gen::BASE_PARAMETER_NAMES). The errors of [`regressor`].
+pub fn regressor_base(motion: &PlatformMotion) -> Result<BaseRegressor, ModelError> {
+    check_motion(motion)?;
+    let (r, w, e) = motion_arrays(motion);
+    let out = gen::regressor_base(&r, &w, &e);
+    check(&out.validity)?;
+    finite_slice(&out.y)?;
+    Ok(BaseRegressor::from_row_slice(&out.y))
+}
+
+/// Y_b of the example robot: 3 actuators by its base parameters.
+pub type BaseRegressor = nalgebra::SMatrix<f64, 3, { gen::BASE_PARAMETERS }>;
+
+/// `Err(Overflow)` unless every entry is finite (the validity figures passed, so a non-finite
+/// entry means the rates overflowed).
+fn finite_slice(values: &[f64]) -> Result<(), ModelError> {
+    crate::validity::all_finite(values)
+}
+
 impl Engine for GeneratedEngine {
     fn name(&self) -> &'static str {
         "generated"
@@ -465,6 +513,10 @@ impl Engine for GeneratedEngine {
 
     fn jacobian(&self, motion: &PlatformMotion) -> Result<VelocityMap, ModelError> {
         jacobian(&motion.r)
+    }
+
+    fn regressor(&self, motion: &PlatformMotion) -> Result<Regressor, ModelError> {
+        regressor(motion)
     }
 
     fn mass_matrix(

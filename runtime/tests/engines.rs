@@ -74,6 +74,10 @@ fn evaluate(
         .gravity_torques(motion)
         .unwrap_or_else(|e| ok("gravity_torques", e));
     out.push(("gravity tau", held.as_slice().to_vec()));
+    let y = engine
+        .regressor(motion)
+        .unwrap_or_else(|e| ok("regressor", e));
+    out.push(("Y", y.as_slice().to_vec()));
     let map = engine
         .jacobian(motion)
         .unwrap_or_else(|e| ok("jacobian", e));
@@ -193,6 +197,16 @@ fn both_engines_give_the_same_errors_for_bad_inputs() {
             "{name}"
         );
         assert_eq!(
+            engine.regressor(&nan_w).map(|_| ()),
+            non_finite("w"),
+            "{name}"
+        );
+        assert_eq!(
+            engine.regressor(&fast).map(|_| ()),
+            Err(ModelError::Overflow),
+            "{name}"
+        );
+        assert_eq!(
             engine.mass_matrix(&nan_w, model).map(|_| ()),
             non_finite("w"),
             "{name}"
@@ -229,6 +243,7 @@ fn both_engines_give_the_same_errors_for_bad_inputs() {
             "{name}"
         );
         assert_eq!(engine.jacobian(&singular).map(|_| ()), leg_a, "{name}");
+        assert_eq!(engine.regressor(&singular).map(|_| ()), leg_a, "{name}");
         assert_eq!(
             engine.mass_matrix(&singular, model).map(|_| ()),
             leg_a,

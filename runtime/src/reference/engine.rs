@@ -81,6 +81,10 @@ impl Engine for ReferenceEngine {
         super::jacobian(&self.params, &motion.r)
     }
 
+    fn regressor(&self, motion: &PlatformMotion) -> Result<super::Regressor, ModelError> {
+        super::regressor(&self.params, motion)
+    }
+
     fn mass_matrix(
         &self,
         motion: &PlatformMotion,

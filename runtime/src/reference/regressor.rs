@@ -6,8 +6,6 @@
 //! 72 projections share it. This shares nothing with the generator's factored regressor
 //! (`agile_wrist_codegen`'s `model::regressor`), which the tests compare with it.
 
-use nalgebra::SMatrix;
-
 use super::dynamics::torques;
 use super::kinematics::kinematics;
 use crate::error::ModelError;
@@ -15,9 +13,7 @@ use crate::params::standard::STANDARD_PARAMETER_COUNT;
 use crate::validity::all_finite;
 use crate::{DynamicModel, PlatformMotion, RobotParams};
 
-/// Y: `y[(i, k)]` = d tau_i / d theta_k, actuators A, B, C by standard parameters in the order
-/// of `agile_wrist::params::standard::standard_parameters`.
-pub type Regressor = SMatrix<f64, 3, STANDARD_PARAMETER_COUNT>;
+pub use crate::engine::Regressor;
 
 /// The regressor Y at `motion` for the geometry, gravity and sign rates of `params` (its
 /// inertial and actuator parameters play no part).
