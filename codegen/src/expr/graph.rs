@@ -74,6 +74,15 @@ impl NodeId {
     pub fn index(self) -> usize {
         self.0 as usize
     }
+
+    /// The id at position `index` of an arena (the inverse of [`NodeId::index`]), for passes
+    /// that walk a snapshot of the nodes by position.
+    ///
+    /// # Panics
+    /// If `index` exceeds `u32::MAX` (no graph is that large).
+    pub(crate) fn from_index(index: usize) -> Self {
+        NodeId(u32::try_from(index).expect("NodeId: index beyond u32::MAX"))
+    }
 }
 
 impl fmt::Display for NodeId {

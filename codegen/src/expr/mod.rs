@@ -6,9 +6,12 @@
 //! - [`graph`]: the arena ([`Graph`], [`Node`], [`NodeId`]) and its interpreter, simplifying
 //!   by the rules it is handed.
 //! - [`rules`]: the named table of rewrite rules the smart constructors apply.
+//! - [`derivative`]: first derivatives of expressions, forward and reverse mode, built into
+//!   the same graph.
 //! - [`exact`]: `cos`/`sin` exact at multiples of `pi/12`, constant 3x3 matrix helpers.
 //! - [`sym`]: [`Builder`], [`Expr`], [`Vec3`], [`Mat3`] with operators, for model code.
 
+pub mod derivative;
 pub mod exact;
 pub mod graph;
 pub mod rules;
