@@ -313,6 +313,35 @@ typedef struct aw_BaseRegressor {
   struct aw_Validity validity;
 } aw_BaseRegressor;
 
+/**
+ * Actuator torques and their derivatives with respect to the state (R, w, e) (docs/model.md
+ * section 11, "Derivatives of the inverse dynamics"). Every matrix is row-major,
+ * `m[3 i + k]` = d tau_i / d x_k for actuator i (A, B, C).
+ */
+typedef struct aw_InverseDynamicsDerivatives {
+  /**
+   * tau_i: torque of motor i on its proximal link about +z1 \[N m\].
+   */
+  double tau[3];
+  /**
+   * d tau_i / d theta_k \[N m / rad\]: theta a small rotation of the platform about
+   * the T0 axes (the attitude becomes exp(\[theta\]x) q, R becomes R exp(-\[theta\]x)).
+   */
+  double d_tau_d_theta[9];
+  /**
+   * d tau_i / d w_k \[N m s / rad\], w in T0 components.
+   */
+  double d_tau_d_w[9];
+  /**
+   * d tau_i / d e_k \[N m s^2 / rad\], e in T0 components.
+   */
+  double d_tau_d_e[9];
+  /**
+   * Validity figures.
+   */
+  struct aw_Validity validity;
+} aw_InverseDynamicsDerivatives;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -509,6 +538,48 @@ int32_t aw_regressor_base(const double (*r)[9],
                           const double (*w)[3],
                           const double (*e)[3],
                           struct aw_BaseRegressor *out);
+
+/**
+ * The inverse dynamics of the complete model (all seven bodies) with its derivatives with
+ * respect to the state (docs/model.md section 11, "Derivatives of the inverse dynamics"): tau
+ * \[N m\] and d tau / d theta, d tau / d w, d tau / d e (3x3 each, row-major, `[3 i + k]` = d
+ * tau_i / d x_k), theta a small rotation of the platform about the T0 axes (R becomes R
+ * exp(-\[theta\]x)), with the validity figures.
+ *
+ * # Arguments
+ *
+ * - `r`: 9 numbers, platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+ * - `w`: 3 numbers, platform angular velocity, T0 components \[rad/s\]
+ * - `e`: 3 numbers, platform angular acceleration, T0 components \[rad/s^2\]
+ * - `out`: the result
+ *
+ * Returns [`STATUS_OK`], or [`STATUS_NULL_POINTER`] (writing nothing) if an argument is null.
+ */
+int32_t aw_inverse_dynamics_complete_derivatives(const double (*r)[9],
+                                                 const double (*w)[3],
+                                                 const double (*e)[3],
+                                                 struct aw_InverseDynamicsDerivatives *out);
+
+/**
+ * The inverse dynamics of the simplified model (distal links as point masses) with its
+ * derivatives with respect to the state (docs/model.md section 11, "Derivatives of the inverse
+ * dynamics"): tau \[N m\] and d tau / d theta, d tau / d w, d tau / d e (3x3 each, row-major,
+ * `[3 i + k]` = d tau_i / d x_k), theta a small rotation of the platform about the T0 axes (R
+ * becomes R exp(-\[theta\]x)), with the validity figures.
+ *
+ * # Arguments
+ *
+ * - `r`: 9 numbers, platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+ * - `w`: 3 numbers, platform angular velocity, T0 components \[rad/s\]
+ * - `e`: 3 numbers, platform angular acceleration, T0 components \[rad/s^2\]
+ * - `out`: the result
+ *
+ * Returns [`STATUS_OK`], or [`STATUS_NULL_POINTER`] (writing nothing) if an argument is null.
+ */
+int32_t aw_inverse_dynamics_simplified_derivatives(const double (*r)[9],
+                                                   const double (*w)[3],
+                                                   const double (*e)[3],
+                                                   struct aw_InverseDynamicsDerivatives *out);
 
 /**
  * Four-quadrant arc tangent of `y / x` \[rad\] in \[-pi, pi\]: the generated branch-free

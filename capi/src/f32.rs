@@ -11,8 +11,8 @@ use crate::{STATUS_NULL_POINTER, STATUS_OK};
 use agile_wrist_generated::f32 as gen;
 
 pub use agile_wrist_generated::f32::{
-    BaseRegressor, Dynamics, InverseKinematics, Kinematics, MassMatrix, Regressor,
-    Tracking, Validity, VelocityMap,
+    BaseRegressor, Dynamics, InverseDynamicsDerivatives, InverseKinematics, Kinematics,
+    MassMatrix, Regressor, Tracking, Validity, VelocityMap,
 };
 
 /// Inverse kinematics (docs/model.md section 4): the nine joint angles \[rad\] in (-pi, pi],
@@ -315,6 +315,68 @@ pub extern "C" fn aw_f32_regressor_base(
     match (r, w, e, out) {
         (Some(r), Some(w), Some(e), Some(out)) => {
             *out = gen::regressor_base(r, w, e);
+            STATUS_OK
+        }
+        _ => STATUS_NULL_POINTER,
+    }
+}
+
+/// The inverse dynamics of the complete model (all seven bodies) with its derivatives with
+/// respect to the state (docs/model.md section 11, "Derivatives of the inverse dynamics"): tau
+/// \[N m\] and d tau / d theta, d tau / d w, d tau / d e (3x3 each, row-major, `[3 i + k]` = d
+/// tau_i / d x_k), theta a small rotation of the platform about the T0 axes (R becomes R
+/// exp(-\[theta\]x)), with the validity figures.
+///
+/// # Arguments
+///
+/// - `r`: 9 numbers, platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+/// - `w`: 3 numbers, platform angular velocity, T0 components \[rad/s\]
+/// - `e`: 3 numbers, platform angular acceleration, T0 components \[rad/s^2\]
+/// - `out`: the result
+///
+/// The `f32` form of `aw_inverse_dynamics_complete_derivatives`. Returns [`STATUS_OK`], or
+/// [`STATUS_NULL_POINTER`] (writing nothing) if an argument is null.
+#[no_mangle]
+pub extern "C" fn aw_f32_inverse_dynamics_complete_derivatives(
+    r: Option<&[f32; 9]>,
+    w: Option<&[f32; 3]>,
+    e: Option<&[f32; 3]>,
+    out: Option<&mut InverseDynamicsDerivatives>,
+) -> i32 {
+    match (r, w, e, out) {
+        (Some(r), Some(w), Some(e), Some(out)) => {
+            *out = gen::inverse_dynamics_complete_derivatives(r, w, e);
+            STATUS_OK
+        }
+        _ => STATUS_NULL_POINTER,
+    }
+}
+
+/// The inverse dynamics of the simplified model (distal links as point masses) with its
+/// derivatives with respect to the state (docs/model.md section 11, "Derivatives of the inverse
+/// dynamics"): tau \[N m\] and d tau / d theta, d tau / d w, d tau / d e (3x3 each, row-major,
+/// `[3 i + k]` = d tau_i / d x_k), theta a small rotation of the platform about the T0 axes (R
+/// becomes R exp(-\[theta\]x)), with the validity figures.
+///
+/// # Arguments
+///
+/// - `r`: 9 numbers, platform orientation R = a_P0, row-major: `r[3 i + j] = R[i][j]`
+/// - `w`: 3 numbers, platform angular velocity, T0 components \[rad/s\]
+/// - `e`: 3 numbers, platform angular acceleration, T0 components \[rad/s^2\]
+/// - `out`: the result
+///
+/// The `f32` form of `aw_inverse_dynamics_simplified_derivatives`. Returns [`STATUS_OK`], or
+/// [`STATUS_NULL_POINTER`] (writing nothing) if an argument is null.
+#[no_mangle]
+pub extern "C" fn aw_f32_inverse_dynamics_simplified_derivatives(
+    r: Option<&[f32; 9]>,
+    w: Option<&[f32; 3]>,
+    e: Option<&[f32; 3]>,
+    out: Option<&mut InverseDynamicsDerivatives>,
+) -> i32 {
+    match (r, w, e, out) {
+        (Some(r), Some(w), Some(e), Some(out)) => {
+            *out = gen::inverse_dynamics_simplified_derivatives(r, w, e);
             STATUS_OK
         }
         _ => STATUS_NULL_POINTER,

@@ -15,6 +15,7 @@ use crate::ir::{
     Arg, Atan2, Auxiliaries, Function, IrError, MathBackend, OpCounts, Output, Precision, Schedule,
     Schema,
 };
+use crate::model::derivatives::inverse_dynamics_derivatives;
 use crate::model::mass_matrix::mass_matrix;
 use crate::model::regressor::regressor;
 use crate::model::tracker::{direct_kinematics_track, TRACK_STEPS};
@@ -192,7 +193,7 @@ fn validity(mech: &Mechanism<'_>, det_k: Expr<'_>) -> Output {
 /// The names of the entry points of [`build_model`], in order: for checks that need every
 /// public name without building the model (the C prefix check of
 /// [`crate::generate_c`]); a unit test there keeps it equal to the model's list.
-pub(crate) const ENTRY_POINT_NAMES: [&str; 11] = [
+pub(crate) const ENTRY_POINT_NAMES: [&str; 13] = [
     "inverse_kinematics",
     "kinematics",
     "inverse_dynamics_complete",
@@ -204,6 +205,8 @@ pub(crate) const ENTRY_POINT_NAMES: [&str; 11] = [
     "gravity_torques",
     "regressor",
     "regressor_base",
+    "inverse_dynamics_complete_derivatives",
+    "inverse_dynamics_simplified_derivatives",
 ];
 
 fn build_model(params: &RobotParams) -> Model {
@@ -448,6 +451,43 @@ fn build_model(params: &RobotParams) -> Model {
         "BaseRegressor",
         vec![Output::Array(y_base), validity(&reg.mech, reg.det_k)],
     ));
+    // The derivatives of the inverse dynamics, built after the others (their code unchanged).
+    for (name, model, what) in [
+        (
+            "inverse_dynamics_complete_derivatives",
+            DynamicModel::Complete,
+            "complete model (all seven bodies)",
+        ),
+        (
+            "inverse_dynamics_simplified_derivatives",
+            DynamicModel::Simplified,
+            "simplified model (distal links as point masses)",
+        ),
+    ] {
+        let d = inverse_dynamics_derivatives(&b, params, &inputs, model);
+        let matrix =
+            |m: [[Expr<'_>; 3]; 3]| Output::Array(m.iter().flatten().map(|x| x.id()).collect());
+        functions.push(entry_point_in(
+            &schema,
+            name,
+            format!(
+                "The inverse dynamics of the {what} with its derivatives with respect to the \
+                 state (docs/model.md section 11, \"Derivatives of the inverse dynamics\"): tau \
+                 \\[N m\\] and d tau / d theta, d tau / d w, d tau / d e (3x3 each, row-major, \
+                 `[3 i + k]` = d tau_i / d x_k), theta a small rotation of the platform about the \
+                 T0 axes (R becomes R exp(-\\[theta\\]x)), with the validity figures."
+            ),
+            vec![arg_r(), arg_w(), arg_e()],
+            "InverseDynamicsDerivatives",
+            vec![
+                ids(d.tau),
+                matrix(d.d_theta),
+                matrix(d.d_w),
+                matrix(d.d_e),
+                validity(&mech, d.det_k),
+            ],
+        ));
+    }
     Model {
         graph: b.into_graph(),
         functions,

@@ -14,6 +14,7 @@
 //! - with the IK solution substituted (see [`leg_position`]): `x1 . z3 = D / sin(beta)` and
 //!   `y1 . z3 = -m S`, so `det Z = -m sin(beta) S`, whose sign the working mode m fixes.
 
+pub mod derivatives;
 pub mod linear;
 pub mod mass_matrix;
 pub mod regressor;

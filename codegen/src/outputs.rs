@@ -255,6 +255,37 @@ pub static OUTPUT_SCHEMA: Schema = Schema {
             ]),
         },
         StructSchema {
+            name: "InverseDynamicsDerivatives",
+            doc: "Actuator torques and their derivatives with respect to the state (R, w, e) (docs/model.md\nsection 11, \"Derivatives of the inverse dynamics\"). Every matrix is row-major,\n`m[3 i + k]` = d tau_i / d x_k for actuator i (A, B, C).",
+            fields: Cow::Borrowed(&[
+                FieldSchema {
+                    name: "tau",
+                    doc: "tau_i: torque of motor i on its proximal link about +z1 \\[N m\\].",
+                    shape: Shape::Array(3),
+                },
+                FieldSchema {
+                    name: "d_tau_d_theta",
+                    doc: "d tau_i / d theta_k \\[N m / rad\\]: theta a small rotation of the platform about\nthe T0 axes (the attitude becomes exp(\\[theta\\]x) q, R becomes R exp(-\\[theta\\]x)).",
+                    shape: Shape::Array(9),
+                },
+                FieldSchema {
+                    name: "d_tau_d_w",
+                    doc: "d tau_i / d w_k \\[N m s / rad\\], w in T0 components.",
+                    shape: Shape::Array(9),
+                },
+                FieldSchema {
+                    name: "d_tau_d_e",
+                    doc: "d tau_i / d e_k \\[N m s^2 / rad\\], e in T0 components.",
+                    shape: Shape::Array(9),
+                },
+                FieldSchema {
+                    name: "validity",
+                    doc: "Validity figures.",
+                    shape: Shape::Struct("Validity"),
+                },
+            ]),
+        },
+        StructSchema {
             name: "BaseRegressor",
             doc: "The base regressor Y_b: the columns of Y of the base parameters, tau = Y_b theta_b,\nwith the validity figures (docs/model.md section 6, \"Base parameters\").",
             fields: Cow::Borrowed(&[

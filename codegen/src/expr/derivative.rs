@@ -205,11 +205,7 @@ mod tests {
 
     /// Central difference of `f` (built by `build` over inputs `x`, `y`) at `(x0, y0)` along
     /// `(dx, dy)`, extrapolated (Richardson: `(4 D(h/2) - D(h)) / 3`, error O(h^4)).
-    fn finite_difference(
-        build: Build,
-        at: [f64; 2],
-        along: [f64; 2],
-    ) -> f64 {
+    fn finite_difference(build: Build, at: [f64; 2], along: [f64; 2]) -> f64 {
         let value = |t: f64| {
             let b = Builder::new();
             let [x, y] = b.inputs::<2>(0);
@@ -325,8 +321,14 @@ mod tests {
         // d = x / s + 1 / y: the sqrt node is an operand, and no new square root is built.
         let g = b.graph();
         let live = g.live_nodes([d.id()]);
-        assert!(live[s.id().index()], "the derivative of sqrt uses the sqrt node");
-        let new_sqrt = g.ids().skip(before).filter(|&id| matches!(g.node(id), Node::Sqrt(_)));
+        assert!(
+            live[s.id().index()],
+            "the derivative of sqrt uses the sqrt node"
+        );
+        let new_sqrt = g
+            .ids()
+            .skip(before)
+            .filter(|&id| matches!(g.node(id), Node::Sqrt(_)));
         assert_eq!(new_sqrt.count(), 0);
         let v = g.eval(&[&[0.8, 1.9]]);
         let want = 0.8 / (0.8f64 * 0.8 + 1.9).sqrt() + 1.0 / 1.9;
