@@ -254,7 +254,18 @@ pub fn inverse_dynamics<T: Real>(
     e: [f64; 3],
     model: DynamicModel,
 ) -> Dynamics<T> {
-    let (r, w, e) = (m_of::<T>(r), v_of::<T>(w), v_of::<T>(e));
+    inverse_dynamics_of(params, m_of::<T>(r), v_of::<T>(w), v_of::<T>(e), model)
+}
+
+/// [`inverse_dynamics`] at a state given in the scalar type itself (dual numbers carry the
+/// direction of a derivative in the state).
+pub fn inverse_dynamics_of<T: Real>(
+    params: &RobotParams,
+    r: M3<T>,
+    w: V3<T>,
+    e: V3<T>,
+    model: DynamicModel,
+) -> Dynamics<T> {
     let legs = [0, 1, 2].map(|i| leg_state(params, &r, w, e, i));
     let k = legs.map(|l| scale(cross(l.z[1], l.z[2]), T::of(1.0) / l.det_z));
     let gravity = v_of(params.gravity);
