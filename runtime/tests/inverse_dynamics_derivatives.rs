@@ -228,7 +228,7 @@ fn derivatives_match_dual_numbers_near_leg_singularities() {
         assert_within(
             &format!("{model:?}, |det Z| in [0.04, 0.06]"),
             &worst,
-            1e-10,
+            1e-12,
         );
     }
 }
