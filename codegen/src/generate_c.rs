@@ -592,11 +592,13 @@ mod tests {
                 other => panic!("{reserved}: {other:?}"),
             }
         }
-        let longest = "p".repeat(36);
+        // The longest public name is the entry point `inverse_dynamics_simplified_derivatives`
+        // (39 characters), so 63 - 39 = 24 characters are left for the prefix.
+        let longest = "p".repeat(24);
         assert!(CPrefix::new(&longest).is_ok());
-        for len in [37, 241] {
+        for len in [25, 241] {
             let err = CPrefix::new(&"p".repeat(len)).expect_err("too long");
-            assert!(matches!(err, PrefixError::TooLong { max: 36, .. }), "{err}");
+            assert!(matches!(err, PrefixError::TooLong { max: 24, .. }), "{err}");
         }
     }
 

@@ -143,6 +143,61 @@ pub fn inverse_dynamics(
     })
 }
 
+/// The torques of the example robot and their derivatives with respect to the state
+/// (docs/model.md section 11, "Derivatives of the inverse dynamics"): row i, column k of each
+/// matrix is d tau_i / d x_k.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InverseDynamicsDerivatives {
+    /// tau_i \[N m\], legs A, B, C.
+    pub tau: Vector3<f64>,
+    /// d tau / d theta \[N m / rad\], theta a small rotation of the platform about the T0 axes
+    /// (R becomes R exp(-\[theta\]x)).
+    pub d_tau_d_theta: Matrix3<f64>,
+    /// d tau / d w \[N m s / rad\], w in T0 components.
+    pub d_tau_d_w: Matrix3<f64>,
+    /// d tau / d e \[N m s^2 / rad\], e in T0 components (`K^-T M`: tau is affine in e).
+    pub d_tau_d_e: Matrix3<f64>,
+}
+
+/// The inverse dynamics of the example robot with its derivatives (generated
+/// `inverse_dynamics_{complete,simplified}_derivatives`); the errors of [`inverse_dynamics`].
+///
+/// ```
+/// use agile_wrist::{generated, DynamicModel, PlatformMotion};
+/// use nalgebra::Vector3;
+/// let motion = PlatformMotion {
+///     r: agile_wrist::platform::euler_to_rotation([0.2, -0.1, 0.3]),
+///     w: Vector3::new(0.5, -1.0, 0.3),
+///     e: Vector3::new(2.0, 1.0, -3.0),
+/// };
+/// let d = generated::inverse_dynamics_derivatives(&motion, DynamicModel::Complete)?;
+/// // tau is affine in e: d tau / d e predicts a change of e exactly (to rounding).
+/// let de = Vector3::new(0.1, -0.2, 0.3);
+/// let moved = PlatformMotion { e: motion.e + de, ..motion };
+/// let tau = generated::inverse_dynamics(&moved, DynamicModel::Complete)?.tau;
+/// assert!((tau - d.tau - d.d_tau_d_e * de).amax() < 1e-12);
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
+pub fn inverse_dynamics_derivatives(
+    motion: &PlatformMotion,
+    model: DynamicModel,
+) -> Result<InverseDynamicsDerivatives, ModelError> {
+    check_motion(motion)?;
+    let (r, w, e) = motion_arrays(motion);
+    let out = match model {
+        DynamicModel::Complete => gen::inverse_dynamics_complete_derivatives(&r, &w, &e),
+        DynamicModel::Simplified => gen::inverse_dynamics_simplified_derivatives(&r, &w, &e),
+    };
+    check(&out.validity)?;
+    let matrix = |m: [f64; 9]| finite(m).map(|m| Matrix3::from_row_slice(&m));
+    Ok(InverseDynamicsDerivatives {
+        tau: Vector3::from(finite(out.tau)?),
+        d_tau_d_theta: matrix(out.d_tau_d_theta)?,
+        d_tau_d_w: matrix(out.d_tau_d_w)?,
+        d_tau_d_e: matrix(out.d_tau_d_e)?,
+    })
+}
+
 /// The torques tau \[N m\] (legs A, B, C) that hold the example robot still at orientation
 /// `r` = a_P0 against gravity (generated `gravity_torques`: the complete model at w = e = 0
 /// with those terms folded away at generation, docs/model.md section 6, "At rest"); the same

@@ -315,3 +315,46 @@ fn the_rotation_direction_is_about_the_t0_axes() {
         assert!((slope - rotation_tangent(&r, k)).amax() < 1e-5);
     }
 }
+
+#[test]
+fn the_safe_wrapper_refuses_what_the_inverse_dynamics_refuses() {
+    use agile_wrist::{generated, PlatformMotion};
+    let ok = PlatformMotion {
+        r: euler_to_rotation([0.2, -0.1, 0.3]),
+        w: Vector3::new(0.5, -1.0, 0.3),
+        e: Vector3::new(2.0, 1.0, -3.0),
+    };
+    let bad = [
+        PlatformMotion {
+            w: Vector3::new(f64::NAN, 0.0, 0.0),
+            ..ok
+        },
+        PlatformMotion {
+            r: ok.r * 1.1,
+            ..ok
+        },
+        PlatformMotion {
+            e: Vector3::new(0.0, f64::INFINITY, 0.0),
+            ..ok
+        },
+    ];
+    for model in MODELS {
+        let d = generated::inverse_dynamics_derivatives(&ok, model).expect("a regular state");
+        let g = generated(
+            &State {
+                r: ok.r,
+                w: ok.w,
+                e: ok.e,
+            },
+            model,
+        );
+        assert_eq!(d.tau, Vector3::from(g.tau));
+        assert_eq!(d.d_tau_d_w[(1, 2)], g.d[1][1][2], "row i, column k");
+        for m in &bad {
+            let want = generated::inverse_dynamics(m, model).map(|_| ());
+            assert!(want.is_err(), "{m:?} should be refused");
+            let got = generated::inverse_dynamics_derivatives(m, model).map(|_| ());
+            assert_eq!(got, want, "{m:?}");
+        }
+    }
+}
