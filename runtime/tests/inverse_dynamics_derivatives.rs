@@ -24,6 +24,9 @@
 //! The direction theta_k is the rotation of the platform about T0 axis k: R becomes
 //! `R exp(-[theta]x)`, so the dual R is `R + eps (-R [u_k]x)`.
 
+// Entries of three 3x3 matrices by index read like the formulas.
+#![allow(clippy::needless_range_loop)]
+
 // Shared with the double-double check, which uses parts this test does not.
 #[allow(dead_code)]
 #[path = "high_precision/model.rs"]
@@ -166,8 +169,7 @@ fn worst_against_dual(
         }
         let errors = matrix_errors(&g.d, &d);
         for x in 0..3 {
-            // NaN counts as a failure.
-            if !(errors[x] <= worst[x].0) {
+            if errors[x].is_nan() || errors[x] > worst[x].0 {
                 worst[x] = (errors[x], Some(*s));
             }
         }
@@ -291,7 +293,7 @@ fn derivatives_match_finite_differences_of_the_generated_torques() {
             }
             let errors = matrix_errors(&g.d, &fd);
             for x in 0..3 {
-                if !(errors[x] <= worst[x].0) {
+                if errors[x].is_nan() || errors[x] > worst[x].0 {
                     worst[x] = (errors[x], Some(*s));
                 }
             }
