@@ -430,7 +430,7 @@ fn actuator_torque<'g>(a: &Actuator, omega10: Expr<'g>, epsilon10: Expr<'g>) -> 
 /// the platform (augmented in the simplified model), and the actuators.
 ///
 /// Kept apart from [`RobotParams`] so that the regressor can build the model from bodies
-/// that carry one unit inertial parameter each (`unit_body` of `agile_wrist_params::standard`).
+/// that carry one unit inertial parameter each ([`ModelBodies::unit`]).
 #[derive(Clone, Debug)]
 pub struct ModelBodies {
     /// Proximal links, legs A, B, C.
