@@ -429,7 +429,7 @@ fn actuator_torque<'g>(a: &Actuator, omega10: Expr<'g>, epsilon10: Expr<'g>) -> 
 /// the platform (augmented in the simplified model), and the actuators.
 ///
 /// Kept apart from [`RobotParams`] so that the regressor can build the model from bodies
-/// that carry one unit inertial parameter each ([`ModelBodies::unit`]).
+/// that carry one unit inertial parameter each (`agile_wrist_params::standard::unit_body`).
 #[derive(Clone, Debug)]
 pub struct ModelBodies {
     /// Proximal links, legs A, B, C.

@@ -15,7 +15,7 @@
 //! - the platform: `u = R^T M_P` (M_P in T_P), so entry j is `(R p_j) . M_P`;
 //! - actuator i: tau_i alone, `epsilon10_i`, `omega10_i`, `s(omega10_i)`.
 //!
-//! Each body moment is built by [`body_moment`] for a body with one unit parameter
+//! Each body moment is built by the model's `body_moment` for a body with one unit parameter
 //! ([`unit_body`]): the graph folds the zero parameters away, so a column costs only what its
 //! parameter touches.
 
