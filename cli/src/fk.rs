@@ -20,15 +20,55 @@
 //! prints nothing on stdout: it is an error (exit code 1) whose message gives one member
 //! `q = (qw, qx, qy, qz)` with its residual and the axis (T0 components) the platform turns
 //! about along the continuum.
+//!
+//! The command owns its arguments ([`FkArgs`], long help [`FK_HELP`]), its run ([`find`],
+//! then [`execute`] for the command line) and its report ([`format_assemblies`]).
 
+use std::io;
+use std::path::PathBuf;
+
+use clap::Args;
 use nalgebra::{Rotation3, UnitQuaternion};
 
 use agile_wrist::generated::{direct_kinematics_track, TrackError};
 use agile_wrist::reference::{direct_kinematics, Assembly, DirectError};
 use agile_wrist::RobotParams;
 
-use crate::args::format_number;
-use crate::example::{check_engine, EngineArg, ExampleError};
+use crate::args::{self, format_number};
+use crate::common::{load_robot, write_stdout, CliError};
+use crate::engine::{check_engine, EngineArg, EngineMismatch};
+
+/// The long help of `agile-wrist fk`.
+pub const FK_HELP: &str = "\
+    Direct kinematics: every assembly mode of the platform for the three actuated angles, \
+    from the reference implementation (docs/model.md section 11).\n\n\
+    Each assembly is printed on one line as qw,qx,qy,qz,residual: the platform attitude as a \
+    unit quaternion in nalgebra's sense (platform to T0 components, R = a_P0 is the transpose \
+    of its rotation matrix, as in the motion file of `torques`), with qw >= 0, and the closure \
+    residual max |z2 . z3 - cos(gamma)| over the legs. The lines are sorted by the rotation \
+    angle to --near, or to the home pose (R = I) without it. Numbers are written so that they \
+    read back to the same f64.\n\n\
+    When the legs cannot close (no real solution), nothing is printed on stdout, the error \
+    says so on stderr and the exit code is 1.";
+
+/// Arguments of `agile-wrist fk`.
+#[derive(Clone, Debug, Args)]
+pub struct FkArgs {
+    /// The actuated angles phi10 of legs A, B, C in rad, comma-separated.
+    #[arg(long, value_name = "A,B,C", value_parser = args::parse_phi10, allow_hyphen_values = true)]
+    pub phi10: [f64; 3],
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Sort the assemblies by their rotation angle to this attitude (a unit quaternion,
+    /// platform to T0 components; norms within 1e-6 of 1 are renormalised).
+    #[arg(long, value_name = "qw,qx,qy,qz", value_parser = args::parse_near, allow_hyphen_values = true)]
+    pub near: Option<UnitQuaternion<f64>>,
+    /// Implementation of the model: `reference` finds every assembly; `generated` (the
+    /// example robot only) tracks the one nearest to --near (the home pose without it).
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
+}
 
 /// Why `fk` gave no assembly.
 #[derive(Debug, thiserror::Error)]
@@ -52,7 +92,7 @@ pub enum FkError {
     },
     /// The engine cannot evaluate this robot.
     #[error(transparent)]
-    Engine(#[from] ExampleError),
+    Engine(#[from] EngineMismatch),
     /// No real assembly: the three legs cannot close for these actuated angles.
     #[error(
         "no assembly mode: the legs cannot close for phi10 = {} rad (no real solution)",
@@ -145,6 +185,19 @@ pub fn format_assemblies(assemblies: &[Found]) -> String {
         text.push('\n');
     }
     text
+}
+
+/// `agile-wrist fk`: prints every assembly mode (see [`FK_HELP`]).
+pub fn execute(args: &FkArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, _) = load_robot(args.robot.as_deref())?;
+    let found = find(args.engine, &params, args.phi10, args.near.as_ref())?;
+    write_stdout(stdout, &format_assemblies(&found))
+}
+
+impl From<FkError> for CliError {
+    fn from(error: FkError) -> Self {
+        CliError::command(error)
+    }
 }
 
 #[cfg(test)]

@@ -1,5 +1,7 @@
-//! The output folder of `example` and `torques`: checked before anything is computed, written
-//! through temporary files, replaced all at once at the end.
+//! The staged outputs of every command that writes a folder (`example`, `torques`,
+//! `simulate`, `workspace`, `codegen --lang c`): the folder is checked before anything is
+//! computed, written through temporary files and replaced all at once at the end; the report
+//! then lists the files ([`wrote_lines`]).
 //!
 //! [`Staging::prepare`] creates the folder, refuses a path that is not a folder and an output
 //! name that is taken by something other than a regular file, and creates one temporary file
@@ -23,6 +25,14 @@ use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
 use tempfile::{NamedTempFile, TempPath};
+
+/// The lines `wrote <file>` that end a command's report, one per file written, in order.
+pub fn wrote_lines(files: &[PathBuf]) -> String {
+    files
+        .iter()
+        .map(|file| format!("wrote {}\n", file.display()))
+        .collect()
+}
 
 /// Why the output folder cannot take the results.
 #[derive(Debug, thiserror::Error)]

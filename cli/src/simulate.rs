@@ -15,20 +15,26 @@
 //! The states are streamed into the staged table as they are computed
 //! (`agile_wrist::simulation::simulate_each`) and the plotted ones thinned ([`Thinning`]):
 //! memory stays a few MB (5.5 MB at 10^6 steps) whatever the number of steps.
+//!
+//! The command owns its arguments ([`SimulateArgs`], long help [`SIMULATE_HELP`]), its run
+//! ([`run`], then [`execute`] for the command line) and its report ([`report`]).
 
 use std::fmt::Write as _;
 use std::fs::File;
-use std::io::{BufWriter, Write as _};
+use std::io::{self, BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
+use clap::Args;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use agile_wrist::simulation::{simulate_each, Sample, State, TorqueTable};
 use agile_wrist::{DynamicModel, RobotParams};
 
-use crate::example::{EngineArg, ExampleError};
+use crate::args;
+use crate::common::{load_robot, write_stdout, CliError};
+use crate::engine::{EngineArg, EngineMismatch};
 use crate::motion_file::{self, ParseError};
-use crate::output::{OutputError, Staging};
+use crate::output::{wrote_lines, OutputError, Staging};
 use crate::plot::{self, Panel, PlotError, TimeSeriesPlot};
 use crate::torque_file;
 
@@ -41,6 +47,94 @@ pub const CSV_HEADER: &str = "t,qw,qx,qy,qz,wx,wy,wz,phi10_A,phi10_B,phi10_C";
 /// At least this many and at most about twice as many states are plotted; longer simulations
 /// are thinned evenly ([`Thinning`]; the curves are smooth at the integrator's step).
 pub const PLOT_POINTS: usize = 2000;
+
+/// The long help of `agile-wrist simulate`.
+pub const SIMULATE_HELP: &str = "\
+    Simulate the wrist under motor torques given over time (forward dynamics, docs/model.md \
+    section 11): reads a CSV file of torques, writes motion.csv and motion.svg into the output \
+    folder.\n\n\
+    The torque file's first line names the columns t [s] (strictly increasing) and tau_A, \
+    tau_B, tau_C [N m] (torque of each motor on its proximal link about +z1), in any order; \
+    other columns are an error. Every further non-blank line is one sample. The torques are \
+    interpolated linearly between samples and never extrapolated: the simulation runs from the \
+    first to the last t, in equal steps of at most --dt (the span divided by dt, rounded up).\n\n\
+    The integrator is a Runge-Kutta method of order 4 on the rotation group (RKMK4: the \
+    attitude is advanced by the exponential of a rotation vector, so it stays a unit \
+    quaternion). Note that linear interpolation of the torques is only second-order accurate \
+    in the sample spacing: with torques sampled at 1 kHz along the example motion it costs \
+    about 4e-6 rad, far more than the integrator at dt = 1 ms.\n\n\
+    motion.csv has the columns t,qw,qx,qy,qz,wx,wy,wz,phi10_A,phi10_B,phi10_C: the attitude \
+    as a unit quaternion in nalgebra's sense (platform to T0 components, qw >= 0), the angular \
+    velocity [rad/s] in T0 components and the actuated angles [rad], one row per step, the \
+    initial state first. motion.svg plots the actuated angles and the angular velocity.\n\n\
+    When the motion leaves the workspace or reaches a singularity, or a step would turn the \
+    platform by more than 0.1 rad (the motion is too fast for --dt, or the fixed step diverges \
+    as a leg nears its singularity, where the links' inertia grows without bound), the states \
+    computed up to there are written, the error says where it stopped, and the exit code is 1. Errors in the \
+    torque file name the line and column and leave the output folder as it was.";
+
+/// Which dynamic model to simulate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Model {
+    /// All seven bodies with their full inertia (docs/model.md section 6).
+    #[default]
+    Complete,
+    /// Distal links as point masses (docs/model.md section 6).
+    Simplified,
+}
+
+impl From<Model> for DynamicModel {
+    fn from(m: Model) -> Self {
+        match m {
+            Model::Complete => DynamicModel::Complete,
+            Model::Simplified => DynamicModel::Simplified,
+        }
+    }
+}
+
+/// Arguments of `agile-wrist simulate`.
+#[derive(Clone, Debug, Args)]
+pub struct SimulateArgs {
+    /// The torques: a CSV file with the columns t, tau_A, tau_B, tau_C (see above).
+    #[arg(long, value_name = "FILE.csv")]
+    pub torques: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Largest time step, in seconds.
+    #[arg(long, value_name = "S", default_value_t = agile_wrist::simulation::DEFAULT_DT, value_parser = parse_dt, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Initial attitude (unit quaternion, platform to T0 components; norms within 1e-6 of 1
+    /// are renormalised) and angular velocity (rad/s, T0 components); the home pose at rest by default.
+    #[arg(long, value_name = "qw,qx,qy,qz,wx,wy,wz", value_parser = parse_initial, allow_hyphen_values = true)]
+    pub initial: Option<(UnitQuaternion<f64>, Vector3<f64>)>,
+    /// The dynamic model.
+    #[arg(long, value_enum, default_value_t = Model::Complete)]
+    pub model: Model,
+    /// Implementation of the model (`generated`: the example robot only).
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
+}
+
+/// Parses `--dt`: a positive finite number of seconds.
+fn parse_dt(text: &str) -> Result<f64, String> {
+    let [dt] = args::fixed::<1>(text, "--dt")?;
+    if dt > 0.0 {
+        Ok(dt)
+    } else {
+        Err(format!("the time step must be positive, got {dt} s"))
+    }
+}
+
+/// Parses `--initial qw,qx,qy,qz,wx,wy,wz`.
+fn parse_initial(text: &str) -> Result<(UnitQuaternion<f64>, Vector3<f64>), String> {
+    let v = args::fixed::<7>(text, "--initial")?;
+    let q = args::unit_quaternion([v[0], v[1], v[2], v[3]], "the attitude of --initial")?;
+    Ok((q, Vector3::new(v[4], v[5], v[6])))
+}
 
 /// What [`run`] does.
 #[derive(Clone, Debug, PartialEq)]
@@ -79,7 +173,7 @@ pub struct SimulateOutput {
 pub enum SimulateError {
     /// The engine cannot evaluate this robot.
     #[error(transparent)]
-    Engine(#[from] ExampleError),
+    Engine(#[from] EngineMismatch),
     /// The torque file cannot be read.
     #[error("cannot read the torque file {}: {source}", path.display())]
     Read {
@@ -406,6 +500,53 @@ pub fn model_name(model: DynamicModel) -> &'static str {
     match model {
         DynamicModel::Complete => "complete",
         DynamicModel::Simplified => "simplified",
+    }
+}
+
+/// `agile-wrist simulate`: loads the robot, runs [`run`] and prints the [`report`].
+pub fn execute(args: &SimulateArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = SimulateConfig {
+        torques: args.torques.clone(),
+        out_dir: args.out.clone(),
+        dt: args.dt,
+        initial: args
+            .initial
+            .unwrap_or((UnitQuaternion::identity(), Vector3::zeros())),
+        model: args.model.into(),
+        engine: args.engine,
+    };
+    let output = run(&params, &config)?;
+    write_stdout(stdout, &report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `simulate` run.
+pub fn report(
+    params: &RobotParams,
+    robot: &str,
+    config: &SimulateConfig,
+    output: &SimulateOutput,
+) -> String {
+    let (t0, t1) = output.t_range;
+    let mut text = format!(
+        "Simulated robot \"{}\" ({robot}), {} model ({} engine), under the torques of {} ({} samples, \
+         interpolated linearly): {} states from t = {t0} s to t = {t1} s, step {} s \
+         (RKMK4, order 4)\n",
+        params.name,
+        model_name(config.model),
+        config.engine.name(),
+        config.torques.display(),
+        output.torque_samples,
+        output.states,
+        output.step,
+    );
+    text.push_str(&wrote_lines(&output.files));
+    text
+}
+
+impl From<SimulateError> for CliError {
+    fn from(error: SimulateError) -> Self {
+        CliError::command(error)
     }
 }
 

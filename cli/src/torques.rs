@@ -11,18 +11,27 @@
 //! the file is (a few MB). The results replace the previous ones only at the end; a bad line,
 //! a derivation or a model error at some instant leaves the previous results intact and no
 //! new file behind.
+//!
+//! The command owns its arguments ([`TorquesArgs`], long help [`TORQUES_HELP`]), its run
+//! ([`run`], then [`execute`] for the command line) and its report ([`report`]).
 
+use std::io;
 use std::path::{Path, PathBuf};
 
+use clap::Args;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use agile_wrist::{ModelError, PlatformMotion, RobotParams};
 
-use crate::example::{self, EngineArg, ExampleError, ExampleOutput, RecordError, Recorder};
+use crate::common::{load_robot, write_stdout, CliError};
+use crate::engine::{EngineArg, EngineMismatch};
 #[cfg(test)]
 use crate::motion_file;
 use crate::motion_file::{MotionReader, ParseError, ReadError, Sample};
+use crate::output::wrote_lines;
+use crate::recorder::{self, RecordError, Recorded, Recorder};
 use crate::sampled::{self, Completed, Differentiator, Given, SampledError};
+use crate::summary::format_summary;
 
 /// File name of the table of results (the columns of `example.csv`).
 pub const CSV_FILE: &str = "torques.csv";
@@ -35,6 +44,48 @@ pub struct TorquesConfig {
     /// Folder of the results; created if missing.
     pub out_dir: PathBuf,
     /// The implementation of the model.
+    pub engine: EngineArg,
+}
+
+/// The long help of `agile-wrist torques`: the motion file and how missing rates are
+/// derived (see [`crate::motion_file`] and [`crate::sampled`]).
+pub const TORQUES_HELP: &str = "\
+    Torques and powers of the actuators along your own motion: reads a CSV file of sampled \
+    attitudes, writes torques.csv (the columns of example.csv), torques.svg and powers.svg \
+    into the output folder and prints the summary.\n\n\
+    The motion file's first line names the columns, in any order: t [s] (strictly \
+    increasing); qw,qx,qy,qz, the platform attitude as a unit quaternion in nalgebra's sense \
+    (platform to T0 components; R = a_P0 is the transpose of its rotation matrix; norms \
+    within 1e-6 of 1 are renormalised, others refused); optionally wx,wy,wz, the angular \
+    velocity [rad/s], and ex,ey,ez, the angular acceleration [rad/s^2], both in T0 \
+    components, each group complete or absent. Other columns are an error. Every further \
+    non-blank line is one sample.\n\n\
+    Without wx,wy,wz and ex,ey,ez, they are derived from the samples: at each sample the \
+    neighbouring attitudes are taken relative to it and log-mapped to rotation vectors, w is \
+    their three-point derivative and e their four-point second derivative on the actual \
+    (possibly irregular) sample times, one-sided at the ends. Both errors are O(h^2) in the \
+    time step h, and both are exact for a uniform rotation about a fixed axis. This needs at \
+    least 3 samples (4 for e), and at most pi/2 rad of rotation within one stencil. With \
+    wx,wy,wz but no ex,ey,ez, e is the three-point derivative of the given w (O(h^2), at \
+    least 3 samples).\n\n\
+    Errors name the line and column (1-based, as a text editor shows them) or the instant \
+    and the leg, and leave the previous results in the folder intact.";
+
+/// Arguments of `agile-wrist torques`.
+#[derive(Clone, Debug, Args)]
+pub struct TorquesArgs {
+    /// The motion: a CSV file with the columns t, qw, qx, qy, qz and optionally wx, wy, wz
+    /// and ex, ey, ez (see above).
+    #[arg(long, value_name = "FILE.csv")]
+    pub motion: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Implementation of the model.
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
     pub engine: EngineArg,
 }
 
@@ -51,7 +102,7 @@ pub struct Derived {
 #[derive(Clone, Debug, PartialEq)]
 pub struct TorquesOutput {
     /// The results, as for the example.
-    pub output: ExampleOutput,
+    pub output: Recorded,
     /// What was derived rather than read.
     pub derived: Derived,
 }
@@ -85,7 +136,7 @@ pub enum TorquesError {
     },
     /// The engine cannot evaluate this robot.
     #[error(transparent)]
-    Engine(ExampleError),
+    Engine(EngineMismatch),
     /// The model failed at one instant of the motion.
     #[error("the {engine} model failed at t = {t} s ({}, line {line}): {source}", path.display())]
     Model {
@@ -316,7 +367,7 @@ pub fn run(params: &RobotParams, config: &TorquesConfig) -> Result<TorquesOutput
     let engine = config.engine.engine(params).map_err(TorquesError::Engine)?;
     let mut recorder = Recorder::new(&config.out_dir, CSV_FILE)?;
     let derived = stream_motion(&config.motion, |sample, motion| {
-        let row = example::evaluate(&*engine, sample.t, motion).map_err(|source| {
+        let row = recorder::evaluate(&*engine, sample.t, motion).map_err(|source| {
             TorquesError::Model {
                 engine: config.engine.name(),
                 t: sample.t,
@@ -335,6 +386,60 @@ pub fn run(params: &RobotParams, config: &TorquesConfig) -> Result<TorquesOutput
         .unwrap_or_else(|| config.motion.display().to_string());
     let output = recorder.finish(&name)?;
     Ok(TorquesOutput { output, derived })
+}
+
+/// `agile-wrist torques`: loads the robot, runs [`run`] and prints the [`report`].
+pub fn execute(args: &TorquesArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = TorquesConfig {
+        motion: args.motion.clone(),
+        out_dir: args.out.clone(),
+        engine: args.engine,
+    };
+    let output = run(&params, &config)?;
+    write_stdout(stdout, &report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `torques` run: what was run, whether the rates were
+/// derived, the summary table and the files written.
+pub fn report(
+    params: &RobotParams,
+    robot: &str,
+    config: &TorquesConfig,
+    output: &TorquesOutput,
+) -> String {
+    let results = &output.output;
+    let (t0, t1) = results.t_range;
+    let mut text = format!(
+        "Motion {}: robot \"{}\" ({robot}), {} engine, {} instants from t = {t0} s to t = {t1} s\n",
+        config.motion.display(),
+        params.name,
+        config.engine.name(),
+        results.instants,
+    );
+    let how = "from the sampled attitudes (log-mapped relative rotations, three- and \
+               four-point formulas on the sample times, error O(h^2))";
+    text.push_str(&match (output.derived.w, output.derived.e) {
+        (true, true) => format!("angular velocity w and acceleration e derived {how}\n"),
+        (false, true) => "angular velocity w read from the file; acceleration e derived from \
+                          it (three-point formula, error O(h^2))\n"
+            .to_string(),
+        (true, false) => {
+            format!("angular velocity w derived {how}; acceleration e read from the file\n")
+        }
+        (false, false) => "angular velocity w and acceleration e read from the file\n".to_string(),
+    });
+    text.push('\n');
+    text.push_str(&format_summary(&results.summary));
+    text.push('\n');
+    text.push_str(&wrote_lines(&results.files));
+    text
+}
+
+impl From<TorquesError> for CliError {
+    fn from(error: TorquesError) -> Self {
+        CliError::command(error)
+    }
 }
 
 #[cfg(test)]

@@ -24,20 +24,25 @@
 //! of them, so a singular or unreachable point never disappears); the CSV always holds every
 //! point. Points are written as they are evaluated: memory stays a few MB (15 MB at
 //! resolution 360) whatever the resolution and the number of torsions.
+//!
+//! The command owns its arguments ([`WorkspaceArgs`], long help [`WORKSPACE_HELP`]), its run
+//! ([`run`], then [`execute`] for the command line) and its report ([`report`]).
 
 use std::fmt::Write as _;
-use std::io::{BufWriter, Write as _};
+use std::io::{self, BufWriter, Write as _};
 use std::path::PathBuf;
 
+use clap::Args;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use agile_wrist::platform::tilt_torsion_to_attitude;
 use agile_wrist::{Engine, ModelError, PlatformMotion, RobotParams};
 
-use crate::args::format_number;
-use crate::example::{EngineArg, ExampleError};
-use crate::output::{OutputError, Staging};
+use crate::args::{self, format_number};
+use crate::common::{load_robot, write_stdout, CliError};
+use crate::engine::{EngineArg, EngineMismatch};
+use crate::output::{wrote_lines, OutputError, Staging};
 
 /// File name of the grid.
 pub const CSV_FILE: &str = "workspace.csv";
@@ -157,6 +162,84 @@ pub const MAX_TORSIONS: usize = 100;
 /// 360 has 519,840 points, 70 MB drawn one by one) and its cells stay larger than a pixel.
 pub const MAX_DRAWN_RESOLUTION: usize = 90;
 
+/// The long help of `agile-wrist workspace`.
+pub const WORKSPACE_HELP: &str = "\
+    Map the orientation workspace in Bonev's tilt-and-torsion coordinates (docs/model.md \
+    section 11): the attitude Rz(azimuth) Ry(tilt) Rz(torsion - azimuth), azimuth 0 to 360 deg \
+    (4 N steps), tilt 0 to --max-tilt (N steps, both ends), for each torsion.\n\n\
+    At each point the reference kinematics decides: regular points get the inverse condition \
+    number of K, sigma_min / sigma_max from the singular values (1 = isotropic, 0 = parallel \
+    singularity), and det K; leg and parallel singularities (the engines' tolerances) and \
+    unreachable points are marked.\n\n\
+    workspace.csv has the columns azimuth_deg,tilt_deg,torsion_deg,reachable,inv_cond,det_k: \
+    reachable is 1 or 0; at a singular point inv_cond is 0 (its limit there) and det_k empty; \
+    at an unreachable point both are empty. workspace_torsion_{T}.svg is a polar map per \
+    torsion T: tilt as the radius, azimuth as the angle (0 along x0, counter-clockwise seen \
+    from above), colour bar for inv_cond, red for singular and grey for unreachable points.";
+
+/// Arguments of `agile-wrist workspace`.
+#[derive(Clone, Debug, Args)]
+pub struct WorkspaceArgs {
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
+    #[arg(long, value_name = "FILE.toml")]
+    pub robot: Option<PathBuf>,
+    /// Torsions in degrees, comma-separated: one map each.
+    #[arg(long, value_name = "DEG,...", default_value = "0", value_parser = parse_torsions, allow_hyphen_values = true)]
+    pub torsion: Torsions,
+    /// Number of tilt steps from 0 to --max-tilt (the azimuth gets 4 times as many), 2 to 360.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION, value_parser = parse_resolution)]
+    pub resolution: usize,
+    /// Largest tilt in degrees, above 0 and at most 180.
+    #[arg(long, value_name = "DEG", default_value_t = DEFAULT_MAX_TILT, value_parser = parse_max_tilt, allow_hyphen_values = true)]
+    pub max_tilt: f64,
+    /// Implementation of the model (`generated`: the example robot only).
+    #[arg(long, value_enum, default_value_t = EngineArg::Reference)]
+    pub engine: EngineArg,
+}
+
+/// The torsions of `--torsion`, in degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Torsions(pub Vec<f64>);
+
+fn parse_torsions(text: &str) -> Result<Torsions, String> {
+    let values = args::numbers(text, "--torsion")?;
+    if let Some(bad) = values.iter().find(|t| t.abs() > 360.0) {
+        return Err(format!(
+            "torsions are in degrees, within [-360, 360]; got {bad}"
+        ));
+    }
+    Ok(Torsions(values))
+}
+
+fn parse_resolution(text: &str) -> Result<usize, String> {
+    let n: i128 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number"))?;
+    if (2..=MAX_RESOLUTION as i128).contains(&n) {
+        Ok(n as usize)
+    } else {
+        Err(format!(
+            "the resolution must be from 2 to {}, got {n}",
+            MAX_RESOLUTION
+        ))
+    }
+}
+
+fn parse_max_tilt(text: &str) -> Result<f64, String> {
+    let [t] = args::fixed::<1>(text, "--max-tilt")?;
+    if t > 0.0 && t <= 180.0 {
+        Ok(t)
+    } else {
+        Err(format!(
+            "the largest tilt must be above 0 and at most 180 deg, got {t}"
+        ))
+    }
+}
+
 /// What [`run`] does.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorkspaceConfig {
@@ -195,7 +278,7 @@ pub enum WorkspaceError {
     TooManyTorsions(usize),
     /// The engine cannot evaluate this robot.
     #[error(transparent)]
-    Engine(#[from] ExampleError),
+    Engine(#[from] EngineMismatch),
     /// The output folder cannot take the results.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -388,6 +471,59 @@ pub fn run(
         points: azimuths.len() * tilts.len(),
         files,
     })
+}
+
+/// `agile-wrist workspace`: maps the workspace and prints a summary per torsion ([`report`]).
+pub fn execute(args: &WorkspaceArgs, stdout: &mut impl io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let config = WorkspaceConfig {
+        out_dir: args.out.clone(),
+        torsions: args.torsion.0.clone(),
+        max_tilt: args.max_tilt,
+        resolution: args.resolution,
+        engine: args.engine,
+    };
+    let output = run(&params, &config)?;
+    write_stdout(stdout, &report(&params, &robot, &config, &output))
+}
+
+/// The text printed after a successful `workspace` run.
+pub fn report(
+    params: &RobotParams,
+    robot: &str,
+    config: &WorkspaceConfig,
+    output: &WorkspaceOutput,
+) -> String {
+    let mut text = format!(
+        "Workspace of robot \"{}\" ({robot}), {} engine: tilt 0 to {} deg in {} steps, azimuth 0 to 360 \
+         deg in {} steps, {} points per torsion\n",
+        params.name,
+        config.engine.name(),
+        config.max_tilt,
+        config.resolution,
+        4 * config.resolution,
+        output.points
+    );
+    for (torsion, reachable, singular, lo, hi) in &output.summary {
+        let range = if lo <= hi {
+            format!("inverse condition number {lo:.3} to {hi:.3}")
+        } else {
+            "no regular point".to_string()
+        };
+        text.push_str(&format!(
+            "torsion {torsion} deg: {reachable} reachable ({singular} singular), {} unreachable; \
+             {range}\n",
+            output.points - reachable
+        ));
+    }
+    text.push_str(&wrote_lines(&output.files));
+    text
+}
+
+impl From<WorkspaceError> for CliError {
+    fn from(error: WorkspaceError) -> Self {
+        CliError::command(error)
+    }
 }
 
 /// Display size of a map `[px]`; drawn at twice that and scaled by the viewBox (see

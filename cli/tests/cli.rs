@@ -6,8 +6,8 @@ use std::fs;
 use std::path::Path;
 
 use agile_wrist::RobotParams;
-use agile_wrist_cli::example::CSV_HEADER;
 use agile_wrist_cli::plot::{COMPLETE_LABEL, SIMPLIFIED_LABEL};
+use agile_wrist_cli::recorder::CSV_HEADER;
 
 mod support;
 

@@ -10,7 +10,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use agile_wrist::platform::{ry, rz};
 use agile_wrist::trajectory::EulerMotion;
 use agile_wrist::{PlatformMotion, ReferenceEngine, RobotParams};
-use agile_wrist_cli::example::{self, CSV_HEADER};
+use agile_wrist_cli::recorder::{self, CSV_HEADER};
 
 mod support;
 
@@ -98,7 +98,7 @@ fn the_example_motion_with_its_rates_gives_the_example_numbers_exactly() {
     let expected = motions_of(&file);
     assert_eq!(table.len(), 41);
     for (row, (t, motion)) in table.iter().zip(&expected) {
-        let values = example::evaluate(&ReferenceEngine::new(params.clone()), *t, motion)
+        let values = recorder::evaluate(&ReferenceEngine::new(params.clone()), *t, motion)
             .expect("example motion")
             .values();
         assert_eq!(row.as_slice(), values.as_slice(), "t = {t}");
@@ -158,7 +158,7 @@ fn torque_error(table: &[Vec<f64>], steps: usize) -> f64 {
     let exact: Vec<[f64; 28]> = motions_of(&example_motion_file(steps, true))
         .iter()
         .map(|(t, m)| {
-            example::evaluate(&ReferenceEngine::new(params.clone()), *t, m)
+            recorder::evaluate(&ReferenceEngine::new(params.clone()), *t, m)
                 .expect("example motion")
                 .values()
         })
