@@ -54,10 +54,11 @@ const HEIGHT: u32 = 1080;
 /// The figure is drawn on a canvas `SCALE` times larger and displayed at `WIDTH` x `HEIGHT`
 /// through the SVG `viewBox`: plotters rounds coordinates to whole canvas pixels, which would
 /// make gently sloped curves visibly stepped at display size.
-const SCALE: i32 = 2;
+pub const SCALE: i32 = 2;
 /// Height of the header with the title and the legend `[display px]`.
 const HEADER: i32 = 92;
-const FONT: &str = "sans-serif";
+/// The font family of every text.
+pub const FONT: &str = "sans-serif";
 const LEGS: [&str; 3] = ["A", "B", "C"];
 /// Complete model: solid dark blue; simplified model: dashed orange (tell apart in grey too).
 const COMPLETE_COLOR: RGBColor = RGBColor(31, 87, 160);
@@ -68,12 +69,12 @@ pub const COMPLETE_LABEL: &str = "complete model";
 pub const SIMPLIFIED_LABEL: &str = "simplified model (distal links as point masses)";
 
 /// A length in display pixels as canvas pixels.
-const fn px(v: i32) -> i32 {
+pub const fn px(v: i32) -> i32 {
     v * SCALE
 }
 
 /// A font size in display pixels, as plotters takes it.
-fn font(size: i32) -> TextStyle<'static> {
+pub fn font(size: i32) -> TextStyle<'static> {
     TextStyle::from((FONT, f64::from(px(size))))
 }
 
@@ -82,17 +83,26 @@ fn font(size: i32) -> TextStyle<'static> {
 /// (dashed) on a common y range.
 pub fn comparison_svg(plot: &ComparisonPlot) -> Result<String, PlotError> {
     check(plot)?;
-    let canvas = (WIDTH * SCALE as u32, HEIGHT * SCALE as u32);
+    render_svg((WIDTH, HEIGHT), |root| draw(root, plot)).map_err(PlotError::Drawing)
+}
+
+/// Draws with `draw` on a canvas [`SCALE`] times the display size `display` `[px]` and
+/// returns the SVG document shown at the display size: its viewBox keeps the canvas
+/// coordinates. Every figure of the command line is rendered through here; the error is the
+/// drawing library's message.
+pub fn render_svg(
+    display: (u32, u32),
+    draw: impl FnOnce(&Area<'_>) -> DrawResult,
+) -> Result<String, String> {
+    let canvas = (display.0 * SCALE as u32, display.1 * SCALE as u32);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, canvas).into_drawing_area();
-        draw(&root, plot).map_err(|e| PlotError::Drawing(e.to_string()))?;
-        root.present()
-            .map_err(|e| PlotError::Drawing(e.to_string()))?;
+        draw(&root).map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
     }
-    // Display size: the viewBox keeps the canvas coordinates.
     let canvas_size = format!("<svg width=\"{}\" height=\"{}\"", canvas.0, canvas.1);
-    let display_size = format!("<svg width=\"{WIDTH}\" height=\"{HEIGHT}\"");
+    let display_size = format!("<svg width=\"{}\" height=\"{}\"", display.0, display.1);
     Ok(svg.replacen(&canvas_size, &display_size, 1))
 }
 
@@ -115,8 +125,10 @@ fn check(plot: &ComparisonPlot) -> Result<(), PlotError> {
     Ok(())
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
-type DrawResult =
+/// A drawing area of an SVG canvas.
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+/// What drawing on an [`Area`] returns.
+pub type DrawResult =
     Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>>;
 
 fn draw(root: &Area<'_>, plot: &ComparisonPlot) -> DrawResult {
@@ -285,17 +297,7 @@ pub fn time_series_svg(plot: &TimeSeriesPlot) -> Result<String, PlotError> {
     {
         return Err(PlotError::BadData);
     }
-    let canvas = (WIDTH * SCALE as u32, HEIGHT * SCALE as u32);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, canvas).into_drawing_area();
-        draw_time_series(&root, plot).map_err(|e| PlotError::Drawing(e.to_string()))?;
-        root.present()
-            .map_err(|e| PlotError::Drawing(e.to_string()))?;
-    }
-    let canvas_size = format!("<svg width=\"{}\" height=\"{}\"", canvas.0, canvas.1);
-    let display_size = format!("<svg width=\"{WIDTH}\" height=\"{HEIGHT}\"");
-    Ok(svg.replacen(&canvas_size, &display_size, 1))
+    render_svg((WIDTH, HEIGHT), |root| draw_time_series(root, plot)).map_err(PlotError::Drawing)
 }
 
 fn draw_time_series(root: &Area<'_>, plot: &TimeSeriesPlot) -> DrawResult {

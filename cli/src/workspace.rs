@@ -43,6 +43,7 @@ use crate::args::{self, format_number};
 use crate::common::{load_robot, write_stdout, CliError};
 use crate::engine::{EngineArg, EngineMismatch};
 use crate::output::{wrote_lines, OutputError, Staging};
+use crate::plot::{self, font, px, Area, DrawResult, FONT};
 
 /// File name of the grid.
 pub const CSV_FILE: &str = "workspace.csv";
@@ -526,21 +527,11 @@ impl From<WorkspaceError> for CliError {
     }
 }
 
-/// Display size of a map `[px]`; drawn at twice that and scaled by the viewBox (see
-/// `crate::plot`).
+/// Display size of a map `[px]`; drawn at twice that and scaled by the viewBox
+/// ([`plot::render_svg`]).
 const SIZE: (u32, u32) = (1000, 860);
-const SCALE: i32 = 2;
-const FONT: &str = "sans-serif";
 const UNREACHABLE: RGBColor = RGBColor(205, 205, 205);
 const SINGULAR: RGBColor = RGBColor(215, 25, 28);
-
-const fn px(v: i32) -> i32 {
-    v * SCALE
-}
-
-fn font(size: i32) -> TextStyle<'static> {
-    TextStyle::from((FONT, f64::from(px(size))))
-}
 
 /// The viridis colour map at `x` in [0, 1] (piecewise linear through 9 of its colours):
 /// dark purple (0, singular side) to yellow (1, isotropic); ordered in lightness, so it reads
@@ -573,21 +564,10 @@ fn polar_svg(
     torsion: f64,
     config: &WorkspaceConfig,
 ) -> Result<String, String> {
-    let canvas = (SIZE.0 * SCALE as u32, SIZE.1 * SCALE as u32);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, canvas).into_drawing_area();
-        draw_polar(&root, params, points, torsion, config).map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    let canvas_size = format!("<svg width=\"{}\" height=\"{}\"", canvas.0, canvas.1);
-    let display_size = format!("<svg width=\"{}\" height=\"{}\"", SIZE.0, SIZE.1);
-    Ok(svg.replacen(&canvas_size, &display_size, 1))
+    plot::render_svg(SIZE, |root| {
+        draw_polar(root, params, points, torsion, config)
+    })
 }
-
-type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
-type DrawResult =
-    Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>>;
 
 fn draw_polar(
     root: &Area<'_>,
