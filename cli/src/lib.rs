@@ -20,12 +20,14 @@
 //!   its [`summary`];
 //! - [`args`]: parsers of the values made of several numbers;
 //! - [`plot`]: the SVG plots and the one render-and-viewBox step;
+//! - [`csv_table`]: the CSV reader of the motion and torque files (the `csv` crate);
 //! - [`sampled`]: angular velocity and acceleration derived from sampled attitudes.
 
 pub mod args;
 pub mod cli;
 pub mod codegen;
 pub mod common;
+pub mod csv_table;
 pub mod engine;
 pub mod example;
 pub mod fk;

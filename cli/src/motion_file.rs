@@ -14,9 +14,15 @@
 //! sample with one number per column (surrounding spaces and a final `\r` are ignored; blank
 //! lines are skipped). Quaternions within 1e-6 of unit norm are renormalised; others are
 //! refused. Errors name the line and the column as a text editor shows them (both 1-based,
-//! the column counted in characters).
+//! the column counted in characters). The file is read as it streams by ([`MotionReader`],
+//! over [`crate::csv_table`]), at most [`MAX_FILE_BYTES`], lines at most [`MAX_LINE_BYTES`].
+
+use std::io::Read;
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+use crate::csv_table::{error, CsvReader, Record};
+pub use crate::csv_table::{ParseError, ReadError, MAX_FILE_BYTES};
 
 /// How far `|q|` may be from 1 for the quaternion to be renormalised rather than refused.
 pub const NORM_TOLERANCE: f64 = 1e-6;
@@ -24,25 +30,6 @@ pub const NORM_TOLERANCE: f64 = 1e-6;
 /// The columns that must be present.
 pub const REQUIRED: [&str; 5] = ["t", "qw", "qx", "qy", "qz"];
 
-/// Largest motion or torque file read \[bytes\]: 1 GiB, about 5 million samples of 13
-/// numbers in full precision (the `example` command writes at most 10^7 instants, but only
-/// its output, which nothing reads back whole).
-pub const MAX_FILE_BYTES: u64 = 1 << 30;
-
-/// The bytes of `path`, at most [`MAX_FILE_BYTES`]: a larger file, or an endless one such as
-/// `/dev/zero`, is an error of kind `InvalidData` after reading one byte more than the limit,
-/// never an exhausted memory.
-pub fn read_capped(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
-    use std::io::Read as _;
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?
-        .take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(too_large());
-    }
-    Ok(bytes)
-}
 /// The optional angular velocity columns (all or none).
 pub const RATE_COLUMNS: [&str; 3] = ["wx", "wy", "wz"];
 /// The optional angular acceleration columns (all or none).
@@ -63,78 +50,16 @@ pub struct Sample {
     pub e: Option<Vector3<f64>>,
 }
 
-/// Where and why the motion file is wrong.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("line {line}{}: {problem}", column.map(|c| format!(", column {c}")).unwrap_or_default())]
-pub struct ParseError {
-    /// Line (1-based).
-    pub line: usize,
-    /// Column in characters (1-based), when the problem is at one place of the line.
-    pub column: Option<usize>,
-    /// What is wrong.
-    pub problem: String,
-}
-
-fn error(line: usize, column: Option<usize>, problem: String) -> ParseError {
-    ParseError {
-        line,
-        column,
-        problem,
-    }
-}
-
-/// The fields of a line with the column (1-based, in characters) where each one's text
-/// starts; the text is trimmed. Shared with the torque file of `simulate`.
-pub fn fields(line: &str) -> Vec<(usize, &str)> {
-    let mut out = Vec::new();
-    let mut column = 1;
-    for field in line.split(',') {
-        let leading = field.chars().take_while(|c| c.is_whitespace()).count();
-        out.push((column + leading, field.trim()));
-        column += field.chars().count() + 1;
-    }
-    out
-}
-
-/// The header line and the non-blank data lines (with their 1-based numbers) of a CSV file:
-/// a leading byte-order mark and final `\r`s are dropped. `example` names the columns for the
-/// message when the header is missing. Shared with the torque file of `simulate`.
-pub fn table<'a>(
-    text: &'a str,
-    example: &[&str],
-) -> Result<(&'a str, impl Iterator<Item = (usize, &'a str)>), ParseError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
-    let header = lines
-        .next()
-        .filter(|h| !h.trim().is_empty())
-        .ok_or_else(|| {
-            error(
-                1,
-                None,
-                format!(
-                    "the file must start with a header naming the columns, e.g. `{}`",
-                    example.join(",")
-                ),
-            )
-        })?;
-    let rows = lines
-        .enumerate()
-        .map(|(n, line)| (n + 2, line))
-        .filter(|(_, line)| !line.trim().is_empty());
-    Ok((header, rows))
-}
-
 /// The header's column names, each one of `known` and none twice; `columns` lists the known
 /// columns for the message. Shared with the torque file of `simulate`.
 pub fn header_names<'a>(
-    header: &'a str,
+    header: &Record<'a>,
     known: &[&str],
     columns: &str,
 ) -> Result<Vec<&'a str>, ParseError> {
-    let header_fields = fields(header);
+    let header_fields = &header.fields;
     let mut names: Vec<&str> = Vec::with_capacity(header_fields.len());
-    for (column, name) in &header_fields {
+    for (column, name) in header_fields {
         if !known.contains(name) {
             let shown = if name.is_empty() { "(empty)" } else { name };
             return Err(error(
@@ -180,20 +105,16 @@ pub fn required_columns<const N: usize>(
     Ok(index)
 }
 
-/// The numbers of data line `line_number`, each with the column where it starts: one finite
-/// number per column of the header's `names`, or the error at the first field that is not.
-pub fn numeric_row(
-    line_number: usize,
-    line: &str,
-    names: &[&str],
-) -> Result<Vec<(usize, f64)>, ParseError> {
-    let row = fields(line);
+/// The numbers of a data line, each with the column where it starts: one finite number per
+/// column of the header's `names`, or the error at the first field that is not.
+pub fn numeric_row(record: &Record<'_>, names: &[&str]) -> Result<Vec<(usize, f64)>, ParseError> {
+    let (line_number, row) = (record.line, &record.fields);
     let width = names.len();
     if row.len() != width {
         // Point at the first extra field, or just past the end of a short line.
         let column = match row.get(width) {
             Some((column, _)) => *column,
-            None => line.chars().count() + 1,
+            None => record.end,
         };
         return Err(error(
             line_number,
@@ -248,7 +169,7 @@ struct Layout {
     names: Vec<String>,
 }
 
-fn layout(header: &str) -> Result<Layout, ParseError> {
+fn layout(header: &Record<'_>) -> Result<Layout, ParseError> {
     let known: Vec<&str> = REQUIRED
         .iter()
         .chain(&RATE_COLUMNS)
@@ -315,70 +236,37 @@ pub fn parse(text: &str) -> Result<Vec<Sample>, ParseError> {
 /// of being held in memory.
 pub const MAX_LINE_BYTES: usize = 1 << 16;
 
-/// Why a motion file cannot be read as it streams by.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadError {
-    /// Reading failed (or the file is larger than [`MAX_FILE_BYTES`]).
-    #[error(transparent)]
-    Io(std::io::Error),
-    /// The text is malformed.
-    #[error(transparent)]
-    Parse(ParseError),
-}
-
-impl ReadError {
-    /// The parse error of text held in memory, where reading cannot fail.
-    fn into_parse(self) -> ParseError {
-        match self {
-            ReadError::Parse(e) => e,
-            ReadError::Io(e) => error(1, None, e.to_string()),
-        }
-    }
-}
-
 /// A motion file read sample by sample (the module documentation tells the format): memory
 /// does not grow with the file, which may be up to [`MAX_FILE_BYTES`] long.
 pub struct MotionReader<R> {
-    reader: std::io::Take<R>,
+    reader: CsvReader<R>,
     layout: Layout,
-    /// The last line number read.
-    line: usize,
     previous: Option<(usize, f64)>,
-    buffer: Vec<u8>,
 }
 
-impl<R: std::io::BufRead> MotionReader<R> {
+impl<R: Read> MotionReader<R> {
     /// Reads and checks the header.
-    pub fn new(reader: R) -> Result<Self, ReadError> {
-        let mut this = Self {
-            reader: reader.take(MAX_FILE_BYTES + 1),
-            layout: Layout {
-                index: [0; 5],
-                rates: None,
-                accelerations: None,
-                names: Vec::new(),
-            },
-            line: 0,
+    pub fn new(input: R) -> Result<Self, ReadError> {
+        let mut reader = CsvReader::new(input, Some(MAX_LINE_BYTES));
+        let header = reader
+            .next_record()?
+            .filter(|h| h.line == 1 && !h.is_blank())
+            .ok_or_else(|| {
+                ReadError::Parse(error(
+                    1,
+                    None,
+                    format!(
+                        "the file must start with a header naming the columns, e.g. `{}`",
+                        REQUIRED.join(",")
+                    ),
+                ))
+            })?;
+        let layout = layout(&header).map_err(ReadError::Parse)?;
+        Ok(Self {
+            reader,
+            layout,
             previous: None,
-            buffer: Vec::new(),
-        };
-        let header = this.read_line()?.filter(|h| !h.trim().is_empty());
-        let header = header.ok_or_else(|| {
-            ReadError::Parse(error(
-                1,
-                None,
-                format!(
-                    "the file must start with a header naming the columns, e.g. `{}`",
-                    REQUIRED.join(",")
-                ),
-            ))
-        })?;
-        let header = header
-            .strip_prefix('\u{feff}')
-            .unwrap_or(&header)
-            .to_string();
-        this.layout = layout(&header).map_err(ReadError::Parse)?;
-        Ok(this)
+        })
     }
 
     /// Whether the file gives the angular velocity (`wx, wy, wz`).
@@ -391,126 +279,64 @@ impl<R: std::io::BufRead> MotionReader<R> {
         self.layout.accelerations.is_some()
     }
 
-    /// The next line without its line break (and final `\r`), or `None` at the end.
-    fn read_line(&mut self) -> Result<Option<String>, ReadError> {
-        use std::io::{BufRead as _, Read as _};
-        self.buffer.clear();
-        let limit = MAX_LINE_BYTES as u64 + 2;
-        let read = (&mut self.reader)
-            .take(limit)
-            .read_until(b'\n', &mut self.buffer)
-            .map_err(ReadError::Io)?;
-        if read == 0 {
-            if self.reader.limit() == 0 {
-                return Err(ReadError::Io(too_large()));
-            }
-            return Ok(None);
-        }
-        self.line += 1;
-        if self.reader.limit() == 0 {
-            return Err(ReadError::Io(too_large()));
-        }
-        if self.buffer.last() == Some(&b'\n') {
-            self.buffer.pop();
-        }
-        if self.buffer.last() == Some(&b'\r') {
-            self.buffer.pop();
-        }
-        if self.buffer.len() > MAX_LINE_BYTES {
-            return Err(ReadError::Parse(error(
-                self.line,
-                None,
-                format!("the line is longer than {MAX_LINE_BYTES} bytes"),
-            )));
-        }
-        let text = std::str::from_utf8(&self.buffer).map_err(|e| {
-            let column = 1 + String::from_utf8_lossy(&self.buffer[..e.valid_up_to()])
-                .chars()
-                .count();
-            ReadError::Parse(error(
-                self.line,
-                Some(column),
-                "the file is not UTF-8 text".to_string(),
-            ))
-        })?;
-        Ok(Some(text.to_string()))
-    }
-
     /// The next sample, `None` after the last one; the error "no samples" for a file with a
     /// header only.
     pub fn next_sample(&mut self) -> Result<Option<Sample>, ReadError> {
         loop {
-            let Some(line) = self.read_line()? else {
+            let Some(record) = self.reader.next_record()? else {
                 if self.previous.is_none() {
                     return Err(ReadError::Parse(error(
-                        self.line.max(1),
+                        self.reader.lines_read().max(1),
                         None,
                         "the file has a header but no samples".to_string(),
                     )));
                 }
                 return Ok(None);
             };
-            if line.trim().is_empty() {
+            if record.is_blank() {
                 continue;
             }
-            return self
-                .sample(self.line, &line)
-                .map(Some)
-                .map_err(ReadError::Parse);
+            let sample = sample(&self.layout, self.previous, &record).map_err(ReadError::Parse)?;
+            self.previous = Some((sample.line, sample.t));
+            return Ok(Some(sample));
         }
-    }
-
-    /// The sample of data line `line_number`.
-    fn sample(&mut self, line_number: usize, line: &str) -> Result<Sample, ParseError> {
-        let layout = &self.layout;
-        let names: Vec<&str> = layout.names.iter().map(String::as_str).collect();
-        let row = numeric_row(line_number, line, &names)?;
-        let values: Vec<f64> = row.iter().map(|&(_, value)| value).collect();
-        let [it, iw, ix, iy, iz] = layout.index;
-        let t = values[it];
-        check_increasing(line_number, row[it].0, t, self.previous)?;
-        let raw = Quaternion::new(values[iw], values[ix], values[iy], values[iz]);
-        let norm = raw.norm();
-        if (norm - 1.0).abs() > NORM_TOLERANCE {
-            return Err(error(
-                line_number,
-                Some(row[iw].0),
-                format!(
-                    "the quaternion (qw, qx, qy, qz) has norm {norm}; a unit quaternion is \
-                     needed (norms within {NORM_TOLERANCE:e} of 1 are renormalised)"
-                ),
-            ));
-        }
-        let vector = |group: Option<[usize; 3]>| {
-            group.map(|[x, y, z]| Vector3::new(values[x], values[y], values[z]))
-        };
-        self.previous = Some((line_number, t));
-        Ok(Sample {
-            line: line_number,
-            t,
-            q: UnitQuaternion::new_normalize(raw),
-            w: vector(layout.rates),
-            e: vector(layout.accelerations),
-        })
     }
 }
 
-/// The error of a file longer than [`MAX_FILE_BYTES`] (as [`read_capped`] reports it).
-fn too_large() -> std::io::Error {
-    std::io::Error::new(
-        std::io::ErrorKind::InvalidData,
-        format!("the file is larger than {MAX_FILE_BYTES} bytes (1 GiB), the limit"),
-    )
-}
-
-/// The text of a motion file's bytes, or the line where it stops being UTF-8.
-pub fn text(bytes: &[u8]) -> Result<&str, ParseError> {
-    std::str::from_utf8(bytes).map_err(|e| {
-        let valid = &bytes[..e.valid_up_to()];
-        let line = 1 + valid.iter().filter(|b| **b == b'\n').count();
-        let start = valid.iter().rposition(|b| *b == b'\n').map_or(0, |p| p + 1);
-        let column = 1 + String::from_utf8_lossy(&valid[start..]).chars().count();
-        error(line, Some(column), "the file is not UTF-8 text".to_string())
+/// The sample of a data line, whose time must exceed the `previous` sample's `(line, t)`.
+fn sample(
+    layout: &Layout,
+    previous: Option<(usize, f64)>,
+    record: &Record<'_>,
+) -> Result<Sample, ParseError> {
+    let line_number = record.line;
+    let names: Vec<&str> = layout.names.iter().map(String::as_str).collect();
+    let row = numeric_row(record, &names)?;
+    let values: Vec<f64> = row.iter().map(|&(_, value)| value).collect();
+    let [it, iw, ix, iy, iz] = layout.index;
+    let t = values[it];
+    check_increasing(line_number, row[it].0, t, previous)?;
+    let raw = Quaternion::new(values[iw], values[ix], values[iy], values[iz]);
+    let norm = raw.norm();
+    if (norm - 1.0).abs() > NORM_TOLERANCE {
+        return Err(error(
+            line_number,
+            Some(row[iw].0),
+            format!(
+                "the quaternion (qw, qx, qy, qz) has norm {norm}; a unit quaternion is \
+                 needed (norms within {NORM_TOLERANCE:e} of 1 are renormalised)"
+            ),
+        ));
+    }
+    let vector = |group: Option<[usize; 3]>| {
+        group.map(|[x, y, z]| Vector3::new(values[x], values[y], values[z]))
+    };
+    Ok(Sample {
+        line: line_number,
+        t,
+        q: UnitQuaternion::new_normalize(raw),
+        w: vector(layout.rates),
+        e: vector(layout.accelerations),
     })
 }
 
@@ -613,8 +439,39 @@ mod tests {
 
     #[test]
     fn non_utf8_bytes_are_located() {
-        let e = text(b"t,qw\n0,\xff1\n").expect_err("not UTF-8");
+        let e = MotionReader::new(&b"t,qw,qx,qy,qz\n0,\xff1,0,0,0\n"[..])
+            .and_then(|mut r| r.next_sample())
+            .err()
+            .map(ReadError::into_parse)
+            .expect("not UTF-8");
         assert_eq!((e.line, e.column), (2, Some(3)));
-        assert_eq!(text(b"t\n").expect("text"), "t\n");
+    }
+
+    #[test]
+    fn quotes_are_not_special_and_carriage_returns_alone_do_not_break_lines() {
+        let e = problem("t,qw,qx,qy,qz\n\"0\",1,0,0,0\n");
+        assert_eq!(
+            e.to_string(),
+            "line 2, column 1: `\"0\"` in column t is not a number"
+        );
+        let e = problem("t,qw,qx,qy,qz\r0,1,0,0,0\r");
+        assert_eq!((e.line, e.column), (1, Some(12)));
+        assert!(e.problem.contains("unknown column `qz\r0`"), "{e}");
+    }
+
+    #[test]
+    fn the_header_must_be_the_first_line() {
+        for text in [
+            "\nt,qw,qx,qy,qz\n0,1,0,0,0\n",
+            "  \nt,qw,qx,qy,qz\n",
+            "\r\n",
+        ] {
+            let e = problem(text);
+            assert_eq!((e.line, e.column), (1, None), "{text:?}");
+            assert!(e.problem.contains("must start with a header"), "{e}");
+        }
+        let e = problem("t,qw,qx,qy,qz\n\n \n");
+        assert_eq!(e.line, 3, "{e}");
+        assert!(e.problem.contains("no samples"), "{e}");
     }
 }

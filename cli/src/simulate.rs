@@ -32,8 +32,8 @@ use agile_wrist::{DynamicModel, RobotParams};
 
 use crate::args;
 use crate::common::{load_robot, write_stdout, CliError};
+use crate::csv_table::{ParseError, ReadError};
 use crate::engine::{EngineArg, EngineMismatch};
-use crate::motion_file::{self, ParseError};
 use crate::output::{wrote_lines, OutputError, Staging};
 use crate::plot::{self, Panel, PlotError, TimeSeriesPlot};
 use crate::torque_file;
@@ -224,21 +224,23 @@ pub enum SimulateError {
     },
 }
 
-/// Reads and checks the torque file: the table of torques.
+/// Reads and checks the torque file as it streams by: the table of torques.
 pub fn load_torques(path: &Path) -> Result<(TorqueTable, usize), SimulateError> {
-    let bytes = motion_file::read_capped(path).map_err(|source| SimulateError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let parse_error = |source| SimulateError::Parse {
+    let read_error = |source| SimulateError::Read {
         path: path.to_path_buf(),
         source,
     };
-    let samples =
-        torque_file::parse(motion_file::text(&bytes).map_err(parse_error)?).map_err(parse_error)?;
+    let file = File::open(path).map_err(read_error)?;
+    let samples = torque_file::read(file).map_err(|error| match error {
+        ReadError::Io(source) => read_error(source),
+        ReadError::Parse(source) => SimulateError::Parse {
+            path: path.to_path_buf(),
+            source,
+        },
+    })?;
     let n = samples.len();
     let (t, tau) = samples.iter().map(|s| (s.t, s.tau)).unzip();
-    // parse() guarantees what new() checks: at least two finite, increasing samples.
+    // read() guarantees what new() checks: at least two finite, increasing samples.
     let table = TorqueTable::new(t, tau).map_err(|e| SimulateError::NotStarted {
         message: format!("{}: {e}", path.display()),
     })?;

@@ -5,13 +5,16 @@
 //! docs/model.md section 6), in any order; any other column is an error. Every other non-blank
 //! line is one sample, parsed as in the motion file of `torques` ([`crate::motion_file`]):
 //! surrounding spaces and a final `\r` are ignored, blank lines skipped, and errors name the
-//! line and the column as a text editor shows them (both 1-based).
+//! line and the column as a text editor shows them (both 1-based). The file is read as it
+//! streams by ([`read`], over [`crate::csv_table`]), at most
+//! [`crate::csv_table::MAX_FILE_BYTES`]; only the samples are kept.
+
+use std::io::Read;
 
 use nalgebra::Vector3;
 
-use crate::motion_file::{
-    check_increasing, header_names, numeric_row, required_columns, table, ParseError,
-};
+use crate::csv_table::{error, CsvReader, ParseError, ReadError, Record};
+use crate::motion_file::{check_increasing, header_names, numeric_row, required_columns};
 
 /// The columns, all required.
 pub const COLUMNS: [&str; 4] = ["t", "tau_A", "tau_B", "tau_C"];
@@ -27,43 +30,49 @@ pub struct TorqueSample {
     pub tau: Vector3<f64>,
 }
 
-fn error(line: usize, column: Option<usize>, problem: String) -> ParseError {
-    ParseError {
-        line,
-        column,
-        problem,
-    }
-}
-
 /// The index of every column of [`COLUMNS`] in a data line, and the header's names.
-fn layout(header: &str) -> Result<([usize; 4], Vec<&str>), ParseError> {
+fn layout<'a>(header: &Record<'a>) -> Result<([usize; 4], Vec<&'a str>), ParseError> {
     let names = header_names(header, &COLUMNS, &COLUMNS.join(", "))?;
     Ok((required_columns(&names, COLUMNS)?, names))
 }
 
 /// Parses the text of a torque file (see the module documentation); at least two samples.
 pub fn parse(text: &str) -> Result<Vec<TorqueSample>, ParseError> {
-    let (header, rows) = table(text, &COLUMNS)?;
-    let (index, names) = layout(header)?;
+    read(text.as_bytes()).map_err(ReadError::into_parse)
+}
+
+/// Reads a torque file from `input` record by record (see the module documentation); at
+/// least two samples.
+pub fn read(input: impl Read) -> Result<Vec<TorqueSample>, ReadError> {
+    let mut reader = CsvReader::new(input, None);
+    let header_missing = || {
+        ReadError::Parse(error(
+            1,
+            None,
+            format!(
+                "the file must start with a header naming the columns, e.g. `{}`",
+                COLUMNS.join(",")
+            ),
+        ))
+    };
+    let header = reader
+        .next_record()?
+        .filter(|h| h.line == 1 && !h.is_blank())
+        .ok_or_else(header_missing)?;
+    let (index, names) = layout(&header).map_err(ReadError::Parse)?;
+    let names: Vec<String> = names.into_iter().map(String::from).collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let mut samples: Vec<TorqueSample> = Vec::new();
-    for (line_number, line) in rows {
-        let row = numeric_row(line_number, line, &names)?;
-        let [t, a, b, c] = index.map(|i| row[i].1);
-        check_increasing(
-            line_number,
-            row[index[0]].0,
-            t,
-            samples.last().map(|p| (p.line, p.t)),
-        )?;
-        samples.push(TorqueSample {
-            line: line_number,
-            t,
-            tau: Vector3::new(a, b, c),
-        });
+    while let Some(record) = reader.next_record()? {
+        if record.is_blank() {
+            continue;
+        }
+        let sample = sample(&record, index, &names, samples.last()).map_err(ReadError::Parse)?;
+        samples.push(sample);
     }
     if samples.len() < 2 {
-        return Err(error(
-            text.lines().count().max(1),
+        return Err(ReadError::Parse(error(
+            reader.lines_read().max(1),
             None,
             format!(
                 "the file has {} sample{}; the simulation needs at least 2 (it runs from the \
@@ -71,9 +80,31 @@ pub fn parse(text: &str) -> Result<Vec<TorqueSample>, ParseError> {
                 samples.len(),
                 if samples.len() == 1 { "" } else { "s" }
             ),
-        ));
+        )));
     }
     Ok(samples)
+}
+
+/// The sample of a data line, whose time must exceed the `previous` sample's.
+fn sample(
+    record: &Record<'_>,
+    index: [usize; 4],
+    names: &[&str],
+    previous: Option<&TorqueSample>,
+) -> Result<TorqueSample, ParseError> {
+    let row = numeric_row(record, names)?;
+    let [t, a, b, c] = index.map(|i| row[i].1);
+    check_increasing(
+        record.line,
+        row[index[0]].0,
+        t,
+        previous.map(|p| (p.line, p.t)),
+    )?;
+    Ok(TorqueSample {
+        line: record.line,
+        t,
+        tau: Vector3::new(a, b, c),
+    })
 }
 
 #[cfg(test)]

@@ -300,7 +300,7 @@ pub fn stream_motion(
         path: path.to_path_buf(),
         source,
     })?;
-    let mut reader = MotionReader::new(std::io::BufReader::new(file)).map_err(read_error)?;
+    let mut reader = MotionReader::new(file).map_err(read_error)?;
     let derived = Derived {
         w: !reader.rates_given(),
         e: !reader.accelerations_given(),
