@@ -306,10 +306,10 @@ impl<R: Read> Read for Limited<R> {
 mod tests {
     use super::*;
 
-    fn records(
-        bytes: &[u8],
-        max_line: Option<usize>,
-    ) -> Result<Vec<(usize, Vec<(usize, String)>)>, ReadError> {
+    /// Every record as its line and its `(column, field)`s.
+    type Lines = Vec<(usize, Vec<(usize, String)>)>;
+
+    fn records(bytes: &[u8], max_line: Option<usize>) -> Result<Lines, ReadError> {
         let mut reader = CsvReader::new(bytes, max_line);
         let mut out = Vec::new();
         while let Some(r) = reader.next_record()? {

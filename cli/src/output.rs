@@ -225,6 +225,23 @@ impl Staging {
         (pending.temp.as_file_mut(), &pending.path)
     }
 
+    /// A table streamed into output `index` line by line through a buffer, starting with the
+    /// line `header` (see [`StagedTable`]).
+    pub fn table(&mut self, index: usize, header: &str) -> Result<StagedTable, OutputError> {
+        let (file, path) = self.file(index);
+        let path = path.to_path_buf();
+        let file = match file.try_clone() {
+            Ok(file) => file,
+            Err(source) => return Err(OutputError::Write { path, source }),
+        };
+        let mut table = StagedTable {
+            csv: io::BufWriter::new(file),
+            path,
+        };
+        table.write_line(&format!("{header}\n"))?;
+        Ok(table)
+    }
+
     /// Writes all of `contents` into output `index` (see [`Staging::file`]).
     pub fn write_all(&mut self, index: usize, contents: &[u8]) -> Result<(), OutputError> {
         let (file, path) = self.file(index);
@@ -272,6 +289,37 @@ impl Staging {
         let paths = replaced.into_iter().map(|(path, _)| path).collect();
         drop(staged);
         Ok(paths)
+    }
+}
+
+/// A table of a [`Staging`] written as it is computed (a row at a time, through a buffer),
+/// so that memory does not grow with its length; errors name the final path. Its lines are
+/// on disk after [`StagedTable::finish`], before [`Staging::commit`] moves them into place.
+#[derive(Debug)]
+pub struct StagedTable {
+    csv: io::BufWriter<File>,
+    path: PathBuf,
+}
+
+impl StagedTable {
+    /// Appends `line` (with its line break).
+    pub fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
+        io::Write::write_all(&mut self.csv, line.as_bytes()).map_err(|source| OutputError::Write {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    /// Flushes the buffer into the staged file.
+    pub fn finish(self) -> Result<(), OutputError> {
+        let path = self.path;
+        self.csv
+            .into_inner()
+            .map(drop)
+            .map_err(|e| OutputError::Write {
+                path,
+                source: e.into_error(),
+            })
     }
 }
 

@@ -7,14 +7,13 @@
 //! 10^6 instants).
 
 use std::fmt::Write as _;
-use std::fs::File;
-use std::io::{self, BufWriter, Write as _};
+use std::io;
 use std::path::PathBuf;
 
 use agile_wrist::reference::Dynamics;
 use agile_wrist::{DynamicModel, Engine, Leg, ModelError, PlatformMotion};
 
-use crate::output::{OutputError, Staging};
+use crate::output::{OutputError, StagedTable, Staging};
 use crate::plot::{self, ComparisonPlot, PlotError};
 use crate::summary::{ActuatorSummary, SummaryAccumulator};
 
@@ -135,9 +134,14 @@ pub fn write_csv<W: io::Write>(mut out: W, rows: &[Row]) -> io::Result<()> {
     out.flush()
 }
 
-/// Writes one line of the table: every number as `{:.16e}` (17 significant digits, so it
-/// reads back to the same `f64`).
+/// Writes one line of the table ([`csv_line`]).
 pub fn write_csv_row<W: io::Write>(mut out: W, row: &Row) -> io::Result<()> {
+    out.write_all(csv_line(row).as_bytes())
+}
+
+/// One line of the table, with its line break: every number as `{:.16e}` (17 significant
+/// digits, so it reads back to the same `f64`).
+pub fn csv_line(row: &Row) -> String {
     let mut line = String::with_capacity(COLUMNS * 25);
     for (j, value) in row.values().iter().enumerate() {
         if j > 0 {
@@ -147,7 +151,7 @@ pub fn write_csv_row<W: io::Write>(mut out: W, row: &Row) -> io::Result<()> {
         let _ = write!(line, "{value:.16e}");
     }
     line.push('\n');
-    out.write_all(line.as_bytes())
+    line
 }
 
 /// At most this many rows are plotted unreduced; longer motions are decimated
@@ -397,8 +401,7 @@ pub const POWER_FILE: &str = "powers.svg";
 #[derive(Debug)]
 pub struct Recorder {
     staging: Staging,
-    csv: BufWriter<File>,
-    csv_path: PathBuf,
+    table: StagedTable,
     summary: SummaryAccumulator,
     plot: PlotDecimator,
     instants: usize,
@@ -410,18 +413,10 @@ impl Recorder {
     /// `csv_name`, [`TORQUE_FILE`] and [`POWER_FILE`], and writes the table's header.
     pub fn new(dir: &std::path::Path, csv_name: &str) -> Result<Self, RecordError> {
         let mut staging = Staging::prepare(dir, &[csv_name, TORQUE_FILE, POWER_FILE])?;
-        let (file, path) = staging.file(0);
-        let csv_path = path.to_path_buf();
-        let write_error = |source| OutputError::Write {
-            path: csv_path.clone(),
-            source,
-        };
-        let mut csv = BufWriter::new(file.try_clone().map_err(write_error)?);
-        writeln!(csv, "{CSV_HEADER}").map_err(write_error)?;
+        let table = staging.table(0, CSV_HEADER)?;
         Ok(Self {
             staging,
-            csv,
-            csv_path,
+            table,
             summary: SummaryAccumulator::new(),
             plot: PlotDecimator::new(),
             instants: 0,
@@ -431,10 +426,7 @@ impl Recorder {
 
     /// Records the next row (rows in time order).
     pub fn push(&mut self, row: &Row) -> Result<(), RecordError> {
-        write_csv_row(&mut self.csv, row).map_err(|source| OutputError::Write {
-            path: self.csv_path.clone(),
-            source,
-        })?;
+        self.table.write_line(&csv_line(row))?;
         self.summary.push(row);
         self.plot.push(row);
         if self.instants == 0 {
@@ -450,19 +442,13 @@ impl Recorder {
     pub fn finish(self, motion: &str) -> Result<Recorded, RecordError> {
         let Self {
             mut staging,
-            csv,
-            csv_path,
+            table,
             summary,
             plot,
             instants,
             t_range,
         } = self;
-        csv.into_inner()
-            .map_err(|e| e.into_error())
-            .map_err(|source| OutputError::Write {
-                path: csv_path,
-                source,
-            })?;
+        table.finish()?;
         let rows = plot.finish();
         for (index, name, data) in [
             (1, TORQUE_FILE, torque_plot(&rows, motion)),

@@ -21,7 +21,7 @@
 
 use std::fmt::Write as _;
 use std::fs::File;
-use std::io::{self, BufWriter, Write as _};
+use std::io;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -34,7 +34,7 @@ use crate::args;
 use crate::common::{load_robot, write_stdout, CliError};
 use crate::csv_table::{ParseError, ReadError};
 use crate::engine::{EngineArg, EngineMismatch};
-use crate::output::{wrote_lines, OutputError, Staging};
+use crate::output::{wrote_lines, OutputError, StagedTable, Staging};
 use crate::plot::{self, Panel, PlotError, TimeSeriesPlot};
 use crate::torque_file;
 
@@ -363,8 +363,7 @@ impl Thinning {
 /// buffer) and keeps the few that are plotted: memory stays bounded whatever the number of
 /// steps.
 struct MotionWriter {
-    csv: BufWriter<File>,
-    csv_path: PathBuf,
+    table: StagedTable,
     plot: Thinning,
     states: usize,
     t_range: (f64, f64),
@@ -372,17 +371,8 @@ struct MotionWriter {
 
 impl MotionWriter {
     fn new(staging: &mut Staging) -> Result<Self, OutputError> {
-        let (file, path) = staging.file(0);
-        let csv_path = path.to_path_buf();
-        let write_error = |source| OutputError::Write {
-            path: csv_path.clone(),
-            source,
-        };
-        let mut csv = BufWriter::new(file.try_clone().map_err(write_error)?);
-        writeln!(csv, "{CSV_HEADER}").map_err(write_error)?;
         Ok(Self {
-            csv,
-            csv_path,
+            table: staging.table(0, CSV_HEADER)?,
             plot: Thinning::new(),
             states: 0,
             t_range: (0.0, 0.0),
@@ -390,12 +380,7 @@ impl MotionWriter {
     }
 
     fn push(&mut self, sample: &Sample) -> Result<(), OutputError> {
-        self.csv
-            .write_all(csv_row(sample).as_bytes())
-            .map_err(|source| OutputError::Write {
-                path: self.csv_path.clone(),
-                source,
-            })?;
+        self.table.write_line(&csv_row(sample))?;
         self.plot.push(sample);
         if self.states == 0 {
             self.t_range.0 = sample.state.t;
@@ -407,13 +392,7 @@ impl MotionWriter {
 
     /// Flushes the table, draws the plot and moves both into place.
     fn finish(self, mut staging: Staging, title: &str) -> Result<Vec<PathBuf>, SimulateError> {
-        self.csv
-            .into_inner()
-            .map_err(|e| e.into_error())
-            .map_err(|source| OutputError::Write {
-                path: self.csv_path,
-                source,
-            })?;
+        self.table.finish()?;
         let samples = self.plot.finish();
         let svg = if samples.len() >= 2 {
             plot::time_series_svg(&motion_plot(&samples, title)).map_err(SimulateError::Plot)?

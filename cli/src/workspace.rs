@@ -29,7 +29,7 @@
 //! ([`run`], then [`execute`] for the command line) and its report ([`report`]).
 
 use std::fmt::Write as _;
-use std::io::{self, BufWriter, Write as _};
+use std::io;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -421,14 +421,7 @@ pub fn run(
     let mut all: Vec<&str> = vec![CSV_FILE];
     all.extend(names.iter().map(String::as_str));
     let mut staging = Staging::prepare(&config.out_dir, &all)?;
-    let (file, path) = staging.file(0);
-    let csv_path = path.to_path_buf();
-    let write_error = |source| OutputError::Write {
-        path: csv_path.clone(),
-        source,
-    };
-    let mut csv = BufWriter::new(file.try_clone().map_err(write_error)?);
-    writeln!(csv, "{CSV_HEADER}").map_err(write_error)?;
+    let mut csv = staging.table(0, CSV_HEADER)?;
     let (azimuths, tilts) = grid(config.max_tilt, config.resolution);
     let mut summary = Vec::new();
     for (k, &torsion) in config.torsions.iter().enumerate() {
@@ -442,8 +435,7 @@ pub fn run(
                     torsion,
                     status: evaluate(&*engine, azimuth, tilt, torsion),
                 };
-                csv.write_all(csv_row(&point).as_bytes())
-                    .map_err(write_error)?;
+                csv.write_line(&csv_row(&point))?;
                 counts.add(point.status);
                 pooled.add(i, j, &point);
             }
@@ -463,9 +455,7 @@ pub fn run(
         })?;
         staging.write_all(k + 1, svg.as_bytes())?;
     }
-    csv.into_inner()
-        .map_err(|e| e.into_error())
-        .map_err(write_error)?;
+    csv.finish()?;
     let files = staging.commit()?;
     Ok(WorkspaceOutput {
         summary,
