@@ -337,7 +337,10 @@ mod tests {
     #[test]
     fn records_are_numbered_by_their_own_line_after_blank_lines_and_at_an_unterminated_end() {
         let got = records(b"\n\na\n\n\nb,c", None).expect("valid");
-        assert_eq!(got.iter().map(|(line, _)| *line).collect::<Vec<_>>(), [3, 6]);
+        assert_eq!(
+            got.iter().map(|(line, _)| *line).collect::<Vec<_>>(),
+            [3, 6]
+        );
         assert_eq!(got[1].1, [(1, "b".to_string()), (3, "c".to_string())]);
     }
 
