@@ -1,5 +1,7 @@
-//! The output folder of `example` and `torques`: checked before anything is computed, written
-//! through temporary files, replaced all at once at the end.
+//! The staged outputs of every command that writes a folder (`example`, `torques`,
+//! `simulate`, `workspace`, `codegen --lang c`): the folder is checked before anything is
+//! computed, written through temporary files and replaced all at once at the end; the report
+//! then lists the files ([`wrote_lines`]).
 //!
 //! [`Staging::prepare`] creates the folder, refuses a path that is not a folder and an output
 //! name that is taken by something other than a regular file, and creates one temporary file
@@ -23,6 +25,14 @@ use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
 use tempfile::{NamedTempFile, TempPath};
+
+/// The lines `wrote <file>` that end a command's report, one per file written, in order.
+pub fn wrote_lines(files: &[PathBuf]) -> String {
+    files
+        .iter()
+        .map(|file| format!("wrote {}\n", file.display()))
+        .collect()
+}
 
 /// Why the output folder cannot take the results.
 #[derive(Debug, thiserror::Error)]
@@ -215,6 +225,23 @@ impl Staging {
         (pending.temp.as_file_mut(), &pending.path)
     }
 
+    /// A table streamed into output `index` line by line through a buffer, starting with the
+    /// line `header` (see [`StagedTable`]).
+    pub fn table(&mut self, index: usize, header: &str) -> Result<StagedTable, OutputError> {
+        let (file, path) = self.file(index);
+        let path = path.to_path_buf();
+        let file = match file.try_clone() {
+            Ok(file) => file,
+            Err(source) => return Err(OutputError::Write { path, source }),
+        };
+        let mut table = StagedTable {
+            csv: io::BufWriter::new(file),
+            path,
+        };
+        table.write_line(&format!("{header}\n"))?;
+        Ok(table)
+    }
+
     /// Writes all of `contents` into output `index` (see [`Staging::file`]).
     pub fn write_all(&mut self, index: usize, contents: &[u8]) -> Result<(), OutputError> {
         let (file, path) = self.file(index);
@@ -262,6 +289,37 @@ impl Staging {
         let paths = replaced.into_iter().map(|(path, _)| path).collect();
         drop(staged);
         Ok(paths)
+    }
+}
+
+/// A table of a [`Staging`] written as it is computed (a row at a time, through a buffer),
+/// so that memory does not grow with its length; errors name the final path. Its lines are
+/// on disk after [`StagedTable::finish`], before [`Staging::commit`] moves them into place.
+#[derive(Debug)]
+pub struct StagedTable {
+    csv: io::BufWriter<File>,
+    path: PathBuf,
+}
+
+impl StagedTable {
+    /// Appends `line` (with its line break).
+    pub fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
+        io::Write::write_all(&mut self.csv, line.as_bytes()).map_err(|source| OutputError::Write {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    /// Flushes the buffer into the staged file.
+    pub fn finish(self) -> Result<(), OutputError> {
+        let path = self.path;
+        self.csv
+            .into_inner()
+            .map(drop)
+            .map_err(|e| OutputError::Write {
+                path,
+                source: e.into_error(),
+            })
     }
 }
 
