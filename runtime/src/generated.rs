@@ -468,6 +468,20 @@ pub fn regressor(motion: &PlatformMotion) -> Result<Regressor, ModelError> {
 /// section 6, "Base parameters"): `tau = Y_b theta_b` with theta_b the
 /// [`BASE_PARAMETERS`](gen::BASE_PARAMETERS) identifiable combinations named
 /// [`BASE_PARAMETER_NAMES`](gen::BASE_PARAMETER_NAMES). The errors of [`regressor`].
+///
+/// ```
+/// use agile_wrist::generated;
+/// use agile_wrist::params::standard::standard_parameters;
+/// let motion = agile_wrist::PlatformMotion::from_euler([0.2, -0.1, 0.3], [0.5, 0.0, -0.4], [2.0, 1.0, 0.0]);
+/// let (y, y_b) = (generated::regressor(&motion)?, generated::regressor_base(&motion)?);
+/// // Base column j is the column of Y of the standard parameter it is named after.
+/// let all = standard_parameters();
+/// for (j, name) in agile_wrist_generated::BASE_PARAMETER_NAMES.iter().enumerate() {
+///     let k = all.iter().position(|p| p.name() == *name).expect("a standard name");
+///     assert_eq!(y_b.column(j), y.column(k));
+/// }
+/// # Ok::<(), agile_wrist::ModelError>(())
+/// ```
 pub fn regressor_base(motion: &PlatformMotion) -> Result<BaseRegressor, ModelError> {
     check_motion(motion)?;
     let (r, w, e) = motion_arrays(motion);
