@@ -42,7 +42,7 @@ pub const DEFAULT_CUTOFF_FRACTION: f64 = 1.0 / 40.0;
 /// error is the pass band's, 2e-8 (the unit test).
 pub const EDGE_PERIODS: f64 = 8.0;
 
-/// Fewest samples the fit uses (after leaving out the edges).
+/// Fewest samples the fit uses (after leaving out the edges and decimating).
 pub const MIN_KEPT: usize = 100;
 
 /// Why a filter cannot be built.
@@ -136,14 +136,25 @@ impl Filter {
         ((EDGE_PERIODS * self.rate / self.cutoff).ceil() as usize).max(4)
     }
 
-    /// Fewest samples of a log: the two edges and [`MIN_KEPT`].
+    /// Fewest samples of a log: the two edges and [`MIN_KEPT`] decimated ones.
     pub fn min_samples(&self) -> usize {
-        2 * self.edge() + MIN_KEPT
+        2 * self.edge() + MIN_KEPT * self.decimation()
     }
 
-    /// The indices of the samples the fit uses, of a log of `n` samples.
-    pub fn kept(&self, n: usize) -> std::ops::Range<usize> {
-        self.edge().min(n)..n.saturating_sub(self.edge())
+    /// The indices of the samples the fit uses, of a log of `n` samples: every
+    /// [`Filter::decimation`]-th one away from the edges.
+    pub fn kept(&self, n: usize) -> std::iter::StepBy<std::ops::Range<usize>> {
+        (self.edge().min(n)..n.saturating_sub(self.edge())).step_by(self.decimation())
+    }
+
+    /// The fit keeps every `decimation`-th sample, `floor(rate / (2 cutoff))` (20 at the
+    /// default cut-off): the filtered noise is correlated over about `1 / (2 cutoff)`, and the
+    /// standard deviations of least squares assume uncorrelated residuals. Keeping every
+    /// sample would not improve the estimate but would shrink its standard deviations by
+    /// about the square root of this factor (measured: 12 of 39 base parameters beyond 3 of
+    /// those, the worst at 7). Gautier's decimation after parallel filtering.
+    pub fn decimation(&self) -> usize {
+        ((self.rate / (2.0 * self.cutoff)).floor() as usize).max(1)
     }
 
     fn pass(&self, x: &mut [f64]) {

@@ -99,24 +99,46 @@ pub enum FitError {
 
 const ACTUATORS: [&str; 3] = ["A", "B", "C"];
 
-/// The stacked base regressor and torques of `samples`.
-fn stack(
+/// The stacked base regressor and torques of the kept samples of `samples`, both filtered
+/// (parallel filtering: the filter of `samples` on the measured torques and on every column
+/// of the base regressor, sample by sample, before the edges are dropped; see
+/// [`crate::samples`]). Rows: sample k of the kept ones, actuator i in row 3k + i.
+///
+/// # Errors
+/// [`FitError::Model`] at the first sample where the regressor fails.
+pub fn stack(
     regressor: &BaseRegressor,
     samples: &Samples,
 ) -> Result<(DMatrix<f64>, DVector<f64>), FitError> {
     let n = samples.motions.len();
-    let mut w: Option<DMatrix<f64>> = None;
-    let mut y = DVector::zeros(3 * n);
+    // series[i * p + j][k] = Y_b(k)[(i, j)].
+    let mut series: Vec<Vec<f64>> = Vec::new();
     for (k, motion) in samples.motions.iter().enumerate() {
         let yb = regressor.at(motion).map_err(|source| FitError::Model {
             line: samples.lines[k],
             source,
         })?;
-        let w = w.get_or_insert_with(|| DMatrix::zeros(3 * n, yb.ncols()));
-        w.view_mut((3 * k, 0), (3, yb.ncols())).copy_from(&yb);
-        y.fixed_rows_mut::<3>(3 * k).copy_from(&samples.tau[k]);
+        let p = yb.ncols();
+        if series.is_empty() {
+            series = vec![Vec::with_capacity(n); 3 * p];
+        }
+        for i in 0..3 {
+            for j in 0..p {
+                series[i * p + j].push(yb[(i, j)]);
+            }
+        }
     }
-    Ok((w.unwrap_or_else(|| DMatrix::zeros(0, 0)), y))
+    let p = series.len() / 3;
+    let filter = &samples.filter;
+    let smoothed: Vec<Vec<f64>> = series.iter().map(|x| filter.smooth(x)).collect();
+    let tau: [Vec<f64>; 3] = core::array::from_fn(|i| {
+        filter.smooth(&samples.tau.iter().map(|t| t[i]).collect::<Vec<f64>>())
+    });
+    let kept = &samples.kept;
+    let m = kept.len();
+    let w = DMatrix::from_fn(3 * m, p, |row, j| smoothed[(row % 3) * p + j][kept[row / 3]]);
+    let y = DVector::from_fn(3 * m, |row, _| tau[row % 3][kept[row / 3]]);
+    Ok((w, y))
 }
 
 /// The solution of one (weighted) solve.
@@ -175,9 +197,9 @@ pub fn fit(
     regressor: &BaseRegressor,
     names: Vec<String>,
     samples: &Samples,
-) -> Result<(Fit, Vec<Vector3<f64>>), FitError> {
+) -> Result<(Fit, Fitted), FitError> {
     let (w, y) = stack(regressor, samples)?;
-    let n = samples.motions.len();
+    let n = y.len() / 3;
     let p = w.ncols();
     let mut sigma = [1.0; 3];
     let mut last = None;
@@ -219,9 +241,15 @@ pub fn fit(
     let residual_rms = core::array::from_fn(|i| {
         ((0..n).map(|k| residual[3 * k + i].powi(2)).sum::<f64>() / n as f64).sqrt()
     });
+    let measured: Vec<Vector3<f64>> = (0..n).map(|k| y.fixed_rows::<3>(3 * k).into_owned()).collect();
     let predicted = (0..n)
-        .map(|k| samples.tau[k] - residual.fixed_rows::<3>(3 * k))
+        .map(|k| measured[k] - residual.fixed_rows::<3>(3 * k))
         .collect();
+    let fitted = Fitted {
+        t: samples.kept.iter().map(|&k| samples.t[k]).collect(),
+        measured,
+        predicted,
+    };
     Ok((
         Fit {
             names,
@@ -233,8 +261,19 @@ pub fn fit(
             sigma: used,
             samples: n,
         },
-        predicted,
+        fitted,
     ))
+}
+
+/// Measured and predicted torques at the kept samples, both filtered.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fitted {
+    /// Sample times \[s\].
+    pub t: Vec<f64>,
+    /// The measured torques, filtered \[N m\].
+    pub measured: Vec<Vector3<f64>>,
+    /// The torques the estimate predicts, filtered \[N m\].
+    pub predicted: Vec<Vector3<f64>>,
 }
 
 /// An identified model: the robot file, its base parameters and regressor, the filter's
@@ -250,10 +289,10 @@ pub struct Identified {
     pub regressor: BaseRegressor,
     /// The fit.
     pub fit: Fit,
-    /// The samples fitted (their times, motions and smoothed torques).
-    pub samples: Samples,
-    /// The torques the fit predicts at the samples \[N m\].
-    pub predicted: Vec<Vector3<f64>>,
+    /// The filter's cut-off \[Hz\] (also used by [`validate`]).
+    pub cutoff: f64,
+    /// Measured and predicted torques at the samples fitted.
+    pub fitted: Fitted,
 }
 
 /// Identifies the base parameters of the robot `params` from `log` (filter cut-off `cutoff`
@@ -270,28 +309,27 @@ pub fn identify(
     let regressor = BaseRegressor::new(params, &base);
     let samples = samples(params, log, cutoff)?;
     let names = named(&base).into_iter().map(|b| b.name).collect();
-    let (fit, predicted) = fit(&regressor, names, &samples)?;
+    let (fit, fitted) = fit(&regressor, names, &samples)?;
     Ok(Identified {
         params: params.clone(),
         base,
         regressor,
         fit,
-        samples,
-        predicted,
+        cutoff: samples.filter.cutoff,
+        fitted,
     })
 }
 
 /// How well an identified model predicts the torques of another log.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Validation {
-    /// `sqrt(sum |tau - tau_predicted|^2 / sum |tau|^2)` over every sample and actuator.
+    /// `sqrt(sum |tau - tau_predicted|^2 / sum |tau|^2)` over every kept sample and actuator
+    /// (both filtered, as in the fit).
     pub relative_rms: f64,
     /// The same per actuator: rms(tau_i - tau_predicted_i) / rms(tau_i).
     pub per_actuator: [f64; 3],
-    /// Samples compared.
-    pub samples: usize,
-    /// The samples (times, motions, smoothed torques) and the predicted torques \[N m\].
-    pub predicted: Vec<Vector3<f64>>,
+    /// Measured and predicted torques at the kept samples.
+    pub fitted: Fitted,
 }
 
 /// The relative RMS torque error of `model`'s prediction on `log` (filtered as the fit was,
@@ -300,28 +338,25 @@ pub struct Validation {
 /// # Errors
 /// [`FitError`]: a bad log, a model error at a sample.
 pub fn validate(model: &Identified, log: &Log) -> Result<Validation, FitError> {
-    let samples = samples(&model.params, log, Some(model.samples.filter.cutoff))?;
-    let theta = DVector::from_column_slice(&model.fit.estimate);
+    let samples = samples(&model.params, log, Some(model.cutoff))?;
+    let (w, y) = stack(&model.regressor, &samples)?;
+    let predicted = w * DVector::from_column_slice(&model.fit.estimate);
+    let n = y.len() / 3;
     let mut err = [0.0; 3];
     let mut norm = [0.0; 3];
-    let mut predicted = Vec::with_capacity(samples.motions.len());
-    for (k, motion) in samples.motions.iter().enumerate() {
-        let yb = model.regressor.at(motion).map_err(|source| FitError::Model {
-            line: samples.lines[k],
-            source,
-        })?;
-        let tau = &yb * &theta;
-        let tau = Vector3::new(tau[0], tau[1], tau[2]);
-        for i in 0..3 {
-            err[i] += (samples.tau[k][i] - tau[i]).powi(2);
-            norm[i] += samples.tau[k][i].powi(2);
-        }
-        predicted.push(tau);
+    for row in 0..3 * n {
+        err[row % 3] += (y[row] - predicted[row]).powi(2);
+        norm[row % 3] += y[row].powi(2);
     }
     Ok(Validation {
         relative_rms: (err.iter().sum::<f64>() / norm.iter().sum::<f64>()).sqrt(),
         per_actuator: core::array::from_fn(|i| (err[i] / norm[i]).sqrt()),
-        samples: samples.motions.len(),
-        predicted,
+        fitted: Fitted {
+            t: samples.kept.iter().map(|&k| samples.t[k]).collect(),
+            measured: (0..n).map(|k| y.fixed_rows::<3>(3 * k).into_owned()).collect(),
+            predicted: (0..n)
+                .map(|k| predicted.fixed_rows::<3>(3 * k).into_owned())
+                .collect(),
+        },
     })
 }

@@ -12,7 +12,8 @@
 //! - [`samples`]: from a log to motions (R, w, e) and smoothed torques;
 //! - [`regressor`]: the base regressor of a robot at one state (generated or reference);
 //! - [`fit`]: weighted least squares, standard deviations, validation on another log;
-//! - [`example`]: whether the generated code models a robot file.
+//! - [`example`]: whether the generated code models a robot file;
+//! - [`synthetic`]: logs of a known robot along a Fourier trajectory (tests, trying it out).
 //!
 //! A library of its own, used by the command line (`agile-wrist identify`, `agile-wrist
 //! excite`): the runtime library that controllers link stays free of the solvers.
@@ -25,3 +26,4 @@ pub mod fit;
 pub mod log;
 pub mod regressor;
 pub mod samples;
+pub mod synthetic;

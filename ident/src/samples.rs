@@ -1,5 +1,5 @@
-//! From a log to what the fit needs: per kept sample the platform's motion (R, w, e) and the
-//! smoothed torques.
+//! From a log to what the fit needs: per sample the platform's motion (R, w, e) and the
+//! measured torques, and which samples the fit keeps.
 //!
 //! R comes from the encoders by [`crate::attitude`]. The rates come from the actuators, not
 //! from R: each unwrapped encoder angle is low-passed and differentiated
@@ -13,8 +13,16 @@
 //!
 //! since epsilon10 is affine in e with the matrix K (the engine's kinematics at e = 0 gives
 //! the velocity-product part). Scalar signals are what a Butterworth filter is made for, and
-//! this needs no running reference for a rotation vector. The torques go through the same
-//! filter (without differentiation), so measured and modelled torques see the same pass band.
+//! this needs no running reference for a rotation vector.
+//!
+//! The torques are not smoothed here: [`crate::fit`] passes them and every column of the base
+//! regressor through the same filter (parallel filtering, as in Gautier's IDIM), so that the
+//! fit compares `filter(tau)` with `filter(Y_b) theta_b`, equal by linearity whatever the
+//! torque's shape. Filtering the torques alone would not do: the Coulomb friction steps at
+//! every reversal of an actuator (its smooth sign turns within `v_s` = 0.01 rad/s, about a
+//! millisecond), the filter spreads the step over tens of milliseconds, and `Y_b` at the
+//! filtered state does not; measured, that alone left a residual of 0.011 N m and a validation
+//! error of 0.8 % without any noise, against 2e-8 with parallel filtering.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -25,19 +33,23 @@ use crate::example::generated_models;
 use crate::filter::{derivatives, unwrap, Filter, FilterError};
 use crate::log::{Log, LogError};
 
-/// The kept samples of a log, ready for the regressor.
+/// The samples of a log, ready for the regressor.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Samples {
     /// Sample times \[s\].
     pub t: Vec<f64>,
-    /// The platform's motion (R = a_P0, w and e in T0 components) per sample.
+    /// The platform's motion (R = a_P0, w and e in T0 components) per sample (within 4
+    /// samples of an end, the rates of the nearest sample where the difference stencil fits:
+    /// those samples only start the filter, the fit does not use them).
     pub motions: Vec<PlatformMotion>,
-    /// The smoothed measured torques \[N m\] per sample.
+    /// The measured torques \[N m\] per sample.
     pub tau: Vec<Vector3<f64>>,
     /// The line of the log of each sample.
     pub lines: Vec<u64>,
     /// The filter used.
     pub filter: Filter,
+    /// The samples the fit uses ([`Filter::kept`]), ascending.
+    pub kept: Vec<usize>,
 }
 
 /// Why a log gives no samples.
@@ -71,7 +83,7 @@ fn engine(params: &RobotParams) -> Box<dyn Engine> {
     }
 }
 
-/// The kept samples of `log` for the robot `params`, filtered with the cut-off `cutoff`
+/// The samples of `log` for the robot `params`, its encoders filtered with the cut-off `cutoff`
 /// \[Hz\] (default: [`crate::filter::DEFAULT_CUTOFF_FRACTION`] of the sampling rate).
 ///
 /// # Errors
@@ -101,18 +113,20 @@ pub fn samples(
     let column = |f: &dyn Fn(usize) -> f64| (0..log.len()).map(f).collect::<Vec<f64>>();
     let phi: [Vec<f64>; 3] =
         core::array::from_fn(|i| filter.smooth(&unwrap(&column(&|k| log.phi10[k][i]))));
-    let tau: [Vec<f64>; 3] = core::array::from_fn(|i| filter.smooth(&column(&|k| log.tau[k][i])));
     let engine = engine(params);
-    let kept = filter.kept(log.len());
+    let n = log.len();
     let mut out = Samples {
-        t: Vec::with_capacity(kept.len()),
-        motions: Vec::with_capacity(kept.len()),
-        tau: Vec::with_capacity(kept.len()),
-        lines: Vec::with_capacity(kept.len()),
+        t: log.t.clone(),
+        motions: Vec::with_capacity(n),
+        tau: log.tau.iter().map(|t| Vector3::from(*t)).collect(),
+        lines: log.lines.clone(),
         filter: filter.clone(),
+        kept: filter.kept(n).collect(),
     };
-    for k in kept {
-        let d: [(f64, f64); 3] = core::array::from_fn(|i| derivatives(&phi[i], k, h));
+    for k in 0..n {
+        // n >= min_samples > 9, so the stencil fits at 4..n-4.
+        let at = k.clamp(4, n - 5);
+        let d: [(f64, f64); 3] = core::array::from_fn(|i| derivatives(&phi[i], at, h));
         let omega10 = Vector3::new(d[0].0, d[1].0, d[2].0);
         let epsilon10 = Vector3::new(d[0].1, d[1].1, d[2].1);
         let motion = motion(engine.as_ref(), &r[k], &omega10, &epsilon10).map_err(|source| {
@@ -121,10 +135,7 @@ pub fn samples(
                 source,
             }
         })?;
-        out.t.push(log.t[k]);
         out.motions.push(motion);
-        out.tau.push(Vector3::new(tau[0][k], tau[1][k], tau[2][k]));
-        out.lines.push(log.lines[k]);
     }
     Ok(out)
 }
