@@ -20,6 +20,7 @@ use agile_wrist_params::ParamsError;
 use crate::args;
 use crate::example::{self, EngineArg, ExampleConfig, ExampleError, ExampleOutput};
 use crate::fk::{self, FkError};
+use crate::identify::{self, IdentifyArgs, IdentifyError, IDENTIFY_HELP};
 use crate::output::{OutputError, Staging};
 use crate::simulate::{self, SimulateConfig, SimulateError, SimulateOutput};
 use crate::torques::{self, TorquesConfig, TorquesError, TorquesOutput};
@@ -63,6 +64,10 @@ pub enum Command {
     /// in [`WORKSPACE_HELP`]).
     #[command(long_about = WORKSPACE_HELP)]
     Workspace(WorkspaceArgs),
+    /// Identify the base parameters from a log of encoders and motor torques: parameters.csv,
+    /// fit.svg and a summary (the full story in [`IDENTIFY_HELP`]).
+    #[command(long_about = IDENTIFY_HELP)]
+    Identify(IdentifyArgs),
 }
 
 /// The long help of `agile-wrist workspace`.
@@ -500,6 +505,9 @@ pub enum CliError {
     /// `workspace` failed.
     #[error(transparent)]
     Workspace(#[from] WorkspaceError),
+    /// `identify` failed.
+    #[error(transparent)]
+    Identify(#[from] IdentifyError),
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
@@ -544,6 +552,7 @@ pub fn run(
         Command::Fk(args) => run_fk(args, stdout),
         Command::Simulate(args) => run_simulate(args, stdout),
         Command::Workspace(args) => run_workspace(args, stdout),
+        Command::Identify(args) => Ok(identify::run(args, stdout)?),
     }
 }
 

@@ -5,6 +5,7 @@
 //! - [`cli`]: argument parsing and the subcommands;
 //! - [`args`]: parsers of the values made of several numbers;
 //! - [`fk`]: the direct kinematics, every assembly mode for given actuated angles;
+//! - [`identify`]: the base parameters from a log of encoders and torques;
 //! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
 //! - [`torques`]: torques and powers along your own motion, read by [`motion_file`];
 //! - [`output`]: the output folder, checked first and replaced all at once;
@@ -18,6 +19,7 @@ pub mod args;
 pub mod cli;
 pub mod example;
 pub mod fk;
+pub mod identify;
 pub mod motion_file;
 pub mod output;
 pub mod plot;

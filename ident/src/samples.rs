@@ -101,10 +101,11 @@ pub fn samples(
             samples: log.len(),
             needed: filter.min_samples(),
             reason: format!(
-                " ({} at each end settle the {:.4} Hz filter, {} to fit)",
+                " ({} at each end settle the {} Hz filter, and the fit needs {} samples one in {})",
                 filter.edge(),
                 filter.cutoff,
-                crate::filter::MIN_KEPT
+                crate::filter::MIN_KEPT,
+                filter.decimation()
             ),
         }
         .into());
