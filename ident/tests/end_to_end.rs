@@ -137,3 +137,42 @@ fn noisy_identification_recovers_every_base_parameter_within_3_sigma_and_predict
     assert_eq!(within, truth.len(), "worst {worst} sigma at {}", model.fit.names[j]);
     assert!(relative_rms < 0.02, "validation relative rms {relative_rms:e}");
 }
+
+/// Any robot: the non-orthogonal wrist (no generated code) goes through the reference
+/// tracker and regressor, and is exact without noise too.
+#[test]
+fn another_robot_is_identified_through_the_reference() {
+    let file = RobotParams::non_orthogonal_wrist();
+    let mut theta = file.standard_vector();
+    for x in &mut theta[18..27] {
+        *x *= 1.2;
+    }
+    for i in 0..3 {
+        theta[63 + 3 * i] = 1e-3;
+        theta[64 + 3 * i] = 0.02;
+        theta[65 + 3 * i] = 0.05;
+    }
+    let plant = file.with_standard_vector(&theta);
+    let exact = Measurement {
+        duration: 2.7,
+        ..measurement(false, 0)
+    };
+    let fit_log = log(&plant, &Fourier::random(3, 2.0, 5, 0.3), &exact).expect("reachable");
+    let check_log = log(&plant, &Fourier::random(4, 1.5, 4, 0.3), &exact).expect("reachable");
+    let model = identify(&file, &fit_log, None).expect("identifies");
+    assert_eq!(model.regressor.name(), "reference");
+    let truth = base_parameters(&file)
+        .expect("valid")
+        .base_vector(&plant.standard_vector());
+    let largest = truth.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let worst = (0..truth.len())
+        .map(|j| (model.fit.estimate[j] - truth[j]).abs() / largest)
+        .fold(0.0_f64, f64::max);
+    let relative_rms = validate(&model, &check_log).expect("validates").relative_rms;
+    println!(
+        "non-orthogonal wrist: {} base parameters, condition {:.1}, worst error {worst:.3e} of the largest, validation {relative_rms:.3e}",
+        truth.len(),
+        model.fit.condition
+    );
+    assert!(worst < 1e-5 && relative_rms < 1e-6, "{worst:e} {relative_rms:e}");
+}
