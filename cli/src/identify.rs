@@ -8,7 +8,7 @@
 
 use std::fmt::Write as _;
 use std::io;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
@@ -123,9 +123,9 @@ fn load_robot(args: &IdentifyArgs) -> Result<(RobotParams, String), IdentifyErro
     }
 }
 
-fn read_log(path: &PathBuf) -> Result<agile_wrist_ident::log::Log, IdentifyError> {
+fn read_log(path: &Path) -> Result<agile_wrist_ident::log::Log, IdentifyError> {
     read_path(path).map_err(|source| IdentifyError::Log {
-        path: path.clone(),
+        path: path.to_path_buf(),
         source,
     })
 }
@@ -235,7 +235,7 @@ fn fit_plot(fitted: &Fitted, robot: &str) -> TimeSeriesPlot {
     }
 }
 
-fn summary(model: &Identified, robot: &str, data: &PathBuf, samples: usize, period: f64) -> String {
+fn summary(model: &Identified, robot: &str, data: &Path, samples: usize, period: f64) -> String {
     let f = &model.fit;
     let mut out = String::new();
     let _ = writeln!(
@@ -281,7 +281,7 @@ fn summary(model: &Identified, robot: &str, data: &PathBuf, samples: usize, peri
     out
 }
 
-fn validation_summary(path: &PathBuf, v: &Validation) -> String {
+fn validation_summary(path: &Path, v: &Validation) -> String {
     format!(
         "validation on {} ({} samples): relative rms torque error {:.4e} (A {:.4e}, B {:.4e}, C {:.4e})\n",
         path.display(),

@@ -44,7 +44,11 @@ fn write(path: &Path, log: &Log) {
 #[test]
 fn identify_writes_the_parameters_and_the_plot_and_validates() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let (data, check, out) = (dir.path().join("log.csv"), dir.path().join("log2.csv"), dir.path().join("out"));
+    let (data, check, out) = (
+        dir.path().join("log.csv"),
+        dir.path().join("log2.csv"),
+        dir.path().join("out"),
+    );
     write(&data, &synthetic(3, 4.0));
     write(&check, &synthetic(5, 3.0));
     let run = agile_wrist(&[
@@ -58,15 +62,28 @@ fn identify_writes_the_parameters_and_the_plot_and_validates() {
     ]);
     let stdout = text(&run.stdout);
     assert!(run.status.success(), "{}\n{stdout}", text(&run.stderr));
-    assert!(stdout.contains("condition number of the weighted base regressor"), "{stdout}");
-    assert!(stdout.contains("generated regressor, low-pass cut-off 25 Hz"), "{stdout}");
+    assert!(
+        stdout.contains("condition number of the weighted base regressor"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("generated regressor, low-pass cut-off 25 Hz"),
+        "{stdout}"
+    );
     let csv = std::fs::read_to_string(out.join("parameters.csv")).expect("parameters.csv");
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines[0], "name,estimate,std_dev,relative_std_dev");
-    let names: Vec<&str> = lines[1..].iter().map(|l| l.split(',').next().unwrap_or("")).collect();
+    let names: Vec<&str> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').next().unwrap_or(""))
+        .collect();
     assert_eq!(names, agile_wrist_generated::BASE_PARAMETER_NAMES.to_vec());
     for l in &lines[1..] {
-        let v: Vec<f64> = l.split(',').skip(1).map(|x| x.parse().expect("number")).collect();
+        let v: Vec<f64> = l
+            .split(',')
+            .skip(1)
+            .map(|x| x.parse().expect("number"))
+            .collect();
         assert!(v[1] > 0.0 && v[1].is_finite(), "{l}");
     }
     let svg = std::fs::read_to_string(out.join("fit.svg")).expect("fit.svg");
@@ -114,9 +131,17 @@ fn bad_logs_are_refused_with_line_and_column_and_nothing_is_written() {
     }
     // Torques missing.
     let data = dir.path().join("short.csv");
-    std::fs::write(&data, "t,phi10_A,phi10_B,phi10_C,tau_A,tau_B\n0,0,0,0,0,0\n").expect("write");
+    std::fs::write(
+        &data,
+        "t,phi10_A,phi10_B,phi10_C,tau_A,tau_B\n0,0,0,0,0,0\n",
+    )
+    .expect("write");
     let run = agile_wrist(&["identify", "--data", data.to_str().expect("utf-8")]);
-    assert!(text(&run.stderr).contains("the log has no column tau_C"), "{}", text(&run.stderr));
+    assert!(
+        text(&run.stderr).contains("the log has no column tau_C"),
+        "{}",
+        text(&run.stderr)
+    );
 }
 
 #[test]
@@ -124,6 +149,9 @@ fn explain_prints_the_regrouping() {
     let run = agile_wrist(&["identify", "--explain"]);
     let stdout = text(&run.stdout);
     assert!(run.status.success(), "{}", text(&run.stderr));
-    assert!(stdout.starts_with("39 base parameters (of 72 standard"), "{stdout}");
+    assert!(
+        stdout.starts_with("39 base parameters (of 72 standard"),
+        "{stdout}"
+    );
     assert!(stdout.contains("+ 1.000000 actuator_A.ia"), "{stdout}");
 }

@@ -73,7 +73,10 @@ impl Section {
         let b0 = k * k * norm;
         Self {
             b: [b0, 2.0 * b0, b0],
-            a: [2.0 * (k * k - 1.0) * norm, (1.0 - 2.0 * zeta * k + k * k) * norm],
+            a: [
+                2.0 * (k * k - 1.0) * norm,
+                (1.0 - 2.0 * zeta * k + k * k) * norm,
+            ],
         }
     }
 

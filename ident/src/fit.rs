@@ -136,7 +136,9 @@ pub fn stack(
     });
     let kept = &samples.kept;
     let m = kept.len();
-    let w = DMatrix::from_fn(3 * m, p, |row, j| smoothed[(row % 3) * p + j][kept[row / 3]]);
+    let w = DMatrix::from_fn(3 * m, p, |row, j| {
+        smoothed[(row % 3) * p + j][kept[row / 3]]
+    });
     let y = DVector::from_fn(3 * m, |row, _| tau[row % 3][kept[row / 3]]);
     Ok((w, y))
 }
@@ -165,7 +167,7 @@ fn solve(a: DMatrix<f64>, mut b: DVector<f64>) -> Result<Solve, FitError> {
     let (max, min) = (s.max(), s.min());
     let condition = max / min;
     // NaN counts as not excited.
-    if !(condition <= MAX_CONDITION) {
+    if condition.partial_cmp(&MAX_CONDITION) != Some(std::cmp::Ordering::Less) {
         return Err(FitError::NotExcited { condition });
     }
     let (Some(u), Some(v_t)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
@@ -241,7 +243,9 @@ pub fn fit(
     let residual_rms = core::array::from_fn(|i| {
         ((0..n).map(|k| residual[3 * k + i].powi(2)).sum::<f64>() / n as f64).sqrt()
     });
-    let measured: Vec<Vector3<f64>> = (0..n).map(|k| y.fixed_rows::<3>(3 * k).into_owned()).collect();
+    let measured: Vec<Vector3<f64>> = (0..n)
+        .map(|k| y.fixed_rows::<3>(3 * k).into_owned())
+        .collect();
     let predicted = (0..n)
         .map(|k| measured[k] - residual.fixed_rows::<3>(3 * k))
         .collect();
@@ -353,7 +357,9 @@ pub fn validate(model: &Identified, log: &Log) -> Result<Validation, FitError> {
         per_actuator: core::array::from_fn(|i| (err[i] / norm[i]).sqrt()),
         fitted: Fitted {
             t: samples.kept.iter().map(|&k| samples.t[k]).collect(),
-            measured: (0..n).map(|k| y.fixed_rows::<3>(3 * k).into_owned()).collect(),
+            measured: (0..n)
+                .map(|k| y.fixed_rows::<3>(3 * k).into_owned())
+                .collect(),
             predicted: (0..n)
                 .map(|k| predicted.fixed_rows::<3>(3 * k).into_owned())
                 .collect(),

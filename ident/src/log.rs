@@ -381,7 +381,9 @@ mod tests {
     const ROW: &str = "-0.78,-0.78,-0.78,0.1,0.2,0.3";
 
     fn rows(n: usize) -> Vec<String> {
-        (0..n).map(|k| format!("{},{ROW}", k as f64 * 0.001)).collect()
+        (0..n)
+            .map(|k| format!("{},{ROW}", k as f64 * 0.001))
+            .collect()
     }
 
     fn read_rows(rows: &[String]) -> Result<Log, LogError> {
@@ -400,21 +402,30 @@ mod tests {
     #[test]
     fn bad_logs_are_refused_naming_line_and_column() {
         let mut r = rows(5);
-        r[2] = format!("0.002,-0.78,x,-0.78,0.1,0.2,0.3");
+        r[2] = "0.002,-0.78,x,-0.78,0.1,0.2,0.3".to_owned();
         let e = read_rows(&r).unwrap_err().to_string();
         assert!(e.starts_with("line 4, column phi10_B: `x`"), "{e}");
         let mut r = rows(5);
         r[3] = "0.001,-0.78,-0.78,-0.78,0.1,0.2,0.3".into();
         let e = read_rows(&r).unwrap_err().to_string();
-        assert!(e.starts_with("line 5, column t: t = 0.001 s does not increase"), "{e}");
+        assert!(
+            e.starts_with("line 5, column t: t = 0.001 s does not increase"),
+            "{e}"
+        );
         let mut r = rows(5);
         r[4] = "0.0045,-0.78,-0.78,-0.78,0.1,0.2,0.3".into();
         let e = read_rows(&r).unwrap_err().to_string();
-        assert!(e.starts_with("line 6, column t: the time step 0.00149"), "{e}");
+        assert!(
+            e.starts_with("line 6, column t: the time step 0.00149"),
+            "{e}"
+        );
         let mut r = rows(5);
         r[1] = "0.001,-0.78,-0.78,-0.78,0.1,inf,0.3".into();
         let e = read_rows(&r).unwrap_err().to_string();
-        assert!(e.starts_with("line 3, column tau_B: inf is not a finite"), "{e}");
+        assert!(
+            e.starts_with("line 3, column tau_B: inf is not a finite"),
+            "{e}"
+        );
         let e = read_rows(&rows(2)).unwrap_err().to_string();
         assert!(e.contains("too short: 2 samples"), "{e}");
         let e = read("t,phi10_A,phi10_B,phi10_C,tau_A,tau_B\n0,1,2,3,4,5\n".as_bytes())
@@ -428,7 +439,10 @@ mod tests {
         let e = read("t,phi10_A,phi10_B,phi10_C,tau_A,tau_B,tau_C,tau_X\n".as_bytes())
             .unwrap_err()
             .to_string();
-        assert!(e.contains("line 1, column 8: unexpected column `tau_X`"), "{e}");
+        assert!(
+            e.contains("line 1, column 8: unexpected column `tau_X`"),
+            "{e}"
+        );
         let mut r = rows(5);
         r[1] = "0.001,-0.78,-0.78".into();
         let e = read_rows(&r).unwrap_err().to_string();

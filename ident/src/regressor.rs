@@ -65,11 +65,8 @@ impl BaseRegressor {
         match self {
             Self::Generated => {
                 check_motion(motion)?;
-                let out = gen::regressor_base(
-                    &row_major(&motion.r),
-                    &motion.w.into(),
-                    &motion.e.into(),
-                );
+                let out =
+                    gen::regressor_base(&row_major(&motion.r), &motion.w.into(), &motion.e.into());
                 check(&out.validity)?;
                 all_finite(out.y.iter())?;
                 Ok(DMatrix::from_row_slice(3, gen::BASE_PARAMETERS, &out.y))

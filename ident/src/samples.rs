@@ -26,7 +26,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use agile_wrist::{Engine, GeneratedEngine, ModelError, PlatformMotion, ReferenceEngine, RobotParams};
+use agile_wrist::{
+    Engine, GeneratedEngine, ModelError, PlatformMotion, ReferenceEngine, RobotParams,
+};
 
 use crate::attitude::{attitudes, AttitudeError};
 use crate::example::generated_models;
@@ -124,13 +126,13 @@ pub fn samples(
         filter: filter.clone(),
         kept: filter.kept(n).collect(),
     };
-    for k in 0..n {
+    for (k, r_k) in r.iter().enumerate() {
         // n >= min_samples > 9, so the stencil fits at 4..n-4.
         let at = k.clamp(4, n - 5);
         let d: [(f64, f64); 3] = core::array::from_fn(|i| derivatives(&phi[i], at, h));
         let omega10 = Vector3::new(d[0].0, d[1].0, d[2].0);
         let epsilon10 = Vector3::new(d[0].1, d[1].1, d[2].1);
-        let motion = motion(engine.as_ref(), &r[k], &omega10, &epsilon10).map_err(|source| {
+        let motion = motion(engine.as_ref(), r_k, &omega10, &epsilon10).map_err(|source| {
             SamplesError::Model {
                 line: log.lines[k],
                 source,

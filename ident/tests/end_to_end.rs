@@ -23,7 +23,10 @@ fn plant() -> RobotParams {
             *x *= s;
         }
     };
-    for (leg, (sp, sd)) in [(1.0, 1.05), (1.12, 0.93), (0.9, 1.1)].into_iter().enumerate() {
+    for (leg, (sp, sd)) in [(1.0, 1.05), (1.12, 0.93), (0.9, 1.1)]
+        .into_iter()
+        .enumerate()
+    {
         scale(&mut theta, leg, sp);
         scale(&mut theta, 3 + leg, sd);
     }
@@ -53,8 +56,16 @@ fn measurement(noisy: bool, seed: u64) -> Measurement {
     Measurement {
         rate: 1000.0,
         duration: 10.0,
-        resolution: if noisy { 2.0 * PI / (1u64 << 17) as f64 } else { 0.0 },
-        torque_noise: if noisy { [0.01, 0.015, 0.008] } else { [0.0; 3] },
+        resolution: if noisy {
+            2.0 * PI / (1u64 << 17) as f64
+        } else {
+            0.0
+        },
+        torque_noise: if noisy {
+            [0.01, 0.015, 0.008]
+        } else {
+            [0.0; 3]
+        },
         seed,
     }
 }
@@ -75,7 +86,8 @@ fn through_csv(log: &Log) -> Log {
 fn run(noisy: bool) -> (Identified, Vec<f64>, f64) {
     let plant = plant();
     let (excitation, other) = trajectories();
-    let fit_log = through_csv(&log(&plant, &excitation, &measurement(noisy, 1)).expect("reachable"));
+    let fit_log =
+        through_csv(&log(&plant, &excitation, &measurement(noisy, 1)).expect("reachable"));
     let check_log = through_csv(&log(&plant, &other, &measurement(noisy, 2)).expect("reachable"));
     let file = RobotParams::agile_wrist();
     let model = identify(&file, &fit_log, None).expect("identifies");
@@ -108,7 +120,10 @@ fn noise_free_identification_recovers_the_plant_and_predicts_another_motion_to_1
         model.fit.names[j]
     );
     assert!(worst < 1e-5, "{} off by {worst:e}", model.fit.names[j]);
-    assert!(relative_rms < 1e-6, "validation relative rms {relative_rms:e}");
+    assert!(
+        relative_rms < 1e-6,
+        "validation relative rms {relative_rms:e}"
+    );
 }
 
 #[test]
@@ -134,8 +149,16 @@ fn noisy_identification_recovers_every_base_parameter_within_3_sigma_and_predict
         truth.len(),
         model.fit.names[j]
     );
-    assert_eq!(within, truth.len(), "worst {worst} sigma at {}", model.fit.names[j]);
-    assert!(relative_rms < 0.02, "validation relative rms {relative_rms:e}");
+    assert_eq!(
+        within,
+        truth.len(),
+        "worst {worst} sigma at {}",
+        model.fit.names[j]
+    );
+    assert!(
+        relative_rms < 0.02,
+        "validation relative rms {relative_rms:e}"
+    );
 }
 
 /// Any robot: the non-orthogonal wrist (no generated code) goes through the reference
@@ -168,11 +191,16 @@ fn another_robot_is_identified_through_the_reference() {
     let worst = (0..truth.len())
         .map(|j| (model.fit.estimate[j] - truth[j]).abs() / largest)
         .fold(0.0_f64, f64::max);
-    let relative_rms = validate(&model, &check_log).expect("validates").relative_rms;
+    let relative_rms = validate(&model, &check_log)
+        .expect("validates")
+        .relative_rms;
     println!(
         "non-orthogonal wrist: {} base parameters, condition {:.1}, worst error {worst:.3e} of the largest, validation {relative_rms:.3e}",
         truth.len(),
         model.fit.condition
     );
-    assert!(worst < 1e-5 && relative_rms < 1e-6, "{worst:e} {relative_rms:e}");
+    assert!(
+        worst < 1e-5 && relative_rms < 1e-6,
+        "{worst:e} {relative_rms:e}"
+    );
 }
