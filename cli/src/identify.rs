@@ -45,7 +45,7 @@ pub const IDENTIFY_HELP: &str = "\
 /// Arguments of `agile-wrist identify`.
 #[derive(Clone, Debug, Args)]
 pub struct IdentifyArgs {
-    /// The log: t,phi10_A,phi10_B,phi10_C,tau_A,tau_B,tau_C [,qw,qx,qy,qz] (see above).
+    /// The log: t,phi10_A,phi10_B,phi10_C,tau_A,tau_B,tau_C, optionally qw,qx,qy,qz (see above).
     #[arg(long, value_name = "LOG.csv")]
     pub data: Option<PathBuf>,
     /// Robot parameters (TOML); the built-in Agile Wrist when omitted.
@@ -58,7 +58,7 @@ pub struct IdentifyArgs {
     /// A second log: the relative RMS error of the torques the estimate predicts on it.
     #[arg(long, value_name = "LOG2.csv")]
     pub validate: Option<PathBuf>,
-    /// Cut-off of the low-pass filter [Hz] (default: a fortieth of the sampling rate).
+    /// Cut-off of the low-pass filter in Hz (default: a fortieth of the sampling rate).
     #[arg(long, value_name = "HZ")]
     pub cutoff: Option<f64>,
     /// Print which standard parameters each base parameter combines (the regrouping).
