@@ -21,10 +21,11 @@ use clap::{Parser, Subcommand};
 
 pub use crate::common::CliError;
 use crate::fk::FK_HELP;
+use crate::identify::IDENTIFY_HELP;
 use crate::simulate::SIMULATE_HELP;
 use crate::torques::TORQUES_HELP;
 use crate::workspace::WORKSPACE_HELP;
-use crate::{codegen, example, fk, ops, simulate, torques, workspace};
+use crate::{codegen, example, fk, identify, ops, simulate, torques, workspace};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
 #[derive(Clone, Debug, Parser)]
@@ -64,6 +65,10 @@ pub enum Command {
     /// in [`WORKSPACE_HELP`]).
     #[command(long_about = WORKSPACE_HELP)]
     Workspace(workspace::WorkspaceArgs),
+    /// Identify the base parameters from a log of encoders and motor torques: parameters.csv,
+    /// fit.svg and a summary (the full story in [`IDENTIFY_HELP`]).
+    #[command(long_about = IDENTIFY_HELP)]
+    Identify(identify::IdentifyArgs),
 }
 
 /// Runs the command `cli`, writing the report to `stdout` (or `stderr` when stdout carries
@@ -81,5 +86,6 @@ pub fn run(
         Command::Fk(args) => fk::execute(args, stdout),
         Command::Simulate(args) => simulate::execute(args, stdout),
         Command::Workspace(args) => workspace::execute(args, stdout),
+        Command::Identify(args) => Ok(identify::run(args, stdout)?),
     }
 }

@@ -6,6 +6,7 @@
 //! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
 //! - [`torques`]: torques and powers along your own motion, read by [`motion_file`];
 //! - [`fk`]: the direct kinematics, every assembly mode for given actuated angles;
+//! - [`identify`]: the base parameters from a log of encoders and torques;
 //! - [`simulate`]: the forward simulation under torques given over time, read by
 //!   [`torque_file`];
 //! - [`workspace`]: workspace maps in tilt-and-torsion coordinates;
@@ -31,6 +32,7 @@ pub mod csv_table;
 pub mod engine;
 pub mod example;
 pub mod fk;
+pub mod identify;
 pub mod motion_file;
 pub mod ops;
 pub mod output;
