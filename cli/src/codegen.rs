@@ -114,7 +114,7 @@ pub struct CodegenArgs {
     pub atan2: Atan2Arg,
     /// Start of every public C name (`--lang c` only; default `awm_`, so that the code
     /// coexists with the C ABI of `capi/`, whose names start with `aw_`): the start of a C
-    /// identifier, at most 36 bytes, that makes no name C reserves (no leading `_`, no `is`,
+    /// identifier, at most 24 bytes, that makes no name C reserves (no leading `_`, no `is`,
     /// `to`, `str`, `mem` and a lowercase letter, no include guard `E...` or `SIG...`, ...).
     #[arg(long, value_name = "PREFIX")]
     pub prefix: Option<String>,
