@@ -12,3 +12,4 @@
 //! excite`): the runtime library that controllers link stays free of the solvers.
 
 pub mod base;
+pub mod consistent;
