@@ -151,7 +151,9 @@ pub enum ConsistentError {
         expected: usize,
     },
     /// An entry of the estimate is not finite, or a standard deviation not positive.
-    #[error("{what}[{index}] = {value} is not allowed (finite, and positive for a standard deviation)")]
+    #[error(
+        "{what}[{index}] = {value} is not allowed (finite, and positive for a standard deviation)"
+    )]
     BadEntry {
         /// Which vector.
         what: &'static str,
@@ -418,7 +420,12 @@ fn solve_round(
         }
     }
     let residual: Vec<f64> = (0..nb)
-        .map(|j| estimate[j] - (0..STANDARD_PARAMETER_COUNT).map(|k| a[(j, k)] * p0[k]).sum::<f64>())
+        .map(|j| {
+            estimate[j]
+                - (0..STANDARD_PARAMETER_COUNT)
+                    .map(|k| a[(j, k)] * p0[k])
+                    .sum::<f64>()
+        })
         .collect();
     // Objective: |y|^2 (+ |W (A S y - residual)|^2), times 1/2 in clarabel's form.
     let mut hessian = DMatrix::<f64>::identity(n, n) * 2.0;
@@ -435,7 +442,11 @@ fn solve_round(
         }
     }
     let upper: Vec<Vec<f64>> = (0..n)
-        .map(|k| (0..n).map(|l| if l >= k { hessian[(k, l)] } else { 0.0 }).collect())
+        .map(|k| {
+            (0..n)
+                .map(|l| if l >= k { hessian[(k, l)] } else { 0.0 })
+                .collect()
+        })
         .collect();
     // Constraints A_c y + slack = b_c: equalities first, then the inequalities.
     let mut rows: Vec<Vec<f64>> = Vec::new();
@@ -472,6 +483,12 @@ fn solve_round(
     let a_c = CscMatrix::from(rows.iter());
     let settings = DefaultSettings {
         verbose: false,
+        // The variables are scaled to about 1: 1e-11 leaves the parameters exact to about
+        // 1e-10 of their scales.
+        tol_gap_abs: 1e-11,
+        tol_gap_rel: 1e-11,
+        tol_feas: 1e-11,
+        max_iter: 400,
         ..DefaultSettings::default()
     };
     let mut solver = DefaultSolver::new(&p, &q, &a_c, &rhs, &cones, settings).map_err(|e| {
@@ -486,6 +503,13 @@ fn solve_round(
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             return Err(ConsistentError::Infeasible {
                 status: format!("{:?}", solver.solution.status),
+            })
+        }
+        // Equalities that the cuts leave (nearly) no room for: the interior-point method
+        // stalls instead of certifying infeasibility (seen: InsufficientProgress).
+        status if *base_match == BaseMatch::Exact && round > 1 => {
+            return Err(ConsistentError::Infeasible {
+                status: format!("{status:?}, with the equalities nearly infeasible"),
             })
         }
         status => {
