@@ -13,3 +13,4 @@
 
 pub mod base;
 pub mod consistent;
+pub mod excite;
