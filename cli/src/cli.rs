@@ -63,6 +63,10 @@ pub enum Command {
     /// in [`WORKSPACE_HELP`]).
     #[command(long_about = WORKSPACE_HELP)]
     Workspace(WorkspaceArgs),
+    /// Design a periodic excitation trajectory for identification: excitation.csv (the
+    /// `torques --motion` format at 1 kHz, with the actuated angles), excitation.svg and the
+    /// condition number reached.
+    Excite(crate::excite::ExciteArgs),
 }
 
 /// The long help of `agile-wrist workspace`.
@@ -500,6 +504,9 @@ pub enum CliError {
     /// `workspace` failed.
     #[error(transparent)]
     Workspace(#[from] WorkspaceError),
+    /// `excite` failed.
+    #[error(transparent)]
+    Excite(#[from] crate::excite::ExciteError),
     /// The report could not be written to stdout.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] io::Error),
@@ -544,6 +551,13 @@ pub fn run(
         Command::Fk(args) => run_fk(args, stdout),
         Command::Simulate(args) => run_simulate(args, stdout),
         Command::Workspace(args) => run_workspace(args, stdout),
+        Command::Excite(args) => {
+            let (params, robot) = load_robot(args.robot.as_deref())?;
+            let spec = args.spec();
+            let (excitation, files) = crate::excite::run(&params, &spec, &args.out)?;
+            let text = crate::excite::summary(&robot, &spec, &excitation, &files);
+            write_stdout(stdout, &text)
+        }
     }
 }
 

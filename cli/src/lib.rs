@@ -5,6 +5,7 @@
 //! - [`cli`]: argument parsing and the subcommands;
 //! - [`args`]: parsers of the values made of several numbers;
 //! - [`fk`]: the direct kinematics, every assembly mode for given actuated angles;
+//! - [`excite`]: an excitation trajectory for identification;
 //! - [`example`]: the example motion (docs/model.md section 8), its table, summary and plots;
 //! - [`torques`]: torques and powers along your own motion, read by [`motion_file`];
 //! - [`output`]: the output folder, checked first and replaced all at once;
@@ -17,6 +18,7 @@
 pub mod args;
 pub mod cli;
 pub mod example;
+pub mod excite;
 pub mod fk;
 pub mod motion_file;
 pub mod output;

@@ -8,6 +8,7 @@
 //! | `qw, qx, qy, qz` | attitude as a unit quaternion in nalgebra's (active) sense: platform to T0 components, so R = a_P0 = rot(q)^T (docs/model.md section 11) |
 //! | `wx, wy, wz` | optional: angular velocity, T0 components `[rad/s]` |
 //! | `ex, ey, ez` | optional: angular acceleration, T0 components `[rad/s^2]` |
+//! | `phi10_A, phi10_B, phi10_C` | optional: the actuated angles `[rad]` (written by `excite` for the encoders' reference; not read) |
 //!
 //! A group of three comes complete or not at all. Any other column is an error, so that a
 //! misspelt `wx` cannot silently turn into derived rates. Every other non-blank line is one
@@ -47,6 +48,9 @@ pub fn read_capped(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
 pub const RATE_COLUMNS: [&str; 3] = ["wx", "wy", "wz"];
 /// The optional angular acceleration columns (all or none).
 pub const ACCELERATION_COLUMNS: [&str; 3] = ["ex", "ey", "ez"];
+
+/// The optional actuated-angle columns (all or none; accepted and not read).
+pub const ENCODER_COLUMNS: [&str; 3] = ["phi10_A", "phi10_B", "phi10_C"];
 
 /// One sample of the motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -253,13 +257,15 @@ fn layout(header: &str) -> Result<Layout, ParseError> {
         .iter()
         .chain(&RATE_COLUMNS)
         .chain(&ACCELERATION_COLUMNS)
+        .chain(&ENCODER_COLUMNS)
         .copied()
         .collect();
     let columns = format!(
-        "{} (optional: {} and {})",
+        "{} (optional: {}, {} and {})",
         REQUIRED.join(", "),
         RATE_COLUMNS.join(", "),
-        ACCELERATION_COLUMNS.join(", ")
+        ACCELERATION_COLUMNS.join(", "),
+        ENCODER_COLUMNS.join(", ")
     );
     let names: Vec<String> = header_names(header, &known, &columns)?
         .into_iter()
@@ -292,6 +298,7 @@ fn layout(header: &str) -> Result<Layout, ParseError> {
             }
         }
     };
+    group(ENCODER_COLUMNS)?;
     Ok(Layout {
         index,
         rates: group(RATE_COLUMNS)?,

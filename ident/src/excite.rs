@@ -149,7 +149,9 @@ impl FourierTrajectory {
             }
         }
         for k in 0..3 {
-            a[0][k] = -(1..harmonics).map(|l| (l + 1) as f64 * a[l][k]).sum::<f64>();
+            a[0][k] = -(1..harmonics)
+                .map(|l| (l + 1) as f64 * a[l][k])
+                .sum::<f64>();
             b[0][k] = -(1..harmonics)
                 .map(|l| ((l + 1) * (l + 1)) as f64 * b[l][k])
                 .sum::<f64>();
@@ -314,15 +316,25 @@ fn penalties(spec: &ExcitationSpec, point: &Point, slack: f64) -> Vec<(String, f
     for i in 0..3 {
         let leg = ["A", "B", "C"][i];
         out.push((
-            format!("leg {leg} reach margin {} below {}", point.reach[i], spec.min_reach),
+            format!(
+                "leg {leg} reach margin {} below {}",
+                point.reach[i], spec.min_reach
+            ),
             (loose(spec.min_reach) - point.reach[i]) / spec.min_reach,
         ));
         out.push((
-            format!("leg {leg} |det Z| {} below {}", point.det_z[i].abs(), spec.min_det_z),
+            format!(
+                "leg {leg} |det Z| {} below {}",
+                point.det_z[i].abs(),
+                spec.min_det_z
+            ),
             (loose(spec.min_det_z) - point.det_z[i].abs()) / spec.min_det_z,
         ));
         out.push((
-            format!("actuator {leg} rate {} rad/s beyond {}", point.omega10[i], spec.max_rate),
+            format!(
+                "actuator {leg} rate {} rad/s beyond {}",
+                point.omega10[i], spec.max_rate
+            ),
             (point.omega10[i].abs() - tight(spec.max_rate)) / spec.max_rate,
         ));
         out.push((
@@ -334,7 +346,10 @@ fn penalties(spec: &ExcitationSpec, point: &Point, slack: f64) -> Vec<(String, f
         ));
     }
     out.push((
-        format!("inverse condition number of K {} below {}", point.inv_cond, spec.min_inv_cond),
+        format!(
+            "inverse condition number of K {} below {}",
+            point.inv_cond, spec.min_inv_cond
+        ),
         (loose(spec.min_inv_cond) - point.inv_cond) / spec.min_inv_cond,
     ));
     out.push((
@@ -603,10 +618,7 @@ fn simplex(x: &[f64], step: f64) -> Vec<Vec<f64>> {
 /// # Errors
 /// A bad spec, no feasible start, a limit broken between the grid points, a model failure on
 /// the written samples.
-pub fn design(
-    spec: &ExcitationSpec,
-    evaluator: &Evaluator,
-) -> Result<Excitation, ExcitationError> {
+pub fn design(spec: &ExcitationSpec, evaluator: &Evaluator) -> Result<Excitation, ExcitationError> {
     check_spec(spec)?;
     let began = Instant::now();
     let count = std::cell::Cell::new(0);
