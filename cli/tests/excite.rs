@@ -85,8 +85,7 @@ fn the_written_excitation_is_feasible_and_its_condition_number_is_reproduced() {
             sample.t,
             map.inverse_condition
         );
-        for i in 0..3 {
-            let leg = &kin.legs[i];
+        for (i, leg) in kin.legs.iter().enumerate() {
             assert!(
                 kin.positions.legs[i].reach >= defaults.min_reach,
                 "t = {}",

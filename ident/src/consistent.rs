@@ -453,9 +453,9 @@ fn solve_round(
     let mut rhs: Vec<f64> = Vec::new();
     let mut cones: Vec<SupportedConeT<f64>> = Vec::new();
     if *base_match == BaseMatch::Exact {
-        for j in 0..nb {
+        for (j, &value) in residual.iter().enumerate() {
             rows.push(a_s.row(j).iter().copied().collect());
-            rhs.push(residual[j]);
+            rhs.push(value);
         }
         cones.push(ZeroConeT(nb));
     }

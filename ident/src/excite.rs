@@ -206,6 +206,8 @@ pub struct Point {
 /// Evaluates the model at a state: the generated code for the example robot, the reference
 /// for any other.
 #[derive(Clone, Debug)]
+// (One evaluator per design: the size of the reference's robot does not matter.)
+#[allow(clippy::large_enum_variant)]
 pub enum Evaluator {
     /// The generated code of the example robot (`agile_wrist_generated`).
     Generated,
@@ -386,7 +388,9 @@ pub fn condition_number(w: &DMatrix<f64>) -> f64 {
 fn condition_from_gram(gram: &DMatrix<f64>) -> f64 {
     let n = gram.nrows();
     let d: Vec<f64> = (0..n).map(|j| gram[(j, j)].sqrt()).collect();
-    if d.iter().any(|x| !(*x > 0.0)) {
+    if d.iter()
+        .any(|x| x.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater))
+    {
         return f64::INFINITY;
     }
     let scaled = DMatrix::from_fn(n, n, |i, j| gram[(i, j)] / (d[i] * d[j]));
