@@ -88,6 +88,16 @@ pub enum ExciteError {
     Output(#[from] OutputError),
 }
 
+/// A number as its shortest round-trip text, in exponent form when tiny (so that 4e-34 does
+/// not print as 33 zeros).
+fn number(x: f64) -> String {
+    if x != 0.0 && x.abs() < 1e-4 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// The trajectory as CSV text (the motion-file format, shortest round-trip numbers).
 pub fn csv_text(excitation: &Excitation) -> String {
     let mut text = String::with_capacity(200 * excitation.samples.len());
@@ -101,11 +111,12 @@ pub fn csv_text(excitation: &Excitation) -> String {
             q.into_inner()
         };
         let (w, e, phi) = (s.motion.w, s.motion.e, s.point.phi10);
-        let _ = writeln!(
-            text,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            s.t, q.w, q.i, q.j, q.k, w.x, w.y, w.z, e.x, e.y, e.z, phi[0], phi[1], phi[2]
-        );
+        let row = [
+            s.t, q.w, q.i, q.j, q.k, w.x, w.y, w.z, e.x, e.y, e.z, phi[0], phi[1], phi[2],
+        ];
+        let fields: Vec<String> = row.into_iter().map(number).collect();
+        text.push_str(&fields.join(","));
+        text.push('\n');
     }
     text
 }

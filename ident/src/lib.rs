@@ -7,6 +7,8 @@
 //! what a wrist measures (actuator encoder angles and motor torques) into estimates of them:
 //!
 //! - [`base`]: the base parameters of a robot and their regrouping, named;
+//! - [`consistent`]: physically consistent standard parameters from a base estimate;
+//! - [`excite`]: periodic excitation trajectories with a well-conditioned base regressor;
 //!
 //! A library of its own, used by the command line (`agile-wrist identify`, `agile-wrist
 //! excite`): the runtime library that controllers link stays free of the solvers.
