@@ -11,6 +11,7 @@ use clap::Args;
 use agile_wrist::RobotParams;
 use agile_wrist_ident::excite::{self, Evaluator, Excitation, ExcitationError, ExcitationSpec};
 
+use crate::common::{load_robot, write_stdout, CliError};
 use crate::output::{OutputError, Staging};
 use crate::plot::{self, Panel, PlotError, TimeSeriesPlot};
 
@@ -182,6 +183,21 @@ pub fn run(
     staging.write_all(1, svg.as_bytes())?;
     let files = staging.commit()?;
     Ok((excitation, files))
+}
+
+/// `agile-wrist excite`: loads the robot, designs and writes the excitation, prints the
+/// summary.
+pub fn execute(args: &ExciteArgs, stdout: &mut impl std::io::Write) -> Result<(), CliError> {
+    let (params, robot) = load_robot(args.robot.as_deref())?;
+    let spec = args.spec();
+    let (excitation, files) = run(&params, &spec, &args.out)?;
+    write_stdout(stdout, &summary(&robot, &spec, &excitation, &files))
+}
+
+impl From<ExciteError> for CliError {
+    fn from(error: ExciteError) -> Self {
+        CliError::command(error)
+    }
 }
 
 /// The summary printed after a run.
