@@ -2,7 +2,7 @@
 //! the dispatch [`run`]; each command lives in its own module, which owns its arguments (a
 //! clap `Args` struct), its run (`execute`) and its report: [`crate::example`],
 //! [`crate::torques`], [`crate::codegen`], [`crate::ops`], [`crate::fk`],
-//! [`crate::simulate`], [`crate::workspace`].
+//! [`crate::simulate`], [`crate::workspace`], [`crate::excite`].
 //!
 //! `main` only parses the arguments, calls [`run`] and turns a [`CliError`] into a message on
 //! stderr and exit code 1. Reports go to stdout, except where stdout carries data (`codegen
@@ -25,7 +25,7 @@ use crate::identify::IDENTIFY_HELP;
 use crate::simulate::SIMULATE_HELP;
 use crate::torques::TORQUES_HELP;
 use crate::workspace::WORKSPACE_HELP;
-use crate::{codegen, example, fk, identify, ops, simulate, torques, workspace};
+use crate::{codegen, example, excite, fk, identify, ops, simulate, torques, workspace};
 
 /// Kinematics and inverse dynamics of the 3-RRR Agile Wrist spherical parallel robot.
 #[derive(Clone, Debug, Parser)]
@@ -69,6 +69,10 @@ pub enum Command {
     /// fit.svg and a summary (the full story in [`IDENTIFY_HELP`]).
     #[command(long_about = IDENTIFY_HELP)]
     Identify(identify::IdentifyArgs),
+    /// Design a periodic excitation trajectory for identification: excitation.csv (the
+    /// `torques --motion` format at 1 kHz, with the actuated angles), excitation.svg and the
+    /// condition number reached.
+    Excite(excite::ExciteArgs),
 }
 
 /// Runs the command `cli`, writing the report to `stdout` (or `stderr` when stdout carries
@@ -87,5 +91,6 @@ pub fn run(
         Command::Simulate(args) => simulate::execute(args, stdout),
         Command::Workspace(args) => workspace::execute(args, stdout),
         Command::Identify(args) => Ok(identify::run(args, stdout)?),
+        Command::Excite(args) => excite::execute(args, stdout),
     }
 }

@@ -10,6 +10,7 @@
 //! - [`simulate`]: the forward simulation under torques given over time, read by
 //!   [`torque_file`];
 //! - [`workspace`]: workspace maps in tilt-and-torsion coordinates;
+//! - [`excite`]: an excitation trajectory for identification;
 //! - [`codegen`]: generated Rust or C for a robot;
 //! - [`ops`]: operation counts of the generated entry points.
 //!
@@ -31,6 +32,7 @@ pub mod common;
 pub mod csv_table;
 pub mod engine;
 pub mod example;
+pub mod excite;
 pub mod fk;
 pub mod identify;
 pub mod motion_file;

@@ -13,14 +13,18 @@
 //! - [`regressor`]: the base regressor of a robot at one state (generated or reference);
 //! - [`fit`]: weighted least squares, standard deviations, validation on another log;
 //! - [`example`]: whether the generated code models a robot file;
-//! - [`synthetic`]: logs of a known robot along a Fourier trajectory (tests, trying it out).
+//! - [`synthetic`]: logs of a known robot along a Fourier trajectory (tests, trying it out);
+//! - [`consistent`]: physically consistent standard parameters from a base estimate;
+//! - [`excite`]: periodic excitation trajectories with a well-conditioned base regressor.
 //!
 //! A library of its own, used by the command line (`agile-wrist identify`, `agile-wrist
 //! excite`): the runtime library that controllers link stays free of the solvers.
 
 pub mod attitude;
 pub mod base;
+pub mod consistent;
 pub mod example;
+pub mod excite;
 pub mod filter;
 pub mod fit;
 pub mod log;
