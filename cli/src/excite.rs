@@ -33,19 +33,19 @@ pub struct ExciteArgs {
     /// other robot uses the reference, much slower).
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
-    /// Period of the trajectory \[s\].
+    /// Period of the trajectory (s).
     #[arg(long, value_name = "S", default_value_t = 10.0)]
     pub duration: f64,
     /// Harmonics per Euler angle (2 to 20).
     #[arg(long, value_name = "N", default_value_t = 5)]
     pub harmonics: usize,
-    /// Largest tilt of the platform axis from vertical \[deg\].
+    /// Largest tilt of the platform axis from vertical (deg).
     #[arg(long, value_name = "DEG", default_value_t = 30.0)]
     pub max_tilt: f64,
-    /// Largest actuator rate |omega10| \[rad/s\].
+    /// Largest actuator rate |omega10| (rad/s).
     #[arg(long, value_name = "RAD_S", default_value_t = 3.0)]
     pub max_rate: f64,
-    /// Largest actuator acceleration |epsilon10| \[rad/s^2\].
+    /// Largest actuator acceleration |epsilon10| (rad/s^2).
     #[arg(long, value_name = "RAD_S2", default_value_t = 30.0)]
     pub max_accel: f64,
     /// Smallest inverse condition number of K along the trajectory.
