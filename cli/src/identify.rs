@@ -68,7 +68,7 @@ pub struct IdentifyArgs {
 
 /// The outputs, in the order of the staging (`ident::consistent`'s `identified.toml` joins
 /// them).
-const OUTPUTS: [&str; 2] = ["parameters.csv", "fit.svg"];
+const OUTPUTS: [&str; 3] = ["parameters.csv", "fit.svg", "identified.toml"];
 
 /// Why `identify` failed.
 #[derive(Debug, thiserror::Error)]
@@ -100,6 +100,10 @@ pub enum IdentifyError {
         /// What went wrong.
         source: FitError,
     },
+    /// No physically consistent robot near the file matches the estimate (docs/model.md
+    /// section 6, "Physically consistent parameters").
+    #[error("no physically consistent parameters for the estimate: {0}")]
+    Consistent(#[source] agile_wrist_ident::consistent::ConsistentError),
     /// The output folder.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -173,10 +177,29 @@ pub fn run(args: &IdentifyArgs, stdout: &mut impl io::Write) -> Result<(), Ident
     if let Some((path, v)) = &validation {
         report.push_str(&validation_summary(path, v));
     }
+    let consistent = consistent_robot(&model).map_err(IdentifyError::Consistent)?;
+    // What the consistency step costs in fit: the consistent robot's prediction of the same
+    // log, against the unconstrained estimate's.
+    let cost = |estimate: &[f64]| {
+        let mut m = model.clone();
+        m.fit.estimate = estimate.to_vec();
+        validate(&m, &log).map(|v| v.relative_rms)
+    };
+    let free = cost(&model.fit.estimate).map_err(fit_error(data))?;
+    let held = cost(&consistent.base).map_err(fit_error(data))?;
+    let _ = writeln!(
+        report,
+        "physically consistent parameters (pseudo-inertia >= 0 per body, {} rounds of cuts): \
+         relative rms torque error on the log {held:.4e} against {free:.4e} unconstrained",
+        consistent.rounds
+    );
     if let Some(staging) = staging.as_mut() {
         staging.write_all(0, parameters_csv(&model).as_bytes())?;
         let svg = plot::time_series_svg(&fit_plot(&model.fitted, &robot))?;
         staging.write_all(1, svg.as_bytes())?;
+        let mut identified = consistent.params.clone();
+        identified.name = format!("{} (identified)", model.params.name);
+        staging.write_all(2, identified.to_toml_string().as_bytes())?;
     }
     if let Some(staging) = staging {
         for path in staging.commit()? {
@@ -184,6 +207,29 @@ pub fn run(args: &IdentifyArgs, stdout: &mut impl io::Write) -> Result<(), Ident
         }
     }
     write(stdout, &report)
+}
+
+/// The physically consistent robot nearest the robot file whose base parameters fit the
+/// estimate, each weighted by its standard deviation (`ident::consistent`).
+fn consistent_robot(
+    model: &agile_wrist_ident::fit::Identified,
+) -> Result<agile_wrist_ident::consistent::Consistent, agile_wrist_ident::consistent::ConsistentError>
+{
+    use agile_wrist_ident::consistent::{consistent_parameters, BaseMatch, ConsistentOptions};
+    // A standard deviation of 0 (a noise-free log) would make the match exact: floor it at
+    // 1e-9 of the parameter, far below any real log's.
+    let sigma: Vec<f64> = model
+        .fit
+        .std_dev
+        .iter()
+        .zip(&model.fit.estimate)
+        .map(|(s, e)| s.max(1e-9 * e.abs()).max(f64::MIN_POSITIVE))
+        .collect();
+    let options = ConsistentOptions {
+        base_match: BaseMatch::Weighted(sigma),
+        ..ConsistentOptions::default()
+    };
+    consistent_parameters(&model.params, &model.base, &model.fit.estimate, &options)
 }
 
 fn write(stdout: &mut impl io::Write, text: &str) -> Result<(), IdentifyError> {

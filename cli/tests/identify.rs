@@ -95,6 +95,22 @@ fn identify_writes_the_parameters_and_the_plot_and_validates() {
         .and_then(|x| x.parse().ok())
         .expect("validation line");
     assert!(rms < 0.02, "{stdout}");
+    // The physically consistent robot: a robot file the generator accepts, whose fit on the
+    // log costs little against the unconstrained estimate's.
+    let identified = agile_wrist::RobotParams::load(out.join("identified.toml"))
+        .unwrap_or_else(|e| panic!("identified.toml: {e}\n{stdout}"));
+    agile_wrist_codegen::generate(&identified, &agile_wrist_codegen::Options::default())
+        .expect("the generator accepts the identified robot");
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("physically consistent parameters"))
+        .unwrap_or_else(|| panic!("no consistency line in\n{stdout}"));
+    let numbers: Vec<f64> = line
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let (held, free) = (numbers[numbers.len() - 2], numbers[numbers.len() - 1]);
+    assert!(held >= free * 0.999 && held < free + 0.01, "{line}");
 }
 
 #[test]
